@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(gaintune VERSION 0.1.0 LANGUAGES CXX)
+
+# Results must not depend on the machine: no -march=native, no -ffast-math, and no
+# floating-point contraction (FMA would change the last bits of every simulation).
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+
+option(GAINTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GAINTUNE_BUILD_TESTS "Build the tests" ON)
+option(GAINTUNE_BUILD_BENCH "Build the benchmarks" ON)
+if(GAINTUNE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# The plot scripts need Debian's interpreter (matplotlib, numpy), not the first python3 on PATH.
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Interpreter with matplotlib and numpy")
+
+add_subdirectory(core)
+add_subdirectory(problems)
+add_subdirectory(optimizers)
+add_subdirectory(analysis)
+add_subdirectory(experiments)
+
+if(GAINTUNE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GAINTUNE_BUILD_BENCH AND NOT GAINTUNE_SANITIZE)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,6 @@
+# analysis: statistics and report formatting; depends on core only.
+add_library(gaintune_analysis
+  table.cpp
+  summary.cpp
+)
+target_link_libraries(gaintune_analysis PUBLIC gaintune_core)

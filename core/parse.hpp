@@ -1,0 +1,33 @@
+#pragma once
+// Strict text-to-value parsing for CLI flags and `key=value` lists. "1.5x", "" and "nan"
+// are rejected instead of silently truncated; every error names what was being parsed.
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace gaintune {
+
+/// Parses a finite double; `what` names the item in the error message.
+double parse_double(std::string_view text, const std::string& what);
+/// Parses a non-negative integer.
+std::uint64_t parse_uint(std::string_view text, const std::string& what);
+/// Parses true/false/1/0/yes/no/on/off.
+bool parse_bool(std::string_view text, const std::string& what);
+
+/// One `key=value` pair; the value may be empty only if the text had "key=".
+struct KeyValue {
+  std::string key;
+  std::string value;
+};
+/// Splits "k=v" (exactly one '='; key non-empty).
+KeyValue parse_key_value(std::string_view text, const std::string& what);
+/// Splits "a=1,b=2" into pairs; an empty string gives no pairs.
+std::vector<KeyValue> parse_key_value_list(std::string_view text, const std::string& what);
+/// Splits on a separator, keeping empty fields.
+std::vector<std::string> split(std::string_view text, char sep);
+/// Formats a double so that parsing it gives back the same bits (%.17g).
+std::string format_exact(double value);
+
+}  // namespace gaintune

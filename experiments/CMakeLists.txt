@@ -1,0 +1,13 @@
+# experiments: the runner and the `gaintune` command line; depends on everything.
+add_library(gaintune_experiments
+  cli.cpp
+  cmd_simulate.cpp
+  cmd_list.cpp
+  pvtol_report.cpp
+)
+target_link_libraries(gaintune_experiments PUBLIC
+  gaintune_core gaintune_problems gaintune_analysis
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(gaintune main.cpp)
+target_link_libraries(gaintune PRIVATE gaintune_experiments)

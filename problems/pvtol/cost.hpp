@@ -1,0 +1,51 @@
+#pragma once
+// The PVTOL tuning cost as an optimisation problem: a gain vector (named, box-bounded) -> J.
+// This is the function every optimizer calls: evaluate() is thread-safe (the scenario is
+// shared read-only, each call works on its own stack copy of the setup) and allocation-free.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/problem.hpp"
+#include "problems/pvtol/scenario.hpp"
+#include "problems/pvtol/simulator.hpp"
+
+namespace gaintune::pvtol {
+
+struct CostSpec {
+  ScenarioSpec scenario;
+  LoopSetup setup;                 // controller, fixed gains (Table 1 by default), constants, weights
+  std::vector<std::string> tuned;  // gains in the decision vector, in order
+};
+
+/// Names of the gains a preset tunes (§13): "all" (12 gains) or "paper" (b1, b2, b3).
+std::vector<std::string> preset_gains(const std::string& preset);
+
+class PvtolCost final : public Problem {
+ public:
+  /// Validates the spec (InputError naming the field).
+  explicit PvtolCost(CostSpec spec);
+
+  std::string name() const override;
+  const Bounds& bounds() const override { return bounds_; }
+  std::vector<std::string> variable_names() const override { return spec_.tuned; }
+  double evaluate(std::span<const double> x) const override { return metrics(x).cost; }
+
+  /// All metrics of the run at x.
+  Metrics metrics(std::span<const double> x) const;
+  /// The full gain set used at x (fixed gains plus the tuned ones).
+  Gains gains_at(std::span<const double> x) const;
+  /// The decision vector of the spec's base gains (Table 1 by default).
+  std::vector<double> base_point() const;
+
+  const CostSpec& spec() const { return spec_; }
+  const Scenario& scenario() const { return *scenario_; }
+
+ private:
+  CostSpec spec_;
+  std::shared_ptr<const Scenario> scenario_;
+  std::vector<double Gains::*> members_;
+  Bounds bounds_;
+};
+
+}  // namespace gaintune::pvtol

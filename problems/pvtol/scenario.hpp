@@ -1,0 +1,56 @@
+#pragma once
+// A scenario is everything of a closed-loop run that does not depend on the controller: the
+// time grid and the reference and disturbance signals on it. It is computed once per cost
+// object and shared read-only by every evaluation (and every thread), so the hot loop does no
+// trigonometry for signals. Three grids, because RK4 evaluates at t_k, t_k + h/2 and t_k + h,
+// and t_k + h is not always t_{k+1} = (k+1) h in the last bit.
+#include <cstddef>
+#include <vector>
+
+#include "problems/pvtol/params.hpp"
+
+namespace gaintune::pvtol {
+
+/// Reference and disturbance at one time.
+struct Signals {
+  double xd, xd1, xd2;
+  double yd, yd1, yd2;
+  double psi1, psi2;
+};
+
+struct ScenarioSpec {
+  TrajectoryParams trajectory;
+  SimOptions sim;
+  double disturbance_scale = 1.0;
+};
+
+class Scenario {
+ public:
+  /// Validates the spec (InputError naming the field) and fills the grids.
+  explicit Scenario(const ScenarioSpec& spec);
+
+  const ScenarioSpec& spec() const { return spec_; }
+  /// N = TF / dt; samples are k = 0..N.
+  std::size_t steps() const { return steps_; }
+  double dt() const { return spec_.sim.dt; }
+  double horizon() const { return spec_.sim.horizon; }
+  /// t_k = k dt (computed, never accumulated).
+  double time(std::size_t k) const { return static_cast<double>(k) * spec_.sim.dt; }
+  /// First sample index with t_k >= TF/2 (§15 "second half").
+  std::size_t second_half_start() const { return second_half_; }
+
+  const Signals& at(std::size_t k) const { return grid_[k]; }        // t_k, k = 0..N
+  const Signals& mid(std::size_t k) const { return grid_mid_[k]; }   // t_k + h/2, k = 0..N-1
+  const Signals& end(std::size_t k) const { return grid_end_[k]; }   // t_k + h,   k = 0..N-1
+
+  /// Signals at an arbitrary time (used for the grids and by tests).
+  Signals signals(double t) const;
+
+ private:
+  ScenarioSpec spec_;
+  std::size_t steps_ = 0;
+  std::size_t second_half_ = 0;
+  std::vector<Signals> grid_, grid_mid_, grid_end_;
+};
+
+}  // namespace gaintune::pvtol

@@ -1,0 +1,81 @@
+#pragma once
+// Closed-loop simulation of the PVTOL with one of the three controllers, and its metrics
+// (§11, §12, §15 of the specification).
+#include <iosfwd>
+#include <vector>
+
+#include "problems/pvtol/params.hpp"
+#include "problems/pvtol/scenario.hpp"
+
+namespace gaintune::pvtol {
+
+/// Index of each of the 17 closed-loop states (§11).
+enum StateIndex : int {
+  kX = 0, kVX, kY, kVY, kTH, kOM,  // plant
+  kZ1X, kZ2X, kZ3X, kZ1Y, kZ2Y, kZ3Y,  // observer (§6)
+  kTHC, kTHC1, kTHC2,  // attitude command filter (§9)
+  kI1, kI2,  // ISMC integrals (§10)
+  kStateSize
+};
+
+/// Controller and cost configuration of one run.
+struct LoopSetup {
+  ControllerKind controller = ControllerKind::hob;
+  Gains gains;
+  Constants constants;
+  CostWeights weights;
+};
+
+/// Everything §12 reports for one run.
+struct Metrics {
+  bool infeasible = false;   // structural penalty > 0: not simulated (§15)
+  double penalty = 0.0;      // structural feasibility penalty (§12)
+  bool failed = false;       // diverged (non-finite state, left the envelope, |th| > pi)
+  double t_fail = 0.0;       // time of the state that failed (0 unless failed)
+  std::size_t samples = 0;   // samples used for the metrics
+  double rms_error = 0.0;    // RMS of ep over the second half
+  double max_error = 0.0;    // max of ep over the second half
+  double settling_time = 0.0;  // last t with ep > settle_band; +inf on failure
+  double itae = 0.0;         // sum t ep dt
+  double effort = 0.0;       // sum (u1^2 + u2^2) dt
+  double effort_dev = 0.0;   // sum ((u1 - 1)^2 + u2^2) dt
+  double tv_u1 = 0.0, tv_u2 = 0.0;            // total variation, whole run
+  double tv_u1_half = 0.0, tv_u2_half = 0.0;  // total variation, second half
+  double max_u2_half = 0.0;  // max |u2| over the second half
+  double mode2_fraction = 0.0;  // fraction of samples in the second control (HOB only)
+  double cost = 0.0;         // the tuning cost J (§12), always finite
+};
+
+/// One logged sample (the time series of `gaintune simulate`).
+struct Sample {
+  double t;
+  double state[kStateSize];
+  Signals ref;  // reference and disturbance at t
+  double u1, u2, s1, s2, th_d, ep;
+  int mode;
+};
+
+/// Structural feasibility penalty of §12 (0 when feasible).
+double structural_penalty(const Gains& gains);
+/// The §12 cost of a diverged run: 1e6 + 1e4 (TF - t_fail) / TF.
+double failure_cost(double t_fail, double horizon);
+/// Initial closed-loop state of §5 (for tests and logging).
+std::vector<double> initial_state(const Scenario& scenario, const LoopSetup& setup);
+
+/// Runs the closed loop; no heap allocation.
+Metrics simulate(const Scenario& scenario, const LoopSetup& setup);
+/// Runs the closed loop and also records every `every`-th sample (and the last one).
+Metrics simulate(const Scenario& scenario, const LoopSetup& setup, std::vector<Sample>& series, std::size_t every = 1);
+
+/// CSV of a series: header line, one row per sample, numbers with 17 significant digits.
+void write_series_csv(std::ostream& out, const std::vector<Sample>& series);
+
+/// Open-loop plant check of §11: plant only, psi = 0, the given inputs, RK4 with dt.
+struct OpenLoopState {
+  double x, vx, y, vy, th, om;
+};
+OpenLoopState open_loop_check(double tau, double horizon, double dt);
+/// Plant derivative (§1) for given state, inputs and disturbance.
+OpenLoopState plant_derivative(const OpenLoopState& s, double u1, double u2, double tau, double psi1, double psi2);
+
+}  // namespace gaintune::pvtol
