@@ -3,6 +3,9 @@ project(gaintune VERSION 0.1.0 LANGUAGES CXX)
 
 # Results must not depend on the machine: no -march=native, no -ffast-math, and no
 # floating-point contraction (FMA would change the last bits of every simulation).
+# -fno-math-errno only stops libm calls from setting errno (nothing here reads it); it lets the
+# compiler treat them as pure, which makes the closed loop ~30 % faster with bit-identical results
+# (docs/performance.md).
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -12,7 +15,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
-add_compile_options(-Wall -Wextra -ffp-contract=off)
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
 
 option(GAINTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GAINTUNE_BUILD_TESTS "Build the tests" ON)

@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "core/fastmath.hpp"
+#include "core/rk4.hpp"
 #include "problems/pvtol/params.hpp"
 #include "problems/pvtol/scenario.hpp"
 #include "problems/pvtol/simulator.hpp"
@@ -51,6 +53,17 @@ inline Model make_model(const LoopSetup& setup) {
 inline double sgn(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }  // sgn(0) = 0 (§6)
 inline double sat(double v) { return v > 1.0 ? 1.0 : (v < -1.0 ? -1.0 : v); }
 
+/// One axis of the higher-order sliding-mode observer, eq. (27): e = measured - z1,
+/// ce = cbrt(e) (|e|^(1/3) sgn e), a_known = the modelled acceleration. The unknown psi of the
+/// paper's z2' is replaced by the estimate z3 (§6).
+struct ObserverRates {
+  double dz1, dz2, dz3;
+};
+inline ObserverRates observer_axis(double om1, double om2, double om3, double e, double ce, double z2, double z3,
+                                   double a_known) {
+  return {z2 + om1 * (ce * std::abs(ce)), om2 * ce + a_known + z3, om3 * sgn(e)};
+}
+
 /// What the control law produced at one stage (logged at the first stage of a step).
 struct StageOut {
   double u1, u2, s1, s2, th_d;
@@ -68,7 +81,7 @@ inline void rhs(const Model& m, const Signals& r, const State& X, int mode, Stat
   const double yb = X[kY] + m.tau * (cs - 1.0);
   const double ex = xb - X[kZ1X], ey = yb - X[kZ1Y];
   // |e|^(1/3) sgn e = cbrt(e); |e|^(2/3) sgn e = cbrt(e) |cbrt(e)|: one cbrt per axis.
-  const double cx = std::cbrt(ex), cy = std::cbrt(ey);
+  const double cx = cbrt_fast(ex), cy = cbrt_fast(ey);
   const double J1 = xb - r.xd, J2h = X[kZ2X] - r.xd1;
   const double J3 = yb - r.yd, J4h = X[kZ2Y] - r.yd1;
 
@@ -97,7 +110,8 @@ inline void rhs(const Model& m, const Signals& r, const State& X, int mode, Stat
   // Thrust vectoring (§8).
   const double Fx = ax;
   const double Fy = std::max(ay + 1.0, m.fy_min);
-  const double th_d = std::atan2(-Fx, Fy);
+  // th_d = atan2(-Fx, Fy); Fy >= fy_min > 0, so atan(-Fx / Fy) is the same angle, cheaper.
+  const double th_d = std::atan(-Fx / Fy);
   const double tau_om2 = m.tau * th1 * th1;
   const double u1 = std::clamp(-Fx * sn + Fy * cs + tau_om2, 0.0, m.u1_max);
   const double ut = u1 - tau_om2;  // the applied value, used by the observer (§6)
@@ -122,12 +136,10 @@ inline void rhs(const Model& m, const Signals& r, const State& X, int mode, Stat
   dX[kTH] = th1;
   dX[kOM] = u2;
   // Observer, eq. (27) with the estimate z3 in place of the unknown psi (§6).
-  dX[kZ1X] = X[kZ2X] + m.om1 * (cx * std::abs(cx));
-  dX[kZ2X] = m.om2 * cx + (-ut * sn) + X[kZ3X];
-  dX[kZ3X] = m.om3 * sgn(ex);
-  dX[kZ1Y] = X[kZ2Y] + m.om1 * (cy * std::abs(cy));
-  dX[kZ2Y] = m.om2 * cy + (ut * cs - 1.0) + X[kZ3Y];
-  dX[kZ3Y] = m.om3 * sgn(ey);
+  const ObserverRates ox = observer_axis(m.om1, m.om2, m.om3, ex, cx, X[kZ2X], X[kZ3X], -ut * sn);
+  const ObserverRates oy = observer_axis(m.om1, m.om2, m.om3, ey, cy, X[kZ2Y], X[kZ3Y], ut * cs - 1.0);
+  dX[kZ1X] = ox.dz1, dX[kZ2X] = ox.dz2, dX[kZ3X] = ox.dz3;
+  dX[kZ1Y] = oy.dz1, dX[kZ2Y] = oy.dz2, dX[kZ3Y] = oy.dz3;
   // Third-order command filter, triple pole at -wf (§9).
   dX[kTHC] = X[kTHC1];
   dX[kTHC1] = X[kTHC2];
@@ -142,20 +154,16 @@ inline void rhs(const Model& m, const Signals& r, const State& X, int mode, Stat
   if (out) *out = {u1, u2, s1, s2, th_d};
 }
 
-/// Classical RK4 (§15): X + (h/6)(k1 + 2 k2 + 2 k3 + k4), stages t, t+h/2, t+h/2, t+h; the
-/// mode is held inside the step. `first` receives the control of the first stage.
+/// One RK4 step (§15), stages at t, t+h/2, t+h/2, t+h; the mode is held inside the step.
+/// `first` receives the control of the first stage (the one logged at t_k).
 template <ControllerKind K>
 inline void rk4_step(const Model& m, const Signals& r0, const Signals& rm, const Signals& r1, double h, int mode,
                      const State& X, State& Xn, StageOut* first) {
-  State k1, k2, k3, k4, Xt;
-  rhs<K>(m, r0, X, mode, k1, first);
-  Xt = X + (0.5 * h) * k1;
-  rhs<K>(m, rm, Xt, mode, k2, nullptr);
-  Xt = X + (0.5 * h) * k2;
-  rhs<K>(m, rm, Xt, mode, k3, nullptr);
-  Xt = X + h * k3;
-  rhs<K>(m, r1, Xt, mode, k4, nullptr);
-  Xn = X + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  Xn = gaintune::rk4_step(X, h, [&](int stage, const State& Xs) {
+    State dX;
+    rhs<K>(m, stage == 0 ? r0 : (stage == 3 ? r1 : rm), Xs, mode, dX, stage == 0 ? first : nullptr);
+    return dX;
+  });
 }
 
 /// §9 switching quantity e = |xb - xd| + |z2x - xd'| + |yb - yd| + |z2y - yd'|.

@@ -39,7 +39,7 @@ constexpr std::array<ParamInfo, 17> kConstants{{
     {"sigma1", 1.0, 0.0, kInf, false, "eq. (33) threshold on |eta1|"},
     {"kappa", 4.0, 0.0, kInf, false, "first attitude control bandwidth factor"},
     {"wf", 50.0, 0.0, kInf, false, "attitude command filter: triple pole at -wf"},
-    {"fy_min", 0.1, 0.0, kInf, false, "thrust vectoring: minimum vertical force"},
+    {"fy_min", 0.1, 1e-6, kInf, false, "thrust vectoring: minimum vertical force (> 0)"},
     {"K1", 0.6, 0.0, kInf, false, "SMC/ISMC switching gain, x"},
     {"K2", 0.35, 0.0, kInf, false, "SMC/ISMC switching gain, y"},
     {"c", 0.5, 0.0, kInf, false, "ISMC: sliding dynamics double pole at -c a"},

@@ -122,7 +122,7 @@ State initial(const Scenario& sc, const Model& m) {
 }
 
 template <ControllerKind K, class Log>
-Metrics run(const Scenario& sc, const LoopSetup& setup, Log log) {
+[[gnu::flatten]] Metrics run(const Scenario& sc, const LoopSetup& setup, Log log) {
   const Model m = detail::make_model(setup);
   const double h = sc.dt();
   const std::size_t n = sc.steps();
@@ -238,9 +238,7 @@ OpenLoopState open_loop_check(double tau, double horizon, double dt) {
   const auto n = static_cast<std::size_t>(std::llround(horizon / dt));
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const V k1 = f(t, x), k2 = f(t + dt / 2, x + (0.5 * dt) * k1);
-    const V k3 = f(t + dt / 2, x + (0.5 * dt) * k2), k4 = f(t + dt, x + dt * k3);
-    x = x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    x = rk4_step(x, dt, [&](int stage, const V& xs) { return f(stage == 0 ? t : (stage == 3 ? t + dt : t + dt / 2), xs); });
   }
   return {x[0], x[1], x[2], x[3], x[4], x[5]};
 }

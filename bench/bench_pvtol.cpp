@@ -1,0 +1,75 @@
+// PVTOL inner-loop benchmarks: one RK4 step, one 30-s closed-loop cost evaluation per
+// controller, and cost evaluations per second on 1 and 2 threads (docs/performance.md).
+// Run single-thread cases pinned: taskset -c 0 build/release/bench/bench_pvtol
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <vector>
+
+#include "problems/pvtol/closed_loop.hpp"
+#include "problems/pvtol/cost.hpp"
+
+namespace {
+
+using namespace gaintune::pvtol;
+
+const Scenario& scenario() {
+  static const Scenario sc([] {
+    ScenarioSpec spec;
+    spec.trajectory.kind = TrajectoryKind::spiral_eight;
+    return spec;
+  }());
+  return sc;
+}
+
+void BM_Rk4Step(benchmark::State& state) {
+  const Scenario& sc = scenario();
+  LoopSetup setup;
+  const auto model = detail::make_model(setup);
+  detail::State X = detail::State::Map(initial_state(sc, setup).data()), Xn;
+  detail::StageOut out;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    detail::rk4_step<ControllerKind::hob>(model, sc.at(k), sc.mid(k), sc.end(k), sc.dt(), 1, X, Xn, &out);
+    benchmark::DoNotOptimize(Xn);
+    benchmark::ClobberMemory();
+    k = (k + 1) % 1000;
+  }
+}
+BENCHMARK(BM_Rk4Step);
+
+void BM_ClosedLoop(benchmark::State& state) {
+  const Scenario& sc = scenario();
+  LoopSetup setup;
+  setup.controller = static_cast<ControllerKind>(state.range(0));
+  state.SetLabel(std::string(to_string(setup.controller)));
+  for (auto _ : state) benchmark::DoNotOptimize(simulate(sc, setup).cost);
+}
+BENCHMARK(BM_ClosedLoop)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// Throughput of the cost object on a batch of 32 distinct gain vectors, parallelised with a
+// plain dynamic OpenMP loop; items/s = evaluations per second.
+void BM_CostThroughput(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  CostSpec spec;
+  spec.tuned = preset_gains("all");
+  const PvtolCost cost(spec);
+  std::vector<std::vector<double>> xs;
+  for (int i = 0; i < 32; ++i) {
+    auto x = cost.base_point();
+    x[8] += 0.05 * i;  // b1
+    xs.push_back(x);
+  }
+  std::vector<double> f(xs.size());
+  for (auto _ : state) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (std::size_t i = 0; i < xs.size(); ++i) f[i] = cost.evaluate(xs[i]);
+    benchmark::DoNotOptimize(f.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(xs.size()));
+}
+BENCHMARK(BM_CostThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,19 @@
+#pragma once
+// Classical fixed-step Runge-Kutta 4, written once and used by every simulation so that one
+// test of its order covers them all. The right-hand side is called with a stage index instead
+// of a time so that callers can look up precomputed signals: stage 0 at t, stages 1 and 2 at
+// t + h/2, stage 3 at t + h.
+namespace gaintune {
+
+/// x + (h/6)(k1 + 2 k2 + 2 k3 + k4), the operation order of the PVTOL spec (§15).
+/// `f(stage, x)` returns dx/dt; V is a fixed-size Eigen vector (no allocation).
+template <class V, class F>
+inline V rk4_step(const V& x, double h, F&& f) {
+  const V k1 = f(0, x);
+  const V k2 = f(1, V(x + (0.5 * h) * k1));
+  const V k3 = f(2, V(x + (0.5 * h) * k2));
+  const V k4 = f(3, V(x + h * k3));
+  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+}  // namespace gaintune
