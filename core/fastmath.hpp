@@ -16,9 +16,9 @@ inline double cbrt_fast(double x) {
   if (!(ax > 0x1p-1000 && ax < 0x1p1000)) return std::cbrt(x);
   double t = std::bit_cast<double>(std::bit_cast<std::uint64_t>(ax) / 3 + 0x2A9F7893782DA1CEull);
   double t3 = t * t * t;
-  t = t * (t3 + 2.0 * ax) / (2.0 * t3 + ax);
+  t *= (t3 + 2.0 * ax) / (2.0 * t3 + ax);
   t3 = t * t * t;
-  t = t * (t3 + 2.0 * ax) / (2.0 * t3 + ax);
+  t *= (t3 + 2.0 * ax) / (2.0 * t3 + ax);
   t += (ax / (t * t) - t) * (1.0 / 3.0);
   return std::copysign(t, x);
 }

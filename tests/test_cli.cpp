@@ -1,0 +1,134 @@
+// The `gaintune` command line, run in-process: outputs, exit codes, one-line errors.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "experiments/cli.hpp"
+
+namespace {
+
+struct Result {
+  int status;
+  std::string out, err;
+};
+
+Result cli(std::vector<std::string> args) {
+  std::ostringstream out, err;
+  const int status = gaintune::cli::run(args, out, err);
+  return {status, out.str(), err.str()};
+}
+
+bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == s.size() - 1; }
+
+std::filesystem::path temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+}  // namespace
+
+TEST_CASE("simulate --json prints one object with the documented keys", "[cli][simulate]") {
+  const auto r = cli({"simulate", "--controller", "hob", "--trajectory", "spiral_eight", "--json"});
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j.at("controller") == "hob");
+  CHECK(j.at("trajectory") == "spiral_eight");
+  CHECK(j.at("gains").at("b1") == 9.0);
+  const auto& m = j.at("metrics");
+  for (const char* key : {"cost", "rms_error", "max_error", "settling_time", "itae", "effort", "effort_dev", "tv_u1",
+                          "tv_u2", "tv_u1_half", "tv_u2_half", "max_u2_half", "mode2_fraction", "t_fail", "penalty",
+                          "failed", "infeasible", "samples"}) {
+    INFO(key);
+    CHECK(m.contains(key));
+  }
+  CHECK(m.at("cost").get<double>() == Approx(2.045).margin(0.005));
+}
+
+TEST_CASE("simulate writes the time series and applies gains, horizon and disturbance flags", "[cli][simulate]") {
+  const auto dir = temp_dir("gaintune_cli_sim");
+  const auto csv = dir / "run.csv";
+  const auto r = cli({"simulate", "--controller", "smc", "--trajectory", "circle", "--gains", "a1=2.5", "w11=7",
+                      "--horizon", "2", "--no-disturbance", "--out", csv.string(), "--every", "10"});
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("controller smc") != std::string::npos);
+  CHECK(r.out.find("disturbance off") != std::string::npos);
+  const std::string text = read(csv);
+  std::istringstream lines(text);
+  std::string header, row;
+  std::getline(lines, header);
+  CHECK(header.rfind("t,x,vx,y,vy,th,om,z1x", 0) == 0);
+  CHECK(header.find("psi1,psi2,u1,u2,s1,s2,th_d,ep,mode") != std::string::npos);
+  int rows = 0;
+  while (std::getline(lines, row)) ++rows;
+  CHECK(rows == 201);  // samples 0, 10, ..., 2000
+  const auto j = nlohmann::json::parse(cli({"simulate", "--controller", "smc", "--gains", "a1=2.5", "--json"}).out);
+  CHECK(j.at("gains").at("a1") == 2.5);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("bad input: one line on stderr, exit status 2, nothing written", "[cli][errors]") {
+  const auto dir = temp_dir("gaintune_cli_err");
+  const auto csv = dir / "keep.csv";
+  { std::ofstream(csv) << "precious\n"; }
+  const std::vector<std::vector<std::string>> bad = {
+      {"simulate", "--controller", "pid", "--out", csv.string()},
+      {"simulate", "--trajectory", "square", "--out", csv.string()},
+      {"simulate", "--gains", "b9=1", "--out", csv.string()},
+      {"simulate", "--gains", "b1=abc", "--out", csv.string()},
+      {"simulate", "--gains", "b1", "--out", csv.string()},
+      {"simulate", "--param", "wf=-3", "--out", csv.string()},
+      {"simulate", "--param", "b1=3", "--out", csv.string()},
+      {"simulate", "--weight", "w_x=1", "--out", csv.string()},
+      {"simulate", "--horizon", "-1", "--out", csv.string()},
+      {"simulate", "--horizon", "abc", "--out", csv.string()},
+      {"simulate", "--every", "0", "--out", csv.string()},
+      {"simulate", "--bogus"},
+      {"simulate", "--out", (dir / "no" / "such" / "dir.csv").string()},
+      {"frobnicate"},
+      {},
+  };
+  for (const auto& args : bad) {
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    INFO(joined);
+    const auto r = cli(args);
+    CHECK(r.status == 2);
+    CHECK(one_line(r.err));
+    CHECK(r.err.rfind("gaintune: error: ", 0) == 0);
+    CHECK(read(csv) == "precious\n");
+  }
+  // Messages name the item and the allowed values.
+  CHECK(cli({"simulate", "--controller", "pid"}).err.find("allowed: hob, smc, ismc") != std::string::npos);
+  CHECK(cli({"simulate", "--gains", "b9=1"}).err.find("allowed: w11, w12") != std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("list names controllers, trajectories and parameters with defaults and bounds", "[cli][list]") {
+  const auto r = cli({"list"});
+  REQUIRE(r.status == 0);
+  for (const char* s : {"hob", "smc", "ismc", "spiral_eight", "spiral_circle", "w11", "b3", "eps", "wf", "kappa"}) {
+    INFO(s);
+    CHECK(r.out.find(s) != std::string::npos);
+  }
+  const auto j = nlohmann::json::parse(cli({"list", "--json"}).out);
+  CHECK(j.at("gains").size() == 12);
+  CHECK(j.at("gains")[0].at("name") == "w11");
+  CHECK(j.at("gains")[0].at("upper") == "20");
+  CHECK(j.at("controllers").size() == 3);
+}
+
+TEST_CASE("help exits 0", "[cli]") {
+  CHECK(cli({"--help"}).status == 0);
+  const auto r = cli({"simulate", "--help"});
+  CHECK(r.status == 0);
+  CHECK(r.out.find("--controller") != std::string::npos);
+}

@@ -1,0 +1,186 @@
+// Closed-loop behaviour of the three controllers, the cost and its failure modes.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "problems/pvtol/cost.hpp"
+
+using namespace gaintune;
+using namespace gaintune::pvtol;
+
+namespace {
+
+Metrics run(ControllerKind c, TrajectoryKind t, const Gains& g = {}, const Constants& k = {}) {
+  ScenarioSpec spec;
+  spec.trajectory.kind = t;
+  spec.disturbance_scale = k.disturbance_scale;
+  const Scenario sc(spec);
+  LoopSetup setup;
+  setup.controller = c;
+  setup.gains = g;
+  setup.constants = k;
+  return simulate(sc, setup);
+}
+
+}  // namespace
+
+TEST_CASE("HOB-DSMC with Table-1 gains: J on the reverse-spiral eight is 2.045 +- 0.005", "[pvtol][closed_loop]") {
+  const Metrics m = run(ControllerKind::hob, TrajectoryKind::spiral_eight);
+  CHECK_FALSE(m.failed);
+  CHECK(m.cost == Approx(2.045).margin(0.005));
+  // Spec §12: the effort term is ~97 % of J at these gains.
+  const double effort_term = 1e-3 * m.effort_dev / 30.0;
+  CHECK(effort_term / m.cost == Approx(0.97).margin(0.01));
+  CHECK(m.samples == 30001u);
+}
+
+TEST_CASE("HOB-DSMC tracks all four trajectories: second-half RMS error < 0.01 (claim C1)", "[pvtol][closed_loop]") {
+  for (auto t : kAllTrajectories) {
+    INFO(to_string(t));
+    const Metrics m = run(ControllerKind::hob, t);
+    CHECK_FALSE(m.failed);
+    CHECK(m.rms_error < 0.01);
+    CHECK(m.max_error < 0.01);
+    CHECK(m.settling_time < 7.0);  // measured 4.7 .. 6.3 s; the paper says "less than 5 s"
+    CHECK(m.mode2_fraction > 0.5);  // the second control is active most of the time (C5)
+  }
+}
+
+TEST_CASE("chattering claim C3 on the reverse-spiral eight, as measured", "[pvtol][closed_loop][claims]") {
+  const Metrics hob = run(ControllerKind::hob, TrajectoryKind::spiral_eight);
+  const Metrics smc = run(ControllerKind::smc, TrajectoryKind::spiral_eight);
+  const Metrics ismc = run(ControllerKind::ismc, TrajectoryKind::spiral_eight);
+  for (const Metrics* m : {&hob, &smc, &ismc}) REQUIRE_FALSE(m->failed);
+  // Measured (docs/pvtol.md): TV(u2) 7.1e3 (HOB) vs 6.6e5 (SMC) and 5.5e5 (ISMC); the hard sgn
+  // of the baselines makes u2 chatter at ~1e3 amplitude. Asserted with a wide margin.
+  CHECK(smc.tv_u2 > 50.0 * hob.tv_u2);
+  CHECK(ismc.tv_u2 > 50.0 * hob.tv_u2);
+  CHECK(smc.tv_u1 > 10.0 * hob.tv_u1);
+  CHECK(ismc.tv_u1 > 10.0 * hob.tv_u1);
+  CHECK(smc.max_u2_half > 100.0 * hob.max_u2_half);
+  // Claim C2: all track, HOB-DSMC with the lower position error (0.0033 vs 0.0063 / 0.0052).
+  CHECK(hob.rms_error < 0.7 * smc.rms_error);
+  CHECK(hob.rms_error < 0.8 * ismc.rms_error);
+  CHECK(smc.rms_error < 0.01);
+  CHECK(ismc.rms_error < 0.01);
+}
+
+TEST_CASE("divergent runs get the finite, survival-monotone penalty", "[pvtol][closed_loop][penalty]") {
+  Constants slow_filter;
+  slow_filter.wf = 1.0;  // the attitude loop cannot follow the command: diverges at ~7.7 s
+  Constants less_slow;
+  less_slow.wf = 3.0;  // diverges later, at ~12.3 s
+  const Metrics early = run(ControllerKind::hob, TrajectoryKind::spiral_eight, {}, slow_filter);
+  const Metrics late = run(ControllerKind::hob, TrajectoryKind::spiral_eight, {}, less_slow);
+  REQUIRE(early.failed);
+  REQUIRE(late.failed);
+  CHECK(early.t_fail < late.t_fail);
+  for (const Metrics* m : {&early, &late}) {
+    CHECK(std::isfinite(m->cost));
+    CHECK(m->cost == failure_cost(m->t_fail, 30.0));
+    CHECK(m->cost > 1e6);
+    CHECK(m->cost <= 1e6 + 1e4);
+    CHECK(std::isinf(m->settling_time));
+  }
+  CHECK(late.cost < early.cost);  // diverged later ranks better
+  CHECK(failure_cost(0.0, 30.0) == 1e6 + 1e4);
+  CHECK(failure_cost(30.0, 30.0) == 1e6);
+}
+
+TEST_CASE("infeasible gains are not simulated and rank below every diverged run", "[pvtol][closed_loop][penalty]") {
+  Gains g;
+  g.w12 = 5.0, g.w21 = 5.0, g.w11 = 1.0, g.w22 = 1.0;  // sym(W) eigenvalues 6 and -4
+  CHECK(structural_penalty(g) == Approx(1e5 * (1.0 + 4.0)));
+  const Metrics m = run(ControllerKind::hob, TrajectoryKind::spiral_eight, g);
+  CHECK(m.infeasible);
+  CHECK(m.samples == 0u);
+  CHECK(m.cost == 2e6 + m.penalty);
+  CHECK(m.cost > 1e6 + 1e4);
+  Gains h;
+  h.a1 = 0.0, h.eps = -1.0, h.k01 = -0.1;
+  CHECK(structural_penalty(h) == 3e5);
+  CHECK(structural_penalty(Gains{}) == 0.0);
+}
+
+TEST_CASE("cost object: names, bounds, presets and validation", "[pvtol][cost]") {
+  CostSpec spec;
+  spec.tuned = preset_gains("paper");
+  const PvtolCost paper(spec);
+  CHECK(paper.dimension() == 3);
+  CHECK(paper.variable_names() == std::vector<std::string>{"b1", "b2", "b3"});
+  CHECK(paper.bounds().lower == std::vector<double>{0.5, 0.5, 0.5});
+  CHECK(paper.bounds().upper == std::vector<double>{20, 30, 30});
+  CHECK(paper.base_point() == std::vector<double>{9.0, 6.8, 7.3});
+  CHECK(paper.evaluate(paper.base_point()) == Approx(2.045).margin(0.005));
+  CHECK(paper.name() == "pvtol:controller=hob,trajectory=spiral_eight");
+  spec.tuned = preset_gains("all");
+  const PvtolCost all(spec);
+  CHECK(all.dimension() == 12);
+  CHECK(all.evaluate(all.base_point()) == paper.evaluate(paper.base_point()));
+  CHECK_THROWS_AS(preset_gains("some"), InputError);
+  spec.tuned = {"b1", "b1"};
+  CHECK_THROWS_AS(PvtolCost(spec), InputError);
+  spec.tuned = {"nope"};
+  CHECK_THROWS_AS(PvtolCost(spec), InputError);
+  CHECK_THROWS_AS(paper.evaluate(std::vector<double>{1.0}), InputError);
+  const double nan = std::nan("");
+  CHECK(paper.evaluate(std::vector<double>{nan, 1.0, 1.0}) > 2e6);  // finite, never NaN
+}
+
+TEST_CASE("cost evaluations are thread-safe under OpenMP", "[pvtol][cost][parallel]") {
+  CostSpec spec;
+  spec.tuned = preset_gains("all");
+  spec.scenario.sim.horizon = 10.0;
+  const PvtolCost cost(spec);
+  std::vector<std::vector<double>> xs;
+  for (int i = 0; i < 16; ++i) {
+    auto x = cost.base_point();
+    x[0] += 0.4 * i;   // w11
+    x[9] -= 0.3 * i;   // b2
+    x[11] += 0.02 * i;  // eps
+    xs.push_back(x);
+  }
+  std::vector<double> serial(xs.size()), parallel(xs.size());
+  for (std::size_t i = 0; i < xs.size(); ++i) serial[i] = cost.evaluate(xs[i]);
+  int threads_seen = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(4)
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    parallel[i] = cost.evaluate(xs[i]);
+#pragma omp atomic
+    threads_seen += (i == 0) ? omp_get_num_threads() : 0;
+  }
+  CHECK(threads_seen >= 2);
+  CHECK(parallel == serial);  // bit for bit
+  CHECK(serial[0] != serial[15]);
+}
+
+TEST_CASE("golden file: metrics of all 12 (controller, trajectory) runs are bit-identical", "[pvtol][golden]") {
+  std::ifstream in(GAINTUNE_TEST_DATA_DIR "/pvtol_golden.json");
+  REQUIRE(in);
+  const auto golden = nlohmann::json::parse(in);
+  REQUIRE(golden.at("runs").size() == 12);
+  for (const auto& g : golden.at("runs")) {
+    const auto c = parse_controller(g.at("controller").get<std::string>());
+    const auto t = parse_trajectory(g.at("trajectory").get<std::string>());
+    const Metrics m = run(c, t);
+    INFO(to_string(c) << " " << to_string(t) << " (regenerate with scripts/make-golden only for an intended change)");
+    const auto& gm = g.at("metrics");
+    CHECK(m.cost == gm.at("cost").get<double>());
+    CHECK(m.rms_error == gm.at("rms_error").get<double>());
+    CHECK(m.max_error == gm.at("max_error").get<double>());
+    CHECK(m.settling_time == gm.at("settling_time").get<double>());
+    CHECK(m.itae == gm.at("itae").get<double>());
+    CHECK(m.effort == gm.at("effort").get<double>());
+    CHECK(m.effort_dev == gm.at("effort_dev").get<double>());
+    CHECK(m.tv_u1 == gm.at("tv_u1").get<double>());
+    CHECK(m.tv_u2 == gm.at("tv_u2").get<double>());
+    CHECK(m.tv_u1_half == gm.at("tv_u1_half").get<double>());
+    CHECK(m.tv_u2_half == gm.at("tv_u2_half").get<double>());
+    CHECK(m.max_u2_half == gm.at("max_u2_half").get<double>());
+    CHECK(m.mode2_fraction == gm.at("mode2_fraction").get<double>());
+  }
+}
