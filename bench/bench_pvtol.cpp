@@ -70,6 +70,41 @@ void BM_CostThroughput(benchmark::State& state) {
 }
 BENCHMARK(BM_CostThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Same-run baselines for the two libm replacements in the hot loop (4 stages x 2 axes per step).
+std::vector<double> cbrt_inputs() {
+  std::vector<double> v(1024);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = 1e-3 * (static_cast<double>(i) - 512.0) + 1e-9;
+  return v;
+}
+void BM_CbrtLibm(benchmark::State& state) {
+  const auto v = cbrt_inputs();
+  for (auto _ : state)
+    for (double x : v) benchmark::DoNotOptimize(std::cbrt(x));
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(v.size()));
+}
+BENCHMARK(BM_CbrtLibm);
+void BM_CbrtFast(benchmark::State& state) {
+  const auto v = cbrt_inputs();
+  for (auto _ : state)
+    for (double x : v) benchmark::DoNotOptimize(gaintune::cbrt_fast(x));
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(v.size()));
+}
+BENCHMARK(BM_CbrtFast);
+void BM_Atan2(benchmark::State& state) {
+  const auto v = cbrt_inputs();
+  for (auto _ : state)
+    for (double x : v) benchmark::DoNotOptimize(std::atan2(-x, 1.0 + x * x));
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(v.size()));
+}
+BENCHMARK(BM_Atan2);
+void BM_AtanRatio(benchmark::State& state) {
+  const auto v = cbrt_inputs();
+  for (auto _ : state)
+    for (double x : v) benchmark::DoNotOptimize(std::atan(-x / (1.0 + x * x)));
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(v.size()));
+}
+BENCHMARK(BM_AtanRatio);
+
 }  // namespace
 
 BENCHMARK_MAIN();
