@@ -16,6 +16,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 add_compile_options(-Wall -Wextra -ffp-contract=off -fno-math-errno)
+# Eigen must not start its own OpenMP threads inside our parallel batches.
+add_compile_definitions(EIGEN_DONT_PARALLELIZE)
 
 option(GAINTUNE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GAINTUNE_BUILD_TESTS "Build the tests" ON)

@@ -1,7 +1,16 @@
-# core: interfaces and utilities; depends on nothing of ours.
-add_library(gaintune_core
+# core: interfaces (problem, optimizer, evaluation context, registry, plugins, RNG streams,
+# options) and utilities; depends on nothing of ours. A shared library, so that run-time
+# plugins use the same registry and context as the program that loads them.
+add_library(gaintune_core SHARED
   parse.cpp
   atomic_file.cpp
+  problem.cpp
+  evaluation.cpp
+  optimizer.cpp
+  options.cpp
+  registry.cpp
+  plugin.cpp
 )
 target_include_directories(gaintune_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(gaintune_core PUBLIC cxx_std_20)
+target_link_libraries(gaintune_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE ${CMAKE_DL_LIBS})

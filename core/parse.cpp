@@ -64,9 +64,9 @@ std::vector<std::string> split(std::string_view text, char sep) {
 }
 
 std::string format_exact(double value) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  return buf;
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);  // shortest round-trip form
+  return ec == std::errc() ? std::string(buf, end) : std::string("nan");
 }
 
 }  // namespace gaintune

@@ -27,7 +27,7 @@ KeyValue parse_key_value(std::string_view text, const std::string& what);
 std::vector<KeyValue> parse_key_value_list(std::string_view text, const std::string& what);
 /// Splits on a separator, keeping empty fields.
 std::vector<std::string> split(std::string_view text, char sep);
-/// Formats a double so that parsing it gives back the same bits (%.17g).
+/// Formats a double in the shortest form that parses back to the same bits ("0.1", "inf").
 std::string format_exact(double value);
 
 }  // namespace gaintune

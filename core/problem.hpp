@@ -1,19 +1,24 @@
 #pragma once
 // The problem interface every optimizer sees (pagmo-style: a user problem needs little more
-// than bounds and a fitness). `evaluate` must be thread-safe: batches are evaluated in
-// parallel by index.
+// than bounds and `evaluate`; the rest are optional capabilities). `evaluate` must be
+// thread-safe: batches are evaluated in parallel by index.
+#include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 namespace gaintune {
 
-/// Box bounds, lower[i] <= upper[i].
+/// Box bounds, lower[i] <= upper[i], all finite.
 struct Bounds {
   std::vector<double> lower;
   std::vector<double> upper;
   std::size_t size() const { return lower.size(); }
+  bool contains(std::span<const double> x) const;
+  /// Throws InputError naming `what` if sizes differ, values are not finite or lower > upper.
+  void validate(const std::string& what) const;
 };
 
 class Problem {
@@ -23,14 +28,24 @@ class Problem {
   virtual std::string name() const = 0;
   virtual const Bounds& bounds() const = 0;
   std::size_t dimension() const { return bounds().size(); }
-  /// Names of the decision variables, in order.
-  virtual std::vector<std::string> variable_names() const {
-    std::vector<std::string> names;
-    for (std::size_t i = 0; i < dimension(); ++i) names.push_back("x" + std::to_string(i));
-    return names;
-  }
+  /// Names of the decision variables, in order (default x0, x1, ...).
+  virtual std::vector<std::string> variable_names() const;
   /// Objective to minimise. Thread-safe; finite for every x inside the bounds.
   virtual double evaluate(std::span<const double> x) const = 0;
+
+  /// Batch evaluation: column i of X (dimension x n) -> f[i]. The default evaluates the
+  /// columns in parallel with OpenMP (dynamic schedule, `threads` threads); a problem with a
+  /// faster batch path may override it, but must keep "result i in slot i".
+  virtual void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, int threads) const;
+
+  /// Optional: a residual vector r(x) whose 1/2 |r|^2 is the cost or a monotone surrogate of
+  /// it (for least-squares refinement). residual_count() == 0 means "not offered".
+  virtual std::size_t residual_count() const { return 0; }
+  virtual void residuals(std::span<const double> x, std::span<double> r) const;
+
+  /// Optional: the known optimal value f* and a minimiser (benchmark functions).
+  virtual std::optional<double> known_optimum() const { return std::nullopt; }
+  virtual std::optional<std::vector<double>> known_minimizer() const { return std::nullopt; }
 };
 
 }  // namespace gaintune

@@ -5,8 +5,12 @@ add_library(gaintune_experiments
   cmd_list.cpp
   pvtol_report.cpp
 )
+# The self-registering libraries are linked whole: their registrars are never referenced.
 target_link_libraries(gaintune_experiments PUBLIC
-  gaintune_core gaintune_problems gaintune_analysis
+  gaintune_core
+  "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>"
+  "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_optimizers>"
+  gaintune_analysis
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(gaintune main.cpp)

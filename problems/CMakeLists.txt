@@ -1,10 +1,14 @@
-# problems: the PVTOL closed loop (and, later, benchmark functions); depends on core only.
-add_library(gaintune_problems
+# problems: the PVTOL closed loop and benchmark functions; depends on core only. Linked as a
+# whole archive (see experiments/) so that the self-registering catalog survives static linking.
+add_library(gaintune_problems STATIC
   pvtol/params.cpp
   pvtol/trajectory.cpp
   pvtol/disturbance.cpp
   pvtol/scenario.cpp
   pvtol/simulator.cpp
   pvtol/cost.cpp
+  benchmarks/bbob.cpp
+  benchmarks/textbook.cpp
+  catalog.cpp
 )
 target_link_libraries(gaintune_problems PUBLIC gaintune_core Eigen3::Eigen)

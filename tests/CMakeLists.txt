@@ -20,3 +20,9 @@ gaintune_add_test(test_pvtol_model SOURCES test_pvtol_model.cpp LIBS gaintune_pr
 gaintune_add_test(test_pvtol_closed_loop SOURCES test_pvtol_closed_loop.cpp
   LIBS gaintune_problems OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json LABELS fast)
 gaintune_add_test(test_cli SOURCES test_cli.cpp LIBS gaintune_experiments LABELS fast)
+gaintune_add_test(test_benchmarks SOURCES test_benchmarks.cpp
+  LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>" nlohmann_json::nlohmann_json LABELS fast)
+set(GAINTUNE_ALL_LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>"
+  "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_optimizers>" gaintune_analysis)
+gaintune_add_test(test_framework SOURCES test_framework.cpp LIBS ${GAINTUNE_ALL_LIBS} LABELS fast)
+gaintune_add_test(test_optimizers SOURCES test_optimizers.cpp LIBS ${GAINTUNE_ALL_LIBS} LABELS optimizers)

@@ -64,6 +64,12 @@ Metrics PvtolCost::metrics(std::span<const double> x) const {
   return simulate(*scenario_, setup);
 }
 
+void PvtolCost::residuals(std::span<const double> x, std::span<double> r) const {
+  LoopSetup setup = spec_.setup;
+  setup.gains = gains_at(x);
+  simulate_residuals(*scenario_, setup, r);
+}
+
 std::vector<double> PvtolCost::base_point() const {
   std::vector<double> x;
   for (auto member : members_) x.push_back(spec_.setup.gains.*member);

@@ -31,6 +31,10 @@ class PvtolCost final : public Problem {
   std::vector<std::string> variable_names() const override { return spec_.tuned; }
   double evaluate(std::span<const double> x) const override { return metrics(x).cost; }
 
+  /// Least-squares surrogate for Ceres refinement (see simulate_residuals).
+  std::size_t residual_count() const override { return pvtol::residual_count(*scenario_); }
+  void residuals(std::span<const double> x, std::span<double> r) const override;
+
   /// All metrics of the run at x.
   Metrics metrics(std::span<const double> x) const;
   /// The full gain set used at x (fixed gains plus the tuned ones).

@@ -92,6 +92,18 @@ struct SeriesLog {
   }
 };
 
+struct ResidualLog {
+  std::span<double> r;
+  double c_e, c_u;  // sqrt(w_e dt) / TF, sqrt(w_u dt / TF)
+  std::size_t filled = 0;
+  void operator()(std::size_t k, double t, const State&, const Signals&, const StageOut& u, int, double ep) {
+    r[3 * k] = c_e * std::sqrt(t) * ep;
+    r[3 * k + 1] = c_u * (u.u1 - 1.0);
+    r[3 * k + 2] = c_u * u.u2;
+    filled = 3 * (k + 1);
+  }
+};
+
 bool diverged(const State& X, double envelope) {
   if (!X.allFinite()) return true;
   return std::abs(X[kX]) + std::abs(X[kY]) > envelope || std::abs(X[kTH]) > std::numbers::pi;
@@ -122,7 +134,7 @@ State initial(const Scenario& sc, const Model& m) {
 }
 
 template <ControllerKind K, class Log>
-[[gnu::flatten]] Metrics run(const Scenario& sc, const LoopSetup& setup, Log log) {
+[[gnu::flatten]] Metrics run(const Scenario& sc, const LoopSetup& setup, Log& log) {
   const Model m = detail::make_model(setup);
   const double h = sc.dt();
   const std::size_t n = sc.steps();
@@ -151,7 +163,7 @@ template <ControllerKind K, class Log>
 }
 
 template <class Log>
-Metrics dispatch(const Scenario& sc, const LoopSetup& setup, Log log) {
+Metrics dispatch(const Scenario& sc, const LoopSetup& setup, Log& log) {
   const double penalty = structural_penalty(setup.gains);
   if (penalty > 0.0) {  // not simulated: worse than any diverged run (§15)
     Metrics m;
@@ -199,13 +211,30 @@ std::vector<double> initial_state(const Scenario& sc, const LoopSetup& setup) {
   return {X.data(), X.data() + kStateSize};
 }
 
-Metrics simulate(const Scenario& sc, const LoopSetup& setup) { return dispatch(sc, setup, NoLog{}); }
+Metrics simulate(const Scenario& sc, const LoopSetup& setup) {
+  NoLog log;
+  return dispatch(sc, setup, log);
+}
+
+std::size_t residual_count(const Scenario& sc) { return 3 * (sc.steps() + 1); }
+
+Metrics simulate_residuals(const Scenario& sc, const LoopSetup& setup, std::span<double> r) {
+  const double dt = sc.dt(), tf = sc.horizon();
+  ResidualLog log{r, std::sqrt(setup.weights.w_e * dt) / tf, std::sqrt(setup.weights.w_u * dt / tf)};
+  const Metrics m = dispatch(sc, setup, log);
+  if (m.failed || m.infeasible) {
+    const double fill = std::sqrt(m.cost / static_cast<double>(r.size() - log.filled));
+    for (std::size_t i = log.filled; i < r.size(); ++i) r[i] = fill;
+  }
+  return m;
+}
 
 Metrics simulate(const Scenario& sc, const LoopSetup& setup, std::vector<Sample>& series, std::size_t every) {
   series.clear();
   if (every == 0) every = 1;
   series.reserve(sc.steps() / every + 2);
-  return dispatch(sc, setup, SeriesLog{series, every, sc.steps()});
+  SeriesLog log{series, every, sc.steps()};
+  return dispatch(sc, setup, log);
 }
 
 void write_series_csv(std::ostream& out, const std::vector<Sample>& series) {

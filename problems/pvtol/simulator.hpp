@@ -2,6 +2,7 @@
 // Closed-loop simulation of the PVTOL with one of the three controllers, and its metrics
 // (§11, §12, §15 of the specification).
 #include <iosfwd>
+#include <span>
 #include <vector>
 
 #include "problems/pvtol/params.hpp"
@@ -66,6 +67,15 @@ std::vector<double> initial_state(const Scenario& scenario, const LoopSetup& set
 Metrics simulate(const Scenario& scenario, const LoopSetup& setup);
 /// Runs the closed loop and also records every `every`-th sample (and the last one).
 Metrics simulate(const Scenario& scenario, const LoopSetup& setup, std::vector<Sample>& series, std::size_t every = 1);
+
+/// Number of residuals of simulate_residuals: 3 per sample.
+std::size_t residual_count(const Scenario& scenario);
+/// Runs the closed loop and writes the least-squares surrogate of the cost into `r`
+/// (3 (N+1) entries): per sample sqrt(w_e dt t_k) ep_k / TF and sqrt(w_u dt / TF) (u1 - 1, u2),
+/// so |r|^2 = w_e sum t ep^2 dt / TF^2 + w_u effort_dev / TF (ITAE with ep squared; TV is not
+/// smooth and left out). A diverged or infeasible run fills the rest of r with equal entries
+/// whose squares add up to its cost J, so the surrogate keeps the penalty ordering.
+Metrics simulate_residuals(const Scenario& scenario, const LoopSetup& setup, std::span<double> r);
 
 /// CSV of a series: header line, one row per sample, numbers with 17 significant digits.
 void write_series_csv(std::ostream& out, const std::vector<Sample>& series);

@@ -1,0 +1,104 @@
+#include "core/evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace gaintune {
+
+std::string to_string(StopReason reason) {
+  switch (reason) {
+    case StopReason::none: return "none";
+    case StopReason::max_evals: return "max_evals";
+    case StopReason::target_reached: return "target_reached";
+    case StopReason::time_limit: return "time_limit";
+    case StopReason::converged: return "converged";
+  }
+  return "?";
+}
+
+EvaluationContext::EvaluationContext(const Problem& problem, Budget budget, int threads)
+    : problem_(problem), budget_(budget), threads_(std::max(1, threads)), limit_(budget.max_evals),
+      start_(std::chrono::steady_clock::now()) {
+  budget_.validate();
+  problem_.bounds().validate("problem " + problem_.name());
+}
+
+void EvaluationContext::check_inside(std::span<const double> x) const {
+  if (x.size() != dimension())
+    throw std::logic_error("evaluation of a point of dimension " + std::to_string(x.size()) + ", problem has " +
+                           std::to_string(dimension()));
+  if (!bounds().contains(x)) throw std::logic_error("an optimizer evaluated a point outside the box (a bug)");
+}
+
+void EvaluationContext::record(std::span<const double> x, double f) {
+  ++evals_;
+  // NaN never becomes the best (problems promise finite values; this is a second line).
+  if (f < best_f_) {
+    best_f_ = f;
+    best_x_.assign(x.begin(), x.end());
+    trace_.push_back({evals_, f});
+  }
+}
+
+double EvaluationContext::evaluate(std::span<const double> x) {
+  if (remaining() == 0) throw BudgetExhausted();
+  check_inside(x);
+  const double f = problem_.evaluate(x);
+  record(x, f);
+  report_progress();
+  return f;
+}
+
+std::size_t EvaluationContext::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f) {
+  const auto n = static_cast<std::size_t>(X.cols());
+  if (f.size() < n) throw std::logic_error("evaluate_batch: result span smaller than the batch");
+  const std::size_t m = std::min(n, remaining());
+  for (std::size_t i = 0; i < m; ++i) check_inside(std::span<const double>(X.col(static_cast<long>(i)).data(), dimension()));
+  if (m > 0) problem_.evaluate_batch(X.leftCols(static_cast<long>(m)), f.first(m), threads_);
+  for (std::size_t i = 0; i < m; ++i) record(std::span<const double>(X.col(static_cast<long>(i)).data(), dimension()), f[i]);
+  for (std::size_t i = m; i < n; ++i) f[i] = std::numeric_limits<double>::infinity();
+  report_progress();
+  return m;
+}
+
+void EvaluationContext::evaluate_residuals(std::span<const double> x, std::span<double> r) {
+  if (remaining() == 0) throw BudgetExhausted();
+  check_inside(x);
+  problem_.residuals(x, r);
+  ++evals_;
+  report_progress();
+}
+
+std::size_t EvaluationContext::remaining() const { return evals_ >= limit_ ? 0 : limit_ - evals_; }
+
+StopReason EvaluationContext::stop_reason() const {
+  if (budget_.target && best_f_ <= *budget_.target) return StopReason::target_reached;
+  if (evals_ >= budget_.max_evals) return StopReason::max_evals;
+  if (budget_.max_seconds && elapsed_seconds() >= *budget_.max_seconds) return StopReason::time_limit;
+  if (converged_) return StopReason::converged;
+  return StopReason::none;
+}
+
+bool EvaluationContext::should_stop() const { return remaining() == 0 || stop_reason() != StopReason::none; }
+
+void EvaluationContext::set_limit(std::size_t max_evals) { limit_ = std::min(max_evals, budget_.max_evals); }
+
+double EvaluationContext::elapsed_seconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void EvaluationContext::set_progress(ProgressFn fn, double interval_seconds) {
+  progress_ = std::move(fn);
+  progress_interval_ = interval_seconds;
+}
+
+void EvaluationContext::report_progress(bool force) {
+  if (!progress_) return;
+  const double now = elapsed_seconds();
+  if (!force && last_progress_ >= 0.0 && now - last_progress_ < progress_interval_) return;
+  last_progress_ = now;
+  progress_(evals_, budget_.max_evals, best_f_, now);
+}
+
+}  // namespace gaintune

@@ -1,0 +1,115 @@
+#pragma once
+// One evaluation context per run (IOHexperimenter/COCO style): every evaluation passes through
+// it. It counts, enforces the budget, keeps the best-so-far point and trace, and evaluates
+// batches in parallel — so no algorithm re-implements these, and none counts or logs itself.
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/budget.hpp"
+#include "core/problem.hpp"
+
+namespace gaintune {
+
+enum class StopReason {
+  none,            // still running
+  max_evals,       // the evaluation budget is used up
+  target_reached,  // best f <= target
+  time_limit,      // wall-clock limit
+  converged,       // the algorithm's own criterion (tolerances, stagnation, NLopt's codes)
+};
+std::string to_string(StopReason reason);
+
+/// Best-so-far trace entry: after `evals` evaluations the best value was `best_f`.
+struct TracePoint {
+  std::size_t evals;
+  double best_f;
+  bool operator==(const TracePoint&) const = default;
+};
+
+/// Thrown by EvaluationContext::evaluate when nothing is left of the budget. Algorithms that
+/// drive their own loop (NLopt, Ceres) catch it at their boundary; minimize() catches the rest.
+struct BudgetExhausted : std::exception {
+  const char* what() const noexcept override { return "evaluation budget exhausted"; }
+};
+
+/// Progress callback: (evaluations done, budget, best f, seconds elapsed).
+using ProgressFn = std::function<void(std::size_t, std::size_t, double, double)>;
+
+class EvaluationContext {
+ public:
+  EvaluationContext(const Problem& problem, Budget budget, int threads = 1);
+
+  const Problem& problem() const { return problem_; }
+  const Bounds& bounds() const { return problem_.bounds(); }
+  std::size_t dimension() const { return problem_.dimension(); }
+  const Budget& budget() const { return budget_; }
+  int threads() const { return threads_; }
+
+  /// One evaluation. Throws BudgetExhausted if the budget (or the current limit) is used up,
+  /// std::logic_error if x is outside the box (an optimizer bug).
+  double evaluate(std::span<const double> x);
+  /// Evaluates the first min(n, remaining()) columns of X (dimension x n) in parallel, writes
+  /// f[i] for them (+inf for the rest) and returns how many were evaluated. The best-so-far
+  /// and trace are updated in column order afterwards, so the result never depends on threads.
+  std::size_t evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f);
+  /// One residual evaluation (for least-squares refinement): counts as one evaluation, but
+  /// updates neither best nor trace, since it does not produce the true cost.
+  void evaluate_residuals(std::span<const double> x, std::span<double> r);
+
+  std::size_t evaluations() const { return evals_; }
+  /// Evaluations left before the budget or the current limit.
+  std::size_t remaining() const;
+  /// True once the budget, the limit, the target or the time limit is reached.
+  bool should_stop() const;
+  StopReason stop_reason() const;
+
+  /// Lowers the evaluation limit for a stage of a composite run (e.g. A of A+ceres); clamps to
+  /// the budget. clear_limit() restores the full budget.
+  void set_limit(std::size_t max_evals);
+  void clear_limit() { limit_ = budget_.max_evals; }
+
+  double best_f() const { return best_f_; }
+  const std::vector<double>& best_x() const { return best_x_; }
+  bool has_best() const { return !best_x_.empty(); }
+  const std::vector<TracePoint>& trace() const { return trace_; }
+
+  /// Algorithm-specific facts for the result (e.g. NLopt's result code, restarts).
+  void note(const std::string& key, const std::string& value) { notes_[key] = value; }
+  const std::map<std::string, std::string>& notes() const { return notes_; }
+  /// Lets an algorithm report that it stopped by its own criterion.
+  void mark_converged() { converged_ = true; }
+  /// Clears that flag (a composite run starts its next stage).
+  void reset_converged() { converged_ = false; }
+
+  double elapsed_seconds() const;
+  /// Called after every evaluate/evaluate_batch at most every `interval` seconds (and at the end).
+  void set_progress(ProgressFn fn, double interval_seconds = 1.0);
+  void report_progress(bool force = false);
+
+ private:
+  void check_inside(std::span<const double> x) const;
+  void record(std::span<const double> x, double f);
+
+  const Problem& problem_;
+  Budget budget_;
+  int threads_;
+  std::size_t evals_ = 0;
+  std::size_t limit_;
+  double best_f_ = std::numeric_limits<double>::infinity();
+  std::vector<double> best_x_;
+  std::vector<TracePoint> trace_;
+  std::map<std::string, std::string> notes_;
+  bool converged_ = false;
+  std::chrono::steady_clock::time_point start_;
+  ProgressFn progress_;
+  double progress_interval_ = 1.0;
+  double last_progress_ = -1.0;
+};
+
+}  // namespace gaintune

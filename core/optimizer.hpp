@@ -1,0 +1,77 @@
+#pragma once
+// The optimizer interface. Every algorithm implements run(context, rng); population methods
+// implement ask/tell and inherit run() as a thin loop over them (Nevergrad style), so a user can
+// also step them from outside — still evaluating through the context.
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/evaluation.hpp"
+#include "core/rng.hpp"
+
+namespace gaintune {
+
+class Optimizer {
+ public:
+  virtual ~Optimizer() = default;
+  /// The registry name of the configured algorithm, e.g. "fofa".
+  virtual std::string name() const = 0;
+  /// Option values as canonical strings (written into run metadata).
+  virtual std::map<std::string, std::string> options() const { return {}; }
+  /// Minimises ctx.problem() until ctx.should_stop() or the algorithm's own stop. All random
+  /// draws come from `rng`; the context evaluates (in parallel) and counts.
+  virtual void run(EvaluationContext& ctx, Rng& rng) = 0;
+};
+
+/// Population methods: ask() proposes candidates, tell() receives their values.
+class AskTellOptimizer : public Optimizer {
+ public:
+  /// Prepares a run on `bounds`; `rng` must outlive the run (the optimizer keeps a reference).
+  virtual void initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng) = 0;
+  /// Candidates as columns (dimension x n), inside the bounds.
+  virtual Eigen::MatrixXd ask() = 0;
+  /// Values of the columns of the last ask(), in order.
+  virtual void tell(const Eigen::MatrixXd& X, std::span<const double> f) = 0;
+  /// The algorithm's own termination (tolerances); false by default.
+  virtual bool converged() const { return false; }
+  /// ask -> evaluate_batch -> tell until the context or the algorithm stops. A batch cut short
+  /// by the budget is evaluated (the context keeps its best) but not told.
+  void run(EvaluationContext& ctx, Rng& rng) override;
+};
+
+/// The outcome of one run. No timings: result files must compare byte for byte.
+struct RunResult {
+  std::string algorithm;
+  std::map<std::string, std::string> options;
+  std::string problem;
+  std::vector<std::string> variable_names;
+  std::uint64_t seed = 0;      // master seed
+  std::uint64_t run = 0;       // run index (with seed, determines every stream)
+  std::vector<double> best_x;
+  double best_f = 0.0;
+  std::size_t evaluations = 0;
+  std::size_t max_evals = 0;
+  StopReason stop = StopReason::none;
+  std::map<std::string, std::string> notes;
+  std::vector<TracePoint> trace;
+  double seconds = 0.0;  // wall clock; goes to manifests and logs, never into result files
+  /// One line: algorithm, problem, best f, evaluations, stop reason.
+  std::string brief() const;
+};
+
+struct RunOptions {
+  std::uint64_t seed = 1;
+  std::uint64_t run = 0;
+  int threads = 1;
+  ProgressFn progress;  // optional, e.g. a stderr reporter
+};
+
+/// Runs `optimizer` on `problem` within `budget`: creates the context and the run's generator
+/// (derive_seed(seed, run, Stream::optimizer)), runs, and collects the result.
+RunResult minimize(const Problem& problem, Optimizer& optimizer, const Budget& budget, const RunOptions& options);
+
+}  // namespace gaintune

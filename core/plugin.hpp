@@ -1,0 +1,43 @@
+#pragma once
+// Run-time plugins: a shared library that adds optimizers to the registry.
+//
+// Entry point (C linkage, so the symbol name is stable):
+//     extern "C" const gaintune_plugin_v1* gaintune_plugin_entry(void);
+// returning a pointer to a static struct. Version rule: `abi_version` is the first member of
+// every version of the struct and must equal GAINTUNE_PLUGIN_ABI_VERSION of the loading
+// gaintune. It is bumped whenever the struct, OptimizerRegistry, OptimizerEntry, Optimizer,
+// EvaluationContext or Rng change incompatibly; a plugin built against another version is
+// refused (rebuild it). The plugin links against libgaintune_core.so (the registry, context and
+// RNG live there) and must be built with the same compiler and standard library.
+//
+// `register_optimizers` receives a gaintune::OptimizerRegistry* (as void*) — a staging registry:
+// the loader merges it into the global one afterwards and refuses duplicate names.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#define GAINTUNE_PLUGIN_ABI_VERSION 1u
+
+extern "C" {
+struct gaintune_plugin_v1 {
+  std::uint32_t abi_version;  // GAINTUNE_PLUGIN_ABI_VERSION; always the first member
+  const char* name;           // the plugin's name
+  const char* description;    // one line
+  void (*register_optimizers)(void* registry);  // adds entries to a gaintune::OptimizerRegistry
+};
+}
+
+namespace gaintune {
+
+class OptimizerRegistry;
+
+/// Loads one plugin into `registry` (the global one by default) and returns the names it
+/// added. InputError (one line, naming the file) if it cannot be opened, lacks the entry point,
+/// has another ABI version, or registers a name that already exists; nothing is added then.
+std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry* registry = nullptr);
+/// Loads every "*.so" in `dir`, in name order.
+std::vector<std::string> load_plugin_dir(const std::string& dir, OptimizerRegistry* registry = nullptr);
+/// Directories in the environment variable GAINTUNE_PLUGIN_PATH (colon-separated).
+std::vector<std::string> plugin_dirs_from_env();
+
+}  // namespace gaintune

@@ -1,0 +1,122 @@
+#include "core/registry.hpp"
+
+#include <algorithm>
+
+#include "core/error.hpp"
+
+namespace gaintune {
+
+OptimizerRegistry& OptimizerRegistry::global() {
+  static OptimizerRegistry registry;
+  return registry;
+}
+
+void OptimizerRegistry::add(OptimizerEntry entry) {
+  if (entry.name.empty() || !entry.make) throw InputError("optimizer registry: an entry needs a name and a factory");
+  const auto it = entries_.find(entry.name);
+  if (it != entries_.end()) {
+    throw InputError("optimizer '" + entry.name + "' is already registered (by " + it->second.origin +
+                     "); registered again by " + entry.origin);
+  }
+  const std::string name = entry.name;
+  entries_.emplace(name, std::move(entry));
+}
+
+void OptimizerRegistry::add_composite(CompositeEntry entry) { composites_.push_back(std::move(entry)); }
+
+const OptimizerEntry* OptimizerRegistry::find(const std::string& name) const {
+  const auto it = entries_.find(name);
+  return it == entries_.end() ? nullptr : &it->second;
+}
+
+std::vector<const OptimizerEntry*> OptimizerRegistry::entries() const {
+  std::vector<const OptimizerEntry*> out;
+  for (const auto& [name, e] : entries_) out.push_back(&e);
+  return out;
+}
+
+std::unique_ptr<Optimizer> OptimizerRegistry::make(const std::string& name, const std::vector<KeyValue>& options) const {
+  for (const auto& c : composites_) {
+    if (name.size() > c.suffix.size() && name.ends_with(c.suffix)) {
+      const std::string base_name = name.substr(0, name.size() - c.suffix.size());
+      std::vector<KeyValue> base_opts, own_opts;
+      for (const auto& kv : options) {
+        const bool own_bare = std::any_of(c.options.begin(), c.options.end(), [&](const auto& s) { return s.name == kv.key; });
+        if (kv.key.starts_with(c.option_prefix)) own_opts.push_back({kv.key.substr(c.option_prefix.size()), kv.value});
+        else if (own_bare) own_opts.push_back(kv);
+        else base_opts.push_back(kv);
+      }
+      return c.wrap(make(base_name, base_opts), own_opts);
+    }
+  }
+  const OptimizerEntry* e = find(name);
+  if (!e) {
+    std::vector<std::string> names;
+    for (const auto& [n, entry] : entries_)
+      if (!n.starts_with("nlopt:")) names.push_back(n);
+    if (std::any_of(entries_.begin(), entries_.end(), [](const auto& p) { return p.first.starts_with("nlopt:"); }))
+      names.push_back("nlopt:<ALGORITHM>");
+    for (const auto& c : composites_) names.push_back("<name>" + c.suffix);
+    throw InputError("optimizer: unknown '" + name + "' (allowed: " + join(names) + "; see 'gaintune optimizers')");
+  }
+  return e->make(options);
+}
+
+void OptimizerRegistry::merge(OptimizerRegistry& other, const std::string& origin) {
+  for (const auto& [name, e] : other.entries_) {
+    if (const auto* mine = find(name))
+      throw InputError("plugin '" + origin + "': optimizer '" + name + "' is already registered (by " + mine->origin + ")");
+  }
+  for (auto& [name, e] : other.entries_) {
+    e.origin = origin;
+    entries_.emplace(name, std::move(e));
+  }
+  other.entries_.clear();
+  for (auto& c : other.composites_) composites_.push_back(std::move(c));
+  other.composites_.clear();
+}
+
+ProblemRegistry& ProblemRegistry::global() {
+  static ProblemRegistry registry;
+  return registry;
+}
+
+void ProblemRegistry::add(ProblemEntry entry) {
+  if (entries_.count(entry.name)) throw InputError("problem '" + entry.name + "' is already registered");
+  const std::string name = entry.name;
+  entries_.emplace(name, std::move(entry));
+}
+
+const ProblemEntry* ProblemRegistry::find(const std::string& name) const {
+  const auto it = entries_.find(name);
+  return it == entries_.end() ? nullptr : &it->second;
+}
+
+std::vector<const ProblemEntry*> ProblemRegistry::entries() const {
+  std::vector<const ProblemEntry*> out;
+  for (const auto& [name, e] : entries_) out.push_back(&e);
+  return out;
+}
+
+std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec) const {
+  const auto colon = spec.find(':');
+  const std::string name = spec.substr(0, colon);
+  const ProblemEntry* e = find(name);
+  if (!e) {
+    std::vector<std::string> names;
+    for (const auto& [n, entry] : entries_) names.push_back(n);
+    throw InputError("problem: unknown '" + name + "' (allowed: " + join(names) + "; see 'gaintune problems')");
+  }
+  const auto params = colon == std::string::npos ? std::vector<KeyValue>{}
+                                                 : parse_key_value_list(spec.substr(colon + 1), "problem " + name);
+  for (const auto& kv : params) {
+    if (std::none_of(e->params.begin(), e->params.end(), [&](const auto& p) { return p.name == kv.key; })) {
+      std::vector<std::string> names;
+      for (const auto& p : e->params) names.push_back(p.name);
+      throw InputError("problem " + name + ": unknown parameter '" + kv.key + "' (allowed: " + join(names) + ")");
+    }
+  }
+  return e->make(params);
+}
+
+}  // namespace gaintune

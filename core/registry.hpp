@@ -1,0 +1,106 @@
+#pragma once
+// Registries of optimizers and problems by stable lowercase names (Nevergrad style). Entries
+// register themselves from their own source file (GAINTUNE_REGISTER_OPTIMIZER) or from a plugin
+// loaded at run time (core/plugin.hpp); no core file lists them.
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/optimizer.hpp"
+#include "core/options.hpp"
+#include "core/parse.hpp"
+#include "core/problem.hpp"
+
+namespace gaintune {
+
+struct OptimizerEntry {
+  std::string name;     // e.g. "fofa", "nlopt:LN_BOBYQA"
+  std::string summary;  // one line
+  std::vector<OptionSpec> options;
+  std::function<std::unique_ptr<Optimizer>(const std::vector<KeyValue>& options)> make;
+  std::string origin = "builtin";  // or the plugin's path
+};
+
+/// A composite suffix such as "+ceres": "A+ceres" builds A, then wraps it. Options whose key
+/// starts with `option_prefix` (e.g. "ceres.") or is one of the composite's own go to the
+/// wrapper (prefix stripped); the rest go to A.
+struct CompositeEntry {
+  std::string suffix;
+  std::string option_prefix;
+  std::string summary;
+  std::vector<OptionSpec> options;  // the wrapper's own options (listed with the prefix or bare)
+  std::function<std::unique_ptr<Optimizer>(std::unique_ptr<Optimizer> base, const std::vector<KeyValue>& options)> wrap;
+};
+
+class OptimizerRegistry {
+ public:
+  /// The process-wide registry (self-registration and plugins add to it).
+  static OptimizerRegistry& global();
+
+  /// InputError if the name is taken (naming both origins) or empty.
+  void add(OptimizerEntry entry);
+  void add_composite(CompositeEntry entry);
+  const OptimizerEntry* find(const std::string& name) const;
+  /// Entries sorted by name.
+  std::vector<const OptimizerEntry*> entries() const;
+  const std::vector<CompositeEntry>& composites() const { return composites_; }
+  /// Builds "name" or "name+suffix" with options; InputError naming the allowed names.
+  std::unique_ptr<Optimizer> make(const std::string& name, const std::vector<KeyValue>& options = {}) const;
+  /// Moves every entry of `other` into this registry (duplicates: InputError, nothing moved).
+  void merge(OptimizerRegistry& other, const std::string& origin);
+
+ private:
+  std::map<std::string, OptimizerEntry> entries_;
+  std::vector<CompositeEntry> composites_;
+};
+
+struct ProblemEntry {
+  std::string name;  // e.g. "pvtol", "bbob", "sphere"
+  std::string summary;
+  std::vector<OptionSpec> params;
+  std::function<std::unique_ptr<Problem>(const std::vector<KeyValue>& params)> make;
+};
+
+class ProblemRegistry {
+ public:
+  static ProblemRegistry& global();
+  void add(ProblemEntry entry);
+  const ProblemEntry* find(const std::string& name) const;
+  std::vector<const ProblemEntry*> entries() const;
+  /// Builds "NAME[:key=value,...]"; InputError naming the allowed names.
+  std::unique_ptr<Problem> make(const std::string& spec) const;
+
+ private:
+  std::map<std::string, ProblemEntry> entries_;
+};
+
+/// Static self-registration helpers (one object per source file).
+struct OptimizerRegistrar {
+  explicit OptimizerRegistrar(OptimizerEntry entry) { OptimizerRegistry::global().add(std::move(entry)); }
+};
+struct CompositeRegistrar {
+  explicit CompositeRegistrar(CompositeEntry entry) { OptimizerRegistry::global().add_composite(std::move(entry)); }
+};
+struct ProblemRegistrar {
+  explicit ProblemRegistrar(ProblemEntry entry) { ProblemRegistry::global().add(std::move(entry)); }
+};
+
+/// Convenience for entries whose optimizer is built from an options struct with a table:
+/// T::table() is an OptionTable<T>, Opt(T) constructs the optimizer.
+template <class Opt, class T>
+OptimizerEntry make_entry(const std::string& name, const std::string& summary, T defaults = T{}) {
+  OptimizerEntry e;
+  e.name = name;
+  e.summary = summary;
+  e.options = T::table(name).schema(defaults);
+  e.make = [name, defaults](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Optimizer> {
+    T options = defaults;
+    T::table(name).set_all(options, kvs);
+    return std::make_unique<Opt>(options, name);
+  };
+  return e;
+}
+
+}  // namespace gaintune

@@ -1,0 +1,74 @@
+#pragma once
+// CMA-ES, (mu/mu_w, lambda) with cumulative step-size adaptation and rank-one + rank-mu
+// covariance updates, following Hansen's tutorial (arXiv:1604.00772, Table 1 defaults), with
+// optional IPOP restarts (Auger & Hansen 2005). No CMA-ES library is packaged for Debian, so
+// this one is ours, written on Eigen.
+//
+// Works in the range-normalised box [0, 1]^n by default (sigma0 = 0.3). Bounds: the evaluated
+// point is the sample clipped to the box (never outside); the ranking adds a quadratic penalty
+// bound_penalty * |x - clip(x)|^2 * (1 + |f|) (working units), and the update uses the
+// unclipped samples.
+#include <string>
+#include <vector>
+
+#include "core/optimizer.hpp"
+#include "core/options.hpp"
+
+namespace gaintune {
+
+struct CmaesOptions {
+  int lambda = 0;              // population; 0 = 4 + floor(3 ln n)
+  double sigma0 = 0.3;         // initial step size in working units
+  bool normalize = true;       // work in [0, 1]^n (true) or raw coordinates
+  double x0_inner = 1.0;       // initial mean uniform in this central fraction of the box (0 = centre)
+  double tol_x = 1e-11;        // stop when sigma * max(|pc|, sqrt(diag C)) < tol_x
+  double tol_fun = 1e-12;      // stop when best values of recent generations and the population span < tol_fun
+  double max_condition = 1e14; // stop when cond(C) exceeds this
+  bool ipop = false;           // restart with a larger population instead of stopping
+  int max_restarts = 9;
+  double ipop_factor = 2.0;    // lambda multiplier per restart
+  double bound_penalty = 1.0;
+  static const OptionTable<CmaesOptions>& table(const std::string& name);
+};
+
+class Cmaes final : public AskTellOptimizer {
+ public:
+  explicit Cmaes(CmaesOptions options = {}, std::string name = "cmaes");
+  std::string name() const override { return name_; }
+  std::map<std::string, std::string> options() const override { return CmaesOptions::table(name_).to_strings(opt_); }
+  void initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng) override;
+  Eigen::MatrixXd ask() override;
+  void tell(const Eigen::MatrixXd& X, std::span<const double> f) override;
+  bool converged() const override { return stopped_; }
+  void run(EvaluationContext& ctx, Rng& rng) override;
+
+  int lambda() const { return lambda_; }
+  double sigma() const { return sigma_; }
+  const std::vector<int>& lambda_history() const { return lambda_history_; }
+  const std::string& last_stop() const { return last_stop_; }
+
+ private:
+  void start(int lambda);  // (re)start with population lambda
+  void update_eigen();
+  Eigen::VectorXd to_raw(const Eigen::VectorXd& u) const;
+
+  CmaesOptions opt_;
+  std::string name_;
+  Rng* rng_ = nullptr;
+  Eigen::VectorXd lb_, ub_, range_, wlo_, whi_;  // raw bounds; working-box bounds
+  int n_ = 0, lambda_ = 0, mu_ = 0;
+  Eigen::VectorXd w_;
+  double mueff_ = 0, cs_ = 0, ds_ = 0, cc_ = 0, c1_ = 0, cmu_ = 0, chin_ = 0;
+  Eigen::VectorXd m_, ps_, pc_, D_;
+  Eigen::MatrixXd C_, B_, invsqrtC_, arx_;
+  Eigen::VectorXd dist2_;
+  double sigma_ = 0;
+  long counteval_ = 0, eigeneval_ = 0;
+  std::vector<double> best_history_;
+  std::vector<int> lambda_history_;
+  int restarts_ = 0;
+  bool stopped_ = false;
+  std::string last_stop_;
+};
+
+}  // namespace gaintune

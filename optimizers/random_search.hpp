@@ -1,0 +1,29 @@
+#pragma once
+// Uniform random search in the box: the floor every method must beat.
+#include "core/optimizer.hpp"
+#include "core/options.hpp"
+
+namespace gaintune {
+
+struct RandomSearchOptions {
+  int batch = 50;  // points per ask(); evaluated in parallel
+  static const OptionTable<RandomSearchOptions>& table(const std::string& name);
+};
+
+class RandomSearch final : public AskTellOptimizer {
+ public:
+  explicit RandomSearch(RandomSearchOptions options = {}, std::string name = "random");
+  std::string name() const override { return name_; }
+  std::map<std::string, std::string> options() const override { return RandomSearchOptions::table(name_).to_strings(opt_); }
+  void initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng) override;
+  Eigen::MatrixXd ask() override;
+  void tell(const Eigen::MatrixXd&, std::span<const double>) override {}
+
+ private:
+  RandomSearchOptions opt_;
+  std::string name_;
+  Bounds bounds_;
+  Rng* rng_ = nullptr;
+};
+
+}  // namespace gaintune

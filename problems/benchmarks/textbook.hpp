@@ -1,0 +1,41 @@
+#pragma once
+// Textbook test functions in any dimension, with an optional seeded shift of the optimum
+// (uniform in the inner 80 % of the box). The shift is mandatory for any FOFA claim: FOFA's
+// memory term pulls toward the coordinate origin (../shared/design/optimizers.md §2.3).
+#include <cstdint>
+#include <string>
+
+#include "core/problem.hpp"
+
+namespace gaintune::benchmarks {
+
+enum class Textbook { sphere, ellipsoid, rosenbrock, rastrigin, ackley, griewank };
+
+class TextbookFunction final : public Problem {
+ public:
+  /// dim >= 1 (rosenbrock >= 2); with `shift`, the optimum moves to a point drawn from
+  /// derive_seed(seed, 0, Stream::problem).
+  TextbookFunction(Textbook kind, std::size_t dim, bool shift, std::uint64_t seed = 1);
+  std::string name() const override;
+  const Bounds& bounds() const override { return bounds_; }
+  double evaluate(std::span<const double> x) const override;
+  std::optional<double> known_optimum() const override { return 0.0; }
+  std::optional<std::vector<double>> known_minimizer() const override { return minimizer_; }
+  std::size_t residual_count() const override;
+  void residuals(std::span<const double> x, std::span<double> r) const override;
+
+ private:
+  double z(std::span<const double> x, std::size_t i) const { return x[i] - minimizer_[i] + home_; }
+  Textbook kind_;
+  std::size_t dim_;
+  bool shift_;
+  std::uint64_t seed_;
+  double home_;  // the textbook minimiser's coordinate (1 for Rosenbrock, else 0)
+  Bounds bounds_;
+  std::vector<double> minimizer_;
+};
+
+Textbook parse_textbook(const std::string& name);
+std::string to_string(Textbook kind);
+
+}  // namespace gaintune::benchmarks

@@ -1,0 +1,107 @@
+// Registers the problems by name for the `NAME[:key=value,...]` syntax of the command line:
+// pvtol, bbob and the textbook functions. Adding a problem = adding an entry here or a file
+// with its own registrar; no core file changes.
+#include "core/registry.hpp"
+#include "problems/benchmarks/bbob.hpp"
+#include "problems/benchmarks/textbook.hpp"
+#include "problems/pvtol/cost.hpp"
+
+namespace gaintune {
+namespace {
+
+struct PvtolParams {
+  std::string controller = "hob";
+  std::string trajectory = "spiral_eight";
+  std::string gains = "all";
+  double horizon = 30.0, dt = 1e-3, disturbance = 1.0;
+  double w_e = 1.0, w_u = 1e-3, w_tv = 1e-4;
+  static const OptionTable<PvtolParams>& table() {
+    static const auto t = OptionTable<PvtolParams>("problem pvtol")
+                              .choice("controller", &PvtolParams::controller, {"hob", "smc", "ismc"}, "controller")
+                              .choice("trajectory", &PvtolParams::trajectory,
+                                      {"circle", "spiral_circle", "eight", "spiral_eight"}, "reference trajectory")
+                              .text("gains", &PvtolParams::gains,
+                                    "tuned gains: all (12), paper (b1+b2+b3) or names joined by '+'")
+                              .real("horizon", &PvtolParams::horizon, 1e-3, 1e4, "simulated time TF [s]")
+                              .real("dt", &PvtolParams::dt, 1e-5, 0.1, "RK4 step [s]")
+                              .real("disturbance", &PvtolParams::disturbance, 0.0, 100.0, "disturbance scale (0 = off)")
+                              .real("w_e", &PvtolParams::w_e, 0.0, 1e12, "cost weight of ITAE / TF^2")
+                              .real("w_u", &PvtolParams::w_u, 0.0, 1e12, "cost weight of deviation effort / TF")
+                              .real("w_tv", &PvtolParams::w_tv, 0.0, 1e12, "cost weight of TV(u1) + TV(u2) / TF");
+    return t;
+  }
+};
+
+std::unique_ptr<Problem> make_pvtol(const std::vector<KeyValue>& kvs) {
+  PvtolParams p;
+  PvtolParams::table().set_all(p, kvs);
+  pvtol::CostSpec spec;
+  spec.setup.controller = pvtol::parse_controller(p.controller);
+  spec.scenario.trajectory.kind = pvtol::parse_trajectory(p.trajectory);
+  spec.scenario.sim.horizon = p.horizon;
+  spec.scenario.sim.dt = p.dt;
+  spec.setup.constants.disturbance_scale = p.disturbance;
+  spec.setup.weights.w_e = p.w_e, spec.setup.weights.w_u = p.w_u, spec.setup.weights.w_tv = p.w_tv;
+  if (p.gains == "all" || p.gains == "paper") {
+    spec.tuned = pvtol::preset_gains(p.gains);
+  } else {
+    spec.tuned = split(p.gains, '+');
+    for (const auto& g : spec.tuned) pvtol::gain_member(g);  // InputError naming the gains
+  }
+  return std::make_unique<pvtol::PvtolCost>(spec);
+}
+
+struct TextbookParams {
+  int dim = 10;
+  bool shift = false;
+  int seed = 1;
+  static const OptionTable<TextbookParams>& table() {
+    static const auto t = OptionTable<TextbookParams>("problem")
+                              .integer("dim", &TextbookParams::dim, 1, 10000, "dimension")
+                              .boolean("shift", &TextbookParams::shift, "move the optimum (uniform in the inner 80 % of the box)")
+                              .integer("seed", &TextbookParams::seed, 0, 2000000000, "seed of the shift");
+    return t;
+  }
+};
+
+struct BbobParams {
+  int f = 1, dim = 10, instance = 1;
+  static const OptionTable<BbobParams>& table() {
+    static const auto t = OptionTable<BbobParams>("problem bbob")
+                              .integer("f", &BbobParams::f, 1, 24, "function: 1, 2, 3, 8, 9, 10 or 15")
+                              .integer("dim", &BbobParams::dim, 2, 200, "dimension")
+                              .integer("instance", &BbobParams::instance, 1, 100000, "instance (seeds xopt, fopt, rotations)");
+    return t;
+  }
+};
+
+const ProblemRegistrar pvtol_entry{{"pvtol", "PVTOL closed loop, gains -> tuning cost J (docs/pvtol.md)",
+                                    PvtolParams::table().schema(), make_pvtol}};
+
+const ProblemRegistrar bbob_entry{{"bbob", "COCO BBOB noiseless f1, f2, f3, f8, f9, f10, f15 on [-5, 5]^D",
+                                   BbobParams::table().schema(), [](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Problem> {
+                                     BbobParams p;
+                                     BbobParams::table().set_all(p, kvs);
+                                     return std::make_unique<bbob::BbobFunction>(p.f, static_cast<std::size_t>(p.dim),
+                                                                                  p.instance);
+                                   }}};
+
+ProblemEntry textbook_entry(benchmarks::Textbook kind, const std::string& summary) {
+  return {benchmarks::to_string(kind), summary, TextbookParams::table().schema(),
+          [kind](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Problem> {
+            TextbookParams p;
+            TextbookParams::table().set_all(p, kvs);
+            return std::make_unique<benchmarks::TextbookFunction>(kind, static_cast<std::size_t>(p.dim), p.shift,
+                                                                   static_cast<std::uint64_t>(p.seed));
+          }};
+}
+
+const ProblemRegistrar sphere_entry{textbook_entry(benchmarks::Textbook::sphere, "sum z^2 on [-5, 5]^D")};
+const ProblemRegistrar ellipsoid_entry{textbook_entry(benchmarks::Textbook::ellipsoid, "sum 1e6^(i/(D-1)) z_i^2 on [-5, 5]^D")};
+const ProblemRegistrar rosenbrock_entry{textbook_entry(benchmarks::Textbook::rosenbrock, "Rosenbrock on [-5, 5]^D")};
+const ProblemRegistrar rastrigin_entry{textbook_entry(benchmarks::Textbook::rastrigin, "Rastrigin on [-5.12, 5.12]^D")};
+const ProblemRegistrar ackley_entry{textbook_entry(benchmarks::Textbook::ackley, "Ackley on [-32.768, 32.768]^D")};
+const ProblemRegistrar griewank_entry{textbook_entry(benchmarks::Textbook::griewank, "Griewank on [-600, 600]^D")};
+
+}  // namespace
+}  // namespace gaintune

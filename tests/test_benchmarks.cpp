@@ -1,0 +1,121 @@
+// BBOB functions against COCO's values; textbook functions and their shifts.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/registry.hpp"
+#include "problems/benchmarks/bbob.hpp"
+#include "problems/benchmarks/textbook.hpp"
+
+using namespace gaintune;
+
+TEST_CASE("BBOB instance machinery: fopt of instance 1 (benchmarking.md §1.1)", "[bbob]") {
+  CHECK(bbob::compute_fopt(1, 1) == 79.48);
+  CHECK(bbob::compute_fopt(2, 1) == -209.88);
+  CHECK(bbob::compute_fopt(3, 1) == -462.09);
+  CHECK(bbob::compute_fopt(8, 1) == 149.15);
+  CHECK(bbob::compute_fopt(9, 1) == 123.83);
+  CHECK(bbob::compute_fopt(10, 1) == -54.94);
+  CHECK(bbob::compute_fopt(15, 1) == 1000.0);
+}
+
+TEST_CASE("BBOB functions match the reference values to 1e-12 relative", "[bbob]") {
+  std::ifstream in(GAINTUNE_TEST_DATA_DIR "/bbob_reference_values.json");
+  REQUIRE(in);
+  const auto data = nlohmann::json::parse(in);
+  REQUIRE(data.size() == 42);
+  for (const auto& c : data) {
+    const int f = c.at("f"), D = c.at("D"), inst = c.at("inst");
+    INFO("f" << f << " D" << D << " inst" << inst);
+    const bbob::BbobFunction fn(f, static_cast<std::size_t>(D), inst);
+    CHECK(*fn.known_optimum() == c.at("fopt").get<double>());
+    const auto xopt = c.at("xopt").get<std::vector<double>>();
+    const auto mine = *fn.known_minimizer();
+    for (int i = 0; i < D; ++i) CHECK(mine[i] == Approx(xopt[i]).epsilon(1e-12).margin(1e-15));
+    CHECK(fn.evaluate(xopt) == Approx(c.at("f_at_xopt").get<double>()).epsilon(1e-12));
+    CHECK(fn.evaluate(std::vector<double>(D, 0.0)) == Approx(c.at("f_at_zeros").get<double>()).epsilon(1e-12));
+    CHECK(fn.evaluate(std::vector<double>(D, 1.0)) == Approx(c.at("f_at_ones").get<double>()).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("BBOB functions reproduce COCO's regression data (benchmarking.md §1.4)", "[bbob]") {
+  struct Case {
+    int f, D, inst;
+    std::vector<double> x;
+    double y;
+  };
+  const std::vector<Case> cases = {
+      {1, 5, 1, {13.382317228473649, 10.13915864997532, -12.670622241727648, 21.616498180472121, 47.318782398113612}, 3409.8428938036641},
+      {3, 5, 51, {0.14302702011918042, 0.039389115224825216, 0.11966099246159301, -0.14627496167066412, 0.067765670924453333}, 691.73690601654528},
+      {2, 5, 56, {0.33927018774554368, 0.34366526822518917, 0.32676357281325358, -1.6827427258365095, 1.917220386547233}, 6581233.6378474887},
+      {8, 2, 53, {0.28727599530113695, -0.10687418860968133}, 17166.10808277371},
+      {8, 2, 58, {0.048176547213852693, -0.075422276120297949}, 148.64420689843777},
+      {15, 2, 57, {-1.6543940325244937, -0.1928460387382675}, 156.13397105698766},
+      {15, 10, 5, {-0.89319975499017157, 2.0030210815907084, -0.036003622572198496, -1.901876477691667, 2.9267201678314692,
+                   1.6103760700854057, 0.66128554000190409, -2.9271907451121604, -5.4771273892496817, 2.5739082453831661},
+       164.12629748459159},
+      {9, 10, 4, {17.962934592339327, 16.466125612092078, 25.045604780029617, -1.1947316935096324, -39.713177213949557,
+                  -2.1127661732928056, -14.571059867305484, -16.229058723030317, 10.806876839463685, 14.635546457078716},
+       248120148.14311245},
+  };
+  for (const auto& c : cases) {
+    INFO("f" << c.f << " D" << c.D << " inst" << c.inst);
+    const bbob::BbobFunction fn(c.f, static_cast<std::size_t>(c.D), c.inst);
+    CHECK(fn.evaluate_unbounded(c.x) == Approx(c.y).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("BBOB rejects functions and dimensions it does not have", "[bbob]") {
+  CHECK_THROWS_AS(bbob::BbobFunction(4, 10, 1), InputError);
+  CHECK_THROWS_AS(bbob::BbobFunction(1, 1, 1), InputError);
+  CHECK_THROWS_AS(bbob::BbobFunction(1, 10, 0), InputError);
+}
+
+TEST_CASE("textbook functions: optimum 0 at the (shifted) minimiser, shift inside the inner 80 %", "[benchmarks]") {
+  using benchmarks::Textbook;
+  for (auto kind : {Textbook::sphere, Textbook::ellipsoid, Textbook::rosenbrock, Textbook::rastrigin, Textbook::ackley,
+                    Textbook::griewank}) {
+    for (bool shift : {false, true}) {
+      const benchmarks::TextbookFunction fn(kind, 7, shift, 3);
+      INFO(fn.name());
+      const auto xs = *fn.known_minimizer();
+      CHECK(fn.evaluate(xs) == Approx(0.0).margin(1e-12));
+      auto x = xs;
+      x[2] += 0.1;
+      CHECK(fn.evaluate(x) > 1e-6);
+      const double half = fn.bounds().upper[0];
+      for (double v : xs) CHECK(std::abs(v) <= 0.8 * half);
+      if (shift) CHECK(xs != std::vector<double>(7, kind == Textbook::rosenbrock ? 1.0 : 0.0));
+      if (fn.residual_count() > 0) {  // 1/2 |r|^2 = f / 2
+        std::vector<double> r(fn.residual_count());
+        fn.residuals(x, r);
+        double s = 0;
+        for (double v : r) s += v * v;
+        CHECK(s == Approx(fn.evaluate(x)).epsilon(1e-12));
+      }
+    }
+  }
+  const benchmarks::TextbookFunction r(Textbook::rastrigin, 2, false);
+  CHECK(r.evaluate(std::vector<double>{1.0, 0.0}) == Approx(1.0));
+  // Different seeds, different shifts; the same seed, the same shift.
+  CHECK(*benchmarks::TextbookFunction(Textbook::sphere, 5, true, 1).known_minimizer() ==
+        *benchmarks::TextbookFunction(Textbook::sphere, 5, true, 1).known_minimizer());
+  CHECK(*benchmarks::TextbookFunction(Textbook::sphere, 5, true, 1).known_minimizer() !=
+        *benchmarks::TextbookFunction(Textbook::sphere, 5, true, 2).known_minimizer());
+}
+
+TEST_CASE("problem registry builds NAME[:key=value,...] and rejects bad specs", "[benchmarks][registry]") {
+  auto& reg = ProblemRegistry::global();
+  CHECK(reg.make("bbob:f=8,dim=10,instance=1")->name() == "bbob:f=8,dim=10,instance=1");
+  CHECK(reg.make("rastrigin:dim=10,shift=1")->dimension() == 10);
+  CHECK(reg.make("sphere")->dimension() == 10);
+  CHECK(reg.make("pvtol:controller=hob,trajectory=spiral_eight,gains=paper")->dimension() == 3);
+  CHECK(reg.make("pvtol:gains=b1+b3")->variable_names() == std::vector<std::string>{"b1", "b3"});
+  CHECK(reg.make("pvtol")->dimension() == 12);
+  for (const char* bad : {"nope", "sphere:dim=0", "sphere:dims=3", "sphere:dim", "bbob:f=4", "pvtol:controller=pid",
+                          "pvtol:gains=b9", "pvtol:horizon=-1"}) {
+    INFO(bad);
+    CHECK_THROWS_AS(reg.make(bad), InputError);
+  }
+}

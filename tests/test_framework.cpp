@@ -1,0 +1,163 @@
+// Core framework: RNG streams, evaluation context, options, registry.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <set>
+
+#include "core/error.hpp"
+#include "core/evaluation.hpp"
+#include "core/optimizer.hpp"
+#include "core/options.hpp"
+#include "core/registry.hpp"
+#include "core/rng.hpp"
+#include "problems/benchmarks/textbook.hpp"
+
+using namespace gaintune;
+
+TEST_CASE("derive_seed separates runs and streams and is a pure function", "[core][rng]") {
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t run = 0; run < 50; ++run)
+    for (std::uint64_t stream = 1; stream < 6; ++stream) seen.insert(derive_seed(42, run, stream));
+  CHECK(seen.size() == 250);
+  CHECK(derive_seed(42, 3, Stream::optimizer) == derive_seed(42, 3, Stream::optimizer));
+  CHECK(derive_seed(42, 3, Stream::optimizer) != derive_seed(43, 3, Stream::optimizer));
+  Rng a(7), b(7);
+  double sum = 0, sum2 = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const double u = a.uniform();
+    CHECK((u >= 0.0 && u < 1.0));
+    CHECK(u == b.uniform());
+    const double z = a.normal();
+    b.normal();
+    sum += z, sum2 += z * z;
+  }
+  CHECK(sum / 1e5 == Approx(0.0).margin(0.02));
+  CHECK(sum2 / 1e5 == Approx(1.0).margin(0.02));
+  for (int i = 0; i < 1000; ++i) CHECK(a.below(7) < 7u);
+  CHECK(a.uniform(-5.12, 5.12) <= 5.12);
+}
+
+namespace {
+
+// Sphere that records which OpenMP threads evaluated it (to prove a batch really ran in parallel).
+class RecordingSphere final : public Problem {
+ public:
+  explicit RecordingSphere(std::size_t d) { bounds_ = {std::vector<double>(d, -5), std::vector<double>(d, 5)}; }
+  std::string name() const override { return "recording_sphere"; }
+  const Bounds& bounds() const override { return bounds_; }
+  double evaluate(std::span<const double> x) const override {
+    double s = 0;
+    for (double v : x) s += v * v;
+    volatile double spin = 0;  // a little work, so that both threads get some of the batch
+    for (int i = 0; i < 20000; ++i) spin = spin + 1e-9 * i;
+#pragma omp critical
+    threads_.insert(omp_get_thread_num());
+    return s;
+  }
+  mutable std::set<int> threads_;
+
+ private:
+  Bounds bounds_;
+};
+
+}  // namespace
+
+TEST_CASE("evaluation context counts, keeps the best-so-far trace and never exceeds the budget", "[core][evaluation]") {
+  const benchmarks::TextbookFunction sphere(benchmarks::Textbook::sphere, 2, false);
+  Budget budget;
+  budget.max_evals = 5;
+  EvaluationContext ctx(sphere, budget);
+  CHECK(ctx.evaluate(std::vector<double>{1, 1}) == 2.0);
+  CHECK(ctx.evaluate(std::vector<double>{2, 2}) == 8.0);
+  CHECK(ctx.evaluate(std::vector<double>{0.5, 0}) == 0.25);
+  CHECK(ctx.trace() == std::vector<TracePoint>{{1, 2.0}, {3, 0.25}});
+  Eigen::MatrixXd X(2, 4);
+  X << 0, 1, 0.1, 0.2, 0, 1, 0.1, 0.2;
+  std::vector<double> f(4);
+  CHECK(ctx.evaluate_batch(X, f) == 2);  // only 2 evaluations left: the first two columns
+  CHECK(f[0] == 0.0);
+  CHECK(std::isinf(f[2]));
+  CHECK(ctx.evaluations() == 5);
+  CHECK(ctx.should_stop());
+  CHECK(ctx.stop_reason() == StopReason::max_evals);
+  CHECK_THROWS_AS(ctx.evaluate(std::vector<double>{0, 0}), BudgetExhausted);
+  CHECK(ctx.evaluations() == 5);
+  CHECK(ctx.best_f() == 0.0);
+  CHECK(ctx.best_x() == std::vector<double>{0, 0});
+
+  EvaluationContext ctx2(sphere, Budget{100, 1.0, std::nullopt});
+  CHECK_THROWS_AS(ctx2.evaluate(std::vector<double>{6, 0}), std::logic_error);  // outside the box: a bug
+  CHECK(ctx2.evaluations() == 0);  // a rejected point is not counted
+  ctx2.evaluate(std::vector<double>{0.5, 0.5});
+  CHECK(ctx2.stop_reason() == StopReason::target_reached);
+  ctx2.set_limit(3);
+  CHECK(ctx2.remaining() == 2);
+  ctx2.clear_limit();
+  CHECK(ctx2.remaining() == 99);
+  CHECK_THROWS_AS(EvaluationContext(sphere, Budget{0, std::nullopt, std::nullopt}), InputError);
+}
+
+TEST_CASE("batch evaluation really runs on several threads and writes result i to slot i", "[core][evaluation][parallel]") {
+  RecordingSphere p(3);
+  EvaluationContext ctx(p, Budget{1000, std::nullopt, std::nullopt}, 2);
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(3, 16);
+  for (int i = 0; i < 16; ++i) X(0, i) = 0.1 * i;
+  std::vector<double> f(16);
+  REQUIRE(ctx.evaluate_batch(X, f) == 16);
+  CHECK(p.threads_.size() >= 2);
+  for (int i = 0; i < 16; ++i) CHECK(f[i] == (0.1 * i) * (0.1 * i));
+}
+
+namespace {
+struct Demo {
+  double rate = 0.5;
+  int count = 3;
+  bool flag = false;
+  std::string mode = "a";
+  static const OptionTable<Demo>& table() {
+    static const auto t = OptionTable<Demo>("optimizer demo")
+                              .real("rate", &Demo::rate, 0.0, 1.0, "a rate")
+                              .integer("count", &Demo::count, 1, 10, "a count")
+                              .boolean("flag", &Demo::flag, "a flag")
+                              .choice("mode", &Demo::mode, {"a", "b"}, "a mode");
+    return t;
+  }
+};
+std::string error_of(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("option tables parse, validate with clear messages, and round-trip", "[core][options]") {
+  Demo d;
+  Demo::table().set_all(d, {{"rate", "0.25"}, {"count", "7"}, {"flag", "true"}, {"mode", "b"}});
+  CHECK(d.rate == 0.25);
+  CHECK(d.count == 7);
+  CHECK(d.flag);
+  CHECK(d.mode == "b");
+  CHECK(error_of([&] { Demo::table().set(d, "rate", "2"); }) ==
+        "optimizer demo: option 'rate': 2 not allowed (allowed: [0, 1])");
+  CHECK(error_of([&] { Demo::table().set(d, "count", "2.5"); }) == "optimizer demo: option 'count': '2.5' is not an integer");
+  CHECK(error_of([&] { Demo::table().set(d, "mode", "c"); }) == "optimizer demo: option 'mode': 'c' not allowed (allowed: a | b)");
+  CHECK(error_of([&] { Demo::table().set(d, "speed", "1"); }) ==
+        "optimizer demo: unknown option 'speed' (allowed: rate, count, flag, mode)");
+  CHECK(error_of([&] { Demo::table().set(d, "rate", "x"); }) == "optimizer demo: option 'rate': 'x' is not a finite number");
+  // to_strings -> set_all gives the same struct.
+  Demo e;
+  std::vector<KeyValue> kvs;
+  for (const auto& [k, v] : Demo::table().to_strings(d)) kvs.push_back({k, v});
+  Demo::table().set_all(e, kvs);
+  CHECK(Demo::table().to_strings(e) == Demo::table().to_strings(d));
+  const auto schema = Demo::table().schema();
+  CHECK(schema[0].default_value == "0.5");
+  CHECK(schema[3].allowed() == "a | b");
+  Demo bad;
+  bad.count = 99;
+  CHECK_THROWS_AS(Demo::table().validate(bad), InputError);
+}

@@ -1,0 +1,409 @@
+// The algorithms: registry round-trips, FA/FOFA (optimizers.md §5), CMA-ES sanity figures,
+// NLopt adapter, Ceres refinement, beating random search, and determinism across thread counts.
+#include <omp.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <thread>
+
+#include "analysis/summary.hpp"
+#include "core/error.hpp"
+#include "core/registry.hpp"
+#include "optimizers/ceres_refine.hpp"
+#include "optimizers/cmaes.hpp"
+#include "optimizers/firefly.hpp"
+#include "problems/benchmarks/bbob.hpp"
+#include "problems/benchmarks/textbook.hpp"
+
+using namespace gaintune;
+using benchmarks::Textbook;
+using benchmarks::TextbookFunction;
+
+namespace {
+
+RunResult run(const Problem& p, const std::string& name, std::size_t budget, std::uint64_t seed,
+              const std::vector<KeyValue>& opts = {}, int threads = 1, std::optional<double> target = std::nullopt) {
+  auto opt = OptimizerRegistry::global().make(name, opts);
+  RunOptions ro;
+  ro.seed = seed;
+  ro.threads = threads;
+  return minimize(p, *opt, Budget{budget, target, std::nullopt}, ro);
+}
+
+bool same(const RunResult& a, const RunResult& b) {
+  return a.best_x == b.best_x && a.best_f == b.best_f && a.evaluations == b.evaluations && a.trace == b.trace &&
+         a.notes == b.notes;
+}
+
+// An identity-transparent wrapper that shifts a problem and its box by o (for equivariance).
+class Shifted final : public Problem {
+ public:
+  Shifted(const Problem& p, double o) : p_(p), o_(o) {
+    bounds_ = p.bounds();
+    for (auto& v : bounds_.lower) v += o;
+    for (auto& v : bounds_.upper) v += o;
+  }
+  std::string name() const override { return "shifted"; }
+  const Bounds& bounds() const override { return bounds_; }
+  double evaluate(std::span<const double> x) const override {
+    std::vector<double> y(x.begin(), x.end());
+    for (auto& v : y) v -= o_;
+    return p_.evaluate(y);
+  }
+
+ private:
+  const Problem& p_;
+  double o_;
+  Bounds bounds_;
+};
+
+// Records every evaluated point (serial use only).
+class Recorder final : public Problem {
+ public:
+  explicit Recorder(const Problem& p) : p_(p) {}
+  std::string name() const override { return p_.name(); }
+  const Bounds& bounds() const override { return p_.bounds(); }
+  double evaluate(std::span<const double> x) const override {
+    points.emplace_back(x.begin(), x.end());
+    return p_.evaluate(x);
+  }
+  mutable std::vector<std::vector<double>> points;
+
+ private:
+  const Problem& p_;
+};
+
+}  // namespace
+
+TEST_CASE("registry: every optimizer's name round-trips and its schema defaults parse back", "[registry]") {
+  auto& reg = OptimizerRegistry::global();
+  std::vector<std::string> names;
+  for (const auto* e : reg.entries()) names.push_back(e->name);
+  for (const char* must : {"random", "fa", "fofa", "cmaes", "ceres", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_ESCH",
+                           "nlopt:GN_DIRECT_L", "nlopt:G_MLSL_LDS", "nlopt:LN_BOBYQA", "nlopt:LN_NELDERMEAD",
+                           "nlopt:LN_SBPLX", "nlopt:LN_COBYLA"}) {
+    INFO(must);
+    CHECK(std::find(names.begin(), names.end(), must) != names.end());
+  }
+  for (const auto* e : reg.entries()) {
+    INFO(e->name);
+    std::vector<KeyValue> defaults;
+    for (const auto& s : e->options) defaults.push_back({s.name, s.default_value});
+    const auto opt = reg.make(e->name, defaults);
+    CHECK(opt->name() == e->name);
+    for (const auto& s : e->options) CHECK(opt->options().at(s.name) == s.default_value);
+  }
+  CHECK(reg.make("fofa+ceres", {{"share", "0.5"}, {"ceres.max_iterations", "5"}, {"omega", "0.9"}})->name() == "fofa+ceres");
+  CHECK_THROWS_AS(reg.make("nope"), InputError);
+  CHECK_THROWS_AS(reg.make("fa", {{"omega", "0.5"}}), InputError);  // FOFA-only option
+  CHECK_THROWS_AS(reg.make("fofa", {{"memory", "none"}}), InputError);
+  CHECK_THROWS_AS(reg.make("nlopt:LD_MMA"), InputError);
+  CHECK_THROWS_AS(reg.make("nlopt:G_MLSL_LDS", {{"local", "GN_ISRES"}}), InputError);
+  CHECK_THROWS_AS(reg.make("cmaes+ceres", {{"share", "2"}}), InputError);
+}
+
+TEST_CASE("gl_coeffs: Grünwald-Letnikov coefficients are exact", "[fofa]") {
+  const auto c = gl_coefficients(0.7);
+  CHECK(c[0] == Approx(0.7).epsilon(1e-15));
+  CHECK(c[1] == Approx(0.105).epsilon(1e-15));
+  CHECK(c[2] == Approx(0.0455).epsilon(1e-15));
+  CHECK(c[3] == Approx(0.0261625).epsilon(1e-15));
+  CHECK(c[0] + c[1] + c[2] + c[3] == Approx(0.8766625).epsilon(1e-15));
+  CHECK(gl_coefficients(1.0) == std::array<double, 4>{1.0, 0.0, 0.0, 0.0});
+}
+
+TEST_CASE("fofa with omega = 1 reproduces fa bit for bit (every memory variant that reduces to FA)", "[fofa]") {
+  const TextbookFunction p(Textbook::rastrigin, 5, true, 4);
+  const std::vector<KeyValue> common{{"population", "12"}, {"beta0", "1.8"}, {"gamma", "0.9"}};
+  const auto fa = run(p, "fa", 600, 11, common);
+  for (const char* memory : {"positions", "anchored"}) {
+    for (const char* origin : {"raw", "lower", "centre"}) {
+      INFO(memory << " " << origin);
+      auto opts = common;
+      opts.push_back({"omega", "1"});
+      opts.push_back({"memory", memory});
+      opts.push_back({"origin", origin});
+      CHECK(same(run(p, "fofa", 600, 11, opts), fa));
+    }
+  }
+}
+
+TEST_CASE("positions variant decays toward the origin with zero attraction (the documented bias)", "[fofa]") {
+  // n = 1, alpha = 0: no brighter firefly and no random walk, so only eq. (5)'s memory acts:
+  // x(t+1) = sum_k c_k x(t+1-k), a filter with gain S = 0.877 < 1 whose fixed point is 0.
+  const TextbookFunction p(Textbook::sphere, 3, true, 9);
+  Recorder rec(p);
+  const std::vector<KeyValue> opts{{"population", "1"}, {"alpha", "0"}, {"memory", "positions"}, {"omega", "0.7"}};
+  run(rec, "fofa", 60, 5, opts);
+  REQUIRE(rec.points.size() == 60);
+  const double n0 = std::hypot(rec.points[0][0], rec.points[0][1], rec.points[0][2]);
+  const double n30 = std::hypot(rec.points[30][0], rec.points[30][1], rec.points[30][2]);
+  const double n59 = std::hypot(rec.points[59][0], rec.points[59][1], rec.points[59][2]);
+  CHECK(n30 < 0.10 * n0);  // dominant root 0.906 per generation: ~5 % left after 30
+  CHECK(n59 < n30);
+  CHECK(n59 > 0.0);
+  // The displacements variant does not move at all in the same setting (start at rest).
+  Recorder still(p);
+  run(still, "fofa", 20, 5, {{"population", "1"}, {"alpha", "0"}, {"memory", "displacements"}});
+  CHECK(still.points.back() == still.points.front());
+}
+
+TEST_CASE("displacements and anchored variants are shift-equivariant; positions is not", "[fofa]") {
+  const TextbookFunction p(Textbook::sphere, 4, false);
+  const double o = 3.0;
+  const Shifted q(p, o);
+  for (const char* memory : {"displacements", "anchored", "positions"}) {
+    INFO(memory);
+    const std::vector<KeyValue> opts{{"population", "10"}, {"memory", memory}};
+    Recorder a(p), b(q);
+    run(a, "fofa", 300, 3, opts);
+    run(b, "fofa", 300, 3, opts);
+    REQUIRE(a.points.size() == b.points.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < a.points.size(); ++i)
+      for (std::size_t k = 0; k < 4; ++k) worst = std::max(worst, std::abs(b.points[i][k] - o - a.points[i][k]));
+    if (std::string(memory) == "positions") CHECK(worst > 0.1);  // the pull toward 0 moves with the frame
+    else CHECK(worst < 1e-9);                                    // equal up to rounding
+  }
+}
+
+TEST_CASE("history follows identity: permuted storage gives the same run", "[fofa]") {
+  const TextbookFunction p(Textbook::rastrigin, 3, true, 2);
+  for (const char* memory : {"positions", "displacements", "anchored"}) {
+    INFO(memory);
+    FireflyOptions o = FireflyOptions::fofa_defaults();
+    o.population = 8;
+    o.memory = memory;
+    o.order = "brightest_first";
+    Firefly plain(o, "fofa");
+    Firefly permuted(o, "fofa", {7, 3, 5, 0, 6, 1, 4, 2});
+    RunOptions ro;
+    ro.seed = 21;
+    const auto a = minimize(p, plain, Budget{400, std::nullopt, std::nullopt}, ro);
+    const auto b = minimize(p, permuted, Budget{400, std::nullopt, std::nullopt}, ro);
+    CHECK(same(a, b));
+  }
+}
+
+TEST_CASE("firefly evaluation counts are exact, the archive is monotone, partial last generation", "[fa][fofa]") {
+  const TextbookFunction p(Textbook::sphere, 5, true, 1);
+  for (const char* name : {"fa", "fofa"}) {
+    INFO(name);
+    const auto r = run(p, name, 2500, 1);  // 50 generations of 50
+    CHECK(r.evaluations == 2500);
+    for (std::size_t i = 1; i < r.trace.size(); ++i) {
+      CHECK(r.trace[i].best_f < r.trace[i - 1].best_f);
+      CHECK(r.trace[i].evals > r.trace[i - 1].evals);
+    }
+    CHECK(r.trace.back().best_f == r.best_f);
+    Recorder rec(p);
+    run(rec, name, 130, 1, {{"population", "20"}});  // 6 generations + 10 of the 7th
+    CHECK(rec.points.size() == 130);
+  }
+  // Yang's schedule: G generations in total, the first move already damped (D13).
+  FireflyOptions o;
+  Firefly fa(o, "fa");
+  Rng rng(1);
+  fa.initialize(p.bounds(), 2500, rng);
+  const double q = std::pow(0.005 / 0.9, 1.0 / 50.0);
+  CHECK(fa.alpha_at(1) == Approx(0.25 * q));
+  CHECK(fa.alpha_at(49) == Approx(0.25 * std::pow(q, 49)));
+}
+
+TEST_CASE("gamma acts on normalised distances: scaling the box by 10 leaves FA unchanged", "[fa]") {
+  const TextbookFunction p(Textbook::ellipsoid, 4, true, 5);
+  class Scaled final : public Problem {
+   public:
+    explicit Scaled(const Problem& p) : p_(p) {
+      b_ = p.bounds();
+      for (auto& v : b_.lower) v *= 10;
+      for (auto& v : b_.upper) v *= 10;
+    }
+    std::string name() const override { return "scaled"; }
+    const Bounds& bounds() const override { return b_; }
+    double evaluate(std::span<const double> x) const override {
+      std::vector<double> y(x.begin(), x.end());
+      for (auto& v : y) v /= 10;
+      return p_.evaluate(y);
+    }
+    const Problem& p_;
+    Bounds b_;
+  } q(p);
+  Recorder a(p), b(q);
+  run(a, "fa", 400, 8, {{"population", "10"}});
+  run(b, "fa", 400, 8, {{"population", "10"}});
+  double worst = 0;
+  for (std::size_t i = 0; i < a.points.size(); ++i)
+    for (std::size_t k = 0; k < 4; ++k) worst = std::max(worst, std::abs(b.points[i][k] / 10 - a.points[i][k]));
+  CHECK(worst < 1e-9);
+}
+
+TEST_CASE("CMA-ES textbook figures on 10-D BBOB f1, f8, f10 (optimizers.md, CMA-ES section)", "[cmaes][slow]") {
+  // lambda = 10, sigma0 = 2 raw, x0 ~ U[-4, 4]^10, instances 1-5, 15 runs, target f* + 1e-8.
+  struct Ref {
+    int f;
+    double median;
+  };
+  // "No bound handling": the BBOB function is evaluated on a box so wide ([-100, 100]^10) that
+  // the samples never reach it; x0_inner = 0.04 gives x0 ~ U[-4, 4]^10.
+  class Unbounded final : public Problem {
+   public:
+    explicit Unbounded(const bbob::BbobFunction& f) : f_(f) {
+      b_ = {std::vector<double>(f.dimension(), -100.0), std::vector<double>(f.dimension(), 100.0)};
+    }
+    std::string name() const override { return f_.name(); }
+    const Bounds& bounds() const override { return b_; }
+    double evaluate(std::span<const double> x) const override { return f_.evaluate_unbounded(x); }
+
+   private:
+    const bbob::BbobFunction& f_;
+    Bounds b_;
+  };
+  for (const Ref ref : {Ref{1, 1462}, Ref{8, 6241}, Ref{10, 6105}}) {
+    std::vector<double> evals;
+    for (int r = 0; r < 15; ++r) {
+      const bbob::BbobFunction bbob_fn(ref.f, 10, 1 + r % 5);
+      const Unbounded fn(bbob_fn);
+      const auto res = run(fn, "cmaes", 100000, 1000 + r,
+                           {{"lambda", "10"}, {"sigma0", "2"}, {"normalize", "false"}, {"x0_inner", "0.04"}}, 1,
+                           *bbob_fn.known_optimum() + 1e-8);
+      INFO("f" << ref.f << " run " << r << " best " << res.best_f - *bbob_fn.known_optimum());
+      CHECK(res.stop == StopReason::target_reached);
+      evals.push_back(static_cast<double>(res.trace.back().evals));
+    }
+    const double med = analysis::median(evals);
+    WARN("CMA-ES textbook: BBOB f" << ref.f << " 10-D median evaluations " << med << " (reference " << ref.median
+                                  << "), range " << analysis::quantile(evals, 0) << "-" << analysis::quantile(evals, 1));
+    CHECK(med == Approx(ref.median).epsilon(0.25));
+  }
+}
+
+TEST_CASE("CMA-ES with framework defaults solves 10-D sphere, ellipsoid and Rosenbrock", "[cmaes]") {
+  // Framework defaults (normalised box, sigma0 = 0.3, x0 uniform in the box, clipping at the
+  // bounds) plus IPOP, budgets about twice the textbook medians (1462, 6105, 6241). Rosenbrock
+  // has a local minimum that a CMA-ES run without restarts reaches now and then: "k of n seeds".
+  struct Case {
+    Textbook kind;
+    std::size_t budget;
+    int need;
+  };
+  for (const Case c : {Case{Textbook::sphere, 3000, 20}, Case{Textbook::ellipsoid, 12000, 20},
+                       Case{Textbook::rosenbrock, 15000, 16}}) {  // measured: 20, 20, 18 of 20
+    const TextbookFunction fn(c.kind, 10, true, 3);
+    int solved = 0;
+    std::vector<double> evals;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      const auto res = run(fn, "cmaes", c.budget, seed, {{"ipop", "true"}}, 1, 1e-8);
+      if (res.best_f < 1e-8) {
+        ++solved;
+        evals.push_back(static_cast<double>(res.trace.back().evals));
+      }
+    }
+    WARN("CMA-ES defaults: " << fn.name() << ": " << solved << "/20 reach 1e-8 within " << c.budget
+                             << ", median evaluations " << (evals.empty() ? 0.0 : analysis::median(evals)));
+    CHECK(solved >= c.need);
+  }
+}
+
+TEST_CASE("CMA-ES IPOP doubles lambda at every restart", "[cmaes]") {
+  const TextbookFunction fn(Textbook::rastrigin, 5, true, 2);
+  const auto res = run(fn, "cmaes", 20000, 3, {{"ipop", "true"}, {"tol_fun", "1e-6"}, {"tol_x", "1e-7"}});
+  const auto hist = res.notes.at("cmaes_lambda_history");
+  INFO(hist);
+  CHECK(hist.rfind("8,16,32", 0) == 0);
+  CHECK(std::stoi(res.notes.at("cmaes_restarts")) >= 2);
+  CHECK(res.evaluations <= 20000);
+}
+
+TEST_CASE("NLopt algorithms through the registry: budget, seeded reproducibility, concurrency", "[nlopt]") {
+  const TextbookFunction fn(Textbook::rastrigin, 4, true, 6);
+  for (const char* name : {"nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_ESCH", "nlopt:GN_DIRECT_L", "nlopt:G_MLSL_LDS",
+                           "nlopt:LN_BOBYQA", "nlopt:LN_NELDERMEAD", "nlopt:LN_SBPLX", "nlopt:LN_COBYLA"}) {
+    INFO(name);
+    const auto a = run(fn, name, 400, 17);
+    const auto b = run(fn, name, 400, 17);
+    CHECK(a.evaluations <= 400);
+    CHECK(a.evaluations > 10);
+    CHECK(same(a, b));
+    CHECK_FALSE(a.notes.at("nlopt_result").empty());
+    // Two seeded runs in two threads at once equal the same runs alone (NLopt's RNG is per thread).
+    const auto c = run(fn, name, 400, 18);
+    RunResult ca, cc;
+    std::thread t1([&] { ca = run(fn, name, 400, 17); });
+    std::thread t2([&] { cc = run(fn, name, 400, 18); });
+    t1.join();
+    t2.join();
+    CHECK(same(ca, a));
+    CHECK(same(cc, c));
+  }
+  // Stochastic algorithms depend on the seed.
+  CHECK(run(fn, "nlopt:GN_CRS2_LM", 400, 1).best_x != run(fn, "nlopt:GN_CRS2_LM", 400, 2).best_x);
+}
+
+TEST_CASE("NLopt local algorithms and Ceres converge on Rosenbrock", "[nlopt][ceres]") {
+  // 3-D: the 4-D Rosenbrock function has a local minimum (f = 3.70) that traps local searches.
+  const TextbookFunction fn(Textbook::rosenbrock, 3, true, 8);
+  for (const char* name : {"nlopt:LN_BOBYQA", "nlopt:LN_SBPLX", "nlopt:LN_NELDERMEAD"}) {
+    INFO(name);
+    CHECK(run(fn, name, 20000, 1, {{"x0", "centre"}}).best_f < 1e-6);
+  }
+  CHECK(run(fn, "ceres", 5000, 1).best_f < 1e-10);
+}
+
+TEST_CASE("Ceres refinement: from a fixed start on Rosenbrock the value drops by >= 1e6", "[ceres]") {
+  const TextbookFunction fn(Textbook::rosenbrock, 5, false);
+  const std::vector<double> x0{-1.2, 1.0, -1.2, 1.0, -1.2};
+  const double f0 = fn.evaluate(x0);
+  EvaluationContext ctx(fn, Budget{2000, std::nullopt, std::nullopt});
+  CeresRefiner refiner;
+  refiner.refine(ctx, x0);
+  INFO("f0 = " << f0 << ", refined " << ctx.best_f() << " after " << ctx.evaluations());
+  CHECK(ctx.best_f() <= f0 / 1e6);
+  CHECK(ctx.evaluations() <= 2000);
+}
+
+TEST_CASE("A+ceres never exceeds its budget and reports the true cost", "[ceres]") {
+  const TextbookFunction fn(Textbook::ellipsoid, 6, true, 4);
+  for (std::size_t budget : {50u, 100u, 333u, 1000u}) {
+    for (const char* name : {"fa+ceres", "cmaes+ceres", "random+ceres", "nlopt:LN_BOBYQA+ceres"}) {
+      INFO(name << " budget " << budget);
+      const auto r = run(fn, name, budget, 2);
+      CHECK(r.evaluations <= budget);
+      CHECK(r.best_f == fn.evaluate(r.best_x));  // the true cost of an evaluated point
+    }
+  }
+  // The refinement helps: fa+ceres beats fa on a smooth problem at the same budget.
+  CHECK(run(fn, "fa+ceres", 2000, 2).best_f < run(fn, "fa", 2000, 2).best_f);
+}
+
+TEST_CASE("FA, CMA-ES and NLopt global algorithms beat random search on shifted sphere and ellipsoid", "[slow]") {
+  for (auto kind : {Textbook::sphere, Textbook::ellipsoid}) {
+    const TextbookFunction fn(kind, 10, true, 12);
+    auto median_of = [&](const std::string& name, const std::vector<KeyValue>& opts = {}) {
+      std::vector<double> best;
+      for (std::uint64_t s = 1; s <= 10; ++s) best.push_back(run(fn, name, 2000, s, opts).best_f);
+      return analysis::median(best);
+    };
+    const double random = median_of("random");
+    for (const char* name : {"fa", "cmaes", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_ESCH", "nlopt:GN_DIRECT_L",
+                             "nlopt:G_MLSL_LDS"}) {
+      INFO(fn.name() << " " << name << " vs random " << random);
+      CHECK(median_of(name) < random);
+    }
+  }
+}
+
+TEST_CASE("every algorithm gives identical results with 1 and 2 threads", "[parallel]") {
+  const TextbookFunction rastrigin(Textbook::rastrigin, 6, true, 3);
+  const TextbookFunction ellipsoid(Textbook::ellipsoid, 6, true, 3);  // offers residuals, for +ceres
+  for (const char* name : {"random", "fa", "fofa", "cmaes", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:LN_BOBYQA",
+                           "fofa+ceres", "cmaes+ceres"}) {
+    INFO(name);
+    const Problem& fn = std::string(name).ends_with("+ceres") ? static_cast<const Problem&>(ellipsoid) : rastrigin;
+    // Population methods evaluate batches of >= 4x the thread count (fa/fofa 50, random 50, cmaes 12 with lambda).
+    const std::vector<KeyValue> opts = std::string(name).starts_with("cmaes") ? std::vector<KeyValue>{{"lambda", "12"}}
+                                                                              : std::vector<KeyValue>{};
+    CHECK(same(run(fn, name, 1500, 4, opts, 1), run(fn, name, 1500, 4, opts, 2)));
+  }
+}
