@@ -4,6 +4,9 @@ add_library(gaintune_experiments
   cmd_simulate.cpp
   cmd_list.cpp
   pvtol_report.cpp
+  run_io.cpp
+  cmd_tune.cpp
+  cmd_catalog.cpp
 )
 # The self-registering libraries are linked whole: their registrars are never referenced.
 target_link_libraries(gaintune_experiments PUBLIC

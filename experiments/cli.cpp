@@ -4,6 +4,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/plugin.hpp"
 
 namespace gaintune::cli {
 
@@ -18,6 +19,14 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   };
   add(add_simulate);
   add(add_list);
+  add(add_tune);
+  add(add_optimizers);
+  add(add_problems);
+  // Plugins: --plugin FILE, --plugin-dir DIR (both repeatable) and $GAINTUNE_PLUGIN_PATH.
+  std::vector<std::string> plugins, plugin_dirs;
+  app.add_option("--plugin", plugins, "Load an optimizer plugin (.so) before running the command")->type_name("FILE");
+  app.add_option("--plugin-dir", plugin_dirs, "Load every *.so plugin in this directory")->type_name("DIR");
+  app.fallthrough();  // global options may follow the command name
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 parses a reversed vector
   try {
@@ -38,6 +47,9 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   }
   for (auto* sub : app.get_subcommands()) {
     try {
+      for (const auto& dir : plugin_dirs_from_env()) load_plugin_dir(dir);
+      for (const auto& dir : plugin_dirs) load_plugin_dir(dir);
+      for (const auto& file : plugins) load_plugin(file);
       return actions.at(sub)(out, err);
     } catch (const InputError& e) {
       err << "gaintune: error: " << e.what() << "\n";

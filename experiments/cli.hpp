@@ -18,5 +18,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
 using Action = std::function<int(std::ostream& out, std::ostream& err)>;
 Action add_simulate(CLI::App& app);
 Action add_list(CLI::App& app);
+Action add_tune(CLI::App& app);
+Action add_optimizers(CLI::App& app);
+Action add_problems(CLI::App& app);
 
 }  // namespace gaintune::cli

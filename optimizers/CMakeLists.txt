@@ -11,3 +11,9 @@ add_library(gaintune_optimizers STATIC
 )
 target_link_libraries(gaintune_optimizers PUBLIC gaintune_core)
 target_link_libraries(gaintune_optimizers PRIVATE NLopt::nlopt Ceres::ceres)
+
+# The example run-time plugin (not linked into anything; loaded with --plugin).
+add_library(gaintune_plugin_de MODULE plugins/differential_evolution.cpp)
+target_link_libraries(gaintune_plugin_de PRIVATE gaintune_core)
+set_target_properties(gaintune_plugin_de PROPERTIES PREFIX "" OUTPUT_NAME "de"
+  LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/plugins")

@@ -26,3 +26,32 @@ set(GAINTUNE_ALL_LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>"
   "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_optimizers>" gaintune_analysis)
 gaintune_add_test(test_framework SOURCES test_framework.cpp LIBS ${GAINTUNE_ALL_LIBS} LABELS fast)
 gaintune_add_test(test_optimizers SOURCES test_optimizers.cpp LIBS ${GAINTUNE_ALL_LIBS} LABELS optimizers)
+
+# Plugins: the example plugin runs through the real binary; three broken ones are refused.
+foreach(bad MISSING_SYMBOL VERSION DUPLICATE)
+  string(TOLOWER ${bad} lower)
+  add_library(bad_plugin_${lower} MODULE plugins/bad_plugins.cpp)
+  target_compile_definitions(bad_plugin_${lower} PRIVATE BAD_${bad})
+  target_link_libraries(bad_plugin_${lower} PRIVATE gaintune_core)
+  set_target_properties(bad_plugin_${lower} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bad_plugins")
+endforeach()
+set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
+add_test(NAME "plugin: example loads with --plugin and runs"
+  COMMAND ${expect} 0 "tune de: 600/600" $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:gaintune_plugin_de>
+          tune --problem sphere:dim=4 --optimizer de --budget 600 --out ${CMAKE_BINARY_DIR}/test_out/plugin_de)
+add_test(NAME "plugin: --plugin-dir and GAINTUNE_PLUGIN_PATH list it"
+  COMMAND sh -c "$<TARGET_FILE:gaintune> --plugin-dir ${CMAKE_BINARY_DIR}/plugins optimizers | grep -q '^de — ' && GAINTUNE_PLUGIN_PATH=${CMAKE_BINARY_DIR}/plugins $<TARGET_FILE:gaintune> optimizers | grep -q 'plugin .*de.so'")
+add_test(NAME "plugin: missing entry point is refused"
+  COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_missing_symbol.so': no symbol 'gaintune_plugin_entry'"
+          $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_missing_symbol> optimizers)
+add_test(NAME "plugin: wrong ABI version is refused"
+  COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_version.so': plugin ABI version 99, this gaintune supports 1"
+          $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_version> optimizers)
+add_test(NAME "plugin: duplicate name is refused"
+  COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_duplicate.so': optimizer 'fa' is already registered \\(by builtin\\)"
+          $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_duplicate> optimizers)
+add_test(NAME "plugin: a file that is not a library is refused"
+  COMMAND ${expect} 2 "^gaintune: error: plugin '.*cli_expect.sh': cannot load" $<TARGET_FILE:gaintune> --plugin ${expect} optimizers)
+set_tests_properties("plugin: example loads with --plugin and runs" "plugin: --plugin-dir and GAINTUNE_PLUGIN_PATH list it"
+  "plugin: missing entry point is refused" "plugin: wrong ABI version is refused" "plugin: duplicate name is refused"
+  "plugin: a file that is not a library is refused" PROPERTIES LABELS "fast")

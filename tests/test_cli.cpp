@@ -132,3 +132,84 @@ TEST_CASE("help exits 0", "[cli]") {
   CHECK(r.status == 0);
   CHECK(r.out.find("--controller") != std::string::npos);
 }
+
+TEST_CASE("tune writes result.json and trace.csv; results are identical with 1 and 2 threads", "[cli][tune]") {
+  const auto dir = temp_dir("gaintune_cli_tune");
+  const std::string problem = "pvtol:controller=hob,trajectory=spiral_eight,gains=paper,horizon=3";
+  auto tune = [&](const std::string& out, const std::string& threads) {
+    return cli({"tune", "--problem", problem, "--optimizer", "fofa", "--opt", "population=8", "--budget", "40", "--seed",
+                "3", "--threads", threads, "--out", (dir / out).string(), "--quiet"});
+  };
+  const auto one = tune("one", "1"), two = tune("two", "2");
+  REQUIRE(one.status == 0);
+  REQUIRE(two.status == 0);
+  CHECK(one.out.find("Table 1") != std::string::npos);  // tuned gains next to the paper's
+  CHECK(one.out.find("b2") != std::string::npos);
+  CHECK(read(dir / "one" / "result.json") == read(dir / "two" / "result.json"));  // byte for byte
+  CHECK(read(dir / "one" / "trace.csv") == read(dir / "two" / "trace.csv"));
+  const auto j = nlohmann::json::parse(read(dir / "one" / "result.json"));
+  CHECK(j.at("format") == "gaintune-run/1");
+  CHECK(j.at("evaluations") == 40);
+  CHECK(j.at("variables") == std::vector<std::string>{"b1", "b2", "b3"});
+  CHECK(j.at("pvtol").at("table1").at("gains").at("b1") == 9.0);
+  CHECK(j.at("best_f").get<double>() <= j.at("pvtol").at("tuned").at("metrics").at("cost").get<double>() + 0.0);
+  CHECK(j.at("best_f").get<double>() == j.at("pvtol").at("tuned").at("metrics").at("cost").get<double>());
+  CHECK_FALSE(j.contains("seconds"));  // timings go to the manifest only
+  CHECK(nlohmann::json::parse(read(dir / "one" / "manifest.json")).contains("seconds"));
+  const std::string trace = read(dir / "one" / "trace.csv");
+  CHECK(trace.rfind("evaluations,best_f\n", 0) == 0);
+  // A benchmark function reports f - f*.
+  const auto b = cli({"tune", "--problem", "bbob:f=1,dim=4", "--optimizer", "cmaes", "--budget", "800", "--out",
+                      (dir / "bbob").string(), "--quiet"});
+  REQUIRE(b.status == 0);
+  CHECK(b.out.find("f - f* = ") != std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("tune: bad input gives one line and exit status 2", "[cli][tune][errors]") {
+  const auto dir = temp_dir("gaintune_cli_tune_err");
+  const std::string out = (dir / "r").string();
+  const std::vector<std::vector<std::string>> bad = {
+      {"tune", "--problem", "nope", "--out", out},
+      {"tune", "--problem", "sphere:dim=x", "--out", out},
+      {"tune", "--problem", "sphere", "--optimizer", "nope", "--out", out},
+      {"tune", "--problem", "sphere", "--optimizer", "fa", "--opt", "gamma=-1", "--out", out},
+      {"tune", "--problem", "sphere", "--optimizer", "fa", "--opt", "gamma", "--out", out},
+      {"tune", "--problem", "sphere", "--optimizer", "fa", "--opt", "speed=1", "--out", out},
+      {"tune", "--problem", "sphere", "--budget", "0", "--out", out},
+      {"tune", "--problem", "sphere", "--threads", "-1", "--out", out},
+      {"tune", "--problem", "sphere"},
+      {"tune", "--problem", "rastrigin", "--optimizer", "ceres", "--out", out},  // no residuals
+  };
+  for (const auto& args : bad) {
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    INFO(joined);
+    const auto r = cli(args);
+    CHECK(r.status == 2);
+    CHECK(one_line(r.err));
+    CHECK_FALSE(std::filesystem::exists(dir / "r" / "result.json"));
+  }
+  CHECK(cli({"tune", "--optimizer", "fa", "--opt", "gamma=-1", "--out", out}).err ==
+        "gaintune: error: optimizer fa: option 'gamma': -1 not allowed (allowed: [0, 1e+06])\n");
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("optimizers and problems list the registries with their options", "[cli][registry]") {
+  const auto o = cli({"optimizers"});
+  REQUIRE(o.status == 0);
+  for (const char* s : {"fa —", "fofa —", "cmaes —", "random —", "ceres —", "nlopt:GN_CRS2_LM", "<name>+ceres", "omega",
+                        "memory", "ipop"}) {
+    INFO(s);
+    CHECK(o.out.find(s) != std::string::npos);
+  }
+  const auto oj = nlohmann::json::parse(cli({"optimizers", "--json"}).out);
+  CHECK(oj.size() > 10);
+  const auto p = cli({"problems"});
+  REQUIRE(p.status == 0);
+  for (const char* s : {"pvtol —", "bbob —", "sphere —", "rastrigin —", "ackley —", "griewank —", "controller", "gains"}) {
+    INFO(s);
+    CHECK(p.out.find(s) != std::string::npos);
+  }
+  CHECK(nlohmann::json::parse(cli({"problems", "--json"}).out).size() == 8);
+}

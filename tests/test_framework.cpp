@@ -12,6 +12,7 @@
 #include "core/registry.hpp"
 #include "core/rng.hpp"
 #include "problems/benchmarks/textbook.hpp"
+#include "thread_recorder.hpp"
 
 using namespace gaintune;
 
@@ -39,27 +40,6 @@ TEST_CASE("derive_seed separates runs and streams and is a pure function", "[cor
 }
 
 namespace {
-
-// Sphere that records which OpenMP threads evaluated it (to prove a batch really ran in parallel).
-class RecordingSphere final : public Problem {
- public:
-  explicit RecordingSphere(std::size_t d) { bounds_ = {std::vector<double>(d, -5), std::vector<double>(d, 5)}; }
-  std::string name() const override { return "recording_sphere"; }
-  const Bounds& bounds() const override { return bounds_; }
-  double evaluate(std::span<const double> x) const override {
-    double s = 0;
-    for (double v : x) s += v * v;
-    volatile double spin = 0;  // a little work, so that both threads get some of the batch
-    for (int i = 0; i < 20000; ++i) spin = spin + 1e-9 * i;
-#pragma omp critical
-    threads_.insert(omp_get_thread_num());
-    return s;
-  }
-  mutable std::set<int> threads_;
-
- private:
-  Bounds bounds_;
-};
 
 }  // namespace
 
@@ -99,13 +79,14 @@ TEST_CASE("evaluation context counts, keeps the best-so-far trace and never exce
 }
 
 TEST_CASE("batch evaluation really runs on several threads and writes result i to slot i", "[core][evaluation][parallel]") {
-  RecordingSphere p(3);
+  const benchmarks::TextbookFunction sphere(benchmarks::Textbook::sphere, 3, false);
+  ThreadRecorder p(sphere);
   EvaluationContext ctx(p, Budget{1000, std::nullopt, std::nullopt}, 2);
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(3, 16);
   for (int i = 0; i < 16; ++i) X(0, i) = 0.1 * i;
   std::vector<double> f(16);
   REQUIRE(ctx.evaluate_batch(X, f) == 16);
-  CHECK(p.threads_.size() >= 2);
+  CHECK(p.distinct_threads() >= 2);
   for (int i = 0; i < 16; ++i) CHECK(f[i] == (0.1 * i) * (0.1 * i));
 }
 

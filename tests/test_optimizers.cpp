@@ -15,6 +15,7 @@
 #include "optimizers/firefly.hpp"
 #include "problems/benchmarks/bbob.hpp"
 #include "problems/benchmarks/textbook.hpp"
+#include "thread_recorder.hpp"
 
 using namespace gaintune;
 using benchmarks::Textbook;
@@ -400,10 +401,15 @@ TEST_CASE("every algorithm gives identical results with 1 and 2 threads", "[para
   for (const char* name : {"random", "fa", "fofa", "cmaes", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:LN_BOBYQA",
                            "fofa+ceres", "cmaes+ceres"}) {
     INFO(name);
-    const Problem& fn = std::string(name).ends_with("+ceres") ? static_cast<const Problem&>(ellipsoid) : rastrigin;
+    const Problem& base = std::string(name).ends_with("+ceres") ? static_cast<const Problem&>(ellipsoid) : rastrigin;
+    ThreadRecorder fn(base);
     // Population methods evaluate batches of >= 4x the thread count (fa/fofa 50, random 50, cmaes 12 with lambda).
     const std::vector<KeyValue> opts = std::string(name).starts_with("cmaes") ? std::vector<KeyValue>{{"lambda", "12"}}
                                                                               : std::vector<KeyValue>{};
-    CHECK(same(run(fn, name, 1500, 4, opts, 1), run(fn, name, 1500, 4, opts, 2)));
+    const auto one = run(fn, name, 1500, 4, opts, 1);
+    const auto two = run(fn, name, 1500, 4, opts, 2);
+    CHECK(same(one, two));
+    const bool batched = !std::string(name).starts_with("nlopt:");  // NLopt evaluates one point at a time
+    if (batched) CHECK(fn.distinct_threads() >= 2);
   }
 }

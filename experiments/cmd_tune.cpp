@@ -1,0 +1,125 @@
+// `gaintune tune`: one optimisation run of a registered optimizer on a registered problem.
+#include <omp.h>
+
+#include <filesystem>
+#include <ostream>
+
+#include "analysis/table.hpp"
+#include "core/error.hpp"
+#include "core/registry.hpp"
+#include "experiments/cli.hpp"
+#include "experiments/pvtol_report.hpp"
+#include "experiments/run_io.hpp"
+#include "problems/pvtol/cost.hpp"
+
+namespace gaintune::cli {
+namespace {
+
+struct TuneArgs {
+  std::string problem = "pvtol";
+  std::string optimizer = "fofa";
+  std::vector<std::string> opts;
+  std::size_t budget = 2500;
+  std::uint64_t seed = 1, run = 0;
+  int threads = 1;
+  std::optional<double> target, max_seconds;
+  std::string out;
+  bool quiet = false;
+};
+
+/// For PVTOL: the tuned gains next to Table 1, with every metric of both.
+nlohmann::json pvtol_report(const pvtol::PvtolCost& cost, const RunResult& r, std::ostream& out) {
+  const auto base = cost.base_point();
+  const auto tuned_m = cost.metrics(r.best_x), base_m = cost.metrics(base);
+  const auto tuned_g = cost.gains_at(r.best_x), base_g = cost.gains_at(base);
+  analysis::Table gains({"gain", "tuned", "Table 1", "lower", "upper"}, {false, true, true, true, true});
+  for (std::size_t i = 0; i < base.size(); ++i)
+    gains.add_row({cost.variable_names()[i], analysis::format_number(r.best_x[i], 8), analysis::format_number(base[i], 8),
+                   analysis::format_number(cost.bounds().lower[i]), analysis::format_number(cost.bounds().upper[i])});
+  out << gains.text() << "\n";
+  analysis::Table metrics({"metric", "tuned", "Table 1"}, {false, true, true});
+  const auto tj = metrics_json(tuned_m), bj = metrics_json(base_m);
+  for (const auto& [key, value] : tj.items()) {
+    auto cell = [](const nlohmann::json& v) {
+      if (v.is_null()) return std::string("inf");
+      if (v.is_boolean()) return std::string(v.get<bool>() ? "true" : "false");
+      if (v.is_number_integer() || v.is_number_unsigned()) return std::to_string(v.get<long long>());
+      return analysis::format_number(v.get<double>(), 8);
+    };
+    metrics.add_row({key, cell(value), cell(bj.at(key))});
+  }
+  out << metrics.text();
+  nlohmann::json j;
+  j["pvtol"] = {{"tuned", {{"gains", gains_json(tuned_g)}, {"metrics", tj}}},
+                {"table1", {{"gains", gains_json(base_g)}, {"metrics", bj}}}};
+  return j;
+}
+
+int run_tune(const TuneArgs& a, std::ostream& out) {
+  const auto problem = ProblemRegistry::global().make(a.problem);
+  std::vector<KeyValue> opts;
+  for (const auto& o : a.opts) opts.push_back(parse_key_value(o, "--opt"));
+  const auto optimizer = OptimizerRegistry::global().make(a.optimizer, opts);
+  if (a.out.empty()) throw InputError("--out: a directory for the result files is required");
+  const auto out_dir = std::filesystem::absolute(a.out);
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);  // before the run: fail fast, not after it
+  if (ec || !std::filesystem::is_directory(out_dir))
+    throw InputError("--out: cannot create directory '" + out_dir.string() + "'" + (ec ? ": " + ec.message() : ""));
+  Budget budget{a.budget, a.target, a.max_seconds};
+  budget.validate();
+  RunOptions ro;
+  ro.seed = a.seed;
+  ro.run = a.run;
+  ro.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  if (!a.quiet) ro.progress = stderr_progress("tune " + optimizer->name());
+  const RunResult r = minimize(*problem, *optimizer, budget, ro);
+
+  out << r.brief() << "\n";
+  nlohmann::json extra = nlohmann::json::object();
+  if (const auto* cost = dynamic_cast<const pvtol::PvtolCost*>(problem.get())) {
+    extra = pvtol_report(*cost, r, out);
+  } else {
+    analysis::Table t({"variable", "best"}, {false, true});
+    const auto names = problem->variable_names();
+    for (std::size_t i = 0; i < r.best_x.size(); ++i) t.add_row({names[i], analysis::format_number(r.best_x[i], 10)});
+    out << t.text();
+    if (const auto fstar = problem->known_optimum()) {
+      out << "f - f* = " << analysis::format_number(r.best_f - *fstar, 6) << "\n";
+      extra["f_minus_fopt"] = r.best_f - *fstar;
+    }
+  }
+  const nlohmann::json manifest = {{"format", "gaintune-manifest/1"},
+                                   {"problem", a.problem},
+                                   {"optimizer", a.optimizer},
+                                   {"threads", ro.threads},
+                                   {"seconds", r.seconds},
+                                   {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
+  write_run(out_dir, r, extra, manifest);
+  out << "results: " << (out_dir / "result.json").string() << ", " << (out_dir / "trace.csv").string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+Action add_tune(CLI::App& app) {
+  auto a = std::make_shared<TuneArgs>();
+  auto* cmd = app.add_subcommand("tune", "Minimise a problem with an optimizer; write result.json and trace.csv");
+  cmd->add_option("--problem", a->problem, "NAME[:key=value,...], e.g. pvtol:controller=hob,gains=paper (see 'gaintune problems')")
+      ->capture_default_str();
+  cmd->add_option("--optimizer", a->optimizer, "registry name, e.g. fofa, cmaes, nlopt:LN_BOBYQA, fa+ceres (see 'gaintune optimizers')")
+      ->capture_default_str();
+  cmd->add_option("--opt", a->opts, "optimizer option key=value")->type_name("K=V ...");
+  cmd->add_option("--budget", a->budget, "objective evaluations")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1000000000000}));
+  cmd->add_option("--seed", a->seed, "master seed")->capture_default_str();
+  cmd->add_option("--run", a->run, "run index (with the seed, determines every random stream)")->capture_default_str();
+  cmd->add_option("--threads", a->threads, "evaluation threads (0 = all cores); results do not depend on it")
+      ->capture_default_str()->check(CLI::Range(0, 1024));
+  cmd->add_option("--target", a->target, "stop once best f <= target");
+  cmd->add_option("--max-seconds", a->max_seconds, "wall-clock limit (makes results machine-dependent)");
+  cmd->add_option("--out", a->out, "directory for result.json, trace.csv, manifest.json")->required();
+  cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
+  return [a](std::ostream& out, std::ostream&) { return run_tune(*a, out); };
+}
+
+}  // namespace gaintune::cli

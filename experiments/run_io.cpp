@@ -1,0 +1,60 @@
+#include "experiments/run_io.hpp"
+
+#include <cstdio>
+#include <iostream>
+
+#include "core/atomic_file.hpp"
+#include "core/parse.hpp"
+
+namespace gaintune::cli {
+
+nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json j;
+  j["format"] = "gaintune-run/1";
+  j["algorithm"] = r.algorithm;
+  j["options"] = r.options;
+  j["problem"] = r.problem;
+  j["variables"] = r.variable_names;
+  j["seed"] = r.seed;
+  j["run"] = r.run;
+  j["max_evals"] = r.max_evals;
+  j["best_x"] = r.best_x;
+  j["best_f"] = num(r.best_f);
+  j["evaluations"] = r.evaluations;
+  j["stop"] = to_string(r.stop);
+  j["notes"] = r.notes;
+  nlohmann::json trace = nlohmann::json::array();
+  for (const auto& t : r.trace) trace.push_back({t.evals, num(t.best_f)});
+  j["trace"] = trace;
+  if (extra.is_object())
+    for (const auto& [k, v] : extra.items()) j[k] = v;
+  return j;
+}
+
+std::string trace_csv(const RunResult& r) {
+  std::string out = "evaluations,best_f\n";
+  for (const auto& t : r.trace) out += std::to_string(t.evals) + "," + format_exact(t.best_f) + "\n";
+  if (r.trace.empty() || r.trace.back().evals != r.evaluations)  // each run ends with its last evaluation
+    out += std::to_string(r.evaluations) + "," + format_exact(r.best_f) + "\n";
+  return out;
+}
+
+void write_run(const std::filesystem::path& dir, const RunResult& r, const nlohmann::json& extra,
+               const nlohmann::json& manifest) {
+  std::filesystem::create_directories(dir);
+  write_file_atomic(dir / "result.json", result_json(r, extra).dump(1) + "\n");
+  write_file_atomic(dir / "trace.csv", trace_csv(r));
+  write_file_atomic(dir / "manifest.json", manifest.dump(1) + "\n");
+}
+
+ProgressFn stderr_progress(const std::string& label) {
+  return [label](std::size_t done, std::size_t total, double best, double seconds) {
+    const double frac = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+    const double eta = frac > 0 ? seconds * (1.0 - frac) / frac : 0.0;
+    std::fprintf(stderr, "%s: %zu/%zu evaluations (%.0f%%), best %.10g, %.1f s elapsed, ETA %.0f s\n", label.c_str(),
+                 done, total, 100.0 * frac, best, seconds, eta);
+  };
+}
+
+}  // namespace gaintune::cli

@@ -1,0 +1,41 @@
+#pragma once
+// Test helper: wraps a problem and records which OpenMP threads evaluated it. Until two
+// distinct threads have been seen, each evaluation waits (up to 2 s) for a second one, so that
+// "at least 2 threads really ran" holds even on a loaded machine.
+#include <omp.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "core/problem.hpp"
+
+class ThreadRecorder final : public gaintune::Problem {
+ public:
+  explicit ThreadRecorder(const gaintune::Problem& p) : p_(p) {}
+  std::string name() const override { return p_.name(); }
+  const gaintune::Bounds& bounds() const override { return p_.bounds(); }
+  std::size_t residual_count() const override { return p_.residual_count(); }
+  void residuals(std::span<const double> x, std::span<double> r) const override { p_.residuals(x, r); }
+  double evaluate(std::span<const double> x) const override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      threads_.insert(omp_get_thread_num());
+      distinct_ = static_cast<int>(threads_.size());
+    }
+    if (omp_in_parallel()) {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      while (distinct_.load() < 2 && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    }
+    return p_.evaluate(x);
+  }
+  int distinct_threads() const { return distinct_.load(); }
+
+ private:
+  const gaintune::Problem& p_;
+  mutable std::mutex mutex_;
+  mutable std::set<int> threads_;
+  mutable std::atomic<int> distinct_{0};
+};
