@@ -1,3 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_pvtol bench_pvtol.cpp)
 target_link_libraries(bench_pvtol PRIVATE gaintune_problems benchmark::benchmark OpenMP::OpenMP_CXX)
+add_executable(bench_optimizers bench_optimizers.cpp)
+target_link_libraries(bench_optimizers PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>"
+  "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_optimizers>" benchmark::benchmark OpenMP::OpenMP_CXX)

@@ -32,8 +32,12 @@ std::vector<std::string> Problem::variable_names() const {
 void Problem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, int threads) const {
   const auto n = static_cast<long>(X.cols());
   const auto d = static_cast<std::size_t>(X.rows());
+  if (threads <= 1 || n <= 1) {  // no OpenMP region at all: it costs ~1 us even when serial
+    for (long i = 0; i < n; ++i) f[static_cast<std::size_t>(i)] = evaluate(std::span<const double>(X.col(i).data(), d));
+    return;
+  }
   // Dynamic schedule: diverging simulations end early, so evaluation times vary a lot.
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1 && n > 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (long i = 0; i < n; ++i) f[static_cast<std::size_t>(i)] = evaluate(std::span<const double>(X.col(i).data(), d));
 }
 

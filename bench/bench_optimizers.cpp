@@ -1,0 +1,152 @@
+// Framework overhead and algorithm cost (docs/performance.md):
+//  - random search through the evaluation context vs a hand-written loop drawing the same points,
+//    on a trivial function and on the PVTOL cost;
+//  - parallel batch evaluation of the PVTOL cost through the context vs a plain OpenMP loop;
+//  - each algorithm's own time per generation (ask + tell, no evaluations).
+// Single-thread cases: taskset -c 0 build/release/bench/bench_optimizers --benchmark_filter='Overhead|Step'
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <vector>
+
+#include "core/evaluation.hpp"
+#include "core/optimizer.hpp"
+#include "core/registry.hpp"
+#include "optimizers/random_search.hpp"
+#include "problems/pvtol/cost.hpp"
+
+namespace {
+
+using namespace gaintune;
+
+class Trivial final : public Problem {
+ public:
+  explicit Trivial(std::size_t d) : b_{std::vector<double>(d, -1.0), std::vector<double>(d, 1.0)} {}
+  std::string name() const override { return "trivial"; }
+  const Bounds& bounds() const override { return b_; }
+  double evaluate(std::span<const double> x) const override {
+    double s = 0.0;
+    for (double v : x) s += v;
+    return s;
+  }
+
+ private:
+  Bounds b_;
+};
+
+const pvtol::PvtolCost& pvtol_cost() {
+  static const pvtol::PvtolCost cost([] {
+    pvtol::CostSpec spec;
+    spec.tuned = pvtol::preset_gains("all");
+    return spec;
+  }());
+  return cost;
+}
+
+// Random search through minimize() (context, batches, trace, budget) ...
+void context_random(benchmark::State& state, const Problem& p, std::size_t evals) {
+  for (auto _ : state) {
+    RandomSearch rs(RandomSearchOptions{50}, "random");
+    RunOptions ro;
+    ro.seed = 1;
+    benchmark::DoNotOptimize(minimize(p, rs, Budget{evals, std::nullopt, std::nullopt}, ro).best_f);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(evals));
+}
+
+// ... vs the same points drawn and evaluated by hand, keeping only the best.
+void hand_random(benchmark::State& state, const Problem& p, std::size_t evals) {
+  const auto& b = p.bounds();
+  std::vector<double> x(b.size());
+  for (auto _ : state) {
+    Rng rng(derive_seed(1, 0, Stream::optimizer));
+    double best = 1e300;
+    for (std::size_t e = 0; e < evals; ++e) {
+      for (std::size_t k = 0; k < x.size(); ++k) x[k] = rng.uniform(b.lower[k], b.upper[k]);
+      best = std::min(best, p.evaluate(x));
+    }
+    benchmark::DoNotOptimize(best);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(evals));
+}
+
+void BM_OverheadTrivialContext(benchmark::State& s) { context_random(s, Trivial(12), 100000); }
+void BM_OverheadTrivialHand(benchmark::State& s) { hand_random(s, Trivial(12), 100000); }
+void BM_OverheadPvtolContext(benchmark::State& s) { context_random(s, pvtol_cost(), 50); }
+void BM_OverheadPvtolHand(benchmark::State& s) { hand_random(s, pvtol_cost(), 50); }
+BENCHMARK(BM_OverheadTrivialContext)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OverheadTrivialHand)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OverheadPvtolContext)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OverheadPvtolHand)->Unit(benchmark::kMillisecond);
+
+// 32 distinct PVTOL gain vectors, evaluated as one batch.
+Eigen::MatrixXd pvtol_batch() {
+  const auto& cost = pvtol_cost();
+  Rng rng(5);
+  Eigen::MatrixXd X(static_cast<long>(cost.dimension()), 32);
+  const auto base = cost.base_point();
+  for (long i = 0; i < X.cols(); ++i)
+    for (long k = 0; k < X.rows(); ++k) {
+      const double lo = cost.bounds().lower[k], hi = cost.bounds().upper[k];
+      X(k, i) = std::clamp(base[k] * (0.8 + 0.4 * rng.uniform()), lo, hi);
+    }
+  return X;
+}
+
+void BM_BatchContext(benchmark::State& state) {
+  const auto X = pvtol_batch();
+  std::vector<double> f(static_cast<std::size_t>(X.cols()));
+  for (auto _ : state) {
+    EvaluationContext ctx(pvtol_cost(), Budget{1000, std::nullopt, std::nullopt}, static_cast<int>(state.range(0)));
+    ctx.evaluate_batch(X, f);
+    benchmark::DoNotOptimize(f.data());
+  }
+  state.SetItemsProcessed(state.iterations() * X.cols());
+}
+void BM_BatchPlainOmp(benchmark::State& state) {
+  const auto X = pvtol_batch();
+  const auto& cost = pvtol_cost();
+  const auto d = static_cast<std::size_t>(X.rows());
+  std::vector<double> f(static_cast<std::size_t>(X.cols()));
+  const int threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (long i = 0; i < X.cols(); ++i) f[static_cast<std::size_t>(i)] = cost.evaluate(std::span<const double>(X.col(i).data(), d));
+    benchmark::DoNotOptimize(f.data());
+  }
+  state.SetItemsProcessed(state.iterations() * X.cols());
+}
+BENCHMARK(BM_BatchContext)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BatchPlainOmp)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Algorithm time per generation: ask + tell with given values (no evaluation), 12-D, n = 50.
+void algorithm_step(benchmark::State& state, const std::string& name, const std::vector<KeyValue>& opts) {
+  const Trivial p(12);
+  auto opt = OptimizerRegistry::global().make(name, opts);
+  auto* at = dynamic_cast<AskTellOptimizer*>(opt.get());
+  Rng rng(3);
+  at->initialize(p.bounds(), 1000000, rng);
+  std::vector<double> f;
+  Eigen::MatrixXd X = at->ask();
+  f.resize(static_cast<std::size_t>(X.cols()));
+  for (long i = 0; i < X.cols(); ++i) f[static_cast<std::size_t>(i)] = X.col(i).squaredNorm();
+  at->tell(X, f);
+  for (auto _ : state) {
+    X = at->ask();
+    for (long i = 0; i < X.cols(); ++i) f[static_cast<std::size_t>(i)] = X.col(i).squaredNorm();
+    at->tell(X, f);
+  }
+  state.SetLabel(std::to_string(X.cols()) + " candidates per generation");
+}
+void BM_StepRandom(benchmark::State& s) { algorithm_step(s, "random", {}); }
+void BM_StepFa(benchmark::State& s) { algorithm_step(s, "fa", {}); }
+void BM_StepFofa(benchmark::State& s) { algorithm_step(s, "fofa", {}); }
+void BM_StepCmaes(benchmark::State& s) { algorithm_step(s, "cmaes", {{"lambda", "50"}}); }
+BENCHMARK(BM_StepRandom)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepFa)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepFofa)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepCmaes)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
