@@ -31,6 +31,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
 
 # The plot scripts need Debian's interpreter (matplotlib, numpy), not the first python3 on PATH.
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Interpreter with matplotlib and numpy")

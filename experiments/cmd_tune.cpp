@@ -7,6 +7,7 @@
 #include "analysis/table.hpp"
 #include "core/error.hpp"
 #include "core/registry.hpp"
+#include "core/toml_options.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/pvtol_report.hpp"
 #include "experiments/run_io.hpp"
@@ -19,6 +20,7 @@ struct TuneArgs {
   std::string problem = "pvtol";
   std::string optimizer = "fofa";
   std::vector<std::string> opts;
+  std::string opt_file;
   std::size_t budget = 2500;
   std::uint64_t seed = 1, run = 0;
   int threads = 1;
@@ -57,7 +59,8 @@ nlohmann::json pvtol_report(const pvtol::PvtolCost& cost, const RunResult& r, st
 
 int run_tune(const TuneArgs& a, std::ostream& out) {
   const auto problem = ProblemRegistry::global().make(a.problem);
-  std::vector<KeyValue> opts;
+  // Options from a TOML file first, then --opt (later settings win).
+  std::vector<KeyValue> opts = a.opt_file.empty() ? std::vector<KeyValue>{} : options_from_toml_file(a.opt_file);
   for (const auto& o : a.opts) opts.push_back(parse_key_value(o, "--opt"));
   const auto optimizer = OptimizerRegistry::global().make(a.optimizer, opts);
   if (a.out.empty()) throw InputError("--out: a directory for the result files is required");
@@ -110,6 +113,8 @@ Action add_tune(CLI::App& app) {
   cmd->add_option("--optimizer", a->optimizer, "registry name, e.g. fofa, cmaes, nlopt:LN_BOBYQA, fa+ceres (see 'gaintune optimizers')")
       ->capture_default_str();
   cmd->add_option("--opt", a->opts, "optimizer option key=value")->type_name("K=V ...");
+  cmd->add_option("--opt-file", a->opt_file, "optimizer options from a TOML file (tables give dotted keys, e.g. [ceres])")
+      ->type_name("FILE");
   cmd->add_option("--budget", a->budget, "objective evaluations")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1000000000000}));
   cmd->add_option("--seed", a->seed, "master seed")->capture_default_str();
   cmd->add_option("--run", a->run, "run index (with the seed, determines every random stream)")->capture_default_str();

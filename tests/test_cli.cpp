@@ -213,3 +213,27 @@ TEST_CASE("optimizers and problems list the registries with their options", "[cl
   }
   CHECK(nlohmann::json::parse(cli({"problems", "--json"}).out).size() == 8);
 }
+
+TEST_CASE("tune --opt-file reads optimizer options from TOML; --opt overrides it", "[cli][tune][toml]") {
+  const auto dir = temp_dir("gaintune_cli_toml");
+  { std::ofstream(dir / "fofa.toml") << "# FOFA variant\npopulation = 10\nmemory = \"anchored\"\nomega = 0.8\n"; }
+  { std::ofstream(dir / "bad.toml") << "population = [1, 2]\n"; }
+  const auto r = cli({"tune", "--problem", "sphere:dim=3", "--optimizer", "fofa", "--opt-file", (dir / "fofa.toml").string(),
+                      "--opt", "omega=0.9", "--budget", "100", "--out", (dir / "r").string(), "--quiet"});
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(read(dir / "r" / "result.json"));
+  CHECK(j.at("options").at("population") == "10");
+  CHECK(j.at("options").at("memory") == "anchored");
+  CHECK(j.at("options").at("omega") == "0.9");
+  const auto bad = cli({"tune", "--problem", "sphere:dim=3", "--optimizer", "fofa", "--opt-file", (dir / "bad.toml").string(),
+                        "--out", (dir / "b").string()});
+  CHECK(bad.status == 2);
+  CHECK(one_line(bad.err));
+  CHECK(bad.err.find("bad.toml:1: key 'population'") != std::string::npos);
+  const auto wrong = cli({"tune", "--problem", "sphere:dim=3", "--optimizer", "fofa", "--opt-file", (dir / "fofa.toml").string(),
+                          "--opt", "memory=sideways", "--out", (dir / "w").string()});
+  CHECK(wrong.status == 2);
+  CHECK(wrong.err == "gaintune: error: optimizer fofa: option 'memory': 'sideways' not allowed (allowed: positions | "
+                     "displacements | anchored)\n");
+  std::filesystem::remove_all(dir);
+}

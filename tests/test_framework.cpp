@@ -142,3 +142,86 @@ TEST_CASE("option tables parse, validate with clear messages, and round-trip", "
   bad.count = 99;
   CHECK_THROWS_AS(Demo::table().validate(bad), InputError);
 }
+
+#include "core/toml_options.hpp"
+
+TEST_CASE("options from TOML: scalars, dotted tables, errors naming the file and line", "[core][options][toml]") {
+  const auto kvs = options_from_toml("population = 20\nomega = 0.7\nmemory = \"anchored\"\nipop = true\n[ceres]\nmax_iterations = 5\n",
+                                     "opts.toml");
+  REQUIRE(kvs.size() == 5);
+  std::map<std::string, std::string> m;
+  for (const auto& kv : kvs) m[kv.key] = kv.value;
+  CHECK(m.at("population") == "20");
+  CHECK(m.at("omega") == "0.7");
+  CHECK(m.at("memory") == "anchored");
+  CHECK(m.at("ipop") == "true");
+  CHECK(m.at("ceres.max_iterations") == "5");
+  // The values feed the same option tables as the command line.
+  Demo d;
+  Demo::table().set_all(d, options_from_toml("rate = 0.125\ncount = 4\nmode = \"b\"", "demo.toml"));
+  CHECK(d.rate == 0.125);
+  CHECK(d.count == 4);
+  CHECK(error_of([] { options_from_toml("rate = [1, 2]", "bad.toml"); }) ==
+        "bad.toml:1: key 'rate': expected a number, boolean or string");
+  CHECK(error_of([] { options_from_toml("rate = \n", "bad.toml"); }).rfind("bad.toml:1:", 0) == 0);
+  CHECK(error_of([] { options_from_toml_file("/nonexistent/x.toml"); }) == "/nonexistent/x.toml: cannot read the file");
+  Demo e;
+  CHECK(error_of([&] { Demo::table().set_all(e, options_from_toml("rate = 3.0", "t.toml")); }) ==
+        "optimizer demo: option 'rate': 3 not allowed (allowed: [0, 1])");
+}
+
+namespace {
+// An algorithm added by a source file of its own, without touching any core file: it registers
+// itself when this test executable starts.
+class CoordinateSearch final : public Optimizer {
+ public:
+  struct Options {
+    double step = 0.5;
+    static const OptionTable<Options>& table(const std::string&) {
+      static const auto t = OptionTable<Options>("optimizer test_coordinate_search")
+                                .real("step", &Options::step, 1e-9, 10.0, "initial step (fraction of the range)");
+      return t;
+    }
+  };
+  CoordinateSearch(Options o, std::string name) : o_(o), name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  void run(EvaluationContext& ctx, Rng&) override {
+    const auto& b = ctx.bounds();
+    std::vector<double> x(b.size());
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.5 * (b.lower[i] + b.upper[i]);
+    double fx = ctx.evaluate(x), step = o_.step;
+    while (!ctx.should_stop() && step > 1e-12) {
+      bool improved = false;
+      for (std::size_t i = 0; i < x.size() && !ctx.should_stop(); ++i) {
+        for (double sgn : {1.0, -1.0}) {
+          auto y = x;
+          y[i] = std::clamp(y[i] + sgn * step * (b.upper[i] - b.lower[i]), b.lower[i], b.upper[i]);
+          const double fy = ctx.evaluate(y);
+          if (fy < fx) x = y, fx = fy, improved = true;
+        }
+      }
+      if (!improved) step /= 2;
+    }
+  }
+
+ private:
+  Options o_;
+  std::string name_;
+};
+const OptimizerRegistrar coordinate_search{
+    make_entry<CoordinateSearch, CoordinateSearch::Options>("test_coordinate_search", "compass search (test)")};
+}  // namespace
+
+TEST_CASE("a self-registering source file adds an optimizer without touching the core", "[core][registry]") {
+  const auto* e = OptimizerRegistry::global().find("test_coordinate_search");
+  REQUIRE(e);
+  CHECK(e->options.at(0).name == "step");
+  const benchmarks::TextbookFunction sphere(benchmarks::Textbook::sphere, 3, true, 2);
+  auto opt = OptimizerRegistry::global().make("test_coordinate_search", {{"step", "0.25"}});
+  RunOptions ro;
+  const auto r = minimize(sphere, *opt, Budget{3000, std::nullopt, std::nullopt}, ro);
+  CHECK(r.best_f < 1e-6);
+  CHECK(r.evaluations <= 3000);
+  // A name can be registered once.
+  CHECK_THROWS_AS(OptimizerRegistry::global().add(*e), InputError);
+}

@@ -398,10 +398,11 @@ TEST_CASE("FA, CMA-ES and NLopt global algorithms beat random search on shifted 
 TEST_CASE("every algorithm gives identical results with 1 and 2 threads", "[parallel]") {
   const TextbookFunction rastrigin(Textbook::rastrigin, 6, true, 3);
   const TextbookFunction ellipsoid(Textbook::ellipsoid, 6, true, 3);  // offers residuals, for +ceres
-  for (const char* name : {"random", "fa", "fofa", "cmaes", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:LN_BOBYQA",
-                           "fofa+ceres", "cmaes+ceres"}) {
+  for (const char* name : {"random", "fa", "fofa", "cmaes", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_ESCH",
+                           "nlopt:G_MLSL_LDS", "nlopt:LN_BOBYQA", "ceres", "fofa+ceres", "cmaes+ceres"}) {
     INFO(name);
-    const Problem& base = std::string(name).ends_with("+ceres") ? static_cast<const Problem&>(ellipsoid) : rastrigin;
+    const bool least_squares = std::string(name).find("ceres") != std::string::npos;
+    const Problem& base = least_squares ? static_cast<const Problem&>(ellipsoid) : rastrigin;
     ThreadRecorder fn(base);
     // Population methods evaluate batches of >= 4x the thread count (fa/fofa 50, random 50, cmaes 12 with lambda).
     const std::vector<KeyValue> opts = std::string(name).starts_with("cmaes") ? std::vector<KeyValue>{{"lambda", "12"}}
@@ -409,7 +410,8 @@ TEST_CASE("every algorithm gives identical results with 1 and 2 threads", "[para
     const auto one = run(fn, name, 1500, 4, opts, 1);
     const auto two = run(fn, name, 1500, 4, opts, 2);
     CHECK(same(one, two));
-    const bool batched = !std::string(name).starts_with("nlopt:");  // NLopt evaluates one point at a time
+    // NLopt and Ceres evaluate one point at a time.
+    const bool batched = !std::string(name).starts_with("nlopt:") && std::string(name) != "ceres";
     if (batched) CHECK(fn.distinct_threads() >= 2);
   }
 }
