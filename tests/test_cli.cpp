@@ -1,6 +1,7 @@
 // The `gaintune` command line, run in-process: outputs, exit codes, one-line errors.
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -21,6 +22,21 @@ Result cli(std::vector<std::string> args) {
 }
 
 bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == s.size() - 1; }
+
+/// Every command line in `bad` fails with status 2 and one line "gaintune: error: ..."; `after`
+/// checks that nothing was damaged.
+void expect_bad_input(const std::vector<std::vector<std::string>>& bad, const std::function<void()>& after) {
+  for (const auto& args : bad) {
+    std::string joined;
+    for (const auto& a : args) joined += a + " ";
+    INFO(joined);
+    const auto r = cli(args);
+    CHECK(r.status == 2);
+    CHECK(one_line(r.err));
+    CHECK(r.err.rfind("gaintune: error: ", 0) == 0);
+    after();
+  }
+}
 
 std::filesystem::path temp_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / name;
@@ -96,16 +112,7 @@ TEST_CASE("bad input: one line on stderr, exit status 2, nothing written", "[cli
       {"frobnicate"},
       {},
   };
-  for (const auto& args : bad) {
-    std::string joined;
-    for (const auto& a : args) joined += a + " ";
-    INFO(joined);
-    const auto r = cli(args);
-    CHECK(r.status == 2);
-    CHECK(one_line(r.err));
-    CHECK(r.err.rfind("gaintune: error: ", 0) == 0);
-    CHECK(read(csv) == "precious\n");
-  }
+  expect_bad_input(bad, [&] { CHECK(read(csv) == "precious\n"); });
   // Messages name the item and the allowed values.
   CHECK(cli({"simulate", "--controller", "pid"}).err.find("allowed: hob, smc, ismc") != std::string::npos);
   CHECK(cli({"simulate", "--gains", "b9=1"}).err.find("allowed: w11, w12") != std::string::npos);
@@ -181,15 +188,7 @@ TEST_CASE("tune: bad input gives one line and exit status 2", "[cli][tune][error
       {"tune", "--problem", "sphere"},
       {"tune", "--problem", "rastrigin", "--optimizer", "ceres", "--out", out},  // no residuals
   };
-  for (const auto& args : bad) {
-    std::string joined;
-    for (const auto& a : args) joined += a + " ";
-    INFO(joined);
-    const auto r = cli(args);
-    CHECK(r.status == 2);
-    CHECK(one_line(r.err));
-    CHECK_FALSE(std::filesystem::exists(dir / "r" / "result.json"));
-  }
+  expect_bad_input(bad, [&] { CHECK_FALSE(std::filesystem::exists(dir / "r" / "result.json")); });
   CHECK(cli({"tune", "--optimizer", "fa", "--opt", "gamma=-1", "--out", out}).err ==
         "gaintune: error: optimizer fa: option 'gamma': -1 not allowed (allowed: [0, 1e+06])\n");
   std::filesystem::remove_all(dir);
