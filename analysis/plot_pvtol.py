@@ -18,7 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-COLORS = {"hob": "tab:blue", "smc": "tab:red", "ismc": "tab:green"}
+COLORS = {"hob": "tab:blue", "smc": "tab:red", "ismc": "tab:green", "hob_tuned": "tab:purple"}
 
 
 def load(path):

@@ -12,6 +12,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   CLI::App app{"gaintune: tune controller gains with metaheuristics (PVTOL HOB-DSMC and baselines)", "gaintune"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Show the help of every command");
+  app.set_version_flag("--version", "gaintune 0.1.0");
   std::map<CLI::App*, Action> actions;
   auto add = [&](auto adder) {
     Action action = adder(app);  // the adder creates exactly one subcommand
@@ -36,6 +37,9 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     return 0;
   } catch (const CLI::CallForAllHelp&) {
     out << app.help("", CLI::AppFormatMode::All);
+    return 0;
+  } catch (const CLI::CallForVersion& e) {
+    out << e.what() << "\n";
     return 0;
   } catch (const CLI::ParseError& e) {
     // Override CLI11's exit codes and multi-line messages: one line, status 2.
