@@ -4,7 +4,7 @@ include(Catch)
 # Catch2's main, compiled once.
 add_library(gaintune_catch_main OBJECT catch_main.cpp)
 # GCC 12 reports a false -Wmaybe-uninitialized inside libstdc++'s <regex>, which Catch2's main
-# instantiates (GCC bug 105562); it is not our code, so it is silenced for this one file only.
+# instantiates (a known GCC 12 false positive); not our code, so silenced for this one file only.
 set_source_files_properties(catch_main.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 target_link_libraries(gaintune_catch_main PUBLIC Catch2::Catch2)
 
