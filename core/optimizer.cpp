@@ -6,7 +6,8 @@
 namespace gaintune {
 
 void AskTellOptimizer::run(EvaluationContext& ctx, Rng& rng) {
-  initialize(ctx.bounds(), ctx.budget().max_evals, rng);
+  // The evaluations this run may use: the budget, or a stage's limit inside a composite.
+  initialize(ctx.bounds(), ctx.evaluations() + ctx.remaining(), rng);
   std::vector<double> f;
   while (!ctx.should_stop() && !converged()) {
     const Eigen::MatrixXd X = ask();

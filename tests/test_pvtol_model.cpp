@@ -165,6 +165,10 @@ TEST_CASE("scenario validates its time grid", "[pvtol][scenario]") {
   spec.sim.dt = 1e-3;
   spec.sim.horizon = 1.00005;
   CHECK_THROWS_AS(Scenario(spec), InputError);
+  spec.sim.horizon = 1e4;
+  spec.sim.dt = 1e-5;  // 10^9 steps: refused instead of allocating 190 GB
+  CHECK_THROWS_AS(Scenario(spec), InputError);
+  spec.sim.dt = 1e-3;
   spec.sim.horizon = 2.0;
   const Scenario sc(spec);
   CHECK(sc.steps() == 2000);

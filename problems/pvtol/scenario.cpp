@@ -17,6 +17,8 @@ Scenario::Scenario(const ScenarioSpec& spec) : spec_(spec) {
   if (std::abs(n * dt - tf) > 1e-9 * tf) {
     throw InputError("horizon: " + std::to_string(tf) + " is not a whole number of steps dt = " + std::to_string(dt));
   }
+  if (n > 1e7)  // three grids of 64-byte samples: 10^7 steps is already ~2 GB
+    throw InputError("horizon/dt: " + std::to_string(static_cast<long long>(n)) + " steps, at most 10000000 allowed");
   if (!(spec.trajectory.ramp_time > 0.0)) throw InputError("ramp_time: must be > 0");
   if (!(spec.sim.envelope > 0.0)) throw InputError("envelope: must be > 0");
   if (!(spec.disturbance_scale >= 0.0) || !std::isfinite(spec.disturbance_scale))
