@@ -76,33 +76,20 @@ std::vector<double> cbrt_inputs() {
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = 1e-3 * (static_cast<double>(i) - 512.0) + 1e-9;
   return v;
 }
-void BM_CbrtLibm(benchmark::State& state) {
+template <class F>
+void elementwise(benchmark::State& state, F f) {
   const auto v = cbrt_inputs();
   for (auto _ : state)
-    for (double x : v) benchmark::DoNotOptimize(std::cbrt(x));
+    for (double x : v) benchmark::DoNotOptimize(f(x));
   state.SetItemsProcessed(state.iterations() * static_cast<long>(v.size()));
 }
+void BM_CbrtLibm(benchmark::State& s) { elementwise(s, [](double x) { return std::cbrt(x); }); }
+void BM_CbrtFast(benchmark::State& s) { elementwise(s, [](double x) { return gaintune::cbrt_fast(x); }); }
+void BM_Atan2(benchmark::State& s) { elementwise(s, [](double x) { return std::atan2(-x, 1.0 + x * x); }); }
+void BM_AtanRatio(benchmark::State& s) { elementwise(s, [](double x) { return std::atan(-x / (1.0 + x * x)); }); }
 BENCHMARK(BM_CbrtLibm);
-void BM_CbrtFast(benchmark::State& state) {
-  const auto v = cbrt_inputs();
-  for (auto _ : state)
-    for (double x : v) benchmark::DoNotOptimize(gaintune::cbrt_fast(x));
-  state.SetItemsProcessed(state.iterations() * static_cast<long>(v.size()));
-}
 BENCHMARK(BM_CbrtFast);
-void BM_Atan2(benchmark::State& state) {
-  const auto v = cbrt_inputs();
-  for (auto _ : state)
-    for (double x : v) benchmark::DoNotOptimize(std::atan2(-x, 1.0 + x * x));
-  state.SetItemsProcessed(state.iterations() * static_cast<long>(v.size()));
-}
 BENCHMARK(BM_Atan2);
-void BM_AtanRatio(benchmark::State& state) {
-  const auto v = cbrt_inputs();
-  for (auto _ : state)
-    for (double x : v) benchmark::DoNotOptimize(std::atan(-x / (1.0 + x * x)));
-  state.SetItemsProcessed(state.iterations() * static_cast<long>(v.size()));
-}
 BENCHMARK(BM_AtanRatio);
 
 }  // namespace

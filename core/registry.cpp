@@ -5,6 +5,23 @@
 #include "core/error.hpp"
 
 namespace gaintune {
+namespace {
+
+// Both registries are name-sorted maps; these give lookups and listings for either.
+template <class Map>
+const typename Map::mapped_type* find_in(const Map& map, const std::string& name) {
+  const auto it = map.find(name);
+  return it == map.end() ? nullptr : &it->second;
+}
+
+template <class Map>
+std::vector<const typename Map::mapped_type*> values_of(const Map& map) {
+  std::vector<const typename Map::mapped_type*> out;
+  for (const auto& [name, e] : map) out.push_back(&e);
+  return out;
+}
+
+}  // namespace
 
 OptimizerRegistry& OptimizerRegistry::global() {
   static OptimizerRegistry registry;
@@ -24,16 +41,9 @@ void OptimizerRegistry::add(OptimizerEntry entry) {
 
 void OptimizerRegistry::add_composite(CompositeEntry entry) { composites_.push_back(std::move(entry)); }
 
-const OptimizerEntry* OptimizerRegistry::find(const std::string& name) const {
-  const auto it = entries_.find(name);
-  return it == entries_.end() ? nullptr : &it->second;
-}
+const OptimizerEntry* OptimizerRegistry::find(const std::string& name) const { return find_in(entries_, name); }
 
-std::vector<const OptimizerEntry*> OptimizerRegistry::entries() const {
-  std::vector<const OptimizerEntry*> out;
-  for (const auto& [name, e] : entries_) out.push_back(&e);
-  return out;
-}
+std::vector<const OptimizerEntry*> OptimizerRegistry::entries() const { return values_of(entries_); }
 
 std::unique_ptr<Optimizer> OptimizerRegistry::make(const std::string& name, const std::vector<KeyValue>& options) const {
   for (const auto& c : composites_) {
@@ -87,16 +97,9 @@ void ProblemRegistry::add(ProblemEntry entry) {
   entries_.emplace(name, std::move(entry));
 }
 
-const ProblemEntry* ProblemRegistry::find(const std::string& name) const {
-  const auto it = entries_.find(name);
-  return it == entries_.end() ? nullptr : &it->second;
-}
+const ProblemEntry* ProblemRegistry::find(const std::string& name) const { return find_in(entries_, name); }
 
-std::vector<const ProblemEntry*> ProblemRegistry::entries() const {
-  std::vector<const ProblemEntry*> out;
-  for (const auto& [name, e] : entries_) out.push_back(&e);
-  return out;
-}
+std::vector<const ProblemEntry*> ProblemRegistry::entries() const { return values_of(entries_); }
 
 std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec) const {
   const auto colon = spec.find(':');
