@@ -18,6 +18,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+def fail(message):
+    """Bad input: one line on stderr, exit status 2 (the project's convention)."""
+    print(f"plot_pvtol: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
 COLORS = {"hob": "tab:blue", "smc": "tab:red", "ismc": "tab:green", "hob_tuned": "tab:purple"}
 
 
@@ -25,11 +31,11 @@ def load(path):
     try:
         data = np.genfromtxt(path, delimiter=",", names=True)
     except OSError as exc:
-        sys.exit(f"plot_pvtol: error: cannot read '{path}': {exc}")
+        fail(f"cannot read '{path}': {exc}")
     need = ["t", "x", "y", "xd", "yd", "u1", "u2", "s1", "s2", "psi1", "psi2", "z3x", "z3y", "mode"]
     missing = [c for c in need if c not in data.dtype.names]
     if missing:
-        sys.exit(f"plot_pvtol: error: '{path}' lacks columns {', '.join(missing)} (not a gaintune simulate CSV?)")
+        fail(f"'{path}' lacks columns {', '.join(missing)} (not a gaintune simulate CSV?)")
     return data
 
 
@@ -158,13 +164,15 @@ def main():
     parser.add_argument("--out", required=True, help="directory for the PNG files")
     parser.add_argument("runs", nargs="+", help="LABEL=run.csv")
     args = parser.parse_args()
-    if not os.path.isdir(args.out):
-        sys.exit(f"plot_pvtol: error: --out '{args.out}' is not a directory")
+    try:
+        os.makedirs(args.out, exist_ok=True)
+    except OSError as exc:
+        fail(f"--out '{args.out}': cannot create the directory: {exc}")
     runs = {}
     for item in args.runs:
         label, sep, path = item.partition("=")
         if not sep or not label or not path:
-            sys.exit(f"plot_pvtol: error: '{item}' is not LABEL=run.csv")
+            fail(f"'{item}' is not LABEL=run.csv")
         runs[label] = load(path)
     written = []
     for label, d in runs.items():

@@ -50,9 +50,12 @@ int run_simulate(const SimulateArgs& a, std::ostream& out) {
   spec.sim.dt = a.dt;
   const pvtol::LoopSetup setup = build_setup(a);
   spec.disturbance_scale = setup.constants.disturbance_scale;
-  if (!a.out.empty()) {
+  if (!a.out.empty()) {  // create the directory before the run: fail fast, not after it
     const auto dir = std::filesystem::absolute(a.out).parent_path();
-    if (!std::filesystem::is_directory(dir)) throw InputError("--out: directory '" + dir.string() + "' does not exist");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir))
+      throw InputError("--out: cannot create directory '" + dir.string() + "'" + (ec ? ": " + ec.message() : ""));
   }
   const pvtol::Scenario scenario(spec);
   std::vector<pvtol::Sample> series;

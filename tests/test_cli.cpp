@@ -108,7 +108,7 @@ TEST_CASE("bad input: one line on stderr, exit status 2, nothing written", "[cli
       {"simulate", "--horizon", "abc", "--out", csv.string()},
       {"simulate", "--every", "0", "--out", csv.string()},
       {"simulate", "--bogus"},
-      {"simulate", "--out", (dir / "no" / "such" / "dir.csv").string()},
+      {"simulate", "--out", (dir / "keep.csv" / "under_a_file.csv").string()},
       {"frobnicate"},
       {},
   };
