@@ -69,5 +69,5 @@ add_test(NAME "plots: plot_pvtol.py draws the figures from simulate output"
     ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/analysis/plot_pvtol.py --out $d hob=$d/hob.csv smc=$d/smc.csv > /dev/null; \
     for f in hob_xy hob_errors hob_inputs hob_sliding hob_disturbance smc_xy compare_xy compare_error compare_u2; do \
       test -s $d/$f.png || { echo missing $f.png; exit 1; }; done; \
-    ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/analysis/plot_pvtol.py --out $d bad=$d/nope.csv 2> /dev/null; test $? -eq 2")
+    rc=0; ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/analysis/plot_pvtol.py --out $d bad=$d/nope.csv 2> /dev/null || rc=$?;     test $rc -eq 2")
 set_tests_properties("plots: plot_pvtol.py draws the figures from simulate output" PROPERTIES LABELS "fast")
