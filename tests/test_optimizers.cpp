@@ -415,3 +415,27 @@ TEST_CASE("every algorithm gives identical results with 1 and 2 threads", "[para
     if (batched) CHECK(fn.distinct_threads() >= 2);
   }
 }
+
+TEST_CASE("stepping an algorithm through ask/tell from outside gives the run minimize() gives", "[asktell]") {
+  const TextbookFunction fn(Textbook::rastrigin, 4, true, 9);
+  for (const char* name : {"fofa", "cmaes", "random"}) {
+    INFO(name);
+    const auto expected = run(fn, name, 700, 13);
+    auto opt = OptimizerRegistry::global().make(name);
+    auto& at = dynamic_cast<AskTellOptimizer&>(*opt);
+    EvaluationContext ctx(fn, Budget{700, std::nullopt, std::nullopt}, 2);
+    Rng rng(derive_seed(13, 0, Stream::optimizer));
+    at.initialize(ctx.bounds(), ctx.budget().max_evals, rng);
+    std::vector<double> f;
+    while (!ctx.should_stop() && !at.converged()) {
+      const Eigen::MatrixXd X = at.ask();
+      f.resize(static_cast<std::size_t>(X.cols()));
+      if (ctx.evaluate_batch(X, f) < static_cast<std::size_t>(X.cols())) break;
+      at.tell(X, f);
+    }
+    CHECK(ctx.best_x() == expected.best_x);
+    CHECK(ctx.best_f() == expected.best_f);
+    CHECK(ctx.trace() == expected.trace);
+    CHECK(ctx.evaluations() == expected.evaluations);
+  }
+}
