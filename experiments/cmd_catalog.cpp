@@ -1,6 +1,7 @@
 // `gaintune optimizers` and `gaintune problems`: what the registries hold, with option schemas.
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
 
 #include "analysis/table.hpp"
 #include "core/registry.hpp"
@@ -19,9 +20,10 @@ nlohmann::json schema_json(const std::vector<OptionSpec>& specs) {
 
 void print_schema(std::ostream& out, const std::vector<OptionSpec>& specs) {
   if (specs.empty()) return;
-  analysis::Table t({"  option", "type", "default", "allowed", "meaning"});
-  for (const auto& s : specs) t.add_row({"  " + s.name, s.type_name(), s.default_value, s.allowed(), s.help});
-  out << t.text();
+  analysis::Table t({"option", "type", "default", "allowed", "meaning"});
+  for (const auto& s : specs) t.add_row({s.name, s.type_name(), s.default_value, s.allowed(), s.help});
+  std::istringstream lines(t.text());
+  for (std::string line; std::getline(lines, line);) out << "  " << line << "\n";  // indented under its entry
 }
 
 int run_optimizers(bool json, bool all, std::ostream& out) {
