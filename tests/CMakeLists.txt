@@ -22,7 +22,7 @@ endfunction()
 
 gaintune_add_test(test_core SOURCES test_core.cpp LIBS gaintune_core gaintune_analysis Eigen3::Eigen)
 gaintune_add_test(test_pvtol_model SOURCES test_pvtol_model.cpp LIBS gaintune_problems)
-gaintune_add_test(test_pvtol_closed_loop SOURCES test_pvtol_closed_loop.cpp
+gaintune_add_test(test_pvtol_closed_loop SOURCES test_pvtol_closed_loop.cpp alloc_counter.cpp
   LIBS gaintune_problems OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 gaintune_add_test(test_cli SOURCES test_cli.cpp LIBS gaintune_experiments)
 gaintune_add_test(test_benchmarks SOURCES test_benchmarks.cpp
