@@ -22,8 +22,11 @@ endfunction()
 
 gaintune_add_test(test_core SOURCES test_core.cpp LIBS gaintune_core gaintune_analysis Eigen3::Eigen)
 gaintune_add_test(test_pvtol_model SOURCES test_pvtol_model.cpp LIBS gaintune_problems)
-gaintune_add_test(test_pvtol_closed_loop SOURCES test_pvtol_closed_loop.cpp alloc_counter.cpp
+gaintune_add_test(test_pvtol_closed_loop SOURCES test_pvtol_closed_loop.cpp
   LIBS gaintune_problems OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+if(NOT GAINTUNE_SANITIZE)  # ASan owns operator new; counting allocations needs our own
+  gaintune_add_test(test_alloc SOURCES test_alloc.cpp alloc_counter.cpp LIBS gaintune_problems)
+endif()
 gaintune_add_test(test_cli SOURCES test_cli.cpp LIBS gaintune_experiments)
 gaintune_add_test(test_benchmarks SOURCES test_benchmarks.cpp
   LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>" nlohmann_json::nlohmann_json)

@@ -6,7 +6,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "alloc_counter.hpp"
 #include "core/error.hpp"
 #include "problems/pvtol/cost.hpp"
 
@@ -184,21 +183,4 @@ TEST_CASE("golden file: metrics of all 12 (controller, trajectory) runs are bit-
     CHECK(m.max_u2_half == gm.at("max_u2_half").get<double>());
     CHECK(m.mode2_fraction == gm.at("mode2_fraction").get<double>());
   }
-}
-
-TEST_CASE("a cost evaluation allocates nothing on the heap after set-up", "[pvtol][cost][alloc]") {
-  CostSpec spec;
-  spec.tuned = preset_gains("all");
-  const PvtolCost cost(spec);
-  const std::vector<double> x = cost.base_point();
-  cost.evaluate(x);  // warm-up
-  alloc_counter::start();
-  const double j = cost.evaluate(x);
-  CHECK(alloc_counter::stop() == 0);
-  CHECK(j == Approx(2.045).margin(0.005));
-  // The logging path allocates (the series), which is where allocation belongs.
-  std::vector<Sample> series;
-  alloc_counter::start();
-  simulate(cost.scenario(), LoopSetup{}, series, 100);
-  CHECK(alloc_counter::stop() > 0);
 }
