@@ -1,5 +1,7 @@
 #include "core/atomic_file.hpp"
 
+#include "core/error.hpp"
+
 #include <unistd.h>
 
 #include <atomic>
@@ -17,6 +19,13 @@ std::filesystem::path temp_name(const std::filesystem::path& path) {
 }
 
 }  // namespace
+
+void ensure_directory(const std::filesystem::path& dir, const std::string& what) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError(what + ": cannot create directory '" + dir.string() + "'" + (ec ? ": " + ec.message() : ""));
+}
 
 void write_file_atomic(const std::filesystem::path& path, const std::function<void(std::ostream&)>& writer) {
   const auto tmp = temp_name(path);

@@ -4,9 +4,14 @@
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
+#include <string>
 #include <string_view>
 
 namespace gaintune {
+
+/// Creates `dir` (and its parents) unless it exists; InputError naming `what` and the directory
+/// if that is impossible. Commands call it before a run, so a bad path fails before the work.
+void ensure_directory(const std::filesystem::path& dir, const std::string& what);
 
 /// Writes `content` to `path` atomically. Throws std::runtime_error naming the path on failure.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);

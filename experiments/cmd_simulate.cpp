@@ -50,13 +50,7 @@ int run_simulate(const SimulateArgs& a, std::ostream& out) {
   spec.sim.dt = a.dt;
   const pvtol::LoopSetup setup = build_setup(a);
   spec.disturbance_scale = setup.constants.disturbance_scale;
-  if (!a.out.empty()) {  // create the directory before the run: fail fast, not after it
-    const auto dir = std::filesystem::absolute(a.out).parent_path();
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec || !std::filesystem::is_directory(dir))
-      throw InputError("--out: cannot create directory '" + dir.string() + "'" + (ec ? ": " + ec.message() : ""));
-  }
+  if (!a.out.empty()) ensure_directory(std::filesystem::absolute(a.out).parent_path(), "--out");
   const pvtol::Scenario scenario(spec);
   std::vector<pvtol::Sample> series;
   const pvtol::Metrics m = a.out.empty() ? pvtol::simulate(scenario, setup)

@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "analysis/table.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/registry.hpp"
 #include "core/toml_options.hpp"
@@ -65,10 +66,7 @@ int run_tune(const TuneArgs& a, std::ostream& out) {
   const auto optimizer = OptimizerRegistry::global().make(a.optimizer, opts);
   if (a.out.empty()) throw InputError("--out: a directory for the result files is required");
   const auto out_dir = std::filesystem::absolute(a.out);
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);  // before the run: fail fast, not after it
-  if (ec || !std::filesystem::is_directory(out_dir))
-    throw InputError("--out: cannot create directory '" + out_dir.string() + "'" + (ec ? ": " + ec.message() : ""));
+  ensure_directory(out_dir, "--out");  // before the run: fail fast, not after it
   Budget budget{a.budget, a.target, a.max_seconds};
   budget.validate();
   RunOptions ro;

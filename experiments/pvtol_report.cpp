@@ -3,11 +3,10 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "experiments/run_io.hpp"
 
 namespace gaintune::cli {
 namespace {
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 struct MetricField {
   const char* key;
@@ -49,7 +48,7 @@ nlohmann::json metrics_json(const pvtol::Metrics& m) {
   j["failed"] = m.failed;
   j["infeasible"] = m.infeasible;
   j["samples"] = m.samples;
-  for (const auto& f : kFields) j[f.key] = number(m.*f.member);
+  for (const auto& f : kFields) j[f.key] = json_number(m.*f.member);
   return j;
 }
 

@@ -8,8 +8,9 @@
 
 namespace gaintune::cli {
 
+nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
 nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra) {
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   nlohmann::json j;
   j["format"] = "gaintune-run/1";
   j["algorithm"] = r.algorithm;
@@ -20,12 +21,12 @@ nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra) {
   j["run"] = r.run;
   j["max_evals"] = r.max_evals;
   j["best_x"] = r.best_x;
-  j["best_f"] = num(r.best_f);
+  j["best_f"] = json_number(r.best_f);
   j["evaluations"] = r.evaluations;
   j["stop"] = to_string(r.stop);
   j["notes"] = r.notes;
   nlohmann::json trace = nlohmann::json::array();
-  for (const auto& t : r.trace) trace.push_back({t.evals, num(t.best_f)});
+  for (const auto& t : r.trace) trace.push_back({t.evals, json_number(t.best_f)});
   j["trace"] = trace;
   if (extra.is_object())
     for (const auto& [k, v] : extra.items()) j[k] = v;
@@ -42,7 +43,7 @@ std::string trace_csv(const RunResult& r) {
 
 void write_run(const std::filesystem::path& dir, const RunResult& r, const nlohmann::json& extra,
                const nlohmann::json& manifest) {
-  std::filesystem::create_directories(dir);
+  ensure_directory(dir, "result directory");
   write_file_atomic(dir / "result.json", result_json(r, extra).dump(1) + "\n");
   write_file_atomic(dir / "trace.csv", trace_csv(r));
   write_file_atomic(dir / "manifest.json", manifest.dump(1) + "\n");

@@ -9,6 +9,9 @@
 
 namespace gaintune::cli {
 
+/// A double as JSON; non-finite values (JSON has none) become null.
+nlohmann::json json_number(double v);
+
 /// The result as JSON (format "gaintune-run/1"); `extra` is merged in (e.g. PVTOL metrics).
 nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra = {});
 std::string trace_csv(const RunResult& r);
