@@ -4,6 +4,7 @@
 add_library(gaintune_core SHARED
   parse.cpp
   atomic_file.cpp
+  run_dir.cpp
   problem.cpp
   evaluation.cpp
   optimizer.cpp

@@ -1,6 +1,10 @@
 #pragma once
-// Results are written atomically: into a temporary file in the same directory, flushed, then
-// renamed over the target. A crash or a kill leaves either the old file or the new one.
+// Files the user names are written atomically and only as regular files: the content goes into
+// a new temporary file in the same directory (O_EXCL, so nothing existing is opened), is
+// flushed to disk, and is renamed over the target. A crash or a kill leaves either the old file
+// or the new one. A target that exists and is not a regular file (a symlink, a device node, a
+// FIFO, a socket, a directory) is refused, never replaced: `--out /dev/null` as root must not
+// turn the machine's /dev/null into a regular file.
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
@@ -13,9 +17,29 @@ namespace gaintune {
 /// if that is impossible. Commands call it before a run, so a bad path fails before the work.
 void ensure_directory(const std::filesystem::path& dir, const std::string& what);
 
-/// Writes `content` to `path` atomically. Throws std::runtime_error naming the path on failure.
-void write_file_atomic(const std::filesystem::path& path, std::string_view content);
-/// Streams into a temporary file through `writer`, then renames it to `path`.
-void write_file_atomic(const std::filesystem::path& path, const std::function<void(std::ostream&)>& writer);
+/// InputError naming `what` and the path unless `path` is missing or a regular file (checked
+/// without following a symlink), and unless its directory exists.
+void check_output_file(const std::filesystem::path& path, const std::string& what);
+
+/// Writes `content` to `path` atomically (see above). InputError naming `what` and the user's
+/// path (never the temporary's) when the target is refused or the write fails.
+void write_file_atomic(const std::filesystem::path& path, std::string_view content, const std::string& what = "output");
+/// Same, with the content produced by `writer`.
+void write_file_atomic(const std::filesystem::path& path, const std::function<void(std::ostream&)>& writer,
+                       const std::string& what = "output");
+
+/// Name prefix and marker of this process's temporary files: ".NAME.tmp.PID.N".
+inline constexpr std::string_view kTempMarker = ".tmp.";
+
+/// Reads a whole regular file (at most `max_bytes`). InputError naming `what` and the path for
+/// an empty path, a missing file, a directory or other non-regular file, a read error (e.g.
+/// /proc/self/mem) or an oversized file.
+std::string read_text_file(const std::string& path, const std::string& what, std::size_t max_bytes = 64u << 20);
+
+/// 64-bit FNV-1a of `data` as 16 hex digits (a checksum, not a cryptographic hash).
+std::string fnv1a_hex(std::string_view data);
+
+/// fsync of a directory (so renames inside it are durable); errors are ignored.
+void sync_directory(const std::filesystem::path& dir);
 
 }  // namespace gaintune

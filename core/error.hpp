@@ -3,6 +3,7 @@
 // a bad name, value, file or flag. The CLI turns it into one line on stderr and exit status 2.
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace gaintune {
 
@@ -26,6 +27,19 @@ std::string join(const auto& items, const std::string& sep = ", ") {
     first = false;
   }
   return out;
+}
+
+/// User text for a message: in single quotes, control characters shown as '?', cut to 80
+/// characters ("'abc...' (100000 characters)") so a huge argument never floods the terminal.
+inline std::string quote_text(std::string_view text) {
+  constexpr std::size_t kMax = 80;
+  std::string out = "'";
+  for (std::size_t i = 0; i < text.size() && i < kMax; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    out += c < 0x20 || c == 0x7f ? '?' : static_cast<char>(c);
+  }
+  if (text.size() > kMax) return out + "...' (" + std::to_string(text.size()) + " characters)";
+  return out + "'";
 }
 
 }  // namespace gaintune

@@ -13,6 +13,7 @@ std::string to_string(StopReason reason) {
     case StopReason::target_reached: return "target_reached";
     case StopReason::time_limit: return "time_limit";
     case StopReason::converged: return "converged";
+    case StopReason::failed: return "failed";
   }
   return "?";
 }
@@ -42,7 +43,7 @@ void EvaluationContext::record(std::span<const double> x, double f) {
 }
 
 double EvaluationContext::evaluate(std::span<const double> x) {
-  if (remaining() == 0) throw BudgetExhausted();
+  if (remaining() == 0 || time_is_up()) throw BudgetExhausted();
   check_inside(x);
   const double f = problem_.evaluate(x);
   record(x, f);
@@ -55,15 +56,37 @@ std::size_t EvaluationContext::evaluate_batch(const Eigen::Ref<const Eigen::Matr
   if (f.size() < n) throw std::logic_error("evaluate_batch: result span smaller than the batch");
   const std::size_t m = std::min(n, remaining());
   for (std::size_t i = 0; i < m; ++i) check_inside(std::span<const double>(X.col(static_cast<long>(i)).data(), dimension()));
-  if (m > 0) problem_.evaluate_batch(X.leftCols(static_cast<long>(m)), f.first(m), threads_);
-  for (std::size_t i = 0; i < m; ++i) record(std::span<const double>(X.col(static_cast<long>(i)).data(), dimension()), f[i]);
-  for (std::size_t i = m; i < n; ++i) f[i] = std::numeric_limits<double>::infinity();
+  std::fill(f.begin(), f.end(), std::numeric_limits<double>::infinity());
+  std::vector<unsigned char> done(m, 0);
+  std::size_t first = 0;
+  if (m > 0 && evals_ == 0) {  // a time limit never stops a run before its first evaluation
+    f[0] = problem_.evaluate(std::span<const double>(X.col(0).data(), dimension()));
+    done[0] = 1;
+    first = 1;
+  }
+  if (m > first) {
+    BatchControl control{threads_, std::nullopt};
+    if (budget_.max_seconds)
+      control.deadline = start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                      std::chrono::duration<double>(*budget_.max_seconds));
+    problem_.evaluate_batch(X.middleCols(static_cast<long>(first), static_cast<long>(m - first)), f.subspan(first, m - first),
+                            std::span<unsigned char>(done).subspan(first), control);
+  }
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    if (!done[i]) {
+      f[i] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    record(std::span<const double>(X.col(static_cast<long>(i)).data(), dimension()), f[i]);
+    ++count;
+  }
   report_progress();
-  return m;
+  return count;
 }
 
 void EvaluationContext::evaluate_residuals(std::span<const double> x, std::span<double> r) {
-  if (remaining() == 0) throw BudgetExhausted();
+  if (remaining() == 0 || time_is_up()) throw BudgetExhausted();
   check_inside(x);
   problem_.residuals(x, r);
   ++evals_;
@@ -75,9 +98,14 @@ std::size_t EvaluationContext::remaining() const { return evals_ >= limit_ ? 0 :
 StopReason EvaluationContext::stop_reason() const {
   if (budget_.target && best_f_ <= *budget_.target) return StopReason::target_reached;
   if (evals_ >= budget_.max_evals) return StopReason::max_evals;
-  if (budget_.max_seconds && elapsed_seconds() >= *budget_.max_seconds) return StopReason::time_limit;
+  if (time_is_up()) return StopReason::time_limit;
+  if (failed_) return StopReason::failed;
   if (converged_) return StopReason::converged;
   return StopReason::none;
+}
+
+bool EvaluationContext::time_is_up() const {
+  return budget_.max_seconds && evals_ > 0 && elapsed_seconds() >= *budget_.max_seconds;
 }
 
 bool EvaluationContext::should_stop() const { return remaining() == 0 || stop_reason() != StopReason::none; }
@@ -97,7 +125,9 @@ void EvaluationContext::report_progress(bool force) {
   if (!progress_) return;
   const double now = elapsed_seconds();
   if (!force && last_progress_ >= 0.0 && now - last_progress_ < progress_interval_) return;
+  if (force && last_progress_evals_ == evals_) return;  // the final call repeats nothing
   last_progress_ = now;
+  last_progress_evals_ = evals_;
   progress_(evals_, budget_.max_evals, best_f_, now);
 }
 

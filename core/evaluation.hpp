@@ -22,6 +22,7 @@ enum class StopReason {
   target_reached,  // best f <= target
   time_limit,      // wall-clock limit
   converged,       // the algorithm's own criterion (tolerances, stagnation, NLopt's codes)
+  failed,          // the algorithm gave up with an error of its own (e.g. NLopt's FAILURE)
 };
 std::string to_string(StopReason reason);
 
@@ -57,6 +58,7 @@ class EvaluationContext {
   /// Evaluates the first min(n, remaining()) columns of X (dimension x n) in parallel, writes
   /// f[i] for them (+inf for the rest) and returns how many were evaluated. The best-so-far
   /// and trace are updated in column order afterwards, so the result never depends on threads.
+  /// With a time limit, columns not yet started when it passes are skipped (+inf, not counted).
   std::size_t evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f);
   /// One residual evaluation (for least-squares refinement): counts as one evaluation, but
   /// updates neither best nor trace, since it does not produce the true cost.
@@ -82,10 +84,25 @@ class EvaluationContext {
   /// Algorithm-specific facts for the result (e.g. NLopt's result code, restarts).
   void note(const std::string& key, const std::string& value) { notes_[key] = value; }
   const std::map<std::string, std::string>& notes() const { return notes_; }
-  /// Lets an algorithm report that it stopped by its own criterion.
-  void mark_converged() { converged_ = true; }
-  /// Clears that flag (a composite run starts its next stage).
-  void reset_converged() { converged_ = false; }
+  /// Lets an algorithm report that it stopped by its own criterion; `detail` names it (e.g.
+  /// NLopt's result code, CMA-ES's termination criterion) and goes into the result.
+  void mark_converged(const std::string& detail = "") {
+    converged_ = true;
+    stop_detail_ = detail;
+  }
+  /// The algorithm stopped with an error of its own (kept as the stop detail).
+  void mark_failed(const std::string& detail) {
+    failed_ = true;
+    stop_detail_ = detail;
+  }
+  /// Clears those flags (a composite run starts its next stage).
+  void reset_converged() {
+    converged_ = failed_ = false;
+    stop_detail_.clear();
+  }
+  const std::string& stop_detail() const { return stop_detail_; }
+  /// True once the time limit has passed (never before the first evaluation).
+  bool time_is_up() const;
 
   double elapsed_seconds() const;
   /// Called after every evaluate/evaluate_batch at most every `interval` seconds (and at the end).
@@ -105,11 +122,13 @@ class EvaluationContext {
   std::vector<double> best_x_;
   std::vector<TracePoint> trace_;
   std::map<std::string, std::string> notes_;
-  bool converged_ = false;
+  bool converged_ = false, failed_ = false;
+  std::string stop_detail_;
   std::chrono::steady_clock::time_point start_;
   ProgressFn progress_;
   double progress_interval_ = 1.0;
   double last_progress_ = -1.0;
+  std::size_t last_progress_evals_ = static_cast<std::size_t>(-1);
 };
 
 }  // namespace gaintune

@@ -1,6 +1,8 @@
 #include "core/optimizer.hpp"
 
 #include <cstdio>
+
+#include "core/error.hpp"
 #include <vector>
 
 namespace gaintune {
@@ -16,17 +18,41 @@ void AskTellOptimizer::run(EvaluationContext& ctx, Rng& rng) {
     if (done < static_cast<std::size_t>(X.cols())) break;
     tell(X, f);
   }
-  if (converged()) ctx.mark_converged();
+  if (converged()) ctx.mark_converged(convergence_detail());
 }
 
 std::string RunResult::brief() const {
-  char buf[256];
+  char buf[512];
+  const std::string why = stop_detail.empty() ? to_string(stop) : to_string(stop) + ", " + stop_detail;
   std::snprintf(buf, sizeof buf, "%s on %s: best f = %.10g after %zu of %zu evaluations (stop: %s)", algorithm.c_str(),
-                problem.c_str(), best_f, evaluations, max_evals, to_string(stop).c_str());
+                problem.c_str(), best_f, evaluations, max_evals, why.c_str());
   return buf;
 }
 
+void check_run(const Problem& problem, const Optimizer& optimizer, const Budget& budget, double max_memory_bytes) {
+  budget.validate();
+  problem.bounds().validate("problem " + problem.name());
+  optimizer.check_problem(problem);
+  const std::size_t n = problem.dimension();
+  const std::size_t need = optimizer.min_budget(n);
+  if (budget.max_evals < need)
+    throw InputError("optimizer " + optimizer.name() + ": needs a budget of at least " + std::to_string(need) +
+                     " evaluations on this " + std::to_string(n) + "-dimensional problem (given " +
+                     std::to_string(budget.max_evals) + ")");
+  // The context keeps the best point and at most one trace entry per evaluation.
+  const double bytes = optimizer.memory_estimate(problem, budget.max_evals) + 16.0 * static_cast<double>(budget.max_evals) +
+                       8.0 * static_cast<double>(n);
+  if (bytes > max_memory_bytes) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "needs about %.0f MiB on this %zu-dimensional problem (estimate), over the limit of %.0f MiB",
+                  bytes / 1048576.0, n, max_memory_bytes / 1048576.0);
+    throw InputError("optimizer " + optimizer.name() + ": " + buf +
+                     " (lower the dimension, population or budget, or raise --max-memory)");
+  }
+}
+
 RunResult minimize(const Problem& problem, Optimizer& optimizer, const Budget& budget, const RunOptions& options) {
+  check_run(problem, optimizer, budget, options.max_memory_bytes);
   EvaluationContext ctx(problem, budget, options.threads);
   if (options.progress) ctx.set_progress(options.progress);
   Rng rng(derive_seed(options.seed, options.run, Stream::optimizer));
@@ -49,6 +75,7 @@ RunResult minimize(const Problem& problem, Optimizer& optimizer, const Budget& b
   r.max_evals = budget.max_evals;
   r.stop = ctx.stop_reason();
   if (r.stop == StopReason::none) r.stop = StopReason::converged;  // the algorithm ended by itself
+  r.stop_detail = ctx.stop_detail();
   r.notes = ctx.notes();
   r.trace = ctx.trace();
   r.seconds = ctx.elapsed_seconds();

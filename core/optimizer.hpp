@@ -25,6 +25,15 @@ class Optimizer {
   /// Minimises ctx.problem() until ctx.should_stop() or the algorithm's own stop. All random
   /// draws come from `rng`; the context evaluates (in parallel) and counts.
   virtual void run(EvaluationContext& ctx, Rng& rng) = 0;
+
+  // Checked by minimize() before anything is allocated, so a run that cannot work fails with
+  // a one-line InputError instead of running for minutes, exhausting memory or returning nothing.
+  /// The smallest budget with which this algorithm evaluates at least one point usefully.
+  virtual std::size_t min_budget(std::size_t /*dimension*/) const { return 1; }
+  /// Estimated peak memory of a run in bytes (a documented upper estimate, not a measurement).
+  virtual double memory_estimate(const Problem& /*problem*/, std::size_t /*budget*/) const { return 0.0; }
+  /// InputError if the algorithm cannot run on this problem (e.g. NEWUOA needs dimension >= 2).
+  virtual void check_problem(const Problem& /*problem*/) const {}
 };
 
 /// Population methods: ask() proposes candidates, tell() receives their values.
@@ -38,6 +47,8 @@ class AskTellOptimizer : public Optimizer {
   virtual void tell(const Eigen::MatrixXd& X, std::span<const double> f) = 0;
   /// The algorithm's own termination (tolerances); false by default.
   virtual bool converged() const { return false; }
+  /// Which criterion ended the run (the stop detail of the result); empty by default.
+  virtual std::string convergence_detail() const { return ""; }
   /// ask -> evaluate_batch -> tell until the context or the algorithm stops. A batch cut short
   /// by the budget is evaluated (the context keeps its best) but not told.
   void run(EvaluationContext& ctx, Rng& rng) override;
@@ -56,6 +67,7 @@ struct RunResult {
   std::size_t evaluations = 0;
   std::size_t max_evals = 0;
   StopReason stop = StopReason::none;
+  std::string stop_detail;  // e.g. NLopt's result code, CMA-ES's termination criterion
   std::map<std::string, std::string> notes;
   std::vector<TracePoint> trace;
   double seconds = 0.0;  // wall clock; goes to manifests and logs, never into result files
@@ -63,15 +75,24 @@ struct RunResult {
   std::string brief() const;
 };
 
+/// Memory a run may use by default (the CLI's --max-memory): runs estimated above it are refused.
+inline constexpr double kDefaultMaxMemoryBytes = 4.0 * 1024 * 1024 * 1024;
+
 struct RunOptions {
   std::uint64_t seed = 1;
   std::uint64_t run = 0;
   int threads = 1;
   ProgressFn progress;  // optional, e.g. a stderr reporter
+  double max_memory_bytes = kDefaultMaxMemoryBytes;
 };
 
-/// Runs `optimizer` on `problem` within `budget`: creates the context and the run's generator
-/// (derive_seed(seed, run, Stream::optimizer)), runs, and collects the result.
+/// InputError unless `optimizer` can run on `problem` with `budget` within `max_memory_bytes`
+/// (check_problem, min_budget, memory_estimate plus the context's own trace).
+void check_run(const Problem& problem, const Optimizer& optimizer, const Budget& budget, double max_memory_bytes);
+
+/// Runs `optimizer` on `problem` within `budget`: checks the run (check_run), creates the
+/// context and the run's generator (derive_seed(seed, run, Stream::optimizer)), runs, and
+/// collects the result.
 RunResult minimize(const Problem& problem, Optimizer& optimizer, const Budget& budget, const RunOptions& options);
 
 }  // namespace gaintune

@@ -51,7 +51,7 @@ class OptionTable {
         [=](T& t, const std::string& v) {
           const double d = parse_double(v, w);
           if (d < -2e9 || d > 2e9 || d != static_cast<double>(static_cast<long long>(d)))
-            throw InputError(w + ": '" + v + "' is not an integer");
+            throw InputError(w + ": " + quote_text(v) + " is not an integer");
           t.*m = static_cast<int>(d);
         },
         [=](const T& t) { return std::to_string(t.*m); },
@@ -72,7 +72,7 @@ class OptionTable {
     OptionSpec s{name, OptionType::choice, "", 0, 0, allowed, help};
     const std::string w = where(name);
     auto check = [=](const std::string& v) {
-      if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) fail(w, "'" + v + "'", s.allowed());
+      if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) fail(w, quote_text(v), s.allowed());
     };
     add(s,
         [=](T& t, const std::string& v) {
@@ -116,9 +116,11 @@ class OptionTable {
     }
     std::vector<std::string> names;
     for (const auto& f : fields_) names.push_back(f.spec.name);
-    throw InputError(owner_ + ": unknown option '" + key + "' (allowed: " + (names.empty() ? "none" : join(names)) + ")");
+    throw InputError(owner_ + ": unknown option " + quote_text(key) + " (allowed: " + (names.empty() ? "none" : join(names)) + ")");
   }
+  /// Sets every pair; a key given twice is refused (the first value would be lost silently).
   void set_all(T& t, const std::vector<KeyValue>& kvs) const {
+    check_unique_keys(kvs, owner_);
     for (const auto& kv : kvs) set(t, kv.key, kv.value);
   }
   /// Range checks of every field.

@@ -3,43 +3,86 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <optional>
 
 #include "core/error.hpp"
 
 namespace gaintune {
 
-double parse_double(std::string_view text, const std::string& what) {
+namespace {
+
+/// from_chars for double; nullopt unless the whole text is a number (a leading '+' allowed).
+std::optional<double> to_double(std::string_view text) {
   double value = 0.0;
   const char* begin = text.data();
   const char* end = text.data() + text.size();
   if (!text.empty() && *begin == '+') ++begin;  // from_chars rejects a leading '+'
   auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(value)) {
-    throw InputError(what + ": '" + std::string(text) + "' is not a finite number");
+  if (text.empty() || ptr != end || (ec != std::errc() && ec != std::errc::result_out_of_range)) return std::nullopt;
+  if (ec == std::errc::result_out_of_range) {
+    // Overflow is a number too large to hold; underflow (1e-400) is below the smallest
+    // subnormal: both are outside every range we allow, and must not become 0 or inf silently.
+    return std::nullopt;
   }
   return value;
 }
 
+}  // namespace
+
+double parse_double(std::string_view text, const std::string& what) {
+  const auto v = to_double(text);
+  if (!v || !std::isfinite(*v)) throw InputError(what + ": " + quote_text(text) + " is not a finite number");
+  return *v;
+}
+
+double parse_double_in(std::string_view text, const std::string& what, double lo, double hi) {
+  const std::string range = "[" + format_exact(lo) + ", " + format_exact(hi) + "]";
+  const auto v = to_double(text);
+  if (!v || std::isnan(*v) || (std::isinf(*v) && !(std::isinf(hi) && *v > 0)))
+    throw InputError(what + ": " + quote_text(text) + " is not a number in " + range);
+  if (!(*v >= lo && *v <= hi)) throw InputError(what + ": " + format_exact(*v) + " outside " + range);
+  return *v;
+}
+
 std::uint64_t parse_uint(std::string_view text, const std::string& what) {
+  return parse_uint_in(text, what, 0, std::numeric_limits<std::uint64_t>::max());
+}
+
+std::uint64_t parse_uint_in(std::string_view text, const std::string& what, std::uint64_t lo, std::uint64_t hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   std::uint64_t value = 0;
-  auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size()) {
-    throw InputError(what + ": '" + std::string(text) + "' is not a non-negative integer");
-  }
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (!text.empty() && *begin == '+') ++begin;
+  auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ec == std::errc::result_out_of_range && ptr == end)
+    throw InputError(what + ": " + quote_text(text) + " outside " + range);
+  if (text.empty() || ec != std::errc() || ptr != end)
+    throw InputError(what + ": " + quote_text(text) + " is not an integer in " + range);
+  if (value < lo || value > hi) throw InputError(what + ": " + std::to_string(value) + " outside " + range);
   return value;
+}
+
+void check_unique_keys(const std::vector<KeyValue>& kvs, const std::string& what) {
+  for (std::size_t i = 0; i < kvs.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (kvs[i].key == kvs[j].key)
+        throw InputError(what + ": " + quote_text(kvs[i].key) + " given twice (" + quote_text(kvs[j].value) + " and " +
+                         quote_text(kvs[i].value) + "); give each key once");
 }
 
 bool parse_bool(std::string_view text, const std::string& what) {
   if (text == "true" || text == "1" || text == "yes" || text == "on") return true;
   if (text == "false" || text == "0" || text == "no" || text == "off") return false;
-  throw InputError(what + ": '" + std::string(text) +
-                   "' is not a boolean (allowed: true, false, 1, 0, yes, no, on, off)");
+  throw InputError(what + ": " + quote_text(text) +
+                   " is not a boolean (allowed: true, false, 1, 0, yes, no, on, off)");
 }
 
 KeyValue parse_key_value(std::string_view text, const std::string& what) {
   const auto eq = text.find('=');
   if (eq == std::string_view::npos || eq == 0 || text.find('=', eq + 1) != std::string_view::npos) {
-    throw InputError(what + ": '" + std::string(text) + "' is not of the form key=value");
+    throw InputError(what + ": " + quote_text(text) + " is not of the form key=value");
   }
   return {std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "core/error.hpp"
 #include "core/parse.hpp"
@@ -12,11 +13,29 @@
 
 namespace gaintune {
 
+namespace {
+
+/// Plugins already loaded, by (registry, canonical path): loading the same file again (say
+/// through GAINTUNE_PLUGIN_PATH and --plugin) is a no-op that returns the same names.
+std::map<std::pair<const OptimizerRegistry*, std::string>, std::vector<std::string>>& loaded() {
+  static std::map<std::pair<const OptimizerRegistry*, std::string>, std::vector<std::string>> m;
+  return m;
+}
+
+}  // namespace
+
 std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry* registry) {
   OptimizerRegistry& target = registry ? *registry : OptimizerRegistry::global();
-  const std::string where = "plugin '" + path + "'";
-  if (!std::filesystem::is_regular_file(path)) throw InputError(where + ": no such file");
-  void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  const std::string where = "plugin " + quote_text(path);
+  std::error_code ec;
+  if (path.empty() || !std::filesystem::is_regular_file(path, ec)) throw InputError(where + ": no such file");
+  // dlopen gets the absolute path that was checked: a bare name would make it search the
+  // library path (LD_LIBRARY_PATH, the cache) and load some other file.
+  const std::string file = std::filesystem::canonical(path, ec).string();
+  if (ec) throw InputError(where + ": " + ec.message());
+  const auto key = std::make_pair(static_cast<const OptimizerRegistry*>(&target), file);
+  if (const auto it = loaded().find(key); it != loaded().end()) return it->second;
+  void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     std::string msg = ::dlerror();
     std::replace(msg.begin(), msg.end(), '\n', ' ');
@@ -41,7 +60,7 @@ std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry*
     try {
       if (info->register_optimizers) info->register_optimizers(&staging);
       for (const auto* e : staging.entries()) added.push_back(e->name);
-      target.merge(staging, path);
+      target.merge(staging, file);
     } catch (const InputError&) {
       // `staging` holds functions from the library: destroy it before unloading.
       staging = OptimizerRegistry{};
@@ -50,11 +69,13 @@ std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry*
     }
   }
   // The handle stays open: the registered factories live in the library.
+  loaded()[key] = added;
   return added;
 }
 
 std::vector<std::string> load_plugin_dir(const std::string& dir, OptimizerRegistry* registry) {
-  if (!std::filesystem::is_directory(dir)) throw InputError("plugin directory '" + dir + "': not a directory");
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) throw InputError("plugin directory " + quote_text(dir) + ": not a directory");
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))
     if (e.is_regular_file() && e.path().extension() == ".so") files.push_back(e.path().string());

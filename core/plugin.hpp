@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#define GAINTUNE_PLUGIN_ABI_VERSION 1u
+#define GAINTUNE_PLUGIN_ABI_VERSION 2u  // 2: Optimizer gained min_budget, memory_estimate, check_problem
 
 extern "C" {
 struct gaintune_plugin_v1 {

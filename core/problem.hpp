@@ -3,6 +3,7 @@
 // than bounds and `evaluate`; the rest are optional capabilities). `evaluate` must be
 // thread-safe: batches are evaluated in parallel by index.
 #include <Eigen/Core>
+#include <chrono>
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -21,6 +22,14 @@ struct Bounds {
   void validate(const std::string& what) const;
 };
 
+/// How a batch is evaluated: threads, and an optional deadline checked before each evaluation
+/// (a wall-clock limit must hold inside a batch of long evaluations too).
+struct BatchControl {
+  int threads = 1;
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  bool expired() const { return deadline && std::chrono::steady_clock::now() >= *deadline; }
+};
+
 class Problem {
  public:
   virtual ~Problem() = default;
@@ -33,10 +42,14 @@ class Problem {
   /// Objective to minimise. Thread-safe; finite for every x inside the bounds.
   virtual double evaluate(std::span<const double> x) const = 0;
 
-  /// Batch evaluation: column i of X (dimension x n) -> f[i]. The default evaluates the
-  /// columns in parallel with OpenMP (dynamic schedule, `threads` threads); a problem with a
-  /// faster batch path may override it, but must keep "result i in slot i".
-  virtual void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, int threads) const;
+  /// Batch evaluation: column i of X (dimension x n) -> f[i], done[i] = 1; a column skipped
+  /// because the deadline passed gets done[i] = 0. The default evaluates the columns in
+  /// parallel with OpenMP (dynamic schedule, control.threads threads). If evaluations throw,
+  /// the exception of the lowest column index is rethrown after the loop, so 1 and N threads
+  /// behave the same (an exception never crosses the OpenMP region). A problem with a faster
+  /// batch path may override it, but must keep "result i in slot i" and these rules.
+  virtual void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f,
+                              std::span<unsigned char> done, const BatchControl& control) const;
 
   /// Optional: a residual vector r(x) whose 1/2 |r|^2 is the cost or a monotone surrogate of
   /// it (for least-squares refinement). residual_count() == 0 means "not offered".

@@ -46,6 +46,7 @@ const OptimizerEntry* OptimizerRegistry::find(const std::string& name) const { r
 std::vector<const OptimizerEntry*> OptimizerRegistry::entries() const { return values_of(entries_); }
 
 std::unique_ptr<Optimizer> OptimizerRegistry::make(const std::string& name, const std::vector<KeyValue>& options) const {
+  check_unique_keys(options, "optimizer " + name);
   for (const auto& c : composites_) {
     if (name.size() > c.suffix.size() && name.ends_with(c.suffix)) {
       const std::string base_name = name.substr(0, name.size() - c.suffix.size());
@@ -67,7 +68,7 @@ std::unique_ptr<Optimizer> OptimizerRegistry::make(const std::string& name, cons
     if (std::any_of(entries_.begin(), entries_.end(), [](const auto& p) { return p.first.starts_with("nlopt:"); }))
       names.push_back("nlopt:<ALGORITHM>");
     for (const auto& c : composites_) names.push_back("<name>" + c.suffix);
-    throw InputError("optimizer: unknown '" + name + "' (allowed: " + join(names) + "; see 'gaintune optimizers')");
+    throw InputError("optimizer: unknown " + quote_text(name) + " (allowed: " + join(names) + "; see 'gaintune optimizers')");
   }
   return e->make(options);
 }
@@ -108,15 +109,16 @@ std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec) const {
   if (!e) {
     std::vector<std::string> names;
     for (const auto& [n, entry] : entries_) names.push_back(n);
-    throw InputError("problem: unknown '" + name + "' (allowed: " + join(names) + "; see 'gaintune problems')");
+    throw InputError("problem: unknown " + quote_text(name) + " (allowed: " + join(names) + "; see 'gaintune problems')");
   }
   const auto params = colon == std::string::npos ? std::vector<KeyValue>{}
                                                  : parse_key_value_list(spec.substr(colon + 1), "problem " + name);
+  check_unique_keys(params, "problem " + name);
   for (const auto& kv : params) {
     if (std::none_of(e->params.begin(), e->params.end(), [&](const auto& p) { return p.name == kv.key; })) {
       std::vector<std::string> names;
       for (const auto& p : e->params) names.push_back(p.name);
-      throw InputError("problem " + name + ": unknown parameter '" + kv.key + "' (allowed: " + join(names) + ")");
+      throw InputError("problem " + name + ": unknown parameter " + quote_text(kv.key) + " (allowed: " + join(names) + ")");
     }
   }
   return e->make(params);

@@ -1,9 +1,8 @@
 #include "core/toml_options.hpp"
 
-#include <fstream>
-#include <sstream>
 #include <toml++/toml.h>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
 namespace gaintune {
@@ -48,11 +47,7 @@ std::vector<KeyValue> options_from_toml(std::string_view text, const std::string
 }
 
 std::vector<KeyValue> options_from_toml_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return options_from_toml(buffer.str(), path);
+  return options_from_toml(read_text_file(path, "options file"), path);
 }
 
 }  // namespace gaintune

@@ -4,9 +4,61 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/parse.hpp"
 #include "core/plugin.hpp"
 
 namespace gaintune::cli {
+namespace {
+
+/// CLI11's message on one line, cut to a readable length (an argument can be 100 KB).
+std::string one_line(std::string msg) {
+  for (auto& ch : msg)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  if (msg.size() > 300) msg = msg.substr(0, 300) + "... (" + std::to_string(msg.size()) + " characters)";
+  return msg;
+}
+
+/// The first word that is neither an option nor the value of a global option: the command the
+/// user meant ("" if there is none).
+std::string command_word(const std::vector<std::string>& args) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--plugin" || a == "--plugin-dir") {
+      ++i;
+      continue;
+    }
+    if (!a.starts_with("-")) return a;
+  }
+  return "";
+}
+
+}  // namespace
+
+CLI::Option* add_uint_flag(CLI::App* cmd, const std::string& flag, std::uint64_t& target, std::uint64_t lo,
+                           std::uint64_t hi, const std::string& help) {
+  return cmd
+      ->add_option_function<std::string>(
+          flag, [&target, flag, lo, hi](const std::string& v) { target = parse_uint_in(v, flag, lo, hi); }, help)
+      ->default_str(std::to_string(target))
+      ->type_name("INT");
+}
+
+CLI::Option* add_real_flag(CLI::App* cmd, const std::string& flag, double& target, double lo, double hi,
+                           const std::string& help) {
+  return cmd
+      ->add_option_function<std::string>(
+          flag, [&target, flag, lo, hi](const std::string& v) { target = parse_double_in(v, flag, lo, hi); }, help)
+      ->default_str(format_exact(target))
+      ->type_name("REAL");
+}
+
+CLI::Option* add_real_flag(CLI::App* cmd, const std::string& flag, std::optional<double>& target, double lo, double hi,
+                           const std::string& help) {
+  return cmd
+      ->add_option_function<std::string>(
+          flag, [&target, flag, lo, hi](const std::string& v) { target = parse_double_in(v, flag, lo, hi); }, help)
+      ->type_name("REAL");
+}
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CLI::App app{"gaintune: tune controller gains with metaheuristics (PVTOL HOB-DSMC and baselines)", "gaintune"};
@@ -29,9 +81,15 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   app.add_option("--plugin-dir", plugin_dirs, "Load every *.so plugin in this directory")->type_name("DIR");
   app.fallthrough();  // global options may follow the command name
 
+  std::vector<std::string> names;
+  for (const auto* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  const std::string allowed = " (allowed: " + join(names) + "; see 'gaintune --help')";
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 parses a reversed vector
   try {
     app.parse(reversed);
+  } catch (const InputError& e) {  // from our numeric flags
+    err << "gaintune: error: " << e.what() << "\n";
+    return kExitBadInput;
   } catch (const CLI::CallForHelp&) {
     out << app.help();
     return 0;
@@ -43,10 +101,14 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     return 0;
   } catch (const CLI::ParseError& e) {
     // Override CLI11's exit codes and multi-line messages: one line, status 2.
-    std::string msg = e.what();
-    for (auto& ch : msg)
-      if (ch == '\n') ch = ' ';
-    err << "gaintune: error: " << msg << " (see 'gaintune --help')\n";
+    if (app.get_subcommands().empty()) {
+      const std::string word = command_word(args);
+      if (word.empty()) err << "gaintune: error: a command is required" << allowed << "\n";
+      else err << "gaintune: error: unknown command " << quote_text(word) << allowed << "\n";
+      return kExitBadInput;
+    }
+    err << "gaintune: error: " << one_line(e.what()) << " (see 'gaintune " << app.get_subcommands().front()->get_name()
+        << " --help')\n";
     return kExitBadInput;
   }
   for (auto* sub : app.get_subcommands()) {
@@ -56,10 +118,13 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       for (const auto& file : plugins) load_plugin(file);
       return actions.at(sub)(out, err);
     } catch (const InputError& e) {
-      err << "gaintune: error: " << e.what() << "\n";
+      err << "gaintune: error: " << one_line(e.what()) << "\n";
       return kExitBadInput;
+    } catch (const std::bad_alloc&) {
+      err << "gaintune: error: out of memory (reduce the dimension, population or budget)\n";
+      return 1;
     } catch (const std::exception& e) {
-      err << "gaintune: error: " << e.what() << "\n";
+      err << "gaintune: error: " << one_line(e.what()) << "\n";
       return 1;
     }
   }

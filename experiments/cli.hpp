@@ -2,8 +2,10 @@
 // The `gaintune` command line. Every command reports bad input as one line on stderr
 // ("gaintune: error: ...") and exits with status 2; CLI11's own parse errors included.
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,5 +23,15 @@ Action add_list(CLI::App& app);
 Action add_tune(CLI::App& app);
 Action add_optimizers(CLI::App& app);
 Action add_problems(CLI::App& app);
+
+// Numeric flags are parsed by us, not by CLI11: CLI11 wraps "-1" into 2^64 - 1 for an
+// unsigned target, clamps 2^64, says "not in range" for "abc" and prints range bounds as
+// 309-digit numbers. These give one message style ("--seed: '-1' is not an integer in [0, ...]").
+CLI::Option* add_uint_flag(CLI::App* cmd, const std::string& flag, std::uint64_t& target, std::uint64_t lo,
+                           std::uint64_t hi, const std::string& help);
+CLI::Option* add_real_flag(CLI::App* cmd, const std::string& flag, double& target, double lo, double hi,
+                           const std::string& help);
+CLI::Option* add_real_flag(CLI::App* cmd, const std::string& flag, std::optional<double>& target, double lo, double hi,
+                           const std::string& help);
 
 }  // namespace gaintune::cli

@@ -1,7 +1,9 @@
 // `gaintune tune`: one optimisation run of a registered optimizer on a registered problem.
 #include <omp.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <ostream>
 
 #include "analysis/table.hpp"
@@ -21,10 +23,10 @@ struct TuneArgs {
   std::string problem = "pvtol";
   std::string optimizer = "fofa";
   std::vector<std::string> opts;
-  std::string opt_file;
-  std::size_t budget = 2500;
+  std::optional<std::string> opt_file;
+  std::uint64_t budget = 2500;
   std::uint64_t seed = 1, run = 0;
-  int threads = 1;
+  std::uint64_t threads = 1;
   std::optional<double> target, max_seconds;
   std::string out;
   bool quiet = false;
@@ -60,19 +62,28 @@ nlohmann::json pvtol_report(const pvtol::PvtolCost& cost, const RunResult& r, st
 
 int run_tune(const TuneArgs& a, std::ostream& out) {
   const auto problem = ProblemRegistry::global().make(a.problem);
-  // Options from a TOML file first, then --opt (later settings win).
-  std::vector<KeyValue> opts = a.opt_file.empty() ? std::vector<KeyValue>{} : options_from_toml_file(a.opt_file);
-  for (const auto& o : a.opts) opts.push_back(parse_key_value(o, "--opt"));
+  // Options from a TOML file first, then --opt: --opt overrides the file (a layer on top of it,
+  // like a command line over a config file); a key twice within one of them is refused.
+  std::vector<KeyValue> opts = a.opt_file ? options_from_toml_file(*a.opt_file) : std::vector<KeyValue>{};
+  std::vector<KeyValue> flags;
+  for (const auto& o : a.opts) flags.push_back(parse_key_value(o, "--opt"));
+  check_unique_keys(flags, "--opt");
+  for (const auto& kv : flags) {
+    const auto it = std::find_if(opts.begin(), opts.end(), [&](const KeyValue& o) { return o.key == kv.key; });
+    if (it != opts.end()) it->value = kv.value;
+    else opts.push_back(kv);
+  }
   const auto optimizer = OptimizerRegistry::global().make(a.optimizer, opts);
   if (a.out.empty()) throw InputError("--out: a directory for the result files is required");
   const auto out_dir = std::filesystem::absolute(a.out);
-  ensure_directory(out_dir, "--out");  // before the run: fail fast, not after it
+  RunDirectory unit(out_dir, "--out");  // created and locked before the run: fail fast, not after it
+  unit.check_targets(kRunFiles);
   Budget budget{a.budget, a.target, a.max_seconds};
   budget.validate();
   RunOptions ro;
   ro.seed = a.seed;
   ro.run = a.run;
-  ro.threads = a.threads > 0 ? a.threads : omp_get_max_threads();
+  ro.threads = a.threads > 0 ? static_cast<int>(a.threads) : omp_get_max_threads();
   if (!a.quiet) ro.progress = stderr_progress("tune " + optimizer->name());
   const RunResult r = minimize(*problem, *optimizer, budget, ro);
 
@@ -96,7 +107,7 @@ int run_tune(const TuneArgs& a, std::ostream& out) {
                                    {"threads", ro.threads},
                                    {"seconds", r.seconds},
                                    {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
-  write_run(out_dir, r, extra, manifest);
+  write_run(unit, r, extra, manifest);
   out << "results: " << (out_dir / "result.json").string() << ", " << (out_dir / "trace.csv").string() << "\n";
   return 0;
 }
@@ -113,13 +124,15 @@ Action add_tune(CLI::App& app) {
   cmd->add_option("--opt", a->opts, "optimizer option key=value")->type_name("K=V ...");
   cmd->add_option("--opt-file", a->opt_file, "optimizer options from a TOML file (tables give dotted keys, e.g. [ceres])")
       ->type_name("FILE");
-  cmd->add_option("--budget", a->budget, "objective evaluations")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1000000000000}));
-  cmd->add_option("--seed", a->seed, "master seed")->capture_default_str();
-  cmd->add_option("--run", a->run, "run index (with the seed, determines every random stream)")->capture_default_str();
-  cmd->add_option("--threads", a->threads, "evaluation threads (0 = all cores); results do not depend on it")
-      ->capture_default_str()->check(CLI::Range(0, 1024));
-  cmd->add_option("--target", a->target, "stop once best f <= target");
-  cmd->add_option("--max-seconds", a->max_seconds, "wall-clock limit (makes results machine-dependent)");
+  constexpr auto kMaxU64 = std::numeric_limits<std::uint64_t>::max();
+  constexpr double kMaxReal = std::numeric_limits<double>::max();
+  add_uint_flag(cmd, "--budget", a->budget, 1, 1000000000000, "objective evaluations");
+  add_uint_flag(cmd, "--seed", a->seed, 0, kMaxU64, "master seed");
+  add_uint_flag(cmd, "--run", a->run, 0, kMaxU64, "run index (with the seed, determines every random stream)");
+  add_uint_flag(cmd, "--threads", a->threads, 0, 1024, "evaluation threads (0 = all cores); results do not depend on it");
+  add_real_flag(cmd, "--target", a->target, -kMaxReal, kMaxReal, "stop once best f <= target");
+  add_real_flag(cmd, "--max-seconds", a->max_seconds, 1e-6, kMaxReal,
+                "wall-clock limit, checked between evaluations (makes results machine-dependent)");
   cmd->add_option("--out", a->out, "directory for result.json, trace.csv, manifest.json")->required();
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   return [a](std::ostream& out, std::ostream&) { return run_tune(*a, out); };

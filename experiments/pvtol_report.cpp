@@ -34,13 +34,14 @@ constexpr MetricField kFields[] = {
 }  // namespace
 
 void set_weight(pvtol::CostWeights& w, const KeyValue& kv) {
-  const double v = parse_double(kv.value, "--weight " + kv.key);
-  if (v < 0.0) throw InputError("--weight " + kv.key + ": must be >= 0");
+  if (kv.key != "w_e" && kv.key != "w_u" && kv.key != "w_tv" && kv.key != "settle_band")
+    throw InputError("--weight: unknown " + quote_text(kv.key) + " (allowed: w_e, w_u, w_tv, settle_band)");
+  const double v = kv.key == "settle_band" ? parse_double_in(kv.value, "--weight settle_band", 0.0, pvtol::kMaxSettleBand)
+                                           : parse_double_in(kv.value, "--weight " + kv.key, 0.0, pvtol::kMaxWeight);
   if (kv.key == "w_e") w.w_e = v;
   else if (kv.key == "w_u") w.w_u = v;
   else if (kv.key == "w_tv") w.w_tv = v;
-  else if (kv.key == "settle_band") w.settle_band = v;
-  else throw InputError("--weight: unknown '" + kv.key + "' (allowed: w_e, w_u, w_tv, settle_band)");
+  else w.settle_band = v;
 }
 
 nlohmann::json metrics_json(const pvtol::Metrics& m) {

@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <iostream>
 
-#include "core/atomic_file.hpp"
 #include "core/parse.hpp"
 
 namespace gaintune::cli {
@@ -24,6 +23,7 @@ nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra) {
   j["best_f"] = json_number(r.best_f);
   j["evaluations"] = r.evaluations;
   j["stop"] = to_string(r.stop);
+  j["stop_detail"] = r.stop_detail;
   j["notes"] = r.notes;
   nlohmann::json trace = nlohmann::json::array();
   for (const auto& t : r.trace) trace.push_back({t.evals, json_number(t.best_f)});
@@ -41,12 +41,10 @@ std::string trace_csv(const RunResult& r) {
   return out;
 }
 
-void write_run(const std::filesystem::path& dir, const RunResult& r, const nlohmann::json& extra,
-               const nlohmann::json& manifest) {
-  ensure_directory(dir, "result directory");
-  write_file_atomic(dir / "result.json", result_json(r, extra).dump(1) + "\n");
-  write_file_atomic(dir / "trace.csv", trace_csv(r));
-  write_file_atomic(dir / "manifest.json", manifest.dump(1) + "\n");
+void write_run(RunDirectory& dir, const RunResult& r, const nlohmann::json& extra, const nlohmann::json& manifest) {
+  dir.commit({{kRunFiles[0], result_json(r, extra).dump(1) + "\n"},
+              {kRunFiles[1], trace_csv(r)},
+              {kRunFiles[2], manifest.dump(1) + "\n"}});
 }
 
 ProgressFn stderr_progress(const std::string& label) {

@@ -61,7 +61,8 @@ class CachedCentralDiff final : public ceres::CostFunction {
 
  private:
   bool eval(const std::vector<double>& u, std::vector<double>& r) const {
-    if (ctx_.remaining() <= reserve_) return false;  // Ceres treats the step as failed
+    // Ceres treats the step as failed (an exception must not cross Ceres's solver).
+    if (ctx_.remaining() <= reserve_ || ctx_.time_is_up()) return false;
     r.resize(m_);
     ctx_.evaluate_residuals(to_x(b_, u), r);
     return std::all_of(r.begin(), r.end(), [](double v) { return std::isfinite(v); });
@@ -123,16 +124,36 @@ void CeresRefiner::run(EvaluationContext& ctx, Rng& rng) {
   refine(ctx, x0);
 }
 
+void CeresRefiner::check_problem(const Problem& problem) const {
+  if (problem.residual_count() == 0)
+    throw InputError("optimizer ceres: problem " + quote_text(problem.name()) +
+                     " offers no residual vector (least-squares refinement needs one)");
+}
+
+// One iteration: the residual at x0 (1), a Jacobian by central differences (2n), a trial point
+// (1) and the final true evaluation of the refined point (1).
+std::size_t CeresRefiner::min_budget(std::size_t dimension) const { return 2 * dimension + 3; }
+
+double CeresRefiner::memory_estimate(const Problem& problem, std::size_t) const {
+  // The residual vector and the m x n Jacobian, cached by us and copied by Ceres into its
+  // dense QR workspace: about 4 (m n + m) doubles.
+  const double m = static_cast<double>(problem.residual_count()), n = static_cast<double>(problem.dimension());
+  return 8.0 * 4.0 * (m * n + m);
+}
+
 void CeresRefiner::refine(EvaluationContext& ctx, std::vector<double> x0) {
   const Problem& problem = ctx.problem();
+  check_problem(problem);
   const std::size_t m = problem.residual_count();
-  if (m == 0) throw InputError("optimizer ceres: problem '" + problem.name() + "' offers no residual vector");
   const auto& b = ctx.bounds();
   const std::size_t n = b.size();
   const std::size_t reserve = 1;                          // the final true evaluation
   const std::size_t per_iteration = 2 * n + 1 + reserve;  // a trial point plus a Jacobian (2n)
   if (ctx.remaining() < per_iteration + 1) {
+    // Too little left for a Jacobian (A of A+ceres used most of it): the start point's true
+    // cost, unless it is already known (then it is the context's best).
     ctx.note("ceres_termination", "skipped: budget too small for one Jacobian");
+    if (!ctx.has_best() && ctx.remaining() > 0) ctx.evaluate(x0);
     return;
   }
   std::vector<double> u(n);
@@ -171,7 +192,7 @@ void CeresRefiner::refine(EvaluationContext& ctx, std::vector<double> x0) {
   ceres::Solve(options, &lsq, &summary);
   ctx.note("ceres_termination", ceres::TerminationTypeToString(summary.termination_type));
   ctx.note("ceres_iterations", std::to_string(summary.iterations.size()));
-  if (ctx.remaining() > 0) ctx.evaluate(CachedCentralDiff::to_x(b, u));  // the true cost of the refined point
+  if (ctx.remaining() > 0 && !ctx.time_is_up()) ctx.evaluate(CachedCentralDiff::to_x(b, u));  // the true cost of the refined point
 }
 
 CeresComposite::CeresComposite(std::unique_ptr<Optimizer> base, CompositeOptions composite, CeresOptions refine)
@@ -186,15 +207,36 @@ std::map<std::string, std::string> CeresComposite::options() const {
   return out;
 }
 
+std::size_t CeresComposite::first_stage(std::size_t budget, std::size_t dimension) const {
+  // A gets its share, but never less than it needs to evaluate anything (when share > 0).
+  const auto share = static_cast<std::size_t>(std::floor(composite_.share * static_cast<double>(budget)));
+  const std::size_t floor = composite_.share > 0.0 ? base_->min_budget(dimension) : 0;
+  return std::min(budget, std::max(share, floor));
+}
+
+std::size_t CeresComposite::min_budget(std::size_t dimension) const {
+  return composite_.share > 0.0 ? base_->min_budget(dimension) : refiner_.min_budget(dimension);
+}
+
+void CeresComposite::check_problem(const Problem& problem) const {
+  base_->check_problem(problem);
+  refiner_.check_problem(problem);  // before A runs, not after
+}
+
+double CeresComposite::memory_estimate(const Problem& problem, std::size_t budget) const {
+  return std::max(base_->memory_estimate(problem, budget), refiner_.memory_estimate(problem, budget));
+}
+
 void CeresComposite::run(EvaluationContext& ctx, Rng& rng) {
-  const auto first = static_cast<std::size_t>(std::floor(composite_.share * static_cast<double>(ctx.budget().max_evals)));
-  ctx.set_limit(first);
+  ctx.set_limit(first_stage(ctx.budget().max_evals, ctx.dimension()));
   try {
     base_->run(ctx, rng);
   } catch (const BudgetExhausted&) {
   }
   ctx.clear_limit();
+  const std::string base_stop = ctx.stop_detail();
   ctx.reset_converged();
+  if (!base_stop.empty()) ctx.note("base_stop", base_stop);
   if (ctx.should_stop()) return;
   if (ctx.has_best()) refiner_.refine(ctx, ctx.best_x());
   else refiner_.run(ctx, rng);

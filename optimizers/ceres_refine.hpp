@@ -33,6 +33,9 @@ class CeresRefiner final : public Optimizer {
   void run(EvaluationContext& ctx, Rng& rng) override;
   /// Refines from `x0`; ends with one true evaluation of the refined point.
   void refine(EvaluationContext& ctx, std::vector<double> x0);
+  std::size_t min_budget(std::size_t dimension) const override;
+  void check_problem(const Problem& problem) const override;
+  double memory_estimate(const Problem& problem, std::size_t budget) const override;
 
  private:
   CeresOptions opt_;
@@ -50,6 +53,11 @@ class CeresComposite final : public Optimizer {
   std::string name() const override { return base_->name() + "+ceres"; }
   std::map<std::string, std::string> options() const override;
   void run(EvaluationContext& ctx, Rng& rng) override;
+  std::size_t min_budget(std::size_t dimension) const override;
+  void check_problem(const Problem& problem) const override;
+  double memory_estimate(const Problem& problem, std::size_t budget) const override;
+  /// Evaluations of A's stage for a budget.
+  std::size_t first_stage(std::size_t budget, std::size_t dimension) const;
 
  private:
   std::unique_ptr<Optimizer> base_;

@@ -16,7 +16,10 @@ const OptionTable<CmaesOptions>& CmaesOptions::table(const std::string&) {
                             .real("sigma0", &O::sigma0, 1e-12, 1e12, "initial step size (working units)")
                             .boolean("normalize", &O::normalize, "work in the range-normalised box [0, 1]^n")
                             .real("x0_inner", &O::x0_inner, 0.0, 1.0, "initial mean uniform in this central fraction of the box")
-                            .real("tol_x", &O::tol_x, 0.0, 1.0, "step-size tolerance")
+                            .choice("weights", &O::weights, {"active", "positive"},
+                                    "active = negative weights for the worst (tutorial Table 1); positive = mu best only")
+                            .real("tol_x", &O::tol_x, 0.0, 1.0, "step-size tolerance, relative to sigma0")
+                            .real("tol_x_up", &O::tol_x_up, 1.0, 1e300, "stop when sigma max(D) grows by this factor")
                             .real("tol_fun", &O::tol_fun, 0.0, 1e12, "function-value tolerance")
                             .real("max_condition", &O::max_condition, 1.0, 1e300, "condition-number limit of C")
                             .boolean("ipop", &O::ipop, "IPOP: restart with a larger population on stagnation")
@@ -34,8 +37,9 @@ Eigen::VectorXd Cmaes::to_raw(const Eigen::VectorXd& u) const {
   return opt_.normalize ? Eigen::VectorXd(lb_ + u.cwiseProduct(range_)) : u;
 }
 
-void Cmaes::initialize(const Bounds& bounds, std::size_t, Rng& rng) {
+void Cmaes::initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng) {
   rng_ = &rng;
+  budget_ = static_cast<long>(std::min<std::size_t>(budget_evals, 1u << 30));
   n_ = static_cast<int>(bounds.size());
   lb_ = Eigen::Map<const Eigen::VectorXd>(bounds.lower.data(), n_);
   ub_ = Eigen::Map<const Eigen::VectorXd>(bounds.upper.data(), n_);
@@ -54,16 +58,27 @@ void Cmaes::start(int lambda) {
   lambda_ = std::max(2, lambda);
   lambda_history_.push_back(lambda_);
   mu_ = lambda_ / 2;
-  // Hansen's Table 1: log-weights, mu_eff and the learning rates.
-  w_.resize(mu_);
-  for (int i = 0; i < mu_; ++i) w_[i] = std::log((lambda_ + 1.0) / 2.0) - std::log(i + 1.0);
-  w_ /= w_.sum();
-  mueff_ = 1.0 / w_.squaredNorm();
+  // Hansen's tutorial, Table 1: w'_i = ln((lambda + 1) / 2) - ln i for i = 1..lambda.
+  Eigen::VectorXd wp(lambda_);
+  for (int i = 0; i < lambda_; ++i) wp[i] = std::log((lambda_ + 1.0) / 2.0) - std::log(i + 1.0);
+  const double pos_sum = wp.head(mu_).sum();
+  mueff_ = pos_sum * pos_sum / wp.head(mu_).squaredNorm();
   cs_ = (mueff_ + 2.0) / (n + mueff_ + 5.0);
   ds_ = 1.0 + 2.0 * std::max(0.0, std::sqrt((mueff_ - 1.0) / (n + 1.0)) - 1.0) + cs_;
   cc_ = (4.0 + mueff_ / n) / (n + 4.0 + 2.0 * mueff_ / n);
   c1_ = 2.0 / ((n + 1.3) * (n + 1.3) + mueff_);
   cmu_ = std::min(1.0 - c1_, 2.0 * (mueff_ - 2.0 + 1.0 / mueff_) / ((n + 2.0) * (n + 2.0) + mueff_));
+  w_ = Eigen::VectorXd::Zero(lambda_);
+  w_.head(mu_) = wp.head(mu_) / pos_sum;
+  if (opt_.weights == "active" && lambda_ > mu_) {
+    const auto neg = wp.tail(lambda_ - mu_);
+    const double neg_sum = -neg.sum();  // sum of |w'_i| over the negative ones
+    const double neg_mueff = neg_sum * neg_sum / neg.squaredNorm();
+    const double alpha_mu = 1.0 + c1_ / cmu_;
+    const double alpha_mueff = 1.0 + 2.0 * neg_mueff / (mueff_ + 2.0);
+    const double alpha_posdef = (1.0 - c1_ - cmu_) / (n * cmu_);
+    if (neg_sum > 0.0) w_.tail(lambda_ - mu_) = std::min({alpha_mu, alpha_mueff, alpha_posdef}) * neg / neg_sum;
+  }
   chin_ = std::sqrt(n) * (1.0 - 1.0 / (4.0 * n) + 1.0 / (21.0 * n * n));
   // Initial mean: uniform in the central x0_inner fraction of the (working) box.
   m_.resize(n_);
@@ -79,17 +94,22 @@ void Cmaes::start(int lambda) {
   D_ = Eigen::VectorXd::Ones(n_);
   invsqrtC_ = Eigen::MatrixXd::Identity(n_, n_);
   eigeneval_ = counteval_;
+  generation_ = 0;
   best_history_.clear();
+  median_history_.clear();
 }
 
 Eigen::MatrixXd Cmaes::ask() {
-  Eigen::MatrixXd Z(n_, lambda_);
-  for (int k = 0; k < lambda_; ++k)
+  // A generation larger than the budget left is cut to what can be evaluated: the same first
+  // columns (drawn column by column), without allocating a population the run never evaluates.
+  const int cols = static_cast<int>(std::min<long>(lambda_, std::max<long>(1, budget_ - counteval_)));
+  Eigen::MatrixXd Z(n_, cols);
+  for (int k = 0; k < cols; ++k)
     for (int i = 0; i < n_; ++i) Z(i, k) = rng_->normal();
   arx_ = (B_ * D_.asDiagonal() * Z * sigma_).colwise() + m_;
-  dist2_.resize(lambda_);
-  Eigen::MatrixXd out(n_, lambda_);
-  for (int k = 0; k < lambda_; ++k) {
+  dist2_.resize(cols);
+  Eigen::MatrixXd out(n_, cols);
+  for (int k = 0; k < cols; ++k) {
     Eigen::VectorXd u = arx_.col(k).cwiseMax(wlo_).cwiseMin(whi_);
     dist2_[k] = (arx_.col(k) - u).squaredNorm();
     Eigen::VectorXd x = to_raw(u);
@@ -111,6 +131,7 @@ void Cmaes::update_eigen() {
 }
 
 void Cmaes::tell(const Eigen::MatrixXd&, std::span<const double> f) {
+  if (static_cast<int>(f.size()) < lambda_) return;  // a generation cut by the budget: the run ends
   const double n = n_;
   std::vector<double> fit(lambda_);
   for (int k = 0; k < lambda_; ++k) {
@@ -121,40 +142,40 @@ void Cmaes::tell(const Eigen::MatrixXd&, std::span<const double> f) {
   std::iota(idx.begin(), idx.end(), 0);
   std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return fit[a] < fit[b]; });
   counteval_ += lambda_;
+  ++generation_;
 
   const Eigen::VectorXd xold = m_;
-  Eigen::MatrixXd sel(n_, mu_);
-  for (int i = 0; i < mu_; ++i) sel.col(i) = arx_.col(idx[i]);
-  m_ = sel * w_;
-  const Eigen::VectorXd yw = (m_ - xold) / sigma_;
+  Eigen::MatrixXd y(n_, lambda_);  // sorted steps (x_i:lambda - m) / sigma
+  for (int i = 0; i < lambda_; ++i) y.col(i) = (arx_.col(idx[i]) - xold) / sigma_;
+  const Eigen::VectorXd yw = y.leftCols(mu_) * w_.head(mu_);  // c_m = 1: the mean uses the positive weights
+  m_ = xold + sigma_ * yw;
   ps_ = (1.0 - cs_) * ps_ + std::sqrt(cs_ * (2.0 - cs_) * mueff_) * (invsqrtC_ * yw);
   const double psn = ps_.norm();
-  const bool hsig = psn / std::sqrt(1.0 - std::pow(1.0 - cs_, 2.0 * static_cast<double>(counteval_) / lambda_)) / chin_ <
-                    1.4 + 2.0 / (n + 1.0);
+  // h_sigma's bias correction counts the generations of this (re)start, not of the whole run.
+  const bool hsig =
+      psn / std::sqrt(1.0 - std::pow(1.0 - cs_, 2.0 * static_cast<double>(generation_))) / chin_ < 1.4 + 2.0 / (n + 1.0);
   pc_ = (1.0 - cc_) * pc_ + (hsig ? std::sqrt(cc_ * (2.0 - cc_) * mueff_) : 0.0) * yw;
-  const Eigen::MatrixXd artmp = (sel.colwise() - xold) / sigma_;
-  C_ = (1.0 - c1_ - cmu_) * C_ + c1_ * (pc_ * pc_.transpose() + (hsig ? 0.0 : cc_ * (2.0 - cc_)) * C_) +
-       cmu_ * artmp * w_.asDiagonal() * artmp.transpose();
+  // Rank-mu part with the tutorial's w°: negative weights are rescaled by n / |C^-1/2 y|^2.
+  Eigen::VectorXd wc = w_;
+  for (int i = mu_; i < lambda_; ++i)
+    if (wc[i] < 0.0) {
+      const double z2 = (invsqrtC_ * y.col(i)).squaredNorm();
+      wc[i] *= z2 > 0.0 ? n / z2 : 0.0;
+    }
+  const double delta_h = hsig ? 0.0 : cc_ * (2.0 - cc_);
+  C_ = (1.0 + c1_ * delta_h - c1_ - cmu_ * w_.sum()) * C_ + c1_ * pc_ * pc_.transpose() +
+       cmu_ * y * wc.asDiagonal() * y.transpose();
   sigma_ *= std::exp((cs_ / ds_) * (psn / chin_ - 1.0));
   // Flat fitness: escape a plateau (e.g. a region of equal penalties) by enlarging sigma.
   if (fit[idx[0]] == fit[idx[static_cast<std::size_t>(std::ceil(0.7 * (lambda_ - 1)))]])
     sigma_ *= std::exp(0.2 + cs_ / ds_);
   if (counteval_ - eigeneval_ > lambda_ / (c1_ + cmu_) / n / 10.0) update_eigen();
 
-  // Termination criteria (Hansen's tutorial, Annex B): TolX, TolFun, condition number.
-  best_history_.push_back(fit[idx[0]]);
-  const std::size_t window = 10 + static_cast<std::size_t>(std::ceil(30.0 * n / lambda_));
-  std::string reason;
-  const double step = sigma_ * std::max(pc_.cwiseAbs().maxCoeff(), C_.diagonal().cwiseSqrt().maxCoeff());
-  if (step < opt_.tol_x) reason = "tol_x";
-  if (best_history_.size() >= window) {
-    const auto first = best_history_.end() - static_cast<long>(window);
-    const double hmax = *std::max_element(first, best_history_.end()), hmin = *std::min_element(first, best_history_.end());
-    if (hmax - hmin < opt_.tol_fun && fit[idx.back()] - fit[idx[0]] < opt_.tol_fun) reason = "tol_fun";
-  }
-  const double dmin = D_.minCoeff(), dmax = D_.maxCoeff();
-  if (dmin <= 0.0 || (dmax / dmin) * (dmax / dmin) > opt_.max_condition) reason = "condition";
-  if (!C_.allFinite() || !std::isfinite(sigma_)) reason = "numerical";
+  std::vector<double> sorted(lambda_);
+  for (int i = 0; i < lambda_; ++i) sorted[i] = fit[idx[i]];
+  best_history_.push_back(sorted.front());
+  median_history_.push_back(sorted[static_cast<std::size_t>(lambda_ / 2)]);
+  const std::string reason = termination(sorted);
   if (reason.empty()) return;
   last_stop_ = reason;
   if (opt_.ipop && restarts_ < opt_.max_restarts) {
@@ -163,6 +184,66 @@ void Cmaes::tell(const Eigen::MatrixXd&, std::span<const double> f) {
   } else {
     stopped_ = true;
   }
+}
+
+namespace {
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t k = v.size() / 2;
+  return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
+}
+
+}  // namespace
+
+std::string Cmaes::termination(const std::vector<double>& sorted_fit) const {
+  // Hansen's tutorial, Annex B.3 (and the IPOP paper), in this order of precedence.
+  const double n = n_;
+  if (!C_.allFinite() || !std::isfinite(sigma_) || !m_.allFinite()) return "numerical";
+  const double dmin = D_.minCoeff(), dmax = D_.maxCoeff();
+  if (dmin <= 0.0 || (dmax / dmin) * (dmax / dmin) > opt_.max_condition) return "condition";
+  // NoEffectCoord: 0.2 standard deviations in a coordinate do not change the mean.
+  for (int i = 0; i < n_; ++i)
+    if (m_[i] == m_[i] + 0.2 * sigma_ * std::sqrt(C_(i, i))) return "no_effect_coord";
+  // NoEffectAxis: 0.1 standard deviations along principal axis (generation mod n) do not change it.
+  const int axis = static_cast<int>(generation_ % n_);
+  if (m_ == m_ + 0.1 * sigma_ * D_[axis] * B_.col(axis)) return "no_effect_axis";
+  if (sigma_ * dmax > opt_.tol_x_up * opt_.sigma0) return "tol_x_up";
+  const std::size_t window = 10 + static_cast<std::size_t>(std::ceil(30.0 * n / lambda_));
+  if (best_history_.size() >= window) {
+    const auto first = best_history_.end() - static_cast<long>(window);
+    const double hmax = *std::max_element(first, best_history_.end()), hmin = *std::min_element(first, best_history_.end());
+    if (hmax == hmin) return "equal_fun_values";
+    if (hmax - hmin < opt_.tol_fun && sorted_fit.back() - sorted_fit.front() < opt_.tol_fun) return "tol_fun";
+  }
+  const double step = sigma_ * std::max(pc_.cwiseAbs().maxCoeff(), C_.diagonal().cwiseSqrt().maxCoeff());
+  if (step < opt_.tol_x * opt_.sigma0) return "tol_x";
+  // Stagnation: over the last 20 % of the generations (at least 120 + 30 n / lambda, at most
+  // 20000), the median of the newest 30 % of the best and of the median values is no better
+  // than the median of the oldest 30 %.
+  const auto min_len = static_cast<std::size_t>(120.0 + 30.0 * n / lambda_);
+  const std::size_t g = best_history_.size();
+  if (g >= min_len) {
+    const std::size_t len = std::min<std::size_t>(20000, std::max(min_len, g / 5));
+    const std::size_t k = std::max<std::size_t>(1, static_cast<std::size_t>(0.3 * static_cast<double>(len)));
+    auto stagnant = [&](const std::vector<double>& h) {
+      const std::vector<double> old(h.end() - static_cast<long>(len), h.end() - static_cast<long>(len - k));
+      const std::vector<double> recent(h.end() - static_cast<long>(k), h.end());
+      return median_of(recent) >= median_of(old);
+    };
+    if (stagnant(best_history_) && stagnant(median_history_)) return "stagnation";
+  }
+  return "";
+}
+
+double Cmaes::memory_estimate(const Problem& problem, std::size_t budget) const {
+  // C, B, invsqrt(C), the eigensolver's workspace and the update's temporaries: about 8 n x n
+  // matrices; the samples, their clipped copies and the sorted steps: about 4 n x lambda.
+  const double n = static_cast<double>(problem.dimension());
+  double lambda = opt_.lambda > 0 ? opt_.lambda : 4.0 + std::floor(3.0 * std::log(n));
+  if (opt_.ipop) lambda *= std::pow(opt_.ipop_factor, opt_.max_restarts);
+  lambda = std::min(lambda, static_cast<double>(budget));  // ask() never samples more than the budget
+  return 8.0 * (8.0 * n * n + 4.0 * n * lambda);
 }
 
 void Cmaes::run(EvaluationContext& ctx, Rng& rng) {

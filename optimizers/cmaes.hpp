@@ -8,6 +8,12 @@
 // point is the sample clipped to the box (never outside); the ranking adds a quadratic penalty
 // bound_penalty * |x - clip(x)|^2 * (1 + |f|) (working units), and the update uses the
 // unclipped samples.
+//
+// Weights: `active` (the default, the tutorial's Table 1 and pycma's default) gives the
+// lambda - mu worst samples negative weights in the covariance update (active CMA, Jastrebski &
+// Arnold 2006); `positive` uses the mu best only (the original rank-mu update).
+// Termination (tutorial, Annex B.3; every criterion restarts IPOP): tol_x (relative to sigma0),
+// tol_x_up, tol_fun, equal_fun_values, stagnation, no_effect_axis, no_effect_coord, condition.
 #include <string>
 #include <vector>
 
@@ -21,7 +27,9 @@ struct CmaesOptions {
   double sigma0 = 0.3;         // initial step size in working units
   bool normalize = true;       // work in [0, 1]^n (true) or raw coordinates
   double x0_inner = 1.0;       // initial mean uniform in this central fraction of the box (0 = centre)
-  double tol_x = 1e-11;        // stop when sigma * max(|pc|, sqrt(diag C)) < tol_x
+  std::string weights = "active";  // active | positive
+  double tol_x = 1e-12;        // stop when sigma * max(|pc|, sqrt(diag C)) < tol_x * sigma0
+  double tol_x_up = 1e4;       // stop when sigma * max(D) grew by more than this (sigma0 far too small)
   double tol_fun = 1e-12;      // stop when best values of recent generations and the population span < tol_fun
   double max_condition = 1e14; // stop when cond(C) exceeds this
   bool ipop = false;           // restart with a larger population instead of stopping
@@ -40,7 +48,9 @@ class Cmaes final : public AskTellOptimizer {
   Eigen::MatrixXd ask() override;
   void tell(const Eigen::MatrixXd& X, std::span<const double> f) override;
   bool converged() const override { return stopped_; }
+  std::string convergence_detail() const override { return last_stop_.empty() ? "" : "cmaes " + last_stop_; }
   void run(EvaluationContext& ctx, Rng& rng) override;
+  double memory_estimate(const Problem& problem, std::size_t budget) const override;
 
   int lambda() const { return lambda_; }
   double sigma() const { return sigma_; }
@@ -50,6 +60,8 @@ class Cmaes final : public AskTellOptimizer {
  private:
   void start(int lambda);  // (re)start with population lambda
   void update_eigen();
+  /// The first termination criterion that holds after a generation ("" if none).
+  std::string termination(const std::vector<double>& sorted_fit) const;
   Eigen::VectorXd to_raw(const Eigen::VectorXd& u) const;
 
   CmaesOptions opt_;
@@ -57,14 +69,15 @@ class Cmaes final : public AskTellOptimizer {
   Rng* rng_ = nullptr;
   Eigen::VectorXd lb_, ub_, range_, wlo_, whi_;  // raw bounds; working-box bounds
   int n_ = 0, lambda_ = 0, mu_ = 0;
-  Eigen::VectorXd w_;
+  Eigen::VectorXd w_;  // lambda weights: mu positive (sum 1), then zero or negative
   double mueff_ = 0, cs_ = 0, ds_ = 0, cc_ = 0, c1_ = 0, cmu_ = 0, chin_ = 0;
   Eigen::VectorXd m_, ps_, pc_, D_;
   Eigen::MatrixXd C_, B_, invsqrtC_, arx_;
   Eigen::VectorXd dist2_;
   double sigma_ = 0;
-  long counteval_ = 0, eigeneval_ = 0;
-  std::vector<double> best_history_;
+  long counteval_ = 0, eigeneval_ = 0, budget_ = 0;
+  long generation_ = 0;  // generations since the current (re)start: h_sigma's bias correction
+  std::vector<double> best_history_, median_history_;
   std::vector<int> lambda_history_;
   int restarts_ = 0;
   bool stopped_ = false;

@@ -49,6 +49,11 @@ class Firefly final : public AskTellOptimizer {
   void initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng) override;
   Eigen::MatrixXd ask() override;
   void tell(const Eigen::MatrixXd& X, std::span<const double> f) override;
+  /// Positions, values, the 4-generation memories of positions and displacements and the batch:
+  /// about 12 population x n doubles.
+  double memory_estimate(const Problem& problem, std::size_t) const override {
+    return 8.0 * 12.0 * static_cast<double>(opt_.population) * static_cast<double>(problem.dimension());
+  }
   /// alpha of move generation g (g = 1 is the first move).
   double alpha_at(std::size_t g) const;
   std::size_t generation() const { return generation_; }

@@ -2,20 +2,67 @@
 
 #include <nlopt.hpp>
 
+#include <cmath>
+#include <exception>
+
 #include "core/registry.hpp"
 
 namespace gaintune {
 namespace {
 
+/// NLopt's C++ wrapper turns an exception thrown by the objective into its own ("nlopt invalid
+/// argument" for an InputError, "nlopt failure" for the rest) and loses the message. So the
+/// objective never throws: it keeps the exception, forces NLopt to stop, and run() rethrows it.
 struct Objective {
   EvaluationContext* ctx;
+  nlopt::opt* opt;
+  std::exception_ptr error;
+  bool budget_exhausted = false;
 };
 
 double objective(unsigned n, const double* x, double* grad, void* data) {
-  auto* ctx = static_cast<Objective*>(data)->ctx;
+  auto* d = static_cast<Objective*>(data);
   if (grad) std::fill(grad, grad + n, 0.0);  // derivative-free algorithms only; never asked
-  if (ctx->should_stop()) throw nlopt::forced_stop();
-  return ctx->evaluate(std::span<const double>(x, n));
+  try {
+    if (d->ctx->should_stop()) throw BudgetExhausted();
+    return d->ctx->evaluate(std::span<const double>(x, n));
+  } catch (const BudgetExhausted&) {
+    d->budget_exhausted = true;
+  } catch (...) {
+    d->error = std::current_exception();
+  }
+  d->opt->force_stop();
+  return HUGE_VAL;
+}
+
+/// A throwaway quadratic for probing which algorithms this NLopt build runs.
+double probe_objective(unsigned n, const double* x, double*, void*) {
+  double s = 0.0;
+  for (unsigned i = 0; i < n; ++i) s += (x[i] - 0.3) * (x[i] - 0.3);
+  return s;
+}
+
+/// True if `algorithm` runs in this NLopt build. Debian's NLopt lists GN_AGS but is built
+/// without it: every call returns NLOPT_INVALID_ARGS. Probed once, on 2 variables.
+bool runs_here(nlopt_algorithm algorithm) {
+  nlopt_opt o = nlopt_create(algorithm, 2);
+  if (!o) return false;
+  const double lb[2] = {-1.0, -1.0}, ub[2] = {1.0, 1.0};
+  nlopt_set_lower_bounds(o, lb);
+  nlopt_set_upper_bounds(o, ub);
+  nlopt_set_min_objective(o, probe_objective, nullptr);
+  nlopt_set_maxeval(o, 40);
+  nlopt_opt local = nullptr;
+  if (std::string(nlopt_algorithm_to_string(algorithm)).find("MLSL") != std::string::npos) {
+    local = nlopt_create(NLOPT_LN_BOBYQA, 2);
+    nlopt_set_xtol_rel(local, 1e-3);
+    nlopt_set_local_optimizer(o, local);
+  }
+  double x[2] = {0.0, 0.0}, f = 0.0;
+  const nlopt_result r = nlopt_optimize(o, x, &f);
+  if (local) nlopt_destroy(local);
+  nlopt_destroy(o);
+  return r != NLOPT_INVALID_ARGS && r != NLOPT_FAILURE;
 }
 
 bool is_derivative_free(const std::string& name) {
@@ -43,7 +90,7 @@ NloptOptimizer::NloptOptimizer(std::string algorithm, NloptOptions options)
     : algorithm_(std::move(algorithm)), opt_(std::move(options)) {
   NloptOptions::table(name()).validate(opt_);
   if (nlopt_algorithm_from_string(algorithm_.c_str()) < 0 || !is_derivative_free(algorithm_))
-    throw InputError("optimizer nlopt: unknown or gradient-based algorithm '" + algorithm_ + "'");
+    throw InputError("optimizer nlopt: unknown or gradient-based algorithm " + quote_text(algorithm_));
   if (needs_local(algorithm_) &&
       (nlopt_algorithm_from_string(opt_.local.c_str()) < 0 || !opt_.local.starts_with("LN_")))
     throw InputError("optimizer " + name() + ": option 'local': '" + opt_.local + "' is not an NLopt LN_ algorithm");
@@ -55,7 +102,7 @@ void NloptOptimizer::run(EvaluationContext& ctx, Rng& rng) {
   const auto& b = ctx.bounds();
   opt.set_lower_bounds(b.lower);
   opt.set_upper_bounds(b.upper);
-  Objective data{&ctx};
+  Objective data{&ctx, &opt, nullptr};
   opt.set_min_objective(objective, &data);
   opt.set_maxeval(static_cast<int>(std::min<std::size_t>(ctx.remaining(), 2000000000)));
   if (ctx.budget().target) opt.set_stopval(*ctx.budget().target);
@@ -73,19 +120,51 @@ void NloptOptimizer::run(EvaluationContext& ctx, Rng& rng) {
   const std::uint64_t seed = rng.next();
   nlopt::srand(static_cast<unsigned long>(seed));  // in this thread, right before the run
   double f = 0.0;
-  std::string code;
+  nlopt_result result = NLOPT_FAILURE;
+  std::string message;
   try {
-    code = nlopt_result_to_string(static_cast<nlopt_result>(opt.optimize(x, f)));
+    result = static_cast<nlopt_result>(opt.optimize(x, f));
   } catch (const nlopt::forced_stop&) {
-    code = "FORCED_STOP";
+    result = NLOPT_FORCED_STOP;
   } catch (const nlopt::roundoff_limited&) {
-    code = "ROUNDOFF_LIMITED";
-  } catch (const std::runtime_error& e) {
-    code = std::string("FAILURE: ") + e.what();
+    result = NLOPT_ROUNDOFF_LIMITED;
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {  // NLopt's own failure (invalid arguments, generic failure)
+    result = static_cast<nlopt_result>(opt.last_optimize_result());
+    message = e.what();
   }
+  if (data.error) std::rethrow_exception(data.error);  // the objective's exception, message intact
+  const std::string code = nlopt_result_to_string(result);
   ctx.note("nlopt_result", code);
   ctx.note("nlopt_seed", std::to_string(seed % (1ull << 63)));
-  if (code != "MAXEVAL_REACHED" && code != "FORCED_STOP" && code != "STOPVAL_REACHED") ctx.mark_converged();
+  if (data.budget_exhausted || result == NLOPT_MAXEVAL_REACHED || result == NLOPT_STOPVAL_REACHED ||
+      result == NLOPT_MAXTIME_REACHED)
+    return;  // the context's own stop reason (budget, target, time) says why
+  if (result < 0 && result != NLOPT_FORCED_STOP && result != NLOPT_ROUNDOFF_LIMITED)
+    ctx.mark_failed("nlopt " + code + (message.empty() ? "" : ": " + message));
+  else
+    ctx.mark_converged("nlopt " + code);
+}
+
+std::size_t NloptOptimizer::min_budget(std::size_t) const { return 1; }
+
+void NloptOptimizer::check_problem(const Problem& problem) const {
+  // NEWUOA's quadratic model needs two variables (NLopt: "dimension 1 must be >= 2").
+  if (algorithm_.starts_with("LN_NEWUOA") && problem.dimension() < 2)
+    throw InputError("optimizer " + name() + ": needs a problem of dimension >= 2 (this one has 1)");
+}
+
+double NloptOptimizer::memory_estimate(const Problem& problem, std::size_t budget) const {
+  // A rough upper estimate from the algorithms' workspaces: the quadratic-model methods
+  // (BOBYQA, NEWUOA, COBYLA with its bound constraints) keep O(n^2) matrices, about 8 n^2
+  // doubles; DIRECT and MLSL keep every evaluated point (rectangles: about 2n + 16 doubles
+  // each); the population methods a population of up to 20 (n + 1) points.
+  const double n = static_cast<double>(problem.dimension()), b = static_cast<double>(budget);
+  const bool population = algorithm_.find("CRS") != std::string::npos || algorithm_.find("ISRES") != std::string::npos ||
+                          algorithm_.find("ESCH") != std::string::npos || algorithm_.find("MLSL") != std::string::npos;
+  const double pop = !population ? 0.0 : opt_.population > 0 ? opt_.population : 20.0 * (n + 1.0);
+  return 8.0 * (8.0 * n * n + b * (2.0 * n + 16.0) + 4.0 * pop * n);
 }
 
 namespace {
@@ -97,6 +176,7 @@ struct NloptRegistrar {
       const std::string algo = nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(a));
       // Augmented-Lagrangian wrappers need constraints; they are not box-constrained optimizers.
       if (!is_derivative_free(algo) || algo.find("AUGLAG") != std::string::npos) continue;
+      if (!runs_here(static_cast<nlopt_algorithm>(a))) continue;  // listed only if it runs
       OptimizerEntry e;
       e.name = "nlopt:" + algo;
       e.summary = std::string("NLopt: ") + nlopt_algorithm_name(static_cast<nlopt_algorithm>(a));

@@ -28,6 +28,9 @@ class NloptOptimizer final : public Optimizer {
   std::string name() const override { return "nlopt:" + algorithm_; }
   std::map<std::string, std::string> options() const override { return NloptOptions::table(name()).to_strings(opt_); }
   void run(EvaluationContext& ctx, Rng& rng) override;
+  std::size_t min_budget(std::size_t dimension) const override;
+  void check_problem(const Problem& problem) const override;
+  double memory_estimate(const Problem& problem, std::size_t budget) const override;
 
  private:
   std::string algorithm_;

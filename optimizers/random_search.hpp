@@ -18,6 +18,10 @@ class RandomSearch final : public AskTellOptimizer {
   void initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng) override;
   Eigen::MatrixXd ask() override;
   void tell(const Eigen::MatrixXd&, std::span<const double>) override {}
+  /// One batch and its copy in the run loop.
+  double memory_estimate(const Problem& problem, std::size_t) const override {
+    return 8.0 * 2.0 * static_cast<double>(opt_.batch) * static_cast<double>(problem.dimension());
+  }
 
  private:
   RandomSearchOptions opt_;

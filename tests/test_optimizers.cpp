@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <map>
 #include <thread>
 
 #include "analysis/summary.hpp"
@@ -261,23 +262,41 @@ TEST_CASE("CMA-ES textbook figures on 10-D BBOB f1, f8, f10 (optimizers.md, CMA-
     const bbob::BbobFunction& f_;
     Bounds b_;
   };
-  for (const Ref ref : {Ref{1, 1462}, Ref{8, 6241}, Ref{10, 6105}}) {
-    std::vector<double> evals;
-    for (int r = 0; r < 15; ++r) {
-      const bbob::BbobFunction bbob_fn(ref.f, 10, 1 + r % 5);
-      const Unbounded fn(bbob_fn);
-      const auto res = run(fn, "cmaes", 100000, 1000 + r,
-                           {{"lambda", "10"}, {"sigma0", "2"}, {"normalize", "false"}, {"x0_inner", "0.04"}}, 1,
-                           *bbob_fn.known_optimum() + 1e-8);
-      INFO("f" << ref.f << " run " << r << " best " << res.best_f - *bbob_fn.known_optimum());
-      CHECK(res.stop == StopReason::target_reached);
-      evals.push_back(static_cast<double>(res.trace.back().evals));
+  // The reference figures are those of a textbook CMA-ES with positive weights: that variant
+  // must match them within 10 % (their own spread is about +-8 %). Active CMA (the default) must
+  // solve the sphere as fast and the rotated ellipsoid clearly faster (its point, Jastrebski &
+  // Arnold 2006); on Rosenbrock it may stop in the local minimum now and then.
+  std::map<std::pair<int, std::string>, double> medians;
+  for (const std::string weights : {"positive", "active"}) {
+    for (const Ref ref : {Ref{1, 1462}, Ref{8, 6241}, Ref{10, 6105}}) {
+      std::vector<double> evals;
+      int solved = 0;
+      for (int r = 0; r < 15; ++r) {
+        const bbob::BbobFunction bbob_fn(ref.f, 10, 1 + r % 5);
+        const Unbounded fn(bbob_fn);
+        const auto res = run(fn, "cmaes", 100000, 1000 + r,
+                             {{"lambda", "10"}, {"sigma0", "2"}, {"normalize", "false"}, {"x0_inner", "0.04"},
+                              {"weights", weights}},
+                             1, *bbob_fn.known_optimum() + 1e-8);
+        INFO(weights << " f" << ref.f << " run " << r << " best " << res.best_f - *bbob_fn.known_optimum() << " stop "
+                     << res.stop_detail);
+        if (weights == "positive" || ref.f != 8) CHECK(res.stop == StopReason::target_reached);
+        if (res.stop == StopReason::target_reached) {
+          ++solved;
+          evals.push_back(static_cast<double>(res.trace.back().evals));
+        }
+      }
+      const double med = analysis::median(evals);
+      medians[{ref.f, weights}] = med;
+      WARN("CMA-ES textbook (" << weights << "): BBOB f" << ref.f << " 10-D median evaluations " << med << " (reference "
+                               << ref.median << "), range " << analysis::quantile(evals, 0) << "-"
+                               << analysis::quantile(evals, 1) << ", " << solved << "/15");
+      if (weights == "positive") CHECK(med == Approx(ref.median).epsilon(0.10));
+      if (weights == "active" && ref.f == 8) CHECK(solved >= 12);
     }
-    const double med = analysis::median(evals);
-    WARN("CMA-ES textbook: BBOB f" << ref.f << " 10-D median evaluations " << med << " (reference " << ref.median
-                                  << "), range " << analysis::quantile(evals, 0) << "-" << analysis::quantile(evals, 1));
-    CHECK(med == Approx(ref.median).epsilon(0.25));
   }
+  CHECK(medians[{1, "active"}] == Approx(1462).epsilon(0.10));
+  CHECK(medians[{10, "active"}] < 0.85 * medians[{10, "positive"}]);
 }
 
 TEST_CASE("CMA-ES with framework defaults solves 10-D sphere, ellipsoid and Rosenbrock", "[cmaes]") {

@@ -1,6 +1,6 @@
 // Example run-time plugin: differential evolution (DE/rand/1/bin, Storn & Price 1997).
-// Built as a shared module (build/release/optimizers/plugins/de.so); load it with
-//     gaintune --plugin build/release/optimizers/plugins/de.so tune --optimizer de ...
+// Built as a shared module (build/release/plugins/de.so); load it with
+//     gaintune --plugin build/release/plugins/de.so tune --optimizer de ...
 // It uses only the public core API: an options struct with an OptionTable, an AskTellOptimizer,
 // and the C entry point of core/plugin.hpp. No core file knows about it.
 #include <algorithm>
@@ -30,6 +30,10 @@ class DifferentialEvolution final : public AskTellOptimizer {
   DifferentialEvolution(DeOptions o, std::string name) : opt_(o), name_(std::move(name)) { DeOptions::table(name_).validate(opt_); }
   std::string name() const override { return name_; }
   std::map<std::string, std::string> options() const override { return DeOptions::table(name_).to_strings(opt_); }
+  // Population, trials and their values: about 4 NP x n doubles.
+  double memory_estimate(const Problem& p, std::size_t) const override {
+    return 8.0 * 4.0 * static_cast<double>(opt_.population) * static_cast<double>(p.dimension());
+  }
   void initialize(const Bounds& b, std::size_t, Rng& rng) override {
     b_ = b;
     rng_ = &rng;

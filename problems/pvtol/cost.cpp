@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/error.hpp"
+#include "core/parse.hpp"
 
 namespace gaintune::pvtol {
 
@@ -13,7 +14,7 @@ std::vector<std::string> preset_gains(const std::string& preset) {
     return names;
   }
   if (preset == "paper") return {"b1", "b2", "b3"};  // §13: the gains the paper tuned with FOFA
-  throw InputError("gains: unknown preset '" + preset + "' (allowed: all, paper)");
+  throw InputError("gains: unknown preset " + quote_text(preset) + " (allowed: all, paper)");
 }
 
 PvtolCost::PvtolCost(CostSpec spec) : spec_(std::move(spec)) {
@@ -22,14 +23,15 @@ PvtolCost::PvtolCost(CostSpec spec) : spec_(std::move(spec)) {
     const auto& name = spec_.tuned[i];
     members_.push_back(gain_member(name));
     if (std::count(spec_.tuned.begin(), spec_.tuned.end(), name) > 1)
-      throw InputError("gains: '" + name + "' listed twice");
+      throw InputError("gains: " + quote_text(name) + " listed twice");
     const auto info = find_param(name);
     bounds_.lower.push_back(info->lower);
     bounds_.upper.push_back(info->upper);
   }
   const auto& w = spec_.setup.weights;
   for (double v : {w.w_e, w.w_u, w.w_tv})
-    if (!(v >= 0.0) || !std::isfinite(v)) throw InputError("cost weights: w_e, w_u, w_tv must be finite and >= 0");
+    if (!(v >= 0.0 && v <= kMaxWeight))
+      throw InputError("cost weights: w_e, w_u, w_tv must lie in [0, " + format_exact(kMaxWeight) + "]");
   spec_.scenario.disturbance_scale = spec_.setup.constants.disturbance_scale;
   scenario_ = std::make_shared<const Scenario>(spec_.scenario);
 }
@@ -56,8 +58,8 @@ Metrics PvtolCost::metrics(std::span<const double> x) const {
     if (!std::isfinite(v)) {  // a non-finite gain is infeasible, never NaN downstream
       Metrics m;
       m.infeasible = true;
-      m.penalty = 1e6;
-      m.cost = 2e6 + m.penalty;
+      m.penalty = kNonFinitePenalty;
+      m.cost = kInfeasibleBase + m.penalty;
       return m;
     }
   }

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/parse.hpp"
 
 namespace gaintune::pvtol {
 namespace {
@@ -76,14 +77,14 @@ std::string_view to_string(TrajectoryKind kind) {
 ControllerKind parse_controller(std::string_view name) {
   for (auto kind : kAllControllers)
     if (to_string(kind) == name) return kind;
-  throw InputError("controller: unknown '" + std::string(name) + "' (allowed: hob, smc, ismc)");
+  throw InputError("controller: unknown " + quote_text(name) + " (allowed: hob, smc, ismc)");
 }
 
 TrajectoryKind parse_trajectory(std::string_view name) {
   for (auto kind : kAllTrajectories)
     if (to_string(kind) == name) return kind;
-  throw InputError("trajectory: unknown '" + std::string(name) +
-                   "' (allowed: circle, spiral_circle, eight, spiral_eight)");
+  throw InputError("trajectory: unknown " + quote_text(name) +
+                   " (allowed: circle, spiral_circle, eight, spiral_eight)");
 }
 
 std::span<const ParamInfo> gain_catalogue() { return kGains; }
@@ -105,7 +106,7 @@ double Gains::*gain_member(std::string_view name) {
   }};
   for (const auto& [n, member] : kMembers)
     if (n == name) return member;
-  throw InputError("gain: unknown '" + std::string(name) + "' (allowed: " + join(names_of(kGains)) + ")");
+  throw InputError("gain: unknown " + quote_text(name) + " (allowed: " + join(names_of(kGains)) + ")");
 }
 
 double& gain_ref(Gains& g, std::string_view name) { return g.*gain_member(name); }
@@ -130,7 +131,7 @@ double& constant_ref(Constants& c, std::string_view name) {
   if (name == "K2") return c.K2;
   if (name == "c") return c.c;
   if (name == "disturbance_scale") return c.disturbance_scale;
-  throw InputError("parameter: unknown '" + std::string(name) + "' (allowed: " + join(names_of(kConstants)) + ")");
+  throw InputError("parameter: unknown " + quote_text(name) + " (allowed: " + join(names_of(kConstants)) + ")");
 }
 
 void set_param(Gains& gains, Constants& constants, std::string_view name, double value) {
@@ -138,7 +139,7 @@ void set_param(Gains& gains, Constants& constants, std::string_view name, double
   if (!info) {
     auto all = names_of(kGains);
     for (auto& n : names_of(kConstants)) all.push_back(n);
-    throw InputError("parameter: unknown '" + std::string(name) + "' (allowed: " + join(all) + ")");
+    throw InputError("parameter: unknown " + quote_text(name) + " (allowed: " + join(all) + ")");
   }
   if (std::isnan(value)) throw InputError("parameter " + std::string(name) + ": NaN is not allowed");
   if (info->tunable) {
@@ -146,8 +147,8 @@ void set_param(Gains& gains, Constants& constants, std::string_view name, double
     return;
   }
   if (value < info->lower || value > info->upper) {
-    throw InputError("parameter " + std::string(name) + ": " + std::to_string(value) + " outside [" +
-                     std::to_string(info->lower) + ", " + std::to_string(info->upper) + "]");
+    throw InputError("parameter " + std::string(name) + ": " + format_exact(value) + " outside [" +
+                     format_exact(info->lower) + ", " + format_exact(info->upper) + "]");
   }
   constant_ref(constants, name) = value;
 }

@@ -64,6 +64,26 @@ struct SimOptions {
   double envelope = 100.0;  // divergence when |x| + |y| > envelope
 };
 
+/// The tiers of J (§12), named once and used by the code and the tests. For every weight in
+/// [0, kMaxWeight]: a feasible run costs less than kSoftCost + 710 (see compress_cost), a
+/// diverged run kFailureBase + kFailureSpan (TF - t_fail) / TF, a structurally infeasible point
+/// kInfeasibleBase + its penalty (at most kMaxPenalty); so feasible < diverged < infeasible.
+inline constexpr double kFailureBase = 1e6;
+inline constexpr double kFailureSpan = 1e4;
+inline constexpr double kInfeasibleBase = 2e6;
+inline constexpr double kStructuralUnit = 1e5;     // per violated sign condition of §12
+inline constexpr double kNonFinitePenalty = 1e6;   // a gain that is inf or NaN
+inline constexpr double kMaxPenalty = 1e12;        // structural penalties are capped (finite J)
+inline constexpr double kSoftCost = 1e5;           // feasible J above this is compressed
+inline constexpr double kMaxWeight = 1e12;         // range of w_e, w_u, w_tv
+inline constexpr double kMaxSettleBand = 1e3;      // range of settle_band
+
+/// Feasible J as the optimizers see it: J itself up to kSoftCost (every value we have ever
+/// tabulated), kSoftCost + log1p(J - kSoftCost) above, kSoftCost + log(DBL_MAX) for an
+/// overflowed (inf) or NaN sum. Strictly increasing and finite, and always below kFailureBase,
+/// however large the weights or the control effort (§12 leaves J unbounded; deviation: docs/pvtol.md).
+double compress_cost(double j);
+
 /// Weights of the tuning cost J (§12).
 struct CostWeights {
   double w_e = 1.0, w_u = 1e-3, w_tv = 1e-4;

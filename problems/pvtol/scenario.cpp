@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parse.hpp"
 #include "problems/pvtol/disturbance.hpp"
 #include "problems/pvtol/trajectory.hpp"
 
@@ -11,11 +12,11 @@ namespace gaintune::pvtol {
 
 Scenario::Scenario(const ScenarioSpec& spec) : spec_(spec) {
   const double dt = spec.sim.dt, tf = spec.sim.horizon;
-  if (!(dt > 0.0) || !(dt <= 0.1)) throw InputError("dt: " + std::to_string(dt) + " outside (0, 0.1]");
-  if (!(tf > 0.0) || !(tf <= 1e4)) throw InputError("horizon: " + std::to_string(tf) + " outside (0, 10000]");
+  if (!(dt > 0.0) || !(dt <= 0.1)) throw InputError("dt: " + format_exact(dt) + " outside (0, 0.1]");
+  if (!(tf > 0.0) || !(tf <= 1e4)) throw InputError("horizon: " + format_exact(tf) + " outside (0, 10000]");
   const double n = std::round(tf / dt);
   if (std::abs(n * dt - tf) > 1e-9 * tf) {
-    throw InputError("horizon: " + std::to_string(tf) + " is not a whole number of steps dt = " + std::to_string(dt));
+    throw InputError("horizon: " + format_exact(tf) + " is not a whole number of steps dt = " + format_exact(dt));
   }
   if (n > 1e7)  // three grids of 64-byte samples: 10^7 steps is already ~2 GB
     throw InputError("horizon/dt: " + std::to_string(static_cast<long long>(n)) + " steps, at most 10000000 allowed");

@@ -60,8 +60,12 @@ class MetricsAccumulator {
     m.effort_dev = effort_dev_ * dt;
     m.tv_u1 = tv1_, m.tv_u2 = tv2_, m.tv_u1_half = tv1h_, m.tv_u2_half = tv2h_;
     m.mode2_fraction = n_ ? static_cast<double>(n_mode2_) / static_cast<double>(n_) : 0.0;
+    // A zero weight drops its term even if the term overflowed (0 * inf would be NaN).
+    // (Evaluated as (w v) / d, the order the golden file pins.)
+    auto term = [](double weight, double value, double d) { return weight == 0.0 ? 0.0 : weight * value / d; };
     m.cost = failed ? failure_cost(t_fail, tf)
-                    : w.w_e * m.itae / (tf * tf) + w.w_u * m.effort_dev / tf + w.w_tv * (m.tv_u1 + m.tv_u2) / tf;
+                    : compress_cost(term(w.w_e, m.itae, tf * tf) + term(w.w_u, m.effort_dev, tf) +
+                                    term(w.w_tv, m.tv_u1 + m.tv_u2, tf));
     return m;
   }
 
@@ -169,7 +173,7 @@ Metrics dispatch(const Scenario& sc, const LoopSetup& setup, Log& log) {
     Metrics m;
     m.infeasible = true;
     m.penalty = penalty;
-    m.cost = 2e6 + penalty;
+    m.cost = kInfeasibleBase + penalty;
     constexpr double inf = std::numeric_limits<double>::infinity();
     m.rms_error = m.max_error = m.settling_time = m.max_u2_half = inf;
     return m;
@@ -186,19 +190,27 @@ Metrics dispatch(const Scenario& sc, const LoopSetup& setup, Log& log) {
 
 double structural_penalty(const Gains& g) {
   double p = 0.0;
-  // Symmetric part of W must be positive definite (§12).
-  const double b = 0.5 * (g.w12 + g.w21);
-  const double mean = 0.5 * (g.w11 + g.w22), half_diff = 0.5 * (g.w11 - g.w22);
-  const double lam_min = mean - std::sqrt(half_diff * half_diff + b * b);
-  if (!(lam_min > 0.0)) p += 1e5 * (1.0 - lam_min);
+  // Symmetric part of W must be positive definite (§12). Halves first and hypot: no overflow
+  // for any finite gains.
+  const double b = 0.5 * g.w12 + 0.5 * g.w21;
+  const double mean = 0.5 * g.w11 + 0.5 * g.w22, half_diff = 0.5 * g.w11 - 0.5 * g.w22;
+  const double lam_min = mean - std::hypot(half_diff, b);
+  if (!(lam_min > 0.0)) p += kStructuralUnit * (1.0 - lam_min);
   for (double v : {g.a1, g.a2, g.b2, g.b3, g.eps})
-    if (!(v > 0.0)) p += 1e5;
+    if (!(v > 0.0)) p += kStructuralUnit;
   for (double v : {g.k01, g.k02})
-    if (!(v >= 0.0)) p += 1e5;
-  return p;
+    if (!(v >= 0.0)) p += kStructuralUnit;
+  return std::isnan(p) ? kMaxPenalty : std::min(p, kMaxPenalty);
 }
 
-double failure_cost(double t_fail, double horizon) { return 1e6 + 1e4 * (horizon - t_fail) / horizon; }
+double failure_cost(double t_fail, double horizon) {
+  return kFailureBase + kFailureSpan * (horizon - t_fail) / horizon;
+}
+
+double compress_cost(double j) {
+  if (!(j <= std::numeric_limits<double>::max())) return kSoftCost + std::log(std::numeric_limits<double>::max());
+  return j <= kSoftCost ? j : kSoftCost + std::log1p(j - kSoftCost);
+}
 
 std::vector<double> initial_state(const Scenario& sc, const LoopSetup& setup) {
   const Model m = detail::make_model(setup);

@@ -1,0 +1,99 @@
+#include "core/run_dir.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace gaintune {
+namespace {
+constexpr const char* kFormat = "gaintune-run-complete/1";
+}
+
+RunDirectory::RunDirectory(std::filesystem::path dir, std::string what) : dir_(std::move(dir)), what_(std::move(what)) {
+  ensure_directory(dir_, what_);
+  const auto lock = dir_ / ".lock";
+  check_output_file(lock, what_);
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (lock_fd_ < 0)
+    throw InputError(what_ + ": " + quote_text(dir_.string()) + ": cannot create the lock file (" + std::strerror(errno) + ")");
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw InputError(what_ + ": " + quote_text(dir_.string()) +
+                     ": another gaintune run is writing into this directory (choose another, or wait for it)");
+  }
+  remove_stale_temporaries();
+}
+
+RunDirectory::~RunDirectory() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
+}
+
+void RunDirectory::remove_stale_temporaries() const {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir_, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with(".") && name.find(kTempMarker) != std::string::npos && e.is_regular_file(ec))
+      std::filesystem::remove(e.path(), ec);
+  }
+}
+
+void RunDirectory::check_targets(const std::vector<std::string>& names) const {
+  for (const auto& n : names) check_output_file(dir_ / n, what_);
+  check_output_file(dir_ / kCompleteMarker, what_);
+}
+
+void RunDirectory::commit(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<std::string> names;
+  for (const auto& [name, content] : files) names.push_back(name);
+  check_targets(names);
+  std::error_code ec;
+  std::filesystem::remove(dir_ / kCompleteMarker, ec);  // from here on the old unit is gone
+  sync_directory(dir_);
+  std::ostringstream marker;
+  marker << kFormat << "\n";
+  for (const auto& [name, content] : files) {
+    write_file_atomic(dir_ / name, content, what_);
+    marker << name << ' ' << content.size() << ' ' << fnv1a_hex(content) << "\n";
+  }
+  sync_directory(dir_);
+  write_file_atomic(dir_ / kCompleteMarker, marker.str(), what_);
+  sync_directory(dir_);
+}
+
+bool is_complete_run(const std::filesystem::path& dir) {
+  std::string text;
+  try {
+    text = read_text_file((dir / kCompleteMarker).string(), "marker", 1u << 20);
+  } catch (const InputError&) {
+    return false;
+  }
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line) || line != kFormat) return false;
+  std::size_t count = 0;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string name, hash;
+    std::size_t size = 0;
+    if (!(fields >> name >> size >> hash)) return false;
+    std::string content;
+    try {
+      content = read_text_file((dir / name).string(), "run file");
+    } catch (const InputError&) {
+      return false;
+    }
+    if (content.size() != size || fnv1a_hex(content) != hash) return false;
+    ++count;
+  }
+  return count > 0;
+}
+
+}  // namespace gaintune
