@@ -63,6 +63,11 @@ class EvaluationContext {
   /// One residual evaluation (for least-squares refinement): counts as one evaluation, but
   /// updates neither best nor trace, since it does not produce the true cost.
   void evaluate_residuals(std::span<const double> x, std::span<double> r);
+  /// Residual vectors of several points (rs[i] sized by the caller), in parallel by index with
+  /// threads() threads; each counts as one evaluation. BudgetExhausted (nothing evaluated) if
+  /// fewer than xs.size() evaluations are left; an exception of an evaluation is rethrown after
+  /// the loop (the lowest index's), as in Problem::evaluate_batch.
+  void evaluate_residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs);
 
   std::size_t evaluations() const { return evals_; }
   /// Evaluations left before the budget or the current limit.

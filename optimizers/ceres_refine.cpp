@@ -34,16 +34,28 @@ class CachedCentralDiff final : public ceres::CostFunction {
     std::copy(r_cache_.begin(), r_cache_.end(), residuals);
     if (!jacobians || !jacobians[0]) return true;
     if (u != j_point_) {
-      j_cache_.assign(m_ * n_, 0.0);
-      std::vector<double> up, rp(m_), rm(m_);
+      // The 2n points of the central differences, evaluated as one parallel batch.
+      if (ctx_.remaining() < 2 * n_ + reserve_ || ctx_.time_is_up()) return false;
+      std::vector<std::vector<double>> xs;
+      std::vector<double> lo(n_), hi(n_);
       for (std::size_t j = 0; j < n_; ++j) {
-        up = u;
-        const double hi = std::min(1.0, u[j] + step_), lo = std::max(0.0, u[j] - step_);
-        up[j] = hi;
-        if (!eval(up, rp)) return false;
-        up[j] = lo;
-        if (!eval(up, rm)) return false;
-        const double width = hi - lo;
+        hi[j] = std::min(1.0, u[j] + step_), lo[j] = std::max(0.0, u[j] - step_);
+        for (const double v : {hi[j], lo[j]}) {
+          std::vector<double> up = u;
+          up[j] = v;
+          xs.push_back(to_x(b_, up));
+        }
+      }
+      std::vector<std::vector<double>> rs(xs.size(), std::vector<double>(m_));
+      ctx_.evaluate_residuals_batch(xs, rs);
+      j_cache_.assign(m_ * n_, 0.0);
+      for (std::size_t j = 0; j < n_; ++j) {
+        const auto& rp = rs[2 * j];
+        const auto& rm = rs[2 * j + 1];
+        if (!std::all_of(rp.begin(), rp.end(), [](double v) { return std::isfinite(v); }) ||
+            !std::all_of(rm.begin(), rm.end(), [](double v) { return std::isfinite(v); }))
+          return false;
+        const double width = hi[j] - lo[j];
         for (std::size_t i = 0; i < m_; ++i) j_cache_[i * n_ + j] = width > 0.0 ? (rp[i] - rm[i]) / width : 0.0;
       }
       j_point_ = u;

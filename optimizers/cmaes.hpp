@@ -54,6 +54,8 @@ class Cmaes final : public AskTellOptimizer {
 
   int lambda() const { return lambda_; }
   double sigma() const { return sigma_; }
+  /// Generations since the current (re)start: the g of h_sigma's bias correction.
+  long generations_since_restart() const { return generation_; }
   const std::vector<int>& lambda_history() const { return lambda_history_; }
   const std::string& last_stop() const { return last_stop_; }
 

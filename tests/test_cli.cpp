@@ -159,7 +159,6 @@ TEST_CASE("tune writes result.json and trace.csv; results are identical with 1 a
   CHECK(j.at("evaluations") == 40);
   CHECK(j.at("variables") == std::vector<std::string>{"b1", "b2", "b3"});
   CHECK(j.at("pvtol").at("table1").at("gains").at("b1") == 9.0);
-  CHECK(j.at("best_f").get<double>() <= j.at("pvtol").at("tuned").at("metrics").at("cost").get<double>() + 0.0);
   CHECK(j.at("best_f").get<double>() == j.at("pvtol").at("tuned").at("metrics").at("cost").get<double>());
   CHECK_FALSE(j.contains("seconds"));  // timings go to the manifest only
   CHECK(nlohmann::json::parse(read(dir / "one" / "manifest.json")).contains("seconds"));

@@ -2,6 +2,8 @@
 #include <omp.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
 
@@ -21,7 +23,10 @@ TEST_CASE("derive_seed separates runs and streams and is a pure function", "[cor
   for (std::uint64_t run = 0; run < 50; ++run)
     for (std::uint64_t stream = 1; stream < 6; ++stream) seen.insert(derive_seed(42, run, stream));
   CHECK(seen.size() == 250);
-  CHECK(derive_seed(42, 3, Stream::optimizer) == derive_seed(42, 3, Stream::optimizer));
+  // Pinned values (splitmix64 chain of core/rng.hpp, computed independently): a change of the
+  // derivation changes every result file, so it must be deliberate.
+  CHECK(derive_seed(42, 3, 1) == 13918070976583506588ull);
+  CHECK(derive_seed(0, 0, 0) == 2558736989570252433ull);
   CHECK(derive_seed(42, 3, Stream::optimizer) != derive_seed(43, 3, Stream::optimizer));
   Rng a(7), b(7);
   double sum = 0, sum2 = 0;
@@ -35,8 +40,21 @@ TEST_CASE("derive_seed separates runs and streams and is a pure function", "[cor
   }
   CHECK(sum / 1e5 == Approx(0.0).margin(0.02));
   CHECK(sum2 / 1e5 == Approx(1.0).margin(0.02));
-  for (int i = 0; i < 1000; ++i) CHECK(a.below(7) < 7u);
-  CHECK(a.uniform(-5.12, 5.12) <= 5.12);
+  // below(7) is uniform on 0..6: chi-square with 6 degrees of freedom, 7000 draws, p = 0.001 bound 22.46.
+  std::array<int, 7> counts{};
+  for (int i = 0; i < 7000; ++i) ++counts.at(a.below(7));
+  double chi2 = 0;
+  for (int c : counts) chi2 += (c - 1000.0) * (c - 1000.0) / 1000.0;
+  CHECK(chi2 < 22.46);
+  // uniform(lo, hi) fills the interval: mean in the middle, extremes near both ends.
+  double lo = 1e9, hi = -1e9, mean = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const double u = a.uniform(-5.12, 5.12);
+    lo = std::min(lo, u), hi = std::max(hi, u), mean += u / 10000;
+  }
+  CHECK(mean == Approx(0.0).margin(0.1));
+  CHECK(lo < -5.1);
+  CHECK(hi > 5.1);
 }
 
 namespace {

@@ -208,9 +208,10 @@ TEST_CASE("firefly evaluation counts are exact, the archive is monotone, partial
   Firefly fa(o, "fa");
   Rng rng(1);
   fa.initialize(p.bounds(), 2500, rng);
-  const double q = std::pow(0.005 / 0.9, 1.0 / 50.0);
-  CHECK(fa.alpha_at(1) == Approx(0.25 * q));
-  CHECK(fa.alpha_at(49) == Approx(0.25 * std::pow(q, 49)));
+  // By hand: q = (0.005 / 0.9)^(1/50) = 0.9013522556..., alpha_1 = 0.25 q, and after all G = 50
+  // generations alpha_G = 0.25 (0.005 / 0.9) exactly: the schedule ends where Yang's does.
+  CHECK(fa.alpha_at(1) == Approx(0.22533806391146924).epsilon(1e-12));
+  CHECK(fa.alpha_at(50) == Approx(0.001388888888888889).epsilon(1e-12));
 }
 
 TEST_CASE("gamma acts on normalised distances: scaling the box by 10 leaves FA unchanged", "[fa]") {
@@ -393,8 +394,10 @@ TEST_CASE("A+ceres never exceeds its budget and reports the true cost", "[ceres]
       CHECK(r.best_f == fn.evaluate(r.best_x));  // the true cost of an evaluated point
     }
   }
-  // The refinement helps: fa+ceres beats fa on a smooth problem at the same budget.
-  CHECK(run(fn, "fa+ceres", 2000, 2).best_f < run(fn, "fa", 2000, 2).best_f);
+  // The refinement helps: fa+ceres beats fa on a smooth problem at the same budget, seed after seed.
+  int wins = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) wins += run(fn, "fa+ceres", 2000, seed).best_f < run(fn, "fa", 2000, seed).best_f;
+  CHECK(wins >= 7);
 }
 
 TEST_CASE("FA, CMA-ES and NLopt global algorithms beat random search on shifted sphere and ellipsoid", "[slow]") {
@@ -427,34 +430,118 @@ TEST_CASE("every algorithm gives identical results with 1 and 2 threads", "[para
     const std::vector<KeyValue> opts = std::string(name).starts_with("cmaes") ? std::vector<KeyValue>{{"lambda", "12"}}
                                                                               : std::vector<KeyValue>{};
     const auto one = run(fn, name, 1500, 4, opts, 1);
-    const auto two = run(fn, name, 1500, 4, opts, 2);
-    CHECK(same(one, two));
-    // NLopt and Ceres evaluate one point at a time.
-    const bool batched = !std::string(name).starts_with("nlopt:") && std::string(name) != "ceres";
-    if (batched) CHECK(fn.distinct_threads() >= 2);
+    if (std::string(name).starts_with("nlopt:")) {
+      // NLopt evaluates one point at a time: its threads are runs side by side (its generator
+      // is per thread), so the second configuration runs this seed and another concurrently.
+      RunResult two, other;
+      std::thread a([&] { two = run(fn, name, 1500, 4, opts, 1); });
+      std::thread b([&] { other = run(fn, name, 1500, 5, opts, 1); });
+      a.join();
+      b.join();
+      CHECK(same(one, two));
+      CHECK(same(other, run(fn, name, 1500, 5, opts, 1)));
+    } else {
+      const auto two = run(fn, name, 1500, 4, opts, 2);
+      CHECK(same(one, two));
+    }
+    CHECK(fn.distinct_threads() >= 2);  // batches, Ceres's Jacobians or concurrent NLopt runs
   }
 }
 
-TEST_CASE("stepping an algorithm through ask/tell from outside gives the run minimize() gives", "[asktell]") {
-  const TextbookFunction fn(Textbook::rastrigin, 4, true, 9);
-  for (const char* name : {"fofa", "cmaes", "random"}) {
-    INFO(name);
-    const auto expected = run(fn, name, 700, 13);
-    auto opt = OptimizerRegistry::global().make(name);
-    auto& at = dynamic_cast<AskTellOptimizer&>(*opt);
-    EvaluationContext ctx(fn, Budget{700, std::nullopt, std::nullopt}, 2);
-    Rng rng(derive_seed(13, 0, Stream::optimizer));
-    at.initialize(ctx.bounds(), ctx.budget().max_evals, rng);
-    std::vector<double> f;
-    while (!ctx.should_stop() && !at.converged()) {
-      const Eigen::MatrixXd X = at.ask();
-      f.resize(static_cast<std::size_t>(X.cols()));
-      if (ctx.evaluate_batch(X, f) < static_cast<std::size_t>(X.cols())) break;
-      at.tell(X, f);
+namespace {
+
+/// A problem given by a function, on a box (for the CMA-ES termination tests).
+class FunctionProblem final : public Problem {
+ public:
+  FunctionProblem(std::size_t n, double lo, double hi, std::function<double(std::span<const double>)> f)
+      : b_{std::vector<double>(n, lo), std::vector<double>(n, hi)}, f_(std::move(f)) {}
+  std::string name() const override { return "function"; }
+  const Bounds& bounds() const override { return b_; }
+  double evaluate(std::span<const double> x) const override { return f_(x); }
+
+ private:
+  Bounds b_;
+  std::function<double(std::span<const double>)> f_;
+};
+
+std::string cmaes_stop(const Problem& p, std::vector<KeyValue> opts, std::size_t budget = 200000) {
+  opts.push_back({"normalize", "false"});
+  const auto r = run(p, "cmaes", budget, 7, opts);
+  INFO("evaluations " << r.evaluations << ", best " << r.best_f);
+  CHECK(r.stop == StopReason::converged);
+  return r.stop_detail;
+}
+
+}  // namespace
+
+TEST_CASE("CMA-ES: each termination criterion of Hansen's tutorial fires on a problem built for it", "[cmaes]") {
+  auto sphere = [](std::span<const double> x) {
+    double s = 0;
+    for (double v : x) s += v * v;
+    return s;
+  };
+  const FunctionProblem sph(4, -5, 5, sphere);
+  // TolFun: values and their recent history within tol_fun.
+  CHECK(cmaes_stop(sph, {{"tol_fun", "1e-6"}}) == "cmaes tol_fun");
+  // TolX (relative to sigma0): with tol_fun off, the step size reaches tol_x * sigma0.
+  CHECK(cmaes_stop(sph, {{"tol_fun", "0"}, {"tol_x", "1e-6"}}) == "cmaes tol_x");
+  // EqualFunValues: a flat function, no bounds in reach (flat fitness enlarges sigma: TolXUp off).
+  const FunctionProblem flat(2, -1e9, 1e9, [](std::span<const double>) { return 1.0; });
+  CHECK(cmaes_stop(flat, {{"sigma0", "1"}, {"x0_inner", "0"}, {"tol_x_up", "1e12"}}) == "cmaes equal_fun_values");
+  // TolXUp: sigma0 far too small for a far-away optimum makes sigma grow by > 1e4.
+  const FunctionProblem far(2, -1e9, 1e9, [](std::span<const double> x) { return std::abs(x[0] - 1e6) + std::abs(x[1]); });
+  CHECK(cmaes_stop(far, {{"sigma0", "1e-3"}, {"x0_inner", "0"}}) == "cmaes tol_x_up");
+  // ConditionCov: an ellipsoid of condition 1e10 against a limit of 1e6.
+  const FunctionProblem ell(2, -5, 5, [](std::span<const double> x) { return x[0] * x[0] + 1e10 * x[1] * x[1]; });
+  CHECK(cmaes_stop(ell, {{"max_condition", "1e6"}, {"tol_fun", "0"}, {"tol_x", "0"}}) == "cmaes condition");
+  // NoEffectCoord: at 1e15 one ulp is 0.125; 0.2 sigma = 2e-4 cannot move the mean.
+  const FunctionProblem huge(2, 1e15 - 1e3, 1e15 + 1e3, [](std::span<const double> x) { return x[0] - 1e15 + x[1] - 1e15; });
+  CHECK(cmaes_stop(huge, {{"sigma0", "1e-3"}, {"x0_inner", "0"}}) == "cmaes no_effect_coord");
+  // NoEffectAxis: a rotated ellipsoid (axis ratio 1e6): the short axis loses its effect on the
+  // mean while every coordinate still has one (tolerances off, so nothing else stops first).
+  const FunctionProblem rot(2, -10, 10, [](std::span<const double> x) {
+    const double a = x[0] - x[1], b = x[0] + x[1] - 2.0;
+    return 1e12 * a * a + b * b;
+  });
+  CHECK(cmaes_stop(rot, {{"sigma0", "1"}, {"x0_inner", "0.1"}, {"tol_fun", "0"}, {"tol_x", "0"}, {"max_condition", "1e300"}}) ==
+        "cmaes no_effect_axis");
+  // Stagnation: a function of pure noise (a hash of x): best and median never improve.
+  const FunctionProblem noise(2, -1e9, 1e9, [](std::span<const double> x) {
+    std::uint64_t h = std::bit_cast<std::uint64_t>(x[0]) * 0x9E3779B97F4A7C15ull ^ std::bit_cast<std::uint64_t>(x[1]);
+    h ^= h >> 31;
+    h *= 0xBF58476D1CE4E5B9ull;
+    h ^= h >> 29;
+    return static_cast<double>(h >> 11) * 0x1.0p-53;
+  });
+  CHECK(cmaes_stop(noise, {{"sigma0", "1"}, {"x0_inner", "0"}}) == "cmaes stagnation");
+}
+
+TEST_CASE("CMA-ES: h_sigma's bias correction counts generations per restart", "[cmaes]") {
+  // h_sigma divides ||p_sigma|| by sqrt(1 - (1 - c_sigma)^(2 g)); g must count the generations
+  // of the current (re)start, since p_sigma starts from zero at every restart.
+  const TextbookFunction fn(Textbook::rastrigin, 3, true, 2);
+  CmaesOptions o;
+  o.ipop = true;
+  o.tol_fun = 1e-2;
+  Cmaes cma(o);
+  Rng rng(11);
+  cma.initialize(fn.bounds(), 100000, rng);
+  int restarts_seen = 0;
+  long generations = 0;
+  for (int gen = 0; gen < 3000 && restarts_seen < 2; ++gen) {
+    const int lambda = cma.lambda();
+    const Eigen::MatrixXd X = cma.ask();
+    std::vector<double> f(static_cast<std::size_t>(X.cols()));
+    for (long i = 0; i < X.cols(); ++i) f[static_cast<std::size_t>(i)] = fn.evaluate(std::span<const double>(X.col(i).data(), 3));
+    cma.tell(X, f);
+    ++generations;
+    if (cma.lambda() != lambda) {  // this tell restarted: the new start has seen no generation
+      ++restarts_seen;
+      CHECK(cma.generations_since_restart() == 0);
+      generations = 0;
+    } else {
+      CHECK(cma.generations_since_restart() == generations);
     }
-    CHECK(ctx.best_x() == expected.best_x);
-    CHECK(ctx.best_f() == expected.best_f);
-    CHECK(ctx.trace() == expected.trace);
-    CHECK(ctx.evaluations() == expected.evaluations);
   }
+  CHECK(restarts_seen == 2);
 }

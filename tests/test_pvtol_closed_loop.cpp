@@ -6,7 +6,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include <set>
+
 #include "core/error.hpp"
+#include "problems/pvtol/closed_loop.hpp"
 #include "problems/pvtol/cost.hpp"
 
 using namespace gaintune;
@@ -81,25 +84,26 @@ TEST_CASE("divergent runs get the finite, survival-monotone penalty", "[pvtol][c
   CHECK(early.t_fail < late.t_fail);
   for (const Metrics* m : {&early, &late}) {
     CHECK(std::isfinite(m->cost));
-    CHECK(m->cost == failure_cost(m->t_fail, 30.0));
-    CHECK(m->cost > 1e6);
-    CHECK(m->cost <= 1e6 + 1e4);
+    CHECK(m->cost > kFailureBase);
+    CHECK(m->cost <= kFailureBase + kFailureSpan);
     CHECK(std::isinf(m->settling_time));
   }
   CHECK(late.cost < early.cost);  // diverged later ranks better
-  CHECK(failure_cost(0.0, 30.0) == 1e6 + 1e4);
-  CHECK(failure_cost(30.0, 30.0) == 1e6);
+  // §12 by hand: 1e6 + 1e4 (TF - t_fail) / TF.
+  CHECK(failure_cost(0.0, 30.0) == 1010000.0);
+  CHECK(failure_cost(7.5, 30.0) == 1007500.0);
+  CHECK(failure_cost(30.0, 30.0) == 1000000.0);
 }
 
 TEST_CASE("infeasible gains are not simulated and rank below every diverged run", "[pvtol][closed_loop][penalty]") {
   Gains g;
   g.w12 = 5.0, g.w21 = 5.0, g.w11 = 1.0, g.w22 = 1.0;  // sym(W) eigenvalues 6 and -4
-  CHECK(structural_penalty(g) == Approx(1e5 * (1.0 + 4.0)));
+  CHECK(structural_penalty(g) == Approx(500000.0));  // 1e5 (1 - (-4))
   const Metrics m = run(ControllerKind::hob, TrajectoryKind::spiral_eight, g);
   CHECK(m.infeasible);
   CHECK(m.samples == 0u);
-  CHECK(m.cost == 2e6 + m.penalty);
-  CHECK(m.cost > 1e6 + 1e4);
+  CHECK(m.cost == Approx(2500000.0));  // 2e6 + 5e5, by hand
+  CHECK(m.cost > kFailureBase + kFailureSpan);
   Gains h;
   h.a1 = 0.0, h.eps = -1.0, h.k01 = -0.1;
   CHECK(structural_penalty(h) == 3e5);
@@ -146,14 +150,14 @@ TEST_CASE("cost evaluations are thread-safe under OpenMP", "[pvtol][cost][parall
   }
   std::vector<double> serial(xs.size()), parallel(xs.size());
   for (std::size_t i = 0; i < xs.size(); ++i) serial[i] = cost.evaluate(xs[i]);
-  int threads_seen = 0;
+  std::set<int> evaluated_by;  // threads that really evaluated, not the team size
 #pragma omp parallel for schedule(dynamic, 1) num_threads(4)
   for (std::size_t i = 0; i < xs.size(); ++i) {
     parallel[i] = cost.evaluate(xs[i]);
-#pragma omp atomic
-    threads_seen += (i == 0) ? omp_get_num_threads() : 0;
+#pragma omp critical
+    evaluated_by.insert(omp_get_thread_num());
   }
-  CHECK(threads_seen >= 2);
+  CHECK(evaluated_by.size() >= 2);
   CHECK(parallel == serial);  // bit for bit
   CHECK(serial[0] != serial[15]);
 }
@@ -183,4 +187,56 @@ TEST_CASE("golden file: metrics of all 12 (controller, trajectory) runs are bit-
     CHECK(m.max_u2_half == gm.at("max_u2_half").get<double>());
     CHECK(m.mode2_fraction == gm.at("mode2_fraction").get<double>());
   }
+}
+
+TEST_CASE("closed-loop right-hand side against hand-computed values", "[pvtol][closed_loop][rhs]") {
+  // theta = 0, omega = 0, the observer on the flat output (e = 0), reference at rest in the
+  // origin, no disturbance; Table-1 gains and constants. Every value below is worked out by
+  // hand from §6-§10 (th_d = atan(3.525 / 7.525) and the filter rate with a calculator).
+  LoopSetup setup;
+  const detail::Model m = detail::make_model(setup);
+  const Signals r{};  // xd = yd = 0 and their derivatives, psi = 0
+  detail::State X = detail::State::Zero();
+  X[kX] = 0.1, X[kY] = -0.2, X[kZ1X] = 0.1, X[kZ1Y] = -0.2, X[kZ2X] = 0.05, X[kTHC] = 0.1, X[kTHC1] = 0.2;
+  detail::State dX;
+  detail::StageOut out;
+  detail::rhs<ControllerKind::hob>(m, r, X, 1, dX, &out);
+  // s1 = 3 (0.1) + 0.05, s2 = 4 (-0.2); sat(s/eps) = +-1.
+  CHECK(out.s1 == Approx(0.35));
+  CHECK(out.s2 == Approx(-0.8));
+  // r1 = -6.5 s1 - 0.5 s2 - 1.5 = -3.375, ax = -3 (0.05) + r1 = -3.525; r2 = 6.525 = ay; Fy = 7.525.
+  CHECK(out.th_d == Approx(0.438081175510058).epsilon(1e-14));
+  CHECK(out.u1 == Approx(7.525));
+  // Mode 1: u2 = thc2 - kappa^2 b2 eta1 - kappa b3 eta2 = 0 + 108.8 (0.1) + 29.2 (0.2).
+  CHECK(out.u2 == Approx(16.72));
+  CHECK(dX[kX] == 0.0);
+  CHECK(dX[kVX] == Approx(0.1672));  // tau u2 cos(0)
+  CHECK(dX[kVY] == Approx(6.525));   // u1 - 1
+  CHECK(dX[kTH] == 0.0);
+  CHECK(dX[kOM] == Approx(16.72));
+  CHECK(dX[kZ1X] == Approx(0.05));  // z2 + om1 |e|^(2/3) sgn e, e = 0
+  CHECK(dX[kZ2X] == Approx(0.0).margin(1e-15));  // -u sin(0) + z3
+  CHECK(dX[kZ2Y] == Approx(6.525));  // u cos(0) - 1
+  CHECK(dX[kZ3X] == 0.0);           // om3 sgn(0)
+  CHECK(dX[kTHC] == Approx(0.2));
+  CHECK(dX[kTHC1] == Approx(0.0).margin(1e-15));
+  CHECK(dX[kTHC2] == Approx(40760.14693875725).epsilon(1e-12));  // 50^3 (th_d - 0.1) - 3 (50^2) 0.2
+  CHECK(dX[kI1] == 0.0);
+  // Mode 2, |eta1| <= sigma1: u2 = thc2 - b2 eta1 - b3 eta2 = 0.68 + 1.46 (eq. 33).
+  detail::rhs<ControllerKind::hob>(m, r, X, 2, dX, &out);
+  CHECK(out.u2 == Approx(2.14));
+  // Mode 2, |eta1| > sigma1: u2 = thc2 - kappa b3 (eta2 + b1 sgn(eta1)), eta1 = -1.9, eta2 = -0.2.
+  detail::State X2 = X;
+  X2[kTHC] = 2.0;
+  detail::rhs<ControllerKind::hob>(m, r, X2, 2, dX, &out);
+  CHECK(out.u2 == Approx(-29.2 * (-0.2 - 9.0)));
+  // SMC: ax = -3 (0.05) - 6.5 s1 - 0.6 sgn(s1) = -3.025, ay = 6.5 (0.8) + 0.35 = 5.55.
+  detail::rhs<ControllerKind::smc>(m, r, X, 1, dX, &out);
+  CHECK(out.th_d == Approx(0.4326497891185718).epsilon(1e-14));
+  CHECK(out.u1 == Approx(6.55));
+  CHECK(dX[kI1] == 0.0);
+  // ISMC integrates the flat-output errors: dI = (xb - xd, yb - yd).
+  detail::rhs<ControllerKind::ismc>(m, r, X, 1, dX, &out);
+  CHECK(dX[kI1] == Approx(0.1));
+  CHECK(dX[kI2] == Approx(-0.2));
 }

@@ -18,24 +18,31 @@ class ThreadRecorder final : public gaintune::Problem {
   std::string name() const override { return p_.name(); }
   const gaintune::Bounds& bounds() const override { return p_.bounds(); }
   std::size_t residual_count() const override { return p_.residual_count(); }
-  void residuals(std::span<const double> x, std::span<double> r) const override { p_.residuals(x, r); }
+  void residuals(std::span<const double> x, std::span<double> r) const override {
+    note_thread();
+    p_.residuals(x, r);
+  }
   double evaluate(std::span<const double> x) const override {
+    note_thread();
+    return p_.evaluate(x);
+  }
+  int distinct_threads() const { return distinct_.load(); }
+
+ private:
+  // Threads by system identity (OpenMP workers and std::threads alike).
+  void note_thread() const {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      threads_.insert(omp_get_thread_num());
+      threads_.insert(std::this_thread::get_id());
       distinct_ = static_cast<int>(threads_.size());
     }
     if (omp_in_parallel()) {
       const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
       while (distinct_.load() < 2 && std::chrono::steady_clock::now() < until) std::this_thread::yield();
     }
-    return p_.evaluate(x);
   }
-  int distinct_threads() const { return distinct_.load(); }
-
- private:
   const gaintune::Problem& p_;
   mutable std::mutex mutex_;
-  mutable std::set<int> threads_;
+  mutable std::set<std::thread::id> threads_;
   mutable std::atomic<int> distinct_{0};
 };
