@@ -28,6 +28,7 @@ struct TuneArgs {
   std::uint64_t seed = 1, run = 0;
   std::uint64_t threads = 1;
   std::optional<double> target, max_seconds;
+  double max_memory_mib = kDefaultMaxMemoryBytes / (1024.0 * 1024.0);
   std::string out;
   bool quiet = false;
 };
@@ -75,14 +76,15 @@ int run_tune(const TuneArgs& a, std::ostream& out) {
   }
   const auto optimizer = OptimizerRegistry::global().make(a.optimizer, opts);
   if (a.out.empty()) throw InputError("--out: a directory for the result files is required");
-  const auto out_dir = std::filesystem::absolute(a.out);
-  RunDirectory unit(out_dir, "--out");  // created and locked before the run: fail fast, not after it
-  unit.check_targets(kRunFiles);
   Budget budget{a.budget, a.target, a.max_seconds};
-  budget.validate();
   RunOptions ro;
   ro.seed = a.seed;
   ro.run = a.run;
+  ro.max_memory_bytes = a.max_memory_mib * 1024.0 * 1024.0;
+  check_run(*problem, *optimizer, budget, ro.max_memory_bytes);  // a refused run creates no directory
+  const auto out_dir = std::filesystem::absolute(a.out);
+  RunDirectory unit(out_dir, "--out");  // created and locked before the run: fail fast, not after it
+  unit.check_targets(kRunFiles);
   ro.threads = a.threads > 0 ? static_cast<int>(a.threads) : omp_get_max_threads();
   if (!a.quiet) ro.progress = stderr_progress("tune " + optimizer->name());
   const RunResult r = minimize(*problem, *optimizer, budget, ro);
@@ -133,6 +135,8 @@ Action add_tune(CLI::App& app) {
   add_real_flag(cmd, "--target", a->target, -kMaxReal, kMaxReal, "stop once best f <= target");
   add_real_flag(cmd, "--max-seconds", a->max_seconds, 1e-6, kMaxReal,
                 "wall-clock limit, checked between evaluations (makes results machine-dependent)");
+  add_real_flag(cmd, "--max-memory", a->max_memory_mib, 1.0, 1e9,
+                "refuse runs whose estimated memory exceeds this many MiB");
   cmd->add_option("--out", a->out, "directory for result.json, trace.csv, manifest.json")->required();
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   return [a](std::ostream& out, std::ostream&) { return run_tune(*a, out); };

@@ -2,9 +2,16 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/types.h>
+#include <unistd.h>
+
+#include "core/run_dir.hpp"
 
 #include "experiments/cli.hpp"
 
@@ -172,27 +179,6 @@ TEST_CASE("tune writes result.json and trace.csv; results are identical with 1 a
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("tune: bad input gives one line and exit status 2", "[cli][tune][errors]") {
-  const auto dir = temp_dir("gaintune_cli_tune_err");
-  const std::string out = (dir / "r").string();
-  const std::vector<std::vector<std::string>> bad = {
-      {"tune", "--problem", "nope", "--out", out},
-      {"tune", "--problem", "sphere:dim=x", "--out", out},
-      {"tune", "--problem", "sphere", "--optimizer", "nope", "--out", out},
-      {"tune", "--problem", "sphere", "--optimizer", "fa", "--opt", "gamma=-1", "--out", out},
-      {"tune", "--problem", "sphere", "--optimizer", "fa", "--opt", "gamma", "--out", out},
-      {"tune", "--problem", "sphere", "--optimizer", "fa", "--opt", "speed=1", "--out", out},
-      {"tune", "--problem", "sphere", "--budget", "0", "--out", out},
-      {"tune", "--problem", "sphere", "--threads", "-1", "--out", out},
-      {"tune", "--problem", "sphere"},
-      {"tune", "--problem", "rastrigin", "--optimizer", "ceres", "--out", out},  // no residuals
-  };
-  expect_bad_input(bad, [&] { CHECK_FALSE(std::filesystem::exists(dir / "r" / "result.json")); });
-  CHECK(cli({"tune", "--optimizer", "fa", "--opt", "gamma=-1", "--out", out}).err ==
-        "gaintune: error: optimizer fa: option 'gamma': -1 not allowed (allowed: [0, 1e+06])\n");
-  std::filesystem::remove_all(dir);
-}
-
 TEST_CASE("optimizers and problems list the registries with their options", "[cli][registry]") {
   const auto o = cli({"optimizers"});
   REQUIRE(o.status == 0);
@@ -233,5 +219,196 @@ TEST_CASE("tune --opt-file reads optimizer options from TOML; --opt overrides it
   CHECK(wrong.status == 2);
   CHECK(wrong.err == "gaintune: error: optimizer fofa: option 'memory': 'sideways' not allowed (allowed: positions | "
                      "displacements | anchored)\n");
+  std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+/// A directory of things no bad command may damage: a regular file, a complete run, a device
+/// node, a FIFO and a symlink (the device is made with mknod here, never /dev/null itself).
+struct Precious {
+  std::filesystem::path dir = temp_dir("gaintune_cli_precious");
+  std::filesystem::path file = dir / "keep.csv", run = dir / "run", dev = dir / "dev", fifo = dir / "fifo",
+                        link = dir / "link", target = dir / "target";
+  std::map<std::string, std::string> run_files;
+  bool have_dev = false;
+  Precious() {
+    { std::ofstream(file) << "precious\n"; }
+    { std::ofstream(target) << "target\n"; }
+    REQUIRE(cli({"tune", "--problem", "sphere:dim=3", "--optimizer", "random", "--budget", "20", "--out", run.string(),
+                 "--quiet"}).status == 0);
+    for (const auto& e : std::filesystem::directory_iterator(run)) run_files[e.path().filename()] = read(e.path());
+    have_dev = ::mknod(dev.c_str(), S_IFCHR | 0600, makedev(1, 3)) == 0;  // as root (CI): a copy of /dev/null
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    std::filesystem::create_symlink(target, link);
+  }
+  ~Precious() { std::filesystem::remove_all(dir); }
+  void check_untouched() const {
+    CHECK(read(file) == "precious\n");
+    CHECK(read(target) == "target\n");
+    for (const auto& [name, content] : run_files) CHECK(read(run / name) == content);
+    CHECK(gaintune::is_complete_run(run));
+    if (have_dev) CHECK(std::filesystem::is_character_file(std::filesystem::symlink_status(dev)));
+    CHECK(std::filesystem::is_fifo(std::filesystem::symlink_status(fifo)));
+    CHECK(std::filesystem::is_symlink(std::filesystem::symlink_status(link)));
+  }
+};
+
+struct BadInput {
+  std::vector<std::string> args;
+  std::string message;  // a part of the one-line message
+};
+
+}  // namespace
+
+TEST_CASE("bad input, table-driven: exit 2, one line naming the item, nothing already written damaged", "[cli][errors]") {
+  const Precious p;
+  const std::string f = p.file.string(), r = p.run.string(), d = p.dir.string();
+  const std::string fresh = (p.dir / "fresh").string();  // a new output path for tune
+  const std::string long_name(100000, 'x');
+  const std::vector<BadInput> table = {
+      // simulate: names, values, duplicates, ranges
+      {{"simulate", "--controller", "pid", "--out", f}, "controller: unknown 'pid' (allowed: hob, smc, ismc)"},
+      {{"simulate", "--trajectory", "square", "--out", f}, "trajectory: unknown 'square'"},
+      {{"simulate", "--gains", "b9=1", "--out", f}, "allowed: w11, w12"},
+      {{"simulate", "--gains", "b1=abc", "--out", f}, "--gains b1: 'abc' is not a finite number"},
+      {{"simulate", "--gains", "b1", "--out", f}, "'b1' is not of the form key=value"},
+      {{"simulate", "--gains", "a1=2", "a1=3", "--out", f}, "--gains: 'a1' given twice"},
+      {{"simulate", "--param", "wf=-3", "--out", f}, "--param wf: -3 outside [0, inf]"},
+      {{"simulate", "--param", "b1=3", "--out", f}, "is a gain, set it with --gains"},
+      {{"simulate", "--param", "wf=1", "--param", "wf=2", "--out", f}, "--param: 'wf' given twice"},
+      {{"simulate", "--param", "fy_min=0", "--out", f}, "--param fy_min: 0 outside [1e-06, inf]"},
+      {{"simulate", "--weight", "w_x=1", "--out", f}, "--weight: unknown 'w_x'"},
+      {{"simulate", "--weight", "w_e=1e308", "--out", f}, "--weight w_e: 1e+308 outside [0, 1e+12]"},
+      {{"simulate", "--weight", "w_u=-1", "--out", f}, "--weight w_u: -1 outside [0, 1e+12]"},
+      {{"simulate", "--horizon", "-1", "--out", f}, "--horizon: -1 outside [0.001, 10000]"},
+      {{"simulate", "--horizon", "abc", "--out", f}, "--horizon: 'abc' is not a number in [0.001, 10000]"},
+      {{"simulate", "--dt", "1e-320", "--out", f}, "--dt: 1e-320 outside [1e-05, 0.1]"},
+      {{"simulate", "--dt", "1e-400", "--out", f}, "--dt: '1e-400' is not a number"},
+      {{"simulate", "--every", "0", "--out", f}, "--every: 0 outside [1, 1000000000]"},
+      {{"simulate", "--every", "-1", "--out", f}, "--every: '-1' is not an integer in [1, 1000000000]"},
+      {{"simulate", "--every", "99999999999999999999", "--out", f}, "--every: '99999999999999999999' outside"},
+      {{"simulate", "--horizon", "0.0015", "--out", f}, "is not a whole number of steps"},
+      {{"simulate", "--bogus"}, "--bogus"},
+      // simulate --out: only a regular file or a new path
+      {{"simulate", "--horizon", "1", "--out", (p.file / "under_a_file.csv").string()}, "--out"},
+      {{"simulate", "--horizon", "1", "--out", p.fifo.string()}, "is a FIFO; gaintune writes only regular files"},
+      {{"simulate", "--horizon", "1", "--out", p.link.string()}, "is a symbolic link"},
+      {{"simulate", "--horizon", "1", "--out", d}, "is a directory"},
+      // commands
+      {{"frobnicate"}, "unknown command 'frobnicate' (allowed: simulate, list, tune, optimizers, problems"},
+      {{}, "a command is required (allowed: simulate, list, tune"},
+      {{"--plugin", "x.so"}, "a command is required"},
+      // tune: unsigned flags never wrap
+      {{"tune", "--problem", "sphere", "--seed", "-1", "--out", fresh}, "--seed: '-1' is not an integer in [0, 18446744073709551615]"},
+      {{"tune", "--problem", "sphere", "--seed", "99999999999999999999", "--out", fresh}, "--seed: '99999999999999999999' outside"},
+      {{"tune", "--problem", "sphere", "--seed", "18446744073709551616", "--out", fresh}, "outside [0, 18446744073709551615]"},
+      {{"tune", "--problem", "sphere", "--seed", "1.5", "--out", fresh}, "--seed: '1.5' is not an integer"},
+      {{"tune", "--problem", "sphere", "--run", "-1", "--out", fresh}, "--run: '-1' is not an integer"},
+      {{"tune", "--problem", "sphere", "--budget", "0", "--out", fresh}, "--budget: 0 outside [1, 1000000000000]"},
+      {{"tune", "--problem", "sphere", "--budget", "abc", "--out", fresh}, "--budget: 'abc' is not an integer"},
+      {{"tune", "--problem", "sphere", "--threads", "-1", "--out", fresh}, "--threads: '-1' is not an integer in [0, 1024]"},
+      {{"tune", "--problem", "sphere", "--threads", "5000", "--out", fresh}, "--threads: 5000 outside [0, 1024]"},
+      {{"tune", "--problem", "sphere", "--max-seconds", "0", "--out", fresh}, "--max-seconds: 0 outside"},
+      {{"tune", "--problem", "sphere", "--target", "nan", "--out", fresh}, "--target: 'nan' is not a number"},
+      // tune: registries, options, duplicates
+      {{"tune", "--problem", "nope", "--out", fresh}, "problem: unknown 'nope' (allowed: ackley, bbob"},
+      {{"tune", "--problem", "sphere:dim=x", "--out", fresh}, "problem: option 'dim': 'x' is not a finite number"},
+      {{"tune", "--problem", "sphere:dim=5,dim=6", "--out", fresh}, "problem sphere: 'dim' given twice"},
+      {{"tune", "--problem", "sphere", "--optimizer", "nope", "--out", fresh}, "optimizer: unknown 'nope'"},
+      {{"tune", "--problem", "sphere", "--optimizer", long_name, "--out", fresh}, "...' (100000 characters)"},
+      {{"tune", "--problem", "sphere", "--optimizer", "fa", "--opt", "gamma=-1", "--out", fresh},
+       "optimizer fa: option 'gamma': -1 not allowed (allowed: [0, 1e+06])"},
+      {{"tune", "--problem", "sphere", "--optimizer", "fa", "--opt", "gamma", "--out", fresh}, "not of the form key=value"},
+      {{"tune", "--problem", "sphere", "--optimizer", "fa", "--opt", "speed=1", "--out", fresh}, "unknown option 'speed'"},
+      {{"tune", "--problem", "sphere", "--opt", "population=5", "--opt", "population=6", "--out", fresh},
+       "--opt: 'population' given twice"},
+      {{"tune", "--problem", "sphere", "--opt-file", d, "--out", fresh}, "is a directory, not a regular file"},
+      {{"tune", "--problem", "sphere", "--opt-file", "", "--out", fresh}, "options file: the file name is empty"},
+      {{"tune", "--problem", "sphere", "--opt-file", "/proc/self/mem", "--out", fresh}, "cannot read the file"},
+      {{"tune", "--problem", "sphere", "--opt-file", (p.dir / "missing.toml").string(), "--out", fresh}, "cannot read the file"},
+      {{"tune", "--problem", "sphere"}, "--out"},
+      // tune: runs that cannot work are refused before they start
+      {{"tune", "--problem", "rastrigin", "--optimizer", "ceres", "--out", fresh}, "offers no residual vector"},
+      {{"tune", "--problem", "rastrigin", "--optimizer", "fa+ceres", "--out", fresh}, "offers no residual vector"},
+      {{"tune", "--problem", "pvtol", "--optimizer", "ceres", "--budget", "10", "--out", fresh},
+       "optimizer ceres: needs a budget of at least 27 evaluations on this 12-dimensional problem (given 10)"},
+      {{"tune", "--problem", "sphere:dim=1", "--optimizer", "nlopt:LN_NEWUOA", "--out", fresh}, "needs a problem of dimension >= 2"},
+      {{"tune", "--problem", "sphere:dim=2", "--optimizer", "nlopt:GN_AGS", "--out", fresh}, "optimizer: unknown 'nlopt:GN_AGS'"},
+      {{"tune", "--problem", "sphere:dim=10000", "--optimizer", "cmaes", "--budget", "300", "--out", fresh},
+       "optimizer cmaes: needs about"},
+      {{"tune", "--problem", "sphere:dim=10000", "--optimizer", "nlopt:LN_BOBYQA", "--budget", "300", "--out", fresh},
+       "over the limit of 4096 MiB"},
+      {{"tune", "--problem", "sphere:dim=1000", "--optimizer", "fa", "--opt", "population=100000", "--out", fresh},
+       "optimizer fa: needs about"},
+      {{"tune", "--problem", "sphere:dim=400", "--optimizer", "cmaes", "--max-memory", "1", "--out", fresh}, "over the limit of 1 MiB"},
+      // tune --out: never over a non-directory
+      {{"tune", "--problem", "sphere", "--budget", "5", "--out", f}, "--out"},
+      {{"tune", "--problem", "sphere", "--budget", "5", "--out", p.fifo.string()}, "--out"},
+      // pvtol weights: the range that keeps J finite and ordered
+      {{"tune", "--problem", "pvtol:w_e=1e13", "--out", fresh}, "option 'w_e': 1e+13 not allowed (allowed: [0, 1e+12])"},
+  };
+  for (const auto& row : table) {
+    std::string joined;
+    for (const auto& a : row.args) joined += (a.size() > 60 ? a.substr(0, 60) + "..." : a) + " ";
+    INFO(joined);
+    const auto res = cli(row.args);
+    INFO(res.err);
+    CHECK(res.status == 2);
+    CHECK(one_line(res.err));
+    CHECK(res.err.rfind("gaintune: error: ", 0) == 0);
+    CHECK(res.err.size() < 600);  // a 100 KB argument is cut
+    CHECK(res.err.find(row.message) != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(fresh));  // refused before anything was created
+    p.check_untouched();
+  }
+  if (p.have_dev) {  // the device node: refused, and still a device afterwards
+    const auto res = cli({"simulate", "--horizon", "1", "--out", p.dev.string()});
+    CHECK(res.status == 2);
+    CHECK(res.err.find("is a character device") != std::string::npos);
+    p.check_untouched();
+  } else {
+    WARN("not root: mknod failed, the device-node case was skipped");
+  }
+}
+
+TEST_CASE("inputs at the edge of their range are accepted", "[cli]") {
+  // `list` shows u2_max = inf as the default: it must be settable back to inf.
+  CHECK(cli({"simulate", "--horizon", "1", "--param", "u2_max=inf", "--json"}).status == 0);
+  CHECK(cli({"simulate", "--horizon", "1", "--param", "u2_max=50", "--weight", "w_e=1e12", "--json"}).status == 0);
+  const auto dir = temp_dir("gaintune_cli_edges");
+  CHECK(cli({"tune", "--problem", "sphere:dim=2", "--optimizer", "random", "--budget", "1", "--seed", "18446744073709551615",
+             "--run", "18446744073709551615", "--out", (dir / "a").string(), "--quiet"}).status == 0);
+  // --opt-file is a base layer, --opt overrides it (a key twice within one layer is refused above).
+  { std::ofstream(dir / "o.toml") << "population = 10\n"; }
+  CHECK(cli({"tune", "--problem", "sphere:dim=2", "--optimizer", "fa", "--opt-file", (dir / "o.toml").string(), "--opt",
+             "population=12", "--budget", "24", "--out", (dir / "b").string(), "--quiet"}).status == 0);
+  CHECK(nlohmann::json::parse(read(dir / "b" / "result.json")).at("options").at("population") == "12");
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("a second run into a locked --out directory is refused; the first run's files stay whole", "[cli][io]") {
+  const auto dir = temp_dir("gaintune_cli_lock");
+  const auto out = dir / "r";
+  REQUIRE(cli({"tune", "--problem", "sphere:dim=3", "--budget", "30", "--seed", "1", "--out", out.string(), "--quiet"}).status == 0);
+  const std::string before = read(out / "result.json");
+  {
+    gaintune::RunDirectory held(out, "test");  // another writer holds the lock
+    const auto r = cli({"tune", "--problem", "sphere:dim=3", "--budget", "30", "--seed", "2", "--out", out.string(), "--quiet"});
+    CHECK(r.status == 2);
+    CHECK(one_line(r.err));
+    CHECK(r.err.find("another gaintune run is writing into this directory") != std::string::npos);
+    CHECK(read(out / "result.json") == before);
+    CHECK(gaintune::is_complete_run(out));
+  }
+  // Released: the next run replaces the unit and leaves no temporary behind.
+  { std::ofstream(out / ".trace.csv.tmp.99999.0") << "stale"; }
+  REQUIRE(cli({"tune", "--problem", "sphere:dim=3", "--budget", "30", "--seed", "2", "--out", out.string(), "--quiet"}).status == 0);
+  CHECK(read(out / "result.json") != before);
+  CHECK(gaintune::is_complete_run(out));
+  CHECK_FALSE(std::filesystem::exists(out / ".trace.csv.tmp.99999.0"));
+  // A unit whose marker does not match its files is not complete.
+  { std::ofstream(out / "trace.csv", std::ios::app) << "1,2\n"; }
+  CHECK_FALSE(gaintune::is_complete_run(out));
   std::filesystem::remove_all(dir);
 }
