@@ -60,6 +60,14 @@ add_test(NAME "plugin: duplicate name is refused"
           $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_duplicate> optimizers)
 add_test(NAME "plugin: a file that is not a library is refused"
   COMMAND ${expect} 2 "^gaintune: error: plugin '.*cli_expect.sh': cannot load" $<TARGET_FILE:gaintune> --plugin ${expect} optimizers)
+add_test(NAME "plugin: a bare name loads the file in the working directory, never one on the library path"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_path.sh $<TARGET_FILE:gaintune> $<TARGET_FILE:gaintune_plugin_de>
+          $<TARGET_FILE:bad_plugin_version> ${CMAKE_BINARY_DIR}/test_out/plugin_path)
+# A run's files are one unit: SIGKILL between the renames (strace), concurrent runs (flock).
+add_test(NAME "run files: a kill between renames leaves no complete unit; concurrent runs refused"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_unit.sh $<TARGET_FILE:gaintune> ${CMAKE_BINARY_DIR}/test_out/run_unit)
+set_tests_properties("plugin: a bare name loads the file in the working directory, never one on the library path"
+  "run files: a kill between renames leaves no complete unit; concurrent runs refused" PROPERTIES LABELS "fast")
 set_tests_properties("plugin: example loads with --plugin and runs" "plugin: --plugin-dir and GAINTUNE_PLUGIN_PATH list it"
   "plugin: missing entry point is refused" "plugin: wrong ABI version is refused" "plugin: duplicate name is refused"
   "plugin: a file that is not a library is refused" PROPERTIES LABELS "fast")

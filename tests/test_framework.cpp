@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <chrono>
 #include <set>
+#include <thread>
 
 #include "core/error.hpp"
 #include "core/evaluation.hpp"
@@ -243,4 +245,108 @@ TEST_CASE("a self-registering source file adds an optimizer without touching the
   CHECK(r.evaluations <= 3000);
   // A name can be registered once.
   CHECK_THROWS_AS(OptimizerRegistry::global().add(*e), InputError);
+}
+
+namespace {
+
+/// Throws for chosen points (x0 equal to one of `bad`), sleeps `ms` per evaluation otherwise.
+class Throwing final : public Problem {
+ public:
+  Throwing(std::vector<double> bad, int ms = 0) : bad_(std::move(bad)), ms_(ms) {
+    b_ = {std::vector<double>(2, -100.0), std::vector<double>(2, 100.0)};
+  }
+  std::string name() const override { return "throwing"; }
+  const Bounds& bounds() const override { return b_; }
+  double evaluate(std::span<const double> x) const override {
+    if (ms_ > 0) std::this_thread::sleep_for(std::chrono::milliseconds(ms_));
+    for (double v : bad_)
+      if (x[0] == v) throw std::runtime_error("evaluation failed at x0 = " + std::to_string(static_cast<int>(v)));
+    return x[0] * x[0] + x[1] * x[1];
+  }
+
+ private:
+  std::vector<double> bad_;
+  int ms_;
+  Bounds b_;
+};
+
+}  // namespace
+
+TEST_CASE("an exception inside a batch: the lowest index's, rethrown the same with 1 and N threads", "[core][evaluation][parallel]") {
+  // Columns 5, 9 and 13 throw: every thread count must report column 5's exception (serial order).
+  const Throwing p({5.0, 9.0, 13.0});
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(2, 16);
+  for (int i = 0; i < 16; ++i) X(0, i) = i;
+  for (int threads : {1, 2, 4}) {
+    INFO(threads << " threads");
+    EvaluationContext ctx(p, Budget{1000, std::nullopt, std::nullopt}, threads);
+    std::vector<double> f(16);
+    std::string message;
+    try {
+      ctx.evaluate_batch(X, f);
+    } catch (const std::runtime_error& e) {
+      message = e.what();
+    }
+    CHECK(message == "evaluation failed at x0 = 5");
+  }
+  // Through minimize, the process does not terminate and the message is kept.
+  auto opt = OptimizerRegistry::global().make("random", {{"batch", "16"}});
+  class AllThrow final : public Problem {
+   public:
+    std::string name() const override { return "all-throw"; }
+    const Bounds& bounds() const override { return b_; }
+    double evaluate(std::span<const double>) const override { throw std::runtime_error("model error"); }
+    Bounds b_{{0.0}, {1.0}};
+  } all;
+  for (int threads : {1, 2}) {
+    RunOptions ro;
+    ro.threads = threads;
+    CHECK_THROWS_WITH(minimize(all, *opt, Budget{100, std::nullopt, std::nullopt}, ro), "model error");
+  }
+}
+
+TEST_CASE("a time limit holds inside a batch of long evaluations", "[core][evaluation][time]") {
+  // 40 evaluations of 50 ms each in one batch; a 0.2 s limit stops it after a handful, not 40.
+  const Throwing slow({}, 50);
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(2, 40);
+  for (int threads : {1, 2}) {
+    EvaluationContext ctx(slow, Budget{1000, std::nullopt, 0.2}, threads);
+    std::vector<double> f(40);
+    const std::size_t done = ctx.evaluate_batch(X, f);
+    INFO(threads << " threads: " << done << " evaluated");
+    CHECK(done >= 1);   // never stopped before the first evaluation
+    CHECK(done <= 16);  // 0.2 s / 50 ms = 4 per thread, with a wide margin for a loaded machine
+    CHECK(ctx.evaluations() == done);
+    CHECK(ctx.stop_reason() == StopReason::time_limit);
+    CHECK(std::count_if(f.begin(), f.end(), [](double v) { return std::isinf(v); }) == static_cast<long>(40 - done));
+  }
+  // A limit that has passed already still lets the first evaluation happen.
+  EvaluationContext late(slow, Budget{10, std::nullopt, 1e-9}, 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::vector<double> f(40);
+  CHECK(late.evaluate_batch(X, f) == 1);
+}
+
+TEST_CASE("every algorithm evaluates a point with its minimum budget and refuses less", "[core][budget]") {
+  const benchmarks::TextbookFunction fn(benchmarks::Textbook::ellipsoid, 3, true, 1);  // offers residuals
+  std::vector<std::string> names;
+  for (const auto* e : OptimizerRegistry::global().entries()) names.push_back(e->name);
+  for (const char* c : {"fa+ceres", "fofa+ceres", "cmaes+ceres", "random+ceres", "nlopt:LN_BOBYQA+ceres"}) names.push_back(c);
+  for (const auto& name : names) {
+    INFO(name);
+    auto opt = OptimizerRegistry::global().make(name);
+    const std::size_t need = opt->min_budget(fn.dimension());
+    REQUIRE(need >= 1);
+    const auto r = minimize(fn, *opt, Budget{need, std::nullopt, std::nullopt}, RunOptions{});
+    CHECK(r.evaluations >= 1);
+    CHECK(r.evaluations <= need);
+    CHECK(std::isfinite(r.best_f));
+    CHECK(r.best_x.size() == 3);
+    CHECK(r.best_f == fn.evaluate(r.best_x));
+    if (need > 1) {
+      CHECK_THROWS_AS(minimize(fn, *opt, Budget{need - 1, std::nullopt, std::nullopt}, RunOptions{}), InputError);
+    }
+    // A budget of 1 evaluates exactly one point wherever it is allowed.
+    if (need == 1) CHECK(minimize(fn, *opt, Budget{1, std::nullopt, std::nullopt}, RunOptions{}).evaluations == 1);
+  }
 }

@@ -545,3 +545,46 @@ TEST_CASE("CMA-ES: h_sigma's bias correction counts generations per restart", "[
   }
   CHECK(restarts_seen == 2);
 }
+
+TEST_CASE("NLopt: every listed algorithm runs; result codes are stop details; the objective's message survives", "[nlopt]") {
+  const TextbookFunction fn(Textbook::sphere, 3, true, 5);
+  for (const auto* e : OptimizerRegistry::global().entries()) {
+    if (!e->name.starts_with("nlopt:")) continue;
+    INFO(e->name);
+    const auto r = run(fn, e->name, 200, 1);
+    CHECK(r.evaluations >= 1);
+    CHECK(r.evaluations <= 200);
+    CHECK(r.stop != StopReason::failed);
+    CHECK(r.notes.count("nlopt_result") == 1);
+  }
+  CHECK(OptimizerRegistry::global().find("nlopt:GN_AGS") == nullptr);  // not built into Debian's NLopt
+  // A local algorithm that converges says which criterion stopped it.
+  const auto bob = run(fn, "nlopt:LN_BOBYQA", 5000, 1, {{"xtol_rel", "1e-6"}});
+  CHECK(bob.stop == StopReason::converged);
+  CHECK(bob.stop_detail == "nlopt XTOL_REACHED");
+  // The budget is the context's stop reason, not NLopt's.
+  CHECK(run(fn, "nlopt:GN_CRS2_LM", 100, 1).stop == StopReason::max_evals);
+  // An exception thrown by the objective reaches the caller with its own type and message
+  // (NLopt's C++ wrapper would turn it into "nlopt failure").
+  class Failing final : public Problem {
+   public:
+    std::string name() const override { return "failing"; }
+    const Bounds& bounds() const override { return b_; }
+    double evaluate(std::span<const double> x) const override {
+      if (++calls_ == 5) throw InputError("model: gain " + std::to_string(x[0]) + " is not supported");
+      return x[0] * x[0];
+    }
+    Bounds b_{{-1.0, -1.0}, {1.0, 1.0}};
+    mutable int calls_ = 0;
+  };
+  for (const char* name : {"nlopt:LN_BOBYQA", "nlopt:GN_CRS2_LM", "nlopt:LN_NELDERMEAD"}) {
+    INFO(name);
+    const Failing failing;
+    try {
+      run(failing, name, 100, 1);
+      FAIL("no exception");
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).rfind("model: gain ", 0) == 0);
+    }
+  }
+}

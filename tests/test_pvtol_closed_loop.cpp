@@ -240,3 +240,60 @@ TEST_CASE("closed-loop right-hand side against hand-computed values", "[pvtol][c
   CHECK(dX[kI1] == Approx(0.1));
   CHECK(dX[kI2] == Approx(-0.2));
 }
+
+TEST_CASE("J stays finite and feasible < diverged < infeasible at every weight extreme", "[pvtol][cost][penalty]") {
+  // A feasible run (Table 1), a diverging one (a command filter too slow to follow) and a
+  // structurally infeasible one, at the extremes of each weight's range [0, kMaxWeight].
+  Constants slow_filter;
+  slow_filter.wf = 1.0;
+  Gains infeasible;
+  infeasible.a1 = -1.0;
+  ScenarioSpec spec;
+  spec.sim.horizon = 10.0;
+  const Scenario sc(spec);
+  auto cost = [&](const CostWeights& w, const Gains& g, const Constants& k) {
+    LoopSetup s;
+    s.gains = g, s.constants = k, s.weights = w;
+    return simulate(sc, s).cost;
+  };
+  ScenarioSpec long_spec;  // the slow filter diverges at ~7.7 s: simulate 30 s
+  const Scenario long_sc(long_spec);
+  for (double CostWeights::*member : {&CostWeights::w_e, &CostWeights::w_u, &CostWeights::w_tv}) {
+    for (double value : {0.0, 1e-300, 1.0, 1e6, kMaxWeight}) {
+      CostWeights w;
+      w.*member = value;
+      INFO("weight " << value);
+      const double feasible = cost(w, Gains{}, Constants{});
+      LoopSetup s;
+      s.constants = slow_filter, s.weights = w;
+      const Metrics diverged = simulate(long_sc, s);
+      const double bad = cost(w, infeasible, Constants{});
+      REQUIRE(diverged.failed);
+      CHECK(std::isfinite(feasible));
+      CHECK(feasible >= 0.0);
+      CHECK(feasible < kFailureBase);
+      CHECK(feasible < diverged.cost);
+      CHECK(diverged.cost < bad);
+      CHECK(std::isfinite(bad));
+    }
+  }
+  // All weights at their maximum at once, and effort that overflows: still finite and ordered.
+  CostWeights all{kMaxWeight, kMaxWeight, kMaxWeight, 0.05};
+  Gains wild;
+  wild.w11 = wild.w22 = 20.0, wild.k01 = wild.k02 = 5.0, wild.b2 = wild.b3 = 30.0;
+  const double j = cost(all, wild, Constants{});
+  CHECK(std::isfinite(j));
+  CHECK(j < kFailureBase);
+  // The compression is the identity up to kSoftCost and strictly increasing above it.
+  CHECK(compress_cost(2.045) == 2.045);
+  CHECK(compress_cost(kSoftCost) == kSoftCost);
+  CHECK(compress_cost(1e6) < compress_cost(1e9));
+  CHECK(compress_cost(1e9) < compress_cost(1e300));
+  CHECK(compress_cost(std::numeric_limits<double>::infinity()) < kFailureBase);
+  CHECK(compress_cost(std::nan("")) < kFailureBase);
+  // Gains far outside the box: a finite penalty, never NaN or inf.
+  Gains extreme;
+  extreme.w11 = 1e308, extreme.w22 = -1e308, extreme.w12 = 1e308;
+  CHECK(std::isfinite(structural_penalty(extreme)));
+  CHECK(structural_penalty(extreme) <= kMaxPenalty);
+}
