@@ -37,7 +37,7 @@ const OptionTable<FireflyOptions>& FireflyOptions::table(const std::string& name
     OptionTable<FireflyOptions> t("optimizer fofa");
     add_fa_fields(t);
     using O = FireflyOptions;
-    t.real("omega", &O::omega, 1e-6, 1.0, "fractional order Omega of eq. (5); 1 = FA")
+    t.real("omega", &O::omega, 1e-6, 1.0, "fractional order Omega of eq. (5); 1 = FA for positions and anchored")
         .choice("memory", &O::memory, {"positions", "displacements", "anchored"},
                 "positions = the paper's eq. (5) (pulls toward the origin); displacements = translation-invariant "
                 "momentum; anchored = weights re-summed to 1")
@@ -147,7 +147,9 @@ Eigen::MatrixXd Firefly::ask() {
       for (long k = 0; k < d; ++k) y[k] += alpha * (rng_->uniform() - 0.5) * range_[k];
     m = y - xi;  // the net FA displacement of this generation (D8)
     // The update. Each form is eq. (5) rearranged as (x(t) + m) + memory term, so that with
-    // Omega = 1 (c = 1, 0, 0, 0) the memory term is exactly 0 and FOFA reproduces FA bit for bit.
+    // Omega = 1 (c = 1, 0, 0, 0) the memory term of positions and anchored is exactly 0 and FOFA
+    // reproduces FA bit for bit. Displacements at Omega = 1 is v(t+1) = v(t) + m: undamped
+    // momentum, not FA.
     if (opt_.memory == "none") {
       next = xi + m;
     } else if (opt_.memory == "positions") {

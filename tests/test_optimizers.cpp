@@ -129,6 +129,11 @@ TEST_CASE("fofa with omega = 1 reproduces fa bit for bit (every memory variant t
       CHECK(same(run(p, "fofa", 600, 11, opts), fa));
     }
   }
+  // Displacements is not FA at omega = 1: v(t+1) = v(t) + m keeps every past move (momentum).
+  auto opts = common;
+  opts.push_back({"omega", "1"});
+  opts.push_back({"memory", "displacements"});
+  CHECK_FALSE(same(run(p, "fofa", 600, 11, opts), fa));
 }
 
 TEST_CASE("positions variant decays toward the origin with zero attraction (the documented bias)", "[fofa]") {
