@@ -1,5 +1,6 @@
 // BBOB functions against COCO's values; textbook functions and their shifts.
 #include <catch2/catch.hpp>
+#include <set>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -98,11 +99,18 @@ TEST_CASE("textbook functions: optimum 0 at the (shifted) minimiser, shift insid
   }
   const benchmarks::TextbookFunction r(Textbook::rastrigin, 2, false);
   CHECK(r.evaluate(std::vector<double>{1.0, 0.0}) == Approx(1.0));
-  // Different seeds, different shifts; the same seed, the same shift.
-  CHECK(*benchmarks::TextbookFunction(Textbook::sphere, 5, true, 1).known_minimizer() ==
-        *benchmarks::TextbookFunction(Textbook::sphere, 5, true, 1).known_minimizer());
-  CHECK(*benchmarks::TextbookFunction(Textbook::sphere, 5, true, 1).known_minimizer() !=
-        *benchmarks::TextbookFunction(Textbook::sphere, 5, true, 2).known_minimizer());
+  // The shift moves the optimum: for 50 seeds the minimizer lies in the inner 80 % of the box,
+  // f there is f* (and not at the centre), and no two seeds share a shift.
+  std::set<std::vector<double>> shifts;
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    const benchmarks::TextbookFunction sh(Textbook::rastrigin, 5, true, seed);
+    const auto xs = *sh.known_minimizer();
+    for (double v : xs) CHECK(std::abs(v) <= 0.8 * 5.12);
+    CHECK(sh.evaluate(xs) == Approx(*sh.known_optimum()).margin(1e-12));
+    CHECK(sh.evaluate(std::vector<double>(5, 0.0)) > *sh.known_optimum() + 1.0);
+    shifts.insert(xs);
+  }
+  CHECK(shifts.size() == 50);
 }
 
 TEST_CASE("problem registry builds NAME[:key=value,...] and rejects bad specs", "[benchmarks][registry]") {
