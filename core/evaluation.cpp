@@ -1,10 +1,10 @@
 #include "core/evaluation.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
 #include <cmath>
 #include <stdexcept>
+
+#include "core/parallel.hpp"
 
 namespace gaintune {
 
@@ -100,22 +100,7 @@ void EvaluationContext::evaluate_residuals_batch(const std::vector<std::vector<d
   const auto n = static_cast<long>(xs.size());
   if (remaining() < xs.size() || time_is_up()) throw BudgetExhausted();
   for (const auto& x : xs) check_inside(x);
-  std::vector<std::exception_ptr> errors(xs.size());
-  std::atomic<long> first_failure{n};
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) if (threads_ > 1 && n > 1)
-  for (long i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    if (i > first_failure.load(std::memory_order_relaxed)) continue;
-    try {
-      problem_.residuals(xs[k], rs[k]);
-    } catch (...) {
-      errors[k] = std::current_exception();
-      long seen = first_failure.load();
-      while (i < seen && !first_failure.compare_exchange_weak(seen, i)) {
-      }
-    }
-  }
-  if (first_failure.load() < n) std::rethrow_exception(errors[static_cast<std::size_t>(first_failure.load())]);
+  parallel_for_by_index(n, threads_, [&](long i) { problem_.residuals(xs[static_cast<std::size_t>(i)], rs[static_cast<std::size_t>(i)]); });
   evals_ += xs.size();
   report_progress();
 }

@@ -1,12 +1,11 @@
 #include "core/problem.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace gaintune {
 
@@ -37,34 +36,11 @@ void Problem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::sp
   const auto n = static_cast<long>(X.cols());
   const auto d = static_cast<std::size_t>(X.rows());
   std::fill(done.begin(), done.begin() + n, static_cast<unsigned char>(0));
-  if (control.threads <= 1 || n <= 1) {  // no OpenMP region at all: it costs ~1 us even when serial
-    for (long i = 0; i < n; ++i) {
-      if (control.expired()) return;
-      f[static_cast<std::size_t>(i)] = evaluate(std::span<const double>(X.col(i).data(), d));
-      done[static_cast<std::size_t>(i)] = 1;
-    }
-    return;
-  }
-  // After a failure at index k, only indices above k are skipped: every lower index is still
-  // evaluated, so the exception rethrown is the one the serial loop would have met first.
-  std::atomic<long> first_failure{n};
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
-  // Dynamic schedule: diverging simulations end early, so evaluation times vary a lot.
-#pragma omp parallel for schedule(dynamic, 1) num_threads(control.threads)
-  for (long i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    if (i > first_failure.load(std::memory_order_relaxed) || control.expired()) continue;
-    try {
-      f[k] = evaluate(std::span<const double>(X.col(i).data(), d));
-      done[k] = 1;
-    } catch (...) {
-      errors[k] = std::current_exception();
-      long seen = first_failure.load();
-      while (i < seen && !first_failure.compare_exchange_weak(seen, i)) {
-      }
-    }
-  }
-  if (first_failure.load() < n) std::rethrow_exception(errors[static_cast<std::size_t>(first_failure.load())]);
+  parallel_for_by_index(n, control.threads, [&](long i) {
+    if (control.expired()) return;  // a time limit: the columns not yet started are skipped
+    f[static_cast<std::size_t>(i)] = evaluate(std::span<const double>(X.col(i).data(), d));
+    done[static_cast<std::size_t>(i)] = 1;
+  });
 }
 
 void Problem::residuals(std::span<const double>, std::span<double>) const {
