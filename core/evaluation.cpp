@@ -61,7 +61,7 @@ std::size_t EvaluationContext::evaluate_batch(const Eigen::Ref<const Eigen::Matr
   std::fill(f.begin(), f.end(), std::numeric_limits<double>::infinity());
   std::vector<unsigned char> done(m, 0);
   std::size_t first = 0;
-  if (m > 0 && evals_ == 0) {  // a time limit never stops a run before its first evaluation
+  if (m > 0 && evals_ == 0 && budget_.max_seconds) {  // a time limit never stops a run before its first evaluation
     f[0] = problem_.evaluate(std::span<const double>(X.col(0).data(), dimension()));
     done[0] = 1;
     first = 1;
