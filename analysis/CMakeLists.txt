@@ -2,5 +2,6 @@
 add_library(gaintune_analysis
   table.cpp
   summary.cpp
+  statistics.cpp
 )
-target_link_libraries(gaintune_analysis PUBLIC gaintune_core)
+target_link_libraries(gaintune_analysis PUBLIC gaintune_core PRIVATE Boost::headers)

@@ -28,6 +28,7 @@ if(NOT GAINTUNE_SANITIZE)  # ASan owns operator new; counting allocations needs 
   gaintune_add_test(test_alloc SOURCES test_alloc.cpp alloc_counter.cpp LIBS gaintune_problems)
 endif()
 gaintune_add_test(test_cli SOURCES test_cli.cpp LIBS gaintune_experiments)
+gaintune_add_test(test_statistics SOURCES test_statistics.cpp LIBS gaintune_analysis nlohmann_json::nlohmann_json)
 gaintune_add_test(test_benchmarks SOURCES test_benchmarks.cpp
   LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>" nlohmann_json::nlohmann_json)
 set(GAINTUNE_ALL_LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>"

@@ -1,0 +1,146 @@
+// The statistics of analysis/statistics.hpp against scipy 1.10.1's outputs
+// (tests/data/stats_reference_values.json), every entry to 1e-12 relative.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "analysis/statistics.hpp"
+
+using namespace gaintune::analysis;
+
+namespace {
+
+const nlohmann::json& reference() {
+  static const nlohmann::json j = [] {
+    std::ifstream in(std::string(GAINTUNE_TEST_DATA_DIR) + "/stats_reference_values.json");
+    return nlohmann::json::parse(in);
+  }();
+  return j;
+}
+std::vector<double> input(const std::string& name) { return reference().at("inputs").at(name).get<std::vector<double>>(); }
+const nlohmann::json& result(const std::string& name) { return reference().at("results").at(name); }
+double rel(double expected) { return std::abs(expected) * 1e-12; }
+
+void check(const TestResult& got, const std::string& name) {
+  INFO(name);
+  const auto& r = result(name);
+  CHECK(got.statistic == Approx(r.at("statistic").get<double>()).margin(rel(r.at("statistic").get<double>())));
+  CHECK(got.pvalue == Approx(r.at("pvalue").get<double>()).epsilon(1e-12));
+}
+
+std::vector<double> minus(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> d(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) d[i] = a[i] - b[i];
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("Mann-Whitney U: exact and asymptotic, with ties and continuity correction", "[statistics][mwu]") {
+  const auto males = input("males"), females = input("females"), X = input("X"), Y = input("Y");
+  const auto exact = mann_whitney_u(males, females, Alternative::two_sided, PMethod::exact);
+  check(exact, "MWU doc: mannwhitneyu(males,females,two-sided,exact)");
+  CHECK(exact.exact);
+  CHECK(mann_whitney_u(males, females).exact);  // auto: small, no ties
+  check(mann_whitney_u(males, females, Alternative::two_sided, PMethod::asymptotic, true),
+        "MWU doc: mannwhitneyu(males,females,two-sided,asymptotic,cc)");
+  check(mann_whitney_u(X, Y, Alternative::two_sided, PMethod::asymptotic, true), "MWU ties: mannwhitneyu(X,Y,two-sided,asymptotic,cc)");
+  check(mann_whitney_u(X, Y, Alternative::two_sided, PMethod::asymptotic, false),
+        "MWU ties: mannwhitneyu(X,Y,two-sided,asymptotic,nocc)");
+  check(mann_whitney_u(X, Y, Alternative::less, PMethod::asymptotic, true), "MWU ties: mannwhitneyu(X,Y,less,asymptotic,cc)");
+  CHECK_FALSE(mann_whitney_u(X, Y).exact);  // auto: ties
+  CHECK_THROWS(mann_whitney_u(X, Y, Alternative::two_sided, PMethod::exact));
+}
+
+TEST_CASE("Wilcoxon signed-rank: exact, approximate, zero methods", "[statistics][wilcoxon]") {
+  const auto darwin = input("darwin");
+  check(wilcoxon_signed_rank(darwin, Alternative::two_sided, PMethod::exact), "SR doc: wilcoxon(darwin,two-sided,exact)");
+  check(wilcoxon_signed_rank(darwin, Alternative::greater, PMethod::exact), "SR doc: wilcoxon(darwin,greater,exact)");
+  check(wilcoxon_signed_rank(darwin, Alternative::two_sided, PMethod::asymptotic, ZeroMethod::wilcox, false),
+        "SR doc: wilcoxon(darwin,two-sided,approx,nocc)");
+  check(wilcoxon_signed_rank(darwin, Alternative::two_sided, PMethod::asymptotic, ZeroMethod::wilcox, true),
+        "SR doc: wilcoxon(darwin,two-sided,approx,cc)");
+  const auto d = minus(input("X"), input("Y"));
+  check(wilcoxon_signed_rank(d, Alternative::two_sided, PMethod::asymptotic, ZeroMethod::wilcox, false),
+        "SR ties+zero: wilcoxon(X,Y,wilcox,approx,nocc)");
+  check(wilcoxon_signed_rank(d, Alternative::two_sided, PMethod::asymptotic, ZeroMethod::wilcox, true),
+        "SR ties+zero: wilcoxon(X,Y,wilcox,approx,cc)");
+  check(wilcoxon_signed_rank(d, Alternative::two_sided, PMethod::asymptotic, ZeroMethod::pratt, false),
+        "SR ties+zero: wilcoxon(X,Y,pratt,approx,nocc)");
+  check(wilcoxon_signed_rank(d, Alternative::two_sided, PMethod::asymptotic, ZeroMethod::zsplit, false),
+        "SR ties+zero: wilcoxon(X,Y,zsplit,approx,nocc)");
+  CHECK(wilcoxon_signed_rank(darwin).exact);
+  CHECK_FALSE(wilcoxon_signed_rank(d).exact);
+}
+
+TEST_CASE("Friedman, Iman-Davenport, Nemenyi critical difference, Holm post-hoc", "[statistics][friedman]") {
+  const auto X = input("X"), Y = input("Y"), Z = input("Z");
+  std::vector<std::vector<double>> table;
+  for (std::size_t i = 0; i < X.size(); ++i) table.push_back({X[i], Y[i], Z[i]});
+  const auto f = friedman(table);
+  const auto& ref = result("Friedman: friedmanchisquare(X,Y,Z)");
+  CHECK(f.chi2 == Approx(ref.at("statistic").get<double>()).epsilon(1e-12));
+  CHECK(f.pvalue == Approx(ref.at("pvalue").get<double>()).epsilon(1e-12));
+  const auto& man = result("friedman_manual");
+  const auto ranks = man.at("mean_ranks").get<std::vector<double>>();
+  for (std::size_t j = 0; j < 3; ++j) CHECK(f.mean_ranks[j] == Approx(ranks[j]).epsilon(1e-12));
+  CHECK(f.chi2_uncorrected == Approx(man.at("chi2_no_tie_correction").get<double>()).epsilon(1e-12));
+  CHECK(f.iman_davenport_f == Approx(man.at("iman_davenport_F").get<double>()).epsilon(1e-12));
+  CHECK(f.df1 == man.at("df")[0].get<double>());
+  CHECK(f.df2 == man.at("df")[1].get<double>());
+  CHECK(f.f_pvalue == Approx(man.at("p_F").get<double>()).epsilon(1e-12));
+
+  const auto& nem = result("nemenyi");
+  for (const auto& [alpha, row] : nem.at("q_alpha").items()) {
+    for (const auto& [k, q] : row.items()) {
+      INFO("alpha " << alpha << " k " << k);
+      CHECK(nemenyi_q(std::stod(alpha), std::stoi(k)) == Approx(q.get<double>()).epsilon(1e-12));
+    }
+  }
+  CHECK(nemenyi_cd(0.05, 3, 10) == Approx(nem.at("CD_k3_N10_a05").get<double>()).epsilon(1e-12));
+
+  std::vector<double> p;
+  const auto& pairs = result("posthoc_pairs");
+  const std::map<char, std::size_t> col{{'X', 0}, {'Y', 1}, {'Z', 2}};
+  for (const auto& pr : pairs) {
+    const std::string name = pr.at("pair");
+    const auto t = friedman_posthoc(f.mean_ranks[col.at(name[0])], f.mean_ranks[col.at(name[1])], 3, table.size());
+    INFO(name);
+    CHECK(t.statistic == Approx(pr.at("z").get<double>()).epsilon(1e-12));
+    CHECK(t.pvalue == Approx(pr.at("p").get<double>()).epsilon(1e-12));
+    p.push_back(t.pvalue);
+  }
+  const auto adj = holm_adjust(p);
+  for (std::size_t i = 0; i < pairs.size(); ++i) CHECK(adj[i] == Approx(pairs[i].at("holm_adjusted").get<double>()).epsilon(1e-12));
+}
+
+TEST_CASE("Vargha-Delaney A12, Cliff's delta and magnitudes", "[statistics][a12]") {
+  const auto& a = result("A12");
+  const auto X = input("X"), Y = input("Y");
+  CHECK(vargha_delaney_a12(X, Y) == Approx(a.at("A12_XY").get<double>()).epsilon(1e-12));
+  CHECK(vargha_delaney_a12(Y, X) == Approx(a.at("A12_YX").get<double>()).epsilon(1e-12));
+  CHECK(2.0 * vargha_delaney_a12(X, Y) - 1.0 == Approx(a.at("cliffs_delta_XY").get<double>()).epsilon(1e-12));
+  CHECK(vargha_delaney_a12(input("males"), input("females")) == Approx(a.at("A12_males_females").get<double>()).epsilon(1e-12));
+  CHECK(a12_magnitude(0.53) == "negligible");
+  CHECK(a12_magnitude(0.415) == "small");
+  CHECK(a12_magnitude(0.33) == "medium");
+  CHECK(a12_magnitude(0.2) == "large");
+}
+
+TEST_CASE("Holm adjustment and the seeded bootstrap interval of the median", "[statistics]") {
+  // Holm by hand: p = (0.01, 0.04, 0.03), m = 3: sorted 0.01*3, max(0.03*2, 0.03), max(0.04, 0.06).
+  const auto adj = holm_adjust(std::vector<double>{0.01, 0.04, 0.03});
+  CHECK(adj[0] == Approx(0.03));
+  CHECK(adj[2] == Approx(0.06));
+  CHECK(adj[1] == Approx(0.06));
+  std::vector<double> v;
+  for (int i = 1; i <= 31; ++i) v.push_back(i);
+  const auto a = bootstrap_median_interval(v, 7), b = bootstrap_median_interval(v, 7);
+  CHECK(a.low == b.low);  // seeded
+  CHECK(a.high == b.high);
+  CHECK(a.low < 16.0);
+  CHECK(a.high > 16.0);
+  CHECK(a.low >= 9.0);  // the median of 31 values rarely strays beyond ranks 10-22
+  CHECK(a.high <= 23.0);
+}
