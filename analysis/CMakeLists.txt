@@ -3,5 +3,6 @@ add_library(gaintune_analysis
   table.cpp
   summary.cpp
   statistics.cpp
+  convergence.cpp
 )
 target_link_libraries(gaintune_analysis PUBLIC gaintune_core PRIVATE Boost::headers)

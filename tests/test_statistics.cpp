@@ -144,3 +144,45 @@ TEST_CASE("Holm adjustment and the seeded bootstrap interval of the median", "[s
   CHECK(a.low >= 9.0);  // the median of 31 values rarely strays beyond ranks 10-22
   CHECK(a.high <= 23.0);
 }
+
+#include "analysis/convergence.hpp"
+
+TEST_CASE("convergence: best-so-far on a grid, runtimes, ERT by hand, ECDF", "[statistics][convergence]") {
+  using gaintune::TracePoint;
+  // Three runs of budget 500: A reaches 1e-3 at 100, B at 300, C never (best 0.5).
+  const RunTrace a{{{1, 10.0}, {50, 1.0}, {100, 1e-3}}, 500};
+  const RunTrace b{{{1, 20.0}, {300, 1e-4}}, 500};
+  const RunTrace c{{{1, 5.0}, {200, 0.5}}, 500};
+  const std::vector<RunTrace> runs{a, b, c};
+  CHECK(best_at(a, 49) == 10.0);
+  CHECK(best_at(a, 50) == 1.0);
+  CHECK(std::isinf(best_at(RunTrace{{{5, 1.0}}, 10}, 4)));
+  CHECK(runtime_to(a, 1e-3) == 100u);
+  CHECK_FALSE(runtime_to(c, 1e-3).has_value());
+  // ERT = (100 + 300 + 500) / 2 successes.
+  const auto e = expected_runtime(runs, 1e-3, 1);
+  CHECK(e.ert == 450.0);
+  CHECK(e.successes == 2u);
+  CHECK(e.runs == 3u);
+  CHECK(e.low <= e.ert);
+  CHECK(e.high >= e.ert);
+  CHECK(std::isinf(expected_runtime(runs, 1e-9, 1).ert));
+  // ECDF over targets {1, 1e-3}: pairs solved by budget 50: A@1 (50); by 100: + A@1e-3; by 300:
+  // + B@1, B@1e-3; C never reaches 1 (best 0.5 at 200 does): C@1 at 200.
+  const auto ecdf = runtime_ecdf(runs, {1.0, 1e-3}, {49, 50, 100, 200, 300, 500});
+  CHECK(ecdf == std::vector<double>{0.0, 1.0 / 6, 2.0 / 6, 3.0 / 6, 5.0 / 6, 5.0 / 6});
+  // The band at evaluation 200: values (1e-3, 20, 0.5): median 0.5, mean by hand.
+  const auto band = convergence_band(runs, {1, 200});
+  CHECK(band.median[1] == 0.5);
+  CHECK(band.mean[1] == Approx((1e-3 + 20.0 + 0.5) / 3.0));
+  CHECK(band.median[0] == 10.0);
+  const auto grid = log_grid(1000, 4);
+  CHECK(grid.front() == 1u);
+  CHECK(grid.back() == 1000u);
+  CHECK(std::is_sorted(grid.begin(), grid.end()));
+  CHECK(std::adjacent_find(grid.begin(), grid.end()) == grid.end());
+  const auto t = log_targets(100.0, 1e-8, 51);  // COCO's 51 targets 10^2 .. 10^-8
+  CHECK(t.size() == 51u);
+  CHECK(t[5] == Approx(10.0));
+  CHECK(t.back() == 1e-8);
+}
