@@ -1,6 +1,7 @@
 #include "core/optimizer.hpp"
 
 #include <cstdio>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include <vector>
@@ -19,6 +20,18 @@ void AskTellOptimizer::run(EvaluationContext& ctx, Rng& rng) {
     tell(X, f);
   }
   if (converged()) ctx.mark_converged(convergence_detail());
+}
+
+std::string Optimizer::spec() const {
+  std::string out = name();
+  bool first = true;
+  for (const auto& [k, v] : options()) {
+    if (k.find_first_of(",=:") != std::string::npos || v.find_first_of(",=") != std::string::npos)
+      throw std::logic_error("optimizer " + name() + ": option " + k + " cannot be written into a spec string");
+    out += (first ? ":" : ",") + k + "=" + v;
+    first = false;
+  }
+  return out;
 }
 
 std::string RunResult::brief() const {
@@ -64,8 +77,9 @@ RunResult minimize(const Problem& problem, Optimizer& optimizer, const Budget& b
   ctx.report_progress(true);
   RunResult r;
   r.algorithm = optimizer.name();
+  r.optimizer_spec = optimizer.spec();
   r.options = optimizer.options();
-  r.problem = problem.name();
+  r.problem = problem.spec();
   r.variable_names = problem.variable_names();
   r.seed = options.seed;
   r.run = options.run;
@@ -73,6 +87,8 @@ RunResult minimize(const Problem& problem, Optimizer& optimizer, const Budget& b
   r.best_f = ctx.best_f();
   r.evaluations = ctx.evaluations();
   r.max_evals = budget.max_evals;
+  r.target = budget.target;
+  r.max_seconds = budget.max_seconds;
   r.stop = ctx.stop_reason();
   if (r.stop == StopReason::none) r.stop = StopReason::converged;  // the algorithm ended by itself
   r.stop_detail = ctx.stop_detail();

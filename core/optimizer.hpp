@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -22,6 +23,9 @@ class Optimizer {
   virtual std::string name() const = 0;
   /// Option values as canonical strings (written into run metadata).
   virtual std::map<std::string, std::string> options() const { return {}; }
+  /// "name:key=value,..." with every option: OptimizerRegistry::make_spec rebuilds the same
+  /// configured algorithm from it.
+  std::string spec() const;
   /// Minimises ctx.problem() until ctx.should_stop() or the algorithm's own stop. All random
   /// draws come from `rng`; the context evaluates (in parallel) and counts.
   virtual void run(EvaluationContext& ctx, Rng& rng) = 0;
@@ -57,8 +61,9 @@ class AskTellOptimizer : public Optimizer {
 /// The outcome of one run. No timings: result files must compare byte for byte.
 struct RunResult {
   std::string algorithm;
+  std::string optimizer_spec;  // canonical: every option (Optimizer::spec)
   std::map<std::string, std::string> options;
-  std::string problem;
+  std::string problem;  // canonical spec (Problem::spec)
   std::vector<std::string> variable_names;
   std::uint64_t seed = 0;      // master seed
   std::uint64_t run = 0;       // run index (with seed, determines every stream)
@@ -66,6 +71,7 @@ struct RunResult {
   double best_f = 0.0;
   std::size_t evaluations = 0;
   std::size_t max_evals = 0;
+  std::optional<double> target, max_seconds;  // the rest of the budget
   StopReason stop = StopReason::none;
   std::string stop_detail;  // e.g. NLopt's result code, CMA-ES's termination criterion
   std::map<std::string, std::string> notes;

@@ -35,6 +35,11 @@ class Problem {
   virtual ~Problem() = default;
   /// Stable identifier, e.g. "pvtol:controller=hob,trajectory=spiral_eight".
   virtual std::string name() const = 0;
+  /// The canonical spec string that rebuilds this problem through the registry: every
+  /// parameter with its value ("pvtol:controller=hob,...,w_tv=0.0001"). Set by
+  /// ProblemRegistry::make; name() for a problem built by hand.
+  std::string spec() const { return spec_.empty() ? name() : spec_; }
+  void set_spec(std::string spec) { spec_ = std::move(spec); }
   virtual const Bounds& bounds() const = 0;
   std::size_t dimension() const { return bounds().size(); }
   /// Names of the decision variables, in order (default x0, x1, ...).
@@ -59,6 +64,9 @@ class Problem {
   /// Optional: the known optimal value f* and a minimiser (benchmark functions).
   virtual std::optional<double> known_optimum() const { return std::nullopt; }
   virtual std::optional<std::vector<double>> known_minimizer() const { return std::nullopt; }
+
+ private:
+  std::string spec_;
 };
 
 }  // namespace gaintune

@@ -1,6 +1,7 @@
 #include "core/registry.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/error.hpp"
 
@@ -73,6 +74,18 @@ std::unique_ptr<Optimizer> OptimizerRegistry::make(const std::string& name, cons
   return e->make(options);
 }
 
+std::pair<std::string, std::vector<KeyValue>> OptimizerRegistry::split_spec(const std::string& spec) {
+  const auto colon = spec.rfind(':');
+  if (colon != std::string::npos && (colon + 1 == spec.size() || spec.find('=', colon) != std::string::npos))
+    return {spec.substr(0, colon), parse_key_value_list(spec.substr(colon + 1), "optimizer " + spec.substr(0, colon))};
+  return {spec, {}};
+}
+
+std::unique_ptr<Optimizer> OptimizerRegistry::make_spec(const std::string& spec) const {
+  const auto [name, options] = split_spec(spec);
+  return make(name, options);
+}
+
 void OptimizerRegistry::merge(OptimizerRegistry& other, const std::string& origin) {
   for (const auto& [name, e] : other.entries_) {
     if (const auto* mine = find(name))
@@ -102,15 +115,24 @@ const ProblemEntry* ProblemRegistry::find(const std::string& name) const { retur
 
 std::vector<const ProblemEntry*> ProblemRegistry::entries() const { return values_of(entries_); }
 
-std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec) const {
+namespace {
+
+struct ParsedSpec {
+  const ProblemEntry* entry;
+  std::string name;
+  std::vector<KeyValue> params;
+};
+
+ParsedSpec parse_problem_spec(const std::map<std::string, ProblemEntry>& entries, const std::string& spec) {
   const auto colon = spec.find(':');
   const std::string name = spec.substr(0, colon);
-  const ProblemEntry* e = find(name);
-  if (!e) {
+  const auto it = entries.find(name);
+  if (it == entries.end()) {
     std::vector<std::string> names;
-    for (const auto& [n, entry] : entries_) names.push_back(n);
+    for (const auto& [n, entry] : entries) names.push_back(n);
     throw InputError("problem: unknown " + quote_text(name) + " (allowed: " + join(names) + "; see 'gaintune problems')");
   }
+  const ProblemEntry* e = &it->second;
   const auto params = colon == std::string::npos ? std::vector<KeyValue>{}
                                                  : parse_key_value_list(spec.substr(colon + 1), "problem " + name);
   check_unique_keys(params, "problem " + name);
@@ -121,7 +143,46 @@ std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec) const {
       throw InputError("problem " + name + ": unknown parameter " + quote_text(kv.key) + " (allowed: " + join(names) + ")");
     }
   }
-  return e->make(params);
+  return {e, name, params};
+}
+
+/// A value in the canonical form of its type.
+std::string canonical_value(const OptionSpec& s, const std::string& v, const std::string& where) {
+  switch (s.type) {
+    case OptionType::real: return format_exact(parse_double(v, where));
+    case OptionType::integer: {
+      const double d = parse_double(v, where);
+      if (d != std::floor(d) || std::abs(d) > 9e15) throw InputError(where + ": " + quote_text(v) + " is not an integer");
+      return std::to_string(static_cast<long long>(d));
+    }
+    case OptionType::boolean: return parse_bool(v, where) ? "true" : "false";
+    case OptionType::choice:
+    case OptionType::text: return v;
+  }
+  return v;
+}
+
+}  // namespace
+
+std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec) const {
+  const auto parsed = parse_problem_spec(entries_, spec);
+  auto problem = parsed.entry->make(parsed.params);
+  problem->set_spec(canonical(spec));
+  return problem;
+}
+
+std::string ProblemRegistry::canonical(const std::string& spec) const {
+  const auto parsed = parse_problem_spec(entries_, spec);
+  std::string out = parsed.name;
+  bool first = true;
+  for (const auto& p : parsed.entry->params) {
+    std::string value = p.default_value;
+    for (const auto& kv : parsed.params)
+      if (kv.key == p.name) value = kv.value;
+    out += (first ? ":" : ",") + p.name + "=" + canonical_value(p, value, "problem " + parsed.name + ": option '" + p.name + "'");
+    first = false;
+  }
+  return out;
 }
 
 }  // namespace gaintune

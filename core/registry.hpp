@@ -48,6 +48,11 @@ class OptimizerRegistry {
   const std::vector<CompositeEntry>& composites() const { return composites_; }
   /// Builds "name" or "name+suffix" with options; InputError naming the allowed names.
   std::unique_ptr<Optimizer> make(const std::string& name, const std::vector<KeyValue>& options = {}) const;
+  /// Builds from a spec string "name[:key=value,...]" (Optimizer::spec). The options part is
+  /// the text after the last ':' when it holds a '=' (NLopt names contain ':' themselves).
+  std::unique_ptr<Optimizer> make_spec(const std::string& spec) const;
+  /// The name and options of a spec string (see make_spec).
+  static std::pair<std::string, std::vector<KeyValue>> split_spec(const std::string& spec);
   /// Moves every entry of `other` into this registry (duplicates: InputError, nothing moved).
   void merge(OptimizerRegistry& other, const std::string& origin);
 
@@ -69,8 +74,13 @@ class ProblemRegistry {
   void add(ProblemEntry entry);
   const ProblemEntry* find(const std::string& name) const;
   std::vector<const ProblemEntry*> entries() const;
-  /// Builds "NAME[:key=value,...]"; InputError naming the allowed names.
+  /// Builds "NAME[:key=value,...]"; InputError naming the allowed names. The problem's spec()
+  /// is set to canonical(spec).
   std::unique_ptr<Problem> make(const std::string& spec) const;
+  /// "NAME:every=parameter,..." in schema order, defaults filled in and values in canonical
+  /// form (reals shortest round-trip, booleans true/false): two specs that build the same
+  /// problem have the same canonical string. InputError as make().
+  std::string canonical(const std::string& spec) const;
 
  private:
   std::map<std::string, ProblemEntry> entries_;

@@ -7,6 +7,7 @@ add_library(gaintune_experiments
   run_io.cpp
   cmd_tune.cpp
   cmd_catalog.cpp
+  cmd_rerun.cpp
 )
 # The self-registering libraries are linked whole: their registrars are never referenced.
 target_link_libraries(gaintune_experiments PUBLIC

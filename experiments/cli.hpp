@@ -23,6 +23,24 @@ Action add_list(CLI::App& app);
 Action add_tune(CLI::App& app);
 Action add_optimizers(CLI::App& app);
 Action add_problems(CLI::App& app);
+Action add_rerun(CLI::App& app);
+
+/// One optimisation run as `tune` and `rerun` perform it: build, check, lock the output
+/// directory, run, report, write the unit.
+struct RunRequest {
+  std::string problem;    // spec as given (canonicalised by the registry)
+  std::string optimizer;  // registry name, e.g. "fofa+ceres"
+  std::vector<std::pair<std::string, std::string>> options;
+  std::uint64_t max_evals = 2500;
+  std::optional<double> target, max_seconds;
+  std::uint64_t seed = 1, run = 0;
+  int threads = 1;  // 0 = all cores
+  double max_memory_bytes = 0.0;
+  std::string out;
+  bool quiet = false;
+  std::string label = "tune";  // progress and manifest
+};
+int execute_run(const RunRequest& request, std::ostream& out);
 
 // Numeric flags are parsed by us, not by CLI11: CLI11 wraps "-1" into 2^64 - 1 for an
 // unsigned target, clamps 2^64, says "not in range" for "abc" and prints range bounds as

@@ -62,7 +62,6 @@ nlohmann::json pvtol_report(const pvtol::PvtolCost& cost, const RunResult& r, st
 }
 
 int run_tune(const TuneArgs& a, std::ostream& out) {
-  const auto problem = ProblemRegistry::global().make(a.problem);
   // Options from a TOML file first, then --opt: --opt overrides the file (a layer on top of it,
   // like a command line over a config file); a key twice within one of them is refused.
   std::vector<KeyValue> opts = a.opt_file ? options_from_toml_file(*a.opt_file) : std::vector<KeyValue>{};
@@ -74,19 +73,41 @@ int run_tune(const TuneArgs& a, std::ostream& out) {
     if (it != opts.end()) it->value = kv.value;
     else opts.push_back(kv);
   }
-  const auto optimizer = OptimizerRegistry::global().make(a.optimizer, opts);
-  if (a.out.empty()) throw InputError("--out: a directory for the result files is required");
-  Budget budget{a.budget, a.target, a.max_seconds};
+  RunRequest req;
+  req.problem = a.problem;
+  req.optimizer = a.optimizer;
+  for (const auto& kv : opts) req.options.emplace_back(kv.key, kv.value);
+  req.max_evals = a.budget;
+  req.target = a.target;
+  req.max_seconds = a.max_seconds;
+  req.seed = a.seed;
+  req.run = a.run;
+  req.threads = static_cast<int>(a.threads);
+  req.max_memory_bytes = a.max_memory_mib * 1024.0 * 1024.0;
+  req.out = a.out;
+  req.quiet = a.quiet;
+  return execute_run(req, out);
+}
+
+}  // namespace
+
+int execute_run(const RunRequest& req, std::ostream& out) {
+  const auto problem = ProblemRegistry::global().make(req.problem);
+  std::vector<KeyValue> opts;
+  for (const auto& [k, v] : req.options) opts.push_back({k, v});
+  const auto optimizer = OptimizerRegistry::global().make(req.optimizer, opts);
+  if (req.out.empty()) throw InputError("--out: a directory for the result files is required");
+  Budget budget{req.max_evals, req.target, req.max_seconds};
   RunOptions ro;
-  ro.seed = a.seed;
-  ro.run = a.run;
-  ro.max_memory_bytes = a.max_memory_mib * 1024.0 * 1024.0;
+  ro.seed = req.seed;
+  ro.run = req.run;
+  ro.max_memory_bytes = req.max_memory_bytes > 0.0 ? req.max_memory_bytes : kDefaultMaxMemoryBytes;
   check_run(*problem, *optimizer, budget, ro.max_memory_bytes);  // a refused run creates no directory
-  const auto out_dir = std::filesystem::absolute(a.out);
+  const auto out_dir = std::filesystem::absolute(req.out);
   RunDirectory unit(out_dir, "--out");  // created and locked before the run: fail fast, not after it
   unit.check_targets(kRunFiles);
-  ro.threads = a.threads > 0 ? static_cast<int>(a.threads) : omp_get_max_threads();
-  if (!a.quiet) ro.progress = stderr_progress("tune " + optimizer->name());
+  ro.threads = req.threads > 0 ? req.threads : omp_get_max_threads();
+  if (!req.quiet) ro.progress = stderr_progress(req.label + " " + optimizer->name());
   const RunResult r = minimize(*problem, *optimizer, budget, ro);
 
   out << r.brief() << "\n";
@@ -103,9 +124,12 @@ int run_tune(const TuneArgs& a, std::ostream& out) {
       extra["f_minus_fopt"] = r.best_f - *fstar;
     }
   }
+  // The manifest names the run exactly as result.json does (canonical specs), plus what may
+  // differ between repetitions: threads and timings.
   const nlohmann::json manifest = {{"format", "gaintune-manifest/1"},
-                                   {"problem", a.problem},
-                                   {"optimizer", a.optimizer},
+                                   {"command", req.label},
+                                   {"problem", r.problem},
+                                   {"optimizer", r.optimizer_spec},
                                    {"threads", ro.threads},
                                    {"seconds", r.seconds},
                                    {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
@@ -113,8 +137,6 @@ int run_tune(const TuneArgs& a, std::ostream& out) {
   out << "results: " << (out_dir / "result.json").string() << ", " << (out_dir / "trace.csv").string() << "\n";
   return 0;
 }
-
-}  // namespace
 
 Action add_tune(CLI::App& app) {
   auto a = std::make_shared<TuneArgs>();

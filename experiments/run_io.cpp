@@ -13,12 +13,15 @@ nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra) {
   nlohmann::json j;
   j["format"] = "gaintune-run/1";
   j["algorithm"] = r.algorithm;
+  j["optimizer"] = r.optimizer_spec;
   j["options"] = r.options;
   j["problem"] = r.problem;
   j["variables"] = r.variable_names;
   j["seed"] = r.seed;
   j["run"] = r.run;
   j["max_evals"] = r.max_evals;
+  j["target"] = r.target ? json_number(*r.target) : nlohmann::json(nullptr);
+  j["max_seconds"] = r.max_seconds ? json_number(*r.max_seconds) : nlohmann::json(nullptr);
   j["best_x"] = r.best_x;
   j["best_f"] = json_number(r.best_f);
   j["evaluations"] = r.evaluations;

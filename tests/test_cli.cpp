@@ -412,3 +412,67 @@ TEST_CASE("a second run into a locked --out directory is refused; the first run'
   CHECK_FALSE(gaintune::is_complete_run(out));
   std::filesystem::remove_all(dir);
 }
+
+#include "core/registry.hpp"
+
+TEST_CASE("spec strings name every parameter and option; the registries rebuild the same objects", "[cli][spec]") {
+  auto& problems = gaintune::ProblemRegistry::global();
+  const std::string pv = problems.canonical("pvtol:horizon=10.0,gains=paper");
+  CHECK(pv == "pvtol:controller=hob,trajectory=spiral_eight,gains=paper,horizon=10,dt=0.001,disturbance=1,w_e=1,"
+              "w_u=0.001,w_tv=1e-04");
+  CHECK(problems.canonical(pv) == pv);  // a fixed point
+  CHECK(problems.make("pvtol:horizon=10,gains=paper")->spec() == pv);
+  CHECK(problems.canonical("sphere:dim=3,shift=yes") == problems.canonical("sphere:shift=true,dim=3.0"));
+  CHECK(problems.canonical("sphere:dim=3") != problems.canonical("sphere:dim=4"));
+  auto& opts = gaintune::OptimizerRegistry::global();
+  std::vector<std::string> names;
+  for (const auto* e : opts.entries()) names.push_back(e->name);
+  for (const char* c : {"fofa+ceres", "cmaes+ceres", "nlopt:LN_BOBYQA+ceres"}) names.push_back(c);
+  for (const auto& name : names) {
+    INFO(name);
+    const auto spec = opts.make(name)->spec();
+    CHECK(opts.make_spec(spec)->spec() == spec);
+    CHECK(opts.make_spec(spec)->options() == opts.make(name)->options());
+  }
+}
+
+TEST_CASE("rerun repeats every algorithm's run byte for byte from its result.json", "[cli][rerun]") {
+  const auto dir = temp_dir("gaintune_cli_rerun");
+  std::vector<std::string> names;
+  for (const auto* e : gaintune::OptimizerRegistry::global().entries()) names.push_back(e->name);
+  for (const char* c : {"fofa+ceres", "cmaes+ceres", "random+ceres"}) names.push_back(c);
+  int k = 0;
+  for (const auto& name : names) {
+    INFO(name);
+    const auto a = dir / ("a" + std::to_string(k)), b = dir / ("b" + std::to_string(k));
+    ++k;
+    const auto t = cli({"tune", "--problem", "ellipsoid:dim=3,shift=1,seed=4", "--optimizer", name, "--budget", "60",
+                        "--seed", "5", "--run", "2", "--out", a.string(), "--quiet"});
+    REQUIRE(t.status == 0);
+    const auto r = cli({"rerun", (a / "result.json").string(), "--out", b.string(), "--threads", "2", "--quiet"});
+    REQUIRE(r.status == 0);
+    CHECK(read(a / "result.json") == read(b / "result.json"));
+    CHECK(read(a / "trace.csv") == read(b / "trace.csv"));
+  }
+  // PVTOL: the closed-loop report in result.json is repeated too; a target is part of the budget.
+  const auto pa = dir / "pa", pb = dir / "pb";
+  REQUIRE(cli({"tune", "--problem", "pvtol:horizon=2,gains=paper,w_u=0.002", "--optimizer", "cmaes", "--budget", "30",
+               "--target", "1.5", "--out", pa.string(), "--quiet"}).status == 0);
+  REQUIRE(cli({"rerun", (pa / "result.json").string(), "--out", pb.string(), "--quiet"}).status == 0);
+  CHECK(read(pa / "result.json") == read(pb / "result.json"));
+  // Bad result files: one line, exit 2, nothing written.
+  { std::ofstream(dir / "bad.json") << "{\"format\": \"something-else\"}"; }
+  { std::ofstream(dir / "notjson.json") << "not json"; }
+  { std::ofstream(dir / "missing.json") << "{\"format\": \"gaintune-run/1\", \"problem\": \"sphere\"}"; }
+  for (const auto& [file, message] : std::vector<std::pair<std::string, std::string>>{
+           {"bad.json", "not a gaintune result file"}, {"notjson.json", "not JSON"},
+           {"missing.json", "key 'optimizer' is missing"}, {"nope.json", "cannot read the file"}}) {
+    const auto r = cli({"rerun", (dir / file).string(), "--out", (dir / "never").string()});
+    INFO(file << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK(one_line(r.err));
+    CHECK(r.err.find(message) != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "never"));
+  }
+  std::filesystem::remove_all(dir);
+}
