@@ -186,3 +186,12 @@ std::string ProblemRegistry::canonical(const std::string& spec) const {
 }
 
 }  // namespace gaintune
+
+#include "core/build_info.hpp"
+
+namespace gaintune {
+std::map<std::string, std::string>& build_components() {
+  static std::map<std::string, std::string> components;
+  return components;
+}
+}  // namespace gaintune

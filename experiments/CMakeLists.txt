@@ -8,14 +8,24 @@ add_library(gaintune_experiments
   cmd_tune.cpp
   cmd_catalog.cpp
   cmd_rerun.cpp
+  cmd_run.cpp
+  suite.cpp
+  runner.cpp
 )
+# The revision the binary was configured from, for suite manifests.
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE GAINTUNE_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GAINTUNE_GIT_REVISION)
+  set(GAINTUNE_GIT_REVISION "unknown")
+endif()
+set_source_files_properties(runner.cpp PROPERTIES COMPILE_DEFINITIONS "GAINTUNE_GIT_REVISION=\"${GAINTUNE_GIT_REVISION}\"")
 # The self-registering libraries are linked whole: their registrars are never referenced.
 target_link_libraries(gaintune_experiments PUBLIC
   gaintune_core
   "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>"
   "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_optimizers>"
   gaintune_analysis
-  CLI11::CLI11 nlohmann_json::nlohmann_json)
+  CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Boost::headers)
 
 add_executable(gaintune main.cpp)
 target_link_libraries(gaintune PRIVATE gaintune_experiments)

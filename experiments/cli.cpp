@@ -32,7 +32,14 @@ std::string command_word(const std::vector<std::string>& args) {
   return "";
 }
 
+std::string& command_line_storage() {
+  static std::string s;
+  return s;
+}
+
 }  // namespace
+
+const std::string& current_command_line() { return command_line_storage(); }
 
 CLI::Option* add_uint_flag(CLI::App* cmd, const std::string& flag, std::uint64_t& target, std::uint64_t lo,
                            std::uint64_t hi, const std::string& help) {
@@ -76,12 +83,15 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   add(add_optimizers);
   add(add_problems);
   add(add_rerun);
+  add(add_run);
   // Plugins: --plugin FILE, --plugin-dir DIR (both repeatable) and $GAINTUNE_PLUGIN_PATH.
   std::vector<std::string> plugins, plugin_dirs;
   app.add_option("--plugin", plugins, "Load an optimizer plugin (.so) before running the command")->type_name("FILE");
   app.add_option("--plugin-dir", plugin_dirs, "Load every *.so plugin in this directory")->type_name("DIR");
   app.fallthrough();  // global options may follow the command name
 
+  command_line_storage() = "gaintune";
+  for (const auto& a : args) command_line_storage() += " " + a;
   std::vector<std::string> names;
   for (const auto* sub : app.get_subcommands({})) names.push_back(sub->get_name());
   const std::string allowed = " (allowed: " + join(names) + "; see 'gaintune --help')";

@@ -2,12 +2,15 @@
 // The `gaintune` command line. Every command reports bad input as one line on stderr
 // ("gaintune: error: ...") and exits with status 2; CLI11's own parse errors included.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "core/optimizer.hpp"
 
 namespace gaintune::cli {
 
@@ -24,6 +27,9 @@ Action add_tune(CLI::App& app);
 Action add_optimizers(CLI::App& app);
 Action add_problems(CLI::App& app);
 Action add_rerun(CLI::App& app);
+Action add_run(CLI::App& app);
+/// "gaintune ARGS..." of the command being run (for manifests).
+const std::string& current_command_line();
 
 /// One optimisation run as `tune` and `rerun` perform it: build, check, lock the output
 /// directory, run, report, write the unit.
@@ -41,6 +47,9 @@ struct RunRequest {
   std::string label = "tune";  // progress and manifest
 };
 int execute_run(const RunRequest& request, std::ostream& out);
+/// What result.json holds beyond the run itself (PVTOL: tuned gains and every metric next to
+/// Table 1; a benchmark: f - f*), and the same as text on `out`.
+nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostream& out);
 
 // Numeric flags are parsed by us, not by CLI11: CLI11 wraps "-1" into 2^64 - 1 for an
 // unsigned target, clamps 2^64, says "not in range" for "abc" and prints range bounds as

@@ -91,6 +91,23 @@ int run_tune(const TuneArgs& a, std::ostream& out) {
 
 }  // namespace
 
+nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostream& out) {
+  nlohmann::json extra = nlohmann::json::object();
+  if (const auto* cost = dynamic_cast<const pvtol::PvtolCost*>(&problem)) {
+    extra = pvtol_report(*cost, r, out);
+  } else {
+    analysis::Table t({"variable", "best"}, {false, true});
+    const auto names = problem.variable_names();
+    for (std::size_t i = 0; i < r.best_x.size(); ++i) t.add_row({names[i], analysis::format_number(r.best_x[i], 10)});
+    out << t.text();
+    if (const auto fstar = problem.known_optimum()) {
+      out << "f - f* = " << analysis::format_number(r.best_f - *fstar, 6) << "\n";
+      extra["f_minus_fopt"] = r.best_f - *fstar;
+    }
+  }
+  return extra;
+}
+
 int execute_run(const RunRequest& req, std::ostream& out) {
   const auto problem = ProblemRegistry::global().make(req.problem);
   std::vector<KeyValue> opts;
@@ -111,19 +128,7 @@ int execute_run(const RunRequest& req, std::ostream& out) {
   const RunResult r = minimize(*problem, *optimizer, budget, ro);
 
   out << r.brief() << "\n";
-  nlohmann::json extra = nlohmann::json::object();
-  if (const auto* cost = dynamic_cast<const pvtol::PvtolCost*>(problem.get())) {
-    extra = pvtol_report(*cost, r, out);
-  } else {
-    analysis::Table t({"variable", "best"}, {false, true});
-    const auto names = problem->variable_names();
-    for (std::size_t i = 0; i < r.best_x.size(); ++i) t.add_row({names[i], analysis::format_number(r.best_x[i], 10)});
-    out << t.text();
-    if (const auto fstar = problem->known_optimum()) {
-      out << "f - f* = " << analysis::format_number(r.best_f - *fstar, 6) << "\n";
-      extra["f_minus_fopt"] = r.best_f - *fstar;
-    }
-  }
+  const nlohmann::json extra = run_extra(*problem, r, out);
   // The manifest names the run exactly as result.json does (canonical specs), plus what may
   // differ between repetitions: threads and timings.
   const nlohmann::json manifest = {{"format", "gaintune-manifest/1"},

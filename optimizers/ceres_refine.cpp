@@ -6,6 +6,7 @@
 #include <cmath>
 #include <glog/logging.h>
 
+#include "core/build_info.hpp"
 #include "core/registry.hpp"
 
 namespace gaintune {
@@ -256,6 +257,7 @@ void CeresComposite::run(EvaluationContext& ctx, Rng& rng) {
 
 namespace {
 
+const ComponentRegistrar ceres_component{"ceres", CERES_VERSION_STRING};
 const OptimizerRegistrar ceres_registrar{
     make_entry<CeresRefiner, CeresOptions>("ceres", "Ceres Levenberg-Marquardt on the residual vector (local)")};
 

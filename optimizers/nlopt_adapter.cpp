@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 
+#include "core/build_info.hpp"
 #include "core/registry.hpp"
 
 namespace gaintune {
@@ -191,6 +192,11 @@ struct NloptRegistrar {
   }
 };
 const NloptRegistrar registrar;
+const ComponentRegistrar nlopt_component{"nlopt", [] {
+  int major = 0, minor = 0, bugfix = 0;
+  ::nlopt_version(&major, &minor, &bugfix);
+  return std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix);
+}()};
 
 }  // namespace
 }  // namespace gaintune

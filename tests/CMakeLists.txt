@@ -67,6 +67,12 @@ add_test(NAME "plugin: a bare name loads the file in the working directory, neve
 # A run's files are one unit: SIGKILL between the renames (strace), concurrent runs (flock).
 add_test(NAME "run files: a kill between renames leaves no complete unit; concurrent runs refused"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_unit.sh $<TARGET_FILE:gaintune> ${CMAKE_BINARY_DIR}/test_out/run_unit)
+# The suite runner: thread- and order-independent results, SIGKILL + --resume, refused reruns.
+add_test(NAME "suite runner: 1 vs 2 threads identical; killed and resumed identical; changed suite refused"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite_resume.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_small.toml
+          ${CMAKE_BINARY_DIR}/test_out/suite_resume)
+set_tests_properties("suite runner: 1 vs 2 threads identical; killed and resumed identical; changed suite refused"
+  PROPERTIES LABELS "fast")
 set_tests_properties("plugin: a bare name loads the file in the working directory, never one on the library path"
   "run files: a kill between renames leaves no complete unit; concurrent runs refused" PROPERTIES LABELS "fast")
 set_tests_properties("plugin: example loads with --plugin and runs" "plugin: --plugin-dir and GAINTUNE_PLUGIN_PATH list it"

@@ -476,3 +476,50 @@ TEST_CASE("rerun repeats every algorithm's run byte for byte from its result.jso
   }
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("suite files: every error names the file, the line and the key, before any run", "[cli][suite]") {
+  const auto dir = temp_dir("gaintune_cli_suite");
+  const std::string head = "name = \"t\"\nbudget = 20\nseeds = 2\n";
+  const std::string prob = "[[problems]]\nlabel = \"sph\"\nspec = \"sphere:dim=2\"\n";
+  const std::string opt = "[[optimizers]]\nlabel = \"A\"\nname = \"random\"\n";
+  struct Case {
+    std::string text, message;
+  };
+  const std::vector<Case> cases = {
+      {head + "colour = 3\n" + prob + opt, ":4: key 'colour': unknown key (allowed: name, output, budget"},
+      {head + prob + opt + "colour = 3\n", ":10: key 'optimizers[0].colour': unknown key (allowed: label, name"},
+      {"name = \"t\"\nseeds = 2\n" + prob + opt, "key 'budget': missing"},
+      {head + prob, "key 'optimizers': expected one or more [[optimizers]] tables"},
+      {head + opt, "key 'problems': expected one or more [[problems]] tables"},
+      {"name = \"t\"\nbudget = 0\nseeds = 2\n" + prob + opt, ":2: key 'budget': 0 outside [1,"},
+      {"name = \"t\"\nbudget = 20\nseeds = []\n" + prob + opt, ":3: key 'seeds': the seed list is empty"},
+      {"name = \"t\"\nbudget = 20\nseeds = [1, 1]\n" + prob + opt, ":3: key 'seeds': a seed is listed twice"},
+      {head + prob + opt + opt, ":11: key 'optimizers[1].label': duplicate label 'A'"},
+      {head + prob + "[[optimizers]]\nname = \"nope\"\n", ":8: key 'optimizers[0].name': optimizer: unknown 'nope'"},
+      {head + prob + "[[optimizers]]\nname = \"fa\"\noptions = { gamma = -1 }\n",
+       ":9: key 'optimizers[0].options': optimizer fa: option 'gamma': -1 not allowed (allowed: [0, 1e+06])"},
+      {head + prob + "[[optimizers]]\nname = \"fa\"\nspeed = 3\n", ":9: key 'optimizers[0].speed': unknown key"},
+      {head + prob + "[[optimizers]]\nname = \"de\"\nplugin = \"missing.so\"\n",
+       ":9: key 'optimizers[0].plugin': no such file 'missing.so'"},
+      {head + "[[problems]]\nspec = \"sphere:dim=x\"\n" + opt, ":5: key 'problems[0].spec': problem: option 'dim'"},
+      {head + "[[problems]]\nspec = \"rastrigin\"\n[[optimizers]]\nname = \"ceres\"\n",
+       ":5: key 'problems[0].spec': with optimizer 'ceres' and budget 20: optimizer ceres: problem"},
+      {head + "[[problems]]\nlabel = \"a/b\"\nspec = \"sphere\"\n" + opt, ":5: key 'problems[0].label': 'a/b' is not a valid label"},
+      {head + "[targets]\nrule = \"linear\"\n" + prob + opt, ":5: key 'targets.rule': 'linear' not allowed (allowed: log)"},
+      {head + "budget = 3\n" + prob + opt, "parse"},  // TOML itself: a key defined twice
+  };
+  int i = 0;
+  for (const auto& c : cases) {
+    const auto file = dir / ("s" + std::to_string(i++) + ".toml");
+    { std::ofstream(file) << c.text; }
+    const auto out = dir / "out";
+    const auto r = cli({"run", file.string(), "--out", out.string(), "--quiet"});
+    INFO(c.text << "\n=> " << r.err);
+    CHECK(r.status == 2);
+    CHECK(one_line(r.err));
+    CHECK(r.err.find(file.string()) != std::string::npos);
+    if (c.message != "parse") CHECK(r.err.find(c.message) != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(out));  // nothing started
+  }
+  std::filesystem::remove_all(dir);
+}

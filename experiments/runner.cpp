@@ -1,0 +1,191 @@
+#include "experiments/runner.hpp"
+
+#include <omp.h>
+#include <sys/utsname.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+#include <atomic>
+#include <boost/version.hpp>
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <sstream>
+#include <thread>
+#include <toml++/toml.h>
+
+#include "core/atomic_file.hpp"
+#include "core/build_info.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/registry.hpp"
+#include "core/run_dir.hpp"
+#include "experiments/cli.hpp"
+#include "experiments/run_io.hpp"
+
+#ifndef GAINTUNE_GIT_REVISION
+#define GAINTUNE_GIT_REVISION "unknown"
+#endif
+
+namespace gaintune::cli {
+namespace {
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+nlohmann::json machine_json() {
+  nlohmann::json m;
+  struct utsname u {};
+  if (::uname(&u) == 0) m["system"] = std::string(u.sysname) + " " + u.release + " " + u.machine;
+  char host[256] = {0};
+  if (::gethostname(host, sizeof host - 1) == 0) m["hostname"] = host;
+  m["hardware_threads"] = std::thread::hardware_concurrency();
+  std::ifstream cpu("/proc/cpuinfo");
+  for (std::string line; std::getline(cpu, line);)
+    if (line.rfind("model name", 0) == 0) {
+      m["cpu"] = line.substr(line.find(':') + 2);
+      break;
+    }
+  return m;
+}
+
+nlohmann::json versions_json() {
+  nlohmann::json v;
+  v["compiler"] = __VERSION__;
+  v["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+               std::to_string(EIGEN_MINOR_VERSION);
+  v["boost"] = BOOST_LIB_VERSION;
+  v["nlohmann_json"] = std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) +
+                       "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH);
+  v["tomlplusplus"] = std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) + "." +
+                      std::to_string(TOML_LIB_PATCH);
+  v["cli11"] = CLI11_VERSION;
+  for (const auto& [name, version] : build_components()) v[name] = version;
+  return v;
+}
+
+/// Progress on stderr: runs done / total, evaluations per second, ETA; at most once a second.
+class SuiteProgress {
+ public:
+  SuiteProgress(std::size_t total, std::size_t skipped, bool quiet)
+      : total_(total), done_(skipped), skipped_(skipped), quiet_(quiet), start_(std::chrono::steady_clock::now()) {}
+  void finished(std::size_t evaluations) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++done_;
+    evals_ += evaluations;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (quiet_ || (done_ < total_ && s - last_ < 1.0)) return;
+    last_ = s;
+    const double fresh = static_cast<double>(done_ - skipped_);
+    const double eta = fresh > 0 ? s / fresh * static_cast<double>(total_ - done_) : 0.0;
+    std::fprintf(stderr, "run: %zu/%zu runs (%zu resumed), %.0f evaluations/s, %.1f s elapsed, ETA %.0f s\n", done_,
+                 total_, skipped_, s > 0 ? static_cast<double>(evals_) / s : 0.0, s, eta);
+  }
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  std::size_t evaluations() const { return evals_; }
+
+ private:
+  std::mutex mutex_;
+  std::size_t total_, done_, skipped_, evals_ = 0;
+  bool quiet_;
+  double last_ = -1.0;
+  std::chrono::steady_clock::time_point start_;
+};
+
+/// One run of the suite, written as a unit into its directory.
+void execute(const SuiteRun& run, const std::filesystem::path& out_dir, int threads, SuiteProgress& progress) {
+  const auto problem = ProblemRegistry::global().make(run.problem->spec);
+  std::vector<KeyValue> kvs;
+  for (const auto& [k, v] : run.optimizer->options) kvs.push_back({k, v});
+  const auto optimizer = OptimizerRegistry::global().make(run.optimizer->name, kvs);
+  RunDirectory unit(out_dir / run.dir, "run directory");
+  unit.check_targets(kRunFiles);
+  RunOptions ro;
+  ro.seed = run.seed;
+  ro.run = run.budget_index;  // with the seed, the run's streams: independent of order and threads
+  ro.threads = threads;
+  const RunResult r = minimize(*problem, *optimizer, Budget{run.budget, std::nullopt, std::nullopt}, ro);
+  std::ostringstream ignored;
+  nlohmann::json extra = run_extra(*problem, r, ignored);
+  extra["suite"] = {{"problem", run.problem->label}, {"optimizer", run.optimizer->label}, {"budget", run.budget},
+                    {"seed", run.seed}};
+  const nlohmann::json manifest = {{"format", "gaintune-manifest/1"},
+                                   {"command", "run"},
+                                   {"problem", r.problem},
+                                   {"optimizer", r.optimizer_spec},
+                                   {"threads", threads},
+                                   {"seconds", r.seconds},
+                                   {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
+  write_run(unit, r, extra, manifest);
+  progress.finished(r.evaluations);
+}
+
+}  // namespace
+
+int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& out) {
+  const auto out_dir = std::filesystem::absolute(options.out.empty() ? suite.output : options.out);
+  const std::string hash = fnv1a_hex(suite.text);
+  std::error_code ec;
+  const auto stored = out_dir / "suite.toml";
+  if (std::filesystem::exists(stored, ec)) {
+    if (!options.resume)
+      throw InputError("--out " + quote_text(out_dir.string()) +
+                       ": holds a suite already (continue it with --resume, or choose another --out)");
+    const std::string old = fnv1a_hex(read_text_file(stored.string(), "--resume"));
+    if (old != hash)
+      throw InputError("--resume: the suite changed since the runs in " + quote_text(out_dir.string()) +
+                       " were started (hash " + old + ", now " + hash + "); use another --out");
+  } else if (std::filesystem::is_directory(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec)) {
+    throw InputError("--out " + quote_text(out_dir.string()) + ": not empty and holds no suite (choose another --out)");
+  }
+  RunDirectory top(out_dir, "--out");  // one runner per output directory
+  write_file_atomic(stored, suite.text, "--out");
+  const std::string started = utc_now();
+
+  const auto runs = expand(suite);
+  std::vector<const SuiteRun*> pending;
+  for (const auto& r : runs)
+    if (!is_complete_run(out_dir / r.dir)) pending.push_back(&r);
+  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  SuiteProgress progress(runs.size(), runs.size() - pending.size(), options.quiet);
+  if (!options.quiet)
+    std::fprintf(stderr, "run: %s: %zu runs, %zu to do, %d threads\n", suite.name.c_str(), runs.size(), pending.size(),
+                 threads);
+  const auto n = static_cast<long>(pending.size());
+  if (n >= threads) {
+    // One thread per run (the runs' own batches stay serial): both cores busy on whole runs.
+    parallel_for_by_index(n, threads, [&](long i) { execute(*pending[static_cast<std::size_t>(i)], out_dir, 1, progress); });
+  } else {
+    for (const auto* r : pending) execute(*r, out_dir, threads, progress);
+  }
+
+  nlohmann::json manifest = {{"format", "gaintune-suite-manifest/1"},
+                             {"suite", suite.name},
+                             {"suite_file", std::filesystem::absolute(suite.path).string()},
+                             {"suite_hash_fnv1a64", hash},
+                             {"git_revision", GAINTUNE_GIT_REVISION},
+                             {"versions", versions_json()},
+                             {"machine", machine_json()},
+                             {"command_line", options.command_line},
+                             {"threads", threads},
+                             {"runs", runs.size()},
+                             {"runs_resumed", runs.size() - pending.size()},
+                             {"started_utc", started},
+                             {"finished_utc", utc_now()},
+                             {"seconds", progress.seconds()},
+                             {"evaluations", progress.evaluations()}};
+  top.commit({{"suite.toml", suite.text}, {"manifest.json", manifest.dump(1) + "\n"}});
+  out << "suite " << suite.name << ": " << runs.size() << " runs (" << runs.size() - pending.size()
+      << " already complete) in " << out_dir.string() << "\n";
+  return 0;
+}
+
+}  // namespace gaintune::cli

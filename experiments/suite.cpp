@@ -1,0 +1,250 @@
+#include "experiments/suite.hpp"
+
+#include <algorithm>
+#include <set>
+#include <toml++/toml.h>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/optimizer.hpp"
+#include "core/parse.hpp"
+#include "core/plugin.hpp"
+#include "core/registry.hpp"
+
+namespace gaintune::cli {
+namespace {
+
+/// Error messages name "FILE:LINE: key 'K'".
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const toml::node* node, const std::string& key, const std::string& what) const {
+    const std::string line = node ? ":" + std::to_string(node->source().begin.line) : "";
+    throw InputError(path_ + line + ": key '" + key + "': " + what);
+  }
+  void only_keys(const toml::table& t, const std::string& prefix, const std::vector<std::string>& allowed) const {
+    for (const auto& [k, v] : t) {
+      const std::string key(k.str());
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        fail(&v, prefix + key, "unknown key (allowed: " + join(allowed) + ")");
+    }
+  }
+  std::string string(const toml::table& t, const std::string& key, const std::string& full, bool required,
+                     const std::string& fallback = "") const {
+    const toml::node* n = t.get(key);
+    if (!n) {
+      if (required) fail(&t, full, "missing");
+      return fallback;
+    }
+    const auto* s = n->as_string();
+    if (!s) fail(n, full, "expected a string");
+    if (s->get().empty()) fail(n, full, "must not be empty");
+    return s->get();
+  }
+  std::uint64_t positive(const toml::node* n, const std::string& full, std::uint64_t max) const {
+    const auto* i = n->as_integer();
+    if (!i) fail(n, full, "expected an integer");
+    if (i->get() < 1 || static_cast<std::uint64_t>(i->get()) > max)
+      fail(n, full, std::to_string(i->get()) + " outside [1, " + std::to_string(max) + "]");
+    return static_cast<std::uint64_t>(i->get());
+  }
+  /// A scalar as option text (the registries parse and check it).
+  std::string scalar(const toml::node& n, const std::string& full) const {
+    if (const auto* v = n.as_integer()) return std::to_string(v->get());
+    if (const auto* v = n.as_floating_point()) return format_exact(v->get());
+    if (const auto* v = n.as_boolean()) return v->get() ? "true" : "false";
+    if (const auto* v = n.as_string()) return v->get();
+    fail(&n, full, "expected a number, boolean or string");
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+/// Labels become directory names: letters, digits, '.', '-', '_' and '+'.
+void check_label(const Reader& r, const toml::node* n, const std::string& key, const std::string& label) {
+  if (label == "." || label == ".." ||
+      !std::all_of(label.begin(), label.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' || c == '+'; }))
+    r.fail(n, key, quote_text(label) + " is not a valid label (letters, digits, '.', '-', '_', '+')");
+}
+
+}  // namespace
+
+Suite load_suite(const std::string& path) {
+  Suite suite;
+  suite.path = path;
+  suite.text = read_text_file(path, "suite");
+  const Reader r(path);
+  toml::table root;
+  try {
+    root = toml::parse(suite.text, path);
+  } catch (const toml::parse_error& e) {
+    std::string msg(e.description());
+    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": " + msg);
+  }
+  r.only_keys(root, "", {"name", "output", "budget", "budgets", "seeds", "paired", "targets", "problems", "optimizers"});
+  suite.name = r.string(root, "name", "name", false, std::filesystem::path(path).stem().string());
+  suite.output = r.string(root, "output", "output", false, "results/" + suite.name);
+
+  // Budgets: budget = N or budgets = [N, ...].
+  if (root.get("budget") && root.get("budgets")) r.fail(root.get("budgets"), "budgets", "give budget or budgets, not both");
+  if (const auto* b = root.get("budget")) {
+    suite.budgets.push_back(r.positive(b, "budget", 1000000000000));
+  } else if (const auto* bs = root.get("budgets")) {
+    const auto* arr = bs->as_array();
+    if (!arr || arr->empty()) r.fail(bs, "budgets", "expected a non-empty list of integers");
+    for (std::size_t i = 0; i < arr->size(); ++i) suite.budgets.push_back(r.positive(arr->get(i), "budgets", 1000000000000));
+  } else {
+    r.fail(&root, "budget", "missing (evaluations per run)");
+  }
+  std::set<std::uint64_t> unique_budgets(suite.budgets.begin(), suite.budgets.end());
+  if (unique_budgets.size() != suite.budgets.size()) r.fail(root.get("budgets"), "budgets", "a budget is listed twice");
+
+  // Seeds: a count (1..N) or a list.
+  const toml::node* seeds = root.get("seeds");
+  if (!seeds) r.fail(&root, "seeds", "missing (a count, or a list of seeds)");
+  if (seeds->is_integer()) {
+    const auto n = r.positive(seeds, "seeds", 100000);
+    for (std::uint64_t s = 1; s <= n; ++s) suite.seeds.push_back(s);
+  } else if (const auto* arr = seeds->as_array()) {
+    if (arr->empty()) r.fail(seeds, "seeds", "the seed list is empty");
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const auto* v = arr->get(i)->as_integer();
+      if (!v || v->get() < 0) r.fail(arr->get(i), "seeds", "expected non-negative integers");
+      suite.seeds.push_back(static_cast<std::uint64_t>(v->get()));
+    }
+    std::set<std::uint64_t> u(suite.seeds.begin(), suite.seeds.end());
+    if (u.size() != suite.seeds.size()) r.fail(seeds, "seeds", "a seed is listed twice");
+  } else {
+    r.fail(seeds, "seeds", "expected a count or a list of integers");
+  }
+  if (const auto* p = root.get("paired")) {
+    if (!p->is_boolean()) r.fail(p, "paired", "expected true or false");
+    suite.paired = p->as_boolean()->get();
+  }
+
+  // Targets.
+  if (const auto* t = root.get("targets")) {
+    const auto* tt = t->as_table();
+    if (!tt) r.fail(t, "targets", "expected a table");
+    r.only_keys(*tt, "targets.", {"values", "rule", "count"});
+    if (tt->get("values") && tt->get("rule")) r.fail(tt->get("rule"), "targets.rule", "give values or rule, not both");
+    if (const auto* v = tt->get("values")) {
+      const auto* arr = v->as_array();
+      if (!arr || arr->empty()) r.fail(v, "targets.values", "expected a non-empty list of numbers");
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        const auto* x = arr->get(i);
+        const auto d = x->value<double>();
+        if (!d || !std::isfinite(*d)) r.fail(x, "targets.values", "expected finite numbers");
+        suite.targets.values.push_back(*d);
+      }
+    }
+    if (tt->get("rule")) {
+      suite.targets.rule = r.string(*tt, "rule", "targets.rule", true);
+      if (suite.targets.rule != "log") r.fail(tt->get("rule"), "targets.rule", quote_text(suite.targets.rule) + " not allowed (allowed: log)");
+    }
+    if (const auto* c = tt->get("count")) suite.targets.count = r.positive(c, "targets.count", 1000);
+    if (suite.targets.count < 2) r.fail(tt->get("count"), "targets.count", "at least 2 targets");
+  }
+  if (suite.targets.values.empty() && suite.targets.rule.empty()) suite.targets.rule = "log";
+
+  // Optimizers first: their plugins must be loaded before anything is built.
+  const auto* opts = root.get("optimizers");
+  if (!opts || !opts->is_array_of_tables() || opts->as_array()->empty())
+    r.fail(opts ? opts : &root, "optimizers", "expected one or more [[optimizers]] tables");
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < opts->as_array()->size(); ++i) {
+    const auto& t = *opts->as_array()->get(i)->as_table();
+    const std::string at = "optimizers[" + std::to_string(i) + "].";
+    r.only_keys(t, at, {"label", "name", "options", "plugin"});
+    SuiteOptimizer o;
+    o.name = r.string(t, "name", at + "name", true);
+    o.label = r.string(t, "label", at + "label", false, o.name);
+    check_label(r, t.get("label") ? t.get("label") : &t, at + "label", o.label);
+    if (!labels.insert(o.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(o.label));
+    o.plugin = r.string(t, "plugin", at + "plugin", false);
+    if (!o.plugin.empty()) {
+      std::error_code ec;
+      // Relative plugin paths are relative to the suite file.
+      std::filesystem::path p(o.plugin);
+      if (p.is_relative() && !std::filesystem::exists(p, ec)) p = std::filesystem::path(path).parent_path() / p;
+      if (!std::filesystem::is_regular_file(p, ec)) r.fail(t.get("plugin"), at + "plugin", "no such file " + quote_text(o.plugin));
+      o.plugin = std::filesystem::absolute(p).string();
+      try {
+        load_plugin(o.plugin);
+      } catch (const InputError& e) {
+        r.fail(t.get("plugin"), at + "plugin", e.what());
+      }
+    }
+    if (const auto* on = t.get("options")) {
+      const auto* ot = on->as_table();
+      if (!ot) r.fail(on, at + "options", "expected a table of option = value");
+      for (const auto& [k, v] : *ot) o.options.emplace_back(std::string(k.str()), r.scalar(v, at + "options." + std::string(k.str())));
+    }
+    std::vector<KeyValue> kvs;
+    for (const auto& [k, v] : o.options) kvs.push_back({k, v});
+    try {
+      OptimizerRegistry::global().make(o.name, kvs);
+    } catch (const InputError& e) {
+      r.fail(t.get("options") ? t.get("options") : t.get("name"), at + (t.get("options") ? "options" : "name"), e.what());
+    }
+    suite.optimizers.push_back(std::move(o));
+  }
+
+  const auto* probs = root.get("problems");
+  if (!probs || !probs->is_array_of_tables() || probs->as_array()->empty())
+    r.fail(probs ? probs : &root, "problems", "expected one or more [[problems]] tables");
+  labels.clear();
+  for (std::size_t i = 0; i < probs->as_array()->size(); ++i) {
+    const auto& t = *probs->as_array()->get(i)->as_table();
+    const std::string at = "problems[" + std::to_string(i) + "].";
+    r.only_keys(t, at, {"label", "spec"});
+    SuiteProblem p;
+    p.spec = r.string(t, "spec", at + "spec", true);
+    std::unique_ptr<Problem> built;
+    try {
+      built = ProblemRegistry::global().make(p.spec);
+    } catch (const InputError& e) {
+      r.fail(t.get("spec"), at + "spec", e.what());
+    }
+    p.label = r.string(t, "label", at + "label", false, p.spec.substr(0, p.spec.find(':')));
+    check_label(r, t.get("label") ? t.get("label") : &t, at + "label", p.label);
+    if (!labels.insert(p.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(p.label));
+    // Every optimizer must accept this problem with every budget (minimum budget, memory).
+    for (std::size_t j = 0; j < suite.optimizers.size(); ++j) {
+      const auto& o = suite.optimizers[j];
+      std::vector<KeyValue> kvs;
+      for (const auto& [k, v] : o.options) kvs.push_back({k, v});
+      const auto opt = OptimizerRegistry::global().make(o.name, kvs);
+      for (const auto b : suite.budgets) {
+        try {
+          check_run(*built, *opt, Budget{b, std::nullopt, std::nullopt}, kDefaultMaxMemoryBytes);
+        } catch (const InputError& e) {
+          r.fail(t.get("spec"), at + "spec", "with optimizer " + quote_text(o.label) + " and budget " + std::to_string(b) +
+                                                 ": " + e.what());
+        }
+      }
+    }
+    suite.problems.push_back(std::move(p));
+  }
+  return suite;
+}
+
+std::vector<SuiteRun> expand(const Suite& suite) {
+  std::vector<SuiteRun> runs;
+  for (const auto& p : suite.problems)
+    for (const auto& o : suite.optimizers)
+      for (std::size_t b = 0; b < suite.budgets.size(); ++b)
+        for (const auto s : suite.seeds) {
+          SuiteRun r{runs.size(), &p, &o, suite.budgets[b], b, s, {}};
+          r.dir = std::filesystem::path("runs") / p.label / o.label / ("b" + std::to_string(suite.budgets[b])) /
+                  ("s" + std::to_string(s));
+          runs.push_back(r);
+        }
+  return runs;
+}
+
+}  // namespace gaintune::cli

@@ -1,0 +1,63 @@
+#pragma once
+// Experiment suites: problems x optimizers x budgets x seeds, read from a TOML file
+// (docs/experiments.md has every key). Validation happens before any run starts and names the
+// file, the line and the key of the first error.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace gaintune::cli {
+
+struct SuiteProblem {
+  std::string label;  // unique; a directory name
+  std::string spec;   // as written; the runs record the canonical form
+};
+
+struct SuiteOptimizer {
+  std::string label;  // unique; a directory name
+  std::string name;   // registry name, e.g. "fofa+ceres", "nlopt:LN_BOBYQA"
+  std::vector<std::pair<std::string, std::string>> options;
+  std::string plugin;  // optional shared library that registers `name`
+};
+
+/// Targets for ERT and ECDFs: absolute values, or a rule evaluated per problem at report time.
+struct SuiteTargets {
+  std::vector<double> values;  // absolute targets, if given
+  std::string rule;            // "log": log-spaced between the baseline (or worst first) value and the best found
+  std::size_t count = 20;      // targets of a rule
+};
+
+struct Suite {
+  std::string path;  // the file it was read from
+  std::string text;  // its bytes (hashed and copied into the output)
+  std::string name;
+  std::string output;  // default output directory
+  std::vector<SuiteProblem> problems;
+  std::vector<SuiteOptimizer> optimizers;
+  std::vector<std::uint64_t> budgets;
+  std::vector<std::uint64_t> seeds;
+  bool paired = true;  // every optimizer sees the same seeds: paired tests are allowed
+  SuiteTargets targets;
+};
+
+/// Reads and validates a suite (InputError "FILE:LINE: key 'K': ..." on the first problem).
+/// Plugins named by the suite are loaded, and every problem and optimizer is built once, so an
+/// unknown name or option fails here, not in the middle of a suite.
+Suite load_suite(const std::string& path);
+
+/// One run of a suite.
+struct SuiteRun {
+  std::size_t index;  // position in the expansion (problem, optimizer, budget, seed order)
+  const SuiteProblem* problem;
+  const SuiteOptimizer* optimizer;
+  std::uint64_t budget;
+  std::size_t budget_index;
+  std::uint64_t seed;
+  std::filesystem::path dir;  // relative to the output directory
+};
+std::vector<SuiteRun> expand(const Suite& suite);
+
+}  // namespace gaintune::cli
