@@ -4,5 +4,6 @@ add_library(gaintune_analysis
   summary.cpp
   statistics.cpp
   convergence.cpp
+  report.cpp
 )
-target_link_libraries(gaintune_analysis PUBLIC gaintune_core PRIVATE Boost::headers)
+target_link_libraries(gaintune_analysis PUBLIC gaintune_core nlohmann_json::nlohmann_json PRIVATE Boost::headers)

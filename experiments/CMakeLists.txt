@@ -11,6 +11,7 @@ add_library(gaintune_experiments
   cmd_run.cpp
   suite.cpp
   runner.cpp
+  cmd_report.cpp
 )
 # The revision the binary was configured from, for suite manifests.
 execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
@@ -18,6 +19,9 @@ execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DI
 if(NOT GAINTUNE_GIT_REVISION)
   set(GAINTUNE_GIT_REVISION "unknown")
 endif()
+# `report` runs the plot scripts of analysis/ with Debian's interpreter (matplotlib, numpy).
+set_source_files_properties(cmd_report.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GAINTUNE_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";GAINTUNE_PYTHON=\"${Python3_EXECUTABLE}\"")
 set_source_files_properties(runner.cpp PROPERTIES COMPILE_DEFINITIONS "GAINTUNE_GIT_REVISION=\"${GAINTUNE_GIT_REVISION}\"")
 # The self-registering libraries are linked whole: their registrars are never referenced.
 target_link_libraries(gaintune_experiments PUBLIC

@@ -28,6 +28,7 @@ Action add_optimizers(CLI::App& app);
 Action add_problems(CLI::App& app);
 Action add_rerun(CLI::App& app);
 Action add_run(CLI::App& app);
+Action add_report(CLI::App& app);
 /// "gaintune ARGS..." of the command being run (for manifests).
 const std::string& current_command_line();
 

@@ -71,7 +71,12 @@ add_test(NAME "run files: a kill between renames leaves no complete unit; concur
 add_test(NAME "suite runner: 1 vs 2 threads identical; killed and resumed identical; changed suite refused"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite_resume.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_small.toml
           ${CMAKE_BINARY_DIR}/test_out/suite_resume)
+# The report as a person sees it: headless Chromium renders report.html (scripts/setup installs it).
+add_test(NAME "report: report.html in headless Chromium: every image decoded, figures, tables and p-values match"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_small.toml
+          ${CMAKE_BINARY_DIR}/test_out/report_browser)
 set_tests_properties("suite runner: 1 vs 2 threads identical; killed and resumed identical; changed suite refused"
+  "report: report.html in headless Chromium: every image decoded, figures, tables and p-values match"
   PROPERTIES LABELS "fast")
 set_tests_properties("plugin: a bare name loads the file in the working directory, never one on the library path"
   "run files: a kill between renames leaves no complete unit; concurrent runs refused" PROPERTIES LABELS "fast")

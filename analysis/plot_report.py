@@ -1,0 +1,130 @@
+#!/usr/bin/python3
+"""Figures of a suite report from report.json (every number comes from the C++ statistics;
+this script only draws them). Writes into OUT, per problem i (the order of report.json):
+  p{i}_convergence.png  median best-so-far with the quartile band, log scale
+  p{i}_ecdf.png         runtime ECDF over (run, target) pairs
+  p{i}_final.png        box plot of the final values with every run drawn as a point
+and ranking_cd.png (mean ranks with Nemenyi's critical difference) when there are >= 2 blocks.
+Usage: plot_report.py REPORT.json OUT_DIR. Exit status 2 on bad input."""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def fail(msg):
+    print(f"plot_report.py: error: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def positive(values, floor):
+    return [max(v, floor) if v is not None else None for v in values]
+
+
+def main():
+    if len(sys.argv) != 3:
+        fail("usage: plot_report.py REPORT.json OUT_DIR")
+    try:
+        with open(sys.argv[1]) as f:
+            report = json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{sys.argv[1]}: {e}")
+    if report.get("format") != "gaintune-report/1":
+        fail(f"{sys.argv[1]}: not a gaintune report (format gaintune-report/1 expected)")
+    out = sys.argv[2]
+    os.makedirs(out, exist_ok=True)
+    for i, p in enumerate(report["problems"]):
+        grid = p["grid"]
+        finals = [v for o in p["optimizers"] for v in o["finals"] if v is not None]
+        positive_q = [v for v in finals if v > 0]
+        floor = min(positive_q) * 1e-3 if positive_q else 1e-12
+        use_log = all(v is None or v > 0 for o in p["optimizers"] for v in o["curve"]["median"]) and positive_q
+        fig, ax = plt.subplots(figsize=(7, 4.2))
+        for o in p["optimizers"]:
+            med = o["curve"]["median"]
+            xs = [g for g, m in zip(grid, med) if m is not None]
+            ys = [m for m in med if m is not None]
+            line, = ax.plot(xs, positive(ys, floor) if use_log else ys, label=o["label"])
+            lo = [q for q, m in zip(o["curve"]["q1"], med) if m is not None]
+            hi = [q for q, m in zip(o["curve"]["q3"], med) if m is not None]
+            if all(v is not None for v in lo + hi):
+                ax.fill_between(xs, positive(lo, floor) if use_log else lo, positive(hi, floor) if use_log else hi,
+                                color=line.get_color(), alpha=0.2)
+        ax.set_xscale("log")
+        if use_log:
+            ax.set_yscale("log")
+        ax.set_xlabel("evaluations")
+        ax.set_ylabel(f"best {p['quality']} (median, quartiles)")
+        ax.set_title(f"{p['label']} (budget {p['budget']})")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, f"p{i}_convergence.png"), dpi=110)
+        plt.close(fig)
+
+        fig, ax = plt.subplots(figsize=(7, 4.2))
+        for o in p["optimizers"]:
+            ax.step(grid, [v if v is not None else 0 for v in o["ecdf"]], where="post", label=o["label"])
+        ax.set_xscale("log")
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_xlabel("evaluations")
+        ax.set_ylabel("fraction of (run, target) pairs reached")
+        ax.set_title(f"{p['label']}: runtime ECDF, {len(p['targets'])} targets")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, f"p{i}_ecdf.png"), dpi=110)
+        plt.close(fig)
+
+        fig, ax = plt.subplots(figsize=(7, 4.2))
+        data = [[v for v in o["finals"] if v is not None] for o in p["optimizers"]]
+        ax.boxplot(data, labels=[o["label"] for o in p["optimizers"]], showfliers=False)
+        for k, vals in enumerate(data):
+            xs = [k + 1 + 0.08 * ((j % 5) - 2) for j in range(len(vals))]
+            ax.plot(xs, vals, "o", ms=3, alpha=0.6, color="black")
+        if positive_q and all(v > 0 for v in finals):
+            ax.set_yscale("log")
+        ax.set_ylabel(f"final {p['quality']}")
+        ax.set_title(f"{p['label']}: final values, {max(len(v) for v in data)} seeds")
+        ax.grid(True, axis="y", alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, f"p{i}_final.png"), dpi=110)
+        plt.close(fig)
+
+    rk = report.get("ranking", {})
+    if "cd" in rk and rk.get("mean_ranks"):
+        names, ranks, cd = rk["optimizers"], rk["mean_ranks"], rk["cd"]
+        k = len(names)
+        fig, ax = plt.subplots(figsize=(7, 1.2 + 0.3 * k))
+        order = sorted(range(k), key=lambda j: ranks[j])
+        ax.set_xlim(0.5, k + 0.5)
+        ax.set_ylim(-1, k + 1)
+        ax.axhline(k, color="black", lw=1)
+        for pos, j in enumerate(order):
+            ax.plot([ranks[j], ranks[j]], [k, pos], color="black", lw=0.8)
+            ax.text(ranks[j], pos - 0.15, f"{names[j]} ({ranks[j]:.2f})", ha="center", va="top", fontsize=8)
+        # Groups whose mean ranks differ by less than CD are joined by a thick bar.
+        y = k + 0.4
+        for a in range(k):
+            b = a
+            while b + 1 < k and ranks[order[b + 1]] - ranks[order[a]] < cd:
+                b += 1
+            if b > a:
+                ax.plot([ranks[order[a]], ranks[order[b]]], [y, y], color="tab:red", lw=3)
+                y += 0.25
+        ax.plot([1, 1 + cd], [k + 0.9, k + 0.9], color="black", lw=2)
+        ax.text(1 + cd / 2, k + 1.0, f"CD = {cd:.2f}", ha="center", va="bottom", fontsize=8)
+        ax.set_yticks([])
+        ax.set_xlabel("mean rank (1 = best)")
+        ax.invert_yaxis()
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "ranking_cd.png"), dpi=110)
+        plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,334 @@
+#include "analysis/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "analysis/statistics.hpp"
+#include "analysis/summary.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/parse.hpp"
+#include "core/run_dir.hpp"
+
+namespace gaintune::analysis {
+namespace {
+
+using nlohmann::json;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json num_array(const std::vector<double>& v) {
+  json a = json::array();
+  for (double x : v) a.push_back(num(x));
+  return a;
+}
+
+/// The quality of a value: f - f* when the optimum is known, f otherwise.
+double quality(const RunRecord& r, double f) { return r.fopt ? f - *r.fopt : f; }
+
+RunTrace quality_trace(const RunRecord& r) {
+  RunTrace t = r.trace;
+  for (auto& p : t.trace) p.best_f = quality(r, p.best_f);
+  return t;
+}
+
+/// Deterministic bootstrap streams per (problem, optimizer, target).
+std::uint64_t stream(std::uint64_t seed, std::size_t a, std::size_t b, std::size_t c) {
+  return seed * 0x9E3779B97F4A7C15ull + 1000003ull * a + 1009ull * b + c;
+}
+
+}  // namespace
+
+std::vector<RunRecord> load_runs(const std::filesystem::path& suite_dir, std::size_t* skipped) {
+  const auto root = suite_dir / "runs";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(root, ec))
+    throw InputError("report: " + quote_text(suite_dir.string()) + ": no runs/ directory (not a suite's output?)");
+  std::vector<std::filesystem::path> dirs;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root, ec))
+    if (e.is_regular_file() && e.path().filename() == "result.json") dirs.push_back(e.path().parent_path());
+  std::sort(dirs.begin(), dirs.end());
+  std::vector<RunRecord> runs;
+  std::size_t incomplete = 0;
+  for (const auto& d : dirs) {
+    if (!is_complete_run(d)) {
+      ++incomplete;
+      continue;
+    }
+    const std::string file = (d / "result.json").string();
+    json j;
+    try {
+      j = json::parse(read_text_file(file, "report"));
+      RunRecord r;
+      const auto& s = j.at("suite");
+      r.problem_label = s.at("problem").get<std::string>();
+      r.optimizer_label = s.at("optimizer").get<std::string>();
+      r.budget = s.at("budget").get<std::uint64_t>();
+      r.seed = s.at("seed").get<std::uint64_t>();
+      r.problem_spec = j.at("problem").get<std::string>();
+      r.optimizer_spec = j.at("optimizer").get<std::string>();
+      r.variables = j.at("variables").get<std::vector<std::string>>();
+      r.best_x = j.at("best_x").get<std::vector<double>>();
+      r.best_f = j.at("best_f").get<double>();
+      if (j.contains("f_minus_fopt")) r.fopt = r.best_f - j.at("f_minus_fopt").get<double>();
+      for (const auto& t : j.at("trace")) r.trace.trace.push_back({t.at(0).get<std::size_t>(), t.at(1).get<double>()});
+      r.trace.evaluations = j.at("evaluations").get<std::size_t>();
+      if (j.contains("pvtol")) r.extra["pvtol"] = j.at("pvtol");
+      r.dir = d;
+      runs.push_back(std::move(r));
+    } catch (const json::exception& e) {
+      throw InputError("report: " + quote_text(file) + ": not a suite run's result file (" +
+                       std::string(e.what()).substr(0, 120) + ")");
+    }
+  }
+  if (skipped) *skipped = incomplete;
+  if (runs.empty()) throw InputError("report: " + quote_text(suite_dir.string()) + ": no complete run");
+  return runs;
+}
+
+json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg) {
+  // Groups: (problem, budget) -> optimizer -> runs, in first-seen order.
+  std::vector<std::pair<std::string, std::uint64_t>> groups;
+  std::vector<std::string> optimizer_order;
+  for (const auto& o : cfg.optimizer_order)
+    if (std::any_of(runs.begin(), runs.end(), [&](const RunRecord& r) { return r.optimizer_label == o; }))
+      optimizer_order.push_back(o);
+  std::map<std::pair<std::string, std::uint64_t>, std::map<std::string, std::vector<const RunRecord*>>> by;
+  for (const auto& r : runs) {
+    const auto key = std::make_pair(r.problem_label, r.budget);
+    if (!by.count(key)) groups.push_back(key);
+    if (std::find(optimizer_order.begin(), optimizer_order.end(), r.optimizer_label) == optimizer_order.end())
+      optimizer_order.push_back(r.optimizer_label);
+    by[key][r.optimizer_label].push_back(&r);
+  }
+  json report;
+  report["format"] = "gaintune-report/1";
+  report["suite"] = cfg.suite_name;
+  report["runs"] = runs.size();
+  report["alpha"] = cfg.alpha;
+  report["problems"] = json::array();
+  std::vector<std::vector<double>> rank_table;  // blocks x optimizers (median final quality)
+  std::vector<std::string> rank_blocks;
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    const auto& [label, budget] = groups[gi];
+    auto& opts = by[groups[gi]];
+    std::vector<std::string> names;
+    for (const auto& o : optimizer_order)
+      if (opts.count(o)) names.push_back(o);
+    const RunRecord& first = *opts[names.front()].front();
+    json p;
+    p["label"] = label;
+    p["budget"] = budget;
+    p["spec"] = first.problem_spec;
+    p["dimension"] = first.variables.size();
+    p["known_optimum"] = first.fopt.has_value();
+    p["quality"] = first.fopt ? "f - f*" : "f";
+    // Targets on the quality.
+    std::vector<double> targets = cfg.target_values;
+    std::string rule = "values";
+    if (targets.empty()) {
+      if (first.fopt) {
+        targets = log_targets(1e2, 1e-8, cfg.target_count);
+        rule = "log-spaced precisions 1e2 .. 1e-8 (COCO)";
+      } else {
+        std::vector<double> starts;
+        double best = kInf;
+        for (const auto& [o, rs] : opts)
+          for (const auto* r : rs) {
+            if (!r->trace.trace.empty()) starts.push_back(quality(*r, r->trace.trace.front().best_f));
+            best = std::min(best, quality(*r, r->best_f));
+          }
+        const double hi = starts.empty() ? best : median(starts);
+        if (hi > best && best > 0.0) {
+          targets = log_targets(hi, best, cfg.target_count);
+          rule = "log-spaced from the median first value to the best value found";
+        } else {
+          for (std::size_t i = 0; i < cfg.target_count; ++i)
+            targets.push_back(hi + (best - hi) * static_cast<double>(i) / static_cast<double>(cfg.target_count - 1));
+          rule = "linear from the median first value to the best value found";
+        }
+      }
+    }
+    p["targets"] = num_array(targets);
+    p["target_rule"] = rule;
+    const auto grid = log_grid(budget, 10);
+    p["grid"] = grid;
+    p["optimizers"] = json::array();
+    std::map<std::string, std::vector<double>> finals;
+    std::map<std::string, std::vector<std::uint64_t>> seeds;
+    for (std::size_t oi = 0; oi < names.size(); ++oi) {
+      const auto& rs = opts[names[oi]];
+      std::vector<RunTrace> traces;
+      std::vector<double> fin;
+      std::vector<std::uint64_t> sd;
+      for (const auto* r : rs) {
+        traces.push_back(quality_trace(*r));
+        fin.push_back(quality(*r, r->best_f));
+        sd.push_back(r->seed);
+      }
+      finals[names[oi]] = fin;
+      seeds[names[oi]] = sd;
+      json o;
+      o["label"] = names[oi];
+      o["optimizer"] = rs.front()->optimizer_spec;
+      o["runs"] = rs.size();
+      o["seeds"] = sd;
+      o["finals"] = num_array(fin);
+      const Summary s = summarize(fin);
+      const Interval ci = bootstrap_median_interval(fin, stream(cfg.seed, gi, oi, 0));
+      o["final"] = {{"median", num(s.median)}, {"q1", num(s.q1)}, {"q3", num(s.q3)}, {"iqr", num(s.q3 - s.q1)},
+                    {"mean", num(s.mean)}, {"sd", num(s.stddev)}, {"best", num(s.min)}, {"worst", num(s.max)},
+                    {"ci95_low", num(ci.low)}, {"ci95_high", num(ci.high)}};
+      const CurveBand band = convergence_band(traces, grid);
+      o["curve"] = {{"median", num_array(band.median)}, {"q1", num_array(band.q1)}, {"q3", num_array(band.q3)},
+                    {"mean", num_array(band.mean)}, {"sd", num_array(band.sd)}};
+      json ert = json::array();
+      for (std::size_t ti = 0; ti < targets.size(); ++ti) {
+        const Ert e = expected_runtime(traces, targets[ti], stream(cfg.seed, gi, oi, ti + 1), 500);
+        ert.push_back({{"target", num(targets[ti])}, {"ert", num(e.ert)}, {"successes", e.successes}, {"runs", e.runs},
+                       {"low", num(e.low)}, {"high", num(e.high)}});
+      }
+      o["ert"] = ert;
+      o["ecdf"] = num_array(runtime_ecdf(traces, targets, grid));
+      // The best run: its point (for PVTOL: gains and metrics next to Table 1).
+      const auto* best = *std::min_element(rs.begin(), rs.end(), [](const RunRecord* a, const RunRecord* b) {
+        return a->best_f < b->best_f || (a->best_f == b->best_f && a->seed < b->seed);
+      });
+      o["best_run"] = {{"seed", best->seed}, {"best_f", num(best->best_f)}, {"variables", best->variables},
+                       {"best_x", num_array(best->best_x)}, {"dir", best->dir.filename().string()}};
+      if (best->extra.contains("pvtol")) o["best_run"]["pvtol"] = best->extra.at("pvtol");
+      p["optimizers"].push_back(o);
+    }
+    // Pairwise comparisons of the final values, Holm-corrected within the problem.
+    json pairs = json::array();
+    std::vector<double> raw;
+    for (std::size_t i = 0; i < names.size(); ++i)
+      for (std::size_t j = i + 1; j < names.size(); ++j) {
+        const auto& a = finals[names[i]];
+        const auto& b = finals[names[j]];
+        json pr{{"a", names[i]}, {"b", names[j]}};
+        TestResult t{0.0, 1.0, false};
+        std::string test = "mann-whitney";
+        if (cfg.paired && seeds[names[i]] == seeds[names[j]]) {
+          test = "wilcoxon";
+          std::vector<double> d(a.size());
+          for (std::size_t k = 0; k < a.size(); ++k) d[k] = a[k] - b[k];
+          if (std::any_of(d.begin(), d.end(), [](double v) { return v != 0.0; })) t = wilcoxon_signed_rank(d);
+        } else {
+          t = mann_whitney_u(a, b);
+        }
+        pr["test"] = test;
+        pr["statistic"] = num(t.statistic);
+        pr["p"] = num(t.pvalue);
+        pr["exact"] = t.exact;
+        // Costs: A12 of a against b is P(a > b); "a better" is the complement.
+        const double a_better = 1.0 - vargha_delaney_a12(a, b);
+        pr["p_a_better"] = num(a_better);
+        pr["magnitude"] = a12_magnitude(a_better);
+        raw.push_back(t.pvalue);
+        pairs.push_back(pr);
+      }
+    const auto adj = holm_adjust(raw);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      pairs[k]["p_holm"] = num(adj[k]);
+      pairs[k]["significant"] = adj[k] < cfg.alpha;
+    }
+    p["pairwise"] = pairs;
+    // Win rates: the fraction of common seeds where the row's final value beats the column's
+    // (ties count one half), as Nevergrad's "fight" matrices.
+    json win = json::array();
+    for (const auto& a : names) {
+      json row = json::array();
+      for (const auto& b : names) {
+        double w = 0.0;
+        std::size_t n = 0;
+        for (std::size_t k = 0; k < seeds[a].size(); ++k) {
+          const auto it = std::find(seeds[b].begin(), seeds[b].end(), seeds[a][k]);
+          if (it == seeds[b].end()) continue;
+          const double fb = finals[b][static_cast<std::size_t>(it - seeds[b].begin())];
+          w += finals[a][k] < fb ? 1.0 : finals[a][k] == fb ? 0.5 : 0.0;
+          ++n;
+        }
+        row.push_back(n && a != b ? num(w / static_cast<double>(n)) : json(nullptr));
+      }
+      win.push_back(row);
+    }
+    p["win_rate"] = {{"optimizers", names}, {"matrix", win}};
+    if (names.size() == optimizer_order.size()) {
+      std::vector<double> medians;
+      for (const auto& o : optimizer_order) medians.push_back(median(finals[o]));
+      rank_table.push_back(medians);
+      rank_blocks.push_back(label + " (budget " + std::to_string(budget) + ")");
+    }
+    report["problems"].push_back(p);
+  }
+  // Over problems: Friedman on the median final values, mean ranks, Nemenyi's CD.
+  json ranking{{"optimizers", optimizer_order}, {"blocks", rank_blocks}};
+  if (rank_table.size() >= 2 && optimizer_order.size() >= 2) {
+    const auto f = friedman(rank_table);
+    ranking["mean_ranks"] = num_array(f.mean_ranks);
+    ranking["friedman"] = {{"chi2", num(f.chi2)}, {"p", num(f.pvalue)}, {"iman_davenport_f", num(f.iman_davenport_f)},
+                           {"p_f", num(f.f_pvalue)}, {"df1", f.df1}, {"df2", f.df2}};
+    ranking["cd"] = num(nemenyi_cd(cfg.alpha, static_cast<int>(optimizer_order.size()), rank_table.size()));
+  } else if (rank_table.size() == 1) {
+    ranking["mean_ranks"] = num_array(rank_average(rank_table.front()));
+  }
+  report["ranking"] = ranking;
+  return report;
+}
+
+void write_ioh(const std::vector<RunRecord>& runs, const std::filesystem::path& out) {
+  std::vector<std::pair<std::string, std::uint64_t>> functions;
+  std::set<std::uint64_t> budgets;
+  for (const auto& r : runs) {
+    const auto key = std::make_pair(r.problem_label, r.budget);
+    if (std::find(functions.begin(), functions.end(), key) == functions.end()) functions.push_back(key);
+    budgets.insert(r.budget);
+  }
+  std::map<std::string, std::vector<const RunRecord*>> by_opt;
+  for (const auto& r : runs) by_opt[r.optimizer_label].push_back(&r);
+  auto fmt = [](double v) { return format_exact(v); };
+  for (const auto& [opt, rs] : by_opt) {
+    const auto folder = out / opt;
+    ensure_directory(folder, "--ioh");
+    for (std::size_t fi = 0; fi < functions.size(); ++fi) {
+      const auto& [label, budget] = functions[fi];
+      std::vector<const RunRecord*> mine;
+      for (const auto* r : rs)
+        if (r->problem_label == label && r->budget == budget) mine.push_back(r);
+      if (mine.empty()) continue;
+      const std::string fname = budgets.size() > 1 ? label + "_b" + std::to_string(budget) : label;
+      const std::string fid = std::to_string(fi + 1);
+      const std::string dim = std::to_string(mine.front()->variables.size());
+      const std::string dat_rel = "data_f" + fid + "_" + fname + "/IOHprofiler_f" + fid + "_DIM" + dim + ".dat";
+      std::ostringstream dat, info;
+      info << "suite = \"gaintune\", funcId = " << fid << ", funcName = \"" << fname << "\", DIM = " << dim
+           << ", maximization = \"F\", algId = \"" << opt << "\", algInfo = \"" << mine.front()->optimizer_spec << "\"\n%\n"
+           << dat_rel;
+      for (const auto* r : mine) {
+        dat << "\"function evaluation\" \"current f(x)\" \"best-so-far f(x)\" \"current af(x)+b\" \"best af(x)+b\"\n";
+        for (const auto& t : r->trace.trace) {
+          const std::string y = fmt(t.best_f), q = fmt(quality(*r, t.best_f));
+          dat << t.evals << ' ' << y << ' ' << y << ' ' << q << ' ' << q << '\n';
+        }
+        const double last = r->trace.trace.empty() ? kInf : r->trace.trace.back().best_f;
+        if (r->trace.trace.empty() || r->trace.trace.back().evals != r->trace.evaluations)  // ends with its last evaluation
+          dat << r->trace.evaluations << ' ' << fmt(last) << ' ' << fmt(last) << ' ' << fmt(quality(*r, last)) << ' '
+              << fmt(quality(*r, last)) << '\n';
+        const std::size_t best_at = r->trace.trace.empty() ? r->trace.evaluations : r->trace.trace.back().evals;
+        info << ", " << r->seed << ":" << best_at << "|" << fmt(r->best_f);
+      }
+      info << "\n";
+      ensure_directory((folder / dat_rel).parent_path(), "--ioh");
+      write_file_atomic(folder / dat_rel, dat.str(), "--ioh");
+      write_file_atomic(folder / ("IOHprofiler_f" + fid + "_" + fname + ".info"), info.str(), "--ioh");
+    }
+  }
+}
+
+}  // namespace gaintune::analysis

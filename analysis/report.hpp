@@ -1,0 +1,53 @@
+#pragma once
+// The numbers of a suite report (`gaintune report`), computed from the result files alone:
+// per problem and budget, each optimizer's convergence band, final values, ERT to targets, the
+// runtime ECDF, pairwise tests with Holm correction and effect sizes, the win-rate matrix; over
+// problems, Friedman mean ranks and Nemenyi's critical difference. Everything the report shows
+// is in the JSON this produces (report.json); plots and HTML only display it.
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/convergence.hpp"
+
+namespace gaintune::analysis {
+
+/// One complete run, as read from its directory.
+struct RunRecord {
+  std::string problem_label, optimizer_label;
+  std::uint64_t budget = 0, seed = 0;
+  std::string problem_spec, optimizer_spec;
+  std::vector<std::string> variables;
+  std::vector<double> best_x;
+  double best_f = 0.0;
+  std::optional<double> fopt;  // known optimum (benchmarks): quality is f - f*
+  RunTrace trace;
+  nlohmann::json extra;  // the problem's part of result.json (e.g. "pvtol")
+  std::filesystem::path dir;
+};
+
+/// Every complete run (COMPLETE marker matching its files) under DIR/runs; incomplete ones are
+/// counted in `skipped`. InputError naming DIR if there is none.
+std::vector<RunRecord> load_runs(const std::filesystem::path& suite_dir, std::size_t* skipped = nullptr);
+
+struct ReportConfig {
+  std::string suite_name;
+  std::vector<std::string> optimizer_order;  // the suite's order of optimizer labels (others follow by name)
+  std::vector<double> target_values;  // absolute targets on the quality, if the suite gives them
+  std::size_t target_count = 20;      // otherwise log-spaced targets (see docs/experiments.md)
+  bool paired = true;                 // same seeds for every optimizer: Wilcoxon signed-rank
+  std::uint64_t seed = 1;             // bootstrap streams
+  double alpha = 0.05;
+};
+
+/// The report's numbers (format "gaintune-report/1").
+nlohmann::json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& config);
+
+/// IOHprofiler (v1 .info + .dat) export of the traces: one folder per optimizer, one function
+/// per (problem, budget), one run block per seed (docs/experiments.md).
+void write_ioh(const std::vector<RunRecord>& runs, const std::filesystem::path& out);
+
+}  // namespace gaintune::analysis

@@ -1,0 +1,364 @@
+// `gaintune report DIR`: a suite's report from its result files alone (it can run on another
+// machine): report.json (every number), report.md and a self-contained report.html (images
+// embedded), figures drawn by analysis/plot_report.py and, for PVTOL problems, the closed loop
+// of the best tuned controller next to Table 1 by analysis/plot_pvtol.py.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <sys/wait.h>
+#include <toml++/toml.h>
+
+#include "analysis/report.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/parse.hpp"
+#include "core/registry.hpp"
+#include "experiments/cli.hpp"
+#include "problems/pvtol/cost.hpp"
+
+#ifndef GAINTUNE_SOURCE_DIR
+#define GAINTUNE_SOURCE_DIR "."
+#endif
+#ifndef GAINTUNE_PYTHON
+#define GAINTUNE_PYTHON "/usr/bin/python3"
+#endif
+
+namespace gaintune::cli {
+namespace {
+
+using nlohmann::json;
+
+std::string analysis_dir() {
+  const char* env = std::getenv("GAINTUNE_ANALYSIS_DIR");
+  return env && *env ? env : std::string(GAINTUNE_SOURCE_DIR) + "/analysis";
+}
+
+/// Runs a plot script; std::runtime_error with its exit status if it fails.
+void run_python(const std::vector<std::string>& args) {
+  std::string cmd = std::string(GAINTUNE_PYTHON);
+  for (const auto& a : args) {
+    std::string q = "'";
+    for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    cmd += " " + q + "'";
+  }
+  cmd += " > /dev/null";
+  const int status = std::system(cmd.c_str());
+  if (status != 0)
+    throw std::runtime_error("report: the plot script failed (" + args.front() + ", exit status " +
+                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+}
+
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
+                       static_cast<unsigned char>(in[i + 2]);
+    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
+  }
+  if (i + 1 == in.size()) {
+    const unsigned v = static_cast<unsigned char>(in[i]) << 16;
+    out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
+  } else if (i + 2 == in.size()) {
+    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8);
+    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
+  }
+  return out;
+}
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
+  return o;
+}
+
+/// A number for a table: 4 significant digits, "inf" / "—" for non-finite.
+std::string cell(const json& v, int digits = 4) {
+  if (v.is_null()) return "—";
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_number_integer() || v.is_number_unsigned()) return std::to_string(v.get<long long>());
+  if (v.is_string()) return v.get<std::string>();
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v.get<double>());
+  return buf;
+}
+
+/// One table in both outputs.
+struct Table {
+  std::string caption;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::vector<std::string>> cell_class;  // optional per-cell class ("pvalue")
+  std::vector<std::vector<std::string>> cell_value;  // optional data-value (exact numbers)
+};
+
+class Document {
+ public:
+  void heading(int level, const std::string& text) {
+    md_ << std::string(static_cast<std::size_t>(level), '#') << " " << text << "\n\n";
+    html_ << "<h" << level << ">" << esc(text) << "</h" << level << ">\n";
+  }
+  void paragraph(const std::string& text) {
+    md_ << text << "\n\n";
+    html_ << "<p>" << esc(text) << "</p>\n";
+  }
+  void figure(const std::filesystem::path& png, const std::string& alt, const std::filesystem::path& rel) {
+    md_ << "![" << alt << "](" << rel.string() << ")\n\n";
+    html_ << "<figure><img class=\"figure\" alt=\"" << esc(alt) << "\" src=\"data:image/png;base64,"
+          << base64(read_text_file(png.string(), "report figure")) << "\"><figcaption>" << esc(alt)
+          << "</figcaption></figure>\n";
+    ++figures_;
+  }
+  void table(const Table& t) {
+    md_ << "**" << t.caption << "**\n\n|";
+    for (const auto& h : t.header) md_ << " " << h << " |";
+    md_ << "\n|";
+    for (std::size_t i = 0; i < t.header.size(); ++i) md_ << (i == 0 ? "---|" : "---:|");
+    md_ << "\n";
+    html_ << "<table class=\"data\"><caption>" << esc(t.caption) << "</caption><thead><tr>";
+    for (const auto& h : t.header) html_ << "<th>" << esc(h) << "</th>";
+    html_ << "</tr></thead><tbody>\n";
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      md_ << "|";
+      html_ << "<tr>";
+      for (std::size_t c = 0; c < t.rows[r].size(); ++c) {
+        md_ << " " << t.rows[r][c] << " |";
+        const std::string cls = r < t.cell_class.size() && c < t.cell_class[r].size() ? t.cell_class[r][c] : "";
+        const std::string val = r < t.cell_value.size() && c < t.cell_value[r].size() ? t.cell_value[r][c] : "";
+        html_ << "<td" << (cls.empty() ? "" : " class=\"" + cls + "\"") << (val.empty() ? "" : " data-value=\"" + val + "\"")
+              << ">" << esc(t.rows[r][c]) << "</td>";
+      }
+      md_ << "\n";
+      html_ << "</tr>\n";
+    }
+    md_ << "\n";
+    html_ << "</tbody></table>\n";
+    ++tables_;
+  }
+  std::string markdown() const { return md_.str(); }
+  std::string html(const std::string& title) const {
+    std::ostringstream o;
+    o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << esc(title) << "</title>\n<style>"
+      << "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
+      << "table.data{border-collapse:collapse;margin:1em 0;font-size:90%}"
+      << "table.data td,table.data th{border:1px solid #ccc;padding:3px 8px;text-align:right}"
+      << "table.data td:first-child,table.data th:first-child{text-align:left}"
+      << "caption{font-weight:bold;text-align:left;padding:4px 0}img.figure{max-width:100%}"
+      << "figure{margin:1em 0}figcaption{font-size:85%;color:#555}</style></head>\n<body data-figures=\"" << figures_
+      << "\" data-tables=\"" << tables_ << "\">\n"
+      << html_.str()
+      // For a person nothing; for the browser test: which images really decoded.
+      << "<script>window.addEventListener('load',function(){var i=Array.prototype.slice.call(document.images);"
+         "document.body.setAttribute('data-images-total',i.length);"
+         "document.body.setAttribute('data-images-loaded',i.filter(function(x){return x.complete&&x.naturalWidth>0;}).length);"
+         "});</script>\n</body></html>\n";
+    return o.str();
+  }
+  int figures() const { return figures_; }
+  int tables() const { return tables_; }
+
+ private:
+  std::ostringstream md_, html_;
+  int figures_ = 0, tables_ = 0;
+};
+
+analysis::ReportConfig read_config(const std::filesystem::path& dir) {
+  analysis::ReportConfig cfg;
+  cfg.suite_name = dir.filename().string();
+  const auto file = dir / "suite.toml";
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return cfg;
+  try {
+    const auto t = toml::parse(read_text_file(file.string(), "report"), file.string());
+    if (const auto n = t["name"].value<std::string>()) cfg.suite_name = *n;
+    if (const auto p = t["paired"].value<bool>()) cfg.paired = *p;
+    if (const auto* v = t["targets"]["values"].as_array())
+      for (const auto& x : *v)
+        if (const auto d = x.value<double>()) cfg.target_values.push_back(*d);
+    if (const auto c = t["targets"]["count"].value<std::int64_t>()) cfg.target_count = static_cast<std::size_t>(*c);
+    if (const auto* opts = t["optimizers"].as_array())
+      for (const auto& o : *opts)
+        if (const auto* ot = o.as_table()) {
+          const auto label = (*ot)["label"].value<std::string>(), name = (*ot)["name"].value<std::string>();
+          if (label || name) cfg.optimizer_order.push_back(label ? *label : *name);
+        }
+  } catch (const toml::parse_error& e) {
+    throw InputError("report: " + quote_text(file.string()) + ": " + std::string(e.description()));
+  }
+  return cfg;
+}
+
+/// For a PVTOL problem: simulate the best run's gains and Table 1 and draw both.
+std::vector<std::pair<std::string, std::filesystem::path>> pvtol_figures(const json& problem, std::size_t index,
+                                                                          const std::filesystem::path& out) {
+  const std::string spec = problem.at("spec");
+  if (!spec.starts_with("pvtol")) return {};
+  const auto built = ProblemRegistry::global().make(spec);
+  const auto* cost = dynamic_cast<const pvtol::PvtolCost*>(built.get());
+  if (!cost) return {};
+  const json* best = nullptr;
+  for (const auto& o : problem.at("optimizers"))
+    if (!o.at("best_run").at("best_f").is_null() &&
+        (!best || o.at("best_run").at("best_f").get<double>() < best->at("best_run").at("best_f").get<double>()))
+      best = &o;
+  if (!best) return {};
+  const auto dir = out / ("pvtol_p" + std::to_string(index));
+  ensure_directory(dir, "--out");
+  auto series = [&](const std::vector<double>& x, const std::string& name) {
+    pvtol::LoopSetup setup = cost->spec().setup;
+    setup.gains = cost->gains_at(x);
+    std::vector<pvtol::Sample> s;
+    pvtol::simulate(cost->scenario(), setup, s, 10);
+    const auto csv = dir / (name + ".csv");
+    write_file_atomic(csv, [&](std::ostream& os) { pvtol::write_series_csv(os, s); }, "--out");
+    return csv;
+  };
+  const auto tuned = series(best->at("best_run").at("best_x").get<std::vector<double>>(), "tuned");
+  const auto table1 = series(cost->base_point(), "table1");
+  run_python({analysis_dir() + "/plot_pvtol.py", "--out", dir.string(), "tuned=" + tuned.string(), "table1=" + table1.string()});
+  return {{"compare_xy.png", dir / "compare_xy.png"},
+          {"compare_error.png", dir / "compare_error.png"},
+          {"tuned_inputs.png", dir / "tuned_inputs.png"}};
+}
+
+int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,
+               std::ostream& out) {
+  const auto dir = std::filesystem::absolute(dir_text);
+  const auto cfg = read_config(dir);
+  std::size_t skipped = 0;
+  const auto runs = analysis::load_runs(dir, &skipped);
+  if (!ioh.empty()) {
+    analysis::write_ioh(runs, std::filesystem::absolute(ioh));
+    out << "IOHprofiler data: " << std::filesystem::absolute(ioh).string() << " (" << runs.size() << " runs)\n";
+  }
+  const auto report_dir = out_text.empty() ? dir / "report" : std::filesystem::absolute(out_text);
+  ensure_directory(report_dir, "--out");
+  for (const char* f : {"report.json", "report.md", "report.html"}) check_output_file(report_dir / f, "--out");
+  if (!quiet) std::fprintf(stderr, "report: %zu runs (%zu incomplete skipped), statistics...\n", runs.size(), skipped);
+  json report = analysis::compute_report(runs, cfg);
+  report["incomplete_runs_skipped"] = skipped;
+  const auto report_json = report_dir / "report.json";
+  write_file_atomic(report_json, report.dump(1) + "\n", "--out");
+  if (!quiet) std::fprintf(stderr, "report: figures...\n");
+  run_python({analysis_dir() + "/plot_report.py", report_json.string(), report_dir.string()});
+
+  Document doc;
+  doc.heading(1, "Suite " + cfg.suite_name);
+  doc.paragraph(std::to_string(runs.size()) + " complete runs" +
+                (skipped ? " (" + std::to_string(skipped) + " incomplete skipped)" : std::string()) +
+                ". Every number below is in report.json. Tests are two-sided at alpha = " + cell(report.at("alpha")) +
+                ", Holm-corrected within each problem; P(row better) is 1 - A12 of the costs.");
+  const auto& problems = report.at("problems");
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    const auto& p = problems[i];
+    const std::string pl = p.at("label").get<std::string>();
+    doc.heading(2, pl + " (budget " + cell(p.at("budget")) + ", dimension " + cell(p.at("dimension")) + ")");
+    doc.paragraph("Problem " + p.at("spec").get<std::string>() + ". Quality: " + p.at("quality").get<std::string>() +
+                  ". Targets: " + std::to_string(p.at("targets").size()) + ", " + p.at("target_rule").get<std::string>() + ".");
+    const std::string pre = "p" + std::to_string(i);
+    doc.figure(report_dir / (pre + "_convergence.png"), pl + ": convergence (median, quartiles)", pre + "_convergence.png");
+    doc.figure(report_dir / (pre + "_ecdf.png"), pl + ": runtime ECDF", pre + "_ecdf.png");
+    doc.figure(report_dir / (pre + "_final.png"), pl + ": final values", pre + "_final.png");
+    Table fin{pl + ": final values", {"optimizer", "runs", "median", "95% CI of median", "IQR", "mean", "sd", "best", "worst"}, {}, {}, {}};
+    Table ert{pl + ": ERT (evaluations) to the median target and the last target, with successes", {"optimizer"}, {}, {}, {}};
+    const auto& targets = p.at("targets");
+    const std::size_t tmid = targets.size() / 2, tlast = targets.size() - 1;
+    ert.header.push_back("ERT to " + cell(targets[tmid]));
+    ert.header.push_back("succ.");
+    ert.header.push_back("ERT to " + cell(targets[tlast]));
+    ert.header.push_back("succ.");
+    for (const auto& o : p.at("optimizers")) {
+      const auto& f = o.at("final");
+      fin.rows.push_back({o.at("label"), cell(o.at("runs")), cell(f.at("median")),
+                          "[" + cell(f.at("ci95_low")) + ", " + cell(f.at("ci95_high")) + "]", cell(f.at("iqr")),
+                          cell(f.at("mean")), cell(f.at("sd")), cell(f.at("best")), cell(f.at("worst"))});
+      const auto& e = o.at("ert");
+      auto ert_cell = [](const json& x) {
+        return x.at("ert").is_null() ? std::string("inf") : cell(x.at("ert")) + " [" + cell(x.at("low")) + ", " + cell(x.at("high")) + "]";
+      };
+      ert.rows.push_back({o.at("label"), ert_cell(e[tmid]), cell(e[tmid].at("successes")) + "/" + cell(e[tmid].at("runs")),
+                          ert_cell(e[tlast]), cell(e[tlast].at("successes")) + "/" + cell(e[tlast].at("runs"))});
+    }
+    doc.table(fin);
+    doc.table(ert);
+    Table pw{pl + ": pairwise tests of the final values", {"a", "b", "test", "p", "p (Holm)", "P(a better)", "effect"}, {}, {}, {}};
+    for (const auto& pr : p.at("pairwise")) {
+      pw.rows.push_back({pr.at("a"), pr.at("b"), pr.at("test"), cell(pr.at("p")), cell(pr.at("p_holm")),
+                         cell(pr.at("p_a_better"), 3), pr.at("magnitude")});
+      pw.cell_class.push_back({"", "", "", "", "pvalue", "", ""});
+      pw.cell_value.push_back({"", "", "", "", pr.at("p_holm").is_null() ? "" : format_exact(pr.at("p_holm").get<double>()), "", ""});
+    }
+    doc.table(pw);
+    Table wr{pl + ": win rate (row beats column, fraction of common seeds)", {"optimizer"}, {}, {}, {}};
+    const auto& names = p.at("win_rate").at("optimizers");
+    for (const auto& n : names) wr.header.push_back(n);
+    for (std::size_t r = 0; r < names.size(); ++r) {
+      std::vector<std::string> row{names[r]};
+      for (const auto& v : p.at("win_rate").at("matrix")[r]) row.push_back(cell(v, 3));
+      wr.rows.push_back(row);
+    }
+    doc.table(wr);
+    // PVTOL: each optimizer's best gains next to Table 1 with the closed-loop metrics.
+    if (p.at("optimizers").front().at("best_run").contains("pvtol")) {
+      const auto& first = p.at("optimizers").front().at("best_run").at("pvtol");
+      Table g{pl + ": best gains of each optimizer next to Table 1", {"gain", "Table 1"}, {}, {}, {}};
+      Table m{pl + ": closed-loop metrics of those gains", {"metric", "Table 1"}, {}, {}, {}};
+      for (const auto& o : p.at("optimizers")) g.header.push_back(o.at("label")), m.header.push_back(o.at("label"));
+      for (const auto& [gain, v] : first.at("table1").at("gains").items()) {
+        std::vector<std::string> row{gain, cell(v, 5)};
+        for (const auto& o : p.at("optimizers")) row.push_back(cell(o.at("best_run").at("pvtol").at("tuned").at("gains").at(gain), 5));
+        g.rows.push_back(row);
+      }
+      for (const auto& [metric, v] : first.at("table1").at("metrics").items()) {
+        std::vector<std::string> row{metric, cell(v, 5)};
+        for (const auto& o : p.at("optimizers")) row.push_back(cell(o.at("best_run").at("pvtol").at("tuned").at("metrics").at(metric), 5));
+        m.rows.push_back(row);
+      }
+      doc.table(g);
+      doc.table(m);
+      for (const auto& [name, png] : pvtol_figures(p, i, report_dir))
+        doc.figure(png, pl + ": best tuned controller vs Table 1 (" + name + ")",
+                   std::filesystem::relative(png, report_dir));
+    }
+  }
+  const auto& rk = report.at("ranking");
+  if (rk.contains("mean_ranks")) {
+    doc.heading(2, "Over problems");
+    Table t{"mean ranks of the median final values", {"optimizer", "mean rank"}, {}, {}, {}};
+    for (std::size_t k = 0; k < rk.at("optimizers").size(); ++k) t.rows.push_back({rk.at("optimizers")[k], cell(rk.at("mean_ranks")[k], 3)});
+    doc.table(t);
+    if (rk.contains("friedman")) {
+      doc.paragraph("Friedman chi2 = " + cell(rk.at("friedman").at("chi2")) + ", p = " + cell(rk.at("friedman").at("p")) +
+                    "; Iman-Davenport F = " + cell(rk.at("friedman").at("iman_davenport_f")) + ", p = " +
+                    cell(rk.at("friedman").at("p_f")) + "; Nemenyi CD = " + cell(rk.at("cd")) + ".");
+      doc.figure(report_dir / "ranking_cd.png", "mean ranks and the critical difference", "ranking_cd.png");
+    }
+  }
+  write_file_atomic(report_dir / "report.md", doc.markdown(), "--out");
+  write_file_atomic(report_dir / "report.html", doc.html("gaintune report: " + cfg.suite_name), "--out");
+  out << "report: " << (report_dir / "report.html").string() << " (" << doc.figures() << " figures, " << doc.tables()
+      << " tables; numbers in report.json, text in report.md)\n";
+  return 0;
+}
+
+}  // namespace
+
+Action add_report(CLI::App& app) {
+  struct Args {
+    std::string dir, out, ioh;
+    bool quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("report", "Statistics, tables and figures of a suite's results (report.html)");
+  cmd->add_option("dir", a->dir, "a suite's output directory (gaintune run ... --out DIR)")->required()->type_name("DIR");
+  cmd->add_option("--out", a->out, "report directory (default DIR/report)")->type_name("REPORT_DIR");
+  cmd->add_option("--ioh", a->ioh, "also export the traces in IOHprofiler format into this directory")->type_name("IOH_DIR");
+  cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
+  return [a](std::ostream& out, std::ostream&) { return run_report(a->dir, a->out, a->ioh, a->quiet, out); };
+}
+
+}  // namespace gaintune::cli
