@@ -32,7 +32,8 @@ find_package(OpenMP REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
-find_package(Boost 1.74 REQUIRED)  # Boost.Math: distributions and quadrature of the statistics
+find_package(Boost 1.74 REQUIRED)
+find_package(MPI COMPONENTS CXX)  # optional: `mpirun -np K gaintune run SUITE` spreads a suite over ranks  # Boost.Math: distributions and quadrature of the statistics
 
 # The plot scripts need Debian's interpreter (matplotlib, numpy), not the first python3 on PATH.
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Interpreter with matplotlib and numpy")

@@ -16,18 +16,29 @@ namespace {
 constexpr const char* kFormat = "gaintune-run-complete/1";
 }
 
-RunDirectory::RunDirectory(std::filesystem::path dir, std::string what) : dir_(std::move(dir)), what_(std::move(what)) {
+RunDirectory::RunDirectory(std::filesystem::path dir, std::string what) : RunDirectory(std::move(dir), std::move(what), NoThrow{}) {
+  if (lock_fd_ < 0)
+    throw InputError(what_ + ": " + quote_text(dir_.string()) +
+                     ": another gaintune run is writing into this directory (choose another, or wait for it)");
+}
+
+std::unique_ptr<RunDirectory> RunDirectory::try_claim(std::filesystem::path dir, std::string what) {
+  std::unique_ptr<RunDirectory> d(new RunDirectory(std::move(dir), std::move(what), NoThrow{}));
+  return d->lock_fd_ >= 0 ? std::move(d) : nullptr;
+}
+
+RunDirectory::RunDirectory(std::filesystem::path dir, std::string what, NoThrow)
+    : dir_(std::move(dir)), what_(std::move(what)) {
   ensure_directory(dir_, what_);
   const auto lock = dir_ / ".lock";
   check_output_file(lock, what_);
   lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (lock_fd_ < 0)
     throw InputError(what_ + ": " + quote_text(dir_.string()) + ": cannot create the lock file (" + std::strerror(errno) + ")");
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {  // held by another writer
     ::close(lock_fd_);
     lock_fd_ = -1;
-    throw InputError(what_ + ": " + quote_text(dir_.string()) +
-                     ": another gaintune run is writing into this directory (choose another, or wait for it)");
+    return;
   }
   remove_stale_temporaries();
 }

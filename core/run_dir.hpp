@@ -9,6 +9,7 @@
 // which readers treat as absent (is_complete_run). Temporary files of a killed writer are
 // removed by the next writer, which holds the lock and so knows no one else is writing.
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,6 +24,9 @@ class RunDirectory {
   /// cannot be created or another process holds the lock (a concurrent run into it).
   RunDirectory(std::filesystem::path dir, std::string what);
   ~RunDirectory();
+  /// The same, but nullptr instead of the InputError when another process or thread holds the
+  /// lock: how runners (threads, MPI ranks, machines on a shared directory) claim runs.
+  static std::unique_ptr<RunDirectory> try_claim(std::filesystem::path dir, std::string what);
   RunDirectory(const RunDirectory&) = delete;
   RunDirectory& operator=(const RunDirectory&) = delete;
 
@@ -33,6 +37,8 @@ class RunDirectory {
   void commit(const std::vector<std::pair<std::string, std::string>>& files);
 
  private:
+  struct NoThrow {};
+  RunDirectory(std::filesystem::path dir, std::string what, NoThrow);
   void remove_stale_temporaries() const;
   std::filesystem::path dir_;
   std::string what_;

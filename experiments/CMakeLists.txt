@@ -31,5 +31,10 @@ target_link_libraries(gaintune_experiments PUBLIC
   gaintune_analysis
   CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Boost::headers)
 
+if(MPI_CXX_FOUND)
+  target_link_libraries(gaintune_experiments PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(gaintune_experiments PRIVATE GAINTUNE_WITH_MPI)
+endif()
+
 add_executable(gaintune main.cpp)
 target_link_libraries(gaintune PRIVATE gaintune_experiments)

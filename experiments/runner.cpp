@@ -9,8 +9,10 @@
 #include <atomic>
 #include <boost/version.hpp>
 #include <chrono>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -26,6 +28,10 @@
 #include "core/run_dir.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/run_io.hpp"
+
+#ifdef GAINTUNE_WITH_MPI
+#include <mpi.h>
+#endif
 
 #ifndef GAINTUNE_GIT_REVISION
 #define GAINTUNE_GIT_REVISION "unknown"
@@ -100,13 +106,62 @@ class SuiteProgress {
   std::chrono::steady_clock::time_point start_;
 };
 
-/// One run of the suite, written as a unit into its directory.
-void execute(const SuiteRun& run, const std::filesystem::path& out_dir, int threads, SuiteProgress& progress) {
+/// MPI when launched by mpirun (OpenMPI's or a PMI environment), a single process otherwise.
+/// Runs are handed out by claiming their directories (flock), not by fixed shards: whichever
+/// rank or thread is free takes the next unclaimed run, on one machine or on several sharing
+/// the output directory.
+class Ranks {
+ public:
+  Ranks() {
+#ifdef GAINTUNE_WITH_MPI
+    if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK")) {
+      int provided = 0;
+      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+      MPI_Comm_size(MPI_COMM_WORLD, &size_);
+      active_ = true;
+    }
+#endif
+  }
+  ~Ranks() {
+#ifdef GAINTUNE_WITH_MPI
+    if (active_) MPI_Finalize();
+#endif
+  }
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool distributed() const { return size_ > 1; }
+  void barrier() const {
+#ifdef GAINTUNE_WITH_MPI
+    if (active_) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+  }
+  /// Rank 0's value on every rank.
+  int broadcast(int v) const {
+#ifdef GAINTUNE_WITH_MPI
+    if (active_) MPI_Bcast(&v, 1, MPI_INT, 0, MPI_COMM_WORLD);
+#endif
+    return v;
+  }
+  [[noreturn]] void abort(const std::string& message) const {
+    std::fprintf(stderr, "gaintune: error: rank %d: %s\n", rank_, message.c_str());
+#ifdef GAINTUNE_WITH_MPI
+    if (active_) MPI_Abort(MPI_COMM_WORLD, 1);
+#endif
+    std::exit(1);
+  }
+
+ private:
+  int rank_ = 0, size_ = 1;
+  bool active_ = false;
+};
+
+/// One run of the suite, written as a unit into its (claimed) directory.
+void execute(const SuiteRun& run, RunDirectory& unit, int threads, int rank, SuiteProgress& progress) {
   const auto problem = ProblemRegistry::global().make(run.problem->spec);
   std::vector<KeyValue> kvs;
   for (const auto& [k, v] : run.optimizer->options) kvs.push_back({k, v});
   const auto optimizer = OptimizerRegistry::global().make(run.optimizer->name, kvs);
-  RunDirectory unit(out_dir / run.dir, "run directory");
   unit.check_targets(kRunFiles);
   RunOptions ro;
   ro.seed = run.seed;
@@ -122,6 +177,7 @@ void execute(const SuiteRun& run, const std::filesystem::path& out_dir, int thre
                                    {"problem", r.problem},
                                    {"optimizer", r.optimizer_spec},
                                    {"threads", threads},
+                                   {"mpi_rank", rank},
                                    {"seconds", r.seconds},
                                    {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
   write_run(unit, r, extra, manifest);
@@ -131,41 +187,76 @@ void execute(const SuiteRun& run, const std::filesystem::path& out_dir, int thre
 }  // namespace
 
 int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& out) {
+  const Ranks ranks;
   const auto out_dir = std::filesystem::absolute(options.out.empty() ? suite.output : options.out);
   const std::string hash = fnv1a_hex(suite.text);
-  std::error_code ec;
   const auto stored = out_dir / "suite.toml";
-  if (std::filesystem::exists(stored, ec)) {
-    if (!options.resume)
-      throw InputError("--out " + quote_text(out_dir.string()) +
-                       ": holds a suite already (continue it with --resume, or choose another --out)");
-    const std::string old = fnv1a_hex(read_text_file(stored.string(), "--resume"));
-    if (old != hash)
-      throw InputError("--resume: the suite changed since the runs in " + quote_text(out_dir.string()) +
-                       " were started (hash " + old + ", now " + hash + "); use another --out");
-  } else if (std::filesystem::is_directory(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec)) {
-    throw InputError("--out " + quote_text(out_dir.string()) + ": not empty and holds no suite (choose another --out)");
+  // Rank 0 checks and prepares the directory; the others wait for its verdict.
+  std::unique_ptr<RunDirectory> top;
+  std::string refused;
+  if (ranks.rank() == 0) {
+    try {
+      std::error_code ec;
+      if (std::filesystem::exists(stored, ec)) {
+        if (!options.resume)
+          throw InputError("--out " + quote_text(out_dir.string()) +
+                           ": holds a suite already (continue it with --resume, or choose another --out)");
+        const std::string old = fnv1a_hex(read_text_file(stored.string(), "--resume"));
+        if (old != hash)
+          throw InputError("--resume: the suite changed since the runs in " + quote_text(out_dir.string()) +
+                           " were started (hash " + old + ", now " + hash + "); use another --out");
+      } else if (std::filesystem::is_directory(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec)) {
+        throw InputError("--out " + quote_text(out_dir.string()) + ": not empty and holds no suite (choose another --out)");
+      }
+      top = std::make_unique<RunDirectory>(out_dir, "--out");  // one runner (or one MPI job) per directory
+      write_file_atomic(stored, suite.text, "--out");
+    } catch (const InputError& e) {
+      refused = e.what();
+    }
   }
-  RunDirectory top(out_dir, "--out");  // one runner per output directory
-  write_file_atomic(stored, suite.text, "--out");
+  if (ranks.broadcast(refused.empty() ? 0 : 1) != 0) {
+    if (ranks.rank() == 0) throw InputError(refused);
+    return kExitBadInput;  // rank 0 says why
+  }
   const std::string started = utc_now();
 
   const auto runs = expand(suite);
   std::vector<const SuiteRun*> pending;
   for (const auto& r : runs)
     if (!is_complete_run(out_dir / r.dir)) pending.push_back(&r);
-  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
-  SuiteProgress progress(runs.size(), runs.size() - pending.size(), options.quiet);
-  if (!options.quiet)
-    std::fprintf(stderr, "run: %s: %zu runs, %zu to do, %d threads\n", suite.name.c_str(), runs.size(), pending.size(),
-                 threads);
-  const auto n = static_cast<long>(pending.size());
-  if (n >= threads) {
-    // One thread per run (the runs' own batches stay serial): both cores busy on whole runs.
-    parallel_for_by_index(n, threads, [&](long i) { execute(*pending[static_cast<std::size_t>(i)], out_dir, 1, progress); });
-  } else {
-    for (const auto* r : pending) execute(*r, out_dir, threads, progress);
+  // Under MPI each rank takes one run at a time by default (one thread per rank).
+  const int threads = options.threads > 0 ? options.threads : ranks.distributed() ? 1 : omp_get_max_threads();
+  SuiteProgress progress(runs.size(), runs.size() - pending.size(), options.quiet || ranks.rank() != 0);
+  if (!options.quiet && ranks.rank() == 0)
+    std::fprintf(stderr, "run: %s: %zu runs, %zu to do, %d thread%s%s\n", suite.name.c_str(), runs.size(), pending.size(),
+                 threads, threads == 1 ? "" : "s",
+                 ranks.distributed() ? (" on each of " + std::to_string(ranks.size()) + " MPI ranks").c_str() : "");
+  // Claim, recheck, run: a run is computed by exactly one thread of one rank, whoever is free.
+  auto attempt = [&](const SuiteRun& run, int run_threads) {
+    const auto dir = out_dir / run.dir;
+    if (is_complete_run(dir)) return;
+    const auto unit = RunDirectory::try_claim(dir, "run directory");
+    if (!unit || is_complete_run(dir)) return;  // another thread or rank has it, or just finished it
+    execute(run, *unit, run_threads, ranks.rank(), progress);
+  };
+  try {
+    const auto n = static_cast<long>(pending.size());
+    if (n >= threads || ranks.distributed()) {
+      // One thread per run (the runs' own batches stay serial): every core busy on whole runs.
+      parallel_for_by_index(n, threads, [&](long i) { attempt(*pending[static_cast<std::size_t>(i)], 1); });
+    } else {
+      for (const auto* r : pending) attempt(*r, threads);
+    }
+  } catch (const std::exception& e) {
+    if (ranks.distributed()) ranks.abort(e.what());  // the other ranks must not wait for this one
+    throw;
   }
+  ranks.barrier();
+  if (ranks.rank() != 0) return 0;
+  std::size_t incomplete = 0;
+  for (const auto& r : runs) incomplete += is_complete_run(out_dir / r.dir) ? 0 : 1;
+  if (incomplete)
+    throw std::runtime_error(std::to_string(incomplete) + " runs of the suite are not complete (a process failed?); run it again with --resume");
 
   nlohmann::json manifest = {{"format", "gaintune-suite-manifest/1"},
                              {"suite", suite.name},
@@ -176,13 +267,14 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
                              {"machine", machine_json()},
                              {"command_line", options.command_line},
                              {"threads", threads},
+                             {"mpi_ranks", ranks.size()},
                              {"runs", runs.size()},
                              {"runs_resumed", runs.size() - pending.size()},
                              {"started_utc", started},
                              {"finished_utc", utc_now()},
                              {"seconds", progress.seconds()},
-                             {"evaluations", progress.evaluations()}};
-  top.commit({{"suite.toml", suite.text}, {"manifest.json", manifest.dump(1) + "\n"}});
+                             {"evaluations_on_rank0", progress.evaluations()}};
+  top->commit({{"suite.toml", suite.text}, {"manifest.json", manifest.dump(1) + "\n"}});
   out << "suite " << suite.name << ": " << runs.size() << " runs (" << runs.size() - pending.size()
       << " already complete) in " << out_dir.string() << "\n";
   return 0;

@@ -75,7 +75,12 @@ add_test(NAME "suite runner: 1 vs 2 threads identical; killed and resumed identi
 add_test(NAME "report: report.html in headless Chromium: every image decoded, figures, tables and p-values match"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_small.toml
           ${CMAKE_BINARY_DIR}/test_out/report_browser)
+# MPI: 2 and 3 local ranks (as root: --allow-run-as-root --oversubscribe); a missing mpirun fails.
+add_test(NAME "suite runner under MPI: 2 and 3 ranks identical to one process; resume across ranks"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_suite.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_small.toml
+          ${CMAKE_BINARY_DIR}/test_out/mpi_suite)
 set_tests_properties("suite runner: 1 vs 2 threads identical; killed and resumed identical; changed suite refused"
+  "suite runner under MPI: 2 and 3 ranks identical to one process; resume across ranks"
   "report: report.html in headless Chromium: every image decoded, figures, tables and p-values match"
   PROPERTIES LABELS "fast")
 set_tests_properties("plugin: a bare name loads the file in the working directory, never one on the library path"
