@@ -25,6 +25,18 @@ def positive(values, floor):
     return [max(v, floor) if v is not None else None for v in values]
 
 
+def finish(fig, ax, path, logx=True):
+    """Common look of the report's plots, then save and close."""
+    if logx:
+        ax.set_xscale("log")
+    ax.grid(True, which="both", alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 3:
         fail("usage: plot_report.py REPORT.json OUT_DIR")
@@ -54,31 +66,21 @@ def main():
             if all(v is not None for v in lo + hi):
                 ax.fill_between(xs, positive(lo, floor) if use_log else lo, positive(hi, floor) if use_log else hi,
                                 color=line.get_color(), alpha=0.2)
-        ax.set_xscale("log")
         if use_log:
             ax.set_yscale("log")
         ax.set_xlabel("evaluations")
         ax.set_ylabel(f"best {p['quality']} (median, quartiles)")
         ax.set_title(f"{p['label']} (budget {p['budget']})")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, f"p{i}_convergence.png"), dpi=110)
-        plt.close(fig)
+        finish(fig, ax, os.path.join(out, f"p{i}_convergence.png"))
 
         fig, ax = plt.subplots(figsize=(7, 4.2))
         for o in p["optimizers"]:
             ax.step(grid, [v if v is not None else 0 for v in o["ecdf"]], where="post", label=o["label"])
-        ax.set_xscale("log")
         ax.set_ylim(-0.02, 1.02)
         ax.set_xlabel("evaluations")
         ax.set_ylabel("fraction of (run, target) pairs reached")
         ax.set_title(f"{p['label']}: runtime ECDF, {len(p['targets'])} targets")
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, f"p{i}_ecdf.png"), dpi=110)
-        plt.close(fig)
+        finish(fig, ax, os.path.join(out, f"p{i}_ecdf.png"))
 
         fig, ax = plt.subplots(figsize=(7, 4.2))
         data = [[v for v in o["finals"] if v is not None] for o in p["optimizers"]]
@@ -90,10 +92,7 @@ def main():
             ax.set_yscale("log")
         ax.set_ylabel(f"final {p['quality']}")
         ax.set_title(f"{p['label']}: final values, {max(len(v) for v in data)} seeds")
-        ax.grid(True, axis="y", alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, f"p{i}_final.png"), dpi=110)
-        plt.close(fig)
+        finish(fig, ax, os.path.join(out, f"p{i}_final.png"), logx=False)
 
     rk = report.get("ranking", {})
     if "cd" in rk and rk.get("mean_ranks"):
@@ -123,7 +122,7 @@ def main():
         ax.invert_yaxis()
         fig.tight_layout()
         fig.savefig(os.path.join(out, "ranking_cd.png"), dpi=110)
-        plt.close(fig)
+        plt.close(fig)  # (no grid or legend on the CD diagram)
 
 
 if __name__ == "__main__":

@@ -143,14 +143,20 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
             if (!r->trace.trace.empty()) starts.push_back(quality(*r, r->trace.trace.front().best_f));
             best = std::min(best, quality(*r, r->best_f));
           }
-        const double hi = starts.empty() ? best : median(starts);
+        // The baseline point's value when the problem has one (PVTOL: Table 1), else the
+        // median of the runs' first values.
+        const bool baseline = first.extra.contains("pvtol");
+        const double hi = baseline ? first.extra.at("pvtol").at("table1").at("metrics").at("cost").get<double>()
+                          : starts.empty() ? best
+                                           : median(starts);
+        const std::string from = baseline ? "the baseline (Table 1) value" : "the median first value";
         if (hi > best && best > 0.0) {
           targets = log_targets(hi, best, cfg.target_count);
-          rule = "log-spaced from the median first value to the best value found";
+          rule = "log-spaced from " + from + " to the best value found";
         } else {
           for (std::size_t i = 0; i < cfg.target_count; ++i)
             targets.push_back(hi + (best - hi) * static_cast<double>(i) / static_cast<double>(cfg.target_count - 1));
-          rule = "linear from the median first value to the best value found";
+          rule = "linear from " + from + " to the best value found";
         }
       }
     }

@@ -63,10 +63,20 @@ class Reader {
   std::string path_;
 };
 
+bool label_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' || c == '+'; }
+
+/// The default label of a name: its characters that are not allowed in labels become '-'
+/// ("nlopt:GN_CRS2_LM" -> "nlopt-GN_CRS2_LM").
+std::string default_label(std::string name) {
+  for (auto& c : name)
+    if (!label_char(c)) c = '-';
+  return name;
+}
+
 /// Labels become directory names: letters, digits, '.', '-', '_' and '+'.
 void check_label(const Reader& r, const toml::node* n, const std::string& key, const std::string& label) {
   if (label == "." || label == ".." ||
-      !std::all_of(label.begin(), label.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' || c == '+'; }))
+      !std::all_of(label.begin(), label.end(), label_char))
     r.fail(n, key, quote_text(label) + " is not a valid label (letters, digits, '.', '-', '_', '+')");
 }
 
@@ -162,7 +172,7 @@ Suite load_suite(const std::string& path) {
     r.only_keys(t, at, {"label", "name", "options", "plugin"});
     SuiteOptimizer o;
     o.name = r.string(t, "name", at + "name", true);
-    o.label = r.string(t, "label", at + "label", false, o.name);
+    o.label = r.string(t, "label", at + "label", false, default_label(o.name));
     check_label(r, t.get("label") ? t.get("label") : &t, at + "label", o.label);
     if (!labels.insert(o.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(o.label));
     o.plugin = r.string(t, "plugin", at + "plugin", false);
@@ -210,7 +220,7 @@ Suite load_suite(const std::string& path) {
     } catch (const InputError& e) {
       r.fail(t.get("spec"), at + "spec", e.what());
     }
-    p.label = r.string(t, "label", at + "label", false, p.spec.substr(0, p.spec.find(':')));
+    p.label = r.string(t, "label", at + "label", false, default_label(p.spec.substr(0, p.spec.find(':'))));
     check_label(r, t.get("label") ? t.get("label") : &t, at + "label", p.label);
     if (!labels.insert(p.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(p.label));
     // Every optimizer must accept this problem with every budget (minimum budget, memory).

@@ -7,32 +7,14 @@
 #     are refused with exit 2.
 set -u
 g=$1 suite=$2 work=$3
-fail() { echo "FAIL: $*"; exit 1; }
+. "$(dirname "$0")/suite_lib.sh"
 rm -rf "$work" && mkdir -p "$work" || exit 1
-same_results() {  # same_results DIR_A DIR_B
-  local n=0
-  while IFS= read -r f; do
-    cmp -s "$1/$f" "$2/$f" || fail "$f differs between $1 and $2"
-    n=$((n + 1))
-  done < <(cd "$1" && find runs -name result.json -o -name trace.csv | sort)
-  [ "$n" -gt 0 ] || fail "no result files in $1"
-  [ "$(cd "$1" && find runs -name result.json | wc -l)" = "$(cd "$2" && find runs -name result.json | wc -l)" ] ||
-    fail "different numbers of runs in $1 and $2"
-  echo "$n"
-}
 "$g" run "$suite" --out "$work/one" --threads 1 --quiet > /dev/null || fail "1-thread run"
 "$g" run "$suite" --out "$work/two" --threads 2 --quiet > /dev/null || fail "2-thread run"
 n=$(same_results "$work/one" "$work/two") || { echo "$n"; exit 1; }
 echo "ok: 1 and 2 threads give byte-identical result files ($n files)"
 
-"$g" run "$suite" --out "$work/killed" --threads 2 --quiet > /dev/null 2>&1 &
-pid=$!
-for _ in $(seq 1 500); do
-  [ "$(find "$work/killed/runs" -name COMPLETE 2> /dev/null | wc -l)" -ge 5 ] && break
-  sleep 0.01
-done
-kill -9 $pid 2> /dev/null
-wait $pid 2> /dev/null
+kill_after_runs "$work/killed" 5 "$g" run "$suite" --out "$work/killed" --threads 2 --quiet
 done_before=$(find "$work/killed/runs" -name COMPLETE | wc -l)
 total=$(find "$work/one/runs" -name COMPLETE | wc -l)
 [ "$done_before" -lt "$total" ] || fail "the runner finished before the kill ($done_before runs)"
