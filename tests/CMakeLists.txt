@@ -79,6 +79,13 @@ add_test(NAME "report: report.html in headless Chromium: every image decoded, fi
 add_test(NAME "suite runner under MPI: 2 and 3 ranks identical to one process; resume across ranks"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_suite.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_small.toml
           ${CMAKE_BINARY_DIR}/test_out/mpi_suite)
+if(GAINTUNE_SANITIZE)
+  # OpenMPI keeps its MCA components' allocations until exit (by design) and unloads those
+  # components, so LeakSanitizer reports leaks it cannot even attribute (<unknown module>). Leak
+  # detection is off for this one test; ASan's memory errors and UBSan still check it.
+  set_tests_properties("suite runner under MPI: 2 and 3 ranks identical to one process; resume across ranks"
+    PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
 set_tests_properties("suite runner: 1 vs 2 threads identical; killed and resumed identical; changed suite refused"
   "suite runner under MPI: 2 and 3 ranks identical to one process; resume across ranks"
   "report: report.html in headless Chromium: every image decoded, figures, tables and p-values match"
