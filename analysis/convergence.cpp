@@ -97,24 +97,31 @@ Ert expected_runtime(const std::vector<RunTrace>& runs, double target, std::uint
   std::vector<std::size_t> all(runs.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   out.ert = ert_of(runs, all, target, &out.successes);
-  Rng rng(seed);
-  std::vector<double> boot(resamples);
-  std::vector<std::size_t> pick(runs.size());
-  for (auto& b : boot) {
-    for (auto& p : pick) p = static_cast<std::size_t>(rng.below(runs.size()));
-    b = ert_of(runs, pick, target, nullptr);
+  if (out.successes == 0) {
+    out.low = out.high = kInf;
+    return out;
   }
-  std::sort(boot.begin(), boot.end());
-  // Type-7 quantiles of a list that may end in +inf (resamples without a success).
-  auto q = [&](double p) {
-    const double h = p * static_cast<double>(boot.size() - 1);
-    const auto lo = static_cast<std::size_t>(std::floor(h));
-    const std::size_t hi = std::min(lo + 1, boot.size() - 1);
-    if (std::isinf(boot[hi]) || std::isinf(boot[lo])) return std::isinf(boot[lo]) ? kInf : (h == lo ? boot[lo] : kInf);
-    return boot[lo] + (h - static_cast<double>(lo)) * (boot[hi] - boot[lo]);
-  };
-  out.low = q(0.1);
-  out.high = q(0.9);
+  // COCO's simulated restarts: draw runs uniformly with replacement until a successful one is
+  // drawn; the sample is the sum of the drawn failures' lengths plus the success's runtime. Their
+  // mean is the ERT; the interval is their 10th and 90th percentile.
+  std::vector<std::optional<std::size_t>> rt(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) rt[i] = runtime_to(runs[i], target);
+  Rng rng(seed);
+  std::vector<double> samples(resamples);
+  for (auto& sample : samples) {
+    double total = 0.0;
+    while (true) {
+      const auto i = static_cast<std::size_t>(rng.below(runs.size()));
+      if (rt[i]) {
+        total += static_cast<double>(*rt[i]);
+        break;
+      }
+      total += static_cast<double>(runs[i].evaluations);
+    }
+    sample = total;
+  }
+  out.low = quantile(samples, 0.1);
+  out.high = quantile(samples, 0.9);
   return out;
 }
 

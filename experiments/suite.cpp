@@ -169,12 +169,21 @@ Suite load_suite(const std::string& path) {
   for (std::size_t i = 0; i < opts->as_array()->size(); ++i) {
     const auto& t = *opts->as_array()->get(i)->as_table();
     const std::string at = "optimizers[" + std::to_string(i) + "].";
-    r.only_keys(t, at, {"label", "name", "options", "plugin"});
+    r.only_keys(t, at, {"label", "name", "options", "plugin", "problems"});
     SuiteOptimizer o;
     o.name = r.string(t, "name", at + "name", true);
     o.label = r.string(t, "label", at + "label", false, default_label(o.name));
     check_label(r, t.get("label") ? t.get("label") : &t, at + "label", o.label);
     if (!labels.insert(o.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(o.label));
+    if (const auto* pl = t.get("problems")) {
+      const auto* arr = pl->as_array();
+      if (!arr || arr->empty()) r.fail(pl, at + "problems", "expected a non-empty list of problem labels");
+      for (std::size_t k = 0; k < arr->size(); ++k) {
+        const auto* v = arr->get(k)->as_string();
+        if (!v) r.fail(arr->get(k), at + "problems", "expected problem labels (strings)");
+        o.problems.push_back(v->get());
+      }
+    }
     o.plugin = r.string(t, "plugin", at + "plugin", false);
     if (!o.plugin.empty()) {
       std::error_code ec;
@@ -223,9 +232,11 @@ Suite load_suite(const std::string& path) {
     p.label = r.string(t, "label", at + "label", false, default_label(p.spec.substr(0, p.spec.find(':'))));
     check_label(r, t.get("label") ? t.get("label") : &t, at + "label", p.label);
     if (!labels.insert(p.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(p.label));
-    // Every optimizer must accept this problem with every budget (minimum budget, memory).
+    // Every optimizer that runs on it must accept this problem with every budget (minimum
+    // budget, memory, residuals).
     for (std::size_t j = 0; j < suite.optimizers.size(); ++j) {
       const auto& o = suite.optimizers[j];
+      if (!o.runs_on(p.label)) continue;
       std::vector<KeyValue> kvs;
       for (const auto& [k, v] : o.options) kvs.push_back({k, v});
       const auto opt = OptimizerRegistry::global().make(o.name, kvs);
@@ -240,13 +251,20 @@ Suite load_suite(const std::string& path) {
     }
     suite.problems.push_back(std::move(p));
   }
+  // An optimizer's problem list must name problems of the suite.
+  for (std::size_t i = 0; i < suite.optimizers.size(); ++i)
+    for (const auto& label : suite.optimizers[i].problems)
+      if (std::none_of(suite.problems.begin(), suite.problems.end(), [&](const SuiteProblem& p) { return p.label == label; }))
+        r.fail(opts->as_array()->get(i)->as_table()->get("problems"), "optimizers[" + std::to_string(i) + "].problems",
+               "unknown problem label " + quote_text(label));
   return suite;
 }
 
 std::vector<SuiteRun> expand(const Suite& suite) {
   std::vector<SuiteRun> runs;
   for (const auto& p : suite.problems)
-    for (const auto& o : suite.optimizers)
+    for (const auto& o : suite.optimizers) {
+      if (!o.runs_on(p.label)) continue;
       for (std::size_t b = 0; b < suite.budgets.size(); ++b)
         for (const auto s : suite.seeds) {
           SuiteRun r{runs.size(), &p, &o, suite.budgets[b], b, s, {}};
@@ -254,6 +272,7 @@ std::vector<SuiteRun> expand(const Suite& suite) {
                   ("s" + std::to_string(s));
           runs.push_back(r);
         }
+    }
   return runs;
 }
 

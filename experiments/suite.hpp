@@ -2,6 +2,7 @@
 // Experiment suites: problems x optimizers x budgets x seeds, read from a TOML file
 // (docs/experiments.md has every key). Validation happens before any run starts and names the
 // file, the line and the key of the first error.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -21,6 +22,10 @@ struct SuiteOptimizer {
   std::string name;   // registry name, e.g. "fofa+ceres", "nlopt:LN_BOBYQA"
   std::vector<std::pair<std::string, std::string>> options;
   std::string plugin;  // optional shared library that registers `name`
+  std::vector<std::string> problems;  // labels of the problems it runs on (empty: every problem)
+  bool runs_on(const std::string& problem) const {
+    return problems.empty() || std::find(problems.begin(), problems.end(), problem) != problems.end();
+  }
 };
 
 /// Targets for ERT and ECDFs: absolute values, or a rule evaluated per problem at report time.

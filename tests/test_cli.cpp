@@ -523,3 +523,32 @@ TEST_CASE("suite files: every error names the file, the line and the key, before
   }
   std::filesystem::remove_all(dir);
 }
+
+#include "experiments/suite.hpp"
+
+TEST_CASE("suite expansion: problems x optimizers x budgets x seeds, an optimizer's problem list restricts it", "[cli][suite]") {
+  const auto dir = temp_dir("gaintune_cli_expand");
+  const auto file = dir / "s.toml";
+  {
+    std::ofstream(file) << "budgets = [30, 60]\nseeds = [4, 9, 2]\n"
+                           "[[problems]]\nlabel = \"sph\"\nspec = \"sphere:dim=2\"\n"
+                           "[[problems]]\nlabel = \"ras\"\nspec = \"rastrigin:dim=2\"\n"
+                           "[[optimizers]]\nname = \"random\"\n"
+                           "[[optimizers]]\nname = \"ceres\"\nproblems = [\"sph\"]\n"
+                           "[[optimizers]]\nname = \"nlopt:LN_BOBYQA\"\n";
+  }
+  const auto suite = gaintune::cli::load_suite(file.string());
+  CHECK(suite.name == "s");  // the file's stem
+  CHECK(suite.optimizers[2].label == "nlopt-LN_BOBYQA");  // ':' is not allowed in a directory label
+  const auto runs = gaintune::cli::expand(suite);
+  CHECK(runs.size() == (2 + 1 + 2) * 2 * 3u);  // ceres only on sph
+  CHECK(runs.front().dir == std::filesystem::path("runs/sph/random/b30/s4"));
+  CHECK(runs.back().dir == std::filesystem::path("runs/ras/nlopt-LN_BOBYQA/b60/s2"));
+  for (const auto& r : runs) CHECK((r.optimizer->name != "ceres" || r.problem->label == "sph"));
+  // An unknown label in the list is an error naming the key.
+  { std::ofstream(dir / "bad.toml") << "budget = 30\nseeds = 2\n[[problems]]\nspec = \"sphere\"\n[[optimizers]]\nname = \"random\"\nproblems = [\"nope\"]\n"; }
+  const auto r = cli({"run", (dir / "bad.toml").string(), "--out", (dir / "o").string()});
+  CHECK(r.status == 2);
+  CHECK(r.err.find(":7: key 'optimizers[0].problems': unknown problem label 'nope'") != std::string::npos);
+  std::filesystem::remove_all(dir);
+}

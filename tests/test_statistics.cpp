@@ -164,9 +164,12 @@ TEST_CASE("convergence: best-so-far on a grid, runtimes, ERT by hand, ECDF", "[s
   CHECK(e.ert == 450.0);
   CHECK(e.successes == 2u);
   CHECK(e.runs == 3u);
-  CHECK(e.low <= e.ert);
+  // Simulated restarts: a third of the samples are A's 100 at the first draw, none is shorter.
+  CHECK(e.low == 100.0);
   CHECK(e.high >= e.ert);
+  CHECK(e.high <= 2000.0);
   CHECK(std::isinf(expected_runtime(runs, 1e-9, 1).ert));
+  CHECK(std::isinf(expected_runtime(runs, 1e-9, 1).high));
   // ECDF over targets {1, 1e-3}: pairs solved by budget 50: A@1 (50); by 100: + A@1e-3; by 300:
   // + B@1, B@1e-3; C never reaches 1 (best 0.5 at 200 does): C@1 at 200.
   const auto ecdf = runtime_ecdf(runs, {1.0, 1e-3}, {49, 50, 100, 200, 300, 500});
