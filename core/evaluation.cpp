@@ -31,7 +31,12 @@ void EvaluationContext::check_inside(std::span<const double> x) const {
   if (x.size() != dimension())
     throw std::logic_error("evaluation of a point of dimension " + std::to_string(x.size()) + ", problem has " +
                            std::to_string(dimension()));
-  if (!bounds().contains(x)) throw std::logic_error("an optimizer evaluated a point outside the box (a bug)");
+  if (!bounds().contains(x)) {
+    std::string where;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (!(x[i] >= bounds().lower[i] && x[i] <= bounds().upper[i])) where = "x" + std::to_string(i) + " = " + std::to_string(x[i]);
+    throw std::logic_error("an optimizer evaluated a point outside the box (a bug): " + where);
+  }
 }
 
 void EvaluationContext::record(std::span<const double> x, double f) {

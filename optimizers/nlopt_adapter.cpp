@@ -2,6 +2,7 @@
 
 #include <nlopt.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 
@@ -19,6 +20,8 @@ struct Objective {
   nlopt::opt* opt;
   std::exception_ptr error;
   bool budget_exhausted = false;
+  bool non_finite = false;  // the algorithm proposed a NaN coordinate (numerical breakdown)
+  std::vector<double> x;    // the point evaluated: NLopt's, projected onto the box
 };
 
 double objective(unsigned n, const double* x, double* grad, void* data) {
@@ -26,7 +29,19 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   if (grad) std::fill(grad, grad + n, 0.0);  // derivative-free algorithms only; never asked
   try {
     if (d->ctx->should_stop()) throw BudgetExhausted();
-    return d->ctx->evaluate(std::span<const double>(x, n));
+    // COBYLA treats the bounds as constraints and can step slightly outside them: the context
+    // never evaluates outside the box, so the projection onto it is evaluated instead.
+    const auto& b = d->ctx->bounds();
+    if (std::any_of(x, x + n, [](double v) { return std::isnan(v); })) {
+      // COBYLA breaks down this way once its simplex has collapsed (e.g. at an exact optimum):
+      // the run ends there, like NLopt's own ROUNDOFF_LIMITED.
+      d->non_finite = true;
+      d->opt->force_stop();
+      return HUGE_VAL;
+    }
+    d->x.assign(x, x + n);
+    for (unsigned i = 0; i < n; ++i) d->x[i] = std::clamp(d->x[i], b.lower[i], b.upper[i]);
+    return d->ctx->evaluate(d->x);
   } catch (const BudgetExhausted&) {
     d->budget_exhausted = true;
   } catch (...) {
@@ -103,7 +118,7 @@ void NloptOptimizer::run(EvaluationContext& ctx, Rng& rng) {
   const auto& b = ctx.bounds();
   opt.set_lower_bounds(b.lower);
   opt.set_upper_bounds(b.upper);
-  Objective data{&ctx, &opt, nullptr};
+  Objective data{&ctx, &opt, nullptr, false, false, {}};
   opt.set_min_objective(objective, &data);
   opt.set_maxeval(static_cast<int>(std::min<std::size_t>(ctx.remaining(), 2000000000)));
   if (ctx.budget().target) opt.set_stopval(*ctx.budget().target);
@@ -139,6 +154,10 @@ void NloptOptimizer::run(EvaluationContext& ctx, Rng& rng) {
   const std::string code = nlopt_result_to_string(result);
   ctx.note("nlopt_result", code);
   ctx.note("nlopt_seed", std::to_string(seed % (1ull << 63)));
+  if (data.non_finite) {
+    ctx.mark_converged("nlopt ROUNDOFF_LIMITED (" + algorithm_ + " proposed a non-finite point)");
+    return;
+  }
   if (data.budget_exhausted || result == NLOPT_MAXEVAL_REACHED || result == NLOPT_STOPVAL_REACHED ||
       result == NLOPT_MAXTIME_REACHED)
     return;  // the context's own stop reason (budget, target, time) says why

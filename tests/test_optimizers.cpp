@@ -552,15 +552,25 @@ TEST_CASE("CMA-ES: h_sigma's bias correction counts generations per restart", "[
 }
 
 TEST_CASE("NLopt: every listed algorithm runs; result codes are stop details; the objective's message survives", "[nlopt]") {
+  // Every algorithm on problems whose optima lie inside, near or (unshifted sphere of BBOB f1 at
+  // 2-D) close to the bounds: none may evaluate outside the box (COBYLA did, before the
+  // projection), none fails.
   const TextbookFunction fn(Textbook::sphere, 3, true, 5);
+  const TextbookFunction sph5(Textbook::sphere, 5, true, 1);
+  const bbob::BbobFunction f1(1, 2, 1);
   for (const auto* e : OptimizerRegistry::global().entries()) {
     if (!e->name.starts_with("nlopt:")) continue;
     INFO(e->name);
-    const auto r = run(fn, e->name, 200, 1);
-    CHECK(r.evaluations >= 1);
-    CHECK(r.evaluations <= 200);
-    CHECK(r.stop != StopReason::failed);
-    CHECK(r.notes.count("nlopt_result") == 1);
+    for (const Problem* p : {static_cast<const Problem*>(&fn), static_cast<const Problem*>(&sph5), static_cast<const Problem*>(&f1)}) {
+      INFO(p->name());
+      for (std::uint64_t seed : {1u, 2u}) {
+        const auto r = run(*p, e->name, 2000, seed);
+        CHECK(r.evaluations >= 1);
+        CHECK(r.evaluations <= 2000);
+        CHECK(r.stop != StopReason::failed);
+        CHECK(r.notes.count("nlopt_result") == 1);
+      }
+    }
   }
   CHECK(OptimizerRegistry::global().find("nlopt:GN_AGS") == nullptr);  // not built into Debian's NLopt
   // A local algorithm that converges says which criterion stopped it.
