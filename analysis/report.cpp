@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "analysis/json.hpp"
 #include "analysis/statistics.hpp"
 #include "analysis/summary.hpp"
 #include "core/atomic_file.hpp"
@@ -20,11 +21,10 @@ namespace {
 using nlohmann::json;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json num_array(const std::vector<double>& v) {
   json a = json::array();
-  for (double x : v) a.push_back(num(x));
+  for (double x : v) a.push_back(json_number(x));
   return a;
 }
 
@@ -187,17 +187,17 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
       o["finals"] = num_array(fin);
       const Summary s = summarize(fin);
       const Interval ci = bootstrap_median_interval(fin, stream(cfg.seed, gi, oi, 0));
-      o["final"] = {{"median", num(s.median)}, {"q1", num(s.q1)}, {"q3", num(s.q3)}, {"iqr", num(s.q3 - s.q1)},
-                    {"mean", num(s.mean)}, {"sd", num(s.stddev)}, {"best", num(s.min)}, {"worst", num(s.max)},
-                    {"ci95_low", num(ci.low)}, {"ci95_high", num(ci.high)}};
+      o["final"] = {{"median", json_number(s.median)}, {"q1", json_number(s.q1)}, {"q3", json_number(s.q3)}, {"iqr", json_number(s.q3 - s.q1)},
+                    {"mean", json_number(s.mean)}, {"sd", json_number(s.stddev)}, {"best", json_number(s.min)}, {"worst", json_number(s.max)},
+                    {"ci95_low", json_number(ci.low)}, {"ci95_high", json_number(ci.high)}};
       const CurveBand band = convergence_band(traces, grid);
       o["curve"] = {{"median", num_array(band.median)}, {"q1", num_array(band.q1)}, {"q3", num_array(band.q3)},
                     {"mean", num_array(band.mean)}, {"sd", num_array(band.sd)}};
       json ert = json::array();
       for (std::size_t ti = 0; ti < targets.size(); ++ti) {
         const Ert e = expected_runtime(traces, targets[ti], stream(cfg.seed, gi, oi, ti + 1), 500);
-        ert.push_back({{"target", num(targets[ti])}, {"ert", num(e.ert)}, {"successes", e.successes}, {"runs", e.runs},
-                       {"low", num(e.low)}, {"high", num(e.high)}});
+        ert.push_back({{"target", json_number(targets[ti])}, {"ert", json_number(e.ert)}, {"successes", e.successes}, {"runs", e.runs},
+                       {"low", json_number(e.low)}, {"high", json_number(e.high)}});
       }
       o["ert"] = ert;
       o["ecdf"] = num_array(runtime_ecdf(traces, targets, grid));
@@ -205,7 +205,7 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
       const auto* best = *std::min_element(rs.begin(), rs.end(), [](const RunRecord* a, const RunRecord* b) {
         return a->best_f < b->best_f || (a->best_f == b->best_f && a->seed < b->seed);
       });
-      o["best_run"] = {{"seed", best->seed}, {"best_f", num(best->best_f)}, {"variables", best->variables},
+      o["best_run"] = {{"seed", best->seed}, {"best_f", json_number(best->best_f)}, {"variables", best->variables},
                        {"best_x", num_array(best->best_x)}, {"dir", best->dir.filename().string()}};
       if (best->extra.contains("pvtol")) o["best_run"]["pvtol"] = best->extra.at("pvtol");
       p["optimizers"].push_back(o);
@@ -229,19 +229,19 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
           t = mann_whitney_u(a, b);
         }
         pr["test"] = test;
-        pr["statistic"] = num(t.statistic);
-        pr["p"] = num(t.pvalue);
+        pr["statistic"] = json_number(t.statistic);
+        pr["p"] = json_number(t.pvalue);
         pr["exact"] = t.exact;
         // Costs: A12 of a against b is P(a > b); "a better" is the complement.
         const double a_better = 1.0 - vargha_delaney_a12(a, b);
-        pr["p_a_better"] = num(a_better);
+        pr["p_a_better"] = json_number(a_better);
         pr["magnitude"] = a12_magnitude(a_better);
         raw.push_back(t.pvalue);
         pairs.push_back(pr);
       }
     const auto adj = holm_adjust(raw);
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      pairs[k]["p_holm"] = num(adj[k]);
+      pairs[k]["p_holm"] = json_number(adj[k]);
       pairs[k]["significant"] = adj[k] < cfg.alpha;
     }
     p["pairwise"] = pairs;
@@ -260,7 +260,7 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
           w += finals[a][k] < fb ? 1.0 : finals[a][k] == fb ? 0.5 : 0.0;
           ++n;
         }
-        row.push_back(n && a != b ? num(w / static_cast<double>(n)) : json(nullptr));
+        row.push_back(n && a != b ? json_number(w / static_cast<double>(n)) : json(nullptr));
       }
       win.push_back(row);
     }
@@ -278,9 +278,9 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
   if (rank_table.size() >= 2 && optimizer_order.size() >= 2) {
     const auto f = friedman(rank_table);
     ranking["mean_ranks"] = num_array(f.mean_ranks);
-    ranking["friedman"] = {{"chi2", num(f.chi2)}, {"p", num(f.pvalue)}, {"iman_davenport_f", num(f.iman_davenport_f)},
-                           {"p_f", num(f.f_pvalue)}, {"df1", f.df1}, {"df2", f.df2}};
-    ranking["cd"] = num(nemenyi_cd(cfg.alpha, static_cast<int>(optimizer_order.size()), rank_table.size()));
+    ranking["friedman"] = {{"chi2", json_number(f.chi2)}, {"p", json_number(f.pvalue)}, {"iman_davenport_f", json_number(f.iman_davenport_f)},
+                           {"p_f", json_number(f.f_pvalue)}, {"df1", f.df1}, {"df2", f.df2}};
+    ranking["cd"] = json_number(nemenyi_cd(cfg.alpha, static_cast<int>(optimizer_order.size()), rank_table.size()));
   } else if (rank_table.size() == 1) {
     ranking["mean_ranks"] = num_array(rank_average(rank_table.front()));
   }

@@ -22,6 +22,20 @@ const boost::math::normal_distribution<double> kStdNormal(0.0, 1.0);
 double normal_sf(double z) { return boost::math::cdf(boost::math::complement(kStdNormal, z)); }
 double normal_cdf(double z) { return boost::math::cdf(kStdNormal, z); }
 
+/// The indices that sort `values` ascending (stable: ties keep their order).
+std::vector<std::size_t> argsort(std::span<const double> values) {
+  std::vector<std::size_t> idx(values.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  return idx;
+}
+
+/// The standard error of a difference of two mean ranks after Friedman: sqrt(k (k + 1) / (6 N)).
+double mean_rank_se(int k, std::size_t n_blocks) {
+  const double kk = k;
+  return std::sqrt(kk * (kk + 1.0) / (6.0 * static_cast<double>(n_blocks)));
+}
+
 /// Σ (t³ − t) over the groups of tied values.
 double tie_term(std::span<const double> values) {
   std::vector<double> v(values.begin(), values.end());
@@ -36,8 +50,6 @@ double tie_term(std::span<const double> values) {
   }
   return s;
 }
-
-bool has_ties(std::span<const double> values) { return tie_term(values) > 0.0; }
 
 /// Frequencies of U = 0 .. n1 n2 under the null (no ties): the coefficients of the Gaussian
 /// binomial [n1 + n2 choose n1]_q, built as prod_i (1 - q^(n2 + i)) / (1 - q^i).
@@ -73,9 +85,7 @@ std::vector<double> wilcoxon_frequencies(std::size_t n) {
 
 std::vector<double> rank_average(std::span<const double> values) {
   const std::size_t n = values.size();
-  std::vector<std::size_t> idx(n);
-  std::iota(idx.begin(), idx.end(), 0);
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  const auto idx = argsort(values);
   std::vector<double> ranks(n);
   for (std::size_t i = 0; i < n;) {
     std::size_t j = i;
@@ -135,9 +145,9 @@ TestResult wilcoxon_signed_rank(std::span<const double> d_in, Alternative altern
   if (zero_method == ZeroMethod::zsplit) r_plus += r_zero / 2.0, r_minus += r_zero / 2.0;
   const double t = alternative == Alternative::two_sided ? std::min(r_plus, r_minus) : r_plus;
   const bool zeros_left = zero_method != ZeroMethod::wilcox && n_zero > 0;
-  if (method == PMethod::auto_select)
-    method = count <= 50 && !zeros_left && !has_ties(absd) ? PMethod::exact : PMethod::asymptotic;
-  if (method == PMethod::exact && (zeros_left || has_ties(absd)))
+  const bool ties = tie_term(absd) > 0.0;
+  if (method == PMethod::auto_select) method = count <= 50 && !zeros_left && !ties ? PMethod::exact : PMethod::asymptotic;
+  if (method == PMethod::exact && (zeros_left || ties))
     throw std::invalid_argument("wilcoxon_signed_rank: no exact test with zeros or ties");
   const double nc = static_cast<double>(count);
   double p = 0.0;
@@ -244,16 +254,11 @@ double studentized_range_quantile_inf(double p, int k) {
 
 double nemenyi_q(double alpha, int k) { return studentized_range_quantile_inf(1.0 - alpha, k) / std::sqrt(2.0); }
 
-double nemenyi_cd(double alpha, int k, std::size_t n_blocks) {
-  const double kk = k;
-  return nemenyi_q(alpha, k) * std::sqrt(kk * (kk + 1.0) / (6.0 * static_cast<double>(n_blocks)));
-}
+double nemenyi_cd(double alpha, int k, std::size_t n_blocks) { return nemenyi_q(alpha, k) * mean_rank_se(k, n_blocks); }
 
 std::vector<double> holm_adjust(std::span<const double> p) {
   const std::size_t m = p.size();
-  std::vector<std::size_t> idx(m);
-  std::iota(idx.begin(), idx.end(), 0);
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  const auto idx = argsort(p);
   std::vector<double> adj(m);
   double running = 0.0;
   for (std::size_t j = 0; j < m; ++j) {
@@ -264,8 +269,7 @@ std::vector<double> holm_adjust(std::span<const double> p) {
 }
 
 TestResult friedman_posthoc(double rank_i, double rank_j, int k, std::size_t n_blocks) {
-  const double kk = k;
-  const double z = (rank_i - rank_j) / std::sqrt(kk * (kk + 1.0) / (6.0 * static_cast<double>(n_blocks)));
+  const double z = (rank_i - rank_j) / mean_rank_se(k, n_blocks);
   return {z, std::clamp(2.0 * normal_sf(std::abs(z)), 0.0, 1.0), false};
 }
 

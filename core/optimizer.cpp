@@ -2,9 +2,9 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <vector>
 
 #include "core/error.hpp"
-#include <vector>
 
 namespace gaintune {
 

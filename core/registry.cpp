@@ -162,17 +162,8 @@ std::string canonical_value(const OptionSpec& s, const std::string& v, const std
   return v;
 }
 
-}  // namespace
-
-std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec) const {
-  const auto parsed = parse_problem_spec(entries_, spec);
-  auto problem = parsed.entry->make(parsed.params);
-  problem->set_spec(canonical(spec));
-  return problem;
-}
-
-std::string ProblemRegistry::canonical(const std::string& spec) const {
-  const auto parsed = parse_problem_spec(entries_, spec);
+/// "NAME:every=parameter,..." of a parsed spec (see ProblemRegistry::canonical).
+std::string canonical_of(const ParsedSpec& parsed) {
   std::string out = parsed.name;
   bool first = true;
   for (const auto& p : parsed.entry->params) {
@@ -184,6 +175,17 @@ std::string ProblemRegistry::canonical(const std::string& spec) const {
   }
   return out;
 }
+
+}  // namespace
+
+std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec) const {
+  const auto parsed = parse_problem_spec(entries_, spec);
+  auto problem = parsed.entry->make(parsed.params);
+  problem->set_spec(canonical_of(parsed));
+  return problem;
+}
+
+std::string ProblemRegistry::canonical(const std::string& spec) const { return canonical_of(parse_problem_spec(entries_, spec)); }
 
 }  // namespace gaintune
 

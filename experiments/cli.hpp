@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/optimizer.hpp"
+#include "core/parse.hpp"
 
 namespace gaintune::cli {
 
@@ -37,7 +38,7 @@ const std::string& current_command_line();
 struct RunRequest {
   std::string problem;    // spec as given (canonicalised by the registry)
   std::string optimizer;  // registry name, e.g. "fofa+ceres"
-  std::vector<std::pair<std::string, std::string>> options;
+  std::vector<KeyValue> options;
   std::uint64_t max_evals = 2500;
   std::optional<double> target, max_seconds;
   std::uint64_t seed = 1, run = 0;

@@ -17,6 +17,7 @@
 #include "core/parse.hpp"
 #include "core/registry.hpp"
 #include "experiments/cli.hpp"
+#include "experiments/suite.hpp"
 #include "problems/pvtol/cost.hpp"
 
 #ifndef GAINTUNE_SOURCE_DIR
@@ -169,6 +170,7 @@ class Document {
 analysis::ReportConfig read_config(const std::filesystem::path& dir) {
   analysis::ReportConfig cfg;
   cfg.suite_name = dir.filename().string();
+  cfg.target_count = kDefaultTargetCount;
   const auto file = dir / "suite.toml";
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) return cfg;
@@ -184,7 +186,7 @@ analysis::ReportConfig read_config(const std::filesystem::path& dir) {
       for (const auto& o : *opts)
         if (const auto* ot = o.as_table()) {
           const auto label = (*ot)["label"].value<std::string>(), name = (*ot)["name"].value<std::string>();
-          if (label || name) cfg.optimizer_order.push_back(label ? *label : *name);
+          if (label || name) cfg.optimizer_order.push_back(label ? *label : default_label(*name));
         }
   } catch (const toml::parse_error& e) {
     throw InputError("report: " + quote_text(file.string()) + ": " + std::string(e.description()));

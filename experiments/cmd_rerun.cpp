@@ -2,6 +2,7 @@
 // names the problem and the optimizer by canonical spec strings (every parameter and option),
 // so the rerun's result.json is byte-identical to the original (for any thread count).
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -37,9 +38,8 @@ int run_rerun(const RerunArgs& a, std::ostream& out) {
   RunRequest req;
   req.label = "rerun";
   req.problem = need("problem", nlohmann::json::value_t::string).get<std::string>();
-  const auto [name, options] = OptimizerRegistry::split_spec(need("optimizer", nlohmann::json::value_t::string).get<std::string>());
-  req.optimizer = name;
-  for (const auto& kv : options) req.options.emplace_back(kv.key, kv.value);
+  std::tie(req.optimizer, req.options) =
+      OptimizerRegistry::split_spec(need("optimizer", nlohmann::json::value_t::string).get<std::string>());
   req.seed = need("seed", nlohmann::json::value_t::number_unsigned).get<std::uint64_t>();
   req.run = need("run", nlohmann::json::value_t::number_unsigned).get<std::uint64_t>();
   req.max_evals = need("max_evals", nlohmann::json::value_t::number_unsigned).get<std::uint64_t>();

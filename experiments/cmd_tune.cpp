@@ -76,7 +76,7 @@ int run_tune(const TuneArgs& a, std::ostream& out) {
   RunRequest req;
   req.problem = a.problem;
   req.optimizer = a.optimizer;
-  for (const auto& kv : opts) req.options.emplace_back(kv.key, kv.value);
+  req.options = opts;
   req.max_evals = a.budget;
   req.target = a.target;
   req.max_seconds = a.max_seconds;
@@ -110,9 +110,7 @@ nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostrea
 
 int execute_run(const RunRequest& req, std::ostream& out) {
   const auto problem = ProblemRegistry::global().make(req.problem);
-  std::vector<KeyValue> opts;
-  for (const auto& [k, v] : req.options) opts.push_back({k, v});
-  const auto optimizer = OptimizerRegistry::global().make(req.optimizer, opts);
+  const auto optimizer = OptimizerRegistry::global().make(req.optimizer, req.options);
   if (req.out.empty()) throw InputError("--out: a directory for the result files is required");
   Budget budget{req.max_evals, req.target, req.max_seconds};
   RunOptions ro;

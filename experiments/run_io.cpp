@@ -7,8 +7,6 @@
 
 namespace gaintune::cli {
 
-nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra) {
   nlohmann::json j;
   j["format"] = "gaintune-run/1";

@@ -6,13 +6,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "analysis/json.hpp"
 #include "core/optimizer.hpp"
 #include "core/run_dir.hpp"
 
 namespace gaintune::cli {
 
 /// A double as JSON; non-finite values (JSON has none) become null.
-nlohmann::json json_number(double v);
+using analysis::json_number;
 
 /// The result as JSON (format "gaintune-run/1"); `extra` is merged in (e.g. PVTOL metrics).
 nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra = {});

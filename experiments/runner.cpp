@@ -159,9 +159,7 @@ class Ranks {
 /// One run of the suite, written as a unit into its (claimed) directory.
 void execute(const SuiteRun& run, RunDirectory& unit, int threads, int rank, SuiteProgress& progress) {
   const auto problem = ProblemRegistry::global().make(run.problem->spec);
-  std::vector<KeyValue> kvs;
-  for (const auto& [k, v] : run.optimizer->options) kvs.push_back({k, v});
-  const auto optimizer = OptimizerRegistry::global().make(run.optimizer->name, kvs);
+  const auto optimizer = OptimizerRegistry::global().make(run.optimizer->name, run.optimizer->options);
   unit.check_targets(kRunFiles);
   RunOptions ro;
   ro.seed = run.seed;

@@ -65,14 +65,6 @@ class Reader {
 
 bool label_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' || c == '+'; }
 
-/// The default label of a name: its characters that are not allowed in labels become '-'
-/// ("nlopt:GN_CRS2_LM" -> "nlopt-GN_CRS2_LM").
-std::string default_label(std::string name) {
-  for (auto& c : name)
-    if (!label_char(c)) c = '-';
-  return name;
-}
-
 /// Labels become directory names: letters, digits, '.', '-', '_' and '+'.
 void check_label(const Reader& r, const toml::node* n, const std::string& key, const std::string& label) {
   if (label == "." || label == ".." ||
@@ -201,12 +193,10 @@ Suite load_suite(const std::string& path) {
     if (const auto* on = t.get("options")) {
       const auto* ot = on->as_table();
       if (!ot) r.fail(on, at + "options", "expected a table of option = value");
-      for (const auto& [k, v] : *ot) o.options.emplace_back(std::string(k.str()), r.scalar(v, at + "options." + std::string(k.str())));
+      for (const auto& [k, v] : *ot) o.options.push_back({std::string(k.str()), r.scalar(v, at + "options." + std::string(k.str()))});
     }
-    std::vector<KeyValue> kvs;
-    for (const auto& [k, v] : o.options) kvs.push_back({k, v});
     try {
-      OptimizerRegistry::global().make(o.name, kvs);
+      OptimizerRegistry::global().make(o.name, o.options);
     } catch (const InputError& e) {
       r.fail(t.get("options") ? t.get("options") : t.get("name"), at + (t.get("options") ? "options" : "name"), e.what());
     }
@@ -237,9 +227,7 @@ Suite load_suite(const std::string& path) {
     for (std::size_t j = 0; j < suite.optimizers.size(); ++j) {
       const auto& o = suite.optimizers[j];
       if (!o.runs_on(p.label)) continue;
-      std::vector<KeyValue> kvs;
-      for (const auto& [k, v] : o.options) kvs.push_back({k, v});
-      const auto opt = OptimizerRegistry::global().make(o.name, kvs);
+      const auto opt = OptimizerRegistry::global().make(o.name, o.options);
       for (const auto b : suite.budgets) {
         try {
           check_run(*built, *opt, Budget{b, std::nullopt, std::nullopt}, kDefaultMaxMemoryBytes);
@@ -258,6 +246,12 @@ Suite load_suite(const std::string& path) {
         r.fail(opts->as_array()->get(i)->as_table()->get("problems"), "optimizers[" + std::to_string(i) + "].problems",
                "unknown problem label " + quote_text(label));
   return suite;
+}
+
+std::string default_label(std::string name) {
+  for (auto& c : name)
+    if (!label_char(c)) c = '-';
+  return name;
 }
 
 std::vector<SuiteRun> expand(const Suite& suite) {

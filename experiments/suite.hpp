@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/parse.hpp"
+
 namespace gaintune::cli {
 
 struct SuiteProblem {
@@ -20,7 +22,7 @@ struct SuiteProblem {
 struct SuiteOptimizer {
   std::string label;  // unique; a directory name
   std::string name;   // registry name, e.g. "fofa+ceres", "nlopt:LN_BOBYQA"
-  std::vector<std::pair<std::string, std::string>> options;
+  std::vector<KeyValue> options;
   std::string plugin;  // optional shared library that registers `name`
   std::vector<std::string> problems;  // labels of the problems it runs on (empty: every problem)
   bool runs_on(const std::string& problem) const {
@@ -28,12 +30,19 @@ struct SuiteOptimizer {
   }
 };
 
+/// Targets of a rule when the suite does not say how many.
+inline constexpr std::size_t kDefaultTargetCount = 20;
+
 /// Targets for ERT and ECDFs: absolute values, or a rule evaluated per problem at report time.
 struct SuiteTargets {
   std::vector<double> values;  // absolute targets, if given
   std::string rule;            // "log": log-spaced between the baseline (or worst first) value and the best found
-  std::size_t count = 20;      // targets of a rule
+  std::size_t count = kDefaultTargetCount;  // targets of a rule
 };
+
+/// The label a problem or optimizer gets without a `label` key: its name with every character
+/// a label may not hold (see load_suite) replaced by '-' ("nlopt:GN_CRS2_LM" -> "nlopt-GN_CRS2_LM").
+std::string default_label(std::string name);
 
 struct Suite {
   std::string path;  // the file it was read from

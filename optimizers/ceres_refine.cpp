@@ -12,6 +12,10 @@
 namespace gaintune {
 namespace {
 
+bool all_finite(const std::vector<double>& r) {
+  return std::all_of(r.begin(), r.end(), [](double v) { return std::isfinite(v); });
+}
+
 /// The residual block r(u), x = lb + u (ub - lb), u in [0, 1]^n, differentiated by central
 /// differences with step h = relative_step in the normalised box (one-sided at a bound).
 /// Ceres 2.1 evaluates the Jacobian of an accepted point twice and the residual at a point it
@@ -53,9 +57,7 @@ class CachedCentralDiff final : public ceres::CostFunction {
       for (std::size_t j = 0; j < n_; ++j) {
         const auto& rp = rs[2 * j];
         const auto& rm = rs[2 * j + 1];
-        if (!std::all_of(rp.begin(), rp.end(), [](double v) { return std::isfinite(v); }) ||
-            !std::all_of(rm.begin(), rm.end(), [](double v) { return std::isfinite(v); }))
-          return false;
+        if (!all_finite(rp) || !all_finite(rm)) return false;
         const double width = hi[j] - lo[j];
         for (std::size_t i = 0; i < m_; ++i) j_cache_[i * n_ + j] = width > 0.0 ? (rp[i] - rm[i]) / width : 0.0;
       }
@@ -78,7 +80,7 @@ class CachedCentralDiff final : public ceres::CostFunction {
     if (ctx_.remaining() <= reserve_ || ctx_.time_is_up()) return false;
     r.resize(m_);
     ctx_.evaluate_residuals(to_x(b_, u), r);
-    return std::all_of(r.begin(), r.end(), [](double v) { return std::isfinite(v); });
+    return all_finite(r);
   }
 
   EvaluationContext& ctx_;
