@@ -99,6 +99,39 @@ std::vector<RunRecord> load_runs(const std::filesystem::path& suite_dir, std::si
   return runs;
 }
 
+json compare_samples(const std::vector<double>& a, const std::vector<double>& b, bool paired) {
+  if (a.empty() || b.empty()) throw std::invalid_argument("compare_samples: empty sample");
+  if (paired && a.size() != b.size()) throw std::invalid_argument("compare_samples: paired samples of different sizes");
+  TestResult t{0.0, 1.0, false};
+  std::string test = "mann-whitney";
+  if (paired) {
+    test = "wilcoxon";
+    std::vector<double> d(a.size());
+    // Two runs without a feasible point (+inf each) tie: their difference is 0, not NaN.
+    for (std::size_t k = 0; k < a.size(); ++k) d[k] = a[k] == b[k] ? 0.0 : a[k] - b[k];
+    if (std::any_of(d.begin(), d.end(), [](double v) { return v != 0.0; })) t = wilcoxon_signed_rank(d);
+  } else {
+    t = mann_whitney_u(a, b);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  // Costs: A12 of a against b is P(a > b); "a better" is the complement.
+  const double a_better = 1.0 - vargha_delaney_a12(a, b);
+  return {{"test", test},
+          {"statistic", json_number(t.statistic)},
+          {"p", json_number(t.pvalue)},
+          {"exact", t.exact},
+          {"p_a_better", json_number(a_better)},
+          {"magnitude", a12_magnitude(a_better)},
+          {"n_a", a.size()},
+          {"n_b", b.size()},
+          {"median_a", json_number(median(a))},
+          {"median_b", json_number(median(b))}};
+}
+
 json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg) {
   // Groups: (problem, budget) -> optimizer -> runs, in first-seen order.
   std::vector<std::pair<std::string, std::uint64_t>> groups;
@@ -226,27 +259,10 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
       for (std::size_t j = i + 1; j < names.size(); ++j) {
         const auto& a = finals[names[i]];
         const auto& b = finals[names[j]];
-        json pr{{"a", names[i]}, {"b", names[j]}};
-        TestResult t{0.0, 1.0, false};
-        std::string test = "mann-whitney";
-        if (cfg.paired && seeds[names[i]] == seeds[names[j]]) {
-          test = "wilcoxon";
-          std::vector<double> d(a.size());
-          // Two runs without a feasible point (+inf each) tie: their difference is 0, not NaN.
-          for (std::size_t k = 0; k < a.size(); ++k) d[k] = a[k] == b[k] ? 0.0 : a[k] - b[k];
-          if (std::any_of(d.begin(), d.end(), [](double v) { return v != 0.0; })) t = wilcoxon_signed_rank(d);
-        } else {
-          t = mann_whitney_u(a, b);
-        }
-        pr["test"] = test;
-        pr["statistic"] = json_number(t.statistic);
-        pr["p"] = json_number(t.pvalue);
-        pr["exact"] = t.exact;
-        // Costs: A12 of a against b is P(a > b); "a better" is the complement.
-        const double a_better = 1.0 - vargha_delaney_a12(a, b);
-        pr["p_a_better"] = json_number(a_better);
-        pr["magnitude"] = a12_magnitude(a_better);
-        raw.push_back(t.pvalue);
+        json pr = compare_samples(a, b, cfg.paired && seeds[names[i]] == seeds[names[j]]);
+        pr["a"] = names[i];
+        pr["b"] = names[j];
+        raw.push_back(pr["p"].is_number() ? pr["p"].get<double>() : 1.0);
         pairs.push_back(pr);
       }
     const auto adj = holm_adjust(raw);

@@ -44,6 +44,14 @@ struct ReportConfig {
   double alpha = 0.05;
 };
 
+/// One comparison of two samples of costs (smaller is better), as the report's pairwise table:
+/// Wilcoxon signed-rank on the differences when `paired` (equal sizes; two +inf tie; all-zero
+/// differences give p = 1), Mann–Whitney U otherwise; "p_a_better" = 1 − A12(a, b) = P(a < b)
+/// (ties one half) and its magnitude. Keys: test, statistic, p, exact, p_a_better, magnitude,
+/// n_a, n_b, median_a, median_b. std::invalid_argument for an empty sample or paired sizes
+/// that differ.
+nlohmann::json compare_samples(const std::vector<double>& a, const std::vector<double>& b, bool paired);
+
 /// The report's numbers (format "gaintune-report/1").
 nlohmann::json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& config);
 

@@ -12,6 +12,7 @@ add_library(gaintune_experiments
   suite.cpp
   runner.cpp
   cmd_report.cpp
+  cmd_compare.cpp
 )
 # The revision the binary was configured from, for suite manifests.
 execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -87,6 +87,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   add(add_rerun);
   add(add_run);
   add(add_report);
+  add(add_compare);
   // Plugins: --plugin FILE, --plugin-dir DIR (both repeatable) and $GAINTUNE_PLUGIN_PATH.
   std::vector<std::string> plugins, plugin_dirs;
   app.add_option("--plugin", plugins, "Load an optimizer plugin (.so) before running the command")->type_name("FILE");

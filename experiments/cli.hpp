@@ -31,6 +31,7 @@ Action add_problems(CLI::App& app);
 Action add_rerun(CLI::App& app);
 Action add_run(CLI::App& app);
 Action add_report(CLI::App& app);
+Action add_compare(CLI::App& app);
 /// An option schema as JSON / as an indented table (the registries' listings, `list`).
 nlohmann::json schema_json(const std::vector<OptionSpec>& specs);
 void print_schema(std::ostream& out, const std::vector<OptionSpec>& specs);

@@ -1,11 +1,15 @@
 // `gaintune simulate`: one point of a closed-loop problem — its metrics, its time series and
-// figures. Works for every problem that offers a point report (core/point_report.hpp).
+// figures — or, with --points, many points at once (one JSON line each, in parallel). Works for
+// every problem that offers a point report (core/point_report.hpp).
 #include <filesystem>
+#include <omp.h>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "analysis/json.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"
 #include "experiments/cli.hpp"
@@ -19,13 +23,15 @@ struct SimulateArgs {
   std::vector<std::string> point;
   std::string reference;
   std::string out, series, figures;
+  std::string points;  // JSON file: an array of objects {variable: value}
   std::uint64_t every = 1;
+  std::uint64_t threads = 0;
   bool json = false;
 };
 
-/// The point to simulate: the named reference point (the problem's first by default) with the
-/// --point assignments applied. InputError naming the variables or the reference points.
-std::vector<double> chosen_point(const Problem& problem, const SimulateArgs& a) {
+/// The reference point of --reference (the problem's first by default; the box centre if it
+/// has none).
+std::vector<double> base_point(const Problem& problem, const SimulateArgs& a) {
   const auto refs = problem.reference_points();
   std::vector<double> x;
   if (a.reference.empty()) {
@@ -40,6 +46,13 @@ std::vector<double> chosen_point(const Problem& problem, const SimulateArgs& a) 
     if (x.empty())
       throw InputError("--reference: unknown " + quote_text(a.reference) + " (allowed: " + (names.empty() ? "none" : join(names)) + ")");
   }
+  return x;
+}
+
+/// The point to simulate: the named reference point (the problem's first by default) with the
+/// --point assignments applied. InputError naming the variables or the reference points.
+std::vector<double> chosen_point(const Problem& problem, const SimulateArgs& a) {
+  std::vector<double> x = base_point(problem, a);
   std::vector<KeyValue> kvs;
   for (const auto& text : a.point) kvs.push_back(parse_key_value(text, "--point"));
   check_unique_keys(kvs, "--point");
@@ -53,12 +66,80 @@ std::vector<double> chosen_point(const Problem& problem, const SimulateArgs& a) 
   return x;
 }
 
+/// The points of a --points file: each entry an object of variable values, the rest from the
+/// reference point. InputError naming the file, the entry and the variables.
+std::vector<std::vector<double>> points_from_file(const Problem& problem, const SimulateArgs& a) {
+  const std::string what = "--points " + quote_text(a.points);
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(read_text_file(a.points, "--points"));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(what + ": not JSON (" + std::string(e.what()) + ")");
+  }
+  if (!doc.is_array()) throw InputError(what + ": expected an array of objects {variable: value}");
+  const auto names = problem.variable_names();
+  const std::vector<double> base = base_point(problem, a);
+  std::vector<std::vector<double>> points;
+  for (std::size_t k = 0; k < doc.size(); ++k) {
+    const auto& entry = doc[k];
+    const std::string where = what + " entry " + std::to_string(k);
+    if (!entry.is_object()) throw InputError(where + ": expected an object {variable: value}");
+    std::vector<double> x = base;
+    for (const auto& [key, value] : entry.items()) {
+      const auto it = std::find(names.begin(), names.end(), key);
+      if (it == names.end()) throw InputError(where + ": unknown variable " + quote_text(key) + " (allowed: " + join(names) + ")");
+      if (!value.is_number()) throw InputError(where + ": " + quote_text(key) + " must be a number");
+      x[static_cast<std::size_t>(it - names.begin())] = value.get<double>();
+    }
+    points.push_back(std::move(x));
+  }
+  return points;
+}
+
+nlohmann::json series_json(const TimeSeries& s) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t r = 0; r < s.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (std::size_t c = 0; c < s.channels().size(); ++c) row.push_back(analysis::json_number(s.at(r, c)));
+    rows.push_back(std::move(row));
+  }
+  return {{"channels", s.channels()}, {"rows", std::move(rows)}};
+}
+
+/// --points: every point's report as one JSON line, in the file's order (evaluated in parallel;
+/// each line depends on its point only).
+int run_points(const Problem& problem, const PointReporter& reporter, const SimulateArgs& a, std::ostream& out) {
+  if (!a.point.empty() || !a.out.empty() || !a.figures.empty())
+    throw InputError("--points: cannot be combined with --point, --out or --figures (allowed with it: --reference, --series, --every, --threads)");
+  const auto points = points_from_file(problem, a);
+  std::vector<std::string> lines(points.size());
+  const int threads = a.threads > 0 ? static_cast<int>(a.threads) : omp_get_max_threads();
+  const bool with_series = !a.series.empty();
+  parallel_for_by_index(static_cast<long>(points.size()), threads, [&](long i) {
+    const auto& x = points[static_cast<std::size_t>(i)];
+    const PointReport rep = reporter.report(x, a.every, with_series);
+    nlohmann::json j = report_json(problem, x, rep);
+    j["problem"] = problem.spec();
+    if (with_series) {
+      const TimeSeries* s = rep.find_series(a.series);
+      if (!s)
+        throw InputError("--series: " + quote_text(a.series) + " is not a series of this problem (allowed: " +
+                         (rep.series_names.empty() ? std::string("none") : join(rep.series_names)) + ")");
+      j["series"] = series_json(*s);
+    }
+    lines[static_cast<std::size_t>(i)] = j.dump();
+  });
+  for (const auto& l : lines) out << l << "\n";
+  return 0;
+}
+
 int run_simulate(const SimulateArgs& a, std::ostream& out) {
   const auto problem = ProblemRegistry::global().make(a.problem);
   const PointReporter* reporter = problem->reporter();
   if (!reporter)
     throw InputError("--problem: " + quote_text(problem->name()) +
                      " offers no point report (simulate runs closed-loop problems, e.g. pvtol, pid)");
+  if (!a.points.empty()) return run_points(*problem, *reporter, a, out);
   const std::vector<double> x = chosen_point(*problem, a);
   if (!a.out.empty()) {  // before the run: a refused target fails fast
     ensure_directory(std::filesystem::absolute(a.out).parent_path(), "--out");
@@ -105,6 +186,11 @@ Action add_simulate(CLI::App& app) {
   add_uint_flag(cmd, "--every", args->every, 1, 1000000000, "Write every N-th sample (and the last)");
   cmd->add_option("--figures", args->figures, "Draw the problem's figures into this directory")->type_name("DIR");
   cmd->add_flag("--json", args->json, "Print the point, parameters and metrics as one JSON object");
+  cmd->add_option("--points", args->points,
+                  "Simulate every point of this JSON file (an array of objects {variable: value}, the rest from the "
+                  "reference point); print one JSON object per line, in order (with --series NAME: that series too)")
+      ->type_name("FILE");
+  add_uint_flag(cmd, "--threads", args->threads, 0, 4096, "Threads for --points (0 = all)");
   return [args](std::ostream& out, std::ostream&) { return run_simulate(*args, out); };
 }
 

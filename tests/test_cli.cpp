@@ -105,6 +105,104 @@ TEST_CASE("simulate writes the time series and applies the point, horizon and di
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("simulate --points: one JSON line per point, equal to simulate --json of each point", "[cli][simulate]") {
+  const auto dir = temp_dir("gaintune_cli_points");
+  const auto file = dir / "points.json";
+  { std::ofstream(file) << R"([{"b2": 10, "b3": 12}, {}, {"a1": 2.5}])"; }
+  const std::string spec = "pvtol:controller=hob,trajectory=circle,horizon=3";
+  for (const char* threads : {"1", "2"}) {
+    const auto r = cli({"simulate", "--problem", spec, "--points", file.string(), "--threads", threads});
+    REQUIRE(r.status == 0);
+    std::istringstream lines(r.out);
+    std::vector<std::string> got;
+    for (std::string l; std::getline(lines, l);) got.push_back(l);
+    REQUIRE(got.size() == 3);
+    const std::vector<std::vector<std::string>> single = {{"--point", "b2=10", "b3=12"}, {}, {"--point", "a1=2.5"}};
+    for (std::size_t k = 0; k < 3; ++k) {
+      std::vector<std::string> args{"simulate", "--problem", spec, "--json"};
+      args.insert(args.end(), single[k].begin(), single[k].end());
+      CHECK(nlohmann::json::parse(got[k]) == nlohmann::json::parse(cli(args).out));
+    }
+  }
+  // A series per point: the Monte-Carlo table of a scenario set.
+  const auto r = cli({"simulate", "--problem", spec + ",scenarios=3", "--points", file.string(), "--series", "scenarios"});
+  REQUIRE(r.status == 0);
+  const auto first = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));
+  CHECK(first.at("series").at("rows").size() == 3);
+  CHECK(first.at("series").at("channels")[0] == "k");
+  CHECK(first.at("metrics").contains("failure_rate"));
+
+  const auto keep = dir / "keep.csv";
+  { std::ofstream(keep) << "precious\n"; }
+  auto write = [&](const char* name, const char* text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::vector<std::vector<std::string>> bad = {
+      {"simulate", "--points", write("a.json", "not json")},
+      {"simulate", "--points", write("b.json", R"({"b1": 1})")},
+      {"simulate", "--points", write("c.json", "[1, 2]")},
+      {"simulate", "--points", write("d.json", R"([{"b9": 1}])")},
+      {"simulate", "--points", write("e.json", R"([{"b1": "x"}])")},
+      {"simulate", "--points", (dir / "missing.json").string()},
+      {"simulate", "--points", file.string(), "--point", "b1=2"},
+      {"simulate", "--points", file.string(), "--out", keep.string()},
+      {"simulate", "--points", file.string(), "--series", "nope"},
+      {"simulate", "--points", file.string(), "--threads", "-1"},
+  };
+  expect_bad_input(bad, [&] { CHECK(read(keep) == "precious\n"); });
+  CHECK(cli({"simulate", "--points", (dir / "d.json").string()}).err.find("entry 0: unknown variable 'b9' (allowed: w11") !=
+        std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("compare: Wilcoxon and Mann-Whitney as scipy, Holm within families, one-line errors", "[cli][compare]") {
+  const auto dir = temp_dir("gaintune_cli_compare");
+  const auto file = dir / "samples.json";
+  {
+    std::ofstream(file) << R"({"comparisons": [
+      {"name": "paired", "a": [0.3, 1.2, 2.9, 4.1, 5.0, 6.6, 7.7, 8.05], "b": [1, 2, 3, 4, 6, 7, 9, 10], "paired": true},
+      {"name": "unpaired", "a": [1, 2, 3, null], "b": [5, 6, 7, 8, 9], "family": "f"},
+      {"name": "same", "a": [1, 2, 3], "b": [1, 2, 3], "paired": true, "family": "f"}]})";
+  }
+  const auto r = cli({"compare", file.string()});
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& c = j.at("comparisons");
+  REQUIRE(c.size() == 3);
+  // scipy 1.10: wilcoxon(d) -> statistic 1.0, p 0.015625 (exact); mannwhitneyu -> 5.0, 0.2857142857142857.
+  CHECK(c[0].at("test") == "wilcoxon");
+  CHECK(c[0].at("statistic").get<double>() == 1.0);
+  CHECK(c[0].at("p").get<double>() == Approx(0.015625).epsilon(1e-12));
+  CHECK(c[0].at("p_holm").get<double>() == Approx(0.015625).epsilon(1e-12));  // alone in its family
+  CHECK(c[0].at("significant") == true);
+  CHECK(c[1].at("test") == "mann-whitney");
+  CHECK(c[1].at("statistic").get<double>() == 5.0);
+  CHECK(c[1].at("p").get<double>() == Approx(0.2857142857142857).epsilon(1e-12));
+  CHECK(c[1].at("p_a_better").get<double>() == Approx(0.75));  // 15 of 20 pairs a < b (inf loses 5)
+  CHECK(c[1].at("median_a").get<double>() == 2.5);
+  CHECK(c[2].at("p").get<double>() == 1.0);
+  CHECK(c[1].at("p_holm").get<double>() == Approx(std::min(1.0, 2 * 0.2857142857142857)));  // Holm over family f
+  CHECK(c[2].at("p_holm").get<double>() == 1.0);
+
+  auto write = [&](const char* name, const char* text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  expect_bad_input({{"compare", write("a.json", "[]")},
+                    {"compare", write("b.json", "{\"comparisons\": [{\"name\": \"x\", \"a\": [1]}]}")},
+                    {"compare", write("c.json", "{\"comparisons\": [{\"name\": \"x\", \"a\": [], \"b\": [1]}]}")},
+                    {"compare", write("d.json", "{\"comparisons\": [{\"name\": \"x\", \"a\": [\"q\"], \"b\": [1]}]}")},
+                    {"compare", write("e.json", "{\"comparisons\": [{\"name\": \"x\", \"a\": [1, 2], \"b\": [1], \"paired\": true}]}")},
+                    {"compare", write("f.json", "{\"comparisons\": [{\"name\": \"x\", \"a\": [1], \"b\": [1], \"tail\": 1}]}")},
+                    {"compare", write("g.json", "{\"comparisons\": [], \"alpha\": 1}")},
+                    {"compare", file.string(), "--alpha", "2"},
+                    {"compare"}},
+                   [] {});
+  CHECK(cli({"compare", (dir / "b.json").string()}).err.find("key 'b' is missing") != std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("bad input: one line on stderr, exit status 2, nothing written", "[cli][errors]") {
   const auto dir = temp_dir("gaintune_cli_err");
   const auto csv = dir / "keep.csv";
