@@ -41,7 +41,7 @@ const OptionTable<FireflyOptions>& FireflyOptions::table(const std::string& name
         .choice("memory", &O::memory, {"positions", "displacements", "anchored"},
                 "positions = the paper's eq. (5) (pulls toward the origin); displacements = translation-invariant "
                 "momentum; anchored = weights re-summed to 1")
-        .choice("origin", &O::origin, {"raw", "lower", "centre"}, "coordinate origin of memory=positions");
+        .choice("origin", &O::origin, {"raw", "lower", "centre", "upper"}, "coordinate origin of memory=positions");
     return t;
   }();
   return name.starts_with("fofa") ? fofa : fa;
@@ -83,7 +83,10 @@ void Firefly::initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rn
   lb_ = Eigen::Map<const Eigen::VectorXd>(bounds.lower.data(), d);
   ub_ = Eigen::Map<const Eigen::VectorXd>(bounds.upper.data(), d);
   range_ = ub_ - lb_;
-  origin_ = opt_.origin == "lower" ? lb_ : (opt_.origin == "centre" ? Eigen::VectorXd(0.5 * (lb_ + ub_)) : Eigen::VectorXd::Zero(d));
+  origin_ = opt_.origin == "lower"    ? lb_
+            : opt_.origin == "upper"  ? ub_
+            : opt_.origin == "centre" ? Eigen::VectorXd(0.5 * (lb_ + ub_))
+                                      : Eigen::VectorXd::Zero(d);
   // D13: G generations in total, the initial population counting as generation 1.
   total_generations_ = std::max<std::size_t>(1, budget_evals / n_);
   generation_ = 0;

@@ -27,7 +27,7 @@ struct FireflyOptions {
   // FOFA only (eq. 5, Grünwald-Letnikov memory of 4 past generations):
   double omega = 1.0;                      // fractional order; 1 = FA
   std::string memory = "none";             // none (FA) | positions | displacements | anchored (D9)
-  std::string origin = "raw";              // positions variant's coordinate origin: raw | lower | centre (D14)
+  std::string origin = "raw";              // positions variant's coordinate origin: raw | lower | centre | upper (D14)
 
   /// The FA table for "fa", the FA + FOFA table for names starting with "fofa".
   static const OptionTable<FireflyOptions>& table(const std::string& name);

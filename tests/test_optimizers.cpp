@@ -121,7 +121,7 @@ TEST_CASE("fofa with omega = 1 reproduces fa bit for bit (every memory variant t
   const std::vector<KeyValue> common{{"population", "12"}, {"beta0", "1.8"}, {"gamma", "0.9"}};
   const auto fa = run(p, "fa", 600, 11, common);
   for (const char* memory : {"positions", "anchored"}) {
-    for (const char* origin : {"raw", "lower", "centre"}) {
+    for (const char* origin : {"raw", "lower", "centre", "upper"}) {
       INFO(memory << " " << origin);
       auto opts = common;
       opts.push_back({"omega", "1"});
@@ -155,6 +155,23 @@ TEST_CASE("positions variant decays toward the origin with zero attraction (the 
   Recorder still(p);
   run(still, "fofa", 20, 5, {{"population", "1"}, {"alpha", "0"}, {"memory", "displacements"}});
   CHECK(still.points.back() == still.points.front());
+  // In the frame of origin o the same filter decays toward o (the shifted-bounds study of
+  // docs/paper-reproduction.md moves o to the box's upper corner and centre).
+  for (const char* origin : {"upper", "centre"}) {
+    INFO(origin);
+    Recorder toward(p);
+    run(toward, "fofa", 60, 5, {{"population", "1"}, {"alpha", "0"}, {"memory", "positions"}, {"origin", origin}});
+    const auto& b = p.bounds();
+    auto dist = [&](const std::vector<double>& x) {
+      double s = 0.0;
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double o = std::string(origin) == "upper" ? b.upper[k] : 0.5 * (b.lower[k] + b.upper[k]);
+        s += (x[k] - o) * (x[k] - o);
+      }
+      return std::sqrt(s);
+    };
+    CHECK(dist(toward.points[59]) < 0.10 * dist(toward.points[0]));
+  }
 }
 
 TEST_CASE("displacements and anchored variants are shift-equivariant, positions is not", "[fofa]") {
