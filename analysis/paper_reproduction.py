@@ -31,8 +31,8 @@ DISTURBANCES = [0, 1, 2]
 MC_SCENARIOS, MC_SEED = 200, 2  # the test set: disjoint from the robust tuning set (scenario_seed = 1)
 MC_OPTIMIZERS = ("Table1", "FOFA", "CMA-ES")  # the Monte-Carlo set's gains (with the robust-tuned ones)
 EPS_SWEEP = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0]
-SUITES = {"paper": "results/suite-paper", "shifted": "results/suite-paper-shifted",
-          "robust": "results/suite-paper-robust", "centre": "results/suite-centre-bias"}
+SUITES = {"paper": "suite-paper", "shifted": "suite-paper-shifted", "robust": "suite-paper-robust",
+          "centre": "suite-centre-bias"}  # under --results
 CACHE = "results/paper-reproduction"
 G = "build/release/experiments/gaintune"
 JOBS = 2
@@ -138,6 +138,15 @@ def load_runs(suite_dir):
     return runs
 
 
+def run_seconds(suite_dir):
+    """Sum of the runs' own times (their manifest.json): the suite's work, however often it was resumed."""
+    total = 0.0
+    for root, _, files in os.walk(os.path.join(suite_dir, "runs")):
+        if "manifest.json" in files:
+            total += json.load(open(os.path.join(root, "manifest.json"))).get("seconds", 0.0)
+    return total
+
+
 def med(v):
     v = [x for x in v if x is not None and not (isinstance(x, float) and math.isnan(x))]
     return statistics.median(v) if v else float("nan")
@@ -203,8 +212,13 @@ def main():
     ap.add_argument("--gaintune", default=G)
     ap.add_argument("--out", default="docs/paper-reproduction.md")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    ap.add_argument("--results", default="results", help="the directory holding the suites (and the simulation cache)")
     a = ap.parse_args()
+    global CACHE
     G, JOBS = a.gaintune, a.jobs
+    for k in SUITES:
+        SUITES[k] = os.path.join(a.results, SUITES[k])
+    CACHE = os.path.join(a.results, "paper-reproduction")
     figdir_rel = os.path.splitext(os.path.basename(a.out))[0]
     figdir = os.path.join(os.path.dirname(a.out), figdir_rel)
     os.makedirs(CACHE, exist_ok=True)
@@ -316,6 +330,17 @@ def main():
     for (t, d) in conditions:
         no2[(t, d)] = simulate_points(with_keys(hob_spec, trajectory=t, disturbance=d, e0=0), [{}])[0]["metrics"]
     no2_tuned = simulate_points(with_keys(hob_spec, e0=0), [r["point"] for r in hob_cmaes])
+    # Effort after the first switch to the second control (before it both loops are the same run).
+    def effort_after(cols, t_switch):
+        dt = cols["t"][1] - cols["t"][0]
+        return sum((u1 - 1.0) ** 2 + u2 * u2 for t, u1, u2 in zip(cols["t"], cols["u1"], cols["u2"]) if t >= t_switch) * dt
+    post = {}
+    for (t, d) in conditions:
+        on = series_t1[("HOB-DSMC", t, d)]
+        off = time_series(with_keys(hob_spec, trajectory=t, disturbance=d, e0=0), {}, every=10)
+        t_switch = next((tt for tt, m in zip(on["t"], on["mode"]) if m == 2), None)
+        if t_switch is not None:
+            post[(t, d)] = (t_switch, effort_after(on, t_switch), effort_after(off, t_switch))
     mc_no2 = simulate_points(with_keys(hob_spec, e0=0, scenarios=MC_SCENARIOS, scenario_seed=MC_SEED), [{}], "scenarios")[0]
     # C6: the boundary layer eps.
     eps_nom = simulate_points(hob_spec, [{"eps": e} for e in EPS_SWEEP])
@@ -342,10 +367,12 @@ def main():
                     "b": [slide[(other, t, d)] for (t, d) in conditions]})
         cmp.append({"name": f"J-tuned-{other}", "family": "J-tuned",
                     "a": [r["f"] for r in hob_cmaes], "b": [r["f"] for r in of(ctl_label[other], "CMA-ES")]})
+    cmp.append({"name": "c5-cond-effort_after", "family": "c5-cond", "paired": True,
+                "a": [v[1] for v in post.values()], "b": [v[2] for v in post.values()]})
+    cmp.append({"name": "c5-cond-tv_u2", "family": "c5-cond", "paired": True,
+                "a": [gen[("hob-all", "Table1", 1, t, d)]["tv_u2"] for (t, d) in conditions],
+                "b": [no2[(t, d)]["tv_u2"] for (t, d) in conditions]})
     for m in ("effort", "tv_u2"):
-        cmp.append({"name": f"c5-cond-{m}", "family": "c5-cond", "paired": True,
-                    "a": [gen[("hob-all", "Table1", 1, t, d)][m] for (t, d) in conditions],
-                    "b": [no2[(t, d)][m] for (t, d) in conditions]})
         cmp.append({"name": f"c5-tuned-{m}", "family": "c5-tuned", "paired": True,
                     "a": [r["metrics"][m] for r in hob_cmaes], "b": [rep["metrics"][m] for rep in no2_tuned]})
         t1 = mc_t1["HOB-DSMC"]
@@ -467,12 +494,12 @@ def main():
         "paper's cost function is not printed, so J is the specification's (§12). The tuned controllers are therefore "
         "not the paper's, and neither is Table 1's optimality: what is reproduced is the *study*, with its claims put "
         "to measurable tests.")
-    d.table(["suite", "file", "runs", "manifest sha256", "wall time on 2 cores", "revision"],
+    d.table(["suite", "file", "runs", "manifest sha256", "last process's wall time (2 cores)", "sum of the runs' times", "revision"],
             [[k, f"`{os.path.relpath(manifests[k]['suite_file'])}`",
               manifests[k]["runs"], f"`{sha(os.path.join(SUITES[k], 'manifest.json'))}`",
-              f"{manifests[k]['seconds'] / 60:.1f} min" + (f" (+ {manifests[k]['runs_resumed']} runs resumed)" if manifests[k]["runs_resumed"] else ""),
-              f"`{manifests[k]['git_revision'][:10]}`"] for k in SUITES],
-            [False, False, True, False, True, False])
+              f"{manifests[k]['seconds'] / 60:.1f} min" + (f" ({manifests[k]['runs_resumed']} runs from an earlier process)" if manifests[k]["runs_resumed"] else ""),
+              f"{run_seconds(SUITES[k]) / 60:.1f} min", f"`{manifests[k]['git_revision'][:10]}`"] for k in SUITES],
+            [False, False, True, False, True, True, False])
 
     verdicts = []  # (claim, measurement, statistic, verdict)
 
@@ -587,10 +614,10 @@ def main():
         n_sc = sum(len(r["table"]["k"]) for r in reps)
         fails = sum(sum(r["table"]["failed"]) for r in reps)
         rms = mc_column(key, "rms_error")
-        rows.append([name, len(reps), g(statistics.fmean(mc_column(key, "cost")) if fails == 0 else float("nan"), 4),
+        rows.append([name, len(reps), g(med(mc_column(key, "cost")), 4),
                      f"{fails / n_sc:.1%}", g(med(rms)), g(sorted(rms)[int(0.9 * (len(rms) - 1))] if rms else float("nan")),
                      g(med(mc_column(key, "settling_time"))), g(med(mc_column(key, "tv_u2")))])
-    d.table(["gains", "points", "mean J", "failure rate", "median RMS", "p90 RMS", "median settling [s]", "median TV(u2)"], rows)
+    d.table(["gains", "points", "median J", "failure rate", "median RMS", "p90 RMS", "median settling [s]", "median TV(u2)"], rows)
     d.fig(figs["montecarlo_box.png"], "Monte-Carlo distributions per controller and tuning")
 
     d.h(3, "Robust tuning")
@@ -639,6 +666,9 @@ def main():
             lo, hi = at_bound(rs)
             c = st.get(f"shift-{lab}-{o}")
             cf = st.get(f"shiftfa-{lab}-{o}")
+            if o == "FOFA":
+                q, b = pair_of(pr[lab], "FOFA", "FA-fair")
+                cf = {"p_a_better": b, "p_holm": q["p_holm"]}
             rows.append([lab, o + (" (paper, origin 0)" if o == "FOFA" else ""), g(med([r["f"] for r in rs]), 4), f"{lo:.0%}", f"{hi:.0%}",
                          "–" if c is None else f"{1 - c['p_a_better']:.2f} / {pval(c['p_holm'])}",
                          "–" if cf is None else f"{cf['p_a_better']:.2f} / {pval(cf['p_holm'])}"])
@@ -694,6 +724,8 @@ def main():
             return f"confirmed only in {better} of {total} comparisons" + cond
         if worse > 0 and better == 0:
             return f"refuted in {worse} of {total} comparisons, none confirms"
+        if worse == 0 and better == 0:
+            return f"not confirmed: no significant difference in any of the {total} comparisons"
         return f"mixed: better in {better}, worse in {worse} of {total} comparisons"
 
     text, b_, w_ = claim_pair("rms_error", "RMS")
@@ -713,23 +745,35 @@ def main():
                                f"p_Holm {pval(c['p_holm'])}" for o, c in zip(("SMC", "ISMC"), sl)),
                      verdict_of(sum(c["significant"] and c["p_a_better"] > 0.5 for c in sl),
                                 sum(c["significant"] and c["p_a_better"] < 0.5 for c in sl), 2)))
-    c5 = [(k, st[k]) for k in ("c5-cond-effort", "c5-cond-tv_u2", "c5-tuned-effort", "c5-tuned-tv_u2", "c5-mc-effort", "c5-mc-tv_u2")]
+    c5 = [(k, st[k]) for k in ("c5-cond-effort_after", "c5-cond-tv_u2", "c5-tuned-effort", "c5-tuned-tv_u2", "c5-mc-effort", "c5-mc-tv_u2")]
     verdicts.append(("C5 The second control reduces the control effort once e ≤ e0",
-                     "HOB-DSMC as specified against the same loop with the second control off (e0 = 0): effort and TV(u2); "
-                     "Table 1 on 12 conditions, the 31 CMA-ES-tuned gain sets, Table 1 on the test scenarios (all paired)",
+                     "HOB-DSMC as specified against the same loop with the second control off (e0 = 0; both runs are the same "
+                     "until the first switch): deviation effort after the first switch (Table 1, the conditions that switch, "
+                     f"from 10 ms samples; first switch at median {g(med([v[0] for v in post.values()]))} s), effort and TV(u2) "
+                     "of the run (the 31 CMA-ES-tuned gain sets, Table 1 on the test scenarios); all paired. Share of the run in "
+                     f"the second control: Table 1 {g(gen[('hob-all', 'Table1', 1, 'spiral_eight', 1)]['mode2_fraction'])}, tuned median "
+                     f"{g(med([r['metrics']['mode2_fraction'] for r in hob_cmaes]))}",
                      "; ".join(f"{k[3:]}: {g(c['median_a'])} vs {g(c['median_b'])}, P(with it lower) {c['p_a_better']:.2f}, "
                                f"p_Holm {pval(c['p_holm'])}" for k, c in c5),
                      verdict_of(sum(c["significant"] and c["p_a_better"] > 0.5 for _, c in c5),
                                 sum(c["significant"] and c["p_a_better"] < 0.5 for _, c in c5), len(c5))))
     bound = [r["metrics"]["max_error"] for r in eps_nom]
+    eps_fail = max(r["metrics"]["failure_rate"] for r in eps_mc)
     tau, tau_p = kendall_tau_exact(EPS_SWEEP, bound)
     c6 = st["c6-mc"]
+    bounded = "no scenario diverged at any eps" if eps_fail == 0 else f"up to {eps_fail:.0%} of the scenarios diverge"
+    if c6["significant"] and c6["p_a_better"] > 0.5 and tau > 0:
+        c6_verdict = f"confirmed: the bound shrinks with eps ({bounded})"
+    elif c6["significant"] and c6["p_a_better"] < 0.5:
+        c6_verdict = (f"boundedness confirmed ({bounded}); the shrinking refuted: the bound is larger at small eps "
+                      "(chattering of the near-discontinuous switching term)")
+    else:
+        c6_verdict = f"boundedness confirmed ({bounded}); no significant dependence on eps"
     verdicts.append(("C6 Ultimate boundedness with sat_eps; the bound shrinks with eps",
                      f"max position error in the 2nd half (the ultimate bound) for eps in {EPS_SWEEP}, Table 1 otherwise",
                      f"nominal: {', '.join(g(b) for b in bound)}; Kendall tau {tau:.2f} (exact p {pval(tau_p)}); test scenarios, eps "
                      f"{EPS_SWEEP[0]} vs {EPS_SWEEP[-1]} (paired): median {g(c6['median_a'])} vs {g(c6['median_b'])}, p_Holm {pval(c6['p_holm'])}",
-                     ("confirmed: the bound shrinks with eps (no run diverged)" if tau > 0 and tau_p < 0.05 and c6["significant"] and c6["p_a_better"] > 0.5
-                      else "refuted: the bound does not shrink as eps decreases" if (tau <= 0 or tau_p >= 0.05) else "confirmed only on the nominal scenario")))
+                     c6_verdict))
     verdicts.append(("O3 Tuned HOB-DSMC beats SMC and ISMC (the paper: against their Table-1 gains)",
                      "J, nominal scenario: tuned HOB-DSMC (CMA-ES, 31 seeds) against Table-1 and against CMA-ES-tuned SMC/ISMC",
                      f"Table 1 J: SMC {g(table1['smc']['f'], 4)}, ISMC {g(table1['ismc']['f'], 4)}; tuned HOB median {g(med([r['f'] for r in hob_cmaes]), 4)}; " +

@@ -174,6 +174,25 @@ TEST_CASE("positions variant decays toward the origin with zero attraction (the 
   }
 }
 
+TEST_CASE("fa, cmaes, pso and spso2011 are shift-equivariant: moving the box and the function moves every point", "[fofa][shift]") {
+  // Why the shifted-bounds study of docs/paper-reproduction.md reruns only FOFA: for these
+  // algorithms the search coordinates' origin does not matter (up to rounding).
+  const TextbookFunction p(Textbook::sphere, 4, false);
+  const double o = 3.0;
+  const Shifted q(p, o);
+  for (const char* name : {"fa", "cmaes", "pso", "spso2011"}) {
+    INFO(name);
+    Recorder a(p), b(q);
+    run(a, name, 300, 3, {});
+    run(b, name, 300, 3, {});
+    REQUIRE(a.points.size() == b.points.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < a.points.size(); ++i)
+      for (std::size_t k = 0; k < 4; ++k) worst = std::max(worst, std::abs(b.points[i][k] - o - a.points[i][k]));
+    CHECK(worst < 1e-9);
+  }
+}
+
 TEST_CASE("displacements and anchored variants are shift-equivariant, positions is not", "[fofa]") {
   const TextbookFunction p(Textbook::sphere, 4, false);
   const double o = 3.0;
