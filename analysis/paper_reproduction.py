@@ -23,6 +23,9 @@ import tempfile
 
 import matplotlib
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import centre_bias  # noqa: E402
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -198,8 +201,8 @@ class Doc:
         right = right or [False] + [True] * (len(header) - 1)
         self.lines.append("| " + " | ".join(header) + " |")
         self.lines.append("|" + "|".join("---:" if r else "---" for r in right) + "|")
-        for row in rows:
-            self.lines.append("| " + " | ".join(str(c) for c in row) + " |")
+        for row in rows:  # a '|' inside a cell would end it
+            self.lines.append("| " + " | ".join(str(c).replace("|", "\\|") for c in row) + " |")
         self.lines.append("")
 
     def fig(self, path, caption):
@@ -207,14 +210,15 @@ class Doc:
 
 
 def main():
-    global G, JOBS
+    global G, JOBS, CACHE, MC_SCENARIOS
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--gaintune", default=G)
     ap.add_argument("--out", default="docs/paper-reproduction.md")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--results", default="results", help="the directory holding the suites (and the simulation cache)")
+    ap.add_argument("--scenarios", type=int, default=MC_SCENARIOS, help="Monte-Carlo test scenarios (>= 200 for the study)")
     a = ap.parse_args()
-    global CACHE
+    MC_SCENARIOS = a.scenarios
     G, JOBS = a.gaintune, a.jobs
     for k in SUITES:
         SUITES[k] = os.path.join(a.results, SUITES[k])
@@ -788,7 +792,7 @@ def main():
 
     # Centre bias
     d.h(2, "7. FOFA's centre bias beyond PVTOL")
-    cb = subprocess.run(["bash", "scripts/centre-bias", "--report-only"], check=True, capture_output=True, text=True).stdout
+    cb = centre_bias.tables(os.path.join(SUITES["centre"], "report", "report.json"), os.path.join(SUITES["centre"], "manifest.json"))
     d.p("From experiments/centre-bias.toml (`bash scripts/centre-bias`; the same tables are in docs/optimizers.md):", cb.strip())
 
     # Summary

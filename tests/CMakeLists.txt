@@ -118,6 +118,11 @@ add_test(NAME "plots: plot_pvtol.py draws the figures from simulate output"
     rc=0; ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/analysis/plot_pvtol.py --out $d bad=$d/nope.csv 2> /dev/null || rc=$?;     test $rc -eq 2")
 set_tests_properties("plots: plot_pvtol.py draws the figures from simulate output" PROPERTIES LABELS "fast")
 
+# docs/paper-reproduction.md's generator on miniature versions of its suites (about 2 minutes).
+add_test(NAME "paper reproduction: the document from miniature suites has every section and claim and regenerates identically"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper_reproduction.sh $<TARGET_FILE:gaintune> $<TARGET_FILE:gaintune_plugin_de>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test_out/paper_reproduction)
+
 # docs/parameters.md is generated from the problems' own parameter descriptions; it must not drift.
 add_test(NAME "docs: parameters.md equals the problems' own descriptions"
   COMMAND env GAINTUNE=$<TARGET_FILE:gaintune> bash ${PROJECT_SOURCE_DIR}/scripts/param-docs --check)
