@@ -650,7 +650,8 @@ def main():
         "search coordinates so that their origin is its centre or its upper corner (FOFA's `origin = centre | upper`, D14) "
         "leaves every translation-invariant algorithm unchanged (FA, CMA-ES, PSO, SPSO: tests/test_optimizers.cpp, "
         "\"shift-equivariant\") and moves only FOFA's pull (experiments/paper-shifted.toml). Gains at a bound: share of "
-        "the tuned gains within 0.1 % of the range of their lower (upper) bound, over all seeds.")
+        "the tuned gains within 0.1 % of the range of their lower (upper) bound, over all seeds; position: the median over "
+        "the seeds of the mean of (gain − lower) / (upper − lower).")
 
     def at_bound(rs):
         lo = hi = n = 0
@@ -661,6 +662,10 @@ def main():
                 hi += abs(v - ub) <= 1e-3 * (ub - lb)
                 n += 1
         return lo / n, hi / n
+
+    def position(rs):
+        """Median over the runs of the mean normalised gain (x - lower) / (upper - lower)."""
+        return med([statistics.fmean((v - box[k][0]) / (box[k][1] - box[k][0]) for k, v in r["point"].items()) for r in rs])
 
     rows = []
     for lab in ("hob-all",):
@@ -673,12 +678,13 @@ def main():
             if o == "FOFA":
                 q, b = pair_of(pr[lab], "FOFA", "FA-fair")
                 cf = {"p_a_better": b, "p_holm": q["p_holm"]}
-            rows.append([lab, o + (" (paper, origin 0)" if o == "FOFA" else ""), g(med([r["f"] for r in rs]), 4), f"{lo:.0%}", f"{hi:.0%}",
+            rows.append([lab, o + (" (paper, origin 0)" if o == "FOFA" else ""), g(med([r["f"] for r in rs]), 4), f"{position(rs):.2f}",
+                         f"{lo:.0%}", f"{hi:.0%}",
                          "–" if c is None else f"{1 - c['p_a_better']:.2f} / {pval(c['p_holm'])}",
                          "–" if cf is None else f"{cf['p_a_better']:.2f} / {pval(cf['p_holm'])}"])
-    d.table(["problem", "optimizer", "median J", "gains at lower bound", "gains at upper bound",
-             "P(better than FOFA origin 0) / p", "P(better than FA-fair) / p"], rows,
-            [False, False, True, True, True, True, True])
+    d.table(["problem", "optimizer", "median J", "mean position in the box (0 lower, 1 upper)", "gains at lower bound",
+             "gains at upper bound", "P(better than FOFA origin 0) / p", "P(better than FA-fair) / p"], rows,
+            [False, False, True, True, True, True, True, True])
     s_up = st["shift-hob-all-FOFA-upper"]
     s_c = st["shift-hob-all-FOFA-centre"]
     lo_raw, _ = at_bound(of("hob-all", "FOFA"))
