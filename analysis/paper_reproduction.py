@@ -32,7 +32,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 TRAJECTORIES = ["circle", "spiral_circle", "eight", "spiral_eight"]
 DISTURBANCES = [0, 1, 2]
 MC_SCENARIOS, MC_SEED = 200, 2  # the test set: disjoint from the robust tuning set (scenario_seed = 1)
-MC_OPTIMIZERS = ("Table1", "FOFA", "CMA-ES")  # the Monte-Carlo set's gains (with the robust-tuned ones)
 EPS_SWEEP = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0]
 SUITES = {"paper": "suite-paper", "shifted": "suite-paper-shifted", "robust": "suite-paper-robust",
           "centre": "suite-centre-bias"}  # under --results
@@ -272,7 +271,7 @@ def main():
 
     mc_res = {}  # (problem, optimizer) -> list of (seed, report)
     for lab, spec in specs.items():
-        members = [r for r in runs if r["problem"] == lab and r["optimizer"] in MC_OPTIMIZERS]
+        members = [r for r in runs if r["problem"] == lab]
         for r, rep in zip(members, mc(spec, [r["point"] for r in members])):
             mc_res.setdefault((lab, r["optimizer"]), []).append((r["seed"], rep))
     nominal_spec_of_robust = {}
@@ -611,15 +610,19 @@ def main():
     d.h(2, f"4. Robustness: {MC_SCENARIOS} sampled scenarios")
     d.p(f"The scenario sampler (docs/pvtol.md, \"Scenarios and robust tuning\"; `scenario_seed = {MC_SEED}`, disjoint from the "
         "robust tuning set) draws disturbance amplitudes and phases, the gust time, the coupling τ and the initial "
-        "offset. Per group: the distribution over seeds × scenarios (failed scenarios counted in the failure rate only).")
+        "offset. Every tuned controller (the best gains of every run) and every Table-1 point; per row the distribution "
+        "over seeds × scenarios (the metrics over the scenarios that did not fail; failed ones in the failure rate).")
     rows = []
-    for name, key in groups:
+    mc_rows = [(f"{CONTROLLERS[lab]} {lab}: {o}", (lab, o)) for lab in ("hob-all", "hob-paper", "smc", "ismc")
+               for o in [x["label"] for x in pr[lab]["optimizers"]]]
+    mc_rows += [(f"HOB-DSMC robust-tuned ({lab})", (lab, "CMA-ES")) for lab in robust_labels]
+    for name, key in mc_rows:
         reps = [rep for _, rep in mc_res[key]]
         n_sc = sum(len(r["table"]["k"]) for r in reps)
         fails = sum(sum(r["table"]["failed"]) for r in reps)
-        rms = mc_column(key, "rms_error")
+        rms = sorted(mc_column(key, "rms_error"))
         rows.append([name, len(reps), g(med(mc_column(key, "cost")), 4),
-                     f"{fails / n_sc:.1%}", g(med(rms)), g(sorted(rms)[int(0.9 * (len(rms) - 1))] if rms else float("nan")),
+                     f"{fails / n_sc:.1%}", g(med(rms)), g(rms[int(0.9 * (len(rms) - 1))] if rms else float("nan")),
                      g(med(mc_column(key, "settling_time"))), g(med(mc_column(key, "tv_u2")))])
     d.table(["gains", "points", "median J", "failure rate", "median RMS", "p90 RMS", "median settling [s]", "median TV(u2)"], rows)
     d.fig(figs["montecarlo_box.png"], "Monte-Carlo distributions per controller and tuning")
