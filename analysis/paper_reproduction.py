@@ -808,6 +808,35 @@ def main():
     d.h(2, "8. What reproduces and what does not")
     summary = [f"- **{v[0]}** — {v[3]}." for v in verdicts]
     d.p("\n".join(summary))
+    # Observations the numbers above support (each computed, none written by hand).
+    obs = []
+    t1 = table1["hob-all"]
+    jt_med = med([r["f"] for r in hob_cmaes])
+    rms_t = med([r["metrics"]["rms_error"] for r in hob_cmaes])
+    obs.append(f"Tuning all 12 gains (CMA-ES) lowers J from {g(t1['f'], 4)} (Table 1) to a median {g(jt_med, 3)} "
+               f"({t1['f'] / jt_med:.0f}×), mostly through the effort term (effort {g(t1['metrics']['effort'])} → "
+               f"{g(med([r['metrics']['effort'] for r in hob_cmaes]))}); the RMS tracking error moves from "
+               f"{g(t1['metrics']['rms_error'])} to {g(rms_t)}. J is the specification's, not the paper's: it weighs the "
+               "transient's control effort, which the paper's figures do not.")
+    hp_best = min(o["final"]["median"] for o in pr["hob-paper"]["optimizers"] if o["label"] != "Table1")
+    b1_ends = simulate_points(hob_spec, [{"b1": box["b1"][0]}, {"b1": box["b1"][1]}])
+    b1_same = all(r["metrics"]["cost"] == t1["f"] for r in b1_ends)
+    obs.append(f"With the paper's own tuning set (b1, b2, b3; the rest at Table 1) the best median J is {g(hp_best, 4)}: "
+               f"Table 1's J is {(t1['f'] / hp_best - 1) * 100:.0f} % above the best reachable under this cost. " +
+               (f"b1 has no effect in the nominal run: J is the same to the last bit with b1 = {g(box['b1'][0])} and "
+                f"{g(box['b1'][1])} (|η1| never exceeds σ1 while the second control is active)." if b1_same else
+                f"J with b1 at its bounds: {g(b1_ends[0]['metrics']['cost'], 6)} and {g(b1_ends[1]['metrics']['cost'], 6)}."))
+    ranking = sorted((o["final"]["median"], o["label"]) for o in pr["hob-all"]["optimizers"] if o["label"] != "Table1")
+    obs.append("Ranking by median final J on hob-all: " + ", ".join(f"{lab} {g(v, 3)}" for v, lab in ranking) + ".")
+    for c in ("SMC", "ISMC"):
+        rs = of(ctl_label[c], "CMA-ES")
+        tuned_rms, t1_rms = med([r["metrics"]["rms_error"] for r in rs]), table1[ctl_label[c]]["metrics"]["rms_error"]
+        if tuned_rms > 10 * t1_rms:
+            obs.append(f"Tuned {c} stops tracking: median RMS error {g(tuned_rms)} against {g(t1_rms)} at Table 1, while its J "
+                       f"falls from {g(table1[ctl_label[c]]['f'], 4)} to {g(med([r['f'] for r in rs]), 4)} — the cost's effort and "
+                       "chattering terms outweigh the tracking term for a chattering controller; compare controllers by their "
+                       "metrics, not by J alone.")
+    d.p("Observations:", "\n".join(f"- {o}" for o in obs))
     d.p("Limits: one plant model and one cost (the specification's; the paper's is not printed); 31 seeds per "
         f"cell ({len(robust_runs) // max(1, len(robust_labels))} for robust tuning); the Monte-Carlo distributions are the sampler's (docs/pvtol.md), not measured "
         "disturbances. Wall times are in docs/performance.md.")
