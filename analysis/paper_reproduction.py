@@ -32,6 +32,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 TRAJECTORIES = ["circle", "spiral_circle", "eight", "spiral_eight"]
 DISTURBANCES = [0, 1, 2]
 MC_SCENARIOS, MC_SEED = 200, 2  # the test set: disjoint from the robust tuning set (scenario_seed = 1)
+# The Monte-Carlo set: the Table-1 points and every run of the paper's algorithm and of the best
+# one (CMA-ES), with the robust-tuned runs (each point costs 200 scalar simulations).
+MC_OPTIMIZERS = ("Table1", "FOFA", "CMA-ES")
 EPS_SWEEP = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0]
 SUITES = {"paper": "suite-paper", "shifted": "suite-paper-shifted", "robust": "suite-paper-robust",
           "centre": "suite-centre-bias"}  # under --results
@@ -63,8 +66,9 @@ def atomic_write(path, data, mode="w"):
 
 
 def simulate_points(spec, points, series=None):
-    """`gaintune simulate --points`: one report per point (cached on disk)."""
-    key = hashlib.sha256(json.dumps([spec, points, series], sort_keys=True).encode()).hexdigest()[:24]
+    """`gaintune simulate --points`: one report per point (cached on disk). With a series (the
+    scenario table) the run's own time series is sampled every 10^6 steps only: it is not used."""
+    key = hashlib.sha256(json.dumps([spec, points, series, 1000000 if series else 1], sort_keys=True).encode()).hexdigest()[:24]
     path = os.path.join(CACHE, "sim", key + ".json")
     if os.path.exists(path):
         return json.load(open(path))
@@ -74,7 +78,7 @@ def simulate_points(spec, points, series=None):
         pts = f.name
     cmd = [G, "simulate", "--problem", spec, "--points", pts, "--threads", str(JOBS)]
     if series:
-        cmd += ["--series", series]
+        cmd += ["--series", series, "--every", "1000000"]
     try:
         out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     finally:
@@ -271,7 +275,7 @@ def main():
 
     mc_res = {}  # (problem, optimizer) -> list of (seed, report)
     for lab, spec in specs.items():
-        members = [r for r in runs if r["problem"] == lab]
+        members = [r for r in runs if r["problem"] == lab and r["optimizer"] in MC_OPTIMIZERS]
         for r, rep in zip(members, mc(spec, [r["point"] for r in members])):
             mc_res.setdefault((lab, r["optimizer"]), []).append((r["seed"], rep))
     nominal_spec_of_robust = {}
@@ -503,6 +507,10 @@ def main():
               f"{manifests[k]['seconds'] / 60:.1f} min" + (f" ({manifests[k]['runs_resumed']} runs from an earlier process)" if manifests[k]["runs_resumed"] else ""),
               f"{run_seconds(SUITES[k]) / 60:.1f} min", f"`{manifests[k]['git_revision'][:10]}`"] for k in SUITES],
             [False, False, True, False, True, True, False])
+    d.p("Revision: as the suite's manifest records it. Binaries built before 2026-12-15 recorded the commit CMake was "
+        "last configured at, which can be older than the code that ran; it is now stamped at every build "
+        "(cmake/git_revision.cmake, with -dirty for uncommitted changes). The runs' results do not depend on it: "
+        "result.json holds the problem's and the optimizer's full spec, and `gaintune rerun` repeats any run byte for byte.")
 
     verdicts = []  # (claim, measurement, statistic, verdict)
 
@@ -610,11 +618,12 @@ def main():
     d.h(2, f"4. Robustness: {MC_SCENARIOS} sampled scenarios")
     d.p(f"The scenario sampler (docs/pvtol.md, \"Scenarios and robust tuning\"; `scenario_seed = {MC_SEED}`, disjoint from the "
         "robust tuning set) draws disturbance amplitudes and phases, the gust time, the coupling τ and the initial "
-        "offset. Every tuned controller (the best gains of every run) and every Table-1 point; per row the distribution "
+        "offset. The Table-1 points and the tuned controllers of every run of FOFA (the paper's algorithm) and CMA-ES (the "
+        "best on hob-all) — section 3 re-simulates every algorithm's — and the robust-tuned ones; per row the distribution "
         "over seeds × scenarios (the metrics over the scenarios that did not fail; failed ones in the failure rate).")
     rows = []
     mc_rows = [(f"{CONTROLLERS[lab]} {lab}: {o}", (lab, o)) for lab in ("hob-all", "hob-paper", "smc", "ismc")
-               for o in [x["label"] for x in pr[lab]["optimizers"]]]
+               for o in [x["label"] for x in pr[lab]["optimizers"]] if o in MC_OPTIMIZERS]
     mc_rows += [(f"HOB-DSMC robust-tuned ({lab})", (lab, "CMA-ES")) for lab in robust_labels]
     for name, key in mc_rows:
         reps = [rep for _, rep in mc_res[key]]
@@ -708,14 +717,20 @@ def main():
     band10 = {t: error_time(series_t1[("HOB-DSMC", t, 1)], 0.1) for t in TRAJECTORIES}
     c1_ok = all(v < 5 for t, v in settle_t1.items() if t != "spiral_eight")
     c1_tuned = {t: sum(1 for v in tuned_settle[t] if v < 5) / len(tuned_settle[t]) for t in TRAJECTORIES}
+    three = [t for t in TRAJECTORIES if t != "spiral_eight"]
+    if c1_ok:
+        c1_verdict = "confirmed"
+    else:
+        late = ", ".join(f"{t} {g(settle_t1[t])} s" for t in three if settle_t1[t] >= 5)
+        c1_verdict = (f"refuted for the Table-1 gains at the spec's band 0.05 ({late}; it tracks all four trajectories, "
+                      f"second-half RMS ≤ {g(max(gen[('hob-all', 'Table1', 1, t, 1)]['rms_error'] for t in TRAJECTORIES))}); "
+                      f"holds for {min(c1_tuned[t] for t in three):.0%}–{max(c1_tuned[t] for t in three):.0%} of the tuned gain sets")
     verdicts.append(("C1 HOB-DSMC tracks circle, reverse spiral circle and 8-shape under disturbances, error almost zero in < 5 s",
                      "settling time (last t with ep > 0.05) at Table 1, nominal disturbances; share of tuned seeds (CMA-ES, 31) below 5 s",
                      "Table 1: " + ", ".join(f"{t} {g(v)} s" for t, v in settle_t1.items()) + "; band 0.1: " +
                      ", ".join(f"{t} {g(v)} s" for t, v in band10.items()) + "; tuned below 5 s: " +
                      ", ".join(f"{t} {v:.0%}" for t, v in c1_tuned.items()),
-                     "confirmed" if c1_ok else ("confirmed only for a band of 0.1" if all(v < 5 for t, v in band10.items() if t != "spiral_eight")
-                                                else "refuted at the spec's band 0.05")))
-
+                     c1_verdict))
     def claim_pair(metric, label):
         parts, sig_better, sig_worse = [], 0, 0
         for o in ("SMC", "ISMC"):
@@ -758,6 +773,12 @@ def main():
                                f"p_Holm {pval(c['p_holm'])}" for o, c in zip(("SMC", "ISMC"), sl)),
                      verdict_of(sum(c["significant"] and c["p_a_better"] > 0.5 for c in sl),
                                 sum(c["significant"] and c["p_a_better"] < 0.5 for c in sl), 2)))
+    c5_pairs = {c["name"]: c for c in cmp if c["name"].startswith("c5-")}
+
+    def rel_change(name):
+        c = c5_pairs[name]
+        return med([(a_ - b_) / b_ for a_, b_ in zip(c["a"], c["b"]) if b_])
+
     c5 = [(k, st[k]) for k in ("c5-cond-effort_after", "c5-cond-tv_u2", "c5-tuned-effort", "c5-tuned-tv_u2", "c5-mc-effort", "c5-mc-tv_u2")]
     verdicts.append(("C5 The second control reduces the control effort once e ≤ e0",
                      "HOB-DSMC as specified against the same loop with the second control off (e0 = 0; both runs are the same "
@@ -766,10 +787,12 @@ def main():
                      "of the run (the 31 CMA-ES-tuned gain sets, Table 1 on the test scenarios); all paired. Share of the run in "
                      f"the second control: Table 1 {g(gen[('hob-all', 'Table1', 1, 'spiral_eight', 1)]['mode2_fraction'])}, tuned median "
                      f"{g(med([r['metrics']['mode2_fraction'] for r in hob_cmaes]))}",
-                     "; ".join(f"{k[3:]}: {g(c['median_a'])} vs {g(c['median_b'])}, P(with it lower) {c['p_a_better']:.2f}, "
+                     "; ".join(f"{k[3:]}: {g(c['median_a'])} vs {g(c['median_b'])}, median paired change {rel_change(k) * 100:+.2g} %, "
                                f"p_Holm {pval(c['p_holm'])}" for k, c in c5),
-                     verdict_of(sum(c["significant"] and c["p_a_better"] > 0.5 for _, c in c5),
-                                sum(c["significant"] and c["p_a_better"] < 0.5 for _, c in c5), len(c5))))
+                     verdict_of(sum(c["significant"] and rel_change(k) < 0 for k, c in c5),
+                                sum(c["significant"] and rel_change(k) > 0 for k, c in c5), len(c5)) +
+                     (f"; the effect is negligible (largest median paired change {max(abs(rel_change(k)) for k, _ in c5) * 100:.2g} %)"
+                      if max(abs(rel_change(k)) for k, _ in c5) < 0.01 else "")))
     bound = [r["metrics"]["max_error"] for r in eps_nom]
     eps_fail = max(r["metrics"]["failure_rate"] for r in eps_mc)
     tau, tau_p = kendall_tau_exact(EPS_SWEEP, bound)
@@ -778,8 +801,10 @@ def main():
     if c6["significant"] and c6["p_a_better"] > 0.5 and tau > 0:
         c6_verdict = f"confirmed: the bound shrinks with eps ({bounded})"
     elif c6["significant"] and c6["p_a_better"] < 0.5:
-        c6_verdict = (f"boundedness confirmed ({bounded}); the shrinking refuted: the bound is larger at small eps "
-                      "(chattering of the near-discontinuous switching term)")
+        tv_lo, tv_hi = eps_nom[0]["metrics"]["tv_u2"], eps_nom[-1]["metrics"]["tv_u2"]
+        c6_verdict = (f"boundedness confirmed ({bounded}); the shrinking refuted: the bound is larger at small eps, where "
+                      f"the near-discontinuous switching term chatters (TV(u2) {g(tv_lo)} at eps {EPS_SWEEP[0]} against "
+                      f"{g(tv_hi)} at {EPS_SWEEP[-1]})")
     else:
         c6_verdict = f"boundedness confirmed ({bounded}); no significant dependence on eps"
     verdicts.append(("C6 Ultimate boundedness with sat_eps; the bound shrinks with eps",

@@ -14,16 +14,19 @@ add_library(gaintune_experiments
   cmd_report.cpp
   cmd_compare.cpp
 )
-# The revision the binary was configured from, for suite manifests.
-execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  OUTPUT_VARIABLE GAINTUNE_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GAINTUNE_GIT_REVISION)
-  set(GAINTUNE_GIT_REVISION "unknown")
-endif()
+# The revision the binary is built from, for suite manifests: regenerated at every build
+# (cmake/git_revision.cmake), so a build after a commit never records an older revision.
+set(GAINTUNE_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(gaintune_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${GAINTUNE_GENERATED}/git_revision.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${GAINTUNE_GENERATED}/git_revision.hpp
+  VERBATIM)
+add_dependencies(gaintune_experiments gaintune_git_revision)
+target_include_directories(gaintune_experiments PRIVATE ${GAINTUNE_GENERATED})
 # `report`, `simulate` and `tune` run the plot scripts of analysis/ with Debian's interpreter (matplotlib, numpy).
 set_source_files_properties(point_report_io.cpp PROPERTIES COMPILE_DEFINITIONS
   "GAINTUNE_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";GAINTUNE_PYTHON=\"${Python3_EXECUTABLE}\"")
-set_source_files_properties(runner.cpp PROPERTIES COMPILE_DEFINITIONS "GAINTUNE_GIT_REVISION=\"${GAINTUNE_GIT_REVISION}\"")
 # The self-registering libraries are linked whole: their registrars are never referenced.
 target_link_libraries(gaintune_experiments PUBLIC
   gaintune_core

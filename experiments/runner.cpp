@@ -25,6 +25,7 @@
 #include "problems/closed_loop/simd.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "git_revision.hpp"  // generated at build time (cmake/git_revision.cmake)
 #include "core/registry.hpp"
 #include "core/run_dir.hpp"
 #include "experiments/cli.hpp"
@@ -34,9 +35,6 @@
 #include <mpi.h>
 #endif
 
-#ifndef GAINTUNE_GIT_REVISION
-#define GAINTUNE_GIT_REVISION "unknown"
-#endif
 
 namespace gaintune::cli {
 namespace {
