@@ -861,6 +861,21 @@ def main():
                        f"falls from {g(table1[ctl_label[c]]['f'], 4)} to {g(med([r['f'] for r in rs]), 4)} — the cost's effort and "
                        "chattering terms outweigh the tracking term for a chattering controller; compare controllers by their "
                        "metrics, not by J alone.")
+    t1_fail = {lab: statistics.fmean(mc_res[(lab, "Table1")][0][1]["table"]["failed"]) for lab in specs}
+    fragile = []
+    for (lab, o), items in sorted(mc_res.items()):
+        if o == "Table1" or lab not in specs:
+            continue
+        rate = statistics.fmean(f for _, rep in items for f in rep["table"]["failed"])
+        if rate >= 0.05 and rate > 2 * t1_fail[lab]:
+            fragile.append(f"{lab} {o} {rate:.0%}")
+    if fragile:
+        obs.append("Tuned on the nominal scenario only, some gain sets are fragile: the share of the test scenarios in which "
+                   "they diverge is " + ", ".join(fragile) + " (Table 1: " +
+                   ", ".join(f"{lab} {v:.0%}" for lab, v in t1_fail.items()) + "); the robust-tuned 12-gain sets fail in " +
+                   ", ".join(f"{statistics.fmean(f for _, rep in mc_res[(lab, 'CMA-ES')] for f in rep['table']['failed']):.1%} ({lab})"
+                             for lab in robust_labels) +
+                   f", the nominal-tuned ones (CMA-ES) in {statistics.fmean(f for _, rep in mc_res[nominal_key] for f in rep['table']['failed']):.1%}.")
     d.p("Observations:", "\n".join(f"- {o}" for o in obs))
     d.p("Limits: one plant model and one cost (the specification's; the paper's is not printed); 31 seeds per "
         f"cell ({len(robust_runs) // max(1, len(robust_labels))} for robust tuning); the Monte-Carlo distributions are the sampler's (docs/pvtol.md), not measured "
