@@ -529,6 +529,8 @@ def main():
         d.table(["optimizer", "seeds", "median J", "IQR", "best J", "P(FOFA better)", "p (Holm)"], rows)
         if f"{lab}_convergence.png" in figs:
             d.fig(figs[f"{lab}_convergence.png"], f"{lab}: median best-so-far J and quartiles over the seeds (from the suite report)")
+        if f"{lab}_final.png" in figs:
+            d.fig(figs[f"{lab}_final.png"], f"{lab}: final J of every seed per optimizer (from the suite report)")
     hp = pr["hob-paper"]
     ha = pr["hob-all"]
 
