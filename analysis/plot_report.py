@@ -87,6 +87,8 @@ def main():
         fig, ax = plt.subplots(figsize=(7, 4.2))
         data = [[v for v in o["finals"] if v is not None] for o in p["optimizers"]]
         ax.boxplot(data, labels=[o["label"] for o in p["optimizers"]], showfliers=False)
+        if len(data) > 6:  # long label lists would overlap
+            plt.setp(ax.get_xticklabels(), rotation=30, ha="right")
         for k, vals in enumerate(data):
             xs = [k + 1 + 0.08 * ((j % 5) - 2) for j in range(len(vals))]
             ax.plot(xs, vals, "o", ms=3, alpha=0.6, color="black")
