@@ -113,11 +113,6 @@ json compare_samples(const std::vector<double>& a, const std::vector<double>& b,
   } else {
     t = mann_whitney_u(a, b);
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  };
   // Costs: A12 of a against b is P(a > b); "a better" is the complement.
   const double a_better = 1.0 - vargha_delaney_a12(a, b);
   return {{"test", test},

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <map>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/parse.hpp"
 #include "core/plugin.hpp"
@@ -66,6 +67,14 @@ CLI::Option* add_real_flag(CLI::App* cmd, const std::string& flag, std::optional
       ->add_option_function<std::string>(
           flag, [&target, flag, lo, hi](const std::string& v) { target = parse_double_in(v, flag, lo, hi); }, help)
       ->type_name("REAL");
+}
+
+nlohmann::json read_json_file(const std::string& path, const std::string& flag, const std::string& where) {
+  try {
+    return nlohmann::json::parse(read_text_file(path, flag));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(where + ": not JSON (" + std::string(e.what()).substr(0, 120) + ")");
+  }
 }
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {

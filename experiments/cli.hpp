@@ -35,6 +35,9 @@ Action add_compare(CLI::App& app);
 /// An option schema as JSON / as an indented table (the registries' listings, `list`).
 nlohmann::json schema_json(const std::vector<OptionSpec>& specs);
 void print_schema(std::ostream& out, const std::vector<OptionSpec>& specs);
+/// The JSON document in the file `path` (read_text_file names `flag` if it cannot be read);
+/// InputError "WHERE: not JSON (...)" if it does not parse.
+nlohmann::json read_json_file(const std::string& path, const std::string& flag, const std::string& where);
 /// "gaintune ARGS..." of the command being run (for manifests).
 const std::string& current_command_line();
 /// The directory of the plot scripts ($GAINTUNE_ANALYSIS_DIR or the source tree's analysis/).

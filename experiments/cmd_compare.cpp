@@ -35,12 +35,7 @@ std::vector<double> sample(const nlohmann::json& v, const std::string& where) {
 
 int run_compare(const CompareArgs& a, std::ostream& out) {
   const std::string what = "compare: " + quote_text(a.file);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(read_text_file(a.file, "compare"));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(what + ": not JSON (" + std::string(e.what()).substr(0, 120) + ")");
-  }
+  const nlohmann::json doc = read_json_file(a.file, "compare", what);
   if (!doc.is_object() || !doc.contains("comparisons") || !doc.at("comparisons").is_array())
     throw InputError(what + ": expected an object with key 'comparisons' (an array)");
   for (const auto& [key, _] : doc.items())

@@ -20,12 +20,7 @@ struct RerunArgs {
 
 int run_rerun(const RerunArgs& a, std::ostream& out) {
   const std::string where = "rerun: " + quote_text(a.file);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_text_file(a.file, "rerun"));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(where + ": not JSON (" + std::string(e.what()).substr(0, 120) + ")");
-  }
+  const nlohmann::json j = read_json_file(a.file, "rerun", where);
   if (!j.is_object() || j.value("format", "") != "gaintune-run/1")
     throw InputError(where + ": not a gaintune result file (format gaintune-run/1 expected)");
   auto need = [&](const char* key, nlohmann::json::value_t type) -> const nlohmann::json& {

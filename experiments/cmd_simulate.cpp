@@ -70,12 +70,7 @@ std::vector<double> chosen_point(const Problem& problem, const SimulateArgs& a) 
 /// reference point. InputError naming the file, the entry and the variables.
 std::vector<std::vector<double>> points_from_file(const Problem& problem, const SimulateArgs& a) {
   const std::string what = "--points " + quote_text(a.points);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(read_text_file(a.points, "--points"));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(what + ": not JSON (" + std::string(e.what()) + ")");
-  }
+  const nlohmann::json doc = read_json_file(a.points, "--points", what);
   if (!doc.is_array()) throw InputError(what + ": expected an array of objects {variable: value}");
   const auto names = problem.variable_names();
   const std::vector<double> base = base_point(problem, a);
