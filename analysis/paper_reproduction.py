@@ -14,7 +14,6 @@ import itertools
 import json
 import math
 import os
-import re
 import shutil
 import statistics
 import subprocess
@@ -25,6 +24,7 @@ import matplotlib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import centre_bias  # noqa: E402
+import gaintune_points  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -49,12 +49,7 @@ def fail(msg):
 
 
 def with_keys(spec, **keys):
-    """The spec with keys replaced (every key must be present once)."""
-    for k, v in keys.items():
-        spec, n = re.subn(rf"([:,]){k}=[^,]*", rf"\g<1>{k}={v}", spec)
-        if n != 1:
-            fail(f"problem spec has no single '{k}': {spec}")
-    return spec
+    return gaintune_points.with_keys(spec, "paper-reproduction", **keys)
 
 
 def atomic_write(path, data, mode="w"):
@@ -73,17 +68,8 @@ def simulate_points(spec, points, series=None):
     if os.path.exists(path):
         return json.load(open(path))
     os.makedirs(os.path.dirname(path), exist_ok=True)
-    with tempfile.NamedTemporaryFile("w", suffix=".json", dir=CACHE, delete=False) as f:
-        json.dump(points, f)
-        pts = f.name
-    cmd = [G, "simulate", "--problem", spec, "--points", pts, "--threads", str(JOBS)]
-    if series:
-        cmd += ["--series", series, "--every", "1000000"]
-    try:
-        out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-    finally:
-        os.unlink(pts)
-    reports = [json.loads(line) for line in out.splitlines()]
+    reports = gaintune_points.simulate_points(G, spec, points, JOBS, ["--series", series, "--every", "1000000"] if series else [],
+                                              tmpdir=CACHE)
     if series:  # keep only the columns' table
         for r in reports:
             s = r.pop("series")
@@ -250,7 +236,6 @@ def main():
         return [r for r in (source or runs) if r["problem"] == problem and r["optimizer"] == optimizer]
 
     table1 = {lab: of(lab, "Table1")[0] for lab in specs}
-    tuned = [r for r in runs if r["optimizer"] != "Table1"]
     hob_spec = specs["hob-all"]
     ctl_spec = {"HOB-DSMC": hob_spec, "SMC": specs["smc"], "ISMC": specs["ismc"]}
     ctl_label = {"HOB-DSMC": "hob-all", "SMC": "smc", "ISMC": "ismc"}
