@@ -8,6 +8,7 @@ add_library(gaintune_core SHARED
   problem.cpp
   point_report.cpp
   evaluation.cpp
+  pooled_evaluation.cpp
   optimizer.cpp
   options.cpp
   registry.cpp

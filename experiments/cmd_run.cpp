@@ -8,7 +8,7 @@ namespace gaintune::cli {
 Action add_run(CLI::App& app) {
   struct Args {
     std::string suite, out;
-    std::uint64_t threads = 0;
+    std::uint64_t threads = 0, pool = 16;
     bool resume = false, quiet = false;
   };
   auto a = std::make_shared<Args>();
@@ -18,6 +18,8 @@ Action add_run(CLI::App& app) {
       ->type_name("SUITE.toml");
   cmd->add_option("--out", a->out, "output directory (default: the suite's `output`)")->type_name("DIR");
   add_uint_flag(cmd, "--threads", a->threads, 0, 1024, "threads (0 = all cores); results do not depend on it");
+  add_uint_flag(cmd, "--pool", a->pool, 1, 256,
+                "runs per thread evaluated together as one batch (1 = each run alone); results do not depend on it");
   cmd->add_flag("--resume", a->resume, "skip the runs that are complete; refuse if the suite changed");
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   return [a](std::ostream& out, std::ostream&) {
@@ -25,6 +27,7 @@ Action add_run(CLI::App& app) {
     RunnerOptions o;
     o.out = a->out;
     o.threads = static_cast<int>(a->threads);
+    o.pool = static_cast<int>(a->pool);
     o.resume = a->resume;
     o.quiet = a->quiet;
     o.command_line = current_command_line();

@@ -11,7 +11,9 @@
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
+#include <functional>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -25,6 +27,7 @@
 #include "problems/closed_loop/simd.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "core/pooled_evaluation.hpp"
 #include "git_revision.hpp"  // generated at build time (cmake/git_revision.cmake)
 #include "core/registry.hpp"
 #include "core/run_dir.hpp"
@@ -156,8 +159,65 @@ class Ranks {
   bool active_ = false;
 };
 
-/// One run of the suite, written as a unit into its (claimed) directory.
-void execute(const SuiteRun& run, RunDirectory& unit, int threads, int rank, SuiteProgress& progress) {
+/// One thread's worth of runs under pooled evaluation (core/pooled_evaluation.hpp): up to
+/// `width` runs at once, each in a thread of its own, sharing one gate per problem spec and one
+/// compute mutex, so that the cohort computes on one core at a time.
+class Cohort {
+ public:
+  /// The run's problem with its evaluations going through the cohort's gate for its spec.
+  std::unique_ptr<Problem> pooled(const Problem& own) {
+    EvaluationGate* gate = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto& g = gates_[own.spec()];
+      if (!g) g = std::make_unique<EvaluationGate>(ProblemRegistry::global().make(own.spec()), compute_);
+      gate = g.get();
+    }
+    return std::make_unique<PooledProblem>(own, *gate);
+  }
+
+ private:
+  std::mutex mutex_, compute_;
+  std::map<std::string, std::unique_ptr<EvaluationGate>> gates_;
+};
+
+/// run_one(i, cohort) for i in [0, n): `cohorts` cohorts of `width` threads each take the next
+/// index until none is left. After a failure no new index starts; the lowest failing index's
+/// exception is rethrown once all threads are done.
+void run_in_cohorts(std::size_t n, int cohorts, int width, const std::function<void(std::size_t, Cohort&)>& run_one) {
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex error_mutex;
+  std::size_t first_failure = n;
+  std::exception_ptr error;
+  auto cohort_main = [&] {
+    Cohort cohort;
+    std::vector<std::thread> members;
+    for (int w = 0; w < width; ++w)
+      members.emplace_back([&] {
+        while (!failed.load()) {
+          const std::size_t i = next.fetch_add(1);
+          if (i >= n) return;
+          try {
+            run_one(i, cohort);
+          } catch (...) {
+            std::lock_guard<std::mutex> lock(error_mutex);
+            failed = true;
+            if (i < first_failure) first_failure = i, error = std::current_exception();
+          }
+        }
+      });
+    for (auto& t : members) t.join();
+  };
+  std::vector<std::thread> all;
+  for (int c = 0; c < cohorts; ++c) all.emplace_back(cohort_main);
+  for (auto& t : all) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+/// One run of the suite, written as a unit into its (claimed) directory; with a cohort, its
+/// evaluations are pooled with the cohort's other runs.
+void execute(const SuiteRun& run, RunDirectory& unit, int threads, int rank, SuiteProgress& progress, Cohort* cohort) {
   const auto problem = ProblemRegistry::global().make(run.problem->spec);
   const auto optimizer = OptimizerRegistry::global().make(run.optimizer->name, run.optimizer->options);
   unit.check_targets(kRunFiles);
@@ -165,7 +225,10 @@ void execute(const SuiteRun& run, RunDirectory& unit, int threads, int rank, Sui
   ro.seed = run.seed;
   ro.run = run.budget_index;  // with the seed, the run's streams: independent of order and threads
   ro.threads = threads;
-  const RunResult r = minimize(*problem, *optimizer, Budget{run.budget, std::nullopt, std::nullopt}, ro);
+  std::unique_ptr<Problem> pooled = cohort ? cohort->pooled(*problem) : nullptr;
+  const RunResult r =
+      minimize(pooled ? *pooled : *problem, *optimizer, Budget{run.budget, std::nullopt, std::nullopt}, ro);
+  pooled.reset();  // leave the gate now: the cohort's other runs must not wait for this one's files
   std::ostringstream ignored;
   nlohmann::json extra = run_extra(*problem, r, ignored);
   extra["suite"] = {{"problem", run.problem->label}, {"optimizer", run.optimizer->label}, {"budget", run.budget},
@@ -176,6 +239,9 @@ void execute(const SuiteRun& run, RunDirectory& unit, int threads, int rank, Sui
                                    {"optimizer", r.optimizer_spec},
                                    {"threads", threads},
                                    {"mpi_rank", rank},
+                                   // pooled: the run shared its thread with its cohort, so its
+                                   // seconds are wall time in company, not its own cost
+                                   {"pooled", cohort != nullptr},
                                    {"seconds", r.seconds},
                                    {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
   write_run(unit, r, extra, manifest);
@@ -226,24 +292,29 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
   const int threads = options.threads > 0 ? options.threads : ranks.distributed() ? 1 : omp_get_max_threads();
   SuiteProgress progress(runs.size(), runs.size() - pending.size(), options.quiet || ranks.rank() != 0);
   if (!options.quiet && ranks.rank() == 0)
-    std::fprintf(stderr, "run: %s: %zu runs, %zu to do, %d thread%s%s\n", suite.name.c_str(), runs.size(), pending.size(),
-                 threads, threads == 1 ? "" : "s",
+    std::fprintf(stderr, "run: %s: %zu runs, %zu to do, %d thread%s (pool %d)%s\n", suite.name.c_str(), runs.size(),
+                 pending.size(), threads, threads == 1 ? "" : "s", options.pool,
                  ranks.distributed() ? (" on each of " + std::to_string(ranks.size()) + " MPI ranks").c_str() : "");
   // Claim, recheck, run: a run is computed by exactly one thread of one rank, whoever is free.
-  auto attempt = [&](const SuiteRun& run, int run_threads) {
+  auto attempt = [&](const SuiteRun& run, int run_threads, Cohort* cohort) {
     const auto dir = out_dir / run.dir;
     if (is_complete_run(dir)) return;
     const auto unit = RunDirectory::try_claim(dir, "run directory");
     if (!unit || is_complete_run(dir)) return;  // another thread or rank has it, or just finished it
-    execute(run, *unit, run_threads, ranks.rank(), progress);
+    execute(run, *unit, run_threads, ranks.rank(), progress, cohort);
   };
   try {
     const auto n = static_cast<long>(pending.size());
-    if (n >= threads || ranks.distributed()) {
+    if ((n >= threads || ranks.distributed()) && options.pool > 1) {
+      // A cohort of runs per thread, their evaluations pooled into batches (a sequential
+      // algorithm's points too): every core busy, the lanes full.
+      run_in_cohorts(pending.size(), threads, options.pool,
+                     [&](std::size_t i, Cohort& cohort) { attempt(*pending[i], 1, &cohort); });
+    } else if (n >= threads || ranks.distributed()) {
       // One thread per run (the runs' own batches stay serial): every core busy on whole runs.
-      parallel_for_by_index(n, threads, [&](long i) { attempt(*pending[static_cast<std::size_t>(i)], 1); });
+      parallel_for_by_index(n, threads, [&](long i) { attempt(*pending[static_cast<std::size_t>(i)], 1, nullptr); });
     } else {
-      for (const auto* r : pending) attempt(*r, threads);
+      for (const auto* r : pending) attempt(*r, threads, nullptr);
     }
   } catch (const std::exception& e) {
     if (ranks.distributed()) ranks.abort(e.what());  // the other ranks must not wait for this one
@@ -265,6 +336,7 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
                              {"machine", machine_json()},
                              {"command_line", options.command_line},
                              {"threads", threads},
+                             {"pool", options.pool},
                              {"mpi_ranks", ranks.size()},
                              {"runs", runs.size()},
                              {"runs_resumed", runs.size() - pending.size()},

@@ -4,8 +4,8 @@
 // writes each run as a unit (core/run_dir.hpp) under OUT/runs/PROBLEM/OPTIMIZER/bBUDGET/sSEED/.
 // OUT/suite.toml (a copy of the suite) is written first; OUT/manifest.json (hash of the suite,
 // git revision, compiler and library versions, machine, command line, start and end times)
-// last. Results never depend on the thread count or the completion order: each run's streams
-// come from its seed and budget index only.
+// last. Results never depend on the thread count, the pool width or the completion order: each
+// run's streams come from its seed and budget index only, and each evaluation from its point.
 #include <iosfwd>
 #include <string>
 
@@ -16,6 +16,10 @@ namespace gaintune::cli {
 struct RunnerOptions {
   std::string out;  // empty: the suite's `output`
   int threads = 0;  // 0: all cores
+  // Runs evaluated together on each thread (pooled evaluation, core/pooled_evaluation.hpp):
+  // that many runs of a thread's share execute at once and their pending points of one
+  // problem are evaluated as one batch. 1: each run alone. Results do not depend on it.
+  int pool = 16;
   bool resume = false;
   bool quiet = false;
   std::string command_line;

@@ -79,7 +79,7 @@ add_test(NAME "plugin: a bare name loads the file in the working directory, neve
 add_test(NAME "run files: a kill between renames leaves no complete unit; concurrent runs refused"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_unit.sh $<TARGET_FILE:gaintune> ${CMAKE_BINARY_DIR}/test_out/run_unit)
 # The suite runner: thread- and order-independent results, SIGKILL + --resume, refused reruns.
-add_test(NAME "suite runner: 1 vs 2 threads identical; killed and resumed identical; changed suite refused"
+add_test(NAME "suite runner: 1 vs 2 threads and pooled vs alone identical; killed and resumed identical; changed suite refused"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite_resume.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_small.toml
           ${CMAKE_BINARY_DIR}/test_out/suite_resume)
 # The report as a person sees it: headless Chromium renders report.html (scripts/setup installs it).
@@ -97,7 +97,7 @@ if(GAINTUNE_SANITIZE)
   set_tests_properties("suite runner under MPI: 2 and 3 ranks identical to one process; resume across ranks"
     PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
-set_tests_properties("suite runner: 1 vs 2 threads identical; killed and resumed identical; changed suite refused"
+set_tests_properties("suite runner: 1 vs 2 threads and pooled vs alone identical; killed and resumed identical; changed suite refused"
   "suite runner under MPI: 2 and 3 ranks identical to one process; resume across ranks"
   "report: report.html in headless Chromium: every image decoded, figures, tables and p-values match"
   PROPERTIES LABELS "fast")

@@ -6,12 +6,15 @@
 #include <array>
 #include <cmath>
 #include <chrono>
+#include <memory>
+#include <mutex>
 #include <set>
 #include <thread>
 
 #include "core/error.hpp"
 #include "core/evaluation.hpp"
 #include "core/optimizer.hpp"
+#include "core/pooled_evaluation.hpp"
 #include "core/options.hpp"
 #include "core/registry.hpp"
 #include "core/rng.hpp"
@@ -350,4 +353,146 @@ TEST_CASE("every algorithm evaluates a point with its minimum budget and refuses
     // A budget of 1 evaluates exactly one point wherever it is allowed.
     if (need == 1) CHECK(minimize(fn, *opt, Budget{1, std::nullopt, std::nullopt}, RunOptions{}).evaluations == 1);
   }
+}
+
+namespace {
+
+/// x0^2 + x1^2 whose batch path records the size of every batch it is given; throws for
+/// x0 = 13 (a problem's bug, for the error path).
+class BatchSizes final : public Problem {
+ public:
+  std::string name() const override { return "batch-sizes"; }
+  const Bounds& bounds() const override { return b_; }
+  double evaluate(std::span<const double> x) const override {
+    if (x[0] == 13.0) throw std::runtime_error("evaluation failed at x0 = 13");
+    return x[0] * x[0] + x[1] * x[1];
+  }
+  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
+                      std::span<unsigned char> done, const BatchControl& control) const override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      sizes_.push_back(static_cast<std::size_t>(X.cols()));
+    }
+    Problem::evaluate_batch(X, f, v, done, control);
+  }
+  std::vector<std::size_t> sizes() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return sizes_;
+  }
+
+ private:
+  Bounds b_{{-100.0, -100.0}, {100.0, 100.0}};
+  mutable std::mutex mutex_;
+  mutable std::vector<std::size_t> sizes_;
+};
+
+}  // namespace
+
+TEST_CASE("pooled evaluation: a round holds every member's points, results go back to their runs", "[core][evaluation][pooled]") {
+  auto inner = std::make_shared<BatchSizes>();
+  std::mutex compute;
+  EvaluationGate gate(inner, compute);
+  const BatchSizes own;
+  // Member m evaluates m + 1 points one at a time (x0 = 10 m + j): 4 members, so the rounds hold
+  // 4, 3, 2 and 1 points: a finished member leaves and the others go on without it.
+  constexpr int members = 4;
+  std::vector<std::vector<double>> got(members);
+  {
+    std::vector<std::unique_ptr<PooledProblem>> views;
+    for (int m = 0; m < members; ++m) views.push_back(std::make_unique<PooledProblem>(own, gate));
+    std::vector<std::thread> threads;
+    for (int m = 0; m < members; ++m)
+      threads.emplace_back([&, m] {
+        for (int j = 0; j <= m; ++j) {
+          const std::array<double, 2> x{10.0 * m + j, 1.0};
+          got[static_cast<std::size_t>(m)].push_back(views[static_cast<std::size_t>(m)]->evaluate(x));
+        }
+        views[static_cast<std::size_t>(m)].reset();  // leave: the others must not wait for this member
+      });
+    for (auto& t : threads) t.join();
+  }
+  for (int m = 0; m < members; ++m)
+    for (int j = 0; j <= m; ++j) CHECK(got[static_cast<std::size_t>(m)][static_cast<std::size_t>(j)] == (10.0 * m + j) * (10.0 * m + j) + 1.0);
+  CHECK(inner->sizes() == std::vector<std::size_t>{4, 3, 2, 1});
+  CHECK(gate.rounds() == 4);
+  CHECK(gate.points() == 10);
+
+  // A batch of a member is one request: its columns stay together and in order.
+  {
+    PooledProblem a(own, gate), b(own, gate);
+    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(2, 3);
+    X.row(0) << 1.0, 2.0, 3.0;
+    std::vector<double> fa(3), fb(1);
+    std::vector<unsigned char> da(3), db(1);
+    std::thread t([&] { a.evaluate_batch(X, fa, {}, da, BatchControl{}); });
+    const std::array<double, 2> y{5.0, 0.0};
+    fb[0] = b.evaluate(y);
+    t.join();
+    CHECK(fa == std::vector<double>{1.0, 4.0, 9.0});
+    CHECK(fb[0] == 25.0);
+    CHECK(inner->sizes().back() == 4);
+  }
+}
+
+TEST_CASE("pooled evaluation: an exception reaches only the run whose point raised it", "[core][evaluation][pooled]") {
+  auto inner = std::make_shared<BatchSizes>();
+  std::mutex compute;
+  EvaluationGate gate(inner, compute);
+  const BatchSizes own;
+  PooledProblem good(own, gate), bad(own, gate);
+  double f = 0.0;
+  std::string message;
+  std::thread t([&] {
+    const std::array<double, 2> x{3.0, 4.0};
+    f = good.evaluate(x);
+  });
+  try {
+    const std::array<double, 2> x{13.0, 0.0};
+    bad.evaluate(x);
+  } catch (const std::runtime_error& e) {
+    message = e.what();
+  }
+  t.join();
+  CHECK(f == 25.0);
+  CHECK(message == "evaluation failed at x0 = 13");
+}
+
+TEST_CASE("pooled evaluation: concurrent runs give the results they give alone, bit for bit", "[core][evaluation][pooled]") {
+  // A sequential algorithm (one point per call), a population method and a composite with a
+  // least-squares stage (direct residual evaluations) share one gate: each run's result equals
+  // its run alone.
+  const auto problem = ProblemRegistry::global().make("rosenbrock:dim=4");
+  const std::vector<std::string> names = {"nlopt:LN_BOBYQA", "nlopt:GN_CRS2_LM", "cmaes", "fofa", "fofa+ceres", "random"};
+  const Budget budget{600, std::nullopt, std::nullopt};
+  std::vector<RunResult> alone, pooled(names.size() * 2);
+  for (std::size_t i = 0; i < names.size() * 2; ++i) {
+    auto opt = OptimizerRegistry::global().make_spec(names[i % names.size()]);
+    RunOptions ro;
+    ro.seed = 7 + i;
+    alone.push_back(minimize(*problem, *opt, budget, ro));
+  }
+  std::mutex compute;
+  EvaluationGate gate(std::shared_ptr<const Problem>(ProblemRegistry::global().make("rosenbrock:dim=4")), compute);
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < names.size() * 2; ++i)
+    threads.emplace_back([&, i] {
+      auto opt = OptimizerRegistry::global().make_spec(names[i % names.size()]);
+      RunOptions ro;
+      ro.seed = 7 + i;
+      PooledProblem view(*problem, gate);
+      pooled[i] = minimize(view, *opt, budget, ro);
+    });
+  for (auto& t : threads) t.join();
+  for (std::size_t i = 0; i < alone.size(); ++i) {
+    INFO(names[i % names.size()] << " seed " << 7 + i);
+    CHECK(pooled[i].best_f == alone[i].best_f);
+    CHECK(pooled[i].best_x == alone[i].best_x);
+    CHECK(pooled[i].trace == alone[i].trace);
+    CHECK(pooled[i].evaluations == alone[i].evaluations);
+    CHECK(pooled[i].stop == alone[i].stop);
+  }
+  CHECK(gate.rounds() < gate.points());  // points were pooled
+  // A gate refuses a problem of another spec.
+  const auto other = ProblemRegistry::global().make("sphere:dim=4");
+  CHECK_THROWS_AS(PooledProblem(*other, gate), std::logic_error);
 }

@@ -1,0 +1,145 @@
+#include "core/pooled_evaluation.hpp"
+
+#include <stdexcept>
+
+namespace gaintune {
+
+EvaluationGate::EvaluationGate(std::shared_ptr<const Problem> problem, std::mutex& compute)
+    : problem_(std::move(problem)), compute_(compute) {
+  if (!problem_) throw std::logic_error("EvaluationGate: no problem");
+}
+
+void EvaluationGate::join() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++members_;
+}
+
+void EvaluationGate::leave() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (members_ == 0) throw std::logic_error("EvaluationGate::leave without join");
+  --members_;
+  // The others may all be waiting for this run to ask: then it must start their round.
+  if (members_ > 0 && waiting_.size() == members_) run_round(lock);
+}
+
+std::size_t EvaluationGate::rounds() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return rounds_;
+}
+
+std::size_t EvaluationGate::points() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return points_;
+}
+
+void EvaluationGate::evaluate(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
+                              std::span<unsigned char> done) {
+  const auto n = static_cast<std::size_t>(X.cols());
+  if (f.size() < n || done.size() < n || (!v.empty() && v.size() < n))
+    throw std::logic_error("EvaluationGate::evaluate: result span smaller than the batch");
+  if (static_cast<std::size_t>(X.rows()) != problem_->dimension())
+    throw std::logic_error("EvaluationGate::evaluate: points of the wrong dimension");
+  Request request{&X, f.first(n), v.empty() ? v : v.first(n), done.first(n), false, nullptr};
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (members_ == 0) throw std::logic_error("EvaluationGate::evaluate without join");
+  waiting_.push_back(&request);
+  if (waiting_.size() == members_) run_round(lock);
+  finished_.wait(lock, [&] { return request.finished; });
+  lock.unlock();
+  if (request.error) std::rethrow_exception(request.error);
+}
+
+// Called with the lock held by the run whose request completed the round (or that left);
+// returns with it held, every request of the round finished.
+void EvaluationGate::run_round(std::unique_lock<std::mutex>& lock) {
+  std::vector<Request*> round;
+  round.swap(waiting_);
+  lock.unlock();
+  std::size_t n = 0;
+  for (const Request* r : round) n += static_cast<std::size_t>(r->X->cols());
+  const bool constrained = problem_->constraint_count() > 0;
+  Eigen::MatrixXd all(static_cast<long>(problem_->dimension()), static_cast<long>(n));
+  for (std::size_t c = 0; const Request* r : round) {
+    all.middleCols(static_cast<long>(c), r->X->cols()) = *r->X;
+    c += static_cast<std::size_t>(r->X->cols());
+  }
+  std::vector<double> f(n), v(constrained ? n : 0);
+  std::vector<unsigned char> done(n, 0);
+  bool whole_failed = false;
+  {
+    std::lock_guard<std::mutex> busy(compute_);
+    try {
+      problem_->evaluate_batch(all, f, v, done, BatchControl{1, std::nullopt});
+    } catch (...) {
+      whole_failed = true;
+    }
+    if (whole_failed) {
+      // Each request alone, so that each run gets the exception its own columns raise, as
+      // if it had evaluated by itself (rare: an evaluation that throws is a problem's bug).
+      for (Request* r : round) {
+        try {
+          std::vector<double> rv(constrained ? r->f.size() : 0);
+          problem_->evaluate_batch(*r->X, r->f, constrained ? std::span<double>(rv) : std::span<double>(), r->done,
+                                   BatchControl{1, std::nullopt});
+          if (!r->v.empty()) std::copy(rv.begin(), rv.end(), r->v.begin());
+        } catch (...) {
+          r->error = std::current_exception();
+        }
+      }
+    }
+  }
+  if (!whole_failed) {
+    for (std::size_t c = 0; Request* r : round) {
+      for (std::size_t i = 0; i < r->f.size(); ++i, ++c) {
+        r->f[i] = f[c];
+        r->done[i] = done[c];
+        if (!r->v.empty()) r->v[i] = constrained ? v[c] : 0.0;
+      }
+    }
+  }
+  lock.lock();
+  ++rounds_;
+  points_ += n;
+  for (Request* r : round) r->finished = true;
+  finished_.notify_all();
+}
+
+PooledProblem::PooledProblem(const Problem& own, EvaluationGate& gate) : own_(own), gate_(gate) {
+  if (own.dimension() != gate.problem().dimension() || own.spec() != gate.problem().spec())
+    throw std::logic_error("PooledProblem: the gate evaluates another problem (" + gate.problem().spec() + ")");
+  set_spec(own.spec());
+  gate_.join();
+}
+
+PooledProblem::~PooledProblem() { gate_.leave(); }
+
+double PooledProblem::evaluate(std::span<const double> x) const {
+  const Eigen::Map<const Eigen::MatrixXd> X(x.data(), static_cast<long>(x.size()), 1);
+  double f = 0.0;
+  unsigned char done = 0;
+  gate_.evaluate(X, std::span<double>(&f, 1), {}, std::span<unsigned char>(&done, 1));
+  return f;
+}
+
+void PooledProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f,
+                                   std::span<double> violation, std::span<unsigned char> done,
+                                   const BatchControl& control) const {
+  if (control.deadline) {  // a round has no deadline: evaluate alone
+    std::lock_guard<std::mutex> busy(gate_.compute());
+    own_.evaluate_batch(X, f, violation, done, control);
+    return;
+  }
+  gate_.evaluate(X, f, violation, done);
+}
+
+double PooledProblem::evaluate_constrained(std::span<const double> x, std::span<double> c) const {
+  std::lock_guard<std::mutex> busy(gate_.compute());
+  return own_.evaluate_constrained(x, c);
+}
+
+void PooledProblem::residuals(std::span<const double> x, std::span<double> r) const {
+  std::lock_guard<std::mutex> busy(gate_.compute());
+  own_.residuals(x, r);
+}
+
+}  // namespace gaintune

@@ -1,0 +1,103 @@
+#pragma once
+// Pooled evaluation: several runs of the same problem, executing concurrently, hand their
+// evaluations to one EvaluationGate, which evaluates the pending points of all of them as one
+// batch through the problem's evaluate_batch (for a closed-loop problem: SIMD lanes). This
+// gives a sequential algorithm (NLopt's, one point per call) the batch path of the population
+// methods, and merges small populations into large batches.
+//
+// A round starts when every run using the gate is waiting for its points (the last one to ask
+// evaluates the round in its own thread), so the runs of a gate advance together, one request
+// each per round. Each result depends on its point only (the problem's batch rule: result i in
+// slot i, independent of the batch's composition and order), so a run's result is the same as
+// when it evaluates alone, bit for bit; the tests check this.
+//
+// At most one thread of a gate's group computes at a time: the round and every evaluation that
+// cannot be pooled (constrained points, residuals, batches with a deadline) hold the group's
+// compute mutex. A group of gates sharing one mutex is one core's worth of work (the runner's
+// cohorts, experiments/runner.cpp).
+#include <condition_variable>
+#include <cstddef>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "core/problem.hpp"
+
+namespace gaintune {
+
+class EvaluationGate {
+ public:
+  /// `problem` evaluates the rounds (an instance of the runs' problem, same spec); `compute`
+  /// is the group's compute mutex.
+  EvaluationGate(std::shared_ptr<const Problem> problem, std::mutex& compute);
+  EvaluationGate(const EvaluationGate&) = delete;
+  EvaluationGate& operator=(const EvaluationGate&) = delete;
+
+  /// A run starts using the gate / is done with it. leave() runs the pending round if the
+  /// leaving run was the only one not waiting.
+  void join();
+  void leave();
+
+  /// The columns of X, evaluated in the next round: f[i], v[i] (v empty for an unconstrained
+  /// problem), done[i] as Problem::evaluate_batch. Blocks until the round is done. An
+  /// exception of one of these columns is rethrown here (the lowest column's), and only here.
+  void evaluate(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
+                std::span<unsigned char> done);
+
+  std::mutex& compute() const { return compute_; }
+  const Problem& problem() const { return *problem_; }
+  /// Rounds evaluated so far and the points in them (for tests and logs).
+  std::size_t rounds() const;
+  std::size_t points() const;
+
+ private:
+  struct Request {
+    const Eigen::Ref<const Eigen::MatrixXd>* X;
+    std::span<double> f, v;
+    std::span<unsigned char> done;
+    bool finished = false;
+    std::exception_ptr error;
+  };
+  void run_round(std::unique_lock<std::mutex>& lock);
+
+  std::shared_ptr<const Problem> problem_;
+  std::mutex& compute_;
+  mutable std::mutex mutex_;
+  std::condition_variable finished_;
+  std::size_t members_ = 0;
+  std::vector<Request*> waiting_;
+  std::size_t rounds_ = 0, points_ = 0;
+};
+
+/// A run's view of a problem whose evaluations go through a gate: `own` (the run's instance)
+/// answers everything else (bounds, names, reports, ...). Joins the gate on construction and
+/// leaves it on destruction; destroy it as soon as the run is done, or the others wait for it.
+class PooledProblem final : public Problem {
+ public:
+  PooledProblem(const Problem& own, EvaluationGate& gate);
+  ~PooledProblem() override;
+
+  std::string name() const override { return own_.name(); }
+  const Bounds& bounds() const override { return own_.bounds(); }
+  std::vector<std::string> variable_names() const override { return own_.variable_names(); }
+  double evaluate(std::span<const double> x) const override;
+  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
+                      std::span<unsigned char> done, const BatchControl& control) const override;
+  std::size_t constraint_count() const override { return own_.constraint_count(); }
+  std::vector<std::string> constraint_names() const override { return own_.constraint_names(); }
+  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override;
+  double constraint_tolerance() const override { return own_.constraint_tolerance(); }
+  std::size_t residual_count() const override { return own_.residual_count(); }
+  void residuals(std::span<const double> x, std::span<double> r) const override;
+  const PointReporter* reporter() const override { return own_.reporter(); }
+  std::vector<NamedPoint> reference_points() const override { return own_.reference_points(); }
+  std::optional<double> known_optimum() const override { return own_.known_optimum(); }
+  std::optional<std::vector<double>> known_minimizer() const override { return own_.known_minimizer(); }
+
+ private:
+  const Problem& own_;
+  EvaluationGate& gate_;
+};
+
+}  // namespace gaintune
