@@ -1,5 +1,6 @@
 #include "core/pooled_evaluation.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace gaintune {
@@ -7,6 +8,11 @@ namespace gaintune {
 EvaluationGate::EvaluationGate(std::shared_ptr<const Problem> problem, std::mutex& compute)
     : problem_(std::move(problem)), compute_(compute) {
   if (!problem_) throw std::logic_error("EvaluationGate: no problem");
+}
+
+void EvaluationGate::set_round_threads(std::function<int()> threads) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  round_threads_ = std::move(threads);
 }
 
 void EvaluationGate::join() {
@@ -66,10 +72,11 @@ void EvaluationGate::run_round(std::unique_lock<std::mutex>& lock) {
   std::vector<double> f(n), v(constrained ? n : 0);
   std::vector<unsigned char> done(n, 0);
   bool whole_failed = false;
+  const int threads = round_threads_ ? std::max(1, round_threads_()) : 1;
   {
     std::lock_guard<std::mutex> busy(compute_);
     try {
-      problem_->evaluate_batch(all, f, v, done, BatchControl{1, std::nullopt});
+      problem_->evaluate_batch(all, f, v, done, BatchControl{threads, std::nullopt});
     } catch (...) {
       whole_failed = true;
     }

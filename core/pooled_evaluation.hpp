@@ -14,10 +14,12 @@
 // At most one thread of a gate's group computes at a time: the round and every evaluation that
 // cannot be pooled (constrained points, residuals, batches with a deadline) hold the group's
 // compute mutex. A group of gates sharing one mutex is one core's worth of work (the runner's
-// cohorts, experiments/runner.cpp).
+// cohorts, experiments/runner.cpp); a round may use more threads where cores are idle
+// (set_round_threads).
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -45,6 +47,10 @@ class EvaluationGate {
   void evaluate(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
                 std::span<unsigned char> done);
 
+  /// Threads a round may use (default 1): e.g. 1 + the cores other cohorts have left idle
+  /// at the end of a suite. Results do not depend on it (Problem::evaluate_batch's rule).
+  void set_round_threads(std::function<int()> threads);
+
   std::mutex& compute() const { return compute_; }
   const Problem& problem() const { return *problem_; }
   /// Rounds evaluated so far and the points in them (for tests and logs).
@@ -68,6 +74,7 @@ class EvaluationGate {
   std::size_t members_ = 0;
   std::vector<Request*> waiting_;
   std::size_t rounds_ = 0, points_ = 0;
+  std::function<int()> round_threads_;
 };
 
 /// A run's view of a problem whose evaluations go through a gate: `own` (the run's instance)

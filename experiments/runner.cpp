@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <algorithm>
 #include <atomic>
 #include <boost/version.hpp>
 #include <chrono>
@@ -162,21 +163,28 @@ class Ranks {
 /// One thread's worth of runs under pooled evaluation (core/pooled_evaluation.hpp): up to
 /// `width` runs at once, each in a thread of its own, sharing one gate per problem spec and one
 /// compute mutex, so that the cohort computes on one core at a time.
+/// At the end of a suite a cohort whose runs are done leaves its core idle: the others' rounds
+/// then use it too (`idle`: the number of such cohorts).
 class Cohort {
  public:
+  explicit Cohort(const std::atomic<int>& idle) : idle_(idle) {}
   /// The run's problem with its evaluations going through the cohort's gate for its spec.
   std::unique_ptr<Problem> pooled(const Problem& own) {
     EvaluationGate* gate = nullptr;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       auto& g = gates_[own.spec()];
-      if (!g) g = std::make_unique<EvaluationGate>(ProblemRegistry::global().make(own.spec()), compute_);
+      if (!g) {
+        g = std::make_unique<EvaluationGate>(ProblemRegistry::global().make(own.spec()), compute_);
+        g->set_round_threads([this] { return 1 + idle_.load(); });
+      }
       gate = g.get();
     }
     return std::make_unique<PooledProblem>(own, *gate);
   }
 
  private:
+  const std::atomic<int>& idle_;
   std::mutex mutex_, compute_;
   std::map<std::string, std::unique_ptr<EvaluationGate>> gates_;
 };
@@ -190,11 +198,20 @@ void run_in_cohorts(std::size_t n, int cohorts, int width, const std::function<v
   std::mutex error_mutex;
   std::size_t first_failure = n;
   std::exception_ptr error;
+  std::atomic<int> idle{0};
   auto cohort_main = [&] {
-    Cohort cohort;
+    Cohort cohort(idle);
+    std::atomic<int> active{width};
     std::vector<std::thread> members;
     for (int w = 0; w < width; ++w)
       members.emplace_back([&] {
+        struct Leaving {  // the cohort's last member to find no run left idles its core
+          std::atomic<int>& active;
+          std::atomic<int>& idle;
+          ~Leaving() {
+            if (active.fetch_sub(1) == 1) idle.fetch_add(1);
+          }
+        } leaving{active, idle};
         while (!failed.load()) {
           const std::size_t i = next.fetch_add(1);
           if (i >= n) return;
@@ -308,7 +325,11 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
     if ((n >= threads || ranks.distributed()) && options.pool > 1) {
       // A cohort of runs per thread, their evaluations pooled into batches (a sequential
       // algorithm's points too): every core busy, the lanes full.
-      run_in_cohorts(pending.size(), threads, options.pool,
+      // No wider than an equal share, or the first cohort takes all runs of a small suite and
+      // the other threads stay idle.
+      const auto share = static_cast<int>((pending.size() + static_cast<std::size_t>(threads) - 1) /
+                                          static_cast<std::size_t>(threads));
+      run_in_cohorts(pending.size(), threads, std::min(options.pool, share),
                      [&](std::size_t i, Cohort& cohort) { attempt(*pending[i], 1, &cohort); });
     } else if (n >= threads || ranks.distributed()) {
       // One thread per run (the runs' own batches stay serial): every core busy on whole runs.

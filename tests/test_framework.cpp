@@ -473,23 +473,27 @@ TEST_CASE("pooled evaluation: concurrent runs give the results they give alone, 
   }
   std::mutex compute;
   EvaluationGate gate(std::shared_ptr<const Problem>(ProblemRegistry::global().make("rosenbrock:dim=4")), compute);
-  std::vector<std::thread> threads;
-  for (std::size_t i = 0; i < names.size() * 2; ++i)
-    threads.emplace_back([&, i] {
-      auto opt = OptimizerRegistry::global().make_spec(names[i % names.size()]);
-      RunOptions ro;
-      ro.seed = 7 + i;
-      PooledProblem view(*problem, gate);
-      pooled[i] = minimize(view, *opt, budget, ro);
-    });
-  for (auto& t : threads) t.join();
-  for (std::size_t i = 0; i < alone.size(); ++i) {
-    INFO(names[i % names.size()] << " seed " << 7 + i);
-    CHECK(pooled[i].best_f == alone[i].best_f);
-    CHECK(pooled[i].best_x == alone[i].best_x);
-    CHECK(pooled[i].trace == alone[i].trace);
-    CHECK(pooled[i].evaluations == alone[i].evaluations);
-    CHECK(pooled[i].stop == alone[i].stop);
+  for (int round_threads : {1, 3}) {  // rounds on one thread, and on three (idle cores helping)
+    INFO(round_threads << " threads per round");
+    gate.set_round_threads([round_threads] { return round_threads; });
+    std::vector<std::thread> threads;
+    for (std::size_t i = 0; i < names.size() * 2; ++i)
+      threads.emplace_back([&, i] {
+        auto opt = OptimizerRegistry::global().make_spec(names[i % names.size()]);
+        RunOptions ro;
+        ro.seed = 7 + i;
+        PooledProblem view(*problem, gate);
+        pooled[i] = minimize(view, *opt, budget, ro);
+      });
+    for (auto& t : threads) t.join();
+    for (std::size_t i = 0; i < alone.size(); ++i) {
+      INFO(names[i % names.size()] << " seed " << 7 + i);
+      CHECK(pooled[i].best_f == alone[i].best_f);
+      CHECK(pooled[i].best_x == alone[i].best_x);
+      CHECK(pooled[i].trace == alone[i].trace);
+      CHECK(pooled[i].evaluations == alone[i].evaluations);
+      CHECK(pooled[i].stop == alone[i].stop);
+    }
   }
   CHECK(gate.rounds() < gate.points());  // points were pooled
   // A gate refuses a problem of another spec.
