@@ -83,28 +83,49 @@ nlohmann::json versions_json() {
 }
 
 /// Progress on stderr: runs done / total, evaluations per second, ETA; at most once a second.
+/// The runs report their evaluations while they run (pooled runs advance together and end in
+/// bursts), and the ETA is the evaluation budget the unfinished runs have left over the rate so
+/// far: an upper bound when runs stop early.
 class SuiteProgress {
  public:
-  SuiteProgress(std::size_t total, std::size_t skipped, bool quiet)
-      : total_(total), done_(skipped), skipped_(skipped), quiet_(quiet), start_(std::chrono::steady_clock::now()) {}
-  void finished(std::size_t evaluations) {
+  SuiteProgress(std::size_t total, std::size_t skipped, std::uint64_t budget, bool quiet)
+      : total_(total), done_(skipped), skipped_(skipped), budget_left_(budget), quiet_(quiet),
+        start_(std::chrono::steady_clock::now()) {}
+  /// `delta` more evaluations of a run that is still running.
+  void evaluated(std::size_t delta) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    evals_ += delta;
+    print(false);
+  }
+  /// A run with `budget` is done after `evaluations`, `delta` of them not reported yet.
+  void finished(std::uint64_t budget, std::size_t evaluations, std::size_t delta) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++done_;
-    evals_ += evaluations;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    if (quiet_ || (done_ < total_ && s - last_ < 1.0)) return;
-    last_ = s;
-    const double fresh = static_cast<double>(done_ - skipped_);
-    const double eta = fresh > 0 ? s / fresh * static_cast<double>(total_ - done_) : 0.0;
-    std::fprintf(stderr, "run: %zu/%zu runs (%zu resumed), %.0f evaluations/s, %.1f s elapsed, ETA %.0f s\n", done_,
-                 total_, skipped_, s > 0 ? static_cast<double>(evals_) / s : 0.0, s, eta);
+    evals_ += delta;
+    finished_evals_ += evaluations;
+    budget_left_ -= std::min<std::uint64_t>(budget, budget_left_);
+    print(done_ == total_);
   }
   double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
   std::size_t evaluations() const { return evals_; }
 
  private:
+  void print(bool last) {
+    const double s = seconds();
+    if (quiet_ || (!last && s - last_ < 1.0)) return;
+    last_ = s;
+    const double rate = s > 0 ? static_cast<double>(evals_) / s : 0.0;
+    // Budget of the unfinished runs minus what they have used so far.
+    const double running = static_cast<double>(evals_ - std::min(evals_, finished_evals_));
+    const double outstanding = std::max(0.0, static_cast<double>(budget_left_) - running);
+    const double eta = rate > 0 ? outstanding / rate : 0.0;
+    std::fprintf(stderr, "run: %zu/%zu runs (%zu resumed), %.0f evaluations/s, %.1f s elapsed, ETA %.0f s\n", done_,
+                 total_, skipped_, rate, s, last ? 0.0 : eta);
+  }
+
   std::mutex mutex_;
-  std::size_t total_, done_, skipped_, evals_ = 0;
+  std::size_t total_, done_, skipped_, evals_ = 0, finished_evals_ = 0;
+  std::uint64_t budget_left_;
   bool quiet_;
   double last_ = -1.0;
   std::chrono::steady_clock::time_point start_;
@@ -242,6 +263,11 @@ void execute(const SuiteRun& run, RunDirectory& unit, int threads, int rank, Sui
   ro.seed = run.seed;
   ro.run = run.budget_index;  // with the seed, the run's streams: independent of order and threads
   ro.threads = threads;
+  std::size_t reported = 0;
+  ro.progress = [&](std::size_t evals, std::size_t, double, double) {
+    progress.evaluated(evals - std::min(evals, reported));
+    reported = std::max(reported, evals);
+  };
   std::unique_ptr<Problem> pooled = cohort ? cohort->pooled(*problem) : nullptr;
   const RunResult r =
       minimize(pooled ? *pooled : *problem, *optimizer, Budget{run.budget, std::nullopt, std::nullopt}, ro);
@@ -262,7 +288,7 @@ void execute(const SuiteRun& run, RunDirectory& unit, int threads, int rank, Sui
                                    {"seconds", r.seconds},
                                    {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
   write_run(unit, r, extra, manifest);
-  progress.finished(r.evaluations);
+  progress.finished(run.budget, r.evaluations, r.evaluations - std::min(r.evaluations, reported));
 }
 
 }  // namespace
@@ -307,7 +333,9 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
     if (!is_complete_run(out_dir / r.dir)) pending.push_back(&r);
   // Under MPI each rank takes one run at a time by default (one thread per rank).
   const int threads = options.threads > 0 ? options.threads : ranks.distributed() ? 1 : omp_get_max_threads();
-  SuiteProgress progress(runs.size(), runs.size() - pending.size(), options.quiet || ranks.rank() != 0);
+  std::uint64_t budget = 0;
+  for (const auto* r : pending) budget += r->budget;
+  SuiteProgress progress(runs.size(), runs.size() - pending.size(), budget, options.quiet || ranks.rank() != 0);
   if (!options.quiet && ranks.rank() == 0)
     std::fprintf(stderr, "run: %s: %zu runs, %zu to do, %d thread%s (pool %d)%s\n", suite.name.c_str(), runs.size(),
                  pending.size(), threads, threads == 1 ? "" : "s", options.pool,
