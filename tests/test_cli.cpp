@@ -719,5 +719,15 @@ TEST_CASE("suite expansion: problems x optimizers x budgets x seeds, an optimize
   const auto r = cli({"run", (dir / "bad.toml").string(), "--out", (dir / "o").string()});
   CHECK(r.status == 2);
   CHECK(r.err.find(":7: key 'optimizers[0].problems': unknown problem label 'nope'") != std::string::npos);
+  // --pool: 1 (each run alone) to 256 runs per thread; nothing is written for a refused value.
+  for (const auto& [value, message] : std::vector<std::pair<std::string, std::string>>{
+           {"0", "--pool: 0 outside [1, 256]"}, {"300", "--pool: 300 outside [1, 256]"},
+           {"-2", "--pool: '-2' is not an integer in [1, 256]"}, {"x", "--pool: 'x' is not an integer"}}) {
+    INFO("--pool " << value);
+    const auto p = cli({"run", file.string(), "--out", (dir / "pool").string(), "--pool", value});
+    CHECK(p.status == 2);
+    CHECK(p.err.find(message) != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "pool"));
+  }
   std::filesystem::remove_all(dir);
 }
