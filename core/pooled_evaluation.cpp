@@ -25,7 +25,7 @@ void EvaluationGate::leave() {
   if (members_ == 0) throw std::logic_error("EvaluationGate::leave without join");
   --members_;
   // The others may all be waiting for this run to ask: then it must start their round.
-  if (members_ > 0 && waiting_.size() == members_) run_round(lock);
+  if (members_ > 0 && waiting_.size() >= members_) run_round(lock);
 }
 
 std::size_t EvaluationGate::rounds() const {
@@ -49,7 +49,7 @@ void EvaluationGate::evaluate(const Eigen::Ref<const Eigen::MatrixXd>& X, std::s
   std::unique_lock<std::mutex> lock(mutex_);
   if (members_ == 0) throw std::logic_error("EvaluationGate::evaluate without join");
   waiting_.push_back(&request);
-  if (waiting_.size() == members_) run_round(lock);
+  if (waiting_.size() >= members_) run_round(lock);
   finished_.wait(lock, [&] { return request.finished; });
   lock.unlock();
   if (request.error) std::rethrow_exception(request.error);
