@@ -8,7 +8,7 @@ namespace gaintune::cli {
 Action add_run(CLI::App& app) {
   struct Args {
     std::string suite, out;
-    std::uint64_t threads = 0, pool = 16;
+    std::uint64_t threads = 0, pool = static_cast<std::uint64_t>(RunnerOptions{}.pool);
     bool resume = false, quiet = false;
   };
   auto a = std::make_shared<Args>();

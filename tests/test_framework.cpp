@@ -423,7 +423,7 @@ TEST_CASE("pooled evaluation: a round holds every member's points, results go ba
     Eigen::MatrixXd X = Eigen::MatrixXd::Zero(2, 3);
     X.row(0) << 1.0, 2.0, 3.0;
     std::vector<double> fa(3), fb(1);
-    std::vector<unsigned char> da(3), db(1);
+    std::vector<unsigned char> da(3);
     std::thread t([&] { a.evaluate_batch(X, fa, {}, da, BatchControl{}); });
     const std::array<double, 2> y{5.0, 0.0};
     fb[0] = b.evaluate(y);
