@@ -10,10 +10,13 @@ import json
 import os
 import sys
 
+import math
+
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib import ticker  # noqa: E402
 
 
 def fail(msg):
@@ -25,10 +28,29 @@ def positive(values, floor):
     return [max(v, floor) if v is not None else None for v in values]
 
 
+def readable_log_axis(axis, lo, hi):
+    """A log axis whose ticks a reader can read: decades when the data span several, else
+    about five round values between lo and hi (matplotlib's default leaves a narrow range with
+    one or no labelled tick, or with overlapping 'x10^k' minor labels)."""
+    if not (lo > 0 and hi > 0) or hi <= lo:
+        return
+    if math.log10(hi / lo) >= 2:
+        axis.set_major_locator(ticker.LogLocator(base=10, numticks=12))
+        axis.set_major_formatter(ticker.LogFormatterSciNotation())
+        axis.set_minor_formatter(ticker.NullFormatter())
+        return
+    ticks = sorted({float(f"{lo * (hi / lo) ** (k / 4):.2g}") for k in range(5)})
+    axis.set_major_locator(ticker.FixedLocator(ticks))
+    axis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:.3g}"))
+    axis.set_minor_locator(ticker.NullLocator())
+
+
 def finish(fig, ax, path, logx=True):
     """Common look of the report's plots, then save and close."""
     if logx:
         ax.set_xscale("log")
+        lo, hi = ax.get_xlim()
+        readable_log_axis(ax.xaxis, max(lo, 1.0), hi)
     ax.grid(True, which="both", alpha=0.3)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)
@@ -58,18 +80,24 @@ def main():
         medians = [v for o in p["optimizers"] for v in o["curve"]["median"] if v is not None]
         use_log = bool(medians) and all(v > 0 for v in medians) and bool(positive_q)
         fig, ax = plt.subplots(figsize=(7, 4.2))
+        shown = []
         for o in p["optimizers"]:
             med = o["curve"]["median"]
             xs = [g for g, m in zip(grid, med) if m is not None]
             ys = [m for m in med if m is not None]
-            line, = ax.plot(xs, positive(ys, floor) if use_log else ys, label=o["label"])
+            # Best-so-far only changes at evaluations: a step, constant until the next point.
+            line, = ax.step(xs, positive(ys, floor) if use_log else ys, where="post", label=o["label"])
+            shown += positive(ys, floor) if use_log else ys
             lo = [q for q, m in zip(o["curve"]["q1"], med) if m is not None]
             hi = [q for q, m in zip(o["curve"]["q3"], med) if m is not None]
             if all(v is not None for v in lo + hi):
                 ax.fill_between(xs, positive(lo, floor) if use_log else lo, positive(hi, floor) if use_log else hi,
-                                color=line.get_color(), alpha=0.2)
+                                color=line.get_color(), alpha=0.2, step="post")
+                shown += (positive(lo, floor) + positive(hi, floor)) if use_log else lo + hi
         if use_log:
             ax.set_yscale("log")
+            if shown:
+                readable_log_axis(ax.yaxis, min(shown), max(shown))
         ax.set_xlabel("evaluations")
         ax.set_ylabel(f"best {p['quality']} (median, quartiles)")
         ax.set_title(f"{p['label']} (budget {p['budget']})")
@@ -94,6 +122,7 @@ def main():
             ax.plot(xs, vals, "o", ms=3, alpha=0.6, color="black")
         if positive_q and all(v > 0 for v in finals):
             ax.set_yscale("log")
+            readable_log_axis(ax.yaxis, min(finals), max(finals))
         ax.set_ylabel(f"final {p['quality']}")
         ax.set_title(f"{p['label']}: final values, {max(len(v) for v in data)} seeds")
         finish(fig, ax, os.path.join(out, f"p{i}_final.png"), logx=False)

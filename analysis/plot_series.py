@@ -7,7 +7,11 @@ FIGURES.json (written by gaintune simulate/tune/report) holds
   "runs":    [{"label": ..., "status": ..., "series": {NAME: CSV, ...}}, ...]
   "figures": [{"name", "title", "series", "lines": [{"x", "y"}], "xlabel", "ylabel", "equal_axes", "log_x"}]
 Each figure overlays every run: one line per (run, line), the channel y over the channel x of
-that run's series NAME. Writes OUT_DIR/<name>.png (atomically). Needs Debian's matplotlib.
+that run's series NAME; a line that equals one already drawn (a reference signal shared by
+every run) is drawn once. The y range is set by the bulk of the data (0.5 % .. 99.5 %
+quantiles) when a few spikes (a chattering baseline) would otherwise flatten every other line;
+the title then says so. Writes OUT_DIR/<name>.png (gaintune installs OUT_DIR's files in place
+atomically). Needs Debian's matplotlib.
 """
 import json
 import os
@@ -47,10 +51,13 @@ def main():
     cache = {}
     for fig_spec in figures:
         fig, ax = plt.subplots(figsize=(7, 4.5 if not fig_spec.get("equal_axes") else 6))
+        drawn = []  # (x, y) arrays already on the axes
+        ys = []
         for run in runs:
             csv = run["series"].get(fig_spec["series"])
             if csv is None:
                 fail(f"run '{run['label']}' has no series '{fig_spec['series']}'")
+            csv = os.path.join(os.path.dirname(os.path.abspath(sys.argv[1])), csv)  # relative to FIGURES.json
             if csv not in cache:
                 cache[csv] = load(csv)
             data = cache[csv]
@@ -58,10 +65,25 @@ def main():
                 for channel in (line["x"], line["y"]):
                     if channel not in data.dtype.names:
                         fail(f"'{csv}' has no channel '{channel}'")
+                x, y = data[line["x"]], data[line["y"]]
+                if any(len(x) == len(dx) and np.array_equal(x, dx) and np.array_equal(y, dy) for dx, dy in drawn):
+                    continue  # the same curve for every run (a reference): once is enough
+                drawn.append((x, y))
                 name = line["y"] if line["x"] == "t" else f"{line['y']}({line['x']})"
                 label = name if len(runs) == 1 else f"{run['label']}: {name}"
-                ax.plot(data[line["x"]], data[line["y"]], label=label, linewidth=1.0)
-        ax.set_title(fig_spec["title"])
+                ax.plot(x, y, label=label, linewidth=1.0)
+                ys.append(y[np.isfinite(y)])
+        title = fig_spec["title"]
+        if ys and not fig_spec.get("equal_axes"):
+            allv = np.concatenate(ys)
+            if allv.size > 100:
+                lo, hi = np.quantile(allv, [0.005, 0.995])
+                full_lo, full_hi = allv.min(), allv.max()
+                if hi > lo and (full_hi - full_lo) > 5.0 * (hi - lo):
+                    pad = 0.1 * (hi - lo)
+                    ax.set_ylim(lo - pad, hi + pad)
+                    title += f" (y clipped; extremes {full_lo:.3g} .. {full_hi:.3g})"
+        ax.set_title(title)
         ax.set_xlabel(fig_spec.get("xlabel", ""))
         ax.set_ylabel(fig_spec.get("ylabel", ""))
         if fig_spec.get("log_x"):
@@ -70,10 +92,8 @@ def main():
             ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-        path = os.path.join(out, fig_spec["name"] + ".png")
         fig.tight_layout()
-        fig.savefig(path + ".tmp.png", dpi=100)
-        os.replace(path + ".tmp.png", path)  # atomic, like every result we write
+        fig.savefig(os.path.join(out, fig_spec["name"] + ".png"), dpi=100)
         plt.close(fig)
 
 

@@ -150,6 +150,8 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
   report["problems"] = json::array();
   std::vector<std::vector<double>> rank_table;  // blocks x optimizers (median final quality)
   std::vector<std::string> rank_blocks;
+  std::vector<std::vector<double>> seed_table;  // one problem: seeds x optimizers (final quality)
+  std::vector<std::uint64_t> seed_blocks;
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const auto& [label, budget] = groups[gi];
     auto& opts = by[groups[gi]];
@@ -179,13 +181,13 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
             if (!r->trace.trace.empty()) starts.push_back(quality(*r, r->trace.trace.front().best_f));
             best = std::min(best, quality(*r, r->best_f));
           }
-        // The baseline point's value when the problem has one (PVTOL: Table 1), else the
+        // The value at the problem's baseline point when it has one (PVTOL: Table 1), else the
         // median of the runs' first values.
-        const bool baseline = first.extra.contains("pvtol");
-        const double hi = baseline ? first.extra.at("pvtol").at("table1").at("metrics").at("cost").get<double>()
-                          : starts.empty() ? best
-                                           : median(starts);
-        const std::string from = baseline ? "the baseline (Table 1) value" : "the median first value";
+        const auto base = cfg.baseline ? cfg.baseline(first.problem_spec) : std::nullopt;
+        const double hi = base ? base->second : starts.empty() ? best : median(starts);
+        const std::string from = base ? "the value at the reference point '" + base->first + "' (" + format_exact(base->second) + ")"
+                                      : "the median first value";
+        p["target_baseline"] = base ? json{{"point", base->first}, {"value", json_number(base->second)}} : json(nullptr);
         if (hi > best && best > 0.0) {
           targets = log_targets(hi, best, cfg.target_count);
           rule = "log-spaced from " + from + " to the best value found";
@@ -286,6 +288,18 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
       win.push_back(row);
     }
     p["win_rate"] = {{"optimizers", names}, {"matrix", win}};
+    if (groups.size() == 1) {  // a single problem: the seeds may serve as the blocks
+      bool same_seeds = cfg.paired && names.size() >= 2;
+      for (const auto& n : names) same_seeds = same_seeds && seeds[n] == seeds[names.front()];
+      if (same_seeds && seeds[names.front()].size() >= 2) {
+        for (std::size_t k = 0; k < seeds[names.front()].size(); ++k) {
+          std::vector<double> row;
+          for (const auto& n : names) row.push_back(finals[n][k]);
+          seed_table.push_back(row);
+        }
+        seed_blocks = seeds[names.front()];
+      }
+    }
     if (names.size() == optimizer_order.size()) {
       std::vector<double> medians;
       for (const auto& o : optimizer_order) medians.push_back(median(finals[o]));
@@ -295,8 +309,20 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
     report["problems"].push_back(p);
   }
   // Over problems: Friedman on the median final values, mean ranks, Nemenyi's CD.
-  json ranking{{"optimizers", optimizer_order}, {"blocks", rank_blocks}};
-  if (rank_table.size() >= 2 && optimizer_order.size() >= 2) {
+  json ranking{{"optimizers", optimizer_order}, {"blocks", rank_blocks}, {"block_kind", "problems"}};
+  if (rank_table.size() < 2 && !seed_table.empty()) {
+    // One problem with paired seeds: Friedman over the seeds as blocks (each seed a repeated
+    // measurement of every optimizer), Demšar's test for k algorithms on N data sets.
+    rank_table = seed_table;
+    rank_blocks.clear();
+    for (const auto sd : seed_blocks) rank_blocks.push_back("seed " + std::to_string(sd));
+    ranking["blocks"] = rank_blocks;
+    ranking["block_kind"] = "seeds";
+  }
+  const bool informative = std::any_of(rank_table.begin(), rank_table.end(), [](const std::vector<double>& row) {
+    return std::any_of(row.begin(), row.end(), [&](double v) { return v != row.front(); });
+  });
+  if (rank_table.size() >= 2 && optimizer_order.size() >= 2 && informative) {
     const auto f = friedman(rank_table);
     ranking["mean_ranks"] = num_array(f.mean_ranks);
     ranking["friedman"] = {{"chi2", json_number(f.chi2)}, {"p", json_number(f.pvalue)}, {"iman_davenport_f", json_number(f.iman_davenport_f)},
@@ -305,11 +331,33 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
   } else if (rank_table.size() == 1) {
     ranking["mean_ranks"] = num_array(rank_average(rank_table.front()));
   }
+  if (!ranking.contains("friedman"))
+    ranking["friedman_absent"] = optimizer_order.size() < 2 ? "only one optimizer"
+                                 : rank_table.size() >= 2 && !informative
+                                     ? "every block ties all optimizers (no ranking information)"
+                                 : groups.size() == 1
+                                     ? "one problem whose optimizers do not share the same seeds (unpaired), so there are no blocks"
+                                     : "fewer than two (problem, budget) blocks on which every optimizer ran";
   report["ranking"] = ranking;
   return report;
 }
 
+namespace {
+/// A label as one path component: characters outside [A-Za-z0-9._+-] become '-', "." and ".."
+/// become "-", and the length stays within a file name's (a label read from a file is data,
+/// never a path).
+std::string path_component(const std::string& label) {
+  std::string out;
+  for (const char c : label)
+    out += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' || c == '+' ? c : '-';
+  if (out.empty() || out == "." || out == "..") out = "-";
+  if (out.size() > 120) out = out.substr(0, 120);
+  return out;
+}
+}  // namespace
+
 void write_ioh(const std::vector<RunRecord>& runs, const std::filesystem::path& out) {
+  ensure_directory(out, "--ioh");
   std::vector<std::pair<std::string, std::uint64_t>> functions;
   std::set<std::uint64_t> budgets;
   for (const auto& r : runs) {
@@ -321,7 +369,7 @@ void write_ioh(const std::vector<RunRecord>& runs, const std::filesystem::path& 
   for (const auto& r : runs) by_opt[r.optimizer_label].push_back(&r);
   auto fmt = [](double v) { return format_exact(v); };
   for (const auto& [opt, rs] : by_opt) {
-    const auto folder = out / opt;
+    const auto folder = out / path_component(opt);
     ensure_directory(folder, "--ioh");
     for (std::size_t fi = 0; fi < functions.size(); ++fi) {
       const auto& [label, budget] = functions[fi];
@@ -329,13 +377,20 @@ void write_ioh(const std::vector<RunRecord>& runs, const std::filesystem::path& 
       for (const auto* r : rs)
         if (r->problem_label == label && r->budget == budget) mine.push_back(r);
       if (mine.empty()) continue;
-      const std::string fname = budgets.size() > 1 ? label + "_b" + std::to_string(budget) : label;
+      // Instances (the seeds) in seed order, not in the order of the run folders' names.
+      std::stable_sort(mine.begin(), mine.end(), [](const RunRecord* a, const RunRecord* b) { return a->seed < b->seed; });
+      const std::string fname = path_component(budgets.size() > 1 ? label + "_b" + std::to_string(budget) : label);
       const std::string fid = std::to_string(fi + 1);
       const std::string dim = std::to_string(mine.front()->variables.size());
       const std::string dat_rel = "data_f" + fid + "_" + fname + "/IOHprofiler_f" + fid + "_DIM" + dim + ".dat";
       std::ostringstream dat, info;
-      info << "suite = \"gaintune\", funcId = " << fid << ", funcName = \"" << fname << "\", DIM = " << dim
-           << ", maximization = \"F\", algId = \"" << opt << "\", algInfo = \"" << mine.front()->optimizer_spec << "\"\n%\n"
+      auto quoted = [](std::string v) {  // a '"' or line break would end the .info field early
+        for (auto& c : v)
+          if (c == '"' || c == '\n' || c == '\r') c = '\'';
+        return "\"" + v + "\"";
+      };
+      info << "suite = \"gaintune\", funcId = " << fid << ", funcName = " << quoted(fname) << ", DIM = " << dim
+           << ", maximization = \"F\", algId = " << quoted(opt) << ", algInfo = " << quoted(mine.front()->optimizer_spec) << "\n%\n"
            << dat_rel;
       for (const auto* r : mine) {
         dat << "\"function evaluation\" \"current f(x)\" \"best-so-far f(x)\" \"current af(x)+b\" \"best af(x)+b\"\n";
@@ -347,8 +402,8 @@ void write_ioh(const std::vector<RunRecord>& runs, const std::filesystem::path& 
         if (r->trace.trace.empty() || r->trace.trace.back().evals != r->trace.evaluations)  // ends with its last evaluation
           dat << r->trace.evaluations << ' ' << fmt(last) << ' ' << fmt(last) << ' ' << fmt(quality(*r, last)) << ' '
               << fmt(quality(*r, last)) << '\n';
-        const std::size_t best_at = r->trace.trace.empty() ? r->trace.evaluations : r->trace.trace.back().evals;
-        info << ", " << r->seed << ":" << best_at << "|" << fmt(r->best_f);
+        // IOHprofiler's run length: the evaluations the run made (its maxRT), not those until its best.
+        info << ", " << r->seed << ":" << r->trace.evaluations << "|" << fmt(r->best_f);
       }
       info << "\n";
       ensure_directory((folder / dat_rel).parent_path(), "--ioh");

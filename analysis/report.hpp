@@ -6,6 +6,7 @@
 // is in the JSON this produces (report.json); plots and HTML only display it.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -42,6 +43,10 @@ struct ReportConfig {
   bool paired = true;                 // same seeds for every optimizer: Wilcoxon signed-rank
   std::uint64_t seed = 1;             // bootstrap streams
   double alpha = 0.05;
+  /// The baseline of a problem without a known optimum, by its canonical spec: the name and the
+  /// value of its first reference point (PVTOL: Table 1, f = J there), or nullopt. The target
+  /// rule starts there; `gaintune report` evaluates the point (analysis itself builds no problem).
+  std::function<std::optional<std::pair<std::string, double>>(const std::string& spec)> baseline;
 };
 
 /// One comparison of two samples of costs (smaller is better), as the report's pairwise table:
@@ -56,7 +61,10 @@ nlohmann::json compare_samples(const std::vector<double>& a, const std::vector<d
 nlohmann::json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& config);
 
 /// IOHprofiler (v1 .info + .dat) export of the traces: one folder per optimizer, one function
-/// per (problem, budget), one run block per seed (docs/experiments.md).
+/// per (problem, budget), one run block per seed in seed order, each `.info` entry
+/// "seed:evaluations|best_f" with the run's evaluations (docs/experiments.md). Labels become
+/// path components only after every character outside [A-Za-z0-9._+-] is replaced by '-'.
+/// Files are written atomically; `out` must not be a symlink.
 void write_ioh(const std::vector<RunRecord>& runs, const std::filesystem::path& out);
 
 }  // namespace gaintune::analysis

@@ -216,6 +216,8 @@ FriedmanResult friedman(const std::vector<std::vector<double>>& table) {
   for (double s : rank_sum) ssbn += s * s;
   const double chi2 = 12.0 / (kk * n * (kk + 1.0)) * ssbn - 3.0 * n * (kk + 1.0);
   const double correction = 1.0 - ties / (kk * (kk * kk - 1.0) * n);
+  // Every block ties every algorithm: the tie-corrected statistic is 0/0 (scipy gives nan).
+  if (!(correction > 0.0)) throw std::invalid_argument("friedman: every block ties all algorithms (no ranking information)");
   out.chi2 = chi2 / correction;
   out.chi2_uncorrected = chi2;
   boost::math::chi_squared_distribution<double> chi(kk - 1.0);

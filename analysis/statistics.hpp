@@ -54,6 +54,8 @@ struct FriedmanResult {
   double iman_davenport_f = 0.0, f_pvalue = 1.0;  // F(k - 1, (k - 1)(N - 1))
   double df1 = 0.0, df2 = 0.0;
 };
+/// std::invalid_argument for fewer than 2 blocks or algorithms, or when every block ties all
+/// algorithms (the tie-corrected statistic is 0/0 then).
 FriedmanResult friedman(const std::vector<std::vector<double>>& table);
 
 /// Quantile of the studentized range with infinite degrees of freedom (the range of k standard

@@ -1,14 +1,18 @@
 #include "core/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 
@@ -51,13 +55,93 @@ bool write_all(int fd, std::string_view data) {
 }  // namespace
 
 void ensure_directory(const std::filesystem::path& dir, const std::string& what) {
+  // A symbolic link in the directory's place would send every file written "into" it
+  // somewhere else (the user's promise: outputs only under the directory named).
+  struct stat st {};
+  if (::lstat(dir.c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
+    fail(what, dir, "is " + kind_of(st) + ", not a directory; gaintune writes only into real directories");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
+  if (ec || ::lstat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
     fail(what, dir, "cannot create the directory" + (ec ? " (" + ec.message() + ")" : std::string()));
 }
 
+void check_real_directory(const std::filesystem::path& dir, const std::string& what) {
+  struct stat st {};
+  if (::lstat(dir.c_str(), &st) != 0) fail(what, dir, std::string("cannot open the directory (") + std::strerror(errno) + ")");
+  if (!S_ISDIR(st.st_mode)) fail(what, dir, "is " + kind_of(st) + ", not a directory");
+}
+
+void remove_stale_staging(const std::filesystem::path& parent) {
+  const std::string prefix = ".staging" + std::string(kTempMarker);
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(parent, ec)) {
+    const std::string name = e.path().filename().string();
+    if (!name.starts_with(prefix) || !e.is_directory(ec) || e.is_symlink(ec)) continue;
+    const std::string rest = name.substr(prefix.size());
+    const auto dot = rest.find('.');
+    if (dot == std::string::npos) continue;
+    const long pid = std::strtol(rest.substr(0, dot).c_str(), nullptr, 10);
+    if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)) std::filesystem::remove_all(e.path(), ec);
+  }
+}
+
+std::filesystem::path make_staging_directory(const std::filesystem::path& parent, const std::string& what) {
+  std::string templ = (parent / ".staging").string() + std::string(kTempMarker) + std::to_string(::getpid()) + ".XXXXXX";
+  if (!::mkdtemp(templ.data()))
+    fail(what, parent, std::string("cannot create a staging directory (") + std::strerror(errno) + ")");
+  return templ;
+}
+
+namespace {
+void collect_staged(const std::filesystem::path& root, const std::filesystem::path& rel,
+                    std::vector<std::filesystem::path>& dirs, std::vector<std::filesystem::path>& files) {
+  std::vector<std::filesystem::path> entries;
+  for (const auto& e : std::filesystem::directory_iterator(root / rel)) entries.push_back(e.path().filename());
+  std::sort(entries.begin(), entries.end());
+  for (const auto& name : entries) {
+    struct stat st {};
+    const auto full = root / rel / name;
+    if (::lstat(full.c_str(), &st) != 0) continue;
+    if (S_ISDIR(st.st_mode)) {
+      dirs.push_back(rel / name);
+      collect_staged(root, rel / name, dirs, files);
+    } else if (S_ISREG(st.st_mode)) {
+      files.push_back(rel / name);
+    }  // anything else a script left there is not installed
+  }
+}
+}  // namespace
+
+std::vector<std::filesystem::path> install_staged(const std::filesystem::path& staging, const std::filesystem::path& target,
+                                                  const std::string& what) {
+  std::vector<std::filesystem::path> dirs, files;
+  collect_staged(staging, {}, dirs, files);
+  // Every target is checked before the first rename: a refused one leaves the old files as
+  // they were.
+  for (const auto& d : dirs) {
+    struct stat st {};
+    if (::lstat((target / d).c_str(), &st) == 0 && !S_ISDIR(st.st_mode))
+      fail(what, target / d, "is " + kind_of(st) + ", not a directory; gaintune writes only into real directories");
+  }
+  for (const auto& f : files) check_output_file_in(target / f, what, /*parent_may_be_missing=*/true);
+  for (const auto& d : dirs) ensure_directory(target / d, what);
+  for (const auto& f : files) {
+    check_output_file(target / f, what);
+    if (::rename((staging / f).c_str(), (target / f).c_str()) != 0)
+      fail(what, target / f, std::string("cannot replace (") + std::strerror(errno) + ")");
+  }
+  sync_directory(target);
+  std::error_code ec;
+  std::filesystem::remove_all(staging, ec);
+  return files;
+}
+
 void check_output_file(const std::filesystem::path& path, const std::string& what) {
+  check_output_file_in(path, what, false);
+}
+
+void check_output_file_in(const std::filesystem::path& path, const std::string& what, bool parent_may_be_missing) {
   if (path.empty()) throw InputError(what + ": the path is empty");
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0) {
@@ -65,6 +149,7 @@ void check_output_file(const std::filesystem::path& path, const std::string& wha
   } else if (errno != ENOENT) {
     fail(what, path, std::strerror(errno));
   }
+  if (parent_may_be_missing) return;
   const auto parent = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::error_code ec;
   if (!std::filesystem::is_directory(parent, ec)) fail(what, path, "its directory does not exist");
@@ -106,7 +191,9 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<vo
 
 std::string read_text_file(const std::string& path, const std::string& what, std::size_t max_bytes) {
   if (path.empty()) throw InputError(what + ": the file name is empty");
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer; the type is
+  // checked on the open descriptor (no window between a stat and the open).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) fail(what, path, std::string("cannot read the file (") + std::strerror(errno) + ")");
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {

@@ -10,16 +10,39 @@
 #include <iosfwd>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace gaintune {
 
 /// Creates `dir` (and its parents) unless it exists; InputError naming `what` and the directory
-/// if that is impossible. Commands call it before a run, so a bad path fails before the work.
+/// if that is impossible, or if `dir` is a symbolic link or anything else that is not a real
+/// directory (files written into it would land elsewhere). Commands call it before a run, so a
+/// bad path fails before the work.
 void ensure_directory(const std::filesystem::path& dir, const std::string& what);
+
+/// InputError naming `what` unless `dir` is an existing real directory (a symbolic link to one
+/// is refused: outputs written under it would land elsewhere).
+void check_real_directory(const std::filesystem::path& dir, const std::string& what);
+
+/// Removes the staging directories (below) that processes no longer alive left in `parent`.
+void remove_stale_staging(const std::filesystem::path& parent);
+
+/// A new, empty, private directory ".staging.tmp.PID.XXXXXX" inside `parent` (mkdtemp): where
+/// a helper program (a plot script) writes files that install_staged then moves into place.
+std::filesystem::path make_staging_directory(const std::filesystem::path& parent, const std::string& what);
+/// Moves every regular file under `staging` to the same relative path under `target` (creating
+/// sub-directories), each by rename, so each target is replaced atomically and only if it is a
+/// regular file or missing; every target is checked before the first rename, so a refused one
+/// (a symlink, FIFO or directory in a file's place) leaves the old files untouched. Removes
+/// `staging`; returns the installed files' relative paths.
+std::vector<std::filesystem::path> install_staged(const std::filesystem::path& staging, const std::filesystem::path& target,
+                                                  const std::string& what);
 
 /// InputError naming `what` and the path unless `path` is missing or a regular file (checked
 /// without following a symlink), and unless its directory exists.
 void check_output_file(const std::filesystem::path& path, const std::string& what);
+/// The same; with `parent_may_be_missing` a missing directory is accepted (it will be created).
+void check_output_file_in(const std::filesystem::path& path, const std::string& what, bool parent_may_be_missing);
 
 /// Writes `content` to `path` atomically (see above). InputError naming `what` and the user's
 /// path (never the temporary's) when the target is refused or the write fails.

@@ -61,13 +61,15 @@ void check_run(const Problem& problem, const Optimizer& optimizer, const Budget&
                      std::to_string(budget.max_evals) + ")");
   // The context keeps the best point and at most one trace entry per evaluation.
   const double bytes = optimizer.memory_estimate(problem, budget.max_evals) + 16.0 * static_cast<double>(budget.max_evals) +
-                       8.0 * static_cast<double>(n);
+                       8.0 * static_cast<double>(n) + problem.memory_bytes();
   if (bytes > max_memory_bytes) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "needs about %.0f MiB on this %zu-dimensional problem (estimate), over the limit of %.0f MiB",
-                  bytes / 1048576.0, n, max_memory_bytes / 1048576.0);
+    std::snprintf(buf, sizeof buf,
+                  "needs about %.0f MiB on this %zu-dimensional problem (estimate, of which the problem holds %.0f MiB), "
+                  "over the limit of %.0f MiB",
+                  bytes / 1048576.0, n, problem.memory_bytes() / 1048576.0, max_memory_bytes / 1048576.0);
     throw InputError("optimizer " + optimizer.name() + ": " + buf +
-                     " (lower the dimension, population or budget, or raise --max-memory)");
+                     " (lower the dimension, population, budget or the problem's size, or raise --max-memory)");
   }
 }
 

@@ -4,7 +4,9 @@
 // TOML), validates them with messages naming the owner, the key and the allowed values, and
 // turns them back into canonical strings for run metadata and the registry's schema.
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <string>
@@ -66,9 +68,7 @@ class OptionTable {
     const std::string w = where(name);
     add(s,
         [=](T& t, const std::string& v) {
-          const double d = parse_double(v, w);
-          if (d < -2e9 || d > 2e9 || d != static_cast<double>(static_cast<long long>(d)))
-            throw InputError(w + ": " + quote_text(v) + " is not an integer");
+          const double d = parse_integer_text(v, w, lo, hi);
           t.*m = static_cast<int>(d);
         },
         [=](const T& t) { return std::to_string(t.*m); },
@@ -163,6 +163,26 @@ class OptionTable {
     fields_.push_back({std::move(s), std::move(set), std::move(get), std::move(check)});
   }
   std::string where(const std::string& name) const { return owner_ + ": option '" + name + "'"; }
+  /// An integer-valued number ("12", "1e3"); one too large for any integer option says "out
+  /// of range" with the allowed range, a fraction "not an integer".
+  static double parse_integer_text(const std::string& v, const std::string& where, int lo, int hi) {
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    double d = 0.0;
+    try {
+      d = parse_double(v, where);
+    } catch (const InputError&) {
+      // A number too large for a double (1e400) is out of range too, not "not an integer".
+      char* end = nullptr;
+      errno = 0;
+      const double big = std::strtod(v.c_str(), &end);
+      if (!v.empty() && end && *end == 0 && errno == ERANGE && std::abs(big) > 1.0)
+        throw InputError(where + ": " + quote_text(v) + " out of range (allowed: " + range + ")");
+      throw InputError(where + ": " + quote_text(v) + " is not an integer (allowed: " + range + ")");
+    }
+    if (d != std::floor(d)) throw InputError(where + ": " + quote_text(v) + " is not an integer (allowed: " + range + ")");
+    if (d < -2e9 || d > 2e9) throw InputError(where + ": " + quote_text(v) + " out of range (allowed: " + range + ")");
+    return d;
+  }
   /// A finite number, or "inf" where the range is unbounded above (e.g. "no limit").
   static double parse_real(const std::string& v, const std::string& where, double hi) {
     return std::isinf(hi) && v == "inf" ? hi : parse_double(v, where);

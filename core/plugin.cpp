@@ -1,6 +1,14 @@
 #include "core/plugin.hpp"
 
 #include <dlfcn.h>
+#include <elf.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
 
 #include <algorithm>
 #include <cstdlib>
@@ -22,19 +30,73 @@ std::map<std::pair<const OptimizerRegistry*, std::string>, std::vector<std::stri
   return m;
 }
 
+
+#if defined(__x86_64__)
+constexpr unsigned kMachine = EM_X86_64;
+#elif defined(__aarch64__)
+constexpr unsigned kMachine = EM_AARCH64;
+#else
+#error "plugin loading checks ELF files of x86-64 or AArch64 only"
+#endif
+
+/// InputError naming `where` unless `file` is a whole ELF shared object for this machine: the
+/// header, the program and section header tables and every loadable segment lie inside the
+/// file. dlopen maps the segments; one that reaches past the end of a truncated file is a
+/// SIGBUS at the first touch, not an error dlopen could report.
+void check_shared_object(const std::string& file, const std::string& where) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw InputError(where + ": cannot read the file (" + std::strerror(errno) + ")");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) throw InputError(where + ": not a regular file");
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  auto read_at = [&](std::uint64_t offset, void* buf, std::size_t n) {
+    return offset <= size && n <= size - offset && ::pread(fd, buf, n, static_cast<off_t>(offset)) == static_cast<ssize_t>(n);
+  };
+  const std::string not_so = ": not a shared object for this machine (";
+  Elf64_Ehdr eh{};
+  if (!read_at(0, &eh, sizeof eh) || std::memcmp(eh.e_ident, ELFMAG, SELFMAG) != 0)
+    throw InputError(where + not_so + "no ELF header)");
+  if (eh.e_ident[EI_CLASS] != ELFCLASS64 || eh.e_ident[EI_DATA] != ELFDATA2LSB || eh.e_machine != kMachine)
+    throw InputError(where + not_so + "an ELF file of another class, byte order or machine)");
+  if (eh.e_type != ET_DYN) throw InputError(where + not_so + "an ELF file but not a shared object)");
+  if (eh.e_phentsize != sizeof(Elf64_Phdr) || eh.e_phnum == 0 ||
+      eh.e_phoff > size || static_cast<std::uint64_t>(eh.e_phnum) * sizeof(Elf64_Phdr) > size - eh.e_phoff)
+    throw InputError(where + not_so + "its program headers are missing or cut off: a truncated file?)");
+  if (eh.e_shoff != 0 && (eh.e_shentsize != sizeof(Elf64_Shdr) || eh.e_shoff > size ||
+                          static_cast<std::uint64_t>(eh.e_shnum) * sizeof(Elf64_Shdr) > size - eh.e_shoff))
+    throw InputError(where + not_so + "its section headers are cut off: a truncated file?)");
+  for (unsigned i = 0; i < eh.e_phnum; ++i) {
+    Elf64_Phdr ph{};
+    if (!read_at(eh.e_phoff + i * sizeof(Elf64_Phdr), &ph, sizeof ph))
+      throw InputError(where + not_so + "cannot read its program headers)");
+    if (ph.p_type == PT_LOAD && (ph.p_offset > size || ph.p_filesz > size - ph.p_offset))
+      throw InputError(where + not_so + "a loadable segment reaches past the end of the file: a truncated file?)");
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry* registry) {
   OptimizerRegistry& target = registry ? *registry : OptimizerRegistry::global();
   const std::string where = "plugin " + quote_text(path);
   std::error_code ec;
-  if (path.empty() || !std::filesystem::is_regular_file(path, ec)) throw InputError(where + ": no such file");
+  if (path.empty()) throw InputError(where + ": no such file");
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw InputError(where + ": no such file");
+  if (S_ISDIR(st.st_mode)) throw InputError(where + ": is a directory, not a shared object (use --plugin-dir for a directory of plugins)");
+  if (S_ISFIFO(st.st_mode)) throw InputError(where + ": is a FIFO, not a shared object");
+  if (!S_ISREG(st.st_mode)) throw InputError(where + ": is not a regular file (a device or socket?), not a shared object");
   // dlopen gets the absolute path that was checked: a bare name would make it search the
   // library path (LD_LIBRARY_PATH, the cache) and load some other file.
   const std::string file = std::filesystem::canonical(path, ec).string();
   if (ec) throw InputError(where + ": " + ec.message());
   const auto key = std::make_pair(static_cast<const OptimizerRegistry*>(&target), file);
   if (const auto it = loaded().find(key); it != loaded().end()) return it->second;
+  check_shared_object(file, where);
   void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     std::string msg = ::dlerror();

@@ -112,6 +112,10 @@ class Problem {
   /// Each lies inside the box.
   virtual std::vector<NamedPoint> reference_points() const { return {}; }
 
+  /// Optional: the memory this object holds, in bytes (an estimate; the run's memory check adds
+  /// it to the optimizer's).
+  virtual double memory_bytes() const { return 0.0; }
+
   /// Optional: the known optimal value f* and a minimiser (benchmark functions).
   virtual std::optional<double> known_optimum() const { return std::nullopt; }
   virtual std::optional<std::vector<double>> known_minimizer() const { return std::nullopt; }

@@ -1,5 +1,7 @@
 #include "core/registry.hpp"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 
@@ -123,6 +125,32 @@ struct ParsedSpec {
   std::vector<KeyValue> params;
 };
 
+/// A value in the canonical form of its type.
+std::string canonical_value(const OptionSpec& s, const std::string& v, const std::string& where) {
+  switch (s.type) {
+    case OptionType::real:  // "inf" where the range is unbounded above, as OptionTable accepts it
+      return std::isinf(s.upper) && v == "inf" ? v : format_exact(parse_double(v, where));
+    case OptionType::integer: {
+      const double d = parse_double(v, where);
+      if (d != std::floor(d)) throw InputError(where + ": " + quote_text(v) + " is not an integer");
+      if (std::abs(d) > 9e15) throw InputError(where + ": " + quote_text(v) + " out of range (allowed: " + s.allowed() + ")");
+      return std::to_string(static_cast<long long>(d));
+    }
+    case OptionType::boolean: return parse_bool(v, where) ? "true" : "false";
+    case OptionType::choice:
+    case OptionType::text: return v;
+  }
+  return v;
+}
+
+/// Every parameter's text: the given value, else the default.
+std::map<std::string, std::string> resolved_values(const ProblemEntry& e, const std::vector<KeyValue>& params) {
+  std::map<std::string, std::string> values;
+  for (const auto& p : e.params) values[p.name] = p.default_value;
+  for (const auto& kv : params) values[kv.key] = kv.value;
+  return values;
+}
+
 ParsedSpec parse_problem_spec(const std::map<std::string, ProblemEntry>& entries, const std::string& spec) {
   const auto colon = spec.find(':');
   const std::string name = spec.substr(0, colon);
@@ -143,31 +171,31 @@ ParsedSpec parse_problem_spec(const std::map<std::string, ProblemEntry>& entries
       throw InputError("problem " + name + ": unknown parameter " + quote_text(kv.key) + " (allowed: " + (names.empty() ? std::string("none") : join(names)) + ")");
     }
   }
-  return {e, name, params};
-}
-
-/// A value in the canonical form of its type.
-std::string canonical_value(const OptionSpec& s, const std::string& v, const std::string& where) {
-  switch (s.type) {
-    case OptionType::real:  // "inf" where the range is unbounded above, as OptionTable accepts it
-      return std::isinf(s.upper) && v == "inf" ? v : format_exact(parse_double(v, where));
-    case OptionType::integer: {
-      const double d = parse_double(v, where);
-      if (d != std::floor(d) || std::abs(d) > 9e15) throw InputError(where + ": " + quote_text(v) + " is not an integer");
-      return std::to_string(static_cast<long long>(d));
+  if (e->applies_to) {
+    // A parameter the variant ignores is refused unless it holds its default: canonical specs
+    // of earlier versions listed every parameter, and the run directories they wrote must still
+    // be reported and rerun.
+    const auto values = resolved_values(*e, params);
+    for (const auto& kv : params) {
+      const std::string where = e->applies_to(kv.key, values);
+      if (where.empty()) continue;
+      const auto spec = std::find_if(e->params.begin(), e->params.end(), [&](const auto& p) { return p.name == kv.key; });
+      const std::string what = "problem " + name + ": option '" + kv.key + "'";
+      if (canonical_value(*spec, kv.value, what) != canonical_value(*spec, spec->default_value, what))
+        throw InputError("problem " + name + ": parameter " + quote_text(kv.key) + " does not apply here (it applies to " +
+                         where + "); leave it out");
     }
-    case OptionType::boolean: return parse_bool(v, where) ? "true" : "false";
-    case OptionType::choice:
-    case OptionType::text: return v;
   }
-  return v;
+  return {e, name, params};
 }
 
 /// "NAME:every=parameter,..." of a parsed spec (see ProblemRegistry::canonical).
 std::string canonical_of(const ParsedSpec& parsed) {
   std::string out = parsed.name;
   bool first = true;
+  const auto values = resolved_values(*parsed.entry, parsed.params);
   for (const auto& p : parsed.entry->params) {
+    if (parsed.entry->applies_to && !parsed.entry->applies_to(p.name, values).empty()) continue;
     std::string value = p.default_value;
     for (const auto& kv : parsed.params)
       if (kv.key == p.name) value = kv.value;
@@ -179,8 +207,17 @@ std::string canonical_of(const ParsedSpec& parsed) {
 
 }  // namespace
 
-std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec) const {
+std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec, double max_memory_bytes) const {
   const auto parsed = parse_problem_spec(entries_, spec);
+  if (parsed.entry->memory_estimate) {
+    const double bytes = parsed.entry->memory_estimate(resolved_values(*parsed.entry, parsed.params));
+    if (bytes > max_memory_bytes) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "needs about %.0f MiB (estimate), over the limit of %.0f MiB", bytes / 1048576.0,
+                    max_memory_bytes / 1048576.0);
+      throw InputError("problem " + parsed.name + ": " + buf + " (lower its size, e.g. scenarios or horizon, or raise --max-memory)");
+    }
+  }
   auto problem = parsed.entry->make(parsed.params);
   problem->set_spec(canonical_of(parsed));
   return problem;

@@ -66,6 +66,16 @@ struct ProblemEntry {
   std::string summary;
   std::vector<OptionSpec> params;
   std::function<std::unique_ptr<Problem>(const std::vector<KeyValue>& params)> make;
+  /// Optional: for a parameter that the other values make meaningless (PID's T when
+  /// plant=lag), the variants it applies to ("plant=fotd, sotd"); "" when it applies. `values`
+  /// holds every parameter's text (defaults filled in). Such a parameter is refused when given
+  /// and left out of the canonical spec.
+  std::function<std::string(const std::string& param, const std::map<std::string, std::string>& values)> applies_to = nullptr;
+  /// Optional: the memory the problem will hold, in bytes, estimated from the parameters'
+  /// texts before it is built (PVTOL: its signal grids, one set per scenario), so that a spec
+  /// too large for the limit is refused before the allocation, not by the kernel's OOM killer.
+  /// A text that does not parse may be ignored (the builder reports it).
+  std::function<double(const std::map<std::string, std::string>& values)> memory_estimate = nullptr;
 };
 
 class ProblemRegistry {
@@ -74,9 +84,10 @@ class ProblemRegistry {
   void add(ProblemEntry entry);
   const ProblemEntry* find(const std::string& name) const;
   std::vector<const ProblemEntry*> entries() const;
-  /// Builds "NAME[:key=value,...]"; InputError naming the allowed names. The problem's spec()
-  /// is set to canonical(spec).
-  std::unique_ptr<Problem> make(const std::string& spec) const;
+  /// Builds "NAME[:key=value,...]"; InputError naming the allowed names, or when the entry's
+  /// memory estimate exceeds `max_memory_bytes` (checked before building). The problem's
+  /// spec() is set to canonical(spec).
+  std::unique_ptr<Problem> make(const std::string& spec, double max_memory_bytes = kDefaultMaxMemoryBytes) const;
   /// "NAME:every=parameter,..." in schema order, defaults filled in and values in canonical
   /// form (reals shortest round-trip, booleans true/false): two specs that build the same
   /// problem have the same canonical string. InputError as make().

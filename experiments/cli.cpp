@@ -1,7 +1,9 @@
 #include "experiments/cli.hpp"
 
+#include <cstdlib>
 #include <iostream>
 #include <map>
+#include <set>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -32,6 +34,20 @@ std::string command_word(const std::vector<std::string>& args) {
     if (!a.starts_with("-")) return a;
   }
   return "";
+}
+
+/// True in an MPI rank other than 0 (mpirun's environment): every rank validates the same
+/// input, and only rank 0 says what is wrong, so an error is one line, not one per rank.
+bool silent_rank() {
+  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
+    if (const char* v = std::getenv(var); v && *v && std::string(v) != "0") return true;
+  return false;
+}
+
+/// Where error lines go: `err`, or nowhere in a silent rank.
+std::ostream& error_stream(std::ostream& err) {
+  static std::ostream null(nullptr);
+  return silent_rank() ? null : err;
 }
 
 std::string& command_line_storage() {
@@ -70,8 +86,28 @@ CLI::Option* add_real_flag(CLI::App* cmd, const std::string& flag, std::optional
 }
 
 nlohmann::json read_json_file(const std::string& path, const std::string& flag, const std::string& where) {
+  const std::string text = read_text_file(path, flag);
+  // JSON that cannot be represented as we would read it is refused, never reinterpreted: a key
+  // given twice in one object (the library would keep the last silently) and numbers outside a
+  // double's range (1e400). The parser's callback sees every key in document order.
+  std::vector<std::set<std::string>> keys;  // one set per open object
+  std::string last_key;
+  const auto callback = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start) keys.emplace_back();
+    else if (event == E::object_end && !keys.empty()) keys.pop_back();
+    else if (event == E::key) {
+      last_key = parsed.get<std::string>();
+      if (!keys.empty() && !keys.back().insert(last_key).second)
+        throw InputError(where + ": key " + quote_text(last_key) + " is given twice in one object (give each key once)");
+    }
+    return true;
+  };
   try {
-    return nlohmann::json::parse(read_text_file(path, flag));
+    return nlohmann::json::parse(text, callback);
+  } catch (const nlohmann::json::out_of_range& e) {
+    throw InputError(where + (last_key.empty() ? std::string() : ": key " + quote_text(last_key)) +
+                     ": a number outside the range of a double (" + std::string(e.what()).substr(0, 120) + ")");
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(where + ": not JSON (" + std::string(e.what()).substr(0, 120) + ")");
   }
@@ -112,11 +148,12 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   std::vector<std::string> names;
   for (const auto* sub : app.get_subcommands({})) names.push_back(sub->get_name());
   const std::string allowed = " (allowed: " + join(names) + "; see 'gaintune --help')";
+  std::ostream& err_line = error_stream(err);
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 parses a reversed vector
   try {
     app.parse(reversed);
   } catch (const InputError& e) {  // from our numeric flags
-    err << "gaintune: error: " << e.what() << "\n";
+    err_line << "gaintune: error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const CLI::CallForHelp&) {
     out << app.help();
@@ -131,11 +168,11 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     // Override CLI11's exit codes and multi-line messages: one line, status 2.
     if (app.get_subcommands().empty()) {
       const std::string word = command_word(args);
-      if (word.empty()) err << "gaintune: error: a command is required" << allowed << "\n";
-      else err << "gaintune: error: unknown command " << quote_text(word) << allowed << "\n";
+      if (word.empty()) err_line << "gaintune: error: a command is required" << allowed << "\n";
+      else err_line << "gaintune: error: unknown command " << quote_text(word) << allowed << "\n";
       return kExitBadInput;
     }
-    err << "gaintune: error: " << one_line(e.what()) << " (see 'gaintune " << app.get_subcommands().front()->get_name()
+    err_line << "gaintune: error: " << one_line(e.what()) << " (see 'gaintune " << app.get_subcommands().front()->get_name()
         << " --help')\n";
     return kExitBadInput;
   }
@@ -148,7 +185,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       for (const auto& file : plugins) load_plugin(file);
       return actions.at(sub)(out, err);
     } catch (const InputError& e) {
-      err << "gaintune: error: " << one_line(e.what()) << "\n";
+      err_line << "gaintune: error: " << one_line(e.what()) << "\n";
       return kExitBadInput;
     } catch (const std::bad_alloc&) {
       err << "gaintune: error: out of memory (reduce the dimension, population or budget)\n";

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <iosfwd>
 #include <optional>
@@ -62,6 +63,9 @@ struct RunRequest {
   std::string label = "tune";  // progress and manifest
 };
 int execute_run(const RunRequest& request, std::ostream& out);
+/// InputError unless `out_dir` may receive a new run of tune or rerun: it must not hold a
+/// finished run (a COMPLETE marker), a suite's output, or lie inside a suite's runs/.
+void check_new_run_directory(const std::filesystem::path& out_dir);
 /// What result.json holds beyond the run itself (a problem with a point report: the best point
 /// and the reference points with every metric; a benchmark: f - f*), and the same as text.
 nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostream& out);

@@ -53,8 +53,8 @@ int run_compare(const CompareArgs& a, std::ostream& out) {
     for (const char* key : {"name", "a", "b"})
       if (!c.contains(key)) throw InputError(where + ": key '" + key + "' is missing");
     if (!c.at("name").is_string()) throw InputError(where + ".name: expected a string");
-    const bool paired = c.value("paired", false);
     if (c.contains("paired") && !c.at("paired").is_boolean()) throw InputError(where + ".paired: expected true or false");
+    const bool paired = c.value("paired", false);
     if (c.contains("family") && !c.at("family").is_string()) throw InputError(where + ".family: expected a string");
     const auto sa = sample(c.at("a"), where + ".a");
     const auto sb = sample(c.at("b"), where + ".b");

@@ -2,6 +2,7 @@
 // machine): report.json (every number), report.md and a self-contained report.html (images
 // embedded), figures drawn by analysis/plot_report.py and, for problems with a point report
 // (closed loops), the best point next to the reference point by analysis/plot_series.py.
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -44,9 +45,33 @@ std::string base64(const std::string& in) {
   return out;
 }
 
-std::string esc(const std::string& s) {
+/// Control characters (a suite name is the user's text) as visible "\xNN", in both outputs:
+/// raw, they would move the cursor or clear a terminal that shows report.md.
+std::string visible(const std::string& s) {
   std::string o;
-  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      o += buf;
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+std::string esc(const std::string& raw) {
+  std::string o;
+  for (char c : visible(raw)) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
+  return o;
+}
+
+/// Markdown text: control characters made visible, table pipes escaped.
+std::string md(const std::string& raw, bool cell = false) {
+  std::string o;
+  for (char c : visible(raw)) o += cell && c == '|' ? std::string("\\|") : std::string(1, c);
   return o;
 }
 
@@ -73,23 +98,23 @@ struct Table {
 class Document {
  public:
   void heading(int level, const std::string& text) {
-    md_ << std::string(static_cast<std::size_t>(level), '#') << " " << text << "\n\n";
+    md_ << std::string(static_cast<std::size_t>(level), '#') << " " << md(text) << "\n\n";
     html_ << "<h" << level << ">" << esc(text) << "</h" << level << ">\n";
   }
   void paragraph(const std::string& text) {
-    md_ << text << "\n\n";
+    md_ << md(text) << "\n\n";
     html_ << "<p>" << esc(text) << "</p>\n";
   }
   void figure(const std::filesystem::path& png, const std::string& alt, const std::filesystem::path& rel) {
-    md_ << "![" << alt << "](" << rel.string() << ")\n\n";
+    md_ << "![" << md(alt) << "](" << rel.string() << ")\n\n";
     html_ << "<figure><img class=\"figure\" alt=\"" << esc(alt) << "\" src=\"data:image/png;base64,"
           << base64(read_text_file(png.string(), "report figure")) << "\"><figcaption>" << esc(alt)
           << "</figcaption></figure>\n";
     ++figures_;
   }
   void table(const Table& t) {
-    md_ << "**" << t.caption << "**\n\n|";
-    for (const auto& h : t.header) md_ << " " << h << " |";
+    md_ << "**" << md(t.caption) << "**\n\n|";
+    for (const auto& h : t.header) md_ << " " << md(h, true) << " |";
     md_ << "\n|";
     for (std::size_t i = 0; i < t.header.size(); ++i) md_ << (i == 0 ? "---|" : "---:|");
     md_ << "\n";
@@ -100,7 +125,7 @@ class Document {
       md_ << "|";
       html_ << "<tr>";
       for (std::size_t c = 0; c < t.rows[r].size(); ++c) {
-        md_ << " " << t.rows[r][c] << " |";
+        md_ << " " << md(t.rows[r][c], true) << " |";
         const std::string cls = r < t.cell_class.size() && c < t.cell_class[r].size() ? t.cell_class[r][c] : "";
         const std::string val = r < t.cell_value.size() && c < t.cell_value[r].size() ? t.cell_value[r][c] : "";
         html_ << "<td" << (cls.empty() ? "" : " class=\"" + cls + "\"") << (val.empty() ? "" : " data-value=\"" + val + "\"")
@@ -195,23 +220,47 @@ std::vector<std::pair<std::string, std::filesystem::path>> closed_loop_figures(c
 int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,
                std::ostream& out) {
   const auto dir = std::filesystem::absolute(dir_text);
-  const auto cfg = read_config(dir);
+  check_real_directory(dir, "report");
+  auto cfg = read_config(dir);
   std::size_t skipped = 0;
   const auto runs = analysis::load_runs(dir, &skipped);
-  if (!ioh.empty()) {
-    analysis::write_ioh(runs, std::filesystem::absolute(ioh));
-    out << "IOHprofiler data: " << std::filesystem::absolute(ioh).string() << " (" << runs.size() << " runs)\n";
-  }
   const auto report_dir = out_text.empty() ? dir / "report" : std::filesystem::absolute(out_text);
   ensure_directory(report_dir, "--out");
-  for (const char* f : {"report.json", "report.md", "report.html"}) check_output_file(report_dir / f, "--out");
   if (!quiet) std::fprintf(stderr, "report: %zu runs (%zu incomplete skipped), statistics...\n", runs.size(), skipped);
+  // The target rule's baseline: the problem's first reference point, evaluated once (within
+  // the default resource limits: the registry refuses a spec whose problem would not fit).
+  cfg.baseline = [](const std::string& spec) -> std::optional<std::pair<std::string, double>> {
+    const auto problem = ProblemRegistry::global().make(spec);
+    const auto refs = problem->reference_points();
+    if (refs.empty()) return std::nullopt;
+    const double f = problem->evaluate(refs.front().x);
+    if (!std::isfinite(f)) return std::nullopt;
+    return std::make_pair(refs.front().name, f);
+  };
   json report = analysis::compute_report(runs, cfg);
   report["incomplete_runs_skipped"] = skipped;
-  const auto report_json = report_dir / "report.json";
+  // Every file the report writes, checked before any work: a symlink, FIFO or directory in a
+  // file's place is refused and nothing is written.
+  std::vector<std::string> names{"report.json", "report.md", "report.html", "ranking_cd.png"};
+  for (std::size_t i = 0; i < report.at("problems").size(); ++i)
+    for (const char* f : {"_convergence.png", "_ecdf.png", "_final.png"}) names.push_back("p" + std::to_string(i) + f);
+  for (const auto& n : names) check_output_file(report_dir / n, "--out");
+  if (!ioh.empty()) ensure_directory(std::filesystem::absolute(ioh), "--ioh");
+  remove_stale_staging(report_dir);
+  // The report is built in a private staging directory and installed file by file at the end
+  // (core/atomic_file.hpp, install_staged): the plot scripts never write into report_dir.
+  const auto stage = make_staging_directory(report_dir, "--out");
+  struct Cleanup {
+    std::filesystem::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      if (!p.empty()) std::filesystem::remove_all(p, ec);
+    }
+  } cleanup{stage};
+  const auto report_json = stage / "report.json";
   write_file_atomic(report_json, report.dump(1) + "\n", "--out");
   if (!quiet) std::fprintf(stderr, "report: figures...\n");
-  run_python({analysis_dir() + "/plot_report.py", report_json.string(), report_dir.string()});
+  run_python({analysis_dir() + "/plot_report.py", report_json.string(), stage.string()});
 
   Document doc;
   doc.heading(1, "Suite " + cfg.suite_name);
@@ -227,9 +276,9 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     doc.paragraph("Problem " + p.at("spec").get<std::string>() + ". Quality: " + p.at("quality").get<std::string>() +
                   ". Targets: " + std::to_string(p.at("targets").size()) + ", " + p.at("target_rule").get<std::string>() + ".");
     const std::string pre = "p" + std::to_string(i);
-    doc.figure(report_dir / (pre + "_convergence.png"), pl + ": convergence (median, quartiles)", pre + "_convergence.png");
-    doc.figure(report_dir / (pre + "_ecdf.png"), pl + ": runtime ECDF", pre + "_ecdf.png");
-    doc.figure(report_dir / (pre + "_final.png"), pl + ": final values", pre + "_final.png");
+    doc.figure(stage / (pre + "_convergence.png"), pl + ": convergence (median, quartiles, best-so-far steps)", pre + "_convergence.png");
+    doc.figure(stage / (pre + "_ecdf.png"), pl + ": runtime ECDF", pre + "_ecdf.png");
+    doc.figure(stage / (pre + "_final.png"), pl + ": final values", pre + "_final.png");
     Table fin{pl + ": final values", {"optimizer", "runs", "median", "95% CI of median", "IQR", "mean", "sd", "best", "worst"}, {}, {}, {}};
     Table ert{pl + ": ERT (evaluations) to the median target and the last target, with successes", {"optimizer"}, {}, {}, {}};
     const auto& targets = p.at("targets");
@@ -260,7 +309,7 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
       pw.cell_value.push_back({"", "", "", "", pr.at("p_holm").is_null() ? "" : format_exact(pr.at("p_holm").get<double>()), "", ""});
     }
     doc.table(pw);
-    Table wr{pl + ": win rate (row beats column, fraction of common seeds)", {"optimizer"}, {}, {}, {}};
+    Table wr{pl + ": win rate (row beats column, fraction of common seeds; a tie counts 1/2)", {"optimizer"}, {}, {}, {}};
     const auto& names = p.at("win_rate").at("optimizers");
     for (const auto& n : names) wr.header.push_back(n);
     for (std::size_t r = 0; r < names.size(); ++r) {
@@ -298,26 +347,40 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
       }
       doc.table(g);
       doc.table(m);
-      for (const auto& [name, png] : closed_loop_figures(p, i, report_dir))
+      for (const auto& [name, png] : closed_loop_figures(p, i, stage))
         doc.figure(png, pl + ": best point vs the first reference point (" + name + ")",
-                   std::filesystem::relative(png, report_dir));
+                   std::filesystem::relative(png, stage));
     }
   }
   const auto& rk = report.at("ranking");
+  const bool by_seeds = rk.value("block_kind", "problems") == "seeds";
   if (rk.contains("mean_ranks")) {
-    doc.heading(2, "Over problems");
-    Table t{"mean ranks of the median final values", {"optimizer", "mean rank"}, {}, {}, {}};
+    doc.heading(2, by_seeds ? "Ranking over the seeds" : "Over problems");
+    if (by_seeds)
+      doc.paragraph("One problem with paired seeds: each seed is a block (a repeated measurement of every optimizer), "
+                    "ranked by final value; " + std::to_string(rk.at("blocks").size()) + " blocks.");
+    Table t{by_seeds ? "mean ranks of the final values over the seeds" : "mean ranks of the median final values",
+            {"optimizer", "mean rank"}, {}, {}, {}};
     for (std::size_t k = 0; k < rk.at("optimizers").size(); ++k) t.rows.push_back({rk.at("optimizers")[k], cell(rk.at("mean_ranks")[k], 3)});
     doc.table(t);
     if (rk.contains("friedman")) {
       doc.paragraph("Friedman chi2 = " + cell(rk.at("friedman").at("chi2")) + ", p = " + cell(rk.at("friedman").at("p")) +
                     "; Iman-Davenport F = " + cell(rk.at("friedman").at("iman_davenport_f")) + ", p = " +
                     cell(rk.at("friedman").at("p_f")) + "; Nemenyi CD = " + cell(rk.at("cd")) + ".");
-      doc.figure(report_dir / "ranking_cd.png", "mean ranks and the critical difference", "ranking_cd.png");
+      doc.figure(stage / "ranking_cd.png", "mean ranks and the critical difference", "ranking_cd.png");
     }
   }
-  write_file_atomic(report_dir / "report.md", doc.markdown(), "--out");
-  write_file_atomic(report_dir / "report.html", doc.html("gaintune report: " + cfg.suite_name), "--out");
+  if (rk.contains("friedman_absent"))
+    doc.paragraph("No Friedman test over " + std::string(by_seeds ? "seeds" : "problems") + ": " +
+                  rk.at("friedman_absent").get<std::string>() + ".");
+  write_file_atomic(stage / "report.md", doc.markdown(), "--out");
+  write_file_atomic(stage / "report.html", doc.html("gaintune report: " + cfg.suite_name), "--out");
+  install_staged(stage, report_dir, "--out");
+  cleanup.p.clear();
+  if (!ioh.empty()) {
+    analysis::write_ioh(runs, std::filesystem::absolute(ioh));
+    out << "IOHprofiler data: " << std::filesystem::absolute(ioh).string() << " (" << runs.size() << " runs)\n";
+  }
   out << "report: " << (report_dir / "report.html").string() << " (" << doc.figures() << " figures, " << doc.tables()
       << " tables; numbers in report.json, text in report.md)\n";
   return 0;

@@ -1,6 +1,7 @@
 // `gaintune simulate`: one point of a closed-loop problem — its metrics, its time series and
 // figures — or, with --points, many points at once (one JSON line each, in parallel). Works for
 // every problem that offers a point report (core/point_report.hpp).
+#include <algorithm>
 #include <filesystem>
 #include <omp.h>
 #include <nlohmann/json.hpp>
@@ -107,24 +108,32 @@ int run_points(const Problem& problem, const PointReporter& reporter, const Simu
   if (!a.point.empty() || !a.out.empty() || !a.figures.empty())
     throw InputError("--points: cannot be combined with --point, --out or --figures (allowed with it: --reference, --series, --every, --threads)");
   const auto points = points_from_file(problem, a);
-  std::vector<std::string> lines(points.size());
   const int threads = a.threads > 0 ? static_cast<int>(a.threads) : omp_get_max_threads();
   const bool with_series = !a.series.empty();
-  parallel_for_by_index(static_cast<long>(points.size()), threads, [&](long i) {
-    const auto& x = points[static_cast<std::size_t>(i)];
-    const PointReport rep = reporter.report(x, a.every, with_series);
-    nlohmann::json j = report_json(problem, x, rep);
-    j["problem"] = problem.spec();
-    if (with_series) {
-      const TimeSeries* s = rep.find_series(a.series);
-      if (!s)
-        throw InputError("--series: " + quote_text(a.series) + " is not a series of this problem (allowed: " +
-                         (rep.series_names.empty() ? std::string("none") : join(rep.series_names)) + ")");
-      j["series"] = series_json(*s);
-    }
-    lines[static_cast<std::size_t>(i)] = j.dump();
-  });
-  for (const auto& l : lines) out << l << "\n";
+  // Streamed in blocks of a few lines per thread: the output (a series line can be megabytes)
+  // is written as it is made, so memory does not grow with the number of points.
+  const std::size_t block = with_series ? static_cast<std::size_t>(2 * threads) : 256;
+  std::vector<std::string> lines;
+  for (std::size_t start = 0; start < points.size(); start += block) {
+    const std::size_t count = std::min(block, points.size() - start);
+    lines.assign(count, std::string());
+    parallel_for_by_index(static_cast<long>(count), threads, [&](long i) {
+      const auto& x = points[start + static_cast<std::size_t>(i)];
+      const PointReport rep = reporter.report(x, a.every, with_series);
+      nlohmann::json j = report_json(problem, x, rep);
+      j["problem"] = problem.spec();
+      if (with_series) {
+        const TimeSeries* s = rep.find_series(a.series);
+        if (!s)
+          throw InputError("--series: " + quote_text(a.series) + " is not a series of this problem (allowed: " +
+                           (rep.series_names.empty() ? std::string("none") : join(rep.series_names)) + ")");
+        j["series"] = series_json(*s);
+      }
+      lines[static_cast<std::size_t>(i)] = j.dump();
+    });
+    for (const auto& l : lines) out << l << "\n";
+    out.flush();
+  }
   return 0;
 }
 

@@ -80,18 +80,36 @@ nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostrea
   return extra;
 }
 
+void check_new_run_directory(const std::filesystem::path& out_dir) {
+  std::error_code ec;
+  const std::string where = "--out " + quote_text(out_dir.string());
+  // A directory whose COMPLETE marker is missing holds no finished run (a killed one, say): a
+  // new run may take it over.
+  if (std::filesystem::exists(out_dir / kCompleteMarker, ec))
+    throw InputError(where + ": holds a finished run (COMPLETE); a finished run is never replaced (choose another --out, or remove it)");
+  if (std::filesystem::exists(out_dir / "suite.toml", ec) || std::filesystem::exists(out_dir / "runs", ec))
+    throw InputError(where + ": holds a suite's output; a suite is written by 'gaintune run' only (choose another --out)");
+  for (auto p = out_dir.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path())
+    if (std::filesystem::exists(p / "suite.toml", ec) && out_dir.string().starts_with((p / "runs").string() + "/"))
+      throw InputError(where + ": lies inside the suite output " + quote_text(p.string()) +
+                       "; its runs are written by 'gaintune run' only (choose another --out)");
+}
+
 int execute_run(const RunRequest& req, std::ostream& out) {
-  const auto problem = ProblemRegistry::global().make(req.problem);
+  const double max_memory = req.max_memory_bytes > 0.0 ? req.max_memory_bytes : kDefaultMaxMemoryBytes;
+  const auto problem = ProblemRegistry::global().make(req.problem, max_memory);  // refused before its allocation
   const auto optimizer = OptimizerRegistry::global().make(req.optimizer, req.options);
   if (req.out.empty()) throw InputError("--out: a directory for the result files is required");
   Budget budget{req.max_evals, req.target, req.max_seconds};
   RunOptions ro;
   ro.seed = req.seed;
   ro.run = req.run;
-  ro.max_memory_bytes = req.max_memory_bytes > 0.0 ? req.max_memory_bytes : kDefaultMaxMemoryBytes;
+  ro.max_memory_bytes = max_memory;
   check_run(*problem, *optimizer, budget, ro.max_memory_bytes);  // a refused run creates no directory
   const auto out_dir = std::filesystem::absolute(req.out);
+  check_new_run_directory(out_dir);
   RunDirectory unit(out_dir, "--out");  // created and locked before the run: fail fast, not after it
+  check_new_run_directory(out_dir);     // again under the lock: another process may have finished one
   unit.check_targets(kRunFiles);
   ro.threads = req.threads > 0 ? req.threads : omp_get_max_threads();
   if (!req.quiet) ro.progress = stderr_progress(req.label + " " + optimizer->name());

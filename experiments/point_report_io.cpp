@@ -3,7 +3,13 @@
 #include <cstdlib>
 #include <ostream>
 #include <stdexcept>
+#include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
 
 #include "analysis/json.hpp"
 #include "core/atomic_file.hpp"
@@ -28,17 +34,32 @@ std::string analysis_dir() {
 }
 
 void run_python(const std::vector<std::string>& args) {
-  std::string cmd = std::string(GAINTUNE_PYTHON);
-  for (const auto& a : args) {
-    std::string q = "'";
-    for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    cmd += " " + q + "'";
+  // fork + exec, no shell: the arguments pass as they are, and the child is tied to this
+  // process (PR_SET_PDEATHSIG), so killing `gaintune report` stops its plot script too.
+  std::vector<std::string> argv_s{GAINTUNE_PYTHON};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("cannot start the plot script " + args.front() + " (fork failed)");
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the parent died before the prctl
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    if (devnull >= 0) ::dup2(devnull, STDOUT_FILENO);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
   }
-  cmd += " > /dev/null";
-  const int status = std::system(cmd.c_str());
-  if (status != 0)
-    throw std::runtime_error("the plot script failed (" + args.front() + ", exit status " +
-                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error("the plot script " + args.front() + " was lost (waitpid failed)");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("the plot script failed (" + args.front() + ", " +
+                             (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                                : "signal " + std::to_string(WTERMSIG(status))) +
+                             ")");
 }
 
 json report_json(const Problem& problem, std::span<const double> x, const PointReport& rep) {
@@ -125,30 +146,42 @@ std::vector<std::pair<std::string, std::filesystem::path>> draw_figures(const st
                                                                        const std::string& what) {
   if (reports.empty() || reports.front()->figures.empty()) return {};
   ensure_directory(dir, what);
-  json spec;
-  spec["runs"] = json::array();
-  for (std::size_t i = 0; i < reports.size(); ++i) {
-    json series = json::object();
-    for (std::size_t s = 0; s < reports[i]->series.size(); ++s) {
-      const auto csv = dir / (labels[i] + "." + reports[i]->series_names[s] + ".csv");
-      write_file_atomic(csv, [&](std::ostream& os) { reports[i]->series[s].write_csv(os); }, what);
-      series[reports[i]->series_names[s]] = csv.string();
-    }
-    spec["runs"].push_back({{"label", labels[i]}, {"status", reports[i]->status}, {"series", series}});
-  }
-  spec["figures"] = json::array();
   std::vector<std::pair<std::string, std::filesystem::path>> files;
-  for (const auto& f : reports.front()->figures) {
-    json lines = json::array();
-    for (const auto& l : f.lines) lines.push_back({{"x", l.x}, {"y", l.y}});
-    spec["figures"].push_back({{"name", f.name}, {"title", f.title}, {"series", f.series}, {"lines", lines},
-                               {"xlabel", f.xlabel}, {"ylabel", f.ylabel}, {"equal_axes", f.equal_axes},
-                               {"log_x", f.log_x}});
-    files.emplace_back(f.name + ".png", dir / (f.name + ".png"));
+  for (const auto& f : reports.front()->figures) files.emplace_back(f.name + ".png", dir / (f.name + ".png"));
+  for (const auto& [name, path] : files) check_output_file(path, what);  // refused before the work
+  // Everything is written into a private staging directory and then moved into `dir` file by
+  // file (install_staged): the plot script never writes through a link or over a FIFO, and a
+  // refused target leaves `dir` as it was. File names are built from indices, never from
+  // labels (a label is data: it may be long or hold a '/').
+  const auto staging = make_staging_directory(dir, what);
+  try {
+    json spec;
+    spec["runs"] = json::array();
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+      json series = json::object();
+      for (std::size_t s = 0; s < reports[i]->series.size(); ++s) {
+        const std::string csv = "run" + std::to_string(i) + "." + std::to_string(s) + ".csv";
+        write_file_atomic(staging / csv, [&](std::ostream& os) { reports[i]->series[s].write_csv(os); }, what);
+        series[reports[i]->series_names[s]] = csv;  // relative to figures.json
+      }
+      spec["runs"].push_back({{"label", labels[i]}, {"status", reports[i]->status}, {"series", series}});
+    }
+    spec["figures"] = json::array();
+    for (const auto& f : reports.front()->figures) {
+      json lines = json::array();
+      for (const auto& l : f.lines) lines.push_back({{"x", l.x}, {"y", l.y}});
+      spec["figures"].push_back({{"name", f.name}, {"title", f.title}, {"series", f.series}, {"lines", lines},
+                                 {"xlabel", f.xlabel}, {"ylabel", f.ylabel}, {"equal_axes", f.equal_axes},
+                                 {"log_x", f.log_x}});
+    }
+    write_file_atomic(staging / "figures.json", spec.dump(1) + "\n", what);
+    run_python({analysis_dir() + "/plot_series.py", (staging / "figures.json").string(), staging.string()});
+    install_staged(staging, dir, what);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove_all(staging, ec);
+    throw;
   }
-  const auto spec_file = dir / "figures.json";
-  write_file_atomic(spec_file, spec.dump(1) + "\n", what);
-  run_python({analysis_dir() + "/plot_series.py", spec_file.string(), dir.string()});
   return files;
 }
 

@@ -42,11 +42,11 @@ class Reader {
     if (s->get().empty()) fail(n, full, "must not be empty");
     return s->get();
   }
-  std::uint64_t positive(const toml::node* n, const std::string& full, std::uint64_t max) const {
+  std::uint64_t positive(const toml::node* n, const std::string& full, std::uint64_t max, std::uint64_t min = 1) const {
     const auto* i = n->as_integer();
     if (!i) fail(n, full, "expected an integer");
-    if (i->get() < 1 || static_cast<std::uint64_t>(i->get()) > max)
-      fail(n, full, std::to_string(i->get()) + " outside [1, " + std::to_string(max) + "]");
+    if (i->get() < static_cast<std::int64_t>(min) || static_cast<std::uint64_t>(i->get()) > max)
+      fail(n, full, std::to_string(i->get()) + " outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
     return static_cast<std::uint64_t>(i->get());
   }
   /// A scalar as option text (the registries parse and check it).
@@ -65,11 +65,15 @@ class Reader {
 
 bool label_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' || c == '+'; }
 
-/// Labels become directory names: letters, digits, '.', '-', '_' and '+'.
+/// Labels become directory names: letters, digits, '.', '-', '_' and '+', at most kMaxLabel
+/// characters (a file name holds 255 bytes; exports add a prefix to a label).
 void check_label(const Reader& r, const toml::node* n, const std::string& key, const std::string& label) {
   if (label == "." || label == ".." ||
       !std::all_of(label.begin(), label.end(), label_char))
     r.fail(n, key, quote_text(label) + " is not a valid label (letters, digits, '.', '-', '_', '+')");
+  if (label.size() > kMaxLabelLength)
+    r.fail(n, key, "a label of " + std::to_string(label.size()) + " characters; at most " + std::to_string(kMaxLabelLength) +
+                       " (labels are directory names)");
 }
 
 }  // namespace
@@ -148,8 +152,7 @@ Suite load_suite(const std::string& path) {
       suite.targets.rule = r.string(*tt, "rule", "targets.rule", true);
       if (suite.targets.rule != "log") r.fail(tt->get("rule"), "targets.rule", quote_text(suite.targets.rule) + " not allowed (allowed: log)");
     }
-    if (const auto* c = tt->get("count")) suite.targets.count = r.positive(c, "targets.count", 1000);
-    if (suite.targets.count < 2) r.fail(tt->get("count"), "targets.count", "at least 2 targets");
+    if (const auto* c = tt->get("count")) suite.targets.count = r.positive(c, "targets.count", kMaxTargetCount, 2);
   }
   if (suite.targets.values.empty() && suite.targets.rule.empty()) suite.targets.rule = "log";
 
@@ -182,7 +185,7 @@ Suite load_suite(const std::string& path) {
       // Relative plugin paths are relative to the suite file.
       std::filesystem::path p(o.plugin);
       if (p.is_relative() && !std::filesystem::exists(p, ec)) p = std::filesystem::path(path).parent_path() / p;
-      if (!std::filesystem::is_regular_file(p, ec)) r.fail(t.get("plugin"), at + "plugin", "no such file " + quote_text(o.plugin));
+      if (!std::filesystem::exists(p, ec)) r.fail(t.get("plugin"), at + "plugin", "no such file " + quote_text(o.plugin));
       o.plugin = std::filesystem::absolute(p).string();
       try {
         load_plugin(o.plugin);
@@ -238,6 +241,17 @@ Suite load_suite(const std::string& path) {
       }
     }
     suite.problems.push_back(std::move(p));
+  }
+  // The run count, before anything expands or runs: a documented cap, so a typo such as
+  // seeds = 100000 on a large grid is refused here, not after minutes and gigabytes.
+  {
+    std::uint64_t total = 0;
+    for (const auto& p : suite.problems)
+      for (const auto& o : suite.optimizers)
+        if (o.runs_on(p.label)) total += static_cast<std::uint64_t>(suite.budgets.size()) * suite.seeds.size();
+    if (total > kMaxSuiteRuns)
+      r.fail(&root, "seeds", "the suite has " + std::to_string(total) + " runs (problems x optimizers x budgets x seeds); at most " +
+                                 std::to_string(kMaxSuiteRuns) + " allowed (split it into several suites)");
   }
   // An optimizer's problem list must name problems of the suite.
   for (std::size_t i = 0; i < suite.optimizers.size(); ++i)

@@ -30,8 +30,13 @@ struct SuiteOptimizer {
   }
 };
 
-/// Targets of a rule when the suite does not say how many.
+/// Targets of a rule when the suite does not say how many, and the allowed range of `count`.
 inline constexpr std::size_t kDefaultTargetCount = 20;
+inline constexpr std::size_t kMaxTargetCount = 1000;
+/// Runs of one suite at most (problems x optimizers x budgets x seeds), checked at validation.
+inline constexpr std::uint64_t kMaxSuiteRuns = 1000000;
+/// Characters of a problem or optimizer label at most (labels are directory names).
+inline constexpr std::size_t kMaxLabelLength = 200;
 
 /// Targets for ERT and ECDFs: absolute values, or a rule evaluated per problem at report time.
 struct SuiteTargets {

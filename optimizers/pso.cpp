@@ -42,6 +42,10 @@ ParticleSwarm::ParticleSwarm(SwarmOptions options, std::string name)
     : opt_(std::move(options)), name_(std::move(name)), spso_(name_ == "spso2011") {
   SwarmOptions::table(name_).validate(opt_);
   if (spso_) opt_.topology = "random";
+  if (spso_ && opt_.neighbours > opt_.population)
+    throw InputError("optimizer spso2011: option 'neighbours': " + std::to_string(opt_.neighbours) +
+                     " informants for a swarm of " + std::to_string(opt_.population) +
+                     " (allowed: 1 .. population; K draws per particle and generation)");
 }
 
 void ParticleSwarm::initialize(const Bounds& bounds, std::size_t, Rng& rng) {
@@ -61,21 +65,62 @@ void ParticleSwarm::initialize(const Bounds& bounds, std::size_t, Rng& rng) {
   P_ = X_;
   Pf_ = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
   Pv_ = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
-  informants_.assign(static_cast<std::size_t>(n), {});
   have_best_ = false;
+  informants_.clear();
+  radius_ = std::min<long>(opt_.neighbours / 2, (n - 1) / 2);
   if (spso_) {
+    informants_.assign(static_cast<std::size_t>(n), {});
     draw_random_topology();
+  }
+}
+
+std::vector<std::size_t> ParticleSwarm::informants(std::size_t i) const {
+  if (spso_) return informants_[i];
+  const long n = X_.cols();
+  std::vector<std::size_t> out;
+  if (opt_.topology == "global") {
+    for (long j = 0; j < n; ++j) out.push_back(static_cast<std::size_t>(j));
   } else {
-    const long radius = opt_.topology == "global" ? n : std::min<long>(opt_.neighbours / 2, (n - 1) / 2);
+    for (long r = -radius_; r <= radius_; ++r) out.push_back(static_cast<std::size_t>(((static_cast<long>(i) + r) % n + n) % n));
+  }
+  return out;
+}
+
+std::vector<long> ParticleSwarm::neighbourhood_bests() const {
+  const long n = X_.cols();
+  std::vector<long> best(static_cast<std::size_t>(n));
+  // A scan from the particle itself ends on the first (in list order) of the list's minimal
+  // elements, or on the particle when it is one of them (`better` is a strict weak order).
+  auto pick = [&](long i, long first_minimal) { return better(first_minimal, i) ? first_minimal : i; };
+  if (spso_) {
     for (long i = 0; i < n; ++i) {
-      auto& inf = informants_[static_cast<std::size_t>(i)];
-      if (opt_.topology == "global") {
-        for (long j = 0; j < n; ++j) inf.push_back(static_cast<std::size_t>(j));
-      } else {
-        for (long r = -radius; r <= radius; ++r) inf.push_back(static_cast<std::size_t>(((i + r) % n + n) % n));
-      }
+      long b = i;
+      for (std::size_t j : informants_[static_cast<std::size_t>(i)])
+        if (better(static_cast<long>(j), b)) b = static_cast<long>(j);
+      best[static_cast<std::size_t>(i)] = b;
+    }
+  } else if (opt_.topology == "global") {
+    long g = 0;
+    for (long j = 1; j < n; ++j)
+      if (better(j, g)) g = j;
+    for (long i = 0; i < n; ++i) best[static_cast<std::size_t>(i)] = pick(i, g);
+  } else {
+    // Particle i's list is positions i - r .. i + r of the swarm read round the ring; a deque
+    // of positions with non-decreasing values (equal ones kept in order) has the window's
+    // first minimal element in front.
+    auto index = [n](long p) { return ((p % n) + n) % n; };
+    std::vector<long> dq(static_cast<std::size_t>(2 * radius_ + 2 + n));
+    std::size_t head = 0, tail = 0;
+    for (long p = -radius_; p < n + radius_; ++p) {
+      while (tail > head && better(index(p), index(dq[tail - 1]))) --tail;
+      dq[tail++] = p;
+      const long i = p - radius_;  // the particle whose window ends at p
+      if (i < 0) continue;
+      while (dq[head] < i - radius_) ++head;
+      best[static_cast<std::size_t>(i)] = pick(i, index(dq[head]));
     }
   }
+  return best;
 }
 
 void ParticleSwarm::draw_random_topology() {
@@ -86,7 +131,9 @@ void ParticleSwarm::draw_random_topology() {
     informants_[j].push_back(j);
     for (int k = 0; k < opt_.neighbours; ++k) {
       auto& inf = informants_[rng_->below(n)];
-      if (std::find(inf.begin(), inf.end(), j) == inf.end()) inf.push_back(j);
+      // Only j is added in this pass, so a j already in the list is its last entry: the same
+      // test as a search of the whole list, in O(1) instead of O(list) (K ~ population was cubic).
+      if (inf.empty() || inf.back() != j) inf.push_back(j);
     }
   }
 }
@@ -112,12 +159,8 @@ void ParticleSwarm::tell(const Eigen::MatrixXd& X, std::span<const double> f, st
     best_f_ = Pf_[g], best_v_ = Pv_[g], have_best_ = true;
     if (!improved) draw_random_topology();
   }
-  for (long i = 0; i < n; ++i) {
-    long best = i;
-    for (std::size_t j : informants_[static_cast<std::size_t>(i)])
-      if (better(static_cast<long>(j), best)) best = static_cast<long>(j);
-    spso_ ? move_spso2011(i, best) : move_constriction(i, best);
-  }
+  const std::vector<long> bests = neighbourhood_bests();
+  for (long i = 0; i < n; ++i) spso_ ? move_spso2011(i, bests[static_cast<std::size_t>(i)]) : move_constriction(i, bests[static_cast<std::size_t>(i)]);
 }
 
 void ParticleSwarm::move_constriction(long i, long best) {

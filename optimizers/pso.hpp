@@ -10,6 +10,7 @@
 // Both are generational: a whole swarm is asked and evaluated (in parallel) at once, then every
 // particle moves with the bests of the previous generation. Personal and neighbourhood bests
 // follow the feasibility rules, so both handle constraints.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -42,12 +43,21 @@ class ParticleSwarm final : public AskTellOptimizer {
   void tell(const Eigen::MatrixXd& X, std::span<const double> f, std::span<const double> v) override;
   bool supports_constraints() const override { return true; }
   std::size_t min_budget(std::size_t) const override { return static_cast<std::size_t>(opt_.population); }
-  /// Positions, velocities, personal bests and the batch: about 5 population x n doubles.
+  /// Positions, velocities, personal bests and the batch: about 5 population x n doubles; for
+  /// spso2011 also the informant lists (at most population x min(population, K + 1) indices).
+  /// Ring and global neighbourhoods are not stored (neighbourhood_bests computes them).
   double memory_estimate(const Problem& problem, std::size_t) const override {
-    return 8.0 * 5.0 * static_cast<double>(opt_.population) * static_cast<double>(problem.dimension());
+    const double n = static_cast<double>(opt_.population);
+    const double lists = spso_ ? 8.0 * n * std::min(n, static_cast<double>(opt_.neighbours) + 1.0) : 0.0;
+    return 8.0 * 5.0 * n * static_cast<double>(problem.dimension()) + lists + 8.0 * n;
   }
-  /// The informants of particle i (itself included), for tests.
-  const std::vector<std::size_t>& informants(std::size_t i) const { return informants_[i]; }
+  /// The informants of particle i (itself included), in the order they are scanned; for tests.
+  std::vector<std::size_t> informants(std::size_t i) const;
+  /// The best personal best among each particle's informants, as a scan of informants(i) from
+  /// the particle itself would find it (the first strictly better one in list order): for
+  /// ring and global neighbourhoods in O(population) by a sliding-window minimum, so a swarm of
+  /// 10^5 particles needs neither 10^10 list entries nor 10^10 comparisons per generation.
+  std::vector<long> neighbourhood_bests() const;
 
  private:
   bool better(long a, long b) const;  // personal best of a before that of b (feasibility rules)
@@ -63,7 +73,8 @@ class ParticleSwarm final : public AskTellOptimizer {
   Rng* rng_ = nullptr;
   Eigen::MatrixXd X_, V_, P_;  // positions, velocities, personal bests (columns = particles)
   Eigen::VectorXd Pf_, Pv_;    // personal best values and violations
-  std::vector<std::vector<std::size_t>> informants_;
+  std::vector<std::vector<std::size_t>> informants_;  // spso2011 only
+  long radius_ = 0;                                   // ring: neighbours on each side
   double best_f_ = 0.0, best_v_ = 0.0;  // the swarm's best so far (adaptive topology)
   bool have_best_ = false;
 };

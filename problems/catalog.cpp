@@ -1,6 +1,8 @@
 // Registers the problems by name for the `NAME[:key=value,...]` syntax of the command line:
 // pvtol, bbob and the textbook functions. Adding a problem = adding an entry here or a file
 // with its own registrar; no core file changes.
+#include <optional>
+
 #include "core/registry.hpp"
 #include "problems/closed_loop/parameters.hpp"
 #include "problems/benchmarks/bbob.hpp"
@@ -70,12 +72,14 @@ struct TextbookParams {
   int dim = 10;
   bool shift = false;
   int seed = 1;
-  static const OptionTable<TextbookParams>& table() {
-    static const auto t = OptionTable<TextbookParams>("problem")
-                              .integer("dim", &TextbookParams::dim, 1, 10000, "dimension")
-                              .boolean("shift", &TextbookParams::shift, "move the optimum (uniform in the inner 80 % of the box)")
-                              .integer("seed", &TextbookParams::seed, 0, 2000000000, "seed of the shift");
-    return t;
+  /// The table of one function: Rosenbrock needs two dimensions (its terms couple x_i and
+  /// x_{i+1}), the others one; the listing and the check say the same range.
+  static OptionTable<TextbookParams> table(benchmarks::Textbook kind) {
+    const int min_dim = kind == benchmarks::Textbook::rosenbrock ? 2 : 1;
+    return OptionTable<TextbookParams>("problem " + benchmarks::to_string(kind))
+        .integer("dim", &TextbookParams::dim, min_dim, 10000, "dimension")
+        .boolean("shift", &TextbookParams::shift, "move the optimum (uniform in the inner 80 % of the box)")
+        .integer("seed", &TextbookParams::seed, 0, 2000000000, "seed of the shift");
   }
 };
 
@@ -90,8 +94,31 @@ struct BbobParams {
   }
 };
 
-const ProblemRegistrar pvtol_entry{{"pvtol", "PVTOL closed loop, gains -> tuning cost J (docs/pvtol.md)",
-                                    PvtolParams::table().schema(), make_pvtol}};
+/// The signal grids a PVTOL problem will hold: (1 + scenarios) x three grids of horizon / dt
+/// samples (5.8 MB per scenario at 30 s and dt = 1 ms).
+double pvtol_memory(const std::map<std::string, std::string>& v) {
+  // Only values inside their allowed ranges are estimated: a bad one is the builder's to name.
+  const auto value = [&](const std::string& name) -> std::optional<double> {
+    try {
+      const double x = parse_double(v.at(name), name);
+      for (const auto& s : PvtolParams::table().schema())
+        if (s.name == name && !(x >= s.lower && x <= s.upper)) return std::nullopt;
+      return x;
+    } catch (const InputError&) {
+      return std::nullopt;
+    }
+  };
+  const auto horizon = value("horizon"), dt = value("dt"), scenarios = value("scenarios");
+  if (!horizon || !dt || !scenarios) return 0.0;
+  return (1.0 + *scenarios) * pvtol::scenario_bytes(*horizon, *dt);
+}
+
+ProblemEntry pvtol_problem_entry() {
+  ProblemEntry e{"pvtol", "PVTOL closed loop, gains -> tuning cost J (docs/pvtol.md)", PvtolParams::table().schema(), make_pvtol};
+  e.memory_estimate = pvtol_memory;
+  return e;
+}
+const ProblemRegistrar pvtol_entry{pvtol_problem_entry()};
 
 const ProblemRegistrar bbob_entry{{"bbob", "COCO BBOB noiseless f1, f2, f3, f8, f9, f10, f15 on [-5, 5]^D",
                                    BbobParams::table().schema(), [](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Problem> {
@@ -102,10 +129,10 @@ const ProblemRegistrar bbob_entry{{"bbob", "COCO BBOB noiseless f1, f2, f3, f8, 
                                    }}};
 
 ProblemEntry textbook_entry(benchmarks::Textbook kind, const std::string& summary) {
-  return {benchmarks::to_string(kind), summary, TextbookParams::table().schema(),
+  return {benchmarks::to_string(kind), summary, TextbookParams::table(kind).schema(),
           [kind](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Problem> {
             TextbookParams p;
-            TextbookParams::table().set_all(p, kvs);
+            TextbookParams::table(kind).set_all(p, kvs);
             return std::make_unique<benchmarks::TextbookFunction>(kind, static_cast<std::size_t>(p.dim), p.shift,
                                                                    static_cast<std::uint64_t>(p.seed));
           }};

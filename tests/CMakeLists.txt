@@ -19,7 +19,20 @@ function(gaintune_add_test name)
   # "-w NoTests": a ctest entry whose spec matches no test case fails (a test name containing ';'
   # would be split by CMake into two entries that match nothing and "pass" silently).
   catch_discover_tests(${name} TEST_SPEC "~[slow]" TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests PROPERTIES LABELS "fast")
-  catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests PROPERTIES LABELS "slow")
+  # The slow spec only where a source has a [slow] test: an empty discovery makes CMake warn
+  # "contains no tests!" at every build.
+  set(has_slow FALSE)
+  foreach(src ${T_SOURCES})
+    file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${src} text)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+    string(FIND "${text}" "[slow]" at)
+    if(NOT at EQUAL -1)
+      set(has_slow TRUE)
+    endif()
+  endforeach()
+  if(has_slow)
+    catch_discover_tests(${name} TEST_SPEC "[slow]" TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests PROPERTIES LABELS "slow")
+  endif()
 endfunction()
 
 gaintune_add_test(test_core SOURCES test_core.cpp LIBS gaintune_core gaintune_analysis Eigen3::Eigen)
@@ -33,6 +46,9 @@ if(NOT GAINTUNE_SANITIZE)  # ASan owns operator new; counting allocations needs 
   gaintune_add_test(test_alloc SOURCES test_alloc.cpp alloc_counter.cpp LIBS gaintune_problems)
 endif()
 gaintune_add_test(test_cli SOURCES test_cli.cpp LIBS gaintune_experiments)
+gaintune_add_test(test_reliability SOURCES test_reliability.cpp LIBS gaintune_experiments)
+target_compile_definitions(test_reliability PRIVATE GAINTUNE_TEST_PLUGIN="$<TARGET_FILE:gaintune_plugin_de>")
+add_dependencies(test_reliability gaintune_plugin_de)
 gaintune_add_test(test_statistics SOURCES test_statistics.cpp LIBS gaintune_analysis nlohmann_json::nlohmann_json)
 gaintune_add_test(test_benchmarks SOURCES test_benchmarks.cpp
   LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>" nlohmann_json::nlohmann_json)
@@ -53,8 +69,8 @@ foreach(bad MISSING_SYMBOL VERSION DUPLICATE)
 endforeach()
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
 add_test(NAME "plugin: example loads with --plugin and runs"
-  COMMAND ${expect} 0 "tune de: 600/600" $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:gaintune_plugin_de>
-          tune --problem sphere:dim=4 --optimizer de --budget 600 --out ${CMAKE_BINARY_DIR}/test_out/plugin_de)
+  COMMAND sh -c "rm -rf \"$1\" && exec \"$0\" 0 'tune de: 600/600' \"$2\" --plugin \"$3\" tune --problem sphere:dim=4 --optimizer de --budget 600 --out \"$1\""
+          ${expect} ${CMAKE_BINARY_DIR}/test_out/plugin_de $<TARGET_FILE:gaintune> $<TARGET_FILE:gaintune_plugin_de>)
 add_test(NAME "plugin: --plugin-dir and GAINTUNE_PLUGIN_PATH list it"
   COMMAND sh -c "$<TARGET_FILE:gaintune> --plugin-dir ${CMAKE_BINARY_DIR}/plugins optimizers | grep -q '^de — ' && GAINTUNE_PLUGIN_PATH=${CMAKE_BINARY_DIR}/plugins $<TARGET_FILE:gaintune> optimizers | grep -q 'plugin .*de.so'")
 add_test(NAME "cli: a bad GAINTUNE_SIMD is refused before anything runs"
@@ -71,7 +87,7 @@ add_test(NAME "plugin: duplicate name is refused"
   COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_duplicate.so': optimizer 'fa' is already registered \\(by builtin\\)"
           $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_duplicate> optimizers)
 add_test(NAME "plugin: a file that is not a library is refused"
-  COMMAND ${expect} 2 "^gaintune: error: plugin '.*cli_expect.sh': cannot load" $<TARGET_FILE:gaintune> --plugin ${expect} optimizers)
+  COMMAND ${expect} 2 "^gaintune: error: plugin '.*cli_expect.sh': not a shared object for this machine \\(no ELF header\\)" $<TARGET_FILE:gaintune> --plugin ${expect} optimizers)
 add_test(NAME "plugin: a bare name loads the file in the working directory, never one on the library path"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_path.sh $<TARGET_FILE:gaintune> $<TARGET_FILE:gaintune_plugin_de>
           $<TARGET_FILE:bad_plugin_version> ${CMAKE_BINARY_DIR}/test_out/plugin_path)
@@ -86,6 +102,11 @@ add_test(NAME "suite runner: 1 vs 2 threads and pooled vs alone identical; kille
 add_test(NAME "report: report.html in headless Chromium: every image decoded, figures, tables and p-values match"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_small.toml
           ${CMAKE_BINARY_DIR}/test_out/report_browser)
+# A killed report stops its plot script and installs nothing (staged outputs).
+add_test(NAME "report: a killed report stops its plot script and installs no file"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_kill.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_small.toml
+          ${CMAKE_BINARY_DIR}/test_out/report_kill)
+set_tests_properties("report: a killed report stops its plot script and installs no file" PROPERTIES LABELS "fast")
 # MPI: 2 and 3 local ranks (as root: --allow-run-as-root --oversubscribe); a missing mpirun fails.
 add_test(NAME "suite runner under MPI: 2 and 3 ranks identical to one process; resume across ranks"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_suite.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_small.toml

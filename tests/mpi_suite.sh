@@ -22,3 +22,11 @@ kill_after_runs "$work/resumed" 4 "$g" run "$suite" --out "$work/resumed" --thre
 mpi -np 3 "$g" run "$suite" --out "$work/resumed" --resume --quiet > "$work/resumed.txt" 2>&1 || fail "mpirun --resume: $(tail -3 "$work/resumed.txt")"
 n=$(same_results "$work/single" "$work/resumed") || { echo "$n"; exit 1; }
 echo "ok: killed single process continued by 3 ranks with --resume: $n files identical"
+# Bad input under MPI: every rank validates the suite, one rank says what is wrong.
+printf 'budget = 0\nseeds = 1\n[[problems]]\nspec = "sphere"\n[[optimizers]]\nname = "random"\n' > "$work/bad.toml"
+mpi -np 3 "$g" run "$work/bad.toml" --out "$work/bad" --quiet > "$work/bad.txt" 2>&1 && fail "mpirun with a bad suite succeeded"
+lines=$(grep -c "gaintune: error:" "$work/bad.txt")
+[ "$lines" = 1 ] || fail "a bad suite under 3 ranks printed $lines error lines, expected 1: $(cat "$work/bad.txt")"
+grep -q "key 'budget': 0 outside" "$work/bad.txt" || fail "the error line: $(cat "$work/bad.txt")"
+[ -e "$work/bad" ] && fail "a bad suite under MPI created its output directory"
+echo "ok: a bad suite under 3 ranks: one error line"

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # run_unit.sh GAINTUNE WORKDIR: a run's files form one unit.
+#  0. A run into a directory holding a finished run is refused (exit 2, nothing changed).
 #  1. SIGKILL injected at the 2nd rename of a run (strace) leaves files of two runs side by side
 #     but no COMPLETE marker; the next run into the same directory cleans the temporaries and
 #     writes a unit byte-identical to an uninterrupted run's.
@@ -14,6 +15,16 @@ tune() { "$g" tune --problem sphere:dim=3,shift=1 --optimizer fa --opt populatio
 # 1. Kill between the renames.
 tune --seed 2 --out "$work/clean" || fail "clean run"
 tune --seed 1 --out "$work/r" || fail "first run"
+# A finished run is never replaced: a second run into it is refused, nothing changes.
+before=$(cat "$work/r/COMPLETE")
+err=$(tune --seed 2 --out "$work/r" 2>&1); rc=$?
+[ $rc = 2 ] || fail "a run into a finished run's directory: exit $rc, expected 2"
+echo "$err" | grep -q "holds a finished run" || fail "refusal message: $err"
+[ "$(cat "$work/r/COMPLETE")" = "$before" ] || fail "the finished run's COMPLETE changed"
+echo "ok: a run into a finished run's directory is refused (exit 2)"
+# Without its marker the directory holds no finished run (as after a kill): files of two runs
+# then stand side by side.
+rm "$work/r/COMPLETE"
 for k in 1 2 3 4; do
   # (the subshell keeps bash's "Killed" notice off the log)
   rc=$( (strace -f -o /dev/null -e trace=rename,renameat,renameat2 \

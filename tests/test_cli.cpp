@@ -14,21 +14,15 @@
 #include "core/run_dir.hpp"
 
 #include "experiments/cli.hpp"
+#include "tests/cli_test_util.hpp"
 
 namespace {
 
-struct Result {
-  int status;
-  std::string out, err;
-};
-
-Result cli(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int status = gaintune::cli::run(args, out, err);
-  return {status, out.str(), err.str()};
-}
-
-bool one_line(const std::string& s) { return !s.empty() && s.find('\n') == s.size() - 1; }
+using cli_test::cli;
+using cli_test::one_line;
+using cli_test::read;
+using cli_test::Result;
+using cli_test::temp_dir;
 
 /// Every command line in `bad` fails with status 2 and one line "gaintune: error: ..."; `after`
 /// checks that nothing was damaged.
@@ -43,18 +37,6 @@ void expect_bad_input(const std::vector<std::vector<std::string>>& bad, const st
     CHECK(r.err.rfind("gaintune: error: ", 0) == 0);
     after();
   }
-}
-
-std::filesystem::path temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 }  // namespace
@@ -462,7 +444,7 @@ TEST_CASE("bad input, table-driven: exit 2, one line naming the item, nothing al
       {{"tune", "--problem", "sphere", "--target", "nan", "--out", fresh}, "--target: 'nan' is not a number"},
       // tune: registries, options, duplicates
       {{"tune", "--problem", "nope", "--out", fresh}, "problem: unknown 'nope' (allowed: ackley, bbob"},
-      {{"tune", "--problem", "sphere:dim=x", "--out", fresh}, "problem: option 'dim': 'x' is not a finite number"},
+      {{"tune", "--problem", "sphere:dim=x", "--out", fresh}, "problem sphere: option 'dim': 'x' is not an integer (allowed: [1, 10000])"},
       {{"tune", "--problem", "sphere:dim=5,dim=6", "--out", fresh}, "problem sphere: 'dim' given twice"},
       {{"tune", "--problem", "sphere", "--optimizer", "nope", "--out", fresh}, "optimizer: unknown 'nope'"},
       {{"tune", "--problem", "sphere", "--optimizer", long_name, "--out", fresh}, "...' (100000 characters)"},
@@ -541,6 +523,14 @@ TEST_CASE("a second run into a locked --out directory is refused, the first run'
   const auto out = dir / "r";
   REQUIRE(cli({"tune", "--problem", "sphere:dim=3", "--budget", "30", "--seed", "1", "--out", out.string(), "--quiet"}).status == 0);
   const std::string before = read(out / "result.json");
+  // A finished run is never replaced ...
+  const auto again = cli({"tune", "--problem", "sphere:dim=3", "--budget", "30", "--seed", "2", "--out", out.string(), "--quiet"});
+  CHECK(again.status == 2);
+  CHECK(again.err.find("holds a finished run") != std::string::npos);
+  CHECK(read(out / "result.json") == before);
+  // ... a unit without its marker (a killed run's) may be taken over, but not while another
+  // writer holds its lock ...
+  std::filesystem::remove(out / gaintune::kCompleteMarker);
   {
     gaintune::RunDirectory held(out, "test");  // another writer holds the lock
     const auto r = cli({"tune", "--problem", "sphere:dim=3", "--budget", "30", "--seed", "2", "--out", out.string(), "--quiet"});
@@ -548,9 +538,8 @@ TEST_CASE("a second run into a locked --out directory is refused, the first run'
     CHECK(one_line(r.err));
     CHECK(r.err.find("another gaintune run is writing into this directory") != std::string::npos);
     CHECK(read(out / "result.json") == before);
-    CHECK(gaintune::is_complete_run(out));
   }
-  // Released: the next run replaces the unit and leaves no temporary behind.
+  // ... and once released, it is, leaving no temporary behind.
   { std::ofstream(out / ".trace.csv.tmp.99999.0") << "stale"; }
   REQUIRE(cli({"tune", "--problem", "sphere:dim=3", "--budget", "30", "--seed", "2", "--out", out.string(), "--quiet"}).status == 0);
   CHECK(read(out / "result.json") != before);
@@ -670,7 +659,7 @@ TEST_CASE("suite files: every error names the file, the line and the key, before
       {head + prob + "[[optimizers]]\nname = \"fa\"\nspeed = 3\n", ":9: key 'optimizers[0].speed': unknown key"},
       {head + prob + "[[optimizers]]\nname = \"de\"\nplugin = \"missing.so\"\n",
        ":9: key 'optimizers[0].plugin': no such file 'missing.so'"},
-      {head + "[[problems]]\nspec = \"sphere:dim=x\"\n" + opt, ":5: key 'problems[0].spec': problem: option 'dim'"},
+      {head + "[[problems]]\nspec = \"sphere:dim=x\"\n" + opt, ":5: key 'problems[0].spec': problem sphere: option 'dim'"},
       {head + "[[problems]]\nspec = \"rastrigin\"\n[[optimizers]]\nname = \"ceres\"\n",
        ":5: key 'problems[0].spec': with optimizer 'ceres' and budget 20: optimizer ceres: problem"},
       {head + "[[problems]]\nlabel = \"a/b\"\nspec = \"sphere\"\n" + opt, ":5: key 'problems[0].label': 'a/b' is not a valid label"},

@@ -147,7 +147,10 @@ TEST_CASE("option tables parse, validate with clear messages, and round-trip", "
   CHECK(d.mode == "b");
   CHECK(error_of([&] { Demo::table().set(d, "rate", "2"); }) ==
         "optimizer demo: option 'rate': 2 not allowed (allowed: [0, 1])");
-  CHECK(error_of([&] { Demo::table().set(d, "count", "2.5"); }) == "optimizer demo: option 'count': '2.5' is not an integer");
+  CHECK(error_of([&] { Demo::table().set(d, "count", "2.5"); }) == "optimizer demo: option 'count': '2.5' is not an integer (allowed: [1, 10])");
+  CHECK(error_of([&] { Demo::table().set(d, "count", "99999999999999999999"); }) ==
+        "optimizer demo: option 'count': '99999999999999999999' out of range (allowed: [1, 10])");
+  CHECK(error_of([&] { Demo::table().set(d, "count", "1e400"); }) == "optimizer demo: option 'count': '1e400' out of range (allowed: [1, 10])");
   CHECK(error_of([&] { Demo::table().set(d, "mode", "c"); }) == "optimizer demo: option 'mode': 'c' not allowed (allowed: a | b)");
   CHECK(error_of([&] { Demo::table().set(d, "speed", "1"); }) ==
         "optimizer demo: unknown option 'speed' (allowed: rate, count, flag, mode)");

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <thread>
+#include <tuple>
 
 #include "analysis/summary.hpp"
 #include "core/error.hpp"
@@ -503,6 +504,34 @@ TEST_CASE("PSO topologies: ring of neighbours/2 on each side, global, SPSO 2011'
   CHECK(links >= 40 * 2);
   CHECK_THROWS_AS(OptimizerRegistry::global().make("pso", {{"topology", "random"}}), InputError);
   CHECK_THROWS_AS(OptimizerRegistry::global().make("spso2011", {{"max_vel", "0.3"}}), InputError);
+}
+
+TEST_CASE("PSO neighbourhood bests: the sliding window equals a scan of every informant list, ties included", "[pso]") {
+  const TextbookFunction fn(Textbook::sphere, 2, false, 1);
+  for (const auto& [population, neighbours, topology] :
+       std::vector<std::tuple<int, int, std::string>>{{10, 4, "ring"}, {7, 6, "ring"}, {9, 100, "ring"}, {25, 2, "ring"},
+                                                      {2, 4, "ring"}, {12, 4, "global"}, {40, 3, "random"}}) {
+    INFO(population << " particles, " << neighbours << " neighbours, " << topology);
+    Rng rng(7);
+    auto opt = OptimizerRegistry::global().make(topology == "random" ? "spso2011" : "pso",
+                                                topology == "random" ? std::vector<KeyValue>{{"population", std::to_string(population)}, {"neighbours", std::to_string(neighbours)}}
+                                                                     : std::vector<KeyValue>{{"population", std::to_string(population)},
+                                                                                             {"neighbours", std::to_string(neighbours)},
+                                                                                             {"topology", topology}});
+    auto& ps = dynamic_cast<ParticleSwarm&>(*opt);
+    ps.initialize(fn.bounds(), 1000, rng);
+    // Few distinct (violation, value) pairs: many ties, which the scan resolves by list order.
+    std::vector<double> f(static_cast<std::size_t>(population)), v(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) f[i] = static_cast<double>(rng.below(3)), v[i] = rng.below(4) == 0 ? 1.0 : 0.0;
+    ps.tell(ps.ask(), f, v);  // first generation: every personal best is the point told
+    const auto bests = ps.neighbourhood_bests();
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      long b = static_cast<long>(i);
+      for (std::size_t j : ps.informants(i))
+        if (feasibility_better(f[j], v[j], f[static_cast<std::size_t>(b)], v[static_cast<std::size_t>(b)])) b = static_cast<long>(j);
+      CHECK(bests[i] == b);
+    }
+  }
 }
 
 TEST_CASE("every algorithm gives identical results with 1 and 2 threads", "[parallel]") {

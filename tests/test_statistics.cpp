@@ -1,6 +1,7 @@
 // The statistics of analysis/statistics.hpp against scipy 1.10.1's outputs
 // (tests/data/stats_reference_values.json), every entry to 1e-12 relative.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -197,4 +198,42 @@ TEST_CASE("ranks: +inf (no feasible point) ranks last and ties, NaN is refused, 
   const auto t = mann_whitney_u(std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9, 10},
                                 std::vector<double>{inf, inf, inf, inf, inf, inf, inf, inf, inf, inf});
   CHECK(t.pvalue < 1e-3);
+}
+
+#include "analysis/report.hpp"
+
+TEST_CASE("Wilcoxon with zero differences: dropped first, then exact or approximate as documented (vs scipy)",
+          "[statistics][wilcoxon]") {
+  std::ifstream in(std::string(GAINTUNE_TEST_DATA_DIR) + "/wilcoxon_zeros_scipy.json");
+  const auto data = nlohmann::json::parse(in);
+  for (const auto& [name, c] : data.at("cases").items()) {
+    INFO(name);
+    std::vector<double> d = c.at("x").get<std::vector<double>>();
+    const bool paired = !c.at("y").is_null();
+    if (paired) {
+      const auto y = c.at("y").get<std::vector<double>>();
+      for (std::size_t k = 0; k < d.size(); ++k) d[k] -= y[k];
+    }
+    const auto r = wilcoxon_signed_rank(d);
+    CHECK(r.statistic == Approx(c.at("statistic").get<double>()).epsilon(1e-12));
+    CHECK(r.pvalue == Approx(c.at("pvalue").get<double>()).epsilon(1e-12));
+    CHECK(r.exact == (c.at("method") == "exact"));
+    if (paired) {  // the report's pairwise comparison of costs: the same test
+      const auto j = gaintune::analysis::compare_samples(c.at("x").get<std::vector<double>>(), c.at("y").get<std::vector<double>>(), true);
+      CHECK(j.at("test") == "wilcoxon");
+      CHECK(j.at("p").get<double>() == Approx(c.at("pvalue").get<double>()).epsilon(1e-12));
+    }
+  }
+  // The documented difference from scipy's default call: with zeros and no ties it switches to
+  // the normal approximation, gaintune counts exactly on the non-zero differences.
+  const auto& z = data.at("cases").at("zeros, n=12");
+  CHECK(z.at("pvalue").get<double>() == Approx(0.009765625).epsilon(1e-12));
+  CHECK(z.at("scipy_default_pvalue").get<double>() == Approx(0.012515318690073973).epsilon(1e-12));
+}
+
+TEST_CASE("Friedman: a table whose every block ties all algorithms is refused, not NaN", "[statistics][friedman]") {
+  CHECK_THROWS_AS(friedman({{1.0, 1.0, 1.0}, {2.0, 2.0, 2.0}}), std::invalid_argument);
+  const auto f = friedman({{1.0, 1.0, 1.0}, {2.0, 1.0, 3.0}});  // one informative block is enough
+  CHECK(std::isfinite(f.chi2));
+  CHECK(f.pvalue <= 1.0);
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "core/error.hpp"
 #include "core/parse.hpp"
@@ -22,6 +23,11 @@ PidProblem::PidProblem(const PidSpec& spec) : spec_(spec), plant_(spec.plant) {
     dt = theta_ / 100.0;
     if (plant_.delay() > 0.0) dt = plant_.delay() / std::ceil(plant_.delay() / dt);
   }
+  // A step longer than the response it samples leaves no loop to simulate: the error names
+  // dt (not the horizon it would round to zero).
+  if (dt > theta_ / 5.0)
+    throw InputError("problem pid: dt: " + format_exact(dt) + " is too coarse for " + plant_.description() +
+                     " (at most Theta / 5 = " + format_exact(theta_ / 5.0) + "; 0 = auto, about Theta / 100)");
   double horizon = spec.horizon;
   const double shortest = 5.0 * theta_;
   if (horizon == 0.0) horizon = std::round(20.0 * theta_ / dt) * dt;
@@ -223,8 +229,24 @@ std::unique_ptr<Problem> make_pid(const std::vector<KeyValue>& kvs) {
   return std::make_unique<PidProblem>(s);
 }
 
-const ProblemRegistrar pid_entry{{"pid", "PI/PID on the Åström–Hägglund batch: load-step IAE subject to Ms <= ms_max (docs/pid.md)",
-                                  PidParams::table().schema(), make_pid}};
+/// The parameters of one plant family or controller only (docs/pid.md): given for another,
+/// they would be ignored, so they are refused, and the canonical spec leaves them out.
+std::string pid_applies_to(const std::string& param, const std::map<std::string, std::string>& v) {
+  const std::string& plant = v.at("plant");
+  if ((param == "T" || param == "L") && plant != "fotd" && plant != "sotd") return "plant=fotd, sotd";
+  if (param == "alpha" && plant != "fourpole" && plant != "rhpzero") return "plant=fourpole, rhpzero";
+  if (param == "n" && plant != "lag") return "plant=lag";
+  if (param == "N" && v.at("controller") != "pid") return "controller=pid";
+  return "";
+}
+
+ProblemEntry pid_problem_entry() {
+  ProblemEntry e{"pid", "PI/PID on the Åström–Hägglund batch: load-step IAE subject to Ms <= ms_max (docs/pid.md)",
+                 PidParams::table().schema(), make_pid};
+  e.applies_to = pid_applies_to;
+  return e;
+}
+const ProblemRegistrar pid_entry{pid_problem_entry()};
 
 }  // namespace
 }  // namespace gaintune::pid

@@ -60,6 +60,10 @@ class PvtolCost final : public closed_loop::ClosedLoopProblem {
   /// The robust score of the J values of the scenarios (mean or CVaR per the spec).
   double robust_score(std::vector<double> costs) const;
   std::size_t scenario_count() const { return robust_.size(); }
+  /// The signal grids of the nominal scenario and of every robust one.
+  double memory_bytes() const override {
+    return static_cast<double>(1 + robust_.size()) * scenario_bytes(scenario_->horizon(), scenario_->dt());
+  }
   /// The full gain set used at x (fixed gains plus the tuned ones).
   Gains gains_at(std::span<const double> x) const;
   /// The decision vector of the spec's base gains (Table 1 by default).

@@ -59,4 +59,9 @@ std::vector<ScenarioDraw> sample_scenarios(std::size_t count, std::uint64_t seed
   return draws;
 }
 
+double scenario_bytes(double horizon, double dt) {
+  const double steps = dt > 0.0 ? std::round(horizon / dt) : 0.0;
+  return 3.0 * (steps + 1.0) * static_cast<double>(sizeof(Signals));
+}
+
 }  // namespace gaintune::pvtol

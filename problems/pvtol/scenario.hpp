@@ -45,6 +45,10 @@ struct ScenarioDraw {
 /// starts with the smaller one (common random numbers across candidates and set sizes).
 std::vector<ScenarioDraw> sample_scenarios(std::size_t count, std::uint64_t seed, double nominal_tau);
 
+/// Bytes the signal grids of one scenario hold (three grids of N + 1 samples): what a cost
+/// object allocates per scenario, for the memory estimate made before it is built.
+double scenario_bytes(double horizon, double dt);
+
 class Scenario {
  public:
   /// Validates the spec (InputError naming the field) and fills the grids.
