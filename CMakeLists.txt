@@ -33,6 +33,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+find_package(OpenSSL 3 REQUIRED)  # libcrypto: SHA-256 of the COMPLETE markers (sha256sum-checkable)
 find_package(MPI COMPONENTS CXX)  # optional: `mpirun -np K gaintune run SUITE` spreads a suite over ranks  # Boost.Math: distributions and quadrature of the statistics
 
 # The plot scripts need Debian's interpreter (matplotlib, numpy), not the first python3 on PATH.

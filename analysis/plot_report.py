@@ -29,20 +29,25 @@ def positive(values, floor):
 
 
 def readable_log_axis(axis, lo, hi):
-    """A log axis whose ticks a reader can read: decades when the data span several, else
-    about five round values between lo and hi (matplotlib's default leaves a narrow range with
-    one or no labelled tick, or with overlapping 'x10^k' minor labels)."""
+    """A log axis whose ticks a reader can read (matplotlib's default leaves a narrow range with
+    one or no labelled tick, or with overlapping 'x10^k' minor labels): decades when the data
+    span two or more, 1-2-5 steps when they span about one, else about five round values."""
     if not (lo > 0 and hi > 0) or hi <= lo:
         return
-    if math.log10(hi / lo) >= 2:
+    span = math.log10(hi / lo)
+    if span >= 2:
         axis.set_major_locator(ticker.LogLocator(base=10, numticks=12))
         axis.set_major_formatter(ticker.LogFormatterSciNotation())
-        axis.set_minor_formatter(ticker.NullFormatter())
-        return
-    ticks = sorted({float(f"{lo * (hi / lo) ** (k / 4):.2g}") for k in range(5)})
-    axis.set_major_locator(ticker.FixedLocator(ticks))
-    axis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:.3g}"))
-    axis.set_minor_locator(ticker.NullLocator())
+    elif span >= 0.6:
+        axis.set_major_locator(ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0), numticks=12))
+        axis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    else:
+        ticks = [t for t in ticker.MaxNLocator(nbins=5).tick_values(lo, hi) if lo <= t <= hi and t > 0]
+        axis.set_major_locator(ticker.FixedLocator(ticks))
+        axis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:.4g}"))
+    axis.set_minor_formatter(ticker.NullFormatter())
+    if span < 0.6:
+        axis.set_minor_locator(ticker.NullLocator())
 
 
 def finish(fig, ax, path, logx=True):

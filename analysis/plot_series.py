@@ -66,12 +66,14 @@ def main():
                     if channel not in data.dtype.names:
                         fail(f"'{csv}' has no channel '{channel}'")
                 x, y = data[line["x"]], data[line["y"]]
-                if any(len(x) == len(dx) and np.array_equal(x, dx) and np.array_equal(y, dy) for dx, dy in drawn):
-                    continue  # the same curve for every run (a reference): once is enough
-                drawn.append((x, y))
                 name = line["y"] if line["x"] == "t" else f"{line['y']}({line['x']})"
+                same = [h for dx, dy, h in drawn if len(x) == len(dx) and np.array_equal(x, dx) and np.array_equal(y, dy)]
+                if same:  # the same curve for several runs (a reference signal): drawn once, unprefixed
+                    same[0].set_label(name)
+                    continue
                 label = name if len(runs) == 1 else f"{run['label']}: {name}"
-                ax.plot(x, y, label=label, linewidth=1.0)
+                handle, = ax.plot(x, y, label=label, linewidth=1.0)
+                drawn.append((x, y, handle))
                 ys.append(y[np.isfinite(y)])
         title = fig_spec["title"]
         if ys and not fig_spec.get("equal_axes"):

@@ -13,7 +13,6 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/parse.hpp"
-#include "core/run_dir.hpp"
 
 namespace gaintune::analysis {
 namespace {
@@ -44,59 +43,38 @@ std::uint64_t stream(std::uint64_t seed, std::size_t a, std::size_t b, std::size
 
 }  // namespace
 
-std::vector<RunRecord> load_runs(const std::filesystem::path& suite_dir, std::size_t* skipped) {
-  const auto root = suite_dir / "runs";
-  std::error_code ec;
-  if (!std::filesystem::is_directory(root, ec))
-    throw InputError("report: " + quote_text(suite_dir.string()) + ": no runs/ directory (not a suite's output?)");
-  std::vector<std::filesystem::path> dirs;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(root, ec))
-    if (e.is_regular_file() && e.path().filename() == "result.json") dirs.push_back(e.path().parent_path());
-  std::sort(dirs.begin(), dirs.end());
-  std::vector<RunRecord> runs;
-  std::size_t incomplete = 0;
-  for (const auto& d : dirs) {
-    if (!is_complete_run(d)) {
-      ++incomplete;
-      continue;
+RunRecord read_run(const std::filesystem::path& d) {
+  const std::string file = (d / "result.json").string();
+  try {
+    const json j = json::parse(read_text_file(file, "report"));
+    RunRecord r;
+    const auto& s = j.at("suite");
+    r.problem_label = s.at("problem").get<std::string>();
+    r.optimizer_label = s.at("optimizer").get<std::string>();
+    r.budget = s.at("budget").get<std::uint64_t>();
+    r.seed = s.at("seed").get<std::uint64_t>();
+    r.problem_spec = j.at("problem").get<std::string>();
+    r.optimizer_spec = j.at("optimizer").get<std::string>();
+    r.variables = j.at("variables").get<std::vector<std::string>>();
+    r.best_x = j.at("best_x").get<std::vector<double>>();
+    r.best_f = j.at("best_f").get<double>();
+    if (j.contains("f_minus_fopt")) r.fopt = r.best_f - j.at("f_minus_fopt").get<double>();
+    // Constrained problems: a run (or trace entry) whose best point is infeasible has no
+    // feasible value yet; the statistics see +inf, worse than every feasible value.
+    if (j.contains("best_violation")) {
+      r.best_violation = j.at("best_violation").get<double>();
+      if (r.best_violation > 0.0) r.best_f = kInf;
     }
-    const std::string file = (d / "result.json").string();
-    json j;
-    try {
-      j = json::parse(read_text_file(file, "report"));
-      RunRecord r;
-      const auto& s = j.at("suite");
-      r.problem_label = s.at("problem").get<std::string>();
-      r.optimizer_label = s.at("optimizer").get<std::string>();
-      r.budget = s.at("budget").get<std::uint64_t>();
-      r.seed = s.at("seed").get<std::uint64_t>();
-      r.problem_spec = j.at("problem").get<std::string>();
-      r.optimizer_spec = j.at("optimizer").get<std::string>();
-      r.variables = j.at("variables").get<std::vector<std::string>>();
-      r.best_x = j.at("best_x").get<std::vector<double>>();
-      r.best_f = j.at("best_f").get<double>();
-      if (j.contains("f_minus_fopt")) r.fopt = r.best_f - j.at("f_minus_fopt").get<double>();
-      // Constrained problems: a run (or trace entry) whose best point is infeasible has no
-      // feasible value yet; the statistics see +inf, worse than every feasible value.
-      if (j.contains("best_violation")) {
-        r.best_violation = j.at("best_violation").get<double>();
-        if (r.best_violation > 0.0) r.best_f = kInf;
-      }
-      for (const auto& t : j.at("trace"))
-        r.trace.trace.push_back({t.at(0).get<std::size_t>(),
-                                 t.size() > 2 && t.at(2).get<double>() > 0.0 ? kInf : t.at(1).get<double>()});
-      r.trace.evaluations = j.at("evaluations").get<std::size_t>();
-      if (j.contains("closed_loop")) r.extra["closed_loop"] = j.at("closed_loop");
-      r.dir = d;
-      runs.push_back(std::move(r));
-    } catch (const json::exception& e) {
-      throw InputError("report: " + quote_text(file) + ": not a suite run's result file (" +
-                       std::string(e.what()).substr(0, 120) + ")");
-    }
+    for (const auto& t : j.at("trace"))
+      r.trace.trace.push_back({t.at(0).get<std::size_t>(),
+                               t.size() > 2 && t.at(2).get<double>() > 0.0 ? kInf : t.at(1).get<double>()});
+    r.trace.evaluations = j.at("evaluations").get<std::size_t>();
+    if (j.contains("closed_loop")) r.extra["closed_loop"] = j.at("closed_loop");
+    r.dir = d;
+    return r;
+  } catch (const json::exception& e) {
+    throw InputError("report: " + quote_text(file) + ": not a suite run's result file (" + std::string(e.what()).substr(0, 120) + ")");
   }
-  if (skipped) *skipped = incomplete;
-  if (runs.empty()) throw InputError("report: " + quote_text(suite_dir.string()) + ": no complete run");
-  return runs;
 }
 
 json compare_samples(const std::vector<double>& a, const std::vector<double>& b, bool paired) {

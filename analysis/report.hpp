@@ -31,9 +31,10 @@ struct RunRecord {
   std::filesystem::path dir;
 };
 
-/// Every complete run (COMPLETE marker matching its files) under DIR/runs; incomplete ones are
-/// counted in `skipped`. InputError naming DIR if there is none.
-std::vector<RunRecord> load_runs(const std::filesystem::path& suite_dir, std::size_t* skipped = nullptr);
+/// The run whose result.json is in `dir` (a complete suite run: which runs a report reads, and
+/// that each is the one its suite declares, is the caller's to decide; experiments/suite.hpp,
+/// check_declared_run). InputError naming the file if it is not a suite run's result file.
+RunRecord read_run(const std::filesystem::path& dir);
 
 struct ReportConfig {
   std::string suite_name;

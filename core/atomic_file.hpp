@@ -59,8 +59,12 @@ inline constexpr std::string_view kTempMarker = ".tmp.";
 /// /proc/self/mem) or an oversized file.
 std::string read_text_file(const std::string& path, const std::string& what, std::size_t max_bytes = 64u << 20);
 
-/// 64-bit FNV-1a of `data` as 16 hex digits (a checksum, not a cryptographic hash).
+/// A 64-bit FNV-1a-style checksum of `data` as 16 hex digits (the suite hash of manifests and
+/// `--resume`; its offset basis is 1469598103934665603, one digit short of FNV's, kept so that
+/// recorded suite hashes stay valid). Not a cryptographic hash.
 std::string fnv1a_hex(std::string_view data);
+/// SHA-256 of `data` as 64 lower-case hex digits (OpenSSL's libcrypto), as `sha256sum` prints it.
+std::string sha256_hex(std::string_view data);
 
 /// fsync of a directory (so renames inside it are durable); errors are ignored.
 void sync_directory(const std::filesystem::path& dir);

@@ -13,7 +13,10 @@
 
 namespace gaintune {
 namespace {
-constexpr const char* kFormat = "gaintune-run-complete/1";
+// /2: "SHA256  NAME" per file (sha256sum's format: `tail -n +2 COMPLETE | sha256sum -c`).
+// /1 (read only): "NAME SIZE CHECKSUM" with fnv1a_hex, as written before.
+constexpr const char* kFormat = "gaintune-run-complete/2";
+constexpr const char* kFormatV1 = "gaintune-run-complete/1";
 }
 
 RunDirectory::RunDirectory(std::filesystem::path dir, std::string what) : RunDirectory(std::move(dir), std::move(what), NoThrow{}) {
@@ -72,7 +75,7 @@ void RunDirectory::commit(const std::vector<std::pair<std::string, std::string>>
   marker << kFormat << "\n";
   for (const auto& [name, content] : files) {
     write_file_atomic(dir_ / name, content, what_);
-    marker << name << ' ' << content.size() << ' ' << fnv1a_hex(content) << "\n";
+    marker << sha256_hex(content) << "  " << name << "\n";
   }
   sync_directory(dir_);
   write_file_atomic(dir_ / kCompleteMarker, marker.str(), what_);
@@ -88,20 +91,23 @@ bool is_complete_run(const std::filesystem::path& dir) {
   }
   std::istringstream in(text);
   std::string line;
-  if (!std::getline(in, line) || line != kFormat) return false;
+  if (!std::getline(in, line) || (line != kFormat && line != kFormatV1)) return false;
+  const bool v1 = line == kFormatV1;
   std::size_t count = 0;
   while (std::getline(in, line)) {
     std::istringstream fields(line);
     std::string name, hash;
     std::size_t size = 0;
-    if (!(fields >> name >> size >> hash)) return false;
+    if (v1 ? !(fields >> name >> size >> hash) : !(fields >> hash >> name)) return false;
+    // A marker names files of this directory only.
+    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") return false;
     std::string content;
     try {
       content = read_text_file((dir / name).string(), "run file");
     } catch (const InputError&) {
       return false;
     }
-    if (content.size() != size || fnv1a_hex(content) != hash) return false;
+    if (v1 ? content.size() != size || fnv1a_hex(content) != hash : sha256_hex(content) != hash) return false;
     ++count;
   }
   return count > 0;

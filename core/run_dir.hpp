@@ -3,7 +3,10 @@
 //   .lock      - flock()ed by the process that writes the directory (released when it dies,
 //                so a killed run never leaves a stale lock behind);
 //   the files  - each written atomically;
-//   COMPLETE   - written last: the format line, then "NAME SIZE FNV1A64" per file.
+//   COMPLETE   - written last: the format line "gaintune-run-complete/2", then "SHA256  NAME"
+//                per file, as sha256sum prints it (check: tail -n +2 COMPLETE | sha256sum -c).
+//                It detects damage and incomplete writes, not forgery (anyone can recompute
+//                it). Markers of format /1 ("NAME SIZE FNV1A64") are still read.
 // commit() removes COMPLETE first, then renames the new files in, then writes COMPLETE. A kill
 // at any point leaves a directory without COMPLETE (or with one that does not match the files),
 // which readers treat as absent (is_complete_run). Temporary files of a killed writer are

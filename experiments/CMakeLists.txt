@@ -13,6 +13,7 @@ add_library(gaintune_experiments
   runner.cpp
   cmd_report.cpp
   cmd_compare.cpp
+  cmd_results.cpp
 )
 # The revision the binary is built from, for suite manifests: regenerated at every build
 # (cmake/git_revision.cmake), so a build after a commit never records an older revision.

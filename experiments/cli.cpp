@@ -133,6 +133,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   add(add_run);
   add(add_report);
   add(add_compare);
+  add(add_results);
   // Plugins: --plugin FILE, --plugin-dir DIR (both repeatable) and $GAINTUNE_PLUGIN_PATH.
   std::vector<std::string> plugins, plugin_dirs;
   app.add_option("--plugin", plugins, "Load an optimizer plugin (.so) before running the command")->type_name("FILE");

@@ -33,6 +33,7 @@ Action add_rerun(CLI::App& app);
 Action add_run(CLI::App& app);
 Action add_report(CLI::App& app);
 Action add_compare(CLI::App& app);
+Action add_results(CLI::App& app);
 /// An option schema as JSON / as an indented table (the registries' listings, `list`).
 nlohmann::json schema_json(const std::vector<OptionSpec>& specs);
 void print_schema(std::ostream& out, const std::vector<OptionSpec>& specs);
@@ -61,6 +62,7 @@ struct RunRequest {
   std::string out;
   bool quiet = false;
   std::string label = "tune";  // progress and manifest
+  nlohmann::json suite;         // rerun of a suite's run: its "suite" block, kept in result.json
 };
 int execute_run(const RunRequest& request, std::ostream& out);
 /// InputError unless `out_dir` may receive a new run of tune or rerun: it must not hold a

@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/wait.h>
-#include <toml++/toml.h>
 
 #include "analysis/report.hpp"
 #include "core/atomic_file.hpp"
@@ -165,31 +164,32 @@ class Document {
   int figures_ = 0, tables_ = 0;
 };
 
-analysis::ReportConfig read_config(const std::filesystem::path& dir) {
-  analysis::ReportConfig cfg;
-  cfg.suite_name = dir.filename().string();
-  cfg.target_count = kDefaultTargetCount;
-  const auto file = dir / "suite.toml";
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) return cfg;
-  try {
-    const auto t = toml::parse(read_text_file(file.string(), "report"), file.string());
-    if (const auto n = t["name"].value<std::string>()) cfg.suite_name = *n;
-    if (const auto p = t["paired"].value<bool>()) cfg.paired = *p;
-    if (const auto* v = t["targets"]["values"].as_array())
-      for (const auto& x : *v)
-        if (const auto d = x.value<double>()) cfg.target_values.push_back(*d);
-    if (const auto c = t["targets"]["count"].value<std::int64_t>()) cfg.target_count = static_cast<std::size_t>(*c);
-    if (const auto* opts = t["optimizers"].as_array())
-      for (const auto& o : *opts)
-        if (const auto* ot = o.as_table()) {
-          const auto label = (*ot)["label"].value<std::string>(), name = (*ot)["name"].value<std::string>();
-          if (label || name) cfg.optimizer_order.push_back(label ? *label : default_label(*name));
-        }
-  } catch (const toml::parse_error& e) {
-    throw InputError("report: " + quote_text(file.string()) + ": " + std::string(e.description()));
-  }
-  return cfg;
+/// The suite as its output directory declares it (DIR/suite.toml, read by the suite module
+/// without loading plugins or building anything), the report's settings from it, and the runs:
+/// exactly the declared ones, each checked to be the run its folder is declared to hold.
+struct DeclaredSuite {
+  Suite suite;
+  analysis::ReportConfig config;
+  std::vector<analysis::RunRecord> runs;
+  std::size_t declared = 0;
+};
+
+DeclaredSuite read_declared(const std::filesystem::path& dir) {
+  DeclaredSuite d;
+  const SuiteOutput output = read_suite_output(dir, "report");
+  d.suite = output.suite;
+  auto& cfg = d.config;
+  cfg.suite_name = d.suite.name;
+  cfg.paired = d.suite.paired;
+  cfg.target_values = d.suite.targets.values;
+  cfg.target_count = d.suite.targets.count;
+  for (const auto& o : d.suite.optimizers) cfg.optimizer_order.push_back(o.label);
+  d.declared = output.declared.size();
+  for (const auto* r : output.complete) d.runs.push_back(analysis::read_run(dir / r->dir));
+  if (d.runs.empty())
+    throw InputError("report: " + quote_text(dir.string()) + ": none of the suite's " + std::to_string(d.declared) +
+                     " runs is complete (run it, or continue it with --resume)");
+  return d;
 }
 
 /// For a problem with a point report: the overall best run's point and the first reference
@@ -221,12 +221,14 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
                std::ostream& out) {
   const auto dir = std::filesystem::absolute(dir_text);
   check_real_directory(dir, "report");
-  auto cfg = read_config(dir);
-  std::size_t skipped = 0;
-  const auto runs = analysis::load_runs(dir, &skipped);
+  DeclaredSuite declared = read_declared(dir);
+  auto& cfg = declared.config;
+  const auto& runs = declared.runs;
+  const std::size_t skipped = declared.declared - runs.size();
   const auto report_dir = out_text.empty() ? dir / "report" : std::filesystem::absolute(out_text);
   ensure_directory(report_dir, "--out");
-  if (!quiet) std::fprintf(stderr, "report: %zu runs (%zu incomplete skipped), statistics...\n", runs.size(), skipped);
+  if (!quiet)
+    std::fprintf(stderr, "report: %zu of %zu declared runs complete, statistics...\n", runs.size(), declared.declared);
   // The target rule's baseline: the problem's first reference point, evaluated once (within
   // the default resource limits: the registry refuses a spec whose problem would not fit).
   cfg.baseline = [](const std::string& spec) -> std::optional<std::pair<std::string, double>> {
@@ -238,6 +240,7 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     return std::make_pair(refs.front().name, f);
   };
   json report = analysis::compute_report(runs, cfg);
+  report["declared_runs"] = declared.declared;
   report["incomplete_runs_skipped"] = skipped;
   // Every file the report writes, checked before any work: a symlink, FIFO or directory in a
   // file's place is refused and nothing is written.
@@ -264,8 +267,10 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
 
   Document doc;
   doc.heading(1, "Suite " + cfg.suite_name);
-  doc.paragraph(std::to_string(runs.size()) + " complete runs" +
-                (skipped ? " (" + std::to_string(skipped) + " incomplete skipped)" : std::string()) +
+  doc.paragraph(std::to_string(runs.size()) + " of the suite's " + std::to_string(declared.declared) + " runs complete" +
+                (skipped ? " (" + std::to_string(skipped) + " missing or incomplete: this report covers the complete ones only; "
+                           "continue the suite with 'gaintune run --resume')"
+                         : std::string()) +
                 ". Every number below is in report.json. Tests are two-sided at alpha = " + cell(report.at("alpha")) +
                 ", Holm-corrected within each problem; P(row better) is 1 - A12 of the costs.");
   const auto& problems = report.at("problems");

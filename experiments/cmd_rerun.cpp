@@ -43,6 +43,14 @@ int run_rerun(const RerunArgs& a, std::ostream& out) {
     if (!j.at(key).is_number()) throw InputError(where + ": key '" + std::string(key) + "' has the wrong type");
     (std::string(key) == "target" ? req.target : req.max_seconds) = j.at(key).get<double>();
   }
+  if (j.contains("suite")) {  // a suite's run: the block is part of the result being repeated
+    const auto& s = j.at("suite");
+    if (!s.is_object() || s.size() != 4 || !s.contains("problem") || !s.at("problem").is_string() || !s.contains("optimizer") ||
+        !s.at("optimizer").is_string() || !s.contains("budget") || !s.at("budget").is_number_unsigned() || !s.contains("seed") ||
+        !s.at("seed").is_number_unsigned())
+      throw InputError(where + ": key 'suite' is not a suite block {problem, optimizer, budget, seed}");
+    req.suite = s;
+  }
   req.threads = static_cast<int>(a.threads);
   req.out = a.out;
   req.quiet = a.quiet;

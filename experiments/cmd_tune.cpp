@@ -116,7 +116,8 @@ int execute_run(const RunRequest& req, std::ostream& out) {
   const RunResult r = minimize(*problem, *optimizer, budget, ro);
 
   out << r.brief() << "\n";
-  const nlohmann::json extra = run_extra(*problem, r, out);
+  nlohmann::json extra = run_extra(*problem, r, out);
+  if (!req.suite.is_null()) extra["suite"] = req.suite;  // a suite's run, repeated byte for byte
   // The manifest names the run exactly as result.json does (canonical specs), plus what may
   // differ between repetitions: threads and timings.
   const nlohmann::json manifest = {{"format", "gaintune-manifest/1"},

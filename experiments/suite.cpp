@@ -1,6 +1,10 @@
 #include "experiments/suite.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <toml++/toml.h>
 
@@ -10,6 +14,7 @@
 #include "core/parse.hpp"
 #include "core/plugin.hpp"
 #include "core/registry.hpp"
+#include "core/run_dir.hpp"
 
 namespace gaintune::cli {
 namespace {
@@ -78,7 +83,7 @@ void check_label(const Reader& r, const toml::node* n, const std::string& key, c
 
 }  // namespace
 
-Suite load_suite(const std::string& path) {
+Suite load_suite(const std::string& path, bool build) {
   Suite suite;
   suite.path = path;
   suite.text = read_text_file(path, "suite");
@@ -180,7 +185,7 @@ Suite load_suite(const std::string& path) {
       }
     }
     o.plugin = r.string(t, "plugin", at + "plugin", false);
-    if (!o.plugin.empty()) {
+    if (!o.plugin.empty() && build) {
       std::error_code ec;
       // Relative plugin paths are relative to the suite file.
       std::filesystem::path p(o.plugin);
@@ -199,7 +204,7 @@ Suite load_suite(const std::string& path) {
       for (const auto& [k, v] : *ot) o.options.push_back({std::string(k.str()), r.scalar(v, at + "options." + std::string(k.str()))});
     }
     try {
-      OptimizerRegistry::global().make(o.name, o.options);
+      if (build) OptimizerRegistry::global().make(o.name, o.options);
     } catch (const InputError& e) {
       r.fail(t.get("options") ? t.get("options") : t.get("name"), at + (t.get("options") ? "options" : "name"), e.what());
     }
@@ -218,7 +223,8 @@ Suite load_suite(const std::string& path) {
     p.spec = r.string(t, "spec", at + "spec", true);
     std::unique_ptr<Problem> built;
     try {
-      built = ProblemRegistry::global().make(p.spec);
+      if (build) built = ProblemRegistry::global().make(p.spec);
+      else ProblemRegistry::global().canonical(p.spec);  // the name and keys at least
     } catch (const InputError& e) {
       r.fail(t.get("spec"), at + "spec", e.what());
     }
@@ -227,7 +233,7 @@ Suite load_suite(const std::string& path) {
     if (!labels.insert(p.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(p.label));
     // Every optimizer that runs on it must accept this problem with every budget (minimum
     // budget, memory, residuals).
-    for (std::size_t j = 0; j < suite.optimizers.size(); ++j) {
+    for (std::size_t j = 0; j < suite.optimizers.size() && build; ++j) {
       const auto& o = suite.optimizers[j];
       if (!o.runs_on(p.label)) continue;
       const auto opt = OptimizerRegistry::global().make(o.name, o.options);
@@ -282,6 +288,64 @@ std::vector<SuiteRun> expand(const Suite& suite) {
         }
     }
   return runs;
+}
+
+}  // namespace gaintune::cli
+
+namespace gaintune::cli {
+
+DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const SuiteRun& run, const std::string& canonical_spec) {
+  // Each folder from runs/ down: a real directory, or absent.
+  std::filesystem::path at = out_dir;
+  for (const auto& part : run.dir) {
+    at /= part;
+    struct stat st {};
+    if (::lstat(at.c_str(), &st) != 0) return DeclaredRun::absent;
+    if (S_ISLNK(st.st_mode))
+      throw InputError("run folder " + quote_text(at.string()) + ": is a symbolic link; a suite's run folders are real directories (remove it)");
+    if (!S_ISDIR(st.st_mode)) throw InputError("run folder " + quote_text(at.string()) + ": not a directory (remove it)");
+  }
+  if (!is_complete_run(at)) return DeclaredRun::absent;
+  const auto file = at / "result.json";
+  const std::string where = "run folder " + quote_text(at.string());
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_text_file(file.string(), "run file"));
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(where + ": result.json is not JSON");
+  }
+  const auto declared = nlohmann::json{{"problem", run.problem->label}, {"optimizer", run.optimizer->label},
+                                       {"budget", run.budget}, {"seed", run.seed}};
+  const nlohmann::json found = j.is_object() && j.contains("suite") ? j.at("suite") : nlohmann::json(nullptr);
+  if (found != declared)
+    throw InputError(where + ": holds the run " + (found.is_null() ? std::string("of no suite") : found.dump()) +
+                     ", not the one the suite declares there " + declared.dump() + " (a copied or moved folder? remove it)");
+  // The recorded spec in today's canonical form (a spec recorded by an earlier version may
+  // list parameters the canonical form now leaves out).
+  std::string recorded;
+  try {
+    recorded = ProblemRegistry::global().canonical(j.at("problem").get<std::string>());
+  } catch (const std::exception&) {
+    recorded = j.contains("problem") ? j.at("problem").dump() : std::string("(none)");
+  }
+  if (recorded != canonical_spec)
+    throw InputError(where + ": its problem " + quote_text(recorded) + " is not the suite's " + quote_text(canonical_spec));
+  return DeclaredRun::complete;
+}
+
+SuiteOutput read_suite_output(const std::filesystem::path& dir, const std::string& what) {
+  const auto file = dir / "suite.toml";
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec))
+    throw InputError(what + ": " + quote_text(dir.string()) + ": no suite.toml (not a suite's output directory?)");
+  SuiteOutput out;
+  out.suite = load_suite(file.string(), false);
+  out.declared = expand(out.suite);
+  std::map<std::string, std::string> canonical;  // by problem label
+  for (const auto& p : out.suite.problems) canonical[p.label] = ProblemRegistry::global().canonical(p.spec);
+  for (const auto& r : out.declared)
+    if (check_declared_run(dir, r, canonical.at(r.problem->label)) == DeclaredRun::complete) out.complete.push_back(&r);
+  return out;
 }
 
 }  // namespace gaintune::cli

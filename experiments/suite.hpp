@@ -63,9 +63,11 @@ struct Suite {
 };
 
 /// Reads and validates a suite (InputError "FILE:LINE: key 'K': ..." on the first problem).
-/// Plugins named by the suite are loaded, and every problem and optimizer is built once, so an
-/// unknown name or option fails here, not in the middle of a suite.
-Suite load_suite(const std::string& path);
+/// With `build`, plugins named by the suite are loaded, and every problem and optimizer is
+/// built once, so an unknown name or option fails here, not in the middle of a suite; without
+/// it only the declarations are read and checked (what `report` needs: it may run on a machine
+/// without the suite's plugins).
+Suite load_suite(const std::string& path, bool build = true);
 
 /// One run of a suite.
 struct SuiteRun {
@@ -78,5 +80,25 @@ struct SuiteRun {
   std::filesystem::path dir;  // relative to the output directory
 };
 std::vector<SuiteRun> expand(const Suite& suite);
+
+/// A declared run's folder: absent (missing or without a matching COMPLETE marker) or complete.
+enum class DeclaredRun { absent, complete };
+/// The state of `run`'s folder under `out_dir`, trusting nothing it did not declare: every
+/// folder from `runs/` down must be a real directory (a symbolic link is refused), and a
+/// complete run's result.json must be the declared run — its suite block (problem and optimizer
+/// labels, budget, seed) and its problem, the canonical form of the declared spec
+/// (`canonical_spec`). Anything else (a copied, swapped or moved folder) is an InputError naming
+/// the folder.
+DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const SuiteRun& run, const std::string& canonical_spec);
+
+/// A suite's output directory as its readers see it: the suite (from DIR/suite.toml, without
+/// plugins or building), every declared run, and those complete, each checked with
+/// check_declared_run. InputError naming DIR if there is no suite.toml.
+struct SuiteOutput {
+  Suite suite;
+  std::vector<SuiteRun> declared;
+  std::vector<const SuiteRun*> complete;  // into `declared`
+};
+SuiteOutput read_suite_output(const std::filesystem::path& dir, const std::string& what);
 
 }  // namespace gaintune::cli

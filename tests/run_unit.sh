@@ -61,3 +61,11 @@ wait $first || fail "first run failed"
 [ -e "$work/c/COMPLETE" ] || fail "first run left no complete unit"
 grep -q '"pvtol:' "$work/c/result.json" || fail "result.json is not the first run's"
 echo "ok: concurrent run refused with exit 2 ($err); the first run's unit is complete"
+
+# 3. The COMPLETE marker is checkable with a standard tool (sha256sum), and a changed byte fails it.
+(cd "$work/clean" && head -1 COMPLETE | grep -qx 'gaintune-run-complete/2' && tail -n +2 COMPLETE | sha256sum -c --quiet --strict) ||
+  fail "COMPLETE does not verify with sha256sum -c"
+cp -r "$work/clean" "$work/damaged"
+printf ' ' >> "$work/damaged/trace.csv"
+(cd "$work/damaged" && tail -n +2 COMPLETE | sha256sum -c --quiet --strict > /dev/null 2>&1) && fail "sha256sum accepted a damaged trace.csv"
+echo "ok: COMPLETE verifies with sha256sum -c; a damaged file fails it"

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"
 #include "core/run_dir.hpp"
@@ -368,6 +369,14 @@ TEST_CASE("report statistics as documented: targets from the reference point, ER
   CHECK(rep.at("ranking").at("blocks").size() == 3u);
   CHECK(rep.at("ranking").contains("friedman"));
   CHECK(read(suite / "report/report.md").find("a tie counts 1/2") != std::string::npos);
+  // The flat rows carry the closed loop's metrics at each run's best point.
+  const auto rows = nlohmann::json::parse(cli({"results", suite.string(), "--format", "json"}).out).at("rows");
+  REQUIRE(rows.size() == 12);
+  for (const auto& row : rows) {
+    CHECK(row.at("metric.cost") == row.at("best_f"));
+    CHECK(row.contains("metric.rms_error"));
+    CHECK(row.at("problem.controller") == "hob");
+  }
   // The IOH export, field by field: instances in seed order, each run's length its evaluations.
   for (const auto& [label, mine] : runs) {
     const std::string info = read(root / "ioh" / label / "IOHprofiler_f1_pvtol-hob.info");
@@ -400,4 +409,158 @@ TEST_CASE("report statistics as documented: targets from the reference point, ER
     for (std::size_t k = 0; k < mine.size(); ++k) CHECK(lengths[k] == mine[k].evaluations);
   }
   fs::remove_all(root);
+}
+
+TEST_CASE("the reader trusts nothing it did not declare: report and --resume read exactly the suite's runs",
+          "[cli][reliability][results]") {
+  const auto root = temp_dir("gaintune_rel_declared");
+  const auto file = root / "s.toml";
+  const auto pristine = root / "pristine";
+  small_suite(pristine, file);  // sphere:dim=2, random and cmaes, seeds 1-3
+  const auto report_json = [&](const fs::path& suite) {
+    REQUIRE(cli({"report", suite.string(), "--quiet"}).status == 0);
+    return nlohmann::json::parse(read(suite / "report/report.json"));
+  };
+  const auto finals = [](const nlohmann::json& rep) {
+    std::map<std::string, nlohmann::json> out;
+    for (const auto& o : rep.at("problems").at(0).at("optimizers")) out[o.at("label")] = o.at("finals");
+    return out;
+  };
+  const auto expected = finals(report_json(pristine));
+  const auto copy = [&](const std::string& name) {
+    const auto d = root / name;
+    fs::copy(pristine, d, fs::copy_options::recursive);
+    fs::remove_all(d / "report");
+    return d;
+  };
+  const fs::path runs = "runs/sph";
+  // An undeclared copy (another seed's folder, a folder of an optimizer not in the suite) is
+  // not read: the numbers stay those of the declared runs.
+  {
+    const auto d = copy("extra");
+    fs::copy(d / runs / "random/b40/s1", d / runs / "random/b40/s7", fs::copy_options::recursive);
+    fs::create_directories(d / runs / "ghost");
+    fs::copy(d / runs / "random/b40", d / runs / "ghost/b40", fs::copy_options::recursive);
+    const auto rep = report_json(d);
+    CHECK(finals(rep) == expected);
+    CHECK(rep.at("runs") == 6);
+  }
+  // A folder that holds another run than the one declared there: refused, naming the folder.
+  const auto refused = [&](const fs::path& d, const std::string& message) {
+    const auto before = snapshot(d);
+    expect_refused({"report", d.string(), "--quiet"}, message);
+    expect_refused({"run", file.string(), "--out", d.string(), "--resume", "--quiet"}, message);
+    CHECK(snapshot(d) == before);
+  };
+  {
+    const auto d = copy("swapped");  // two seed folders swapped
+    fs::rename(d / runs / "random/b40/s1", d / runs / "random/b40/tmp");
+    fs::rename(d / runs / "random/b40/s2", d / runs / "random/b40/s1");
+    fs::rename(d / runs / "random/b40/tmp", d / runs / "random/b40/s2");
+    refused(d, "random/b40/s1': holds the run {\"budget\":40,\"optimizer\":\"random\",\"problem\":\"sph\",\"seed\":2}");
+  }
+  {
+    const auto d = copy("replaced");  // cmaes's seed 1 replaced by random's
+    fs::remove_all(d / runs / "cmaes/b40/s1");
+    fs::copy(d / runs / "random/b40/s1", d / runs / "cmaes/b40/s1", fs::copy_options::recursive);
+    refused(d, "cmaes/b40/s1': holds the run");
+  }
+  {
+    const auto d = copy("linked_run");  // a run folder that is a symbolic link (to a valid copy)
+    fs::rename(d / runs / "random/b40/s3", root / "elsewhere_s3");
+    fs::create_symlink(root / "elsewhere_s3", d / runs / "random/b40/s3");
+    refused(d, "random/b40/s3': is a symbolic link");
+  }
+  {
+    const auto d = copy("linked_problem");  // the problem folder is a link
+    fs::rename(d / runs, root / "elsewhere_sph");
+    fs::create_symlink(root / "elsewhere_sph", d / runs);
+    refused(d, "runs/sph': is a symbolic link");
+  }
+  {
+    // A run of another problem spec under the declared labels (a forged but intact unit).
+    const auto d = copy("other_spec");
+    const auto run = d / runs / "random/b40/s1";
+    auto j = nlohmann::json::parse(read(run / "result.json"));
+    j["problem"] = gaintune::ProblemRegistry::global().canonical("sphere:dim=3");
+    {
+      gaintune::RunDirectory unit(run, "test");
+      unit.commit({{"result.json", j.dump(1) + "\n"}, {"trace.csv", read(run / "trace.csv")}, {"manifest.json", read(run / "manifest.json")}});
+    }
+    refused(d, "its problem 'sphere:dim=3");
+  }
+  {
+    // A killed suite: the report says how many of the declared runs it covers.
+    const auto d = copy("killed");
+    fs::remove(d / runs / "random/b40/s2" / gaintune::kCompleteMarker);
+    fs::remove_all(d / runs / "cmaes/b40/s3");
+    const auto rep = report_json(d);
+    CHECK(rep.at("runs") == 4);
+    CHECK(rep.at("declared_runs") == 6);
+    CHECK(rep.at("incomplete_runs_skipped") == 2);
+    CHECK(read(d / "report/report.md").find("4 of the suite's 6 runs complete (2 missing or incomplete") != std::string::npos);
+    // --resume completes exactly those two; the result equals the pristine suite's.
+    REQUIRE(cli({"run", file.string(), "--out", d.string(), "--resume", "--quiet"}).status == 0);
+    for (const char* r : {"random/b40/s2", "cmaes/b40/s3"})
+      CHECK(read(d / runs / r / "result.json") == read(pristine / runs / r / "result.json"));
+  }
+  // `gaintune results`: the declared complete runs as flat rows.
+  {
+    const auto csv = cli({"results", pristine.string()});
+    REQUIRE(csv.status == 0);
+    std::istringstream lines(csv.out);
+    std::string header, line;
+    std::getline(lines, header);
+    CHECK(header.rfind("suite,problem,optimizer,problem_spec,optimizer_spec,problem.dim,problem.shift,problem.seed,", 0) == 0);
+    CHECK(header.find(",budget,seed,best_f,evaluations,stop,seconds") != std::string::npos);
+    std::size_t n = 0;
+    while (std::getline(lines, line)) {
+      ++n;
+      CHECK(line.rfind("small,sph,", 0) == 0);
+    }
+    CHECK(n == 6);
+    const auto j = nlohmann::json::parse(cli({"results", pristine.string(), "--format", "json"}).out);
+    CHECK(j.at("format") == "gaintune-results/1");
+    REQUIRE(j.at("rows").size() == 6);
+    const auto& row = j.at("rows").at(4);  // cmaes, seed 2
+    CHECK(row.at("optimizer") == "cmaes");
+    CHECK(row.at("seed") == 2);
+    const auto res = nlohmann::json::parse(read(pristine / runs / "cmaes/b40/s2/result.json"));
+    CHECK(row.at("best_f") == res.at("best_f"));
+    CHECK(row.at("evaluations") == res.at("evaluations"));
+    CHECK(row.at("problem.dim") == "2");
+    expect_refused({"results", pristine.string(), "--format", "xml"}, "--format: 'xml' not allowed (allowed: csv, json)");
+    expect_refused({"results", root.string()}, "no suite.toml");
+    const auto d = root / "swapped";  // a folder holding another run is refused here too
+    expect_refused({"results", d.string()}, "holds the run");
+  }
+  // rerun of a suite's run is byte-identical, its suite block included.
+  const auto again = root / "again";
+  REQUIRE(cli({"rerun", (pristine / runs / "cmaes/b40/s2/result.json").string(), "--out", again.string(), "--quiet"}).status == 0);
+  CHECK(read(again / "result.json") == read(pristine / runs / "cmaes/b40/s2/result.json"));
+  CHECK(read(again / "trace.csv") == read(pristine / runs / "cmaes/b40/s2/trace.csv"));
+  fs::remove_all(root);
+}
+
+TEST_CASE("COMPLETE markers: SHA-256 lines as sha256sum writes them, markers of format /1 still read", "[cli][reliability][results]") {
+  const auto dir = temp_dir("gaintune_rel_marker");
+  {
+    gaintune::RunDirectory unit(dir, "test");
+    unit.commit({{"a.txt", "alpha\n"}, {"b.txt", "beta\n"}});
+  }
+  const std::string marker = read(dir / gaintune::kCompleteMarker);
+  CHECK(marker == "gaintune-run-complete/2\n" + gaintune::sha256_hex("alpha\n") + "  a.txt\n" + gaintune::sha256_hex("beta\n") + "  b.txt\n");
+  CHECK(gaintune::sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(gaintune::sha256_hex("alpha\n") == "b6a98d9ce9a2d9149288fa3df42d377c3e42737afdcdaf714e33c0a100b51060");  // sha256sum
+  CHECK(gaintune::is_complete_run(dir));
+  // The earlier format (size and the FNV-style checksum) is still a complete unit ...
+  { std::ofstream(dir / gaintune::kCompleteMarker) << "gaintune-run-complete/1\na.txt 6 " << gaintune::fnv1a_hex("alpha\n") << "\n"; }
+  CHECK(gaintune::is_complete_run(dir));
+  // ... and a marker that names a file outside the directory never is.
+  { std::ofstream(dir / gaintune::kCompleteMarker) << "gaintune-run-complete/2\n" << gaintune::sha256_hex("alpha\n") << "  ../a.txt\n"; }
+  CHECK_FALSE(gaintune::is_complete_run(dir));
+  { std::ofstream(dir / "a.txt") << "alpha!\n"; }
+  { std::ofstream(dir / gaintune::kCompleteMarker) << marker; }
+  CHECK_FALSE(gaintune::is_complete_run(dir));
+  fs::remove_all(dir);
 }
