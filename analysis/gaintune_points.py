@@ -1,12 +1,25 @@
 """Helpers shared by the scripts that re-simulate tuned gains (scripts/generalisation,
-analysis/paper_reproduction.py): editing a canonical problem spec, and `gaintune simulate
---points` (many points of one problem in one call, one JSON report per point)."""
+analysis/paper_reproduction.py): a suite's runs as flat rows (`gaintune results`, the one
+reader of run directories), editing a canonical problem spec, and `gaintune simulate --points`
+(many points of one problem in one call, one JSON report per point)."""
 import json
 import os
 import re
 import subprocess
 import sys
 import tempfile
+
+
+def suite_rows(binary, suite_dir):
+    """The suite's complete, declared runs as `gaintune results --format json` rows (docs/experiments.md)."""
+    out = subprocess.run([binary, "results", suite_dir, "--format", "json"], check=True, capture_output=True, text=True).stdout
+    return json.loads(out)["rows"]
+
+
+def best_point(row):
+    """(variables, values) of a results row's best point, in the problem's order."""
+    variables = [k[2:] for k in row if k.startswith("x.")]
+    return variables, [row["x." + v] for v in variables]
 
 
 def with_keys(spec, prog, **keys):

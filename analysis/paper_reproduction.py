@@ -118,25 +118,18 @@ def compare(comparisons):
 
 def load_runs(suite_dir):
     runs = []
-    for root, _, files in os.walk(os.path.join(suite_dir, "runs")):
-        if "result.json" in files and "COMPLETE" in files:
-            r = json.load(open(os.path.join(root, "result.json")))
-            s = r.get("suite", {})
-            runs.append({"problem": s["problem"], "optimizer": s["optimizer"], "seed": r["seed"], "spec": r["problem"],
-                         "variables": r["variables"], "x": r["best_x"], "f": r["best_f"],
-                         "point": dict(zip(r["variables"], r["best_x"])),
-                         "metrics": r.get("closed_loop", {}).get("best", {}).get("metrics", {})})
+    for row in gaintune_points.suite_rows(G, suite_dir):
+        variables, x = gaintune_points.best_point(row)
+        runs.append({"problem": row["problem"], "optimizer": row["optimizer"], "seed": row["seed"], "spec": row["problem_spec"],
+                     "variables": variables, "x": x, "f": row["best_f"], "point": dict(zip(variables, x)),
+                     "metrics": {k[7:]: v for k, v in row.items() if k.startswith("metric.")}})
     runs.sort(key=lambda r: (r["problem"], r["optimizer"], r["seed"]))
     return runs
 
 
 def run_seconds(suite_dir):
-    """Sum of the runs' own times (their manifest.json): the suite's work, however often it was resumed."""
-    total = 0.0
-    for root, _, files in os.walk(os.path.join(suite_dir, "runs")):
-        if "manifest.json" in files:
-            total += json.load(open(os.path.join(root, "manifest.json"))).get("seconds", 0.0)
-    return total
+    """Sum of the runs' own times (their manifests): the suite's work, however often it was resumed."""
+    return sum(row["seconds"] or 0.0 for row in gaintune_points.suite_rows(G, suite_dir))
 
 
 def med(v):

@@ -12,11 +12,22 @@ Table::Table(std::vector<std::string> header, std::vector<bool> right_align)
   right_.resize(header_.size(), false);
 }
 
-void Table::add_row(std::vector<std::string> row) {
-  if (row.size() != header_.size())
-    throw std::invalid_argument("table row has " + std::to_string(row.size()) + " cells, header has " +
-                                std::to_string(header_.size()));
+void Table::add_row(std::vector<std::string> row, std::vector<CellMark> marks) {
+  if (row.size() != header_.size() || (!marks.empty() && marks.size() != row.size()))
+    throw std::invalid_argument("table row has " + std::to_string(row.size()) + " cells (" + std::to_string(marks.size()) +
+                                " marks), header has " + std::to_string(header_.size()));
   rows_.push_back(std::move(row));
+  marks_.push_back(std::move(marks));
+}
+
+void Table::add_column(std::string header, bool right_align) {
+  if (!rows_.empty()) throw std::invalid_argument("table: a column is added before the rows");
+  header_.push_back(std::move(header));
+  right_.push_back(right_align);
+}
+
+CellMark Table::mark(std::size_t r, std::size_t c) const {
+  return r < marks_.size() && c < marks_[r].size() ? marks_[r][c] : CellMark{};
 }
 
 std::string Table::text() const {

@@ -20,11 +20,10 @@ inline std::uint64_t splitmix64(std::uint64_t& state) {
 
 /// Purposes of the streams of one run; new purposes get new numbers, never reuse one.
 enum class Stream : std::uint64_t {
+  // (2, 4 and 5 were reserved for NLopt, restarts and refinement, which draw from the
+  // optimizer stream; the values of the others never change: they seed recorded results.)
   optimizer = 1,    // the algorithm's own draws
-  nlopt = 2,        // the seed handed to nlopt::srand
   problem = 3,      // problem instances (e.g. a seeded shift)
-  restart = 4,      // restart initial points (CMA-ES IPOP)
-  refinement = 5,   // local refinement
   scenario = 6,     // sampled closed-loop scenarios (PVTOL's Monte-Carlo set; run = draw index)
 };
 

@@ -11,7 +11,9 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "analysis/document.hpp"
 #include "analysis/report.hpp"
+#include "analysis/table.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/parse.hpp"
@@ -25,55 +27,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string base64(const std::string& in) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  std::size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
-                       static_cast<unsigned char>(in[i + 2]);
-    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
-  }
-  if (i + 1 == in.size()) {
-    const unsigned v = static_cast<unsigned char>(in[i]) << 16;
-    out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
-  } else if (i + 2 == in.size()) {
-    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8);
-    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
-  }
-  return out;
-}
-
-/// Control characters (a suite name is the user's text) as visible "\xNN", in both outputs:
-/// raw, they would move the cursor or clear a terminal that shows report.md.
-std::string visible(const std::string& s) {
-  std::string o;
-  for (const char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", u);
-      o += buf;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
-
-std::string esc(const std::string& raw) {
-  std::string o;
-  for (char c : visible(raw)) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
-  return o;
-}
-
-/// Markdown text: control characters made visible, table pipes escaped.
-std::string md(const std::string& raw, bool cell = false) {
-  std::string o;
-  for (char c : visible(raw)) o += cell && c == '|' ? std::string("\\|") : std::string(1, c);
-  return o;
-}
-
 /// A number for a table: 4 significant digits, "inf" / "—" for non-finite.
 std::string cell(const json& v, int digits = 4) {
   if (v.is_null()) return "—";
@@ -85,84 +38,12 @@ std::string cell(const json& v, int digits = 4) {
   return buf;
 }
 
-/// One table in both outputs.
-struct Table {
-  std::string caption;
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::vector<std::string>> cell_class;  // optional per-cell class ("pvalue")
-  std::vector<std::vector<std::string>> cell_value;  // optional data-value (exact numbers)
-};
-
-class Document {
- public:
-  void heading(int level, const std::string& text) {
-    md_ << std::string(static_cast<std::size_t>(level), '#') << " " << md(text) << "\n\n";
-    html_ << "<h" << level << ">" << esc(text) << "</h" << level << ">\n";
-  }
-  void paragraph(const std::string& text) {
-    md_ << md(text) << "\n\n";
-    html_ << "<p>" << esc(text) << "</p>\n";
-  }
-  void figure(const std::filesystem::path& png, const std::string& alt, const std::filesystem::path& rel) {
-    md_ << "![" << md(alt) << "](" << rel.string() << ")\n\n";
-    html_ << "<figure><img class=\"figure\" alt=\"" << esc(alt) << "\" src=\"data:image/png;base64,"
-          << base64(read_text_file(png.string(), "report figure")) << "\"><figcaption>" << esc(alt)
-          << "</figcaption></figure>\n";
-    ++figures_;
-  }
-  void table(const Table& t) {
-    md_ << "**" << md(t.caption) << "**\n\n|";
-    for (const auto& h : t.header) md_ << " " << md(h, true) << " |";
-    md_ << "\n|";
-    for (std::size_t i = 0; i < t.header.size(); ++i) md_ << (i == 0 ? "---|" : "---:|");
-    md_ << "\n";
-    html_ << "<table class=\"data\"><caption>" << esc(t.caption) << "</caption><thead><tr>";
-    for (const auto& h : t.header) html_ << "<th>" << esc(h) << "</th>";
-    html_ << "</tr></thead><tbody>\n";
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
-      md_ << "|";
-      html_ << "<tr>";
-      for (std::size_t c = 0; c < t.rows[r].size(); ++c) {
-        md_ << " " << md(t.rows[r][c], true) << " |";
-        const std::string cls = r < t.cell_class.size() && c < t.cell_class[r].size() ? t.cell_class[r][c] : "";
-        const std::string val = r < t.cell_value.size() && c < t.cell_value[r].size() ? t.cell_value[r][c] : "";
-        html_ << "<td" << (cls.empty() ? "" : " class=\"" + cls + "\"") << (val.empty() ? "" : " data-value=\"" + val + "\"")
-              << ">" << esc(t.rows[r][c]) << "</td>";
-      }
-      md_ << "\n";
-      html_ << "</tr>\n";
-    }
-    md_ << "\n";
-    html_ << "</tbody></table>\n";
-    ++tables_;
-  }
-  std::string markdown() const { return md_.str(); }
-  std::string html(const std::string& title) const {
-    std::ostringstream o;
-    o << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << esc(title) << "</title>\n<style>"
-      << "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
-      << "table.data{border-collapse:collapse;margin:1em 0;font-size:90%}"
-      << "table.data td,table.data th{border:1px solid #ccc;padding:3px 8px;text-align:right}"
-      << "table.data td:first-child,table.data th:first-child{text-align:left}"
-      << "caption{font-weight:bold;text-align:left;padding:4px 0}img.figure{max-width:100%}"
-      << "figure{margin:1em 0}figcaption{font-size:85%;color:#555}</style></head>\n<body data-figures=\"" << figures_
-      << "\" data-tables=\"" << tables_ << "\">\n"
-      << html_.str()
-      // For a person nothing; for the browser test: which images really decoded.
-      << "<script>window.addEventListener('load',function(){var i=Array.prototype.slice.call(document.images);"
-         "document.body.setAttribute('data-images-total',i.length);"
-         "document.body.setAttribute('data-images-loaded',i.filter(function(x){return x.complete&&x.naturalWidth>0;}).length);"
-         "});</script>\n</body></html>\n";
-    return o.str();
-  }
-  int figures() const { return figures_; }
-  int tables() const { return tables_; }
-
- private:
-  std::ostringstream md_, html_;
-  int figures_ = 0, tables_ = 0;
-};
+/// A report table: its caption and header (the first column left-aligned in the outputs).
+analysis::Table report_table(const std::string& caption, std::vector<std::string> header) {
+  analysis::Table t(std::move(header));
+  t.set_caption(caption);
+  return t;
+}
 
 /// The suite as its output directory declares it (DIR/suite.toml, read by the suite module
 /// without loading plugins or building anything), the report's settings from it, and the runs:
@@ -265,7 +146,7 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
   if (!quiet) std::fprintf(stderr, "report: figures...\n");
   run_python({analysis_dir() + "/plot_report.py", report_json.string(), stage.string()});
 
-  Document doc;
+  analysis::Document doc;
   doc.heading(1, "Suite " + cfg.suite_name);
   doc.paragraph(std::to_string(runs.size()) + " of the suite's " + std::to_string(declared.declared) + " runs complete" +
                 (skipped ? " (" + std::to_string(skipped) + " missing or incomplete: this report covers the complete ones only; "
@@ -284,71 +165,72 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     doc.figure(stage / (pre + "_convergence.png"), pl + ": convergence (median, quartiles, best-so-far steps)", pre + "_convergence.png");
     doc.figure(stage / (pre + "_ecdf.png"), pl + ": runtime ECDF", pre + "_ecdf.png");
     doc.figure(stage / (pre + "_final.png"), pl + ": final values", pre + "_final.png");
-    Table fin{pl + ": final values", {"optimizer", "runs", "median", "95% CI of median", "IQR", "mean", "sd", "best", "worst"}, {}, {}, {}};
-    Table ert{pl + ": ERT (evaluations) to the median target and the last target, with successes", {"optimizer"}, {}, {}, {}};
+    auto fin = report_table(pl + ": final values", {"optimizer", "runs", "median", "95% CI of median", "IQR", "mean", "sd", "best", "worst"});
+    auto ert = report_table(pl + ": ERT (evaluations) to the median target and the last target, with successes", {"optimizer"});
     const auto& targets = p.at("targets");
     const std::size_t tmid = targets.size() / 2, tlast = targets.size() - 1;
-    ert.header.push_back("ERT to " + cell(targets[tmid]));
-    ert.header.push_back("succ.");
-    ert.header.push_back("ERT to " + cell(targets[tlast]));
-    ert.header.push_back("succ.");
+    ert.add_column("ERT to " + cell(targets[tmid]));
+    ert.add_column("succ.");
+    ert.add_column("ERT to " + cell(targets[tlast]));
+    ert.add_column("succ.");
     for (const auto& o : p.at("optimizers")) {
       const auto& f = o.at("final");
-      fin.rows.push_back({o.at("label"), cell(o.at("runs")), cell(f.at("median")),
+      fin.add_row({o.at("label"), cell(o.at("runs")), cell(f.at("median")),
                           "[" + cell(f.at("ci95_low")) + ", " + cell(f.at("ci95_high")) + "]", cell(f.at("iqr")),
                           cell(f.at("mean")), cell(f.at("sd")), cell(f.at("best")), cell(f.at("worst"))});
       const auto& e = o.at("ert");
       auto ert_cell = [](const json& x) {
         return x.at("ert").is_null() ? std::string("inf") : cell(x.at("ert")) + " [" + cell(x.at("low")) + ", " + cell(x.at("high")) + "]";
       };
-      ert.rows.push_back({o.at("label"), ert_cell(e[tmid]), cell(e[tmid].at("successes")) + "/" + cell(e[tmid].at("runs")),
+      ert.add_row({o.at("label"), ert_cell(e[tmid]), cell(e[tmid].at("successes")) + "/" + cell(e[tmid].at("runs")),
                           ert_cell(e[tlast]), cell(e[tlast].at("successes")) + "/" + cell(e[tlast].at("runs"))});
     }
     doc.table(fin);
     doc.table(ert);
-    Table pw{pl + ": pairwise tests of the final values", {"a", "b", "test", "p", "p (Holm)", "P(a better)", "effect"}, {}, {}, {}};
+    auto pw = report_table(pl + ": pairwise tests of the final values", {"a", "b", "test", "p", "p (Holm)", "P(a better)", "effect"});
     for (const auto& pr : p.at("pairwise")) {
-      pw.rows.push_back({pr.at("a"), pr.at("b"), pr.at("test"), cell(pr.at("p")), cell(pr.at("p_holm")),
-                         cell(pr.at("p_a_better"), 3), pr.at("magnitude")});
-      pw.cell_class.push_back({"", "", "", "", "pvalue", "", ""});
-      pw.cell_value.push_back({"", "", "", "", pr.at("p_holm").is_null() ? "" : format_exact(pr.at("p_holm").get<double>()), "", ""});
+      std::vector<analysis::CellMark> marks(7);
+      marks[4] = {"pvalue", pr.at("p_holm").is_null() ? "" : format_exact(pr.at("p_holm").get<double>())};
+      pw.add_row({pr.at("a"), pr.at("b"), pr.at("test"), cell(pr.at("p")), cell(pr.at("p_holm")), cell(pr.at("p_a_better"), 3),
+                  pr.at("magnitude")},
+                 marks);
     }
     doc.table(pw);
-    Table wr{pl + ": win rate (row beats column, fraction of common seeds; a tie counts 1/2)", {"optimizer"}, {}, {}, {}};
+    auto wr = report_table(pl + ": win rate (row beats column, fraction of common seeds; a tie counts 1/2)", {"optimizer"});
     const auto& names = p.at("win_rate").at("optimizers");
-    for (const auto& n : names) wr.header.push_back(n);
+    for (const auto& n : names) wr.add_column(n);
     for (std::size_t r = 0; r < names.size(); ++r) {
       std::vector<std::string> row{names[r]};
       for (const auto& v : p.at("win_rate").at("matrix")[r]) row.push_back(cell(v, 3));
-      wr.rows.push_back(row);
+      wr.add_row(row);
     }
     doc.table(wr);
     // Closed loops: each optimizer's best point next to the reference points, with every metric.
     if (p.at("optimizers").front().at("best_run").contains("closed_loop")) {
       const auto& refs = p.at("optimizers").front().at("best_run").at("closed_loop").at("references");
-      Table g{pl + ": best point of each optimizer next to the reference points", {"variable"}, {}, {}, {}};
-      Table m{pl + ": closed-loop metrics of those points", {"metric"}, {}, {}, {}};
-      for (const auto& [name, r] : refs.items()) g.header.push_back(name), m.header.push_back(name);
-      for (const auto& o : p.at("optimizers")) g.header.push_back(o.at("label")), m.header.push_back(o.at("label"));
+      auto g = report_table(pl + ": best point of each optimizer next to the reference points", {"variable"});
+      auto m = report_table(pl + ": closed-loop metrics of those points", {"metric"});
+      for (const auto& [name, r] : refs.items()) g.add_column(name), m.add_column(name);
+      for (const auto& o : p.at("optimizers")) g.add_column(o.at("label")), m.add_column(o.at("label"));
       const auto& first = p.at("optimizers").front().at("best_run").at("closed_loop").at("best");
       auto of = [](const json& o) -> const json& { return o.at("best_run").at("closed_loop").at("best"); };
       for (const auto& [key, unused] : first.at("variables").items()) {
         std::vector<std::string> row{key};
         for (const auto& [name, r] : refs.items()) row.push_back(cell(r.at("variables").at(key), 5));
         for (const auto& o : p.at("optimizers")) row.push_back(cell(of(o).at("variables").at(key), 5));
-        g.rows.push_back(row);
+        g.add_row(row);
       }
       {
         std::vector<std::string> row{"status"};
         for (const auto& [name, r] : refs.items()) row.push_back(r.at("status"));
         for (const auto& o : p.at("optimizers")) row.push_back(of(o).at("status"));
-        m.rows.push_back(row);
+        m.add_row(row);
       }
       for (const auto& [key, unused] : first.at("metrics").items()) {
         std::vector<std::string> row{key};
         for (const auto& [name, r] : refs.items()) row.push_back(cell(r.at("metrics").at(key), 5));
         for (const auto& o : p.at("optimizers")) row.push_back(cell(of(o).at("metrics").at(key), 5));
-        m.rows.push_back(row);
+        m.add_row(row);
       }
       doc.table(g);
       doc.table(m);
@@ -364,9 +246,9 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     if (by_seeds)
       doc.paragraph("One problem with paired seeds: each seed is a block (a repeated measurement of every optimizer), "
                     "ranked by final value; " + std::to_string(rk.at("blocks").size()) + " blocks.");
-    Table t{by_seeds ? "mean ranks of the final values over the seeds" : "mean ranks of the median final values",
-            {"optimizer", "mean rank"}, {}, {}, {}};
-    for (std::size_t k = 0; k < rk.at("optimizers").size(); ++k) t.rows.push_back({rk.at("optimizers")[k], cell(rk.at("mean_ranks")[k], 3)});
+    auto t = report_table(by_seeds ? "mean ranks of the final values over the seeds" : "mean ranks of the median final values",
+            {"optimizer", "mean rank"});
+    for (std::size_t k = 0; k < rk.at("optimizers").size(); ++k) t.add_row({rk.at("optimizers")[k], cell(rk.at("mean_ranks")[k], 3)});
     doc.table(t);
     if (rk.contains("friedman")) {
       doc.paragraph("Friedman chi2 = " + cell(rk.at("friedman").at("chi2")) + ", p = " + cell(rk.at("friedman").at("p")) +

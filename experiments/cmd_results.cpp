@@ -1,10 +1,11 @@
 // `gaintune results DIR [--format csv|json]`: a suite's complete runs as flat rows, one per run,
 // for scripts and pandas — read through the suite module's declarations (read_suite_output), so
 // a script never walks run directories itself. Columns: suite, problem, optimizer (labels),
-// problem_spec, optimizer_spec, one column per problem parameter ("problem.KEY") and per
+// algorithm (the registry name), problem_spec, optimizer_spec, one column per problem parameter ("problem.KEY") and per
 // optimizer option ("optimizer.KEY"), budget, seed, best_f, best_violation (constrained
-// problems), evaluations, stop, seconds (from the run's manifest: the only timing), and the
-// problem's metrics at the best point ("metric.NAME", closed loops).
+// problems), evaluations, stop, seconds (from the run's manifest: the only timing), the best
+// point ("x.VARIABLE", in the problem's order) and the problem's metrics there ("metric.NAME",
+// closed loops).
 #include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -66,6 +67,7 @@ int run_results(const std::string& dir_text, const std::string& format, std::ost
     row["suite"] = output.suite.name;
     row["problem"] = r->problem->label;
     row["optimizer"] = r->optimizer->label;
+    row["algorithm"] = res.value("algorithm", "");
     row["problem_spec"] = res.value("problem", "");
     row["optimizer_spec"] = res.value("optimizer", "");
     spec_fields(row["problem_spec"].get<std::string>(), "problem.", row);
@@ -81,6 +83,9 @@ int run_results(const std::string& dir_text, const std::string& format, std::ost
     row["evaluations"] = res.contains("evaluations") ? take(res.at("evaluations")) : ordered_json(nullptr);
     row["stop"] = res.value("stop", "");
     row["seconds"] = man.contains("seconds") ? take(man.at("seconds")) : ordered_json(nullptr);
+    if (res.contains("variables") && res.contains("best_x") && res.at("variables").size() == res.at("best_x").size())
+      for (std::size_t k = 0; k < res.at("variables").size(); ++k)
+        row["x." + res.at("variables")[k].get<std::string>()] = take(res.at("best_x")[k]);
     if (res.contains("closed_loop") && res.at("closed_loop").contains("best")) {
       const json metrics = res.at("closed_loop").at("best").value("metrics", json::object());
       for (const auto& [k, v] : metrics.items()) row["metric." + k] = take(v);

@@ -57,8 +57,6 @@ class Cmaes final : public AskTellOptimizer {
   double sigma() const { return sigma_; }
   /// Generations since the current (re)start: the g of h_sigma's bias correction.
   long generations_since_restart() const { return generation_; }
-  const std::vector<int>& lambda_history() const { return lambda_history_; }
-  const std::string& last_stop() const { return last_stop_; }
 
  private:
   void start(int lambda);  // (re)start with population lambda

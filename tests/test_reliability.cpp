@@ -511,7 +511,7 @@ TEST_CASE("the reader trusts nothing it did not declare: report and --resume rea
     std::istringstream lines(csv.out);
     std::string header, line;
     std::getline(lines, header);
-    CHECK(header.rfind("suite,problem,optimizer,problem_spec,optimizer_spec,problem.dim,problem.shift,problem.seed,", 0) == 0);
+    CHECK(header.rfind("suite,problem,optimizer,algorithm,problem_spec,optimizer_spec,problem.dim,problem.shift,problem.seed,", 0) == 0);
     CHECK(header.find(",budget,seed,best_f,evaluations,stop,seconds") != std::string::npos);
     std::size_t n = 0;
     while (std::getline(lines, line)) {
@@ -529,6 +529,9 @@ TEST_CASE("the reader trusts nothing it did not declare: report and --resume rea
     CHECK(row.at("best_f") == res.at("best_f"));
     CHECK(row.at("evaluations") == res.at("evaluations"));
     CHECK(row.at("problem.dim") == "2");
+    CHECK(row.at("algorithm") == "cmaes");
+    CHECK(row.at("x.x0") == res.at("best_x").at(0));
+    CHECK(row.at("x.x1") == res.at("best_x").at(1));
     expect_refused({"results", pristine.string(), "--format", "xml"}, "--format: 'xml' not allowed (allowed: csv, json)");
     expect_refused({"results", root.string()}, "no suite.toml");
     const auto d = root / "swapped";  // a folder holding another run is refused here too

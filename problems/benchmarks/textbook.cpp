@@ -8,13 +8,6 @@
 
 namespace gaintune::benchmarks {
 
-Textbook parse_textbook(const std::string& name) {
-  for (auto k : {Textbook::sphere, Textbook::ellipsoid, Textbook::rosenbrock, Textbook::rastrigin, Textbook::ackley,
-                 Textbook::griewank})
-    if (to_string(k) == name) return k;
-  throw InputError("problem: unknown '" + name + "' (allowed: sphere, ellipsoid, rosenbrock, rastrigin, ackley, griewank)");
-}
-
 std::string to_string(Textbook kind) {
   switch (kind) {
     case Textbook::sphere: return "sphere";

@@ -34,8 +34,6 @@ class TextbookFunction final : public Problem {
   Bounds bounds_;
   std::vector<double> minimizer_;
 };
-
-Textbook parse_textbook(const std::string& name);
 std::string to_string(Textbook kind);
 
 }  // namespace gaintune::benchmarks

@@ -47,7 +47,6 @@ class ErrorAccumulator {
     m.samples = n_;
     return m;
   }
-  std::size_t window_samples() const { return window_n_; }
 
  private:
   std::size_t window_;

@@ -7,18 +7,6 @@
 
 namespace gaintune::closed_loop {
 
-std::optional<Parameter> find_parameter(std::span<const Parameter> params, std::string_view name) {
-  for (const auto& p : params)
-    if (p.name == name) return p;
-  return std::nullopt;
-}
-
-std::vector<std::string> parameter_names(std::span<const Parameter> params) {
-  std::vector<std::string> names;
-  for (const auto& p : params) names.emplace_back(p.name);
-  return names;
-}
-
 DecisionVector::DecisionVector(std::vector<std::string> names, std::vector<double> lower, std::vector<double> upper)
     : names_(std::move(names)), lower_(std::move(lower)), upper_(std::move(upper)) {
   for (const auto& n : names_)

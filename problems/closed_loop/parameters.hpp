@@ -21,10 +21,6 @@ struct Parameter {
   std::string_view help;
 };
 
-/// The entry named `name`, or nullopt.
-std::optional<Parameter> find_parameter(std::span<const Parameter> params, std::string_view name);
-/// Names in order.
-std::vector<std::string> parameter_names(std::span<const Parameter> params);
 
 /// Adds every parameter of `params` to `table` as a real option with its validity range;
 /// `ref(t, name)` returns the field the parameter sets.

@@ -128,7 +128,6 @@ double Gains::*gain_member(std::string_view name) {
 
 double& gain_ref(Gains& g, std::string_view name) { return g.*gain_member(name); }
 
-double gain_value(const Gains& gains, std::string_view name) { return gains.*gain_member(name); }
 
 double& constant_ref(Constants& c, std::string_view name) {
   if (name == "tau") return c.tau;
@@ -149,25 +148,6 @@ double& constant_ref(Constants& c, std::string_view name) {
   if (name == "c") return c.c;
   if (name == "disturbance") return c.disturbance_scale;
   throw InputError("parameter: unknown " + quote_text(name) + " (allowed: " + join(names_of(kConstants)) + ")");
-}
-
-void set_param(Gains& gains, Constants& constants, std::string_view name, double value) {
-  const auto info = find_param(name);
-  if (!info) {
-    auto all = names_of(kGains);
-    for (auto& n : names_of(kConstants)) all.push_back(n);
-    throw InputError("parameter: unknown " + quote_text(name) + " (allowed: " + join(all) + ")");
-  }
-  if (std::isnan(value)) throw InputError("parameter " + std::string(name) + ": NaN is not allowed");
-  if (info->tunable) {
-    gain_ref(gains, name) = value;
-    return;
-  }
-  if (value < info->lower || value > info->upper) {
-    throw InputError("parameter " + std::string(name) + ": " + format_exact(value) + " outside [" +
-                     format_exact(info->lower) + ", " + format_exact(info->upper) + "]");
-  }
-  constant_ref(constants, name) = value;
 }
 
 }  // namespace gaintune::pvtol

@@ -105,13 +105,7 @@ std::optional<ParamInfo> find_param(std::string_view name);
 double Gains::*gain_member(std::string_view name);
 /// Read/write a gain by name; InputError naming the allowed names if unknown.
 double& gain_ref(Gains& gains, std::string_view name);
-double gain_value(const Gains& gains, std::string_view name);
 double& constant_ref(Constants& constants, std::string_view name);
 double& weight_ref(CostWeights& weights, std::string_view name);
-
-/// Sets a gain or constant from text (name=value); validates the value against the
-/// catalogue range for constants (gains may leave the tuning box; the cost penalises
-/// structurally infeasible ones). Throws InputError.
-void set_param(Gains& gains, Constants& constants, std::string_view name, double value);
 
 }  // namespace gaintune::pvtol
