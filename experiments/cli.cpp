@@ -1,7 +1,10 @@
 #include "experiments/cli.hpp"
 
+#include <chrono>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
+#include <thread>
 #include <map>
 #include <set>
 
@@ -37,17 +40,27 @@ std::string command_word(const std::vector<std::string>& args) {
 }
 
 /// True in an MPI rank other than 0 (mpirun's environment): every rank validates the same
-/// input, and only rank 0 says what is wrong, so an error is one line, not one per rank.
+/// input, and rank 0 says what is wrong, so an error is one line, not one per rank.
 bool silent_rank() {
   for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
     if (const char* v = std::getenv(var); v && *v && std::string(v) != "0") return true;
   return false;
 }
 
-/// Where error lines go: `err`, or nowhere in a silent rank.
-std::ostream& error_stream(std::ostream& err) {
-  static std::ostream null(nullptr);
-  return silent_rank() ? null : err;
+/// Prints an input error's line and returns the bad-input status. Rank 0 (or a process outside
+/// MPI) prints at once. Another rank prints only if it is still alive 3 s later: when rank 0
+/// failed too (the same input), mpirun has ended the job by then, so the user reads one line;
+/// when only this rank failed (a file another machine lacks), its line is the only one.
+int bad_input(std::ostream& err, const std::string& line) {
+  if (silent_rank()) {
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+    err << "gaintune: error: rank " << (rank ? rank : "?") << ": " << line.substr(std::string("gaintune: error: ").size());
+  } else {
+    err << line;
+  }
+  err.flush();
+  return kExitBadInput;
 }
 
 std::string& command_line_storage() {
@@ -149,13 +162,13 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   std::vector<std::string> names;
   for (const auto* sub : app.get_subcommands({})) names.push_back(sub->get_name());
   const std::string allowed = " (allowed: " + join(names) + "; see 'gaintune --help')";
-  std::ostream& err_line = error_stream(err);
+  std::ostringstream err_line;  // the one line of an input error (bad_input)
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 parses a reversed vector
   try {
     app.parse(reversed);
   } catch (const InputError& e) {  // from our numeric flags
     err_line << "gaintune: error: " << e.what() << "\n";
-    return kExitBadInput;
+    return bad_input(err, err_line.str());
   } catch (const CLI::CallForHelp&) {
     out << app.help();
     return 0;
@@ -171,11 +184,11 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       const std::string word = command_word(args);
       if (word.empty()) err_line << "gaintune: error: a command is required" << allowed << "\n";
       else err_line << "gaintune: error: unknown command " << quote_text(word) << allowed << "\n";
-      return kExitBadInput;
+      return bad_input(err, err_line.str());
     }
     err_line << "gaintune: error: " << one_line(e.what()) << " (see 'gaintune " << app.get_subcommands().front()->get_name()
         << " --help')\n";
-    return kExitBadInput;
+    return bad_input(err, err_line.str());
   }
   for (auto* sub : app.get_subcommands()) {
     try {
@@ -187,7 +200,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       return actions.at(sub)(out, err);
     } catch (const InputError& e) {
       err_line << "gaintune: error: " << one_line(e.what()) << "\n";
-      return kExitBadInput;
+      return bad_input(err, err_line.str());
     } catch (const std::bad_alloc&) {
       err << "gaintune: error: out of memory (reduce the dimension, population or budget)\n";
       return 1;
