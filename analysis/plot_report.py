@@ -146,15 +146,20 @@ def main():
             ax.text(ranks[j], pos - 0.15, f"{names[j]} ({ranks[j]:.2f})", ha="center", va="top", fontsize=8)
         # Groups whose mean ranks differ by less than CD are joined by a thick bar.
         y = k + 0.4
+        last_b = -1
         for a in range(k):
             b = a
             while b + 1 < k and ranks[order[b + 1]] - ranks[order[a]] < cd:
                 b += 1
-            if b > a:
+            if b > a and b > last_b:  # a group inside the previous one is not drawn again
+                last_b = b
                 ax.plot([ranks[order[a]], ranks[order[b]]], [y, y], color="tab:red", lw=3)
                 y += 0.25
-        ax.plot([1, 1 + cd], [k + 0.9, k + 0.9], color="black", lw=2)
-        ax.text(1 + cd / 2, k + 1.0, f"CD = {cd:.2f}", ha="center", va="bottom", fontsize=8)
+        # The CD bar below the last group bar (they used to overlap with three groups).
+        cd_y = max(y, k + 0.65) + 0.3
+        ax.set_ylim(-1, cd_y + 0.7)
+        ax.plot([1, 1 + cd], [cd_y, cd_y], color="black", lw=2)
+        ax.text(1 + cd / 2, cd_y + 0.1, f"CD = {cd:.2f}", ha="center", va="top", fontsize=8)
         ax.set_yticks([])
         ax.set_xlabel("mean rank (1 = best)")
         ax.invert_yaxis()
