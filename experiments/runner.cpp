@@ -318,11 +318,7 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
       top = std::make_unique<RunDirectory>(out_dir, "--out");  // one runner (or one MPI job) per directory
       // --resume trusts nothing it did not declare: every complete folder must hold its
       // declared run (a copied, swapped or symlinked folder is refused, not skipped or redone).
-      if (options.resume) {
-        std::map<std::string, std::string> canonical;
-        for (const auto& p : suite.problems) canonical[p.label] = ProblemRegistry::global().canonical(p.spec);
-        for (const auto& r : expand(suite)) check_declared_run(out_dir, r, canonical.at(r.problem->label));
-      }
+      if (options.resume) check_declared_runs(out_dir, suite, expand(suite));
       write_file_atomic(stored, suite.text, "--out");
     } catch (const InputError& e) {
       refused = e.what();

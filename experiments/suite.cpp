@@ -341,11 +341,19 @@ SuiteOutput read_suite_output(const std::filesystem::path& dir, const std::strin
   SuiteOutput out;
   out.suite = load_suite(file.string(), false);
   out.declared = expand(out.suite);
-  std::map<std::string, std::string> canonical;  // by problem label
-  for (const auto& p : out.suite.problems) canonical[p.label] = ProblemRegistry::global().canonical(p.spec);
-  for (const auto& r : out.declared)
-    if (check_declared_run(dir, r, canonical.at(r.problem->label)) == DeclaredRun::complete) out.complete.push_back(&r);
+  const auto states = check_declared_runs(dir, out.suite, out.declared);
+  for (std::size_t i = 0; i < states.size(); ++i)
+    if (states[i] == DeclaredRun::complete) out.complete.push_back(&out.declared[i]);
   return out;
+}
+
+std::vector<DeclaredRun> check_declared_runs(const std::filesystem::path& out_dir, const Suite& suite,
+                                             const std::vector<SuiteRun>& runs) {
+  std::map<std::string, std::string> canonical;  // by problem label
+  for (const auto& p : suite.problems) canonical[p.label] = ProblemRegistry::global().canonical(p.spec);
+  std::vector<DeclaredRun> states;
+  for (const auto& r : runs) states.push_back(check_declared_run(out_dir, r, canonical.at(r.problem->label)));
+  return states;
 }
 
 }  // namespace gaintune::cli

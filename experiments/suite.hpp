@@ -91,6 +91,11 @@ enum class DeclaredRun { absent, complete };
 /// the folder.
 DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const SuiteRun& run, const std::string& canonical_spec);
 
+/// The state of every declared run of `suite` under `out_dir`, in expansion order, each checked
+/// with check_declared_run (InputError on the first folder that is not its declared run).
+std::vector<DeclaredRun> check_declared_runs(const std::filesystem::path& out_dir, const Suite& suite,
+                                             const std::vector<SuiteRun>& runs);
+
 /// A suite's output directory as its readers see it: the suite (from DIR/suite.toml, without
 /// plugins or building), every declared run, and those complete, each checked with
 /// check_declared_run. InputError naming DIR if there is no suite.toml.
