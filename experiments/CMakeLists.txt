@@ -10,6 +10,8 @@ add_library(gaintune_experiments
   cmd_rerun.cpp
   cmd_run.cpp
   suite.cpp
+  study.cpp
+  results.cpp
   runner.cpp
   cmd_report.cpp
   cmd_compare.cpp

@@ -34,6 +34,7 @@
 #include "core/run_dir.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/run_io.hpp"
+#include "experiments/study.hpp"
 
 #ifdef GAINTUNE_WITH_MPI
 #include <mpi.h>
@@ -88,8 +89,8 @@ nlohmann::json versions_json() {
 /// far: an upper bound when runs stop early.
 class SuiteProgress {
  public:
-  SuiteProgress(std::size_t total, std::size_t skipped, std::uint64_t budget, bool quiet)
-      : total_(total), done_(skipped), skipped_(skipped), budget_left_(budget), quiet_(quiet),
+  SuiteProgress(std::string noun, std::size_t total, std::size_t skipped, std::uint64_t budget, bool quiet)
+      : noun_(std::move(noun)), total_(total), done_(skipped), skipped_(skipped), budget_left_(budget), quiet_(quiet),
         start_(std::chrono::steady_clock::now()) {}
   /// `delta` more evaluations of a run that is still running.
   void evaluated(std::size_t delta) {
@@ -119,11 +120,12 @@ class SuiteProgress {
     const double running = static_cast<double>(evals_ - std::min(evals_, finished_evals_));
     const double outstanding = std::max(0.0, static_cast<double>(budget_left_) - running);
     const double eta = rate > 0 ? outstanding / rate : 0.0;
-    std::fprintf(stderr, "run: %zu/%zu runs (%zu resumed), %.0f evaluations/s, %.1f s elapsed, ETA %.0f s\n", done_,
-                 total_, skipped_, rate, s, last ? 0.0 : eta);
+    std::fprintf(stderr, "run: %zu/%zu %s (%zu resumed), %.0f evaluations/s, %.1f s elapsed, ETA %.0f s\n", done_,
+                 total_, noun_.c_str(), skipped_, rate, s, last ? 0.0 : eta);
   }
 
   std::mutex mutex_;
+  std::string noun_;
   std::size_t total_, done_, skipped_, evals_ = 0, finished_evals_ = 0;
   std::uint64_t budget_left_;
   bool quiet_;
@@ -253,15 +255,24 @@ void run_in_cohorts(std::size_t n, int cohorts, int width, const std::function<v
   if (error) std::rethrow_exception(error);
 }
 
-/// One run of the suite, written as a unit into its (claimed) directory; with a cohort, its
-/// evaluations are pooled with the cohort's other runs.
-void execute(const SuiteRun& run, RunDirectory& unit, int threads, int rank, SuiteProgress& progress, Cohort* cohort) {
-  const auto problem = ProblemRegistry::global().make(run.problem->spec);
-  const auto optimizer = OptimizerRegistry::global().make(run.optimizer->name, run.optimizer->options);
+/// What a run unit computes: a suite's run, or a tune study's cell (its problem re-specified).
+struct RunPlan {
+  std::string spec;
+  const SuiteOptimizer* optimizer;
+  std::uint64_t budget, run, seed;  // `run`: the run index of the streams (with the seed)
+  std::string block;                // "suite" or "study": the identity block result.json records
+  nlohmann::json identity;
+};
+
+/// One run, written as a unit into its (claimed) directory; with a cohort, its evaluations are
+/// pooled with the cohort's other runs.
+void execute(const RunPlan& plan, RunDirectory& unit, int threads, int rank, SuiteProgress& progress, Cohort* cohort) {
+  const auto problem = ProblemRegistry::global().make(plan.spec);
+  const auto optimizer = OptimizerRegistry::global().make(plan.optimizer->name, plan.optimizer->options);
   unit.check_targets(kRunFiles);
   RunOptions ro;
-  ro.seed = run.seed;
-  ro.run = run.budget_index;  // with the seed, the run's streams: independent of order and threads
+  ro.seed = plan.seed;
+  ro.run = plan.run;  // with the seed, the run's streams: independent of order and threads
   ro.threads = threads;
   std::size_t reported = 0;
   ro.progress = [&](std::size_t evals, std::size_t, double, double) {
@@ -270,12 +281,11 @@ void execute(const SuiteRun& run, RunDirectory& unit, int threads, int rank, Sui
   };
   std::unique_ptr<Problem> pooled = cohort ? cohort->pooled(*problem) : nullptr;
   const RunResult r =
-      minimize(pooled ? *pooled : *problem, *optimizer, Budget{run.budget, std::nullopt, std::nullopt}, ro);
+      minimize(pooled ? *pooled : *problem, *optimizer, Budget{plan.budget, std::nullopt, std::nullopt}, ro);
   pooled.reset();  // leave the gate now: the cohort's other runs must not wait for this one's files
   std::ostringstream ignored;
   nlohmann::json extra = run_extra(*problem, r, ignored);
-  extra["suite"] = {{"problem", run.problem->label}, {"optimizer", run.optimizer->label}, {"budget", run.budget},
-                    {"seed", run.seed}};
+  extra[plan.block] = plan.identity;
   const nlohmann::json manifest = {{"format", "gaintune-manifest/1"},
                                    {"command", "run"},
                                    {"problem", r.problem},
@@ -288,7 +298,85 @@ void execute(const SuiteRun& run, RunDirectory& unit, int threads, int rank, Sui
                                    {"seconds", r.seconds},
                                    {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
   write_run(unit, r, extra, manifest);
-  progress.finished(run.budget, r.evaluations, r.evaluations - std::min(r.evaluations, reported));
+  progress.finished(plan.budget, r.evaluations, r.evaluations - std::min(r.evaluations, reported));
+}
+
+/// A tune cell whose spec the problem refuses (a value taken from a run, e.g. an Ms above
+/// ms_max's range): result.json records why, and no run.
+void write_not_applicable(const ResolvedCell& cell, const std::string& reason, RunDirectory& unit, SuiteProgress& progress,
+                          std::uint64_t budget) {
+  unit.check_targets({"result.json", "manifest.json"});
+  const nlohmann::json result = {{"format", "gaintune-run/1"}, {"study", cell.identity}, {"status", "not_applicable"},
+                                 {"reason", reason}};
+  const nlohmann::json manifest = {{"format", "gaintune-manifest/1"}, {"command", "run"}, {"seconds", 0.0}};
+  unit.commit({{"result.json", result.dump(1) + "\n"}, {"manifest.json", manifest.dump(1) + "\n"}});
+  progress.finished(budget, 0, 0);
+}
+
+/// A unit of a stage: a run or a study cell, computed by `compute` into its claimed directory.
+struct Unit {
+  std::filesystem::path dir;  // absolute
+  std::uint64_t budget;       // evaluations at most (progress)
+  bool poolable;              // a minimize() run: may join a cohort
+  std::function<void(RunDirectory&, int threads, Cohort*)> compute;
+};
+
+/// The units not complete yet, each computed by exactly one thread of one rank, whoever is
+/// free: claim its directory, recheck, compute. Whole units in parallel when there are at
+/// least as many as threads (pooled in cohorts with pool > 1), else one after the other with
+/// every thread inside each.
+void run_units(const std::vector<Unit>& units, int threads, int pool, const Ranks& ranks) {
+  std::vector<const Unit*> pending;
+  for (const auto& u : units)
+    if (!is_complete_run(u.dir)) pending.push_back(&u);
+  auto attempt = [&](const Unit& u, int run_threads, Cohort* cohort) {
+    if (is_complete_run(u.dir)) return;
+    const auto unit = RunDirectory::try_claim(u.dir, "run directory");
+    if (!unit || is_complete_run(u.dir)) return;  // another thread or rank has it, or just finished it
+    u.compute(*unit, run_threads, u.poolable ? cohort : nullptr);
+  };
+  const auto n = static_cast<long>(pending.size());
+  if ((n >= threads || ranks.distributed()) && pool > 1) {
+    // A cohort of runs per thread, their evaluations pooled into batches (a sequential
+    // algorithm's points too): every core busy, the lanes full.
+    // No wider than an equal share, or the first cohort takes all runs of a small suite and
+    // the other threads stay idle.
+    const auto share = static_cast<int>((pending.size() + static_cast<std::size_t>(threads) - 1) /
+                                        static_cast<std::size_t>(threads));
+    run_in_cohorts(pending.size(), threads, std::min(pool, share),
+                   [&](std::size_t i, Cohort& cohort) { attempt(*pending[i], 1, &cohort); });
+  } else if (n >= threads || ranks.distributed()) {
+    // One thread per unit (the runs' own batches stay serial): every core busy on whole units.
+    parallel_for_by_index(n, threads, [&](long i) { attempt(*pending[static_cast<std::size_t>(i)], 1, nullptr); });
+  } else {
+    for (const auto* u : pending) attempt(*u, threads, nullptr);
+  }
+}
+
+std::size_t count_pending(const std::vector<Unit>& units, std::uint64_t& budget) {
+  std::size_t n = 0;
+  budget = 0;
+  for (const auto& u : units)
+    if (!is_complete_run(u.dir)) ++n, budget += u.budget;
+  return n;
+}
+
+/// The studies' cells as units, resolved against the (complete) runs; on `check`, each
+/// complete cell is checked to be its declared one (InputError otherwise).
+struct StudyStage {
+  std::vector<StudyCell> cells;
+  std::vector<ResolvedCell> resolved;
+};
+StudyStage plan_studies(const std::filesystem::path& out_dir, const Suite& suite) {
+  StudyStage stage;
+  stage.cells = expand_studies(suite);
+  if (stage.cells.empty()) return stage;
+  const StudyInputs inputs(out_dir, suite);
+  for (const auto& c : stage.cells) {
+    stage.resolved.push_back(inputs.resolve(c));
+    check_declared_cell(out_dir, c, stage.resolved.back());
+  }
+  return stage;
 }
 
 }  // namespace
@@ -309,7 +397,8 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
           throw InputError("--out " + quote_text(out_dir.string()) +
                            ": holds a suite already (continue it with --resume, or choose another --out)");
         const std::string old = fnv1a_hex(read_text_file(stored.string(), "--resume"));
-        if (old != hash)
+        // A suite that declares the same runs may have gained or changed studies.
+        if (old != hash && runs_signature(load_suite(stored.string(), false)) != runs_signature(suite))
           throw InputError("--resume: the suite changed since the runs in " + quote_text(out_dir.string()) +
                            " were started (hash " + old + ", now " + hash + "); use another --out");
       } else if (std::filesystem::is_directory(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec)) {
@@ -329,55 +418,103 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
     return kExitBadInput;  // rank 0 says why
   }
   const std::string started = utc_now();
-
-  const auto runs = expand(suite);
-  std::vector<const SuiteRun*> pending;
-  for (const auto& r : runs)
-    if (!is_complete_run(out_dir / r.dir)) pending.push_back(&r);
   // Under MPI each rank takes one run at a time by default (one thread per rank).
   const int threads = options.threads > 0 ? options.threads : ranks.distributed() ? 1 : omp_get_max_threads();
+  const bool quiet = options.quiet || ranks.rank() != 0;
+
+  // Stage 1: the runs.
+  const auto runs = expand(suite);
+  std::vector<RunPlan> plans;
+  for (const auto& r : runs) {
+    const nlohmann::json block = {{"problem", r.problem->label}, {"optimizer", r.optimizer->label}, {"budget", r.budget},
+                                  {"seed", r.seed}};
+    plans.push_back({r.problem->spec, r.optimizer, r.budget, r.budget_index, r.seed, "suite", block});
+  }
   std::uint64_t budget = 0;
-  for (const auto* r : pending) budget += r->budget;
-  SuiteProgress progress(runs.size(), runs.size() - pending.size(), budget, options.quiet || ranks.rank() != 0);
-  if (!options.quiet && ranks.rank() == 0)
+  std::vector<Unit> units;
+  const std::size_t run_count = runs.size();
+  std::unique_ptr<SuiteProgress> progress;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    units.push_back({out_dir / runs[i].dir, runs[i].budget, true, [&, i](RunDirectory& unit, int th, Cohort* cohort) {
+                       execute(plans[i], unit, th, ranks.rank(), *progress, cohort);
+                     }});
+  const std::size_t runs_pending = count_pending(units, budget);
+  progress = std::make_unique<SuiteProgress>("runs", run_count, run_count - runs_pending, budget, quiet);
+  if (!quiet)
     std::fprintf(stderr, "run: %s: %zu runs, %zu to do, %d thread%s (pool %d)%s\n", suite.name.c_str(), runs.size(),
-                 pending.size(), threads, threads == 1 ? "" : "s", options.pool,
+                 runs_pending, threads, threads == 1 ? "" : "s", options.pool,
                  ranks.distributed() ? (" on each of " + std::to_string(ranks.size()) + " MPI ranks").c_str() : "");
-  // Claim, recheck, run: a run is computed by exactly one thread of one rank, whoever is free.
-  auto attempt = [&](const SuiteRun& run, int run_threads, Cohort* cohort) {
-    const auto dir = out_dir / run.dir;
-    if (is_complete_run(dir)) return;
-    const auto unit = RunDirectory::try_claim(dir, "run directory");
-    if (!unit || is_complete_run(dir)) return;  // another thread or rank has it, or just finished it
-    execute(run, *unit, run_threads, ranks.rank(), progress, cohort);
-  };
-  try {
-    const auto n = static_cast<long>(pending.size());
-    if ((n >= threads || ranks.distributed()) && options.pool > 1) {
-      // A cohort of runs per thread, their evaluations pooled into batches (a sequential
-      // algorithm's points too): every core busy, the lanes full.
-      // No wider than an equal share, or the first cohort takes all runs of a small suite and
-      // the other threads stay idle.
-      const auto share = static_cast<int>((pending.size() + static_cast<std::size_t>(threads) - 1) /
-                                          static_cast<std::size_t>(threads));
-      run_in_cohorts(pending.size(), threads, std::min(options.pool, share),
-                     [&](std::size_t i, Cohort& cohort) { attempt(*pending[i], 1, &cohort); });
-    } else if (n >= threads || ranks.distributed()) {
-      // One thread per run (the runs' own batches stay serial): every core busy on whole runs.
-      parallel_for_by_index(n, threads, [&](long i) { attempt(*pending[static_cast<std::size_t>(i)], 1, nullptr); });
-    } else {
-      for (const auto* r : pending) attempt(*r, threads, nullptr);
+  auto guarded = [&](const std::function<void()>& body) {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      if (ranks.distributed()) ranks.abort(e.what());  // the other ranks must not wait for this one
+      throw;
     }
-  } catch (const std::exception& e) {
-    if (ranks.distributed()) ranks.abort(e.what());  // the other ranks must not wait for this one
-    throw;
+  };
+  guarded([&] { run_units(units, threads, options.pool, ranks); });
+  ranks.barrier();
+  std::size_t incomplete = 0;
+  for (const auto& r : runs) incomplete += is_complete_run(out_dir / r.dir) ? 0 : 1;
+  if (incomplete) {
+    if (ranks.rank() != 0) return 1;
+    throw std::runtime_error(std::to_string(incomplete) + " runs of the suite are not complete (a process failed?); run it again with --resume");
+  }
+  const double run_seconds = progress->seconds();
+  const std::size_t run_evaluations = progress->evaluations();
+
+  // Stage 2: the studies, from the complete runs. Every rank plans them (the same files give
+  // the same plan); rank 0's verdict decides, as for the directory.
+  StudyStage stage;
+  refused.clear();
+  try {
+    stage = plan_studies(out_dir, suite);
+  } catch (const InputError& e) {
+    refused = e.what();
+  }
+  if (ranks.broadcast(refused.empty() ? 0 : 1) != 0) {
+    if (ranks.rank() == 0) throw InputError(refused);
+    return kExitBadInput;
+  }
+  if (!refused.empty()) ranks.abort(refused);  // this rank alone disagrees with rank 0: its files differ
+  std::vector<Unit> simulate_units, tune_units;
+  for (std::size_t i = 0; i < stage.cells.size(); ++i) {
+    const StudyCell& c = stage.cells[i];
+    const ResolvedCell& rc = stage.resolved[i];
+    if (c.study->kind == "simulate") {
+      simulate_units.push_back({out_dir / c.dir, rc.sources.size(), false, [&rc, &progress](RunDirectory& unit, int th, Cohort*) {
+                                  execute_simulate_cell(rc, unit, th);
+                                  progress->finished(rc.sources.size(), rc.sources.size(), rc.sources.size());
+                                }});
+      continue;
+    }
+    plans.push_back({rc.spec, c.optimizer, c.study->budget, 0, c.seed, "study", rc.identity});
+    const std::size_t k = plans.size() - 1;
+    tune_units.push_back({out_dir / c.dir, c.study->budget, rc.applicable,
+                          [&, k, &rc = rc](RunDirectory& unit, int th, Cohort* cohort) {
+                            nlohmann::json refusal;
+                            if (rc.applicable && make_or_refusal(plans[k].spec, refusal))
+                              return execute(plans[k], unit, th, ranks.rank(), *progress, cohort);
+                            write_not_applicable(rc, refusal.value("reason", rc.reason), unit, *progress, plans[k].budget);
+                          }});
+  }
+  std::uint64_t b1 = 0, b2 = 0;
+  const std::size_t cells_pending = count_pending(simulate_units, b1) + count_pending(tune_units, b2);
+  if (!stage.cells.empty()) {
+    progress = std::make_unique<SuiteProgress>("study cells", stage.cells.size(), stage.cells.size() - cells_pending, b1 + b2, quiet);
+    if (!quiet)
+      std::fprintf(stderr, "run: %s: %zu study cells, %zu to do\n", suite.name.c_str(), stage.cells.size(), cells_pending);
+    guarded([&] {
+      run_units(simulate_units, threads, 1, ranks);
+      run_units(tune_units, threads, options.pool, ranks);
+    });
   }
   ranks.barrier();
   if (ranks.rank() != 0) return 0;
-  std::size_t incomplete = 0;
-  for (const auto& r : runs) incomplete += is_complete_run(out_dir / r.dir) ? 0 : 1;
+  incomplete = 0;
+  for (const auto& c : stage.cells) incomplete += is_complete_run(out_dir / c.dir) ? 0 : 1;
   if (incomplete)
-    throw std::runtime_error(std::to_string(incomplete) + " runs of the suite are not complete (a process failed?); run it again with --resume");
+    throw std::runtime_error(std::to_string(incomplete) + " study cells are not complete (a process failed?); run it again with --resume");
 
   nlohmann::json manifest = {{"format", "gaintune-suite-manifest/1"},
                              {"suite", suite.name},
@@ -391,14 +528,19 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
                              {"pool", options.pool},
                              {"mpi_ranks", ranks.size()},
                              {"runs", runs.size()},
-                             {"runs_resumed", runs.size() - pending.size()},
+                             {"runs_resumed", runs.size() - runs_pending},
+                             {"study_cells", stage.cells.size()},
+                             {"study_cells_resumed", stage.cells.size() - cells_pending},
                              {"started_utc", started},
                              {"finished_utc", utc_now()},
-                             {"seconds", progress.seconds()},
-                             {"evaluations_on_rank0", progress.evaluations()}};
+                             {"seconds", run_seconds + (stage.cells.empty() ? 0.0 : progress->seconds())},
+                             {"evaluations_on_rank0", run_evaluations}};
   top->commit({{"suite.toml", suite.text}, {"manifest.json", manifest.dump(1) + "\n"}});
-  out << "suite " << suite.name << ": " << runs.size() << " runs (" << runs.size() - pending.size()
-      << " already complete) in " << out_dir.string() << "\n";
+  out << "suite " << suite.name << ": " << runs.size() << " runs (" << runs.size() - runs_pending
+      << " already complete)";
+  if (!stage.cells.empty())
+    out << ", " << stage.cells.size() << " study cells (" << stage.cells.size() - cells_pending << " already complete)";
+  out << " in " << out_dir.string() << "\n";
   return 0;
 }
 

@@ -15,63 +15,16 @@
 #include "core/plugin.hpp"
 #include "core/registry.hpp"
 #include "core/run_dir.hpp"
+#include "experiments/suite_reader.hpp"
 
 namespace gaintune::cli {
 namespace {
 
-/// Error messages name "FILE:LINE: key 'K'".
-class Reader {
- public:
-  explicit Reader(std::string path) : path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const toml::node* node, const std::string& key, const std::string& what) const {
-    const std::string line = node ? ":" + std::to_string(node->source().begin.line) : "";
-    throw InputError(path_ + line + ": key '" + key + "': " + what);
-  }
-  void only_keys(const toml::table& t, const std::string& prefix, const std::vector<std::string>& allowed) const {
-    for (const auto& [k, v] : t) {
-      const std::string key(k.str());
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        fail(&v, prefix + key, "unknown key (allowed: " + join(allowed) + ")");
-    }
-  }
-  std::string string(const toml::table& t, const std::string& key, const std::string& full, bool required,
-                     const std::string& fallback = "") const {
-    const toml::node* n = t.get(key);
-    if (!n) {
-      if (required) fail(&t, full, "missing");
-      return fallback;
-    }
-    const auto* s = n->as_string();
-    if (!s) fail(n, full, "expected a string");
-    if (s->get().empty()) fail(n, full, "must not be empty");
-    return s->get();
-  }
-  std::uint64_t positive(const toml::node* n, const std::string& full, std::uint64_t max, std::uint64_t min = 1) const {
-    const auto* i = n->as_integer();
-    if (!i) fail(n, full, "expected an integer");
-    if (i->get() < static_cast<std::int64_t>(min) || static_cast<std::uint64_t>(i->get()) > max)
-      fail(n, full, std::to_string(i->get()) + " outside [" + std::to_string(min) + ", " + std::to_string(max) + "]");
-    return static_cast<std::uint64_t>(i->get());
-  }
-  /// A scalar as option text (the registries parse and check it).
-  std::string scalar(const toml::node& n, const std::string& full) const {
-    if (const auto* v = n.as_integer()) return std::to_string(v->get());
-    if (const auto* v = n.as_floating_point()) return format_exact(v->get());
-    if (const auto* v = n.as_boolean()) return v->get() ? "true" : "false";
-    if (const auto* v = n.as_string()) return v->get();
-    fail(&n, full, "expected a number, boolean or string");
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
-
 bool label_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' || c == '+'; }
 
-/// Labels become directory names: letters, digits, '.', '-', '_' and '+', at most kMaxLabel
-/// characters (a file name holds 255 bytes; exports add a prefix to a label).
+}  // namespace
+
+namespace suite_detail {
 void check_label(const Reader& r, const toml::node* n, const std::string& key, const std::string& label) {
   if (label == "." || label == ".." ||
       !std::all_of(label.begin(), label.end(), label_char))
@@ -81,7 +34,10 @@ void check_label(const Reader& r, const toml::node* n, const std::string& key, c
                        " (labels are directory names)");
 }
 
-}  // namespace
+}  // namespace suite_detail
+
+using suite_detail::check_label;
+using suite_detail::Reader;
 
 Suite load_suite(const std::string& path, bool build) {
   Suite suite;
@@ -96,7 +52,7 @@ Suite load_suite(const std::string& path, bool build) {
     std::replace(msg.begin(), msg.end(), '\n', ' ');
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": " + msg);
   }
-  r.only_keys(root, "", {"name", "output", "budget", "budgets", "seeds", "paired", "targets", "problems", "optimizers"});
+  r.only_keys(root, "", {"name", "output", "budget", "budgets", "seeds", "paired", "targets", "problems", "optimizers", "studies"});
   suite.name = r.string(root, "name", "name", false, std::filesystem::path(path).stem().string());
   suite.output = r.string(root, "output", "output", false, "results/" + suite.name);
 
@@ -117,21 +73,7 @@ Suite load_suite(const std::string& path, bool build) {
   // Seeds: a count (1..N) or a list.
   const toml::node* seeds = root.get("seeds");
   if (!seeds) r.fail(&root, "seeds", "missing (a count, or a list of seeds)");
-  if (seeds->is_integer()) {
-    const auto n = r.positive(seeds, "seeds", 100000);
-    for (std::uint64_t s = 1; s <= n; ++s) suite.seeds.push_back(s);
-  } else if (const auto* arr = seeds->as_array()) {
-    if (arr->empty()) r.fail(seeds, "seeds", "the seed list is empty");
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      const auto* v = arr->get(i)->as_integer();
-      if (!v || v->get() < 0) r.fail(arr->get(i), "seeds", "expected non-negative integers");
-      suite.seeds.push_back(static_cast<std::uint64_t>(v->get()));
-    }
-    std::set<std::uint64_t> u(suite.seeds.begin(), suite.seeds.end());
-    if (u.size() != suite.seeds.size()) r.fail(seeds, "seeds", "a seed is listed twice");
-  } else {
-    r.fail(seeds, "seeds", "expected a count or a list of integers");
-  }
+  suite.seeds = r.seeds(seeds, "seeds");
   if (const auto* p = root.get("paired")) {
     if (!p->is_boolean()) r.fail(p, "paired", "expected true or false");
     suite.paired = p->as_boolean()->get();
@@ -265,7 +207,23 @@ Suite load_suite(const std::string& path, bool build) {
       if (std::none_of(suite.problems.begin(), suite.problems.end(), [&](const SuiteProblem& p) { return p.label == label; }))
         r.fail(opts->as_array()->get(i)->as_table()->get("problems"), "optimizers[" + std::to_string(i) + "].problems",
                "unknown problem label " + quote_text(label));
+  suite_detail::load_studies(root, r, suite, build);
   return suite;
+}
+
+std::string runs_signature(const Suite& suite) {
+  nlohmann::json j;
+  for (const auto& p : suite.problems) j["problems"].push_back({p.label, ProblemRegistry::global().canonical(p.spec)});
+  for (const auto& o : suite.optimizers) {
+    nlohmann::json options = nlohmann::json::array();
+    for (const auto& kv : o.options) options.push_back({kv.key, kv.value});
+    j["optimizers"].push_back({o.label, o.name, options, o.problems});  // (a plugin path may move)
+  }
+  j["budgets"] = suite.budgets;
+  j["seeds"] = suite.seeds;
+  j["paired"] = suite.paired;
+  j["targets"] = {suite.targets.values, suite.targets.rule, suite.targets.count};
+  return j.dump();
 }
 
 std::string default_label(std::string name) {
@@ -294,18 +252,22 @@ std::vector<SuiteRun> expand(const Suite& suite) {
 
 namespace gaintune::cli {
 
-DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const SuiteRun& run, const std::string& canonical_spec) {
-  // Each folder from runs/ down: a real directory, or absent.
+bool real_folder_chain(const std::filesystem::path& out_dir, const std::filesystem::path& rel, const std::string& what) {
   std::filesystem::path at = out_dir;
-  for (const auto& part : run.dir) {
+  for (const auto& part : rel) {
     at /= part;
     struct stat st {};
-    if (::lstat(at.c_str(), &st) != 0) return DeclaredRun::absent;
+    if (::lstat(at.c_str(), &st) != 0) return false;
     if (S_ISLNK(st.st_mode))
-      throw InputError("run folder " + quote_text(at.string()) + ": is a symbolic link; a suite's run folders are real directories (remove it)");
-    if (!S_ISDIR(st.st_mode)) throw InputError("run folder " + quote_text(at.string()) + ": not a directory (remove it)");
+      throw InputError(what + " " + quote_text(at.string()) + ": is a symbolic link; a suite's folders are real directories (remove it)");
+    if (!S_ISDIR(st.st_mode)) throw InputError(what + " " + quote_text(at.string()) + ": not a directory (remove it)");
   }
-  if (!is_complete_run(at)) return DeclaredRun::absent;
+  return true;
+}
+
+DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const SuiteRun& run, const std::string& canonical_spec) {
+  const auto at = out_dir / run.dir;
+  if (!real_folder_chain(out_dir, run.dir, "run folder") || !is_complete_run(at)) return DeclaredRun::absent;
   const auto file = at / "result.json";
   const std::string where = "run folder " + quote_text(at.string());
   nlohmann::json j;

@@ -49,6 +49,54 @@ struct SuiteTargets {
 /// a label may not hold (see load_suite) replaced by '-' ("nlopt:GN_CRS2_LM" -> "nlopt-GN_CRS2_LM").
 std::string default_label(std::string name);
 
+/// One value of a varied key of a study: a literal (`text`), or the metric `metric` at the best
+/// point of optimizer `of`'s run on the cell's problem (its first budget and seed), resolved when
+/// the study runs — pid's "the optimum at the rule's own Ms" is ms_max = the rule's Ms.
+struct StudyValue {
+  std::string text;
+  std::string metric, of;
+  bool from_run() const { return !metric.empty(); }
+  std::string describe() const { return from_run() ? "metric " + metric + " of " + of : text; }
+};
+
+/// A key a study varies: a problem parameter (a spec key), or — in a simulate study — a
+/// decision variable, set in every simulated point (C6's eps at fixed gains).
+struct StudyKey {
+  std::string key;
+  bool variable = false;
+  std::vector<StudyValue> values;
+};
+
+/// A study: a stage after the suite's runs (docs/experiments.md, "Studies").
+///  - kind "simulate": the best point of each of the problem's runs (those of `optimizers`, or
+///    all) and, with `references`, the problem's reference points, simulated under every
+///    combination of the varied keys; one cell per problem and combination.
+///  - kind "tune": the problem re-tuned under every combination by each of `optimizers` (the
+///    suite's optimizers, by label) for `budget` evaluations and each of `seeds`; one cell
+///    (a run) per problem, combination, optimizer and seed.
+struct SuiteStudy {
+  std::string label;  // unique; a directory name
+  std::string kind;   // "simulate" or "tune"
+  std::vector<std::string> problems;    // labels (empty: every problem)
+  std::vector<std::string> optimizers;  // labels (empty: every optimizer)
+  bool references = false;              // simulate: also the problem's reference points
+  std::uint64_t budget = 0;             // tune
+  std::vector<std::uint64_t> seeds;     // tune
+  std::vector<StudyKey> vary;           // in key order; the last varies fastest
+  bool on_problem(const std::string& p) const {
+    return problems.empty() || std::find(problems.begin(), problems.end(), p) != problems.end();
+  }
+  bool uses_optimizer(const std::string& o) const {
+    return optimizers.empty() || std::find(optimizers.begin(), optimizers.end(), o) != optimizers.end();
+  }
+  /// The number of combinations of the varied keys (1 without keys).
+  std::size_t combinations() const {
+    std::size_t n = 1;
+    for (const auto& k : vary) n *= k.values.size();
+    return n;
+  }
+};
+
 struct Suite {
   std::string path;  // the file it was read from
   std::string text;  // its bytes (hashed and copied into the output)
@@ -60,7 +108,13 @@ struct Suite {
   std::vector<std::uint64_t> seeds;
   bool paired = true;  // every optimizer sees the same seeds: paired tests are allowed
   SuiteTargets targets;
+  std::vector<SuiteStudy> studies;  // after the runs, in file order
 };
+
+/// Everything that declares the suite's runs (problems with their canonical specs, optimizers,
+/// budgets, seeds, pairing, targets) as one text: two suites with equal signatures declare the
+/// same runs, whatever their studies. `--resume` accepts a suite whose studies changed.
+std::string runs_signature(const Suite& suite);
 
 /// Reads and validates a suite (InputError "FILE:LINE: key 'K': ..." on the first problem).
 /// With `build`, plugins named by the suite are loaded, and every problem and optimizer is
@@ -80,6 +134,10 @@ struct SuiteRun {
   std::filesystem::path dir;  // relative to the output directory
 };
 std::vector<SuiteRun> expand(const Suite& suite);
+
+/// True if every folder of `rel` under `out_dir` is a real directory; false at the first that
+/// is missing. InputError naming `what` and the folder for a symbolic link or a non-directory.
+bool real_folder_chain(const std::filesystem::path& out_dir, const std::filesystem::path& rel, const std::string& what);
 
 /// A declared run's folder: absent (missing or without a matching COMPLETE marker) or complete.
 enum class DeclaredRun { absent, complete };
