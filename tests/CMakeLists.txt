@@ -111,11 +111,18 @@ set_tests_properties("report: a killed report stops its plot script and installs
 add_test(NAME "suite runner under MPI: 2 and 3 ranks identical to one process; resume across ranks"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_suite.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_small.toml
           ${CMAKE_BINARY_DIR}/test_out/mpi_suite)
+# Studies: thread-, rank- and kill-independent cells, tampered cells refused, an added study.
+add_test(NAME "suite studies: 1 vs 2 threads and 1 vs 3 MPI ranks identical; killed and resumed identical; tampered cells refused"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite_study.sh $<TARGET_FILE:gaintune> ${CMAKE_CURRENT_SOURCE_DIR}/data/suite_study.toml
+          ${CMAKE_BINARY_DIR}/test_out/suite_study)
+set_tests_properties("suite studies: 1 vs 2 threads and 1 vs 3 MPI ranks identical; killed and resumed identical; tampered cells refused"
+  PROPERTIES LABELS "fast")
 if(GAINTUNE_SANITIZE)
   # OpenMPI keeps its MCA components' allocations until exit (by design) and unloads those
   # components, so LeakSanitizer reports leaks it cannot even attribute (<unknown module>). Leak
   # detection is off for this one test; ASan's memory errors and UBSan still check it.
   set_tests_properties("suite runner under MPI: 2 and 3 ranks identical to one process; resume across ranks"
+    "suite studies: 1 vs 2 threads and 1 vs 3 MPI ranks identical; killed and resumed identical; tampered cells refused"
     PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 set_tests_properties("suite runner: 1 vs 2 threads and pooled vs alone identical; killed and resumed identical; changed suite refused"

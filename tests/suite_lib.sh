@@ -19,12 +19,19 @@ same_results() {
 # kill_after_runs OUT K COMMAND...: starts COMMAND in the background and SIGKILLs it once OUT
 # holds K complete runs (or after 5 s).
 kill_after_runs() {
-  local out=$1 k=$2
+  local out=$1
+  shift
+  kill_after_units "$out/runs" "$@"
+}
+
+# kill_after_units DIR K COMMAND...: the same for K complete units (COMPLETE files) under DIR.
+kill_after_units() {
+  local dir=$1 k=$2
   shift 2
   "$@" > /dev/null 2>&1 &
   local pid=$!
   for _ in $(seq 1 500); do
-    [ "$(find "$out/runs" -name COMPLETE 2> /dev/null | wc -l)" -ge "$k" ] && break
+    [ "$(find "$dir" -name COMPLETE 2> /dev/null | wc -l)" -ge "$k" ] && break
     sleep 0.01
   done
   kill -9 $pid 2> /dev/null
