@@ -10,9 +10,11 @@ import hashlib
 import json
 import math
 import os
-import re
 import statistics
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import gaintune_rows  # noqa: E402
 
 
 def tables(report_path, manifest_path):
@@ -65,18 +67,6 @@ def tables(report_path, manifest_path):
     return "\n".join(lines)
 
 
-def write_block(path, text):
-    """Replaces the <!-- centre-bias:begin --> ... <!-- centre-bias:end --> block of `path` (atomically)."""
-    doc = open(path).read()
-    begin, end = "<!-- centre-bias:begin -->", "<!-- centre-bias:end -->"
-    if begin not in doc or end not in doc:
-        sys.exit(f"centre-bias: error: {path} has no {begin} ... {end} block")
-    doc = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: begin + "\n" + text + "\n" + end, doc, flags=re.S)
-    open(path + ".tmp", "w").write(doc)
-    os.replace(path + ".tmp", path)
-    print(f"centre-bias: wrote the tables into {path}", file=sys.stderr)
-
-
 if __name__ == "__main__":
     args = sys.argv[1:]
     if len(args) not in (2, 4) or (len(args) == 4 and args[2] != "--write"):
@@ -84,4 +74,4 @@ if __name__ == "__main__":
     text = tables(args[0], args[1])
     print(text)
     if len(args) == 4:
-        write_block(args[3], text)
+        gaintune_rows.replace_block(args[3], "centre-bias", text, "centre-bias")

@@ -1,5 +1,5 @@
 #pragma once
-// Convergence across seeds (COCO conventions, ../shared/design/benchmarking.md §1.5): best-so-far
+// Convergence across seeds (COCO conventions, docs/design/benchmarking.md §1.5): best-so-far
 // curves on a common evaluation grid, runtimes to targets, the expected running time (ERT/aRT)
 // with a bootstrap interval, and the runtime ECDF over (run, target) pairs.
 #include <cstddef>

@@ -14,7 +14,6 @@ import itertools
 import json
 import math
 import os
-import shutil
 import statistics
 import subprocess
 import sys
@@ -24,7 +23,7 @@ import matplotlib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import centre_bias  # noqa: E402
-import gaintune_points  # noqa: E402
+import gaintune_rows  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -49,15 +48,10 @@ def fail(msg):
 
 
 def with_keys(spec, **keys):
-    return gaintune_points.with_keys(spec, "paper-reproduction", **keys)
+    return gaintune_rows.with_keys(spec, "paper-reproduction", **keys)
 
 
-def atomic_write(path, data, mode="w"):
-    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp-")
-    with os.fdopen(fd, mode) as f:
-        f.write(data)
-    os.replace(tmp, path)
+atomic_write = gaintune_rows.atomic_write
 
 
 def simulate_points(spec, points, series=None):
@@ -68,7 +62,7 @@ def simulate_points(spec, points, series=None):
     if os.path.exists(path):
         return json.load(open(path))
     os.makedirs(os.path.dirname(path), exist_ok=True)
-    reports = gaintune_points.simulate_points(G, spec, points, JOBS, ["--series", series, "--every", "1000000"] if series else [],
+    reports = gaintune_rows.simulate_points(G, spec, points, JOBS, ["--series", series, "--every", "1000000"] if series else [],
                                               tmpdir=CACHE)
     if series:  # keep only the columns' table
         for r in reports:
@@ -118,8 +112,8 @@ def compare(comparisons):
 
 def load_runs(suite_dir):
     runs = []
-    for row in gaintune_points.suite_rows(G, suite_dir):
-        variables, x = gaintune_points.best_point(row)
+    for row in gaintune_rows.suite_rows(G, suite_dir):
+        variables, x = gaintune_rows.best_point(row)
         runs.append({"problem": row["problem"], "optimizer": row["optimizer"], "seed": row["seed"], "spec": row["problem_spec"],
                      "variables": variables, "x": x, "f": row["best_f"], "point": dict(zip(variables, x)),
                      "metrics": {k[7:]: v for k, v in row.items() if k.startswith("metric.")}})
@@ -129,7 +123,7 @@ def load_runs(suite_dir):
 
 def run_seconds(suite_dir):
     """Sum of the runs' own times (their manifests): the suite's work, however often it was resumed."""
-    return sum(row["seconds"] or 0.0 for row in gaintune_points.suite_rows(G, suite_dir))
+    return sum(row["seconds"] or 0.0 for row in gaintune_rows.suite_rows(G, suite_dir))
 
 
 def med(v):
@@ -236,14 +230,12 @@ def main():
     # ---------------------------------------------------------------- generalisation (item 3)
     print("paper-reproduction: generalisation (every tuned controller, 4 trajectories x 3 disturbance scales)",
           file=sys.stderr)
-    gen = {}  # (problem, optimizer, seed, trajectory, disturbance) -> metrics, status
-    for lab, spec in specs.items():
-        members = [r for r in runs if r["problem"] == lab]
-        for t in TRAJECTORIES:
-            for d in DISTURBANCES:
-                reps = simulate_points(with_keys(spec, trajectory=t, disturbance=d), [r["point"] for r in members])
-                for r, rep in zip(members, reps):
-                    gen[(lab, r["optimizer"], r["seed"], t, d)] = {**rep["metrics"], "status": rep["status"]}
+    gen = {}  # (problem, optimizer, seed, trajectory, disturbance) -> metrics, status: the suite's study
+    for row in gaintune_rows.study_rows(G, SUITES["paper"], "generalisation"):
+        if row["source"] != "run" or (row["optimizer"] == "Table1" and row["seed"] != 1):
+            continue
+        key = (row["problem"], row["optimizer"], row["seed"], row["vary.trajectory"], int(row["vary.disturbance"]))
+        gen[key] = {**{k[7:]: v for k, v in row.items() if k.startswith("metric.")}, "status": row["status"]}
 
     # ---------------------------------------------------------------- Monte-Carlo (item 3)
     print(f"paper-reproduction: Monte-Carlo ({MC_SCENARIOS} scenarios, scenario_seed {MC_SEED})", file=sys.stderr)
@@ -396,8 +388,7 @@ def main():
 
     def savefig(fig, name):
         path = os.path.join(figdir, name)
-        fig.savefig(path + ".tmp.png", dpi=110, bbox_inches="tight")
-        os.replace(path + ".tmp.png", path)
+        gaintune_rows.atomic_savefig(fig, path, dpi=110, bbox_inches="tight")
         plt.close(fig)
         figs[name] = f"{figdir_rel}/{name}"
 
@@ -463,8 +454,8 @@ def main():
             src = os.path.join(SUITES[key], "report", f"p{idx}_{kind}.png")
             if os.path.exists(src):
                 dst = os.path.join(figdir, f"{lab}_{kind}.png")
-                shutil.copyfile(src, dst + ".tmp")
-                os.replace(dst + ".tmp", dst)
+                with open(src, "rb") as f:
+                    atomic_write(dst, f.read(), "wb")
                 figs[f"{lab}_{kind}.png"] = f"{figdir_rel}/{lab}_{kind}.png"
 
     # ---------------------------------------------------------------- the document
@@ -476,7 +467,7 @@ def main():
         "`gaintune compare` (the report's code: Wilcoxon signed-rank when paired, Mann–Whitney U otherwise, two-sided, "
         "Holm within each family, effect size P(a better) = 1 − A12).",
         "The control law is the project's specification (docs/pvtol.md), not the paper's literal equations; the "
-        "paper's cost function is not printed, so J is the specification's (§12). The tuned controllers are therefore "
+        "paper's cost function is not printed, so J is the specification's (docs/design/pvtol-control.md §12). The tuned controllers are therefore "
         "not the paper's, and neither is Table 1's optimality: what is reproduced is the *study*, with its claims put "
         "to measurable tests.")
     d.table(["suite", "file", "runs", "manifest sha256", "last process's wall time (2 cores)", "sum of the runs' times", "revision"],

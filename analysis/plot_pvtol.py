@@ -12,6 +12,9 @@ import argparse
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import gaintune_rows  # noqa: E402
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -42,8 +45,7 @@ def load(path):
 def save(fig, out_dir, name):
     path = os.path.join(out_dir, name)
     fig.tight_layout()
-    fig.savefig(path + ".tmp.png", dpi=110)
-    os.replace(path + ".tmp.png", path)  # atomic, like every result we write
+    gaintune_rows.atomic_savefig(fig, path, dpi=110)  # atomic, like every result we write
     plt.close(fig)
     return path
 

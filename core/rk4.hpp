@@ -3,6 +3,7 @@
 // test of its order covers them all. The right-hand side is called with a stage index instead
 // of a time so that callers can look up precomputed signals: stage 0 at t, stages 1 and 2 at
 // t + h/2, stage 3 at t + h.
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <array>
 #include <cstddef>
 

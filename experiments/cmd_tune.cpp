@@ -87,12 +87,14 @@ void check_new_run_directory(const std::filesystem::path& out_dir) {
   // new run may take it over.
   if (std::filesystem::exists(out_dir / kCompleteMarker, ec))
     throw InputError(where + ": holds a finished run (COMPLETE); a finished run is never replaced (choose another --out, or remove it)");
-  if (std::filesystem::exists(out_dir / "suite.toml", ec) || std::filesystem::exists(out_dir / "runs", ec))
+  if (std::filesystem::exists(out_dir / "suite.toml", ec) || std::filesystem::exists(out_dir / "runs", ec) ||
+      std::filesystem::exists(out_dir / "studies", ec))
     throw InputError(where + ": holds a suite's output; a suite is written by 'gaintune run' only (choose another --out)");
   for (auto p = out_dir.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path())
-    if (std::filesystem::exists(p / "suite.toml", ec) && out_dir.string().starts_with((p / "runs").string() + "/"))
-      throw InputError(where + ": lies inside the suite output " + quote_text(p.string()) +
-                       "; its runs are written by 'gaintune run' only (choose another --out)");
+    for (const char* part : {"runs", "studies"})
+      if (std::filesystem::exists(p / "suite.toml", ec) && out_dir.string().starts_with((p / part).string() + "/"))
+        throw InputError(where + ": lies inside the suite output " + quote_text(p.string()) +
+                         "; its runs and study cells are written by 'gaintune run' only (choose another --out)");
 }
 
 int execute_run(const RunRequest& req, std::ostream& out) {

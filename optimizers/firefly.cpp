@@ -1,3 +1,4 @@
+// Section numbers §n: the optimizers' design note, docs/design/optimizers.md.
 #include "optimizers/firefly.hpp"
 
 #include <algorithm>
@@ -55,7 +56,7 @@ FireflyOptions FireflyOptions::fofa_defaults() {
 }
 
 std::array<double, 4> gl_coefficients(double w) {
-  // Eq. (5): the Grünwald-Letnikov series truncated at 4 past points (optimizers.md §2.2).
+  // Eq. (5): the Grünwald-Letnikov series truncated at 4 past points (docs/design/optimizers.md §2.2).
   return {w, w * (1.0 - w) / 2.0, w * (1.0 - w) * (2.0 - w) / 6.0, w * (1.0 - w) * (2.0 - w) * (3.0 - w) / 24.0};
 }
 

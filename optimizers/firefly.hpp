@@ -1,5 +1,5 @@
 #pragma once
-// The firefly algorithm (`fa`, Yang 2008/2010 as fixed by ../shared/design/optimizers.md §1.4
+// The firefly algorithm (`fa`, Yang 2008/2010 as fixed by docs/design/optimizers.md §1.4
 // and decisions D1-D7, D12, D13, D15) and the paper's fractional-order firefly algorithm
 // (`fofa`, eq. (5) applied once per generation to the net FA displacement, D8-D10, D14).
 #include <array>

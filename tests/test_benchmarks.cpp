@@ -11,7 +11,7 @@
 
 using namespace gaintune;
 
-TEST_CASE("BBOB instance machinery: fopt of instance 1 (benchmarking.md §1.1)", "[bbob]") {
+TEST_CASE("BBOB instance machinery: fopt of instance 1 (docs/design/benchmarking.md §1.1)", "[bbob]") {
   CHECK(bbob::compute_fopt(1, 1) == 79.48);
   CHECK(bbob::compute_fopt(2, 1) == -209.88);
   CHECK(bbob::compute_fopt(3, 1) == -462.09);
@@ -40,7 +40,7 @@ TEST_CASE("BBOB functions match the reference values to 1e-12 relative", "[bbob]
   }
 }
 
-TEST_CASE("BBOB functions reproduce COCO's regression data (benchmarking.md §1.4)", "[bbob]") {
+TEST_CASE("BBOB functions reproduce COCO's regression data (docs/design/benchmarking.md §1.4)", "[bbob]") {
   struct Case {
     int f, D, inst;
     std::vector<double> x;

@@ -1,4 +1,4 @@
-// The algorithms: registry round-trips, FA/FOFA (optimizers.md §5), CMA-ES sanity figures,
+// The algorithms: registry round-trips, FA/FOFA (docs/design/optimizers.md §5), CMA-ES sanity figures,
 // NLopt adapter, Ceres refinement, beating random search, and determinism across thread counts.
 #include <omp.h>
 

@@ -1,4 +1,5 @@
 // Closed-loop behaviour of the three controllers, the cost and its failure modes.
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <omp.h>
 
 #include <catch2/catch.hpp>

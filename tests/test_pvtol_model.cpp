@@ -1,4 +1,5 @@
 // PVTOL model components: plant, integrator, trajectories, disturbance, observer.
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>

@@ -1,7 +1,7 @@
 #pragma once
 // BBOB noiseless functions f1, f2, f3, f8, f9, f10, f15 exactly as COCO defines them (legacy
 // BBOB2009 pseudo-random machinery, instance-dependent xopt, fopt and rotations), see
-// ../shared/design/benchmarking.md §1. Domain [-5, 5]^D.
+// docs/design/benchmarking.md §1. Domain [-5, 5]^D.
 #include <cstdint>
 #include <vector>
 

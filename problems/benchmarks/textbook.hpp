@@ -1,7 +1,7 @@
 #pragma once
 // Textbook test functions in any dimension, with an optional seeded shift of the optimum
 // (uniform in the inner 80 % of the box). The shift is mandatory for any FOFA claim: FOFA's
-// memory term pulls toward the coordinate origin (../shared/design/optimizers.md §2.3).
+// memory term pulls toward the coordinate origin (docs/design/optimizers.md §2.3).
 #include <cstdint>
 #include <string>
 

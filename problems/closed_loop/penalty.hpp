@@ -5,6 +5,7 @@
 //   diverged:    kFailureBase + kFailureSpan (TF - t_fail) / TF: earlier failure costs more
 //   infeasible:  kInfeasibleBase + penalty (penalty <= kMaxPenalty), not simulated
 // PVTOL's specification (§12) defined these; they are the layer's now (docs/problems.md).
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <cmath>
 #include <limits>
 

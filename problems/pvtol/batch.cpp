@@ -7,6 +7,7 @@
 // This file is compiled with -Wno-psabi: GCC notes that the lane helpers' vector arguments
 // would be passed differently on AVX targets, but they are all inlined (flatten) into one
 // function per target and never called across targets.
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <algorithm>
 
 #include "core/parallel.hpp"

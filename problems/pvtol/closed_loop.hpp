@@ -8,6 +8,7 @@
 // The loop is written once for a number type T: double (one closed loop, simulate()) or
 // closed_loop::Lanes<W> (W closed loops with their own gains in lockstep, simulate_batch()).
 // Branches of the control law are selects between computed values, so both give the same bits.
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <array>
 #include <cmath>
 #include <numbers>

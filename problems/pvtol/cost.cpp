@@ -1,3 +1,4 @@
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include "problems/pvtol/cost.hpp"
 
 #include <algorithm>

@@ -2,6 +2,7 @@
 // The PVTOL tuning cost as an optimisation problem: a gain vector (named, box-bounded) -> J.
 // This is the function every optimizer calls: evaluate() is thread-safe (the scenario is
 // shared read-only, each call works on its own stack copy of the setup) and allocation-free.
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <cstdint>
 #include <memory>
 #include <string>

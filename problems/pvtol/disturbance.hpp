@@ -2,6 +2,7 @@
 // Disturbance model of §4 (the paper only assumes bounds, eq. (7)), with its amplitudes, phases
 // and gust time as parameters so that scenarios can vary them (sample_scenarios); the defaults
 // are §4's signals, bit for bit.
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 namespace gaintune::pvtol {
 
 struct Disturbance {

@@ -1,6 +1,6 @@
 #pragma once
 // Every constant of the PVTOL closed loop as a named parameter with the specification's
-// default (docs/pvtol.md, ../shared/design/pvtol-control.md). Section numbers "§n" refer to
+// default (docs/pvtol.md, docs/design/pvtol-control.md). Section numbers "§n" refer to
 // that specification; "eq. (n)" to the paper (Mousavi et al. 2021).
 #include <array>
 #include <cmath>

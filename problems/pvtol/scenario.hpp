@@ -4,6 +4,7 @@
 // object and shared read-only by every evaluation (and every thread), so the hot loop does no
 // trigonometry for signals. Three grids, because RK4 evaluates at t_k, t_k + h/2 and t_k + h,
 // and t_k + h is not always t_{k+1} = (k+1) h in the last bit.
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <cstddef>
 #include <vector>
 

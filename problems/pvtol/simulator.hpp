@@ -1,6 +1,7 @@
 #pragma once
 // Closed-loop simulation of the PVTOL with one of the three controllers, and its metrics
 // (§11, §12, §15 of the specification).
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <span>
 #include <vector>
 

@@ -1,5 +1,6 @@
 #pragma once
 // Reference trajectories of §3 with analytic first and second derivatives.
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include "problems/pvtol/params.hpp"
 
 namespace gaintune::pvtol {

@@ -1,0 +1,91 @@
+"""The helpers every renderer shares (analysis/*.py, scripts/*): a suite's runs and its studies'
+cells as flat rows (`gaintune results`, the one reader of run directories), atomic writes of
+files, figures and marked blocks of a document, editing a canonical problem spec, and
+`gaintune simulate --points` (many points of one problem in one call)."""
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+
+def suite_rows(binary, suite_dir):
+    """The suite's complete, declared runs as `gaintune results --format json` rows (docs/experiments.md)."""
+    out = subprocess.run([binary, "results", suite_dir, "--format", "json"], check=True, capture_output=True, text=True).stdout
+    return json.loads(out)["rows"]
+
+
+def study_rows(binary, suite_dir, study):
+    """The rows of one study of the suite (`gaintune results DIR --study LABEL`; docs/experiments.md)."""
+    out = subprocess.run([binary, "results", suite_dir, "--study", study, "--format", "json"], check=True, capture_output=True,
+                         text=True).stdout
+    return json.loads(out)["rows"]
+
+
+def atomic_write(path, data, mode="w"):
+    """Writes `data` to `path` through a temporary file in the same directory and a rename."""
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp-")
+    try:
+        with os.fdopen(fd, mode) as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def atomic_savefig(fig, path, **kwargs):
+    """fig.savefig(path) through a temporary file and a rename."""
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp-", suffix=os.path.splitext(path)[1])
+    os.close(fd)
+    try:
+        fig.savefig(tmp, **kwargs)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def replace_block(path, name, text, prog):
+    """Replaces the block between <!-- NAME:begin --> and <!-- NAME:end --> of the document
+    `path` by `text`, atomically (exit naming `prog` if the markers are missing)."""
+    doc = open(path).read()
+    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
+    if begin not in doc or end not in doc:
+        sys.exit(f"{prog}: error: {path} has no {begin} ... {end} block")
+    doc = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: begin + "\n" + text.rstrip("\n") + "\n" + end, doc,
+                 flags=re.S)
+    atomic_write(path, doc)
+    print(f"{prog}: wrote {path}", file=sys.stderr)
+
+
+def best_point(row):
+    """(variables, values) of a results row's best point, in the problem's order."""
+    variables = [k[2:] for k in row if k.startswith("x.")]
+    return variables, [row["x." + v] for v in variables]
+
+
+def with_keys(spec, prog, **keys):
+    """The canonical spec with the given keys' values replaced; every key must occur once
+    (else exit naming `prog`)."""
+    for k, v in keys.items():
+        spec, n = re.subn(rf"([:,]){k}=[^,]*", rf"\g<1>{k}={v}", spec)
+        if n != 1:
+            sys.exit(f"{prog}: error: problem spec has no single '{k}': {spec}")
+    return spec
+
+
+def simulate_points(binary, spec, points, threads, extra=(), tmpdir=None):
+    """The reports (parsed JSON, in order) of `binary simulate --problem spec --points FILE`,
+    FILE holding `points` (a list of {variable: value}); `extra` are further flags."""
+    with tempfile.NamedTemporaryFile("w", suffix=".json", dir=tmpdir, delete=False) as f:
+        json.dump(points, f)
+        name = f.name
+    try:
+        out = subprocess.run([binary, "simulate", "--problem", spec, "--points", name, "--threads", str(threads), *extra],
+                             check=True, capture_output=True, text=True).stdout
+    finally:
+        os.unlink(name)
+    return [json.loads(line) for line in out.splitlines()]
