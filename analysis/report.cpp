@@ -73,7 +73,7 @@ RunRecord read_run(const std::filesystem::path& d) {
     r.dir = d;
     return r;
   } catch (const json::exception& e) {
-    throw InputError("report: " + quote_text(file) + ": not a suite run's result file (" + std::string(e.what()).substr(0, 120) + ")");
+    throw InputError("report: " + quote_path(file) + ": not a suite run's result file (" + std::string(e.what()).substr(0, 120) + ")");
   }
 }
 

@@ -13,7 +13,7 @@
 #include "core/optimizer.hpp"
 #include "core/registry.hpp"
 #include "optimizers/random_search.hpp"
-#include "problems/pvtol/cost.hpp"
+#include "problems/pvtol/problem.hpp"
 
 namespace {
 
@@ -34,9 +34,9 @@ class Trivial final : public Problem {
   Bounds b_;
 };
 
-const pvtol::PvtolCost& pvtol_cost() {
-  static const pvtol::PvtolCost cost([] {
-    pvtol::CostSpec spec;
+const pvtol::PvtolProblem& pvtol_cost() {
+  static const pvtol::PvtolProblem cost([] {
+    pvtol::PvtolSpec spec;
     spec.tuned = pvtol::preset_gains("all");
     return spec;
   }());

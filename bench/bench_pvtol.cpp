@@ -8,7 +8,7 @@
 
 #include "problems/pvtol/closed_loop.hpp"
 #include "core/rng.hpp"
-#include "problems/pvtol/cost.hpp"
+#include "problems/pvtol/problem.hpp"
 
 namespace {
 
@@ -56,9 +56,9 @@ BENCHMARK(BM_ClosedLoop)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 // plain dynamic OpenMP loop; items/s = evaluations per second.
 void BM_CostThroughput(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
-  CostSpec spec;
+  PvtolSpec spec;
   spec.tuned = preset_gains("all");
-  const PvtolCost cost(spec);
+  const PvtolProblem cost(spec);
   std::vector<std::vector<double>> xs;
   for (int i = 0; i < 32; ++i) {
     auto x = cost.base_point();
@@ -75,7 +75,7 @@ void BM_CostThroughput(benchmark::State& state) {
 }
 BENCHMARK(BM_CostThroughput)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// ---- lockstep batches (simulate_batch, PvtolCost::evaluate_batch) ------------------------------
+// ---- lockstep batches (simulate_batch, PvtolProblem::evaluate_batch) ------------------------------
 // Arg = SimdPath (0 scalar, 1 sse2, 2 avx2, 3 avx512); items/s = evaluations per second, so the
 // per-evaluation time is 1 / items_per_second. Single-thread cases: run pinned (taskset -c 0).
 using gaintune::closed_loop::SimdPath;
@@ -115,13 +115,13 @@ void BM_BatchRandom(benchmark::State& state) {
 BENCHMARK(BM_BatchTable1)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BatchRandom)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// PvtolCost::evaluate_batch (the path every optimizer uses) on the 200 random gain vectors,
+// PvtolProblem::evaluate_batch (the path every optimizer uses) on the 200 random gain vectors,
 // Arg = threads, on the widest path (GAINTUNE_SIMD or the CPU's); run unpinned.
 void BM_EvaluateBatch(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
-  CostSpec spec;
+  PvtolSpec spec;
   spec.tuned = preset_gains("all");
-  const PvtolCost cost(spec);
+  const PvtolProblem cost(spec);
   static const auto gains = random_gains(200);
   Eigen::MatrixXd X(static_cast<long>(cost.dimension()), static_cast<long>(gains.size()));
   for (std::size_t j = 0; j < gains.size(); ++j)

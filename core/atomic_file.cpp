@@ -38,7 +38,7 @@ std::string kind_of(const struct stat& st) {
 }
 
 [[noreturn]] void fail(const std::string& what, const std::filesystem::path& path, const std::string& why) {
-  throw InputError(what + ": " + quote_text(path.string()) + ": " + why);
+  throw InputError(what + ": " + quote_path(path.string()) + ": " + why);
 }
 
 /// Writes all of `data` to `fd`; false on error (errno set).

@@ -29,10 +29,10 @@ std::string join(const auto& items, const std::string& sep = ", ") {
   return out;
 }
 
-/// User text for a message: in single quotes, control characters shown as '?', cut to 80
+/// User text for a message: in single quotes, control characters shown as '?', cut to `kMax`
 /// characters ("'abc...' (100000 characters)") so a huge argument never floods the terminal.
+template <std::size_t kMax = 80>
 inline std::string quote_text(std::string_view text) {
-  constexpr std::size_t kMax = 80;
   std::string out = "'";
   for (std::size_t i = 0; i < text.size() && i < kMax; ++i) {
     const auto c = static_cast<unsigned char>(text[i]);
@@ -41,5 +41,9 @@ inline std::string quote_text(std::string_view text) {
   if (text.size() > kMax) return out + "...' (" + std::to_string(text.size()) + " characters)";
   return out + "'";
 }
+
+/// A file's path for a message: as quote_text, but whole up to PATH_MAX (4096) characters — a
+/// message that names a file names all of it.
+inline std::string quote_path(std::string_view path) { return quote_text<4096>(path); }
 
 }  // namespace gaintune

@@ -82,7 +82,7 @@ void check_shared_object(const std::string& file, const std::string& where) {
 
 std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry* registry) {
   OptimizerRegistry& target = registry ? *registry : OptimizerRegistry::global();
-  const std::string where = "plugin " + quote_text(path);
+  const std::string where = "plugin " + quote_path(path);
   std::error_code ec;
   if (path.empty()) throw InputError(where + ": no such file");
   struct stat st {};
@@ -137,7 +137,7 @@ std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry*
 
 std::vector<std::string> load_plugin_dir(const std::string& dir, OptimizerRegistry* registry) {
   std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) throw InputError("plugin directory " + quote_text(dir) + ": not a directory");
+  if (!std::filesystem::is_directory(dir, ec)) throw InputError("plugin directory " + quote_path(dir) + ": not a directory");
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))
     if (e.is_regular_file() && e.path().extension() == ".so") files.push_back(e.path().string());

@@ -21,7 +21,7 @@ constexpr const char* kFormatV1 = "gaintune-run-complete/1";
 
 RunDirectory::RunDirectory(std::filesystem::path dir, std::string what) : RunDirectory(std::move(dir), std::move(what), NoThrow{}) {
   if (lock_fd_ < 0)
-    throw InputError(what_ + ": " + quote_text(dir_.string()) +
+    throw InputError(what_ + ": " + quote_path(dir_.string()) +
                      ": another gaintune run is writing into this directory (choose another, or wait for it)");
 }
 
@@ -37,7 +37,7 @@ RunDirectory::RunDirectory(std::filesystem::path dir, std::string what, NoThrow)
   check_output_file(lock, what_);
   lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (lock_fd_ < 0)
-    throw InputError(what_ + ": " + quote_text(dir_.string()) + ": cannot create the lock file (" + std::strerror(errno) + ")");
+    throw InputError(what_ + ": " + quote_path(dir_.string()) + ": cannot create the lock file (" + std::strerror(errno) + ")");
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {  // held by another writer
     ::close(lock_fd_);
     lock_fd_ = -1;

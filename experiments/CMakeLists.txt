@@ -13,6 +13,9 @@ add_library(gaintune_experiments
   study.cpp
   results.cpp
   runner.cpp
+  ranks.cpp
+  cohorts.cpp
+  schedule.cpp
   cmd_report.cpp
   cmd_compare.cpp
   cmd_results.cpp

@@ -62,15 +62,13 @@ struct RunRequest {
   std::string out;
   bool quiet = false;
   std::string label = "tune";  // progress and manifest
-  nlohmann::json suite;         // rerun of a suite's run: its "suite" block, kept in result.json
+  std::string block_name;      // rerun of a suite's run or a study's cell: "suite" or "study",
+  nlohmann::json block;        // and its identity block, kept in result.json
 };
 int execute_run(const RunRequest& request, std::ostream& out);
 /// InputError unless `out_dir` may receive a new run of tune or rerun: it must not hold a
 /// finished run (a COMPLETE marker), a suite's output, or lie inside a suite's runs/.
 void check_new_run_directory(const std::filesystem::path& out_dir);
-/// What result.json holds beyond the run itself (a problem with a point report: the best point
-/// and the reference points with every metric; a benchmark: f - f*), and the same as text.
-nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostream& out);
 
 // Numeric flags are parsed by us, not by CLI11: CLI11 wraps "-1" into 2^64 - 1 for an
 // unsigned target, clamps 2^64, says "not in range" for "abc" and prints range bounds as

@@ -34,7 +34,7 @@ std::vector<double> sample(const nlohmann::json& v, const std::string& where) {
 }
 
 int run_compare(const CompareArgs& a, std::ostream& out) {
-  const std::string what = "compare: " + quote_text(a.file);
+  const std::string what = "compare: " + quote_path(a.file);
   const nlohmann::json doc = read_json_file(a.file, "compare", what);
   if (!doc.is_object() || !doc.contains("comparisons") || !doc.at("comparisons").is_array())
     throw InputError(what + ": expected an object with key 'comparisons' (an array)");

@@ -68,7 +68,7 @@ DeclaredSuite read_declared(const std::filesystem::path& dir) {
   d.declared = output.declared.size();
   for (const auto* r : output.complete) d.runs.push_back(analysis::read_run(dir / r->dir));
   if (d.runs.empty())
-    throw InputError("report: " + quote_text(dir.string()) + ": none of the suite's " + std::to_string(d.declared) +
+    throw InputError("report: " + quote_path(dir.string()) + ": none of the suite's " + std::to_string(d.declared) +
                      " runs is complete (run it, or continue it with --resume)");
   return d;
 }

@@ -19,7 +19,7 @@ struct RerunArgs {
 };
 
 int run_rerun(const RerunArgs& a, std::ostream& out) {
-  const std::string where = "rerun: " + quote_text(a.file);
+  const std::string where = "rerun: " + quote_path(a.file);
   const nlohmann::json j = read_json_file(a.file, "rerun", where);
   if (!j.is_object() || j.value("format", "") != "gaintune-run/1")
     throw InputError(where + ": not a gaintune result file (format gaintune-run/1 expected)");
@@ -49,7 +49,13 @@ int run_rerun(const RerunArgs& a, std::ostream& out) {
         !s.at("optimizer").is_string() || !s.contains("budget") || !s.at("budget").is_number_unsigned() || !s.contains("seed") ||
         !s.at("seed").is_number_unsigned())
       throw InputError(where + ": key 'suite' is not a suite block {problem, optimizer, budget, seed}");
-    req.suite = s;
+    req.block_name = "suite";
+    req.block = s;
+  } else if (j.contains("study")) {  // a study's tune cell (docs/experiments.md, "Studies")
+    if (!j.at("study").is_object() || j.at("study").value("kind", "") != "tune")
+      throw InputError(where + ": key 'study' is not a tune cell's study block");
+    req.block_name = "study";
+    req.block = j.at("study");
   }
   req.threads = static_cast<int>(a.threads);
   req.out = a.out;

@@ -6,15 +6,12 @@
 #include <limits>
 #include <ostream>
 
-#include "analysis/table.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/registry.hpp"
 #include "core/toml_options.hpp"
 #include "experiments/cli.hpp"
-#include "experiments/point_report_io.hpp"
 #include "experiments/run_io.hpp"
-#include "problems/closed_loop/simd.hpp"
 
 namespace gaintune::cli {
 namespace {
@@ -63,26 +60,9 @@ int run_tune(const TuneArgs& a, std::ostream& out) {
 
 }  // namespace
 
-nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostream& out) {
-  nlohmann::json extra = nlohmann::json::object();
-  if (problem.reporter() && !r.best_x.empty()) {
-    extra = closed_loop_extra(problem, r.best_x, out);
-  } else {
-    analysis::Table t({"variable", "best"}, {false, true});
-    const auto names = problem.variable_names();
-    for (std::size_t i = 0; i < r.best_x.size(); ++i) t.add_row({names[i], analysis::format_number(r.best_x[i], 10)});
-    out << t.text();
-    if (const auto fstar = problem.known_optimum()) {
-      out << "f - f* = " << analysis::format_number(r.best_f - *fstar, 6) << "\n";
-      extra["f_minus_fopt"] = r.best_f - *fstar;
-    }
-  }
-  return extra;
-}
-
 void check_new_run_directory(const std::filesystem::path& out_dir) {
   std::error_code ec;
-  const std::string where = "--out " + quote_text(out_dir.string());
+  const std::string where = "--out " + quote_path(out_dir.string());
   // A directory whose COMPLETE marker is missing holds no finished run (a killed one, say): a
   // new run may take it over.
   if (std::filesystem::exists(out_dir / kCompleteMarker, ec))
@@ -93,7 +73,7 @@ void check_new_run_directory(const std::filesystem::path& out_dir) {
   for (auto p = out_dir.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path())
     for (const char* part : {"runs", "studies"})
       if (std::filesystem::exists(p / "suite.toml", ec) && out_dir.string().starts_with((p / part).string() + "/"))
-        throw InputError(where + ": lies inside the suite output " + quote_text(p.string()) +
+        throw InputError(where + ": lies inside the suite output " + quote_path(p.string()) +
                          "; its runs and study cells are written by 'gaintune run' only (choose another --out)");
 }
 
@@ -112,25 +92,13 @@ int execute_run(const RunRequest& req, std::ostream& out) {
   check_new_run_directory(out_dir);
   RunDirectory unit(out_dir, "--out");  // created and locked before the run: fail fast, not after it
   check_new_run_directory(out_dir);     // again under the lock: another process may have finished one
-  unit.check_targets(kRunFiles);
   ro.threads = req.threads > 0 ? req.threads : omp_get_max_threads();
   if (!req.quiet) ro.progress = stderr_progress(req.label + " " + optimizer->name());
-  const RunResult r = minimize(*problem, *optimizer, budget, ro);
-
-  out << r.brief() << "\n";
-  nlohmann::json extra = run_extra(*problem, r, out);
-  if (!req.suite.is_null()) extra["suite"] = req.suite;  // a suite's run, repeated byte for byte
-  // The manifest names the run exactly as result.json does (canonical specs), plus what may
-  // differ between repetitions: threads and timings.
-  const nlohmann::json manifest = {{"format", "gaintune-manifest/1"},
-                                   {"command", req.label},
-                                   {"problem", r.problem},
-                                   {"optimizer", r.optimizer_spec},
-                                   {"threads", ro.threads},
-                                   {"simd", closed_loop::to_string(closed_loop::simd_path())},
-                                   {"seconds", r.seconds},
-                                   {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
-  write_run(unit, r, extra, manifest);
+  RunOrigin origin;
+  origin.command = req.label;
+  origin.block_name = req.block_name;  // a suite's run or a study's cell, repeated byte for byte
+  origin.block = req.block;
+  drive_run(*problem, nullptr, *optimizer, budget, ro, origin, unit, out);
   out << "results: " << (out_dir / "result.json").string() << ", " << (out_dir / "trace.csv").string() << "\n";
   return 0;
 }

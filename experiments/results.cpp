@@ -27,7 +27,7 @@ json read_json(const std::filesystem::path& file, const std::string& what) {
   try {
     return json::parse(read_text_file(file.string(), what));
   } catch (const json::exception&) {
-    throw InputError(what + ": " + quote_text(file.string()) + ": not JSON");
+    throw InputError(what + ": " + quote_path(file.string()) + ": not JSON");
   }
 }
 
@@ -106,7 +106,7 @@ std::vector<ordered_json> study_rows(const std::filesystem::path& dir, const Sui
     if (cell.study->label != label) continue;
     const ResolvedCell rc = inputs.resolve(cell);
     if (check_declared_cell(dir, cell, rc) != DeclaredRun::complete)
-      throw InputError("results: study cell " + quote_text((dir / cell.dir).string()) +
+      throw InputError("results: study cell " + quote_path((dir / cell.dir).string()) +
                        " is not complete (continue the suite with 'gaintune run SUITE --resume')");
     ordered_json head;
     head["suite"] = suite.name;

@@ -7,16 +7,12 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <algorithm>
-#include <atomic>
 #include <boost/version.hpp>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
-#include <functional>
 #include <fstream>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <sstream>
@@ -25,21 +21,18 @@
 
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
-#include "problems/closed_loop/simd.hpp"
 #include "core/error.hpp"
-#include "core/parallel.hpp"
-#include "core/pooled_evaluation.hpp"
-#include "git_revision.hpp"  // generated at build time (cmake/git_revision.cmake)
 #include "core/registry.hpp"
 #include "core/run_dir.hpp"
 #include "experiments/cli.hpp"
+#include "experiments/cohorts.hpp"
+#include "experiments/ranks.hpp"
 #include "experiments/run_io.hpp"
+#include "experiments/schedule.hpp"
 #include "experiments/study.hpp"
-
-#ifdef GAINTUNE_WITH_MPI
-#include <mpi.h>
-#endif
-
+#include "experiments/suite_progress.hpp"
+#include "git_revision.hpp"  // generated at build time (cmake/git_revision.cmake)
+#include "problems/closed_loop/simd.hpp"
 
 namespace gaintune::cli {
 namespace {
@@ -83,178 +76,6 @@ nlohmann::json versions_json() {
   return v;
 }
 
-/// Progress on stderr: runs done / total, evaluations per second, ETA; at most once a second.
-/// The runs report their evaluations while they run (pooled runs advance together and end in
-/// bursts), and the ETA is the evaluation budget the unfinished runs have left over the rate so
-/// far: an upper bound when runs stop early.
-class SuiteProgress {
- public:
-  SuiteProgress(std::string noun, std::size_t total, std::size_t skipped, std::uint64_t budget, bool quiet)
-      : noun_(std::move(noun)), total_(total), done_(skipped), skipped_(skipped), budget_left_(budget), quiet_(quiet),
-        start_(std::chrono::steady_clock::now()) {}
-  /// `delta` more evaluations of a run that is still running.
-  void evaluated(std::size_t delta) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    evals_ += delta;
-    print(false);
-  }
-  /// A run with `budget` is done after `evaluations`, `delta` of them not reported yet.
-  void finished(std::uint64_t budget, std::size_t evaluations, std::size_t delta) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++done_;
-    evals_ += delta;
-    finished_evals_ += evaluations;
-    budget_left_ -= std::min<std::uint64_t>(budget, budget_left_);
-    print(done_ == total_);
-  }
-  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
-  std::size_t evaluations() const { return evals_; }
-
- private:
-  void print(bool last) {
-    const double s = seconds();
-    if (quiet_ || (!last && s - last_ < 1.0)) return;
-    last_ = s;
-    const double rate = s > 0 ? static_cast<double>(evals_) / s : 0.0;
-    // Budget of the unfinished runs minus what they have used so far.
-    const double running = static_cast<double>(evals_ - std::min(evals_, finished_evals_));
-    const double outstanding = std::max(0.0, static_cast<double>(budget_left_) - running);
-    const double eta = rate > 0 ? outstanding / rate : 0.0;
-    std::fprintf(stderr, "run: %zu/%zu %s (%zu resumed), %.0f evaluations/s, %.1f s elapsed, ETA %.0f s\n", done_,
-                 total_, noun_.c_str(), skipped_, rate, s, last ? 0.0 : eta);
-  }
-
-  std::mutex mutex_;
-  std::string noun_;
-  std::size_t total_, done_, skipped_, evals_ = 0, finished_evals_ = 0;
-  std::uint64_t budget_left_;
-  bool quiet_;
-  double last_ = -1.0;
-  std::chrono::steady_clock::time_point start_;
-};
-
-/// MPI when launched by mpirun (OpenMPI's or a PMI environment), a single process otherwise.
-/// Runs are handed out by claiming their directories (flock), not by fixed shards: whichever
-/// rank or thread is free takes the next unclaimed run, on one machine or on several sharing
-/// the output directory.
-class Ranks {
- public:
-  Ranks() {
-#ifdef GAINTUNE_WITH_MPI
-    if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK")) {
-      int provided = 0;
-      MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-      MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-      MPI_Comm_size(MPI_COMM_WORLD, &size_);
-      active_ = true;
-    }
-#endif
-  }
-  ~Ranks() {
-#ifdef GAINTUNE_WITH_MPI
-    if (active_) MPI_Finalize();
-#endif
-  }
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-  bool distributed() const { return size_ > 1; }
-  void barrier() const {
-#ifdef GAINTUNE_WITH_MPI
-    if (active_) MPI_Barrier(MPI_COMM_WORLD);
-#endif
-  }
-  /// Rank 0's value on every rank.
-  int broadcast(int v) const {
-#ifdef GAINTUNE_WITH_MPI
-    if (active_) MPI_Bcast(&v, 1, MPI_INT, 0, MPI_COMM_WORLD);
-#endif
-    return v;
-  }
-  [[noreturn]] void abort(const std::string& message) const {
-    std::fprintf(stderr, "gaintune: error: rank %d: %s\n", rank_, message.c_str());
-#ifdef GAINTUNE_WITH_MPI
-    if (active_) MPI_Abort(MPI_COMM_WORLD, 1);
-#endif
-    std::exit(1);
-  }
-
- private:
-  int rank_ = 0, size_ = 1;
-  bool active_ = false;
-};
-
-/// One thread's worth of runs under pooled evaluation (core/pooled_evaluation.hpp): up to
-/// `width` runs at once, each in a thread of its own, sharing one gate per problem spec and one
-/// compute mutex, so that the cohort computes on one core at a time.
-/// At the end of a suite a cohort whose runs are done leaves its core idle: the others' rounds
-/// then use it too (`idle`: the number of such cohorts).
-class Cohort {
- public:
-  explicit Cohort(const std::atomic<int>& idle) : idle_(idle) {}
-  /// The run's problem with its evaluations going through the cohort's gate for its spec.
-  std::unique_ptr<Problem> pooled(const Problem& own) {
-    EvaluationGate* gate = nullptr;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      auto& g = gates_[own.spec()];
-      if (!g) {
-        g = std::make_unique<EvaluationGate>(ProblemRegistry::global().make(own.spec()), compute_);
-        g->set_round_threads([this] { return 1 + idle_.load(); });
-      }
-      gate = g.get();
-    }
-    return std::make_unique<PooledProblem>(own, *gate);
-  }
-
- private:
-  const std::atomic<int>& idle_;
-  std::mutex mutex_, compute_;
-  std::map<std::string, std::unique_ptr<EvaluationGate>> gates_;
-};
-
-/// run_one(i, cohort) for i in [0, n): `cohorts` cohorts of `width` threads each take the next
-/// index until none is left. After a failure no new index starts; the lowest failing index's
-/// exception is rethrown once all threads are done.
-void run_in_cohorts(std::size_t n, int cohorts, int width, const std::function<void(std::size_t, Cohort&)>& run_one) {
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::mutex error_mutex;
-  std::size_t first_failure = n;
-  std::exception_ptr error;
-  std::atomic<int> idle{0};
-  auto cohort_main = [&] {
-    Cohort cohort(idle);
-    std::atomic<int> active{width};
-    std::vector<std::thread> members;
-    for (int w = 0; w < width; ++w)
-      members.emplace_back([&] {
-        struct Leaving {  // the cohort's last member to find no run left idles its core
-          std::atomic<int>& active;
-          std::atomic<int>& idle;
-          ~Leaving() {
-            if (active.fetch_sub(1) == 1) idle.fetch_add(1);
-          }
-        } leaving{active, idle};
-        while (!failed.load()) {
-          const std::size_t i = next.fetch_add(1);
-          if (i >= n) return;
-          try {
-            run_one(i, cohort);
-          } catch (...) {
-            std::lock_guard<std::mutex> lock(error_mutex);
-            failed = true;
-            if (i < first_failure) first_failure = i, error = std::current_exception();
-          }
-        }
-      });
-    for (auto& t : members) t.join();
-  };
-  std::vector<std::thread> all;
-  for (int c = 0; c < cohorts; ++c) all.emplace_back(cohort_main);
-  for (auto& t : all) t.join();
-  if (error) std::rethrow_exception(error);
-}
-
 /// What a run unit computes: a suite's run, or a tune study's cell (its problem re-specified).
 struct RunPlan {
   std::string spec;
@@ -269,7 +90,6 @@ struct RunPlan {
 void execute(const RunPlan& plan, RunDirectory& unit, int threads, int rank, SuiteProgress& progress, Cohort* cohort) {
   const auto problem = ProblemRegistry::global().make(plan.spec);
   const auto optimizer = OptimizerRegistry::global().make(plan.optimizer->name, plan.optimizer->options);
-  unit.check_targets(kRunFiles);
   RunOptions ro;
   ro.seed = plan.seed;
   ro.run = plan.run;  // with the seed, the run's streams: independent of order and threads
@@ -279,25 +99,10 @@ void execute(const RunPlan& plan, RunDirectory& unit, int threads, int rank, Sui
     progress.evaluated(evals - std::min(evals, reported));
     reported = std::max(reported, evals);
   };
-  std::unique_ptr<Problem> pooled = cohort ? cohort->pooled(*problem) : nullptr;
-  const RunResult r =
-      minimize(pooled ? *pooled : *problem, *optimizer, Budget{plan.budget, std::nullopt, std::nullopt}, ro);
-  pooled.reset();  // leave the gate now: the cohort's other runs must not wait for this one's files
+  RunOrigin origin{"run", plan.block, plan.identity, rank, cohort != nullptr};
   std::ostringstream ignored;
-  nlohmann::json extra = run_extra(*problem, r, ignored);
-  extra[plan.block] = plan.identity;
-  const nlohmann::json manifest = {{"format", "gaintune-manifest/1"},
-                                   {"command", "run"},
-                                   {"problem", r.problem},
-                                   {"optimizer", r.optimizer_spec},
-                                   {"threads", threads},
-                                   {"mpi_rank", rank},
-                                   // pooled: the run shared its thread with its cohort, so its
-                                   // seconds are wall time in company, not its own cost
-                                   {"pooled", cohort != nullptr},
-                                   {"seconds", r.seconds},
-                                   {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
-  write_run(unit, r, extra, manifest);
+  const RunResult r = drive_run(*problem, cohort ? cohort->pooled(*problem) : nullptr, *optimizer,
+                                Budget{plan.budget, std::nullopt, std::nullopt}, ro, origin, unit, ignored);
   progress.finished(plan.budget, r.evaluations, r.evaluations - std::min(r.evaluations, reported));
 }
 
@@ -311,54 +116,6 @@ void write_not_applicable(const ResolvedCell& cell, const std::string& reason, R
   const nlohmann::json manifest = {{"format", "gaintune-manifest/1"}, {"command", "run"}, {"seconds", 0.0}};
   unit.commit({{"result.json", result.dump(1) + "\n"}, {"manifest.json", manifest.dump(1) + "\n"}});
   progress.finished(budget, 0, 0);
-}
-
-/// A unit of a stage: a run or a study cell, computed by `compute` into its claimed directory.
-struct Unit {
-  std::filesystem::path dir;  // absolute
-  std::uint64_t budget;       // evaluations at most (progress)
-  bool poolable;              // a minimize() run: may join a cohort
-  std::function<void(RunDirectory&, int threads, Cohort*)> compute;
-};
-
-/// The units not complete yet, each computed by exactly one thread of one rank, whoever is
-/// free: claim its directory, recheck, compute. Whole units in parallel when there are at
-/// least as many as threads (pooled in cohorts with pool > 1), else one after the other with
-/// every thread inside each.
-void run_units(const std::vector<Unit>& units, int threads, int pool, const Ranks& ranks) {
-  std::vector<const Unit*> pending;
-  for (const auto& u : units)
-    if (!is_complete_run(u.dir)) pending.push_back(&u);
-  auto attempt = [&](const Unit& u, int run_threads, Cohort* cohort) {
-    if (is_complete_run(u.dir)) return;
-    const auto unit = RunDirectory::try_claim(u.dir, "run directory");
-    if (!unit || is_complete_run(u.dir)) return;  // another thread or rank has it, or just finished it
-    u.compute(*unit, run_threads, u.poolable ? cohort : nullptr);
-  };
-  const auto n = static_cast<long>(pending.size());
-  if ((n >= threads || ranks.distributed()) && pool > 1) {
-    // A cohort of runs per thread, their evaluations pooled into batches (a sequential
-    // algorithm's points too): every core busy, the lanes full.
-    // No wider than an equal share, or the first cohort takes all runs of a small suite and
-    // the other threads stay idle.
-    const auto share = static_cast<int>((pending.size() + static_cast<std::size_t>(threads) - 1) /
-                                        static_cast<std::size_t>(threads));
-    run_in_cohorts(pending.size(), threads, std::min(pool, share),
-                   [&](std::size_t i, Cohort& cohort) { attempt(*pending[i], 1, &cohort); });
-  } else if (n >= threads || ranks.distributed()) {
-    // One thread per unit (the runs' own batches stay serial): every core busy on whole units.
-    parallel_for_by_index(n, threads, [&](long i) { attempt(*pending[static_cast<std::size_t>(i)], 1, nullptr); });
-  } else {
-    for (const auto* u : pending) attempt(*u, threads, nullptr);
-  }
-}
-
-std::size_t count_pending(const std::vector<Unit>& units, std::uint64_t& budget) {
-  std::size_t n = 0;
-  budget = 0;
-  for (const auto& u : units)
-    if (!is_complete_run(u.dir)) ++n, budget += u.budget;
-  return n;
 }
 
 /// The studies' cells as units, resolved against the (complete) runs; on `check`, each
@@ -394,15 +151,15 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
       std::error_code ec;
       if (std::filesystem::exists(stored, ec)) {
         if (!options.resume)
-          throw InputError("--out " + quote_text(out_dir.string()) +
+          throw InputError("--out " + quote_path(out_dir.string()) +
                            ": holds a suite already (continue it with --resume, or choose another --out)");
         const std::string old = fnv1a_hex(read_text_file(stored.string(), "--resume"));
         // A suite that declares the same runs may have gained or changed studies.
         if (old != hash && runs_signature(load_suite(stored.string(), false)) != runs_signature(suite))
-          throw InputError("--resume: the suite changed since the runs in " + quote_text(out_dir.string()) +
+          throw InputError("--resume: the suite changed since the runs in " + quote_path(out_dir.string()) +
                            " were started (hash " + old + ", now " + hash + "); use another --out");
       } else if (std::filesystem::is_directory(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec)) {
-        throw InputError("--out " + quote_text(out_dir.string()) + ": not empty and holds no suite (choose another --out)");
+        throw InputError("--out " + quote_path(out_dir.string()) + ": not empty and holds no suite (choose another --out)");
       }
       top = std::make_unique<RunDirectory>(out_dir, "--out");  // one runner (or one MPI job) per directory
       // --resume trusts nothing it did not declare: every complete folder must hold its

@@ -216,7 +216,7 @@ StudyInputs::StudyInputs(const std::filesystem::path& out_dir, const Suite& suit
   for (std::size_t i = 0; i < runs_.size(); ++i) {
     const auto dir = out_dir / runs_[i].dir;
     if (states[i] != DeclaredRun::complete)
-      throw InputError("studies: run folder " + quote_text(dir.string()) + " is not complete (the studies start after every run)");
+      throw InputError("studies: run folder " + quote_path(dir.string()) + " is not complete (the studies start after every run)");
     results_.push_back(json::parse(read_text_file((dir / "result.json").string(), "run file")));
   }
 }
@@ -241,7 +241,7 @@ ResolvedCell StudyInputs::resolve(const StudyCell& cell) const {
       if (!metrics.contains(value.metric)) {
         std::vector<std::string> names;
         for (const auto& [m, v] : metrics.items()) names.push_back(m);
-        throw InputError("study " + quote_text(s.label) + ": vary." + key.key + ": the run " + quote_text(it->dir.string()) +
+        throw InputError("study " + quote_text(s.label) + ": vary." + key.key + ": the run " + quote_path(it->dir.string()) +
                          " has no metric " + quote_text(value.metric) + " (allowed: " + (names.empty() ? "none" : join(names)) + ")");
       }
       const json& m = metrics.at(value.metric);
@@ -290,7 +290,7 @@ DeclaredRun check_declared_cell(const std::filesystem::path& out_dir, const Stud
   const auto at = out_dir / cell.dir;
   if (!real_folder_chain(out_dir, cell.dir, "study cell folder") || !is_complete_run(at)) return DeclaredRun::absent;
   const std::string file = cell.study->kind == "tune" ? "result.json" : "cell.json";
-  const std::string where = "study cell folder " + quote_text(at.string());
+  const std::string where = "study cell folder " + quote_path(at.string());
   json j;
   try {
     j = json::parse(read_text_file((at / file).string(), "study cell"));

@@ -259,8 +259,8 @@ bool real_folder_chain(const std::filesystem::path& out_dir, const std::filesyst
     struct stat st {};
     if (::lstat(at.c_str(), &st) != 0) return false;
     if (S_ISLNK(st.st_mode))
-      throw InputError(what + " " + quote_text(at.string()) + ": is a symbolic link; a suite's folders are real directories (remove it)");
-    if (!S_ISDIR(st.st_mode)) throw InputError(what + " " + quote_text(at.string()) + ": not a directory (remove it)");
+      throw InputError(what + " " + quote_path(at.string()) + ": is a symbolic link; a suite's folders are real directories (remove it)");
+    if (!S_ISDIR(st.st_mode)) throw InputError(what + " " + quote_path(at.string()) + ": not a directory (remove it)");
   }
   return true;
 }
@@ -269,7 +269,7 @@ DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const Suite
   const auto at = out_dir / run.dir;
   if (!real_folder_chain(out_dir, run.dir, "run folder") || !is_complete_run(at)) return DeclaredRun::absent;
   const auto file = at / "result.json";
-  const std::string where = "run folder " + quote_text(at.string());
+  const std::string where = "run folder " + quote_path(at.string());
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(read_text_file(file.string(), "run file"));
@@ -299,7 +299,7 @@ SuiteOutput read_suite_output(const std::filesystem::path& dir, const std::strin
   const auto file = dir / "suite.toml";
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))
-    throw InputError(what + ": " + quote_text(dir.string()) + ": no suite.toml (not a suite's output directory?)");
+    throw InputError(what + ": " + quote_path(dir.string()) + ": no suite.toml (not a suite's output directory?)");
   SuiteOutput out;
   out.suite = load_suite(file.string(), false);
   out.declared = expand(out.suite);

@@ -11,7 +11,10 @@ add_library(gaintune_problems STATIC
   pvtol/scenario.cpp
   pvtol/simulator.cpp
   pvtol/batch.cpp
-  pvtol/cost.cpp
+  pvtol/problem.cpp
+  pvtol/robust.cpp
+  pvtol/dispatch.cpp
+  pvtol/report.cpp
   benchmarks/bbob.cpp
   benchmarks/textbook.cpp
   benchmarks/constrained.cpp

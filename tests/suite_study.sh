@@ -94,18 +94,27 @@ refused() {
 cell=studies/plant/pid-fotd/c1
 tune=studies/ms-matched/pid-fotd/c0/CMA-ES/s2
 cp -r "$work/one" "$work/edit" && printf ' ' >> "$work/edit/$cell/cell.json"
-want="study cell '$work/edit/$cell' is not complete" refused "$g" results "$work/edit" --study plant
+want="results: study cell '" refused "$g" results "$work/edit" --study plant
+want="' is not complete (continue the suite with 'gaintune run SUITE --resume')" refused "$g" results "$work/edit" --study plant
 "$g" run "$suite" --out "$work/edit" --resume --quiet > /dev/null || fail "--resume after an edited cell"
 n=$(same_cells "$work/one" "$work/edit") || { echo "$n"; exit 1; }
 cp -r "$work/one" "$work/nomark" && rm "$work/nomark/$tune/COMPLETE"
-want="study cell '$work/nomark/$tune' is not complete" refused "$g" results "$work/nomark" --study ms-matched
+want="' is not complete (continue the suite" refused "$g" results "$work/nomark" --study ms-matched
 cp -r "$work/one" "$work/copied" && rm -rf "$work/copied/$cell" && cp -r "$work/one/studies/plant/pid-fotd/c0" "$work/copied/$cell"
-want="study cell folder '$work/copied/$cell': cell.json holds another cell" refused "$g" results "$work/copied" --study plant
-want="study cell folder '$work/copied/$cell': cell.json holds another cell" refused "$g" run "$suite" --out "$work/copied" --resume --quiet
+want="c1': cell.json holds another cell than the one the suite declares there" refused "$g" results "$work/copied" --study plant
+want="c1': cell.json holds another cell than the one the suite declares there" refused "$g" run "$suite" --out "$work/copied" --resume --quiet
 cp -r "$work/one" "$work/linked" && rm -rf "$work/linked/$cell" && ln -s "$work/one/$cell" "$work/linked/$cell"
-want="'$work/linked/$cell': is a symbolic link" refused "$g" results "$work/linked" --study plant
-want="'$work/linked/$cell': is a symbolic link" refused "$g" run "$suite" --out "$work/linked" --resume --quiet
+want="c1': is a symbolic link" refused "$g" results "$work/linked" --study plant
+want="c1': is a symbolic link" refused "$g" run "$suite" --out "$work/linked" --resume --quiet
 echo "ok: edited, unmarked, copied and symlinked cells refused with one line; an edited cell is recomputed identically"
+
+# rerun of a tune cell repeats it byte for byte (its study block included); tune and rerun never
+# write into a suite's studies/.
+"$g" rerun "$work/one/$tune/result.json" --out "$work/rerun" --quiet > /dev/null || fail "rerun of a tune cell"
+for f in result.json trace.csv; do cmp -s "$work/one/$tune/$f" "$work/rerun/$f" || fail "rerun of a tune cell: $f differs"; done
+want="lies inside the suite output" refused "$g" tune --problem sphere --optimizer random --budget 5 --out "$work/one/studies/x" --quiet
+want="lies inside the suite output" refused "$g" rerun "$work/one/$tune/result.json" --out "$work/one/studies/plant/y" --quiet
+echo "ok: rerun of a tune cell byte-identical; tune and rerun refuse a suite's studies/ folder"
 
 # A study added to the finished suite: only its cells run.
 cp -r "$work/one" "$work/added"

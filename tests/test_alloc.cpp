@@ -3,14 +3,14 @@
 #include <catch2/catch.hpp>
 
 #include "alloc_counter.hpp"
-#include "problems/pvtol/cost.hpp"
+#include "problems/pvtol/problem.hpp"
 
 using namespace gaintune::pvtol;
 
 TEST_CASE("a cost evaluation allocates nothing on the heap after set-up", "[pvtol][cost][alloc]") {
-  CostSpec spec;
+  PvtolSpec spec;
   spec.tuned = preset_gains("all");
-  const PvtolCost cost(spec);
+  const PvtolProblem cost(spec);
   const std::vector<double> x = cost.base_point();
   cost.evaluate(x);  // warm-up
   alloc_counter::start();

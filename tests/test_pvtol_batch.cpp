@@ -14,7 +14,7 @@
 #include "core/rng.hpp"
 #include "problems/closed_loop/lanes.hpp"
 #include "problems/closed_loop/lockstep.hpp"
-#include "problems/pvtol/cost.hpp"
+#include "problems/pvtol/problem.hpp"
 
 using namespace gaintune;
 using namespace gaintune::pvtol;
@@ -209,11 +209,11 @@ TEST_CASE("lockstep batch: a passed deadline starts nothing, results do not depe
   for (std::size_t i = 0; i < gains.size(); ++i) check_same(out[i], reversed[gains.size() - 1 - i]);
 }
 
-TEST_CASE("PvtolCost::evaluate_batch: every path gives evaluate()'s values, non-finite gains included", "[pvtol][batch]") {
-  CostSpec spec;
+TEST_CASE("PvtolProblem::evaluate_batch: every path gives evaluate()'s values, non-finite gains included", "[pvtol][batch]") {
+  PvtolSpec spec;
   spec.scenario.sim.horizon = 10.0;
   spec.tuned = preset_gains("all");
-  const PvtolCost cost(spec);
+  const PvtolProblem cost(spec);
   const auto& b = cost.bounds();
   Rng rng(derive_seed(5, 0, 0));
   Eigen::MatrixXd X(static_cast<long>(cost.dimension()), 30);
@@ -262,11 +262,11 @@ TEST_CASE("scenario sampler: draw k depends on (seed, k) only, inside the docume
 
 TEST_CASE("robust cost: the mean or CVaR of J over the sampled scenarios, batches included", "[pvtol][scenarios]") {
   for (const char* score : {"mean", "cvar10"}) {
-    CostSpec spec;
+    PvtolSpec spec;
     spec.scenario.sim.horizon = 6.0;
     spec.tuned = preset_gains("paper");
     spec.robust = {12, 3, score};
-    const PvtolCost cost(spec);
+    const PvtolProblem cost(spec);
     CHECK(cost.scenario_count() == 12);
     CHECK(cost.residual_count() == 0);  // the Ceres surrogate is nominal-only: not offered
     const std::vector<double> x{9.0, 6.8, 7.3};
@@ -309,11 +309,11 @@ TEST_CASE("robust cost: the mean or CVaR of J over the sampled scenarios, batche
 }
 
 TEST_CASE("robust report: every scenario's metrics as a series, their distribution as metrics", "[pvtol][scenarios]") {
-  CostSpec spec;
+  PvtolSpec spec;
   spec.scenario.sim.horizon = 8.0;
   spec.tuned = {"b2", "b3"};
   spec.robust = {10, 2, "mean"};
-  const PvtolCost cost(spec);
+  const PvtolProblem cost(spec);
   auto metric = [](const PointReport& r, const std::string& name) {
     for (const auto& m : r.metrics)
       if (m.name == name) return m.value;

@@ -11,7 +11,7 @@
 
 #include "core/error.hpp"
 #include "problems/pvtol/closed_loop.hpp"
-#include "problems/pvtol/cost.hpp"
+#include "problems/pvtol/problem.hpp"
 
 using namespace gaintune;
 using namespace gaintune::pvtol;
@@ -112,9 +112,9 @@ TEST_CASE("infeasible gains are not simulated and rank below every diverged run"
 }
 
 TEST_CASE("cost object: names, bounds, presets and validation", "[pvtol][cost]") {
-  CostSpec spec;
+  PvtolSpec spec;
   spec.tuned = preset_gains("paper");
-  const PvtolCost paper(spec);
+  const PvtolProblem paper(spec);
   CHECK(paper.dimension() == 3);
   CHECK(paper.variable_names() == std::vector<std::string>{"b1", "b2", "b3"});
   CHECK(paper.bounds().lower == std::vector<double>{0.5, 0.5, 0.5});
@@ -123,24 +123,24 @@ TEST_CASE("cost object: names, bounds, presets and validation", "[pvtol][cost]")
   CHECK(paper.evaluate(paper.base_point()) == Approx(2.045).margin(0.005));
   CHECK(paper.name() == "pvtol:controller=hob,trajectory=spiral_eight");
   spec.tuned = preset_gains("all");
-  const PvtolCost all(spec);
+  const PvtolProblem all(spec);
   CHECK(all.dimension() == 12);
   CHECK(all.evaluate(all.base_point()) == paper.evaluate(paper.base_point()));
   CHECK_THROWS_AS(preset_gains("some"), InputError);
   spec.tuned = {"b1", "b1"};
-  CHECK_THROWS_AS(PvtolCost(spec), InputError);
+  CHECK_THROWS_AS(PvtolProblem(spec), InputError);
   spec.tuned = {"nope"};
-  CHECK_THROWS_AS(PvtolCost(spec), InputError);
+  CHECK_THROWS_AS(PvtolProblem(spec), InputError);
   CHECK_THROWS_AS(paper.evaluate(std::vector<double>{1.0}), InputError);
   const double nan = std::nan("");
   CHECK(paper.evaluate(std::vector<double>{nan, 1.0, 1.0}) > 2e6);  // finite, never NaN
 }
 
 TEST_CASE("cost evaluations are thread-safe under OpenMP", "[pvtol][cost][parallel]") {
-  CostSpec spec;
+  PvtolSpec spec;
   spec.tuned = preset_gains("all");
   spec.scenario.sim.horizon = 10.0;
-  const PvtolCost cost(spec);
+  const PvtolProblem cost(spec);
   std::vector<std::vector<double>> xs;
   for (int i = 0; i < 16; ++i) {
     auto x = cost.base_point();

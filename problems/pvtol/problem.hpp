@@ -1,5 +1,8 @@
 #pragma once
-// The PVTOL tuning cost as an optimisation problem: a gain vector (named, box-bounded) -> J.
+// The PVTOL problem (`pvtol:...`, registered by problems/pvtol/problem.cpp): a gain vector
+// (named, box-bounded) -> the tuning cost J. Its parts: problem.cpp (the class, its spec and
+// registration), robust.cpp (robust scoring), dispatch.cpp (the SIMD batch path), report.cpp
+// (the point report).
 // This is the function every optimizer calls: evaluate() is thread-safe (the scenario is
 // shared read-only, each call works on its own stack copy of the setup) and allocation-free.
 // Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
@@ -22,7 +25,7 @@ struct RobustSpec {
   std::string score = "mean";     // mean | cvar10 (the mean of the worst 10 %, at least one)
 };
 
-struct CostSpec {
+struct PvtolSpec {
   ScenarioSpec scenario;
   LoopSetup setup;                 // controller, fixed gains (Table 1 by default), constants, weights
   std::vector<std::string> tuned;  // gains in the decision vector, in order
@@ -38,10 +41,10 @@ std::vector<std::string> preset_gains(const std::string& preset);
 /// On the closed-loop layer: the decision vector is the tuned gains (with their §13 box), the
 /// default and reference point is Table 1 ("table1"), and report() gives the §12 metrics, the
 /// time series of every state, signal and input, and the paper-style figures.
-class PvtolCost final : public closed_loop::ClosedLoopProblem {
+class PvtolProblem final : public closed_loop::ClosedLoopProblem {
  public:
   /// Validates the spec (InputError naming the field).
-  explicit PvtolCost(CostSpec spec);
+  explicit PvtolProblem(PvtolSpec spec);
 
   std::string name() const override;
   /// J at x: the nominal run's, or with robust scenarios their mean or CVaR.
@@ -73,19 +76,24 @@ class PvtolCost final : public closed_loop::ClosedLoopProblem {
   std::vector<NamedPoint> reference_points() const override;
   PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const override;
 
-  const CostSpec& spec() const { return spec_; }
+  const PvtolSpec& spec() const { return spec_; }
   const Scenario& scenario() const { return *scenario_; }
 
  private:
-  CostSpec spec_;
+  PvtolSpec spec_;
   std::shared_ptr<const Scenario> scenario_;
   std::vector<double Gains::*> members_;
-  void add_scenario_report(std::span<const double> x, const Metrics& nominal, bool with_series, PointReport& rep) const;
   struct RobustCase {  // one sampled scenario and the constants with its tau
     std::shared_ptr<const Scenario> scenario;
     LoopSetup setup;
   };
   std::vector<RobustCase> robust_;
+  // problems/pvtol/robust.cpp
+  static std::vector<RobustCase> robust_cases(const PvtolSpec& spec);  // InputError for a bad RobustSpec
+  double robust_cost(const Gains& g) const;
+  void add_scenario_report(std::span<const double> x, const Metrics& nominal, bool with_series, PointReport& rep) const;
+  static bool all_finite(std::span<const double> x);
+  static Metrics nonfinite_metrics();  // the metrics of a point with a non-finite gain
 };
 
 }  // namespace gaintune::pvtol

@@ -1,0 +1,110 @@
+// Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
+// Robust scoring of the PVTOL problem (docs/pvtol.md, "Scenarios and robust tuning"): the
+// sampled scenarios, the mean or CVaR of J over them, and their distribution in the point report.
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "core/error.hpp"
+#include "problems/pvtol/problem.hpp"
+
+namespace gaintune::pvtol {
+
+std::vector<PvtolProblem::RobustCase> PvtolProblem::robust_cases(const PvtolSpec& spec) {
+  std::vector<RobustCase> cases;
+  const RobustSpec& r = spec.robust;
+  if (r.scenarios < 0 || r.scenarios > kMaxScenarios)
+    throw InputError("scenarios: " + std::to_string(r.scenarios) + " outside [0, " + std::to_string(kMaxScenarios) + "]");
+  if (r.score != "mean" && r.score != "cvar10") throw InputError("robust: " + quote_text(r.score) + " not allowed (allowed: mean | cvar10)");
+  for (const ScenarioDraw& d : sample_scenarios(static_cast<std::size_t>(r.scenarios), r.seed, spec.setup.constants.tau)) {
+    ScenarioSpec s = spec.scenario;
+    s.shape = d.shape, s.offset_x = d.offset_x, s.offset_y = d.offset_y;
+    LoopSetup setup = spec.setup;
+    setup.constants.tau = d.tau;
+    cases.push_back({std::make_shared<const Scenario>(s), setup});
+  }
+  return cases;
+}
+
+double PvtolProblem::robust_score(std::vector<double> costs) const {
+  if (spec_.robust.score == "cvar10") {  // the mean of the worst ceil(K / 10)
+    const std::size_t worst = (costs.size() + 9) / 10;
+    std::sort(costs.begin(), costs.end(), std::greater<>());
+    costs.resize(worst);
+  }
+  double sum = 0.0;
+  for (double c : costs) sum += c;
+  return sum / static_cast<double>(costs.size());
+}
+
+double PvtolProblem::robust_cost(const Gains& g) const {
+  std::vector<double> costs;
+  for (const RobustCase& c : robust_) {
+    LoopSetup setup = c.setup;
+    setup.gains = g;
+    costs.push_back(simulate(*c.scenario, setup).cost);
+  }
+  return robust_score(std::move(costs));
+}
+
+namespace {
+/// The nearest-rank p-quantile of v (sorted in place); inf for an empty v.
+double quantile(std::vector<double>& v, double p) {
+  if (v.empty()) return std::numeric_limits<double>::infinity();
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())));
+  return v[std::max<std::size_t>(rank, 1) - 1];
+}
+}  // namespace
+
+void PvtolProblem::add_scenario_report(std::span<const double> x, const Metrics& nominal, bool with_series,
+                                    PointReport& rep) const {
+  // The tuning cost is the robust score; the figures stay the nominal run's. Every scenario's
+  // metrics go into the series "scenarios" (one row per draw) and their distribution into the
+  // metrics: failure rate, median and 90th percentile (nearest rank) over the scenarios that
+  // did not fail.
+  TimeSeries table({"k", "tau", "offset_x", "offset_y", "gust_start", "cost", "failed", "rms_error", "max_error",
+                    "settling_time", "tv_u1", "tv_u2", "effort"});
+  std::vector<double> costs, rms, settle, tv2;
+  std::size_t failures = 0;
+  const Gains g = gains_at(x);
+  for (std::size_t k = 0; k < robust_.size() && !nominal.infeasible; ++k) {
+    const RobustCase& c = robust_[k];
+    LoopSetup setup = c.setup;
+    setup.gains = g;
+    const Metrics mk = simulate(*c.scenario, setup);
+    costs.push_back(mk.cost);
+    if (mk.failed) {
+      ++failures;
+    } else {
+      rms.push_back(mk.rms_error), settle.push_back(mk.settling_time), tv2.push_back(mk.tv_u2);
+    }
+    const ScenarioSpec& sp = c.scenario->spec();
+    const double row[] = {static_cast<double>(k), setup.constants.tau, sp.offset_x, sp.offset_y, sp.shape.gust_start,
+                          mk.cost, mk.failed ? 1.0 : 0.0, mk.rms_error, mk.max_error, mk.settling_time, mk.tv_u1,
+                          mk.tv_u2, mk.effort};
+    table.add_row(row);
+  }
+  const std::string over = " over " + std::to_string(robust_.size()) + " sampled scenarios";
+  rep.metrics[0] = {"cost", nominal.infeasible ? nominal.cost : robust_score(costs),
+                    "tuning cost: " + spec_.robust.score + " of J" + over + " (docs/pvtol.md)"};
+  const double n = static_cast<double>(robust_.size());
+  const std::vector<Metric> extra{
+      {"nominal_cost", nominal.cost, "J of the nominal scenario (spec §12)"},
+      {"failure_rate", nominal.infeasible ? 1.0 : static_cast<double>(failures) / n, "fraction of the scenarios that diverged"},
+      {"rms_error_median", quantile(rms, 0.5), "median RMS position error" + over + " (not failed)"},
+      {"rms_error_p90", quantile(rms, 0.9), "90th percentile of the RMS position error"},
+      {"settling_time_median", quantile(settle, 0.5), "median settling time (not failed)"},
+      {"settling_time_p90", quantile(settle, 0.9), "90th percentile of the settling time"},
+      {"tv_u2_median", quantile(tv2, 0.5), "median total variation of u2 (not failed)"},
+      {"tv_u2_p90", quantile(tv2, 0.9), "90th percentile of the total variation of u2"},
+  };
+  rep.metrics.insert(rep.metrics.begin() + 1, extra.begin(), extra.end());
+  if (with_series) {
+    rep.series_names.push_back("scenarios");
+    rep.series.push_back(std::move(table));
+  }
+}
+
+}  // namespace gaintune::pvtol
