@@ -1,0 +1,219 @@
+"""The data of docs/paper-reproduction.md: the suites' runs (`gaintune results`), the
+generalisation study's rows, the Monte-Carlo and C4-C6 simulations and the statistical tests.
+A stage of analysis/paper_reproduction.py: it reads and extends the shared context."""
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+
+import paper_common as pc
+import gaintune_rows
+from paper_common import DISTURBANCES, EPS_SWEEP, MC_OPTIMIZERS, MC_SEED, SUITES, TRAJECTORIES, compare, fail, load_runs, simulate_points, time_series, with_keys
+
+
+def gather_runs(ctx_):
+    a = ctx_.a
+    CACHE = pc.CACHE
+    G = pc.G
+    figdir_rel = os.path.splitext(os.path.basename(a.out))[0]
+    figdir = os.path.join(os.path.dirname(a.out), figdir_rel)
+    os.makedirs(CACHE, exist_ok=True)
+    for key, d in SUITES.items():
+        for f in ("manifest.json", "report/report.json"):
+            if not os.path.exists(os.path.join(d, f)):
+                fail(f"'{d}/{f}' is missing: run 'bash scripts/paper-reproduction' (it runs and reports the suites)")
+    manifests = {k: json.load(open(os.path.join(d, "manifest.json"))) for k, d in SUITES.items()}
+    reports = {k: json.load(open(os.path.join(d, "report/report.json"))) for k, d in SUITES.items()}
+    # The reference optimizer evaluates Table 1 once per seed: one of them stands for all.
+    runs = [r for r in load_runs(SUITES["paper"]) if r["optimizer"] != "Table1" or r["seed"] == 1]
+    shifted_runs = load_runs(SUITES["shifted"])
+    robust_runs = load_runs(SUITES["robust"])
+    box = {v["name"]: (v["lower"], v["upper"]) for v in
+           json.loads(subprocess.run([G, "list", "--problem", "pvtol", "--json"], check=True, capture_output=True,
+                                     text=True).stdout)["variables"]}
+    specs = {}  # problem label -> spec
+    for r in runs:
+        specs.setdefault(r["problem"], r["spec"])
+
+    def of(problem, optimizer, source=None):
+        return [r for r in (source or runs) if r["problem"] == problem and r["optimizer"] == optimizer]
+
+    table1 = {lab: of(lab, "Table1")[0] for lab in specs}
+    hob_spec = specs["hob-all"]
+    ctl_spec = {"HOB-DSMC": hob_spec, "SMC": specs["smc"], "ISMC": specs["ismc"]}
+    ctl_label = {"HOB-DSMC": "hob-all", "SMC": "smc", "ISMC": "ismc"}
+    results = dict(locals())
+    del results["ctx_"]
+    ctx_.__dict__.update(results)  # for the next stages
+
+
+def simulate_and_test(ctx_):
+    ctl_label = ctx_.ctl_label
+    ctl_spec = ctx_.ctl_spec
+    hob_spec = ctx_.hob_spec
+    of = ctx_.of
+    robust_runs = ctx_.robust_runs
+    runs = ctx_.runs
+    shifted_runs = ctx_.shifted_runs
+    specs = ctx_.specs
+    G = pc.G
+    MC_SCENARIOS = pc.MC_SCENARIOS
+    # ---------------------------------------------------------------- generalisation (item 3)
+    print("paper-reproduction: generalisation (every tuned controller, 4 trajectories x 3 disturbance scales)",
+          file=sys.stderr)
+    gen = {}  # (problem, optimizer, seed, trajectory, disturbance) -> metrics, status: the suite's study
+    for row in gaintune_rows.study_rows(G, SUITES["paper"], "generalisation"):
+        if row["source"] != "run" or (row["optimizer"] == "Table1" and row["seed"] != 1):
+            continue
+        key = (row["problem"], row["optimizer"], row["seed"], row["vary.trajectory"], int(row["vary.disturbance"]))
+        gen[key] = {**{k[7:]: v for k, v in row.items() if k.startswith("metric.")}, "status": row["status"]}
+
+    # ---------------------------------------------------------------- Monte-Carlo (item 3)
+    print(f"paper-reproduction: Monte-Carlo ({MC_SCENARIOS} scenarios, scenario_seed {MC_SEED})", file=sys.stderr)
+
+    def mc(spec, points):
+        return simulate_points(with_keys(spec, scenarios=MC_SCENARIOS, scenario_seed=MC_SEED), points, "scenarios")
+
+    mc_res = {}  # (problem, optimizer) -> list of (seed, report)
+    for lab, spec in specs.items():
+        members = [r for r in runs if r["problem"] == lab and r["optimizer"] in MC_OPTIMIZERS]
+        for r, rep in zip(members, mc(spec, [r["point"] for r in members])):
+            mc_res.setdefault((lab, r["optimizer"]), []).append((r["seed"], rep))
+    nominal_spec_of_robust = {}
+    for r in robust_runs:
+        base = with_keys(r["spec"], scenarios=0, scenario_seed=1, robust="mean")
+        nominal_spec_of_robust[r["problem"]] = base
+    for lab in sorted({r["problem"] for r in robust_runs}):
+        members = [r for r in robust_runs if r["problem"] == lab]
+        for r, rep in zip(members, mc(nominal_spec_of_robust[lab], [r["point"] for r in members])):
+            mc_res.setdefault((lab, r["optimizer"]), []).append((r["seed"], rep))
+        nom = simulate_points(nominal_spec_of_robust[lab], [r["point"] for r in members])
+        for r, rep in zip(members, nom):
+            r["nominal"] = rep["metrics"]
+
+    def mc_column(key, col):
+        """Per-scenario values of one column pooled over a group's points (failed: +inf for costs)."""
+        out = []
+        for _, rep in mc_res[key]:
+            t = rep["table"]
+            for k in range(len(t["k"])):
+                if col in ("cost",):
+                    out.append(t[col][k])
+                elif not t["failed"][k]:
+                    out.append(t[col][k])
+        return out
+
+    def point_stat(key, fn):
+        return [fn(rep) for _, rep in mc_res[key]]
+
+    def cvar10(values):
+        v = sorted(values, reverse=True)
+        k = max(1, int(math.ceil(0.1 * len(v))))
+        return sum(v[:k]) / k
+
+    # ---------------------------------------------------------------- C4, C5, C6 simulations
+    print("paper-reproduction: claims C1-C6", file=sys.stderr)
+    conditions = [(t, d) for t in TRAJECTORIES for d in DISTURBANCES]
+
+    def sliding_time(cols, band=0.05):
+        last = 0.0
+        for t, s1, s2 in zip(cols["t"], cols["s1"], cols["s2"]):
+            if max(abs(s1), abs(s2)) > band:
+                last = t
+        return last
+
+    def error_time(cols, band):
+        last = 0.0
+        for t, e in zip(cols["t"], cols["ep"]):
+            if e > band:
+                last = t
+        return last
+
+    series_t1 = {(c, t, d): time_series(with_keys(ctl_spec[c], trajectory=t, disturbance=d), {}, every=10)
+                 for c in ctl_spec for (t, d) in conditions}
+    slide = {(c, t, d): sliding_time(series_t1[(c, t, d)]) for (c, t, d) in series_t1}
+    # C5: the second control off (e0 = 0: mode 2 is never entered) against on, Table 1 and tuned gains.
+    hob_cmaes = of("hob-all", "CMA-ES")
+    no2 = {}
+    for (t, d) in conditions:
+        no2[(t, d)] = simulate_points(with_keys(hob_spec, trajectory=t, disturbance=d, e0=0), [{}])[0]["metrics"]
+    no2_tuned = simulate_points(with_keys(hob_spec, e0=0), [r["point"] for r in hob_cmaes])
+    # Effort after the first switch to the second control (before it both loops are the same run).
+    def effort_after(cols, t_switch):
+        dt = cols["t"][1] - cols["t"][0]
+        return sum((u1 - 1.0) ** 2 + u2 * u2 for t, u1, u2 in zip(cols["t"], cols["u1"], cols["u2"]) if t >= t_switch) * dt
+    post = {}
+    for (t, d) in conditions:
+        on = series_t1[("HOB-DSMC", t, d)]
+        off = time_series(with_keys(hob_spec, trajectory=t, disturbance=d, e0=0), {}, every=10)
+        t_switch = next((tt for tt, m in zip(on["t"], on["mode"]) if m == 2), None)
+        if t_switch is not None:
+            post[(t, d)] = (t_switch, effort_after(on, t_switch), effort_after(off, t_switch))
+    mc_no2 = simulate_points(with_keys(hob_spec, e0=0, scenarios=MC_SCENARIOS, scenario_seed=MC_SEED), [{}], "scenarios")[0]
+    # C6: the boundary layer eps.
+    eps_nom = simulate_points(hob_spec, [{"eps": e} for e in EPS_SWEEP])
+    eps_mc = simulate_points(with_keys(hob_spec, scenarios=MC_SCENARIOS, scenario_seed=MC_SEED),
+                             [{"eps": e} for e in EPS_SWEEP], "scenarios")
+
+    # ---------------------------------------------------------------- statistics
+    mc_t1 = {c: mc_res[(ctl_label[c], "Table1")][0][1]["table"] for c in ctl_spec}
+    cmp = []
+    for m in ("rms_error", "tv_u1", "tv_u2", "max_error"):
+        for other in ("SMC", "ISMC"):
+            a_, b_ = mc_t1["HOB-DSMC"], mc_t1[other]
+            ok = [k for k in range(MC_SCENARIOS) if not a_["failed"][k] and not b_["failed"][k]]
+            cmp.append({"name": f"mc-{m}-{other}", "family": f"mc-{m}", "paired": True,
+                        "a": [a_[m][k] for k in ok], "b": [b_[m][k] for k in ok]})
+            cmp.append({"name": f"tuned-{m}-{other}", "family": f"tuned-{m}",
+                        "a": [r["metrics"][m] for r in hob_cmaes], "b": [r["metrics"][m] for r in of(ctl_label[other], "CMA-ES")]})
+            cmp.append({"name": f"cond-{m}-{other}", "family": f"cond-{m}", "paired": True,
+                        "a": [gen[("hob-all", "Table1", 1, t, d)][m] for (t, d) in conditions],
+                        "b": [gen[(ctl_label[other], "Table1", 1, t, d)][m] for (t, d) in conditions]})
+    for other in ("SMC", "ISMC"):
+        cmp.append({"name": f"slide-{other}", "family": "slide", "paired": True,
+                    "a": [slide[("HOB-DSMC", t, d)] for (t, d) in conditions],
+                    "b": [slide[(other, t, d)] for (t, d) in conditions]})
+        cmp.append({"name": f"J-tuned-{other}", "family": "J-tuned",
+                    "a": [r["f"] for r in hob_cmaes], "b": [r["f"] for r in of(ctl_label[other], "CMA-ES")]})
+    cmp.append({"name": "c5-cond-effort_after", "family": "c5-cond", "paired": True,
+                "a": [v[1] for v in post.values()], "b": [v[2] for v in post.values()]})
+    cmp.append({"name": "c5-cond-tv_u2", "family": "c5-cond", "paired": True,
+                "a": [gen[("hob-all", "Table1", 1, t, d)]["tv_u2"] for (t, d) in conditions],
+                "b": [no2[(t, d)]["tv_u2"] for (t, d) in conditions]})
+    for m in ("effort", "tv_u2"):
+        cmp.append({"name": f"c5-tuned-{m}", "family": "c5-tuned", "paired": True,
+                    "a": [r["metrics"][m] for r in hob_cmaes], "b": [rep["metrics"][m] for rep in no2_tuned]})
+        t1 = mc_t1["HOB-DSMC"]
+        ok = [k for k in range(MC_SCENARIOS) if not t1["failed"][k] and not mc_no2["table"]["failed"][k]]
+        col = "effort" if m == "effort" else "tv_u2"
+        cmp.append({"name": f"c5-mc-{m}", "family": "c5-mc", "paired": True,
+                    "a": [t1[col][k] for k in ok], "b": [mc_no2["table"][col][k] for k in ok]})
+    e_lo, e_hi = eps_mc[0]["table"], eps_mc[-1]["table"]
+    ok = [k for k in range(MC_SCENARIOS) if not e_lo["failed"][k] and not e_hi["failed"][k]]
+    cmp.append({"name": "c6-mc", "paired": True, "family": "c6",
+                "a": [e_lo["max_error"][k] for k in ok], "b": [e_hi["max_error"][k] for k in ok]})
+    # Robust tuning: nominal-tuned (paper.toml CMA-ES) against robust-tuned, on the test scenarios.
+    robust_labels = sorted({r["problem"] for r in robust_runs})
+    nominal_key = ("hob-all", "CMA-ES")
+    rstat = {"mean J": lambda rep: statistics.fmean(rep["table"]["cost"]),
+             "CVaR10 J": lambda rep: cvar10(rep["table"]["cost"]),
+             "failure rate": lambda rep: rep["metrics"]["failure_rate"],
+             "median RMS": lambda rep: rep["metrics"]["rms_error_median"]}
+    for lab in robust_labels:
+        for name, fn in rstat.items():
+            cmp.append({"name": f"robust-{lab}-{name}", "family": f"robust-{lab}",
+                        "a": point_stat((lab, "CMA-ES"), fn), "b": point_stat(nominal_key, fn)})
+    # Shifted bounds: FOFA with its memory origin at the box's centre / upper corner.
+    for lab in ("hob-all",):
+        raw = [r["f"] for r in of(lab, "FOFA")]
+        for o in ("FOFA-centre", "FOFA-upper"):
+            cmp.append({"name": f"shift-{lab}-{o}", "family": f"shift-{lab}", "a": raw, "b": [r["f"] for r in of(lab, o, shifted_runs)]})
+        for o in ("FOFA-centre", "FOFA-upper"):
+            cmp.append({"name": f"shiftfa-{lab}-{o}", "family": f"shiftfa-{lab}", "a": [r["f"] for r in of(lab, o, shifted_runs)],
+                        "b": [r["f"] for r in of(lab, "FA-fair")]})
+    st = compare(cmp)
+    results = dict(locals())
+    del results["ctx_"]
+    ctx_.__dict__.update(results)  # for the next stages
