@@ -1,10 +1,10 @@
 #pragma once
-// JSON has no inf or NaN: every result and report file writes a non-finite double as null.
-#include <cmath>
-#include <nlohmann/json.hpp>
+// JSON has no inf or NaN: every result and report file writes a non-finite double as null
+// (core/json_number.hpp, shared with the results module).
+#include "core/json_number.hpp"
 
 namespace gaintune::analysis {
 
-inline nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+using gaintune::json_number;
 
 }  // namespace gaintune::analysis

@@ -43,10 +43,9 @@ std::uint64_t stream(std::uint64_t seed, std::size_t a, std::size_t b, std::size
 
 }  // namespace
 
-RunRecord read_run(const std::filesystem::path& d) {
+RunRecord run_record(const json& j, const std::filesystem::path& d) {
   const std::string file = (d / "result.json").string();
   try {
-    const json j = json::parse(read_text_file(file, "report"));
     RunRecord r;
     const auto& s = j.at("suite");
     r.problem_label = s.at("problem").get<std::string>();

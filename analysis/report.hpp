@@ -31,10 +31,11 @@ struct RunRecord {
   std::filesystem::path dir;
 };
 
-/// The run whose result.json is in `dir` (a complete suite run: which runs a report reads, and
-/// that each is the one its suite declares, is the caller's to decide; experiments/suite.hpp,
-/// check_declared_run). InputError naming the file if it is not a suite run's result file.
-RunRecord read_run(const std::filesystem::path& dir);
+/// The record of a suite run from its result.json as the results module read it (which runs a
+/// report reads, and that each is the one its suite declares, is the caller's to decide;
+/// experiments/suite.hpp, check_declared_run). InputError naming DIR/result.json if it is not a
+/// suite run's result file.
+RunRecord run_record(const nlohmann::json& result, const std::filesystem::path& dir);
 
 struct ReportConfig {
   std::string suite_name;

@@ -4,7 +4,6 @@
 add_library(gaintune_core SHARED
   parse.cpp
   atomic_file.cpp
-  run_dir.cpp
   problem.cpp
   point_report.cpp
   evaluation.cpp
@@ -17,4 +16,4 @@ add_library(gaintune_core SHARED
 )
 target_include_directories(gaintune_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(gaintune_core PUBLIC cxx_std_20)
-target_link_libraries(gaintune_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE tomlplusplus::tomlplusplus OpenSSL::Crypto ${CMAKE_DL_LIBS})
+target_link_libraries(gaintune_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus OpenSSL::Crypto ${CMAKE_DL_LIBS})

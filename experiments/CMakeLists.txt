@@ -39,6 +39,7 @@ target_link_libraries(gaintune_experiments PUBLIC
   "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>"
   "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_optimizers>"
   gaintune_analysis
+  gaintune_results
   CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Boost::headers)
 
 if(MPI_CXX_FOUND)

@@ -66,7 +66,8 @@ DeclaredSuite read_declared(const std::filesystem::path& dir) {
   cfg.target_count = d.suite.targets.count;
   for (const auto& o : d.suite.optimizers) cfg.optimizer_order.push_back(o.label);
   d.declared = output.declared.size();
-  for (const auto* r : output.complete) d.runs.push_back(analysis::read_run(dir / r->dir));
+  for (std::size_t i = 0; i < output.complete.size(); ++i)
+    d.runs.push_back(analysis::run_record(output.stored[i].result, dir / output.complete[i]->dir));
   if (d.runs.empty())
     throw InputError("report: " + quote_path(dir.string()) + ": none of the suite's " + std::to_string(d.declared) +
                      " runs is complete (run it, or continue it with --resume)");

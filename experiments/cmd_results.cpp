@@ -37,7 +37,7 @@ int run_results(const std::string& dir_text, const std::string& format, const st
   const auto dir = std::filesystem::absolute(dir_text);
   check_real_directory(dir, "results");
   const SuiteOutput output = read_suite_output(dir, "results");
-  const std::vector<ordered_json> rows = study.empty() ? run_rows(dir, output) : study_rows(dir, output, study);
+  const std::vector<ordered_json> rows = study.empty() ? run_rows(output) : study_rows(dir, output, study);
   if (format == "json") {
     ordered_json doc{{"format", "gaintune-results/1"}, {"suite", output.suite.name}, {"declared_runs", output.declared.size()},
                      {"complete_runs", output.complete.size()}};

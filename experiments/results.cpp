@@ -23,14 +23,6 @@ ordered_json value_cell(const std::string& text) {
   }
 }
 
-json read_json(const std::filesystem::path& file, const std::string& what) {
-  try {
-    return json::parse(read_text_file(file.string(), what));
-  } catch (const json::exception&) {
-    throw InputError(what + ": " + quote_path(file.string()) + ": not JSON");
-  }
-}
-
 /// "name:k=v,..." -> {prefix + k: v} (the parameters of a canonical spec; values as text).
 void spec_fields(const std::string& spec, const std::string& prefix, ordered_json& row) {
   const auto colon = spec.rfind(':');
@@ -78,16 +70,15 @@ void run_fields(const json& res, const json& man, std::uint64_t budget, std::uin
 
 }  // namespace
 
-std::vector<ordered_json> run_rows(const std::filesystem::path& dir, const SuiteOutput& output) {
+std::vector<ordered_json> run_rows(const SuiteOutput& output) {
   std::vector<ordered_json> rows;
-  for (const SuiteRun* r : output.complete) {
-    const auto run_dir = dir / r->dir;
+  for (std::size_t i = 0; i < output.complete.size(); ++i) {
+    const SuiteRun* r = output.complete[i];
     ordered_json row;
     row["suite"] = output.suite.name;
     row["problem"] = r->problem->label;
     row["optimizer"] = r->optimizer->label;
-    run_fields(read_json(run_dir / "result.json", "results"), read_json(run_dir / "manifest.json", "results"), r->budget,
-               r->seed, row);
+    run_fields(output.stored[i].result, output.stored[i].manifest, r->budget, r->seed, row);
     rows.push_back(std::move(row));
   }
   return rows;
@@ -117,7 +108,8 @@ std::vector<ordered_json> study_rows(const std::filesystem::path& dir, const Sui
     for (const auto& [k, v] : rc.identity.at("vary").items()) head["vary." + k] = value_cell(v.get<std::string>());
     const auto at = dir / cell.dir;
     if (cell.study->kind == "tune") {
-      const json res = read_json(at / "result.json", "results");
+      const results::StoredRun stored = results::read_run(at, "results");
+      const json& res = stored.result;
       ordered_json row = head;
       row["optimizer"] = cell.optimizer->label;
       if (res.value("status", "") == "not_applicable") {
@@ -127,12 +119,12 @@ std::vector<ordered_json> study_rows(const std::filesystem::path& dir, const Sui
         row["status"] = "not_applicable";
         row["reason"] = res.value("reason", "");
       } else {
-        run_fields(res, read_json(at / "manifest.json", "results"), cell.study->budget, cell.seed, row);
+        run_fields(res, stored.manifest, cell.study->budget, cell.seed, row);
       }
       rows.push_back(std::move(row));
       continue;
     }
-    const json doc = read_json(at / "cell.json", "results");
+    const json doc = results::read_cell(at, "results");
     head["problem_spec"] = rc.spec;
     if (doc.value("status", "") == "not_applicable") {
       ordered_json row = head;

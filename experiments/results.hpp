@@ -16,7 +16,7 @@ namespace gaintune::cli {
 /// algorithm, problem_spec, optimizer_spec, problem.KEY, optimizer.KEY, budget, seed, best_f,
 /// best_violation (constrained), evaluations, stop, seconds (the manifest's), x.VARIABLE, and for
 /// problems with a point report status, metric.NAME and parameter.NAME at the best point.
-std::vector<nlohmann::ordered_json> run_rows(const std::filesystem::path& dir, const SuiteOutput& output);
+std::vector<nlohmann::ordered_json> run_rows(const SuiteOutput& output);
 
 /// The rows of study `label` (InputError if the suite has no such study, or a cell is not
 /// complete or not its declared cell). Every row starts with suite, study, kind, problem, cell

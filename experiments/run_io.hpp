@@ -1,7 +1,6 @@
 #pragma once
-// Result files of one tuning run: result.json (no timings: byte-comparable across thread
-// counts), trace.csv (evaluations, best f) and manifest.json (timings, threads, problem and
-// optimizer as given), committed as one unit with a COMPLETE marker.
+// The one run driver and what it adds to a run's files (the files themselves:
+// resultstore/run_files.hpp).
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <memory>
@@ -9,20 +8,16 @@
 
 #include "analysis/json.hpp"
 #include "core/optimizer.hpp"
-#include "core/run_dir.hpp"
+#include "resultstore/run_dir.hpp"
+#include "resultstore/run_files.hpp"
 
 namespace gaintune::cli {
 
-/// A double as JSON; non-finite values (JSON has none) become null.
 using analysis::json_number;
-
-/// The result as JSON (format "gaintune-run/1"); `extra` is merged in (e.g. PVTOL metrics).
-nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra = {});
-std::string trace_csv(const RunResult& r);
-/// The files of one run, in the order they are written.
-inline const std::vector<std::string> kRunFiles = {"result.json", "trace.csv", "manifest.json"};
-/// Writes result.json, trace.csv and manifest.json into `dir` as one unit (core/run_dir.hpp).
-void write_run(RunDirectory& dir, const RunResult& r, const nlohmann::json& extra, const nlohmann::json& manifest);
+using results::kRunFiles;
+using results::result_json;
+using results::trace_csv;
+using results::write_run;
 
 /// What result.json and the manifest say about where a run comes from: the command, the
 /// identity block of a suite's run ("suite": problem, optimizer, budget, seed) or of a study's

@@ -23,7 +23,7 @@
 #include "core/build_info.hpp"
 #include "core/error.hpp"
 #include "core/registry.hpp"
-#include "core/run_dir.hpp"
+#include "resultstore/run_dir.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/cohorts.hpp"
 #include "experiments/ranks.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // The suite runner: expands a suite into runs, executes the pending ones (in parallel across
 // runs, or with parallel batches inside each run when there are fewer runs than threads), and
-// writes each run as a unit (core/run_dir.hpp) under OUT/runs/PROBLEM/OPTIMIZER/bBUDGET/sSEED/.
+// writes each run as a unit (resultstore/run_dir.hpp) under OUT/runs/PROBLEM/OPTIMIZER/bBUDGET/sSEED/.
 // OUT/suite.toml (a copy of the suite) is written first; OUT/manifest.json (hash of the suite,
 // git revision, compiler and library versions, machine, command line, start and end times)
 // last. Results never depend on the thread count, the pool width or the completion order: each

@@ -1,12 +1,12 @@
 #pragma once
 // Scheduling a suite's stage: its units (runs or study cells) claimed by whichever thread or
-// MPI rank is free (core/run_dir.hpp's locks), whole units in parallel or cohorts of pooled runs.
+// MPI rank is free (resultstore/run_dir.hpp's locks), whole units in parallel or cohorts of pooled runs.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <vector>
 
-#include "core/run_dir.hpp"
+#include "resultstore/run_dir.hpp"
 #include "experiments/cohorts.hpp"
 #include "experiments/ranks.hpp"
 

@@ -10,7 +10,8 @@
 #include "core/parallel.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"
-#include "core/run_dir.hpp"
+#include "resultstore/run_dir.hpp"
+#include "resultstore/run_files.hpp"
 #include "experiments/point_report_io.hpp"
 #include "experiments/suite_reader.hpp"
 
@@ -212,12 +213,13 @@ std::vector<StudyCell> expand_studies(const Suite& suite) {
 }
 
 StudyInputs::StudyInputs(const std::filesystem::path& out_dir, const Suite& suite) : suite_(suite), runs_(expand(suite)) {
-  const auto states = check_declared_runs(out_dir, suite, runs_);
+  std::vector<results::StoredRun> stored;
+  const auto states = check_declared_runs(out_dir, suite, runs_, &stored);
   for (std::size_t i = 0; i < runs_.size(); ++i) {
-    const auto dir = out_dir / runs_[i].dir;
     if (states[i] != DeclaredRun::complete)
-      throw InputError("studies: run folder " + quote_path(dir.string()) + " is not complete (the studies start after every run)");
-    results_.push_back(json::parse(read_text_file((dir / "result.json").string(), "run file")));
+      throw InputError("studies: run folder " + quote_path((out_dir / runs_[i].dir).string()) +
+                       " is not complete (the studies start after every run)");
+    results_.push_back(std::move(stored[i].result));
   }
 }
 
@@ -289,14 +291,10 @@ ResolvedCell StudyInputs::resolve(const StudyCell& cell) const {
 DeclaredRun check_declared_cell(const std::filesystem::path& out_dir, const StudyCell& cell, const ResolvedCell& resolved) {
   const auto at = out_dir / cell.dir;
   if (!real_folder_chain(out_dir, cell.dir, "study cell folder") || !is_complete_run(at)) return DeclaredRun::absent;
-  const std::string file = cell.study->kind == "tune" ? "result.json" : "cell.json";
+  const bool tune = cell.study->kind == "tune";
+  const std::string file = tune ? "result.json" : results::kCellFile;
   const std::string where = "study cell folder " + quote_path(at.string());
-  json j;
-  try {
-    j = json::parse(read_text_file((at / file).string(), "study cell"));
-  } catch (const json::exception&) {
-    throw InputError(where + ": " + file + " is not JSON");
-  }
+  const json j = tune ? results::read_run(at, "study cell").result : results::read_cell(at, "study cell");
   const json found = j.is_object() && j.contains("study") ? j.at("study") : json(nullptr);
   if (found != resolved.identity)
     throw InputError(where + ": " + file + " holds " + (found.is_null() ? std::string("no study cell") : "another cell") +
@@ -316,7 +314,7 @@ std::unique_ptr<Problem> make_or_refusal(const std::string& spec, nlohmann::json
 
 void execute_simulate_cell(const ResolvedCell& cell, RunDirectory& unit, int threads) {
   const auto start = std::chrono::steady_clock::now();
-  unit.check_targets({"cell.json", "manifest.json"});
+  unit.check_targets({results::kCellFile, "manifest.json"});
   json doc = {{"format", kStudyCellFormat}, {"study", cell.identity}};
   json points = json::array();
   if (!cell.applicable) {
@@ -371,7 +369,7 @@ void execute_simulate_cell(const ResolvedCell& cell, RunDirectory& unit, int thr
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const json manifest = {{"format", "gaintune-manifest/1"}, {"command", "run"}, {"study", cell.identity.at("study")},
                          {"threads", threads}, {"seconds", seconds}};
-  unit.commit({{"cell.json", doc.dump(1) + "\n"}, {"manifest.json", manifest.dump(1) + "\n"}});
+  results::write_cell(unit, doc, manifest);
 }
 
 }  // namespace gaintune::cli

@@ -1,6 +1,6 @@
 #pragma once
 // Studies: the suite's stage after its runs (docs/experiments.md, "Studies"). A study's cells
-// are units like runs (core/run_dir.hpp: written atomically, a COMPLETE marker last), claimed
+// are units like runs (resultstore/run_dir.hpp: written atomically, a COMPLETE marker last), claimed
 // by whichever thread or MPI rank is free, skipped by --resume when complete, and identical for
 // any thread or rank count: a cell's content depends only on its declaration and the suite's
 // runs. The cells live under OUT/studies/LABEL/PROBLEM/cK (simulate: cell.json with one row per
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "core/problem.hpp"
-#include "core/run_dir.hpp"
+#include "resultstore/run_dir.hpp"
 #include "experiments/suite.hpp"
 
 namespace gaintune::cli {

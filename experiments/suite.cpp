@@ -14,7 +14,7 @@
 #include "core/parse.hpp"
 #include "core/plugin.hpp"
 #include "core/registry.hpp"
-#include "core/run_dir.hpp"
+#include "resultstore/run_dir.hpp"
 #include "experiments/suite_reader.hpp"
 
 namespace gaintune::cli {
@@ -265,17 +265,13 @@ bool real_folder_chain(const std::filesystem::path& out_dir, const std::filesyst
   return true;
 }
 
-DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const SuiteRun& run, const std::string& canonical_spec) {
+DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const SuiteRun& run, const std::string& canonical_spec,
+                               results::StoredRun* stored) {
   const auto at = out_dir / run.dir;
   if (!real_folder_chain(out_dir, run.dir, "run folder") || !is_complete_run(at)) return DeclaredRun::absent;
-  const auto file = at / "result.json";
   const std::string where = "run folder " + quote_path(at.string());
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(read_text_file(file.string(), "run file"));
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(where + ": result.json is not JSON");
-  }
+  results::StoredRun files = results::read_run(at, "run folder");
+  const nlohmann::json& j = files.result;
   const auto declared = nlohmann::json{{"problem", run.problem->label}, {"optimizer", run.optimizer->label},
                                        {"budget", run.budget}, {"seed", run.seed}};
   const nlohmann::json found = j.is_object() && j.contains("suite") ? j.at("suite") : nlohmann::json(nullptr);
@@ -292,6 +288,7 @@ DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const Suite
   }
   if (recorded != canonical_spec)
     throw InputError(where + ": its problem " + quote_text(recorded) + " is not the suite's " + quote_text(canonical_spec));
+  if (stored) *stored = std::move(files);
   return DeclaredRun::complete;
 }
 
@@ -303,18 +300,24 @@ SuiteOutput read_suite_output(const std::filesystem::path& dir, const std::strin
   SuiteOutput out;
   out.suite = load_suite(file.string(), false);
   out.declared = expand(out.suite);
-  const auto states = check_declared_runs(dir, out.suite, out.declared);
+  std::vector<results::StoredRun> stored;
+  const auto states = check_declared_runs(dir, out.suite, out.declared, &stored);
   for (std::size_t i = 0; i < states.size(); ++i)
-    if (states[i] == DeclaredRun::complete) out.complete.push_back(&out.declared[i]);
+    if (states[i] == DeclaredRun::complete) {
+      out.complete.push_back(&out.declared[i]);
+      out.stored.push_back(std::move(stored[i]));
+    }
   return out;
 }
 
 std::vector<DeclaredRun> check_declared_runs(const std::filesystem::path& out_dir, const Suite& suite,
-                                             const std::vector<SuiteRun>& runs) {
+                                             const std::vector<SuiteRun>& runs, std::vector<results::StoredRun>* stored) {
   std::map<std::string, std::string> canonical;  // by problem label
   for (const auto& p : suite.problems) canonical[p.label] = ProblemRegistry::global().canonical(p.spec);
   std::vector<DeclaredRun> states;
-  for (const auto& r : runs) states.push_back(check_declared_run(out_dir, r, canonical.at(r.problem->label)));
+  if (stored) stored->assign(runs.size(), {});
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    states.push_back(check_declared_run(out_dir, runs[i], canonical.at(runs[i].problem->label), stored ? &(*stored)[i] : nullptr));
   return states;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/parse.hpp"
+#include "resultstore/run_files.hpp"
 
 namespace gaintune::cli {
 
@@ -147,12 +148,16 @@ enum class DeclaredRun { absent, complete };
 /// labels, budget, seed) and its problem, the canonical form of the declared spec
 /// (`canonical_spec`). Anything else (a copied, swapped or moved folder) is an InputError naming
 /// the folder.
-DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const SuiteRun& run, const std::string& canonical_spec);
+/// With `stored`, a complete run's files as read (results::read_run: parsed once).
+DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const SuiteRun& run, const std::string& canonical_spec,
+                               results::StoredRun* stored = nullptr);
 
 /// The state of every declared run of `suite` under `out_dir`, in expansion order, each checked
 /// with check_declared_run (InputError on the first folder that is not its declared run).
+/// With `stored`, the files of each complete run (in the order of `runs`; empty for the others).
 std::vector<DeclaredRun> check_declared_runs(const std::filesystem::path& out_dir, const Suite& suite,
-                                             const std::vector<SuiteRun>& runs);
+                                             const std::vector<SuiteRun>& runs,
+                                             std::vector<results::StoredRun>* stored = nullptr);
 
 /// A suite's output directory as its readers see it: the suite (from DIR/suite.toml, without
 /// plugins or building), every declared run, and those complete, each checked with
@@ -161,6 +166,7 @@ struct SuiteOutput {
   Suite suite;
   std::vector<SuiteRun> declared;
   std::vector<const SuiteRun*> complete;  // into `declared`
+  std::vector<results::StoredRun> stored;  // the files of complete[i], read once
 };
 SuiteOutput read_suite_output(const std::filesystem::path& dir, const std::string& what);
 

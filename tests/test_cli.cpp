@@ -11,7 +11,7 @@
 #include <sys/types.h>
 #include <unistd.h>
 
-#include "core/run_dir.hpp"
+#include "resultstore/run_dir.hpp"
 
 #include "experiments/cli.hpp"
 #include "tests/cli_test_util.hpp"

@@ -19,7 +19,7 @@
 #include "core/atomic_file.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"
-#include "core/run_dir.hpp"
+#include "resultstore/run_dir.hpp"
 #include "tests/cli_test_util.hpp"
 
 namespace fs = std::filesystem;

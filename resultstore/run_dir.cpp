@@ -1,4 +1,4 @@
-#include "core/run_dir.hpp"
+#include "resultstore/run_dir.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
