@@ -29,6 +29,12 @@ JOBS = 2
 CONTROLLERS = {"hob-all": "HOB-DSMC", "hob-paper": "HOB-DSMC", "smc": "SMC", "ismc": "ISMC"}
 
 
+def unpack(ns, names):
+    """The attributes `names` (space-separated) of a namespace, in order: how a stage takes what
+    the earlier ones computed (the stages share one context, analysis/paper_reproduction.py)."""
+    return [getattr(ns, n) for n in names.split()]
+
+
 def fail(msg):
     sys.exit(f"paper-reproduction: error: {msg}")
 

@@ -8,15 +8,15 @@ import statistics
 import subprocess
 import sys
 
-import paper_common as pc
 import gaintune_rows
-from paper_common import DISTURBANCES, EPS_SWEEP, MC_OPTIMIZERS, MC_SEED, SUITES, TRAJECTORIES, compare, fail, load_runs, simulate_points, time_series, with_keys
+import paper_common as pc
+from paper_common import (DISTURBANCES, EPS_SWEEP, MC_OPTIMIZERS, MC_SEED, SUITES, TRAJECTORIES, compare, fail,
+    load_runs, simulate_points, time_series, unpack, with_keys)
 
 
 def gather_runs(ctx_):
-    a = ctx_.a
-    CACHE = pc.CACHE
-    G = pc.G
+    [a] = unpack(ctx_, "a")
+    CACHE, G = unpack(pc, "CACHE G")
     figdir_rel = os.path.splitext(os.path.basename(a.out))[0]
     figdir = os.path.join(os.path.dirname(a.out), figdir_rel)
     os.makedirs(CACHE, exist_ok=True)
@@ -50,16 +50,9 @@ def gather_runs(ctx_):
 
 
 def simulate_and_test(ctx_):
-    ctl_label = ctx_.ctl_label
-    ctl_spec = ctx_.ctl_spec
-    hob_spec = ctx_.hob_spec
-    of = ctx_.of
-    robust_runs = ctx_.robust_runs
-    runs = ctx_.runs
-    shifted_runs = ctx_.shifted_runs
-    specs = ctx_.specs
-    G = pc.G
-    MC_SCENARIOS = pc.MC_SCENARIOS
+    ctl_label, ctl_spec, hob_spec, of, robust_runs, runs, shifted_runs, specs = \
+        unpack(ctx_, "ctl_label ctl_spec hob_spec of robust_runs runs shifted_runs specs")
+    G, MC_SCENARIOS = unpack(pc, "G MC_SCENARIOS")
     # ---------------------------------------------------------------- generalisation (item 3)
     print("paper-reproduction: generalisation (every tuned controller, 4 trajectories x 3 disturbance scales)",
           file=sys.stderr)

@@ -5,54 +5,20 @@ import os
 import statistics
 import sys
 
-import paper_common as pc
 import centre_bias
-from paper_common import EPS_SWEEP, SUITES, TRAJECTORIES, atomic_write, g, kendall_tau_exact, med, pval, simulate_points
+import paper_common as pc
+from paper_common import (EPS_SWEEP, SUITES, TRAJECTORIES, atomic_write, g, kendall_tau_exact, med, pval,
+    simulate_points, unpack)
 
 
 def write_claim_sections(ctx_):
-    a = ctx_.a
-    a_ = ctx_.a_
-    better = ctx_.better
-    box = ctx_.box
-    c = ctx_.c
-    cmp = ctx_.cmp
-    ctl_label = ctx_.ctl_label
-    ctl_spec = ctx_.ctl_spec
-    d = ctx_.d
-    eps_mc = ctx_.eps_mc
-    eps_nom = ctx_.eps_nom
-    error_time = ctx_.error_time
-    f = ctx_.f
-    figdir = ctx_.figdir
-    figs = ctx_.figs
-    gen = ctx_.gen
-    hob_cmaes = ctx_.hob_cmaes
-    hob_spec = ctx_.hob_spec
-    jt = ctx_.jt
-    kind = ctx_.kind
-    mc_res = ctx_.mc_res
-    name = ctx_.name
-    nominal_key = ctx_.nominal_key
-    of = ctx_.of
-    pair_of = ctx_.pair_of
-    post = ctx_.post
-    pr = ctx_.pr
-    r = ctx_.r
-    rep = ctx_.rep
-    robust_labels = ctx_.robust_labels
-    robust_runs = ctx_.robust_runs
-    runs = ctx_.runs
-    series_t1 = ctx_.series_t1
-    shifted_runs = ctx_.shifted_runs
-    specs = ctx_.specs
-    st = ctx_.st
-    t = ctx_.t
-    table1 = ctx_.table1
-    v = ctx_.v
-    verdicts = ctx_.verdicts
-    CACHE = pc.CACHE
-    MC_SCENARIOS = pc.MC_SCENARIOS
+    (a, a_, better, box, c, cmp, ctl_label, ctl_spec, d, eps_mc, eps_nom, error_time, f, figdir, figs, gen,
+     hob_cmaes, hob_spec, jt, kind, mc_res, name, nominal_key, of, pair_of, post, pr, r, rep, robust_labels,
+     robust_runs, runs, series_t1, shifted_runs, specs, st, t, table1, v, verdicts) = \
+        unpack(ctx_, "a a_ better box c cmp ctl_label ctl_spec d eps_mc eps_nom error_time f figdir figs gen hob_cmaes "
+                     "hob_spec jt kind mc_res name nominal_key of pair_of post pr r rep robust_labels robust_runs runs "
+                     "series_t1 shifted_runs specs st t table1 v verdicts")
+    CACHE, MC_SCENARIOS = unpack(pc, "CACHE MC_SCENARIOS")
     # Shifted bounds
     d.h(2, "5. Shifted bounds: is FOFA's result its pull toward zero?")
     d.p("The paper's eq. (5) pulls every firefly toward x = 0. In the PVTOL box 0 lies at or just below the lower corner "

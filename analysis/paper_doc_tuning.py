@@ -4,32 +4,16 @@ A stage of analysis/paper_reproduction.py: it reads and extends the shared conte
 import os
 
 import paper_common as pc
-from paper_common import CONTROLLERS, DISTURBANCES, Doc, MC_OPTIMIZERS, MC_SEED, SUITES, TRAJECTORIES, g, med, pval, run_seconds, sha
+from paper_common import (CONTROLLERS, DISTURBANCES, Doc, MC_OPTIMIZERS, MC_SEED, SUITES, TRAJECTORIES, g, med,
+    pval, run_seconds, sha, unpack)
 
 
 def write_tuning_sections(ctx_):
-    a_ = ctx_.a_
-    b_ = ctx_.b_
-    c = ctx_.c
-    ctl_label = ctx_.ctl_label
-    ctl_spec = ctx_.ctl_spec
-    figs = ctx_.figs
-    gen = ctx_.gen
-    hob_cmaes = ctx_.hob_cmaes
-    m = ctx_.m
-    manifests = ctx_.manifests
-    mc_column = ctx_.mc_column
-    mc_res = ctx_.mc_res
-    of = ctx_.of
-    r = ctx_.r
-    rep = ctx_.rep
-    reports = ctx_.reports
-    robust_labels = ctx_.robust_labels
-    robust_runs = ctx_.robust_runs
-    rstat = ctx_.rstat
-    st = ctx_.st
-    table1 = ctx_.table1
-    MC_SCENARIOS = pc.MC_SCENARIOS
+    (a_, b_, c, ctl_label, ctl_spec, figs, gen, hob_cmaes, m, manifests, mc_column, mc_res, of, r, rep,
+     reports, robust_labels, robust_runs, rstat, st, table1) = \
+        unpack(ctx_, "a_ b_ c ctl_label ctl_spec figs gen hob_cmaes m manifests mc_column mc_res of r rep reports "
+                     "robust_labels robust_runs rstat st table1")
+    [MC_SCENARIOS] = unpack(pc, "MC_SCENARIOS")
     # ---------------------------------------------------------------- the document
     d = Doc()
     d.h(1, "Reproducing the paper's study, and beyond")

@@ -2,32 +2,21 @@
 A stage of analysis/paper_reproduction.py: it reads and extends the shared context."""
 import os
 
-import paper_common as pc
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import gaintune_rows
-from paper_common import EPS_SWEEP, MC_SEED, SUITES, TRAJECTORIES, atomic_write, med, time_series, with_keys
+import paper_common as pc
+from paper_common import EPS_SWEEP, MC_SEED, SUITES, TRAJECTORIES, atomic_write, med, time_series, unpack, with_keys
 
 
 def draw_figures(ctx_):
-    ctl_label = ctx_.ctl_label
-    ctl_spec = ctx_.ctl_spec
-    eps_mc = ctx_.eps_mc
-    eps_nom = ctx_.eps_nom
-    figdir = ctx_.figdir
-    figdir_rel = ctx_.figdir_rel
-    mc_column = ctx_.mc_column
-    nominal_key = ctx_.nominal_key
-    of = ctx_.of
-    point_stat = ctx_.point_stat
-    r = ctx_.r
-    reports = ctx_.reports
-    robust_labels = ctx_.robust_labels
-    rstat = ctx_.rstat
-    series_t1 = ctx_.series_t1
-    MC_SCENARIOS = pc.MC_SCENARIOS
+    (ctl_label, ctl_spec, eps_mc, eps_nom, figdir, figdir_rel, mc_column, nominal_key, of, point_stat, r,
+     reports, robust_labels, rstat, series_t1) = \
+        unpack(ctx_, "ctl_label ctl_spec eps_mc eps_nom figdir figdir_rel mc_column nominal_key of point_stat r reports "
+                     "robust_labels rstat series_t1")
+    [MC_SCENARIOS] = unpack(pc, "MC_SCENARIOS")
     # ---------------------------------------------------------------- figures
     os.makedirs(figdir, exist_ok=True)
     figs = {}
