@@ -91,12 +91,13 @@ std::vector<ordered_json> study_rows(const std::filesystem::path& dir, const Sui
   if (std::find(labels.begin(), labels.end(), label) == labels.end())
     throw InputError("--study: " + quote_text(label) + " is not a study of the suite (allowed: " +
                      (labels.empty() ? std::string("none") : join(labels)) + ")");
-  const StudyInputs inputs(dir, suite);
+  const StudyInputs inputs(output);  // the runs as read_suite_output checked and parsed them
   std::vector<ordered_json> rows;
   for (const auto& cell : expand_studies(suite)) {
     if (cell.study->label != label) continue;
     const ResolvedCell rc = inputs.resolve(cell);
-    if (check_declared_cell(dir, cell, rc) != DeclaredRun::complete)
+    results::StoredRun stored;  // the cell's files, as the check read them
+    if (check_declared_cell(dir, cell, rc, &stored) != DeclaredRun::complete)
       throw InputError("results: study cell " + quote_path((dir / cell.dir).string()) +
                        " is not complete (continue the suite with 'gaintune run SUITE --resume')");
     ordered_json head;
@@ -106,9 +107,7 @@ std::vector<ordered_json> study_rows(const std::filesystem::path& dir, const Sui
     head["problem"] = cell.problem->label;
     head["cell"] = cell.combination;
     for (const auto& [k, v] : rc.identity.at("vary").items()) head["vary." + k] = value_cell(v.get<std::string>());
-    const auto at = dir / cell.dir;
     if (cell.study->kind == "tune") {
-      const results::StoredRun stored = results::read_run(at, "results");
       const json& res = stored.result;
       ordered_json row = head;
       row["optimizer"] = cell.optimizer->label;
@@ -124,7 +123,7 @@ std::vector<ordered_json> study_rows(const std::filesystem::path& dir, const Sui
       rows.push_back(std::move(row));
       continue;
     }
-    const json doc = results::read_cell(at, "results");
+    const json& doc = stored.result;
     head["problem_spec"] = rc.spec;
     if (doc.value("status", "") == "not_applicable") {
       ordered_json row = head;

@@ -86,9 +86,10 @@ struct RunPlan {
 };
 
 /// One run, written as a unit into its (claimed) directory; with a cohort, its evaluations are
-/// pooled with the cohort's other runs.
-void execute(const RunPlan& plan, RunDirectory& unit, int threads, int rank, SuiteProgress& progress, Cohort* cohort) {
-  const auto problem = ProblemRegistry::global().make(plan.spec);
+/// pooled with the cohort's other runs. `problem`: the plan's problem if already built.
+void execute(const RunPlan& plan, RunDirectory& unit, int threads, int rank, SuiteProgress& progress, Cohort* cohort,
+             std::unique_ptr<Problem> problem = nullptr) {
+  if (!problem) problem = ProblemRegistry::global().make(plan.spec);
   const auto optimizer = OptimizerRegistry::global().make(plan.optimizer->name, plan.optimizer->options);
   RunOptions ro;
   ro.seed = plan.seed;
@@ -195,7 +196,8 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
     units.push_back({out_dir / runs[i].dir, runs[i].budget, true, [&, i](RunDirectory& unit, int th, Cohort* cohort) {
                        execute(plans[i], unit, th, ranks.rank(), *progress, cohort);
                      }});
-  const std::size_t runs_pending = count_pending(units, budget);
+  const std::vector<const Unit*> pending_runs = pending_units(units, budget);
+  const std::size_t runs_pending = pending_runs.size();
   progress = std::make_unique<SuiteProgress>("runs", run_count, run_count - runs_pending, budget, quiet);
   if (!quiet)
     std::fprintf(stderr, "run: %s: %zu runs, %zu to do, %d thread%s (pool %d)%s\n", suite.name.c_str(), runs.size(),
@@ -209,7 +211,7 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
       throw;
     }
   };
-  guarded([&] { run_units(units, threads, options.pool, ranks); });
+  guarded([&] { run_units(pending_runs, threads, options.pool, ranks); });
   ranks.barrier();
   std::size_t incomplete = 0;
   for (const auto& r : runs) incomplete += is_complete_run(out_dir / r.dir) ? 0 : 1;
@@ -250,20 +252,23 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
     tune_units.push_back({out_dir / c.dir, c.study->budget, rc.applicable,
                           [&, k, &rc = rc](RunDirectory& unit, int th, Cohort* cohort) {
                             nlohmann::json refusal;
-                            if (rc.applicable && make_or_refusal(plans[k].spec, refusal))
-                              return execute(plans[k], unit, th, ranks.rank(), *progress, cohort);
+                            if (rc.applicable)
+                              if (auto problem = make_or_refusal(plans[k].spec, refusal))
+                                return execute(plans[k], unit, th, ranks.rank(), *progress, cohort, std::move(problem));
                             write_not_applicable(rc, refusal.value("reason", rc.reason), unit, *progress, plans[k].budget);
                           }});
   }
   std::uint64_t b1 = 0, b2 = 0;
-  const std::size_t cells_pending = count_pending(simulate_units, b1) + count_pending(tune_units, b2);
+  const std::vector<const Unit*> pending_simulate = pending_units(simulate_units, b1),
+                                 pending_tune = pending_units(tune_units, b2);
+  const std::size_t cells_pending = pending_simulate.size() + pending_tune.size();
   if (!stage.cells.empty()) {
     progress = std::make_unique<SuiteProgress>("study cells", stage.cells.size(), stage.cells.size() - cells_pending, b1 + b2, quiet);
     if (!quiet)
       std::fprintf(stderr, "run: %s: %zu study cells, %zu to do\n", suite.name.c_str(), stage.cells.size(), cells_pending);
     guarded([&] {
-      run_units(simulate_units, threads, 1, ranks);
-      run_units(tune_units, threads, options.pool, ranks);
+      run_units(pending_simulate, threads, 1, ranks);
+      run_units(pending_tune, threads, options.pool, ranks);
     });
   }
   ranks.barrier();

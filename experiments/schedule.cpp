@@ -6,10 +6,7 @@
 
 namespace gaintune::cli {
 
-void run_units(const std::vector<Unit>& units, int threads, int pool, const Ranks& ranks) {
-  std::vector<const Unit*> pending;
-  for (const auto& u : units)
-    if (!is_complete_run(u.dir)) pending.push_back(&u);
+void run_units(const std::vector<const Unit*>& pending, int threads, int pool, const Ranks& ranks) {
   auto attempt = [&](const Unit& u, int run_threads, Cohort* cohort) {
     if (is_complete_run(u.dir)) return;
     const auto unit = RunDirectory::try_claim(u.dir, "run directory");
@@ -34,12 +31,12 @@ void run_units(const std::vector<Unit>& units, int threads, int pool, const Rank
   }
 }
 
-std::size_t count_pending(const std::vector<Unit>& units, std::uint64_t& budget) {
-  std::size_t n = 0;
+std::vector<const Unit*> pending_units(const std::vector<Unit>& units, std::uint64_t& budget) {
+  std::vector<const Unit*> pending;
   budget = 0;
   for (const auto& u : units)
-    if (!is_complete_run(u.dir)) ++n, budget += u.budget;
-  return n;
+    if (!is_complete_run(u.dir)) pending.push_back(&u), budget += u.budget;
+  return pending;
 }
 
 }  // namespace gaintune::cli

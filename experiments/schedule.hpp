@@ -20,13 +20,14 @@ struct Unit {
   std::function<void(RunDirectory&, int threads, Cohort*)> compute;
 };
 
-/// The units not complete yet, each computed by exactly one thread of one rank, whoever is
-/// free: claim its directory, recheck, compute. Whole units in parallel when there are at
+/// The `pending` units (pending_units), each computed by exactly one thread of one rank,
+/// whoever is free: claim its directory, recheck, compute. Whole units in parallel when there are at
 /// least as many as threads (pooled in cohorts with pool > 1), else one after the other with
 /// every thread inside each.
-void run_units(const std::vector<Unit>& units, int threads, int pool, const Ranks& ranks);
+void run_units(const std::vector<const Unit*>& pending, int threads, int pool, const Ranks& ranks);
 
-/// The number of units not complete yet, and their evaluation budget in `budget`.
-std::size_t count_pending(const std::vector<Unit>& units, std::uint64_t& budget);
+/// The units not complete yet (each COMPLETE marker's checksums verified once, here), and their
+/// evaluation budget in `budget`.
+std::vector<const Unit*> pending_units(const std::vector<Unit>& units, std::uint64_t& budget);
 
 }  // namespace gaintune::cli

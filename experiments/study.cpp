@@ -73,11 +73,11 @@ void load_studies(const toml::table& root, const Reader& r, Suite& suite, bool b
     s.kind = r.string(t, "kind", at + "kind", true);
     if (s.kind != "simulate" && s.kind != "tune")
       r.fail(t.get("kind"), at + "kind", quote_text(s.kind) + " not allowed (allowed: simulate, tune)");
-    s.problems = r.strings(t, "problems", at + "problems");
+    s.problems = r.strings(t, "problems", at + "problems", "problem labels");
     for (const auto& p : s.problems)
       if (std::none_of(suite.problems.begin(), suite.problems.end(), [&](const SuiteProblem& q) { return q.label == p; }))
         r.fail(t.get("problems"), at + "problems", "unknown problem label " + quote_text(p));
-    s.optimizers = r.strings(t, "optimizers", at + "optimizers");
+    s.optimizers = r.strings(t, "optimizers", at + "optimizers", "optimizer labels");
     for (const auto& o : s.optimizers)
       if (!find_optimizer(suite, o)) r.fail(t.get("optimizers"), at + "optimizers", "unknown optimizer label " + quote_text(o));
     const bool tune = s.kind == "tune";
@@ -223,6 +223,14 @@ StudyInputs::StudyInputs(const std::filesystem::path& out_dir, const Suite& suit
   }
 }
 
+StudyInputs::StudyInputs(const SuiteOutput& output) : suite_(output.suite), runs_(output.declared) {
+  for (std::size_t i = 0; i < runs_.size(); ++i)  // `complete` lists the complete ones in order
+    if (i >= output.complete.size() || output.complete[i]->index != runs_[i].index)
+      throw InputError("studies: run folder " + quote_path((output.dir / runs_[i].dir).string()) +
+                       " is not complete (the studies start after every run)");
+  for (const auto& s : output.stored) results_.push_back(s.result);
+}
+
 ResolvedCell StudyInputs::resolve(const StudyCell& cell) const {
   const SuiteStudy& s = *cell.study;
   ResolvedCell rc;
@@ -288,17 +296,20 @@ ResolvedCell StudyInputs::resolve(const StudyCell& cell) const {
   return rc;
 }
 
-DeclaredRun check_declared_cell(const std::filesystem::path& out_dir, const StudyCell& cell, const ResolvedCell& resolved) {
+DeclaredRun check_declared_cell(const std::filesystem::path& out_dir, const StudyCell& cell, const ResolvedCell& resolved,
+                                results::StoredRun* stored) {
   const auto at = out_dir / cell.dir;
   if (!real_folder_chain(out_dir, cell.dir, "study cell folder") || !is_complete_run(at)) return DeclaredRun::absent;
   const bool tune = cell.study->kind == "tune";
   const std::string file = tune ? "result.json" : results::kCellFile;
   const std::string where = "study cell folder " + quote_path(at.string());
-  const json j = tune ? results::read_run(at, "study cell").result : results::read_cell(at, "study cell");
+  results::StoredRun files = tune ? results::read_run(at, "study cell") : results::read_cell(at, "study cell");
+  const json& j = files.result;
   const json found = j.is_object() && j.contains("study") ? j.at("study") : json(nullptr);
   if (found != resolved.identity)
     throw InputError(where + ": " + file + " holds " + (found.is_null() ? std::string("no study cell") : "another cell") +
                      " than the one the suite declares there (a copied or moved folder, or the study changed? remove it)");
+  if (stored) *stored = std::move(files);
   return DeclaredRun::complete;
 }
 

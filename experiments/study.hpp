@@ -55,6 +55,8 @@ struct ResolvedCell {
 class StudyInputs {
  public:
   StudyInputs(const std::filesystem::path& out_dir, const Suite& suite);
+  /// The same from a suite output already read (read_suite_output: its runs checked and parsed).
+  explicit StudyInputs(const SuiteOutput& output);
   ResolvedCell resolve(const StudyCell& cell) const;
 
  private:
@@ -65,7 +67,9 @@ class StudyInputs {
 
 /// The state of a declared cell, trusting nothing it did not declare (as check_declared_run):
 /// real directories, and a complete cell's recorded identity must equal `cell`'s.
-DeclaredRun check_declared_cell(const std::filesystem::path& out_dir, const StudyCell& cell, const ResolvedCell& resolved);
+/// With `stored`, a complete cell's files as read (results = cell.json or result.json).
+DeclaredRun check_declared_cell(const std::filesystem::path& out_dir, const StudyCell& cell, const ResolvedCell& resolved,
+                                results::StoredRun* stored = nullptr);
 
 /// The problem of `spec`, or nullptr with doc["status"] = "not_applicable" and doc["reason"]
 /// when the problem refuses the spec (a value taken from a run outside a parameter's range).

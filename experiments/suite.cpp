@@ -117,15 +117,7 @@ Suite load_suite(const std::string& path, bool build) {
     o.label = r.string(t, "label", at + "label", false, default_label(o.name));
     check_label(r, t.get("label") ? t.get("label") : &t, at + "label", o.label);
     if (!labels.insert(o.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(o.label));
-    if (const auto* pl = t.get("problems")) {
-      const auto* arr = pl->as_array();
-      if (!arr || arr->empty()) r.fail(pl, at + "problems", "expected a non-empty list of problem labels");
-      for (std::size_t k = 0; k < arr->size(); ++k) {
-        const auto* v = arr->get(k)->as_string();
-        if (!v) r.fail(arr->get(k), at + "problems", "expected problem labels (strings)");
-        o.problems.push_back(v->get());
-      }
-    }
+    o.problems = r.strings(t, "problems", at + "problems", "problem labels");
     o.plugin = r.string(t, "plugin", at + "plugin", false);
     if (!o.plugin.empty() && build) {
       std::error_code ec;
@@ -298,6 +290,7 @@ SuiteOutput read_suite_output(const std::filesystem::path& dir, const std::strin
   if (!std::filesystem::exists(file, ec))
     throw InputError(what + ": " + quote_path(dir.string()) + ": no suite.toml (not a suite's output directory?)");
   SuiteOutput out;
+  out.dir = dir;
   out.suite = load_suite(file.string(), false);
   out.declared = expand(out.suite);
   std::vector<results::StoredRun> stored;

@@ -163,6 +163,7 @@ std::vector<DeclaredRun> check_declared_runs(const std::filesystem::path& out_di
 /// plugins or building), every declared run, and those complete, each checked with
 /// check_declared_run. InputError naming DIR if there is no suite.toml.
 struct SuiteOutput {
+  std::filesystem::path dir;
   Suite suite;
   std::vector<SuiteRun> declared;
   std::vector<const SuiteRun*> complete;  // into `declared`

@@ -77,16 +77,18 @@ class Reader {
     }
     return out;
   }
-  /// A non-empty list of strings (labels) at `key` of `t`, or empty if absent.
-  std::vector<std::string> strings(const toml::table& t, const std::string& key, const std::string& full) const {
+  /// A non-empty list of strings at `key` of `t` (`what`: what they are, e.g. "problem labels",
+  /// for the messages), or empty if absent.
+  std::vector<std::string> strings(const toml::table& t, const std::string& key, const std::string& full,
+                                   const std::string& what) const {
     std::vector<std::string> out;
     const toml::node* n = t.get(key);
     if (!n) return out;
     const auto* arr = n->as_array();
-    if (!arr || arr->empty()) fail(n, full, "expected a non-empty list of strings");
+    if (!arr || arr->empty()) fail(n, full, "expected a non-empty list of " + what);
     for (std::size_t k = 0; k < arr->size(); ++k) {
       const auto* v = arr->get(k)->as_string();
-      if (!v) fail(arr->get(k), full, "expected a list of strings");
+      if (!v) fail(arr->get(k), full, "expected " + what + " (strings)");
       out.push_back(v->get());
     }
     return out;

@@ -80,9 +80,9 @@ void write_cell(RunDirectory& dir, const nlohmann::json& cell, const nlohmann::j
   dir.commit({{kCellFile, cell.dump(1) + "\n"}, {"manifest.json", manifest.dump(1) + "\n"}});
 }
 
-nlohmann::json read_cell(const std::filesystem::path& dir, const std::string& what) {
+StoredRun read_cell(const std::filesystem::path& dir, const std::string& what) {
   require_complete(dir, what);
-  return read_json(dir / kCellFile, what);
+  return {dir, read_json(dir / kCellFile, what), read_json(dir / "manifest.json", what)};
 }
 
 }  // namespace gaintune::results

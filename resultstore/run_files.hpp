@@ -34,7 +34,7 @@ StoredRun read_run(const std::filesystem::path& dir, const std::string& what);
 /// gaintune-study-cell/1) and manifest.json, one unit.
 inline constexpr const char* kCellFile = "cell.json";
 void write_cell(RunDirectory& dir, const nlohmann::json& cell, const nlohmann::json& manifest);
-/// The cell.json of a complete cell (InputError as read_run).
-nlohmann::json read_cell(const std::filesystem::path& dir, const std::string& what);
+/// A complete cell's files: `result` holds cell.json (InputError as read_run).
+StoredRun read_cell(const std::filesystem::path& dir, const std::string& what);
 
 }  // namespace gaintune::results
