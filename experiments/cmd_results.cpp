@@ -47,8 +47,9 @@ int run_results(const std::string& dir_text, const std::string& format, const st
     return 0;
   }
   // CSV: the union of the columns in first-seen order; a run without a column leaves it empty.
+  // A study's series (a table per point) is not a flat value: JSON rows only.
   std::vector<std::string> columns;
-  std::map<std::string, bool> seen;
+  std::map<std::string, bool> seen{{"series", true}};
   for (const auto& row : rows)
     for (const auto& [k, v] : row.items())
       if (!seen[k]) seen[k] = true, columns.push_back(k);
@@ -72,7 +73,7 @@ Action add_results(CLI::App& app) {
   auto* cmd = app.add_subcommand("results", "A suite's complete runs as flat rows (CSV or JSON) for scripts and pandas");
   cmd->add_option("dir", a->dir, "a suite's output directory (gaintune run ... --out DIR)")->required()->type_name("DIR");
   cmd->add_option("--format", a->format, "csv (default) or json")->type_name("FORMAT");
-  cmd->add_option("--study", a->study, "the rows of a study of the suite (one per simulated point or tuned cell)")->type_name("LABEL");
+  cmd->add_option("--study", a->study, "the rows of a study of the suite (one per simulated point or tuned cell; a study's series in JSON only)")->type_name("LABEL");
   return [a](std::ostream& out, std::ostream&) { return run_results(a->dir, a->format, a->study, out); };
 }
 

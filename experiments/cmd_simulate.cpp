@@ -92,16 +92,6 @@ std::vector<std::vector<double>> points_from_file(const Problem& problem, const 
   return points;
 }
 
-nlohmann::json series_json(const TimeSeries& s) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (std::size_t r = 0; r < s.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (std::size_t c = 0; c < s.channels().size(); ++c) row.push_back(analysis::json_number(s.at(r, c)));
-    rows.push_back(std::move(row));
-  }
-  return {{"channels", s.channels()}, {"rows", std::move(rows)}};
-}
-
 /// --points: every point's report as one JSON line, in the file's order (evaluated in parallel;
 /// each line depends on its point only).
 int run_points(const Problem& problem, const PointReporter& reporter, const SimulateArgs& a, std::ostream& out) {

@@ -77,6 +77,21 @@ json report_json(const Problem& problem, std::span<const double> x, const PointR
   return j;
 }
 
+nlohmann::json series_json(const TimeSeries& s, const std::vector<std::string>& channels) {
+  std::vector<std::size_t> columns;
+  for (const auto& c : channels) columns.push_back(s.channel(c));
+  if (channels.empty())
+    for (std::size_t c = 0; c < s.channels().size(); ++c) columns.push_back(c);
+  nlohmann::json names = nlohmann::json::array(), rows = nlohmann::json::array();
+  for (const auto c : columns) names.push_back(s.channels()[c]);
+  for (std::size_t r = 0; r < s.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (const auto c : columns) row.push_back(analysis::json_number(s.at(r, c)));
+    rows.push_back(std::move(row));
+  }
+  return {{"channels", std::move(names)}, {"rows", std::move(rows)}};
+}
+
 analysis::Table metrics_table(const std::vector<std::string>& labels, const std::vector<const PointReport*>& reports) {
   std::vector<std::string> header{"metric"};
   std::vector<bool> right{false};

@@ -15,6 +15,9 @@ namespace gaintune::cli {
 /// {"status", "variables": {name: value}, "parameters": {...}, "metrics": {...}} (non-finite
 /// values as null). `x` is the decision vector the report is of.
 nlohmann::json report_json(const Problem& problem, std::span<const double> x, const PointReport& rep);
+/// A series as {"channels": [...], "rows": [[...], ...]} (non-finite values as null), with only
+/// `channels` (in that order) when not empty; a name that is not a channel: std::out_of_range.
+nlohmann::json series_json(const TimeSeries& s, const std::vector<std::string>& channels = {});
 /// Metrics of several reports side by side: metric | label 1 | label 2 ... | meaning.
 analysis::Table metrics_table(const std::vector<std::string>& labels, const std::vector<const PointReport*>& reports);
 /// Decision variables of several points side by side, with the box.

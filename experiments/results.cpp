@@ -137,7 +137,7 @@ std::vector<ordered_json> study_rows(const std::filesystem::path& dir, const Sui
       for (const char* k : {"source", "optimizer", "budget", "seed", "reference"})
         if (point.contains(k)) row[k] = take(point.at(k));
       point_fields(point, row);
-      for (const char* k : {"f", "violation"})
+      for (const char* k : {"f", "violation", "series"})
         if (point.contains(k)) row[k] = take(point.at(k));
       rows.push_back(std::move(row));
     }

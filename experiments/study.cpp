@@ -55,6 +55,41 @@ const SuiteOptimizer* find_optimizer(const Suite& suite, const std::string& labe
 }  // namespace
 
 namespace suite_detail {
+namespace {
+
+/// A simulate study's series (and channels) exist in the point report of problem `p` under the
+/// study's first literal values: one report of its first reference point (or the box's centre).
+void check_series(const Reader& r, const toml::table& t, const std::string& at, const SuiteStudy& s, const SuiteProblem& p) {
+  std::vector<KeyValue> first;
+  for (const auto& key : s.vary)
+    if (!key.variable && !key.values.front().from_run()) first.push_back({key.key, key.values.front().text});
+  const auto problem = ProblemRegistry::global().make(with_parameters(p.spec, first));
+  const PointReporter* reporter = problem->reporter();
+  if (!reporter) r.fail(t.get("series"), at + "series", "problem " + quote_text(p.label) + " has no point report (no series)");
+  std::vector<double> x;
+  if (const auto refs = problem->reference_points(); !refs.empty()) {
+    x = refs.front().x;
+  } else {
+    const auto b = problem->bounds();
+    for (std::size_t d = 0; d < b.lower.size(); ++d) x.push_back(0.5 * (b.lower[d] + b.upper[d]));
+  }
+  const PointReport rep = reporter->report(x, 1000000000, true);
+  const TimeSeries* series = rep.find_series(s.series);
+  if (!series)
+    r.fail(t.get("series"), at + "series", quote_text(s.series) + " is not a series of problem " + quote_text(p.label) +
+                                                " (allowed: " + (rep.series_names.empty() ? std::string("none") : join(rep.series_names)) + ")");
+  for (std::size_t k = 0; k < s.channels.size(); ++k) {
+    const std::string& c = s.channels[k];
+    const auto& have = series->channels();
+    if (std::find(s.channels.begin(), s.channels.begin() + static_cast<long>(k), c) != s.channels.begin() + static_cast<long>(k))
+      r.fail(t.get("channels"), at + "channels", "the channel " + quote_text(c) + " is listed twice");
+    if (std::find(have.begin(), have.end(), c) == have.end())
+      r.fail(t.get("channels"), at + "channels", quote_text(c) + " is not a channel of series " + quote_text(s.series) + " (allowed: " +
+                                                     join(have) + ")");
+  }
+}
+
+}  // namespace
 
 void load_studies(const toml::table& root, const Reader& r, Suite& suite, bool build) {
   const toml::node* node = root.get("studies");
@@ -65,7 +100,8 @@ void load_studies(const toml::table& root, const Reader& r, Suite& suite, bool b
   for (std::size_t i = 0; i < node->as_array()->size(); ++i) {
     const auto& t = *node->as_array()->get(i)->as_table();
     const std::string at = "studies[" + std::to_string(i) + "].";
-    r.only_keys(t, at, {"label", "kind", "problems", "optimizers", "references", "budget", "seeds", "vary"});
+    r.only_keys(t, at, {"label", "kind", "problems", "optimizers", "references", "budget", "seeds", "vary", "series", "every",
+                        "channels"});
     SuiteStudy s;
     s.label = r.string(t, "label", at + "label", true);
     check_label(r, t.get("label"), at + "label", s.label);
@@ -77,17 +113,34 @@ void load_studies(const toml::table& root, const Reader& r, Suite& suite, bool b
     for (const auto& p : s.problems)
       if (std::none_of(suite.problems.begin(), suite.problems.end(), [&](const SuiteProblem& q) { return q.label == p; }))
         r.fail(t.get("problems"), at + "problems", "unknown problem label " + quote_text(p));
-    s.optimizers = r.strings(t, "optimizers", at + "optimizers", "optimizer labels");
+    const toml::node* opts = t.get("optimizers");
+    if (opts && opts->is_array() && opts->as_array()->empty()) {  // no runs: the reference points only
+      if (s.kind != "simulate") r.fail(opts, at + "optimizers", "an empty list only for kind = \"simulate\" (its reference points only)");
+      s.no_runs = true;
+    } else {
+      s.optimizers = r.strings(t, "optimizers", at + "optimizers", "optimizer labels");
+    }
     for (const auto& o : s.optimizers)
       if (!find_optimizer(suite, o)) r.fail(t.get("optimizers"), at + "optimizers", "unknown optimizer label " + quote_text(o));
     const bool tune = s.kind == "tune";
     for (const char* only : {"budget", "seeds"})
       if (!tune && t.get(only)) r.fail(t.get(only), at + only, "only for kind = \"tune\"");
-    if (tune && t.get("references")) r.fail(t.get("references"), at + "references", "only for kind = \"simulate\"");
+    for (const char* only : {"references", "series", "every", "channels"})
+      if (tune && t.get(only)) r.fail(t.get(only), at + only, "only for kind = \"simulate\"");
     if (const auto* ref = t.get("references")) {
       if (!ref->is_boolean()) r.fail(ref, at + "references", "expected true or false");
       s.references = ref->as_boolean()->get();
     }
+    if (s.no_runs && !s.references)
+      r.fail(opts, at + "optimizers", "an empty list simulates no run: set references = true (the reference points only)");
+    if (t.get("series")) {
+      s.series = r.string(t, "series", at + "series", true);
+      if (s.series.empty()) r.fail(t.get("series"), at + "series", "expected the name of a series of the point report");
+    }
+    for (const char* with : {"every", "channels"})
+      if (t.get(with) && s.series.empty()) r.fail(t.get(with), at + with, "only with a series (series = \"NAME\")");
+    if (t.get("every")) s.every = r.positive(t.get("every"), at + "every", 1000000000);
+    s.channels = r.strings(t, "channels", at + "channels", "channel names");
     if (tune) {
       s.budget = t.get("budget") ? r.positive(t.get("budget"), at + "budget", 1000000000000) : suite.budgets.front();
       s.seeds = t.get("seeds") ? r.seeds(t.get("seeds"), at + "seeds") : suite.seeds;
@@ -153,6 +206,8 @@ void load_studies(const toml::table& root, const Reader& r, Suite& suite, bool b
         s.vary.push_back(std::move(key));
       }
     }
+    if (build && !s.series.empty())
+      for (const auto* p : problems) check_series(r, t, at, s, *p);
     std::uint64_t per_combination = 1;
     if (tune) {
       std::uint64_t optimizers = 0;
@@ -293,6 +348,11 @@ ResolvedCell StudyInputs::resolve(const StudyCell& cell) const {
   }
   rc.identity["runs"] = sources;
   rc.identity["references"] = s.references;
+  if (!s.series.empty()) {  // (absent without: the cells of studies without series are as before)
+    rc.identity["series"] = s.series;
+    rc.identity["every"] = s.every;
+    rc.identity["channels"] = s.channels;
+  }
   return rc;
 }
 
@@ -354,13 +414,21 @@ void execute_simulate_cell(const ResolvedCell& cell, RunDirectory& unit, int thr
                          std::to_string(x.size()) + " values for a problem of " + std::to_string(names.size()) + " variables");
       for (const auto& [k, v] : set) x[k] = v;
     }
+    const std::string series = cell.identity.value("series", "");
+    const auto every = static_cast<std::size_t>(cell.identity.value("every", std::uint64_t{1}));
+    const auto channels = cell.identity.value("channels", std::vector<std::string>{});
     std::vector<json> rows(xs.size());
     parallel_for_by_index(static_cast<long>(xs.size()), threads, [&](long i) {
       const auto k = static_cast<std::size_t>(i);
       json row = labels[k];
       if (const PointReporter* rep = problem->reporter()) {
-        const json report = report_json(*problem, xs[k], rep->report(xs[k], 1, false));
+        const PointReport pr = rep->report(xs[k], every, !series.empty());
+        const json report = report_json(*problem, xs[k], pr);
         for (const auto& [key, v] : report.items()) row[key] = v;
+        if (!series.empty()) {  // checked at load; a point whose report lacks it (infeasible) has none
+          const TimeSeries* ts = pr.find_series(series);
+          row["series"] = ts ? series_json(*ts, channels) : json(nullptr);
+        }
       } else {
         json vars = json::object();
         for (std::size_t d = 0; d < names.size(); ++d) vars[names[d]] = json_number(xs[k][d]);

@@ -71,7 +71,9 @@ struct StudyKey {
 /// A study: a stage after the suite's runs (docs/experiments.md, "Studies").
 ///  - kind "simulate": the best point of each of the problem's runs (those of `optimizers`, or
 ///    all) and, with `references`, the problem's reference points, simulated under every
-///    combination of the varied keys; one cell per problem and combination.
+///    combination of the varied keys; one cell per problem and combination. With `series`,
+///    each point's row also holds that series of its report (every `every`-th sample, the
+///    `channels` listed or all): the Monte-Carlo scenario table, a run's time series.
 ///  - kind "tune": the problem re-tuned under every combination by each of `optimizers` (the
 ///    suite's optimizers, by label) for `budget` evaluations and each of `seeds`; one cell
 ///    (a run) per problem, combination, optimizer and seed.
@@ -80,7 +82,11 @@ struct SuiteStudy {
   std::string kind;   // "simulate" or "tune"
   std::vector<std::string> problems;    // labels (empty: every problem)
   std::vector<std::string> optimizers;  // labels (empty: every optimizer)
+  bool no_runs = false;                 // simulate: `optimizers = []`, the reference points only
   bool references = false;              // simulate: also the problem's reference points
+  std::string series;                   // simulate: a series of the point report kept per point
+  std::uint64_t every = 1;              // with series: every N-th sample (and the last)
+  std::vector<std::string> channels;    // with series: the channels kept (empty: all)
   std::uint64_t budget = 0;             // tune
   std::vector<std::uint64_t> seeds;     // tune
   std::vector<StudyKey> vary;           // in key order; the last varies fastest
@@ -88,7 +94,7 @@ struct SuiteStudy {
     return problems.empty() || std::find(problems.begin(), problems.end(), p) != problems.end();
   }
   bool uses_optimizer(const std::string& o) const {
-    return optimizers.empty() || std::find(optimizers.begin(), optimizers.end(), o) != optimizers.end();
+    return !no_runs && (optimizers.empty() || std::find(optimizers.begin(), optimizers.end(), o) != optimizers.end());
   }
   /// The number of combinations of the varied keys (1 without keys).
   std::size_t combinations() const {

@@ -29,7 +29,7 @@ same_cells() {
 }
 # rows DIR: the rows of every study without the timing column, as JSON lines.
 rows() {
-  for s in plant fixed-x0 ms-matched; do
+  for s in plant fixed-x0 ms-matched responses; do
     "$g" results "$1" --study "$s" --format json | /usr/bin/python3 -c '
 import json, sys
 for r in json.load(sys.stdin)["rows"]:
@@ -39,7 +39,7 @@ for r in json.load(sys.stdin)["rows"]:
 }
 
 "$g" run "$suite" --out "$work/one" --threads 1 --pool 1 --quiet > "$work/one.txt" || fail "1-thread suite"
-grep -q "24 study cells (0 already complete)" "$work/one.txt" || fail "expected 24 study cells: $(cat "$work/one.txt")"
+grep -q "26 study cells (0 already complete)" "$work/one.txt" || fail "expected 26 study cells: $(cat "$work/one.txt")"
 "$g" run "$suite" --out "$work/two" --threads 2 --quiet > /dev/null || fail "2-thread suite"
 "$g" run "$suite" --out "$work/pool3" --threads 2 --pool 3 --quiet > /dev/null || fail "2 threads, pools of 3"
 for d in two pool3; do
@@ -52,7 +52,25 @@ cmp -s "$work/rows.one" "$work/rows.two" || fail "study rows differ between 1 an
 [ "$(wc -l < "$work/rows.one")" -gt 40 ] || fail "too few study rows: $(wc -l < "$work/rows.one")"
 grep -q '"status": "not_applicable"' "$work/rows.one" || fail "no not_applicable row (ms_max = 0)"
 grep -q '"source": "reference"' "$work/rows.one" || fail "no reference-point row"
-echo "ok: 1 and 2 threads, pooled or alone: $n study files byte-identical, $(wc -l < "$work/rows.one") identical rows"
+# The series study: every reference point's row holds its load-step series, 3 channels, every 50th
+# sample and the last, equal to `gaintune simulate --every 50`'s CSV of the same point; CSV rows
+# leave the series out.
+"$g" results "$work/one" --study responses --format json > "$work/responses.json" || fail "results --study responses"
+G="$g" W="$work" /usr/bin/python3 -c '
+import csv, json, os, subprocess
+rows = json.load(open(os.environ["W"] + "/responses.json"))["rows"]
+assert len(rows) >= 4 and all(r["source"] == "reference" for r in rows), [r.get("source") for r in rows]
+for r in rows:
+    s = r["series"]
+    assert s["channels"] == ["t", "y", "u"], s["channels"]
+    out = os.environ["W"] + "/responses.csv"
+    subprocess.run([os.environ["G"], "simulate", "--problem", r["problem_spec"], "--reference", r["reference"], "--every", "50", "--series", "load",
+                    "--out", out], check=True, capture_output=True)
+    want = [[float(v[c]) for c in ("t", "y", "u")] for v in csv.DictReader(open(out))]
+    assert s["rows"] == want, (r["problem_spec"], r["reference"], len(s["rows"]), len(want))
+print(len(rows))' > "$work/responses.n" || fail "the series study rows differ from gaintune simulate"
+"$g" results "$work/one" --study responses | head -1 | grep -q "series" && fail "a CSV row holds the series"
+echo "ok: 1 and 2 threads, pooled or alone: $n study files byte-identical, $(wc -l < "$work/rows.one") identical rows; $(cat "$work/responses.n") series equal to simulate's"
 
 mpirun=$(command -v mpirun || true)
 if [ -n "$mpirun" ]; then
@@ -120,9 +138,9 @@ echo "ok: rerun of a tune cell byte-identical; tune and rerun refuse a suite's s
 cp -r "$work/one" "$work/added"
 { cat "$suite"; printf '\n[[studies]]\nlabel = "horizon"\nkind = "simulate"\nproblems = ["pid-fotd"]\noptimizers = ["AMIGO"]\nvary.horizon = [100, 200]\n'; } > "$work/added.toml"
 "$g" run "$work/added.toml" --out "$work/added" --resume --quiet > "$work/added.txt" || fail "--resume with an added study"
-grep -q "15 runs (15 already complete), 26 study cells (24 already complete)" "$work/added.txt" || fail "added study: $(cat "$work/added.txt")"
+grep -q "15 runs (15 already complete), 28 study cells (26 already complete)" "$work/added.txt" || fail "added study: $(cat "$work/added.txt")"
 n=$(same_cells "$work/one" "$work/added") 2> /dev/null
 [ "$("$g" results "$work/added" --study horizon --format json | grep -c '"source": "run"')" = 6 ] || fail "the added study's rows (2 cells x 3 AMIGO runs)"
 sed 's/^seeds = 3/seeds = 4/' "$suite" > "$work/more-seeds.toml"
 want="the suite changed since the runs" refused "$g" run "$work/more-seeds.toml" --out "$work/added" --resume --quiet
-echo "ok: an added study computed alone on --resume (24 cells kept); changed runs still refused"
+echo "ok: an added study computed alone on --resume (26 cells kept); changed runs still refused"

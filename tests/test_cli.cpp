@@ -640,6 +640,7 @@ TEST_CASE("suite files: every error names the file, the line and the key, before
   const std::string head = "name = \"t\"\nbudget = 20\nseeds = 2\n";
   const std::string prob = "[[problems]]\nlabel = \"sph\"\nspec = \"sphere:dim=2\"\n";
   const std::string opt = "[[optimizers]]\nlabel = \"A\"\nname = \"random\"\n";
+  const std::string pid = "[[problems]]\nlabel = \"pid\"\nspec = \"pid:plant=fotd,controller=pi\"\n";
   struct Case {
     std::string text, message;
   };
@@ -693,6 +694,25 @@ TEST_CASE("suite files: every error names the file, the line and the key, before
        "key 'studies[0].budget': optimizer 'C' on problem 'sph': optimizer pso: needs a budget of at least 50"},
       {head + prob + opt + "[[studies]]\nlabel = \"s\"\nkind = \"tune\"\n[[studies]]\nlabel = \"s\"\nkind = \"tune\"\n",
        ":14: key 'studies[1].label': duplicate label 's'"},
+      // a study's series (simulate only, checked against the problem's point report)
+      {head + prob + opt + "[[studies]]\nlabel = \"s\"\nkind = \"tune\"\nseries = \"run\"\n",
+       ":13: key 'studies[0].series': only for kind = \"simulate\""},
+      {head + prob + opt + "[[studies]]\nlabel = \"s\"\nkind = \"simulate\"\nevery = 10\n",
+       ":13: key 'studies[0].every': only with a series (series = \"NAME\")"},
+      {head + prob + opt + "[[studies]]\nlabel = \"s\"\nkind = \"simulate\"\noptimizers = []\n",
+       ":13: key 'studies[0].optimizers': an empty list simulates no run: set references = true"},
+      {head + prob + opt + "[[studies]]\nlabel = \"s\"\nkind = \"tune\"\noptimizers = []\n",
+       ":13: key 'studies[0].optimizers': an empty list only for kind = \"simulate\""},
+      {head + prob + opt + "[[studies]]\nlabel = \"s\"\nkind = \"simulate\"\nseries = \"run\"\n",
+       ":13: key 'studies[0].series': problem 'sph' has no point report (no series)"},
+      {head + pid + opt + "[[studies]]\nlabel = \"s\"\nkind = \"simulate\"\nseries = \"bode\"\n",
+       ":13: key 'studies[0].series': 'bode' is not a series of problem 'pid' (allowed: load, setpoint, frequency, nyquist)"},
+      {head + pid + opt + "[[studies]]\nlabel = \"s\"\nkind = \"simulate\"\nseries = \"load\"\nchannels = [\"t\", \"q\"]\n",
+       ":14: key 'studies[0].channels': 'q' is not a channel of series 'load' (allowed: t, r, d, y, u, e)"},
+      {head + pid + opt + "[[studies]]\nlabel = \"s\"\nkind = \"simulate\"\nseries = \"load\"\nchannels = [\"t\", \"t\"]\n",
+       ":14: key 'studies[0].channels': the channel 't' is listed twice"},
+      {head + pid + opt + "[[studies]]\nlabel = \"s\"\nkind = \"simulate\"\nseries = \"load\"\nevery = 0\n",
+       ":14: key 'studies[0].every': 0 outside [1,"},
   };
   int i = 0;
   for (const auto& c : cases) {
