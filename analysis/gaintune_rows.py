@@ -1,7 +1,6 @@
 """The helpers every renderer shares (analysis/*.py, scripts/*): a suite's runs and its studies'
 cells as flat rows (`gaintune results`, the one reader of run directories), atomic writes of
-files, figures and marked blocks of a document, editing a canonical problem spec, and
-`gaintune simulate --points` (many points of one problem in one call)."""
+files, figures and marked blocks of a document."""
 import json
 import os
 import re
@@ -65,27 +64,3 @@ def best_point(row):
     """(variables, values) of a results row's best point, in the problem's order."""
     variables = [k[2:] for k in row if k.startswith("x.")]
     return variables, [row["x." + v] for v in variables]
-
-
-def with_keys(spec, prog, **keys):
-    """The canonical spec with the given keys' values replaced; every key must occur once
-    (else exit naming `prog`)."""
-    for k, v in keys.items():
-        spec, n = re.subn(rf"([:,]){k}=[^,]*", rf"\g<1>{k}={v}", spec)
-        if n != 1:
-            sys.exit(f"{prog}: error: problem spec has no single '{k}': {spec}")
-    return spec
-
-
-def simulate_points(binary, spec, points, threads, extra=(), tmpdir=None):
-    """The reports (parsed JSON, in order) of `binary simulate --problem spec --points FILE`,
-    FILE holding `points` (a list of {variable: value}); `extra` are further flags."""
-    with tempfile.NamedTemporaryFile("w", suffix=".json", dir=tmpdir, delete=False) as f:
-        json.dump(points, f)
-        name = f.name
-    try:
-        out = subprocess.run([binary, "simulate", "--problem", spec, "--points", name, "--threads", str(threads), *extra],
-                             check=True, capture_output=True, text=True).stdout
-    finally:
-        os.unlink(name)
-    return [json.loads(line) for line in out.splitlines()]

@@ -1,6 +1,6 @@
 """Shared by the stages of analysis/paper_reproduction.py: constants, the settings a run sets
-(G, JOBS, CACHE, MC_SCENARIOS, SUITES), the simulation cache, `gaintune compare`, number
-formatting and the Markdown document builder."""
+(G, SUITES; MC_SCENARIOS and MC_SEED from the studies), the suites' runs and studies as rows,
+`gaintune compare`, number formatting and the Markdown document builder."""
 import hashlib
 import itertools
 import json
@@ -16,16 +16,11 @@ import gaintune_rows  # noqa: E402
 
 TRAJECTORIES = ["circle", "spiral_circle", "eight", "spiral_eight"]
 DISTURBANCES = [0, 1, 2]
-MC_SCENARIOS, MC_SEED = 200, 2  # the test set: disjoint from the robust tuning set (scenario_seed = 1)
-# The Monte-Carlo set: the Table-1 points and every run of the paper's algorithm and of the best
-# one (CMA-ES), with the robust-tuned runs (each point costs 200 scalar simulations).
-MC_OPTIMIZERS = ("Table1", "FOFA", "CMA-ES")
-EPS_SWEEP = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0]
+# The Monte-Carlo test set's size and seed: read from the suites' montecarlo studies (paper_data).
+MC_SCENARIOS = MC_SEED = None
 SUITES = {"paper": "suite-paper", "shifted": "suite-paper-shifted", "robust": "suite-paper-robust",
           "centre": "suite-centre-bias"}  # under --results
-CACHE = "results/paper-reproduction"
 G = "build/release/experiments/gaintune"
-JOBS = 2
 CONTROLLERS = {"hob-all": "HOB-DSMC", "hob-paper": "HOB-DSMC", "smc": "SMC", "ismc": "ISMC"}
 
 
@@ -39,49 +34,33 @@ def fail(msg):
     sys.exit(f"paper-reproduction: error: {msg}")
 
 
-def with_keys(spec, **keys):
-    return gaintune_rows.with_keys(spec, "paper-reproduction", **keys)
-
-
 atomic_write = gaintune_rows.atomic_write
 
 
-def simulate_points(spec, points, series=None):
-    """`gaintune simulate --points`: one report per point (cached on disk). With a series (the
-    scenario table) the run's own time series is sampled every 10^6 steps only: it is not used."""
-    key = hashlib.sha256(json.dumps([spec, points, series, 1000000 if series else 1], sort_keys=True).encode()).hexdigest()[:24]
-    path = os.path.join(CACHE, "sim", key + ".json")
-    if os.path.exists(path):
-        return json.load(open(path))
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    reports = gaintune_rows.simulate_points(G, spec, points, JOBS, ["--series", series, "--every", "1000000"] if series else [],
-                                              tmpdir=CACHE)
-    if series:  # keep only the columns' table
-        for r in reports:
-            s = r.pop("series")
-            r["table"] = {c: [row[i] for row in s["rows"]] for i, c in enumerate(s["channels"])}
-    atomic_write(path, json.dumps(reports))
-    return reports
+def only(values, what):
+    """The one value of a set (the suites' studies must agree on it)."""
+    if len(values) != 1:
+        fail(f"{what} differ: {sorted(values)}")
+    return next(iter(values))
 
 
-def time_series(spec, point, every=10):
-    """The run series of one point as {channel: values} (cached)."""
-    key = hashlib.sha256(json.dumps([spec, point, every], sort_keys=True).encode()).hexdigest()[:24]
-    path = os.path.join(CACHE, "series", key + ".csv")
-    if not os.path.exists(path):
-        os.makedirs(os.path.dirname(path), exist_ok=True)
-        cmd = [G, "simulate", "--problem", spec, "--out", path, "--every", str(every)]
-        if point:
-            cmd += ["--point"] + [f"{k}={v!r}" for k, v in point.items()]
-        subprocess.run(cmd, check=True, capture_output=True, text=True)
-    lines = open(path).read().split("\n")
-    head = lines[0].split(",")
-    cols = {h: [] for h in head}
-    for line in lines[1:]:
-        if line:
-            for h, v in zip(head, line.split(",")):
-                cols[h].append(float(v))
-    return cols
+def study(suite, label):
+    """The rows of one of a suite's studies (`gaintune results DIR --study LABEL`), each as
+    {"problem", "optimizer" ("Table1" for the Table-1 reference point), "seed", "vary": {key:
+    value}, "metrics", "status", "table": the kept series as {channel: values} or None}."""
+    rows = []
+    for row in gaintune_rows.study_rows(G, SUITES[suite], label):
+        if row.get("status") == "not_applicable":
+            fail(f"study '{label}' of {SUITES[suite]}: a cell is not applicable ({row.get('reason')})")
+        if row["source"] == "reference" and row["reference"] != "table1":
+            fail(f"study '{label}' of {SUITES[suite]}: unexpected reference point '{row['reference']}'")
+        s = row.get("series")
+        rows.append({"problem": row["problem"], "optimizer": row["optimizer"] if row["source"] == "run" else "Table1",
+                     "seed": row.get("seed", 1), "status": row["status"],
+                     "vary": {k[5:]: v for k, v in row.items() if k.startswith("vary.")},
+                     "metrics": {k[7:]: v for k, v in row.items() if k.startswith("metric.")},
+                     "table": {c: [r[i] for r in s["rows"]] for i, c in enumerate(s["channels"])} if s else None})
+    return rows
 
 
 def compare(comparisons):
@@ -92,7 +71,7 @@ def compare(comparisons):
         for k in ("a", "b"):
             c[k] = [None if (v is None or not math.isfinite(v)) else v for v in c[k]]
         clean.append(c)
-    with tempfile.NamedTemporaryFile("w", suffix=".json", dir=CACHE, delete=False) as f:
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
         json.dump({"comparisons": clean}, f)
         name = f.name
     try:

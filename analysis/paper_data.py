@@ -1,5 +1,6 @@
-"""The data of docs/paper-reproduction.md: the suites' runs (`gaintune results`), the
-generalisation study's rows, the Monte-Carlo and C4-C6 simulations and the statistical tests.
+"""The data of docs/paper-reproduction.md: the suites' runs and their studies' rows (`gaintune
+results`: generalisation, the Monte-Carlo test set, the C4-C6 and b1 simulations, the time
+series), and the statistical tests on them.
 A stage of analysis/paper_reproduction.py: it reads and extends the shared context."""
 import json
 import math
@@ -10,16 +11,14 @@ import sys
 
 import gaintune_rows
 import paper_common as pc
-from paper_common import (DISTURBANCES, EPS_SWEEP, MC_OPTIMIZERS, MC_SEED, SUITES, TRAJECTORIES, compare, fail,
-    load_runs, simulate_points, time_series, unpack, with_keys)
+from paper_common import DISTURBANCES, SUITES, TRAJECTORIES, compare, fail, load_runs, only, study, unpack
 
 
 def gather_runs(ctx_):
     [a] = unpack(ctx_, "a")
-    CACHE, G = unpack(pc, "CACHE G")
+    [G] = unpack(pc, "G")
     figdir_rel = os.path.splitext(os.path.basename(a.out))[0]
     figdir = os.path.join(os.path.dirname(a.out), figdir_rel)
-    os.makedirs(CACHE, exist_ok=True)
     for key, d in SUITES.items():
         for f in ("manifest.json", "report/report.json"):
             if not os.path.exists(os.path.join(d, f)):
@@ -50,41 +49,31 @@ def gather_runs(ctx_):
 
 
 def simulate_and_test(ctx_):
-    ctl_label, ctl_spec, hob_spec, of, robust_runs, runs, shifted_runs, specs = \
-        unpack(ctx_, "ctl_label ctl_spec hob_spec of robust_runs runs shifted_runs specs")
-    G, MC_SCENARIOS = unpack(pc, "G MC_SCENARIOS")
+    box, ctl_label, ctl_spec, hob_spec, of, robust_runs, runs, shifted_runs, specs = \
+        unpack(ctx_, "box ctl_label ctl_spec hob_spec of robust_runs runs shifted_runs specs")
+    [G] = unpack(pc, "G")
     # ---------------------------------------------------------------- generalisation (item 3)
     print("paper-reproduction: generalisation (every tuned controller, 4 trajectories x 3 disturbance scales)",
           file=sys.stderr)
     gen = {}  # (problem, optimizer, seed, trajectory, disturbance) -> metrics, status: the suite's study
-    for row in gaintune_rows.study_rows(G, SUITES["paper"], "generalisation"):
+    for row in gaintune_rows.study_rows(G, SUITES["paper"], "generalisation"):  # (flat rows: metric.NAME)
         if row["source"] != "run" or (row["optimizer"] == "Table1" and row["seed"] != 1):
             continue
         key = (row["problem"], row["optimizer"], row["seed"], row["vary.trajectory"], int(row["vary.disturbance"]))
         gen[key] = {**{k[7:]: v for k, v in row.items() if k.startswith("metric.")}, "status": row["status"]}
 
     # ---------------------------------------------------------------- Monte-Carlo (item 3)
-    print(f"paper-reproduction: Monte-Carlo ({MC_SCENARIOS} scenarios, scenario_seed {MC_SEED})", file=sys.stderr)
-
-    def mc(spec, points):
-        return simulate_points(with_keys(spec, scenarios=MC_SCENARIOS, scenario_seed=MC_SEED), points, "scenarios")
-
+    mc_rows = study("paper", "montecarlo") + study("robust", "montecarlo")
+    pc.MC_SCENARIOS = int(only({r["vary"]["scenarios"] for r in mc_rows}, "the Monte-Carlo studies' scenarios"))
+    pc.MC_SEED = int(only({r["vary"]["scenario_seed"] for r in mc_rows}, "the Monte-Carlo studies' scenario_seed"))
+    MC_SCENARIOS = pc.MC_SCENARIOS
+    print(f"paper-reproduction: Monte-Carlo ({MC_SCENARIOS} scenarios, scenario_seed {pc.MC_SEED})", file=sys.stderr)
     mc_res = {}  # (problem, optimizer) -> list of (seed, report)
-    for lab, spec in specs.items():
-        members = [r for r in runs if r["problem"] == lab and r["optimizer"] in MC_OPTIMIZERS]
-        for r, rep in zip(members, mc(spec, [r["point"] for r in members])):
-            mc_res.setdefault((lab, r["optimizer"]), []).append((r["seed"], rep))
-    nominal_spec_of_robust = {}
+    for row in mc_rows:
+        mc_res.setdefault((row["problem"], row["optimizer"]), []).append((row["seed"], row))
+    nominal = {(row["problem"], row["seed"]): row["metrics"] for row in study("robust", "nominal")}
     for r in robust_runs:
-        base = with_keys(r["spec"], scenarios=0, scenario_seed=1, robust="mean")
-        nominal_spec_of_robust[r["problem"]] = base
-    for lab in sorted({r["problem"] for r in robust_runs}):
-        members = [r for r in robust_runs if r["problem"] == lab]
-        for r, rep in zip(members, mc(nominal_spec_of_robust[lab], [r["point"] for r in members])):
-            mc_res.setdefault((lab, r["optimizer"]), []).append((r["seed"], rep))
-        nom = simulate_points(nominal_spec_of_robust[lab], [r["point"] for r in members])
-        for r, rep in zip(members, nom):
-            r["nominal"] = rep["metrics"]
+        r["nominal"] = nominal[(r["problem"], r["seed"])]
 
     def mc_column(key, col):
         """Per-scenario values of one column pooled over a group's points (failed: +inf for costs)."""
@@ -124,31 +113,40 @@ def simulate_and_test(ctx_):
                 last = t
         return last
 
-    series_t1 = {(c, t, d): time_series(with_keys(ctl_spec[c], trajectory=t, disturbance=d), {}, every=10)
-                 for c in ctl_spec for (t, d) in conditions}
+    def condition(row):
+        return row["vary"]["trajectory"], int(row["vary"]["disturbance"])
+
+    controller_of = {lab: c for c, lab in ctl_label.items()}
+    series_t1 = {(controller_of[row["problem"]], *condition(row)): row["table"] for row in study("paper", "table1-series")}
+    tuned_series = {(row["problem"], row["seed"], row["vary"]["trajectory"]): row["table"] for row in study("paper", "tuned-series")}
     slide = {(c, t, d): sliding_time(series_t1[(c, t, d)]) for (c, t, d) in series_t1}
     # C5: the second control off (e0 = 0: mode 2 is never entered) against on, Table 1 and tuned gains.
     hob_cmaes = of("hob-all", "CMA-ES")
-    no2 = {}
-    for (t, d) in conditions:
-        no2[(t, d)] = simulate_points(with_keys(hob_spec, trajectory=t, disturbance=d, e0=0), [{}])[0]["metrics"]
-    no2_tuned = simulate_points(with_keys(hob_spec, e0=0), [r["point"] for r in hob_cmaes])
+    off_rows = study("paper", "second-control-off")
+    no2 = {condition(row): row["metrics"] for row in off_rows}
+    off_series = {condition(row): row["table"] for row in off_rows}
+    no2_by_seed = {row["seed"]: row for row in study("paper", "second-control-off-tuned")}
+    no2_tuned = [no2_by_seed[r["seed"]] for r in hob_cmaes]
     # Effort after the first switch to the second control (before it both loops are the same run).
     def effort_after(cols, t_switch):
         dt = cols["t"][1] - cols["t"][0]
         return sum((u1 - 1.0) ** 2 + u2 * u2 for t, u1, u2 in zip(cols["t"], cols["u1"], cols["u2"]) if t >= t_switch) * dt
     post = {}
     for (t, d) in conditions:
-        on = series_t1[("HOB-DSMC", t, d)]
-        off = time_series(with_keys(hob_spec, trajectory=t, disturbance=d, e0=0), {}, every=10)
+        on, off = series_t1[("HOB-DSMC", t, d)], off_series[(t, d)]
         t_switch = next((tt for tt, m in zip(on["t"], on["mode"]) if m == 2), None)
         if t_switch is not None:
             post[(t, d)] = (t_switch, effort_after(on, t_switch), effort_after(off, t_switch))
-    mc_no2 = simulate_points(with_keys(hob_spec, e0=0, scenarios=MC_SCENARIOS, scenario_seed=MC_SEED), [{}], "scenarios")[0]
+    [mc_no2] = study("paper", "second-control-off-mc")
     # C6: the boundary layer eps.
-    eps_nom = simulate_points(hob_spec, [{"eps": e} for e in EPS_SWEEP])
-    eps_mc = simulate_points(with_keys(hob_spec, scenarios=MC_SCENARIOS, scenario_seed=MC_SEED),
-                             [{"eps": e} for e in EPS_SWEEP], "scenarios")
+    eps_nom = sorted(study("paper", "eps"), key=lambda row: row["vary"]["eps"])
+    eps_mc = sorted(study("paper", "eps-mc"), key=lambda row: row["vary"]["eps"])
+    eps_sweep = [row["vary"]["eps"] for row in eps_nom]
+    if eps_sweep != [row["vary"]["eps"] for row in eps_mc]:
+        fail("paper.toml's studies 'eps' and 'eps-mc' sweep different eps values")
+    b1_ends = study("paper", "b1-ends")
+    if sorted(row["vary"]["b1"] for row in b1_ends) != list(box["b1"]):
+        fail(f"paper.toml's study 'b1-ends' sets b1 = {[row['vary']['b1'] for row in b1_ends]}, not b1's box {list(box['b1'])}")
 
     # ---------------------------------------------------------------- statistics
     mc_t1 = {c: mc_res[(ctl_label[c], "Table1")][0][1]["table"] for c in ctl_spec}
@@ -184,7 +182,7 @@ def simulate_and_test(ctx_):
         cmp.append({"name": f"c5-mc-{m}", "family": "c5-mc", "paired": True,
                     "a": [t1[col][k] for k in ok], "b": [mc_no2["table"][col][k] for k in ok]})
     e_lo, e_hi = eps_mc[0]["table"], eps_mc[-1]["table"]
-    ok = [k for k in range(MC_SCENARIOS) if not e_lo["failed"][k] and not e_hi["failed"][k]]
+    ok = [k for k in range(MC_SCENARIOS) if not e_lo["failed"][k] and not e_hi["failed"][k]]  # eps_sweep[0] vs [-1]
     cmp.append({"name": "c6-mc", "paired": True, "family": "c6",
                 "a": [e_lo["max_error"][k] for k in ok], "b": [e_hi["max_error"][k] for k in ok]})
     # Robust tuning: nominal-tuned (paper.toml CMA-ES) against robust-tuned, on the test scenarios.

@@ -7,18 +7,17 @@ import sys
 
 import centre_bias
 import paper_common as pc
-from paper_common import (EPS_SWEEP, SUITES, TRAJECTORIES, atomic_write, g, kendall_tau_exact, med, pval,
-    simulate_points, unpack)
+from paper_common import SUITES, TRAJECTORIES, atomic_write, g, kendall_tau_exact, med, pval, unpack
 
 
 def write_claim_sections(ctx_):
-    (a, a_, better, box, c, cmp, ctl_label, ctl_spec, d, eps_mc, eps_nom, error_time, f, figdir, figs, gen,
-     hob_cmaes, hob_spec, jt, kind, mc_res, name, nominal_key, of, pair_of, post, pr, r, rep, robust_labels,
-     robust_runs, runs, series_t1, shifted_runs, specs, st, t, table1, v, verdicts) = \
-        unpack(ctx_, "a a_ better box c cmp ctl_label ctl_spec d eps_mc eps_nom error_time f figdir figs gen hob_cmaes "
-                     "hob_spec jt kind mc_res name nominal_key of pair_of post pr r rep robust_labels robust_runs runs "
-                     "series_t1 shifted_runs specs st t table1 v verdicts")
-    CACHE, MC_SCENARIOS = unpack(pc, "CACHE MC_SCENARIOS")
+    (a, b1_ends, better, box, cmp, ctl_label, ctl_spec, d, eps_mc, eps_nom, eps_sweep, error_time, figdir,
+     figs, gen, hob_cmaes, jt, mc_res, nominal_key, of, pair_of, post, pr, robust_labels, robust_runs, runs,
+     series_t1, shifted_runs, specs, st, table1, verdicts) = \
+        unpack(ctx_, "a b1_ends better box cmp ctl_label ctl_spec d eps_mc eps_nom eps_sweep error_time figdir "
+                     "figs gen hob_cmaes jt mc_res nominal_key of pair_of post pr robust_labels robust_runs "
+                     "runs series_t1 shifted_runs specs st table1 verdicts")
+    [MC_SCENARIOS] = unpack(pc, "MC_SCENARIOS")
     # Shifted bounds
     d.h(2, "5. Shifted bounds: is FOFA's result its pull toward zero?")
     d.p("The paper's eq. (5) pulls every firefly toward x = 0. In the PVTOL box 0 lies at or just below the lower corner "
@@ -159,7 +158,7 @@ def write_claim_sections(ctx_):
                       if max(abs(rel_change(k)) for k, _ in c5) < 0.01 else "")))
     bound = [r["metrics"]["max_error"] for r in eps_nom]
     eps_fail = max(r["metrics"]["failure_rate"] for r in eps_mc)
-    tau, tau_p = kendall_tau_exact(EPS_SWEEP, bound)
+    tau, tau_p = kendall_tau_exact(eps_sweep, bound)
     c6 = st["c6-mc"]
     bounded = "no scenario diverged at any eps" if eps_fail == 0 else f"up to {eps_fail:.0%} of the scenarios diverge"
     if c6["significant"] and c6["p_a_better"] > 0.5 and tau > 0:
@@ -167,14 +166,14 @@ def write_claim_sections(ctx_):
     elif c6["significant"] and c6["p_a_better"] < 0.5:
         tv_lo, tv_hi = eps_nom[0]["metrics"]["tv_u2"], eps_nom[-1]["metrics"]["tv_u2"]
         c6_verdict = (f"boundedness confirmed ({bounded}); the shrinking refuted: the bound is larger at small eps, where "
-                      f"the near-discontinuous switching term chatters (TV(u2) {g(tv_lo)} at eps {EPS_SWEEP[0]} against "
-                      f"{g(tv_hi)} at {EPS_SWEEP[-1]})")
+                      f"the near-discontinuous switching term chatters (TV(u2) {g(tv_lo)} at eps {eps_sweep[0]} against "
+                      f"{g(tv_hi)} at {eps_sweep[-1]})")
     else:
         c6_verdict = f"boundedness confirmed ({bounded}); no significant dependence on eps"
     verdicts.append(("C6 Ultimate boundedness with sat_eps; the bound shrinks with eps",
-                     f"max position error in the 2nd half (the ultimate bound) for eps in {EPS_SWEEP}, Table 1 otherwise",
+                     f"max position error in the 2nd half (the ultimate bound) for eps in {eps_sweep}, Table 1 otherwise",
                      f"nominal: {', '.join(g(b) for b in bound)}; Kendall tau {tau:.2f} (exact p {pval(tau_p)}); test scenarios, eps "
-                     f"{EPS_SWEEP[0]} vs {EPS_SWEEP[-1]} (paired): median {g(c6['median_a'])} vs {g(c6['median_b'])}, p_Holm {pval(c6['p_holm'])}",
+                     f"{eps_sweep[0]} vs {eps_sweep[-1]} (paired): median {g(c6['median_a'])} vs {g(c6['median_b'])}, p_Holm {pval(c6['p_holm'])}",
                      c6_verdict))
     verdicts.append(("O3 Tuned HOB-DSMC beats SMC and ISMC (the paper: against their Table-1 gains)",
                      "J, nominal scenario: tuned HOB-DSMC (CMA-ES, 31 seeds) against Table-1 and against CMA-ES-tuned SMC/ISMC",
@@ -208,7 +207,7 @@ def write_claim_sections(ctx_):
                f"{g(t1['metrics']['rms_error'])} to {g(rms_t)}. J is the specification's, not the paper's: it weighs the "
                "transient's control effort, which the paper's figures do not.")
     hp_best = min(o["final"]["median"] for o in pr["hob-paper"]["optimizers"] if o["label"] != "Table1")
-    b1_ends = simulate_points(hob_spec, [{"b1": box["b1"][0]}, {"b1": box["b1"][1]}])
+    b1_ends = sorted(b1_ends, key=lambda row: row["vary"]["b1"])  # the study 'b1-ends': b1 at its lower, upper bound
     b1_same = all(r["metrics"]["cost"] == t1["f"] for r in b1_ends)
     obs.append(f"With the paper's own tuning set (b1, b2, b3; the rest at Table 1) the best median J is {g(hp_best, 4)}: "
                f"Table 1's J is {(t1['f'] / hp_best - 1) * 100:.0f} % above the best reachable under this cost. " +
@@ -245,8 +244,8 @@ def write_claim_sections(ctx_):
         f"cell ({len(robust_runs) // max(1, len(robust_labels))} for robust tuning); the Monte-Carlo distributions are the sampler's (docs/pvtol.md), not measured "
         "disturbances. Wall times are in docs/performance.md.")
     d.h(2, "Reproduce")
-    d.p("```", "bash scripts/paper-reproduction        # runs or resumes the suites, reports, writes this file", "```",
-        f"Simulation cache: {CACHE}/ (delete it to recompute everything).")
+    d.p("```", "bash scripts/paper-reproduction        # runs or resumes the suites and their studies, reports, writes this file",
+        "```")
     atomic_write(a.out, "\n".join(d.lines).rstrip() + "\n")
     print(f"paper-reproduction: wrote {a.out} and {len(figs)} figures in {figdir}", file=sys.stderr)
     results = dict(locals())

@@ -8,15 +8,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import gaintune_rows
 import paper_common as pc
-from paper_common import EPS_SWEEP, MC_SEED, SUITES, TRAJECTORIES, atomic_write, med, time_series, unpack, with_keys
+from paper_common import SUITES, TRAJECTORIES, atomic_write, med, unpack
 
 
 def draw_figures(ctx_):
-    (ctl_label, ctl_spec, eps_mc, eps_nom, figdir, figdir_rel, mc_column, nominal_key, of, point_stat, r,
-     reports, robust_labels, rstat, series_t1) = \
-        unpack(ctx_, "ctl_label ctl_spec eps_mc eps_nom figdir figdir_rel mc_column nominal_key of point_stat r reports "
-                     "robust_labels rstat series_t1")
-    [MC_SCENARIOS] = unpack(pc, "MC_SCENARIOS")
+    (ctl_label, ctl_spec, eps_mc, eps_nom, eps_sweep, figdir, figdir_rel, mc_column, nominal_key, of, point_stat, r,
+     reports, robust_labels, rstat, series_t1, tuned_series) = \
+        unpack(ctx_, "ctl_label ctl_spec eps_mc eps_nom eps_sweep figdir figdir_rel mc_column nominal_key of point_stat r "
+                     "reports robust_labels rstat series_t1 tuned_series")
+    MC_SCENARIOS, MC_SEED = unpack(pc, "MC_SCENARIOS MC_SEED")
     # ---------------------------------------------------------------- figures
     os.makedirs(figdir, exist_ok=True)
     figs = {}
@@ -38,7 +38,7 @@ def draw_figures(ctx_):
         for c in ctl_spec:
             s1 = series_t1[(c, t, 1)]
             ax.semilogy(s1["t"], [max(e, 1e-6) for e in s1["ep"]], color=colours[c], lw=0.9, label=f"{c} Table 1")
-            s2 = time_series(with_keys(ctl_spec[c], trajectory=t, disturbance=1), rep_tuned[c]["point"])
+            s2 = tuned_series[(ctl_label[c], rep_tuned[c]["seed"], t)]  # 50 ms samples
             ax.semilogy(s2["t"], [max(e, 1e-6) for e in s2["ep"]], color=colours[c], lw=0.9, ls="--", label=f"{c} tuned (CMA-ES, median seed)")
         ax.axhline(0.05, color="grey", lw=0.6, ls=":")
         ax.set_title(t.replace("_", " ") + " (disturbance 1)")
@@ -75,8 +75,8 @@ def draw_figures(ctx_):
     savefig(fig, "robust_tuning.png")
 
     fig, ax = plt.subplots(figsize=(6, 4))
-    ax.loglog(EPS_SWEEP, [r["metrics"]["max_error"] for r in eps_nom], "o-", label="nominal scenario")
-    ax.loglog(EPS_SWEEP, [med([v for v, f in zip(r["table"]["max_error"], r["table"]["failed"]) if not f]) for r in eps_mc], "s--",
+    ax.loglog(eps_sweep, [r["metrics"]["max_error"] for r in eps_nom], "o-", label="nominal scenario")
+    ax.loglog(eps_sweep, [med([v for v, f in zip(r["table"]["max_error"], r["table"]["failed"]) if not f]) for r in eps_mc], "s--",
               label=f"median over {MC_SCENARIOS} scenarios")
     ax.set_xlabel("eps (boundary layer of sat_eps)")
     ax.set_ylabel("max position error, 2nd half")

@@ -2,7 +2,8 @@
 # docs/paper-reproduction.md's pipeline end to end on miniature versions of its four suites
 # (the real suite files with tiny budgets and 3 seeds): run, report, analysis/paper_reproduction.py;
 # the document has every section, the claims table with a verdict per claim, the figures and each
-# suite's manifest hash; regenerating it without the simulation cache gives the same bytes.
+# suite's manifest hash; the renderer simulates nothing (every number from the suites' runs and
+# studies, the Monte-Carlo test set cut to 8 scenarios), and regenerating gives the same bytes.
 #   tests/paper_reproduction.sh GAINTUNE DE_PLUGIN SOURCE_DIR OUT_DIR
 set -euo pipefail
 g=$1 de=$2 src=$3 out=$4
@@ -11,13 +12,15 @@ rm -rf "$out"
 mkdir -p "$out"
 for s in paper paper-shifted paper-robust centre-bias; do
   sed -e 's/^budget = 2500/budget = 50/' -e 's/^budgets = .*/budgets = [60, 120]/' -e 's/^seeds = .*/seeds = 3/' \
-      -e "s|^plugin = .*|plugin = \"$de\"|" "$src/experiments/$s.toml" > "$out/$s.toml"
+      -e "s|^plugin = .*|plugin = \"$de\"|" -e 's/^vary.scenarios = \[200\]/vary.scenarios = [8]/' \
+      "$src/experiments/$s.toml" > "$out/$s.toml"
   "$g" run "$out/$s.toml" --out "$out/suite-$s" --quiet > /dev/null
   "$g" report "$out/suite-$s" --quiet > /dev/null
 done
 cd "$src"
 doc=$out/doc/paper-reproduction.md
-gen() { /usr/bin/python3 analysis/paper_reproduction.py --gaintune "$g" --results "$out" --out "$doc" --scenarios 8 2> /dev/null; }
+gen() { /usr/bin/python3 analysis/paper_reproduction.py --gaintune "$g" --results "$out" --out "$doc" 2> "$out/gen.err" ||
+  fail "the renderer: $(tail -3 "$out/gen.err")"; }
 gen
 [ -s "$doc" ] || fail "no document"
 for h in "## 1. Tuning" "## 2. Tuned HOB-DSMC" "## 3. Every tuned controller" "## 4. Robustness" "### Robust tuning" \
@@ -38,8 +41,8 @@ for s in paper paper-shifted paper-robust centre-bias; do
   h=$(sha256sum "$out/suite-$s/manifest.json" | cut -c1-16)
   grep -qF "$h" "$doc" || fail "manifest hash of $s ($h) not quoted"
 done
+grep -qF "## 4. Robustness: 8 sampled scenarios" "$doc" || fail "the Monte-Carlo set's size is not the suites' (8)"
 cp "$doc" "$out/first.md"
-rm -rf "$out/paper-reproduction"  # the simulation cache: recompute everything
 gen
-cmp -s "$doc" "$out/first.md" || fail "the document changed when regenerated without the cache"
+cmp -s "$doc" "$out/first.md" || fail "the document changed when regenerated"
 echo "paper-reproduction: $(wc -l < "$doc") lines, 9 claims, figures and hashes present; regenerated identically"
