@@ -1,7 +1,8 @@
 // Probe of a candidate vector libm for the lockstep lanes (docs/performance.md, "Where the
 // paper suite's time goes"): SLEEF 3.5.1's deterministic non-FMA functions ("cinz") — are the
 // scalar (purec), SSE2, AVX and AVX-512 (no FMA) versions bit-identical, and how fast are they
-// against glibc? Not part of the build (SLEEF is not a dependency); to run it:
+// against glibc? (The closed loop now uses them: problems/closed_loop/vecmath.hpp.) Not part of
+// the build (it needs AVX-512 throughout); to run it:
 //   apt-get install libsleef-dev
 //   g++ -O2 -std=c++20 -mavx512f bench/probe_sleef.cpp -I/usr/include/x86_64-linux-gnu -lsleef -o /tmp/probe_sleef
 //   taskset -c 0 /tmp/probe_sleef

@@ -5,6 +5,8 @@ add_library(gaintune_problems STATIC
   closed_loop/parameters.cpp
   closed_loop/problem.cpp
   closed_loop/simd.cpp
+  closed_loop/vecmath_avx.cpp
+  closed_loop/vecmath_avx512.cpp
   pvtol/params.cpp
   pvtol/trajectory.cpp
   pvtol/disturbance.cpp
@@ -24,7 +26,11 @@ add_library(gaintune_problems STATIC
   pid/problem.cpp
   catalog.cpp
 )
-target_link_libraries(gaintune_problems PUBLIC gaintune_core Eigen3::Eigen Boost::headers)
+target_link_libraries(gaintune_problems PUBLIC gaintune_core Eigen3::Eigen Boost::headers PkgConfig::SLEEF)
+# SLEEF's 4- and 8-lane functions are declared for AVX / AVX-512 builds only: their wrappers
+# are compiled for those instruction sets, alone in their files (closed_loop/vecmath.hpp).
+set_source_files_properties(closed_loop/vecmath_avx.cpp PROPERTIES COMPILE_OPTIONS -mavx)
+set_source_files_properties(closed_loop/vecmath_avx512.cpp PROPERTIES COMPILE_OPTIONS -mavx512f)
 # The lane kernels' vector helpers are inlined into one function per target (AVX2, AVX-512),
 # never called across targets: GCC's note that their ABI would differ there does not apply.
 set_source_files_properties(pvtol/batch.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)

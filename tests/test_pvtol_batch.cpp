@@ -23,7 +23,12 @@ using closed_loop::SimdPath;
 
 namespace {
 
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+/// The same bits, or both NaN: a NaN's sign and payload are not part of the contract (SLEEF's
+/// scalar and vector sincos of inf make different NaNs; no NaN reaches a result: a non-finite
+/// state ends the run before its sine is taken).
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b) || (std::isnan(a) && std::isnan(b));
+}
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 const std::vector<double> kSpecial{0.0, -0.0, 1.0, -1.0, 0.5, -2.5, 1e-310, -1e-310, 1e300, -1e300, 0x1p-1000,
@@ -119,9 +124,37 @@ Scenario short_scenario() {
 }  // namespace
 
 TEST_CASE("lane operations give the bits of their double counterparts on every width", "[closed_loop][lanes]") {
+  // Widths 4 and 8 call SLEEF's AVX and AVX-512 functions: only where the CPU has them.
   check_all_lane_ops<2>();
-  check_all_lane_ops<4>();
-  check_all_lane_ops<8>();
+  if (closed_loop::simd_available(SimdPath::avx2)) check_all_lane_ops<4>();
+  if (closed_loop::simd_available(SimdPath::avx512)) check_all_lane_ops<8>();
+}
+
+TEST_CASE("the vector libm: every width gives the scalar function's bits on 200 000 arguments", "[closed_loop][lanes]") {
+  using namespace closed_loop;
+  Rng rng(derive_seed(12, 0, 0));
+  std::vector<double> x(200000);
+  for (std::size_t i = 0; i < x.size(); ++i)  // attitudes, ratios -Fx/Fy, and wide arguments
+    x[i] = i % 3 == 0 ? rng.uniform(-4.0, 4.0) : i % 3 == 1 ? rng.uniform(-50.0, 50.0) : rng.uniform(-1e6, 1e6);
+  auto check = [&]<int W>() {
+    std::size_t mismatches = 0;
+    for (std::size_t i = 0; i + W <= x.size(); i += W) {
+      Lanes<W> a, s, c;
+      for (int l = 0; l < W; ++l) a.set(l, x[i + static_cast<std::size_t>(l)]);
+      lane_sincos(a, s, c, (1u << W) - 1);
+      const Lanes<W> t = lane_atan(a, (1u << W) - 1);
+      for (int l = 0; l < W; ++l) {
+        double s1, c1;
+        vecmath::sincos(a[l], s1, c1);
+        mismatches += !same_bits(s[l], s1) || !same_bits(c[l], c1) || !same_bits(t[l], vecmath::atan(a[l]));
+      }
+    }
+    INFO("width " << W);
+    CHECK(mismatches == 0);
+  };
+  check.template operator()<2>();
+  if (simd_available(SimdPath::avx2)) check.template operator()<4>();
+  if (simd_available(SimdPath::avx512)) check.template operator()<8>();
 }
 
 TEST_CASE("the lanes' division by 3 (cube-root seed) is exact below 2^63", "[closed_loop][lanes]") {

@@ -7,8 +7,9 @@
 //     contraction, -ffp-contract=off);
 //   - select, abs, max_of, min_of, clamp_of, sgn, copysign are exact (bit operations or choices
 //     between already computed values, with std::max/min/clamp's treatment of NaN);
-//   - the libm functions (sin/cos, atan, the cube root's fallback) are called per lane on the
-//     active lanes, with the same arguments as the scalar code (lane_sincos, lane_atan, ...);
+//   - sin/cos and atan are vecmath.hpp's deterministic SLEEF functions, whose scalar, 2-, 4- and
+//     8-lane versions give the same bits (lane_sincos, lane_atan); the cube root's fallback
+//     (std::cbrt) is called per lane on the active lanes, as the scalar code calls it;
 //   - the cube root is core's cbrt_fast algorithm (the same seed and cbrt_refine) on all lanes.
 // The vector type is GCC's vector extension: it compiles to SSE2, AVX2 or AVX-512 instructions
 // depending on the target of the function the code is inlined into (lockstep.hpp).
@@ -18,6 +19,7 @@
 #include <limits>
 
 #include "core/fastmath.hpp"
+#include "problems/closed_loop/vecmath.hpp"
 
 namespace gaintune::closed_loop {
 
@@ -188,21 +190,36 @@ inline T sat(const T& v) { return select(v > 1.0, T(1.0), select(v < -1.0, T(-1.
 template <class T>
 inline MaskOf<T> finite(const T& x) { return abs_of(x) <= std::numeric_limits<double>::max(); }
 
-// ---- libm per active lane (inactive lanes get 0) -----------------------------------------------
-inline void lane_sincos(double x, double& s, double& c, LaneBits) { ::sincos(x, &s, &c); }
+// ---- the transcendental functions: vecmath.hpp's on every lane (inactive lanes get 0) ---------
+/// Lane i of the result = f(lane i) where `active`, 0 elsewhere; `f4`/`f8` take pointers.
+template <int W>
+inline Lanes<W> keep_active(const Lanes<W>& r, LaneBits active) {
+  typename Lanes<W>::M on{};
+  for (int i = 0; i < W; ++i) on[i] = (active >> i & 1u) ? -1 : 0;
+  return Lanes<W>(on ? r.v : typename Lanes<W>::V{});
+}
+inline void lane_sincos(double x, double& s, double& c, LaneBits) { vecmath::sincos(x, s, c); }
 template <int W>
 inline void lane_sincos(const Lanes<W>& x, Lanes<W>& s, Lanes<W>& c, LaneBits active) {
-  s = 0.0, c = 0.0;
-  for (int i = 0; i < W; ++i)
-    if (active >> i & 1u) ::sincos(x.v[i], &s.v[i], &c.v[i]);
+  alignas(64) double in[W], so[W], co[W];
+  for (int i = 0; i < W; ++i) in[i] = x.v[i];
+  if constexpr (W == 2) vecmath::sincos2(in, so, co);
+  else if constexpr (W == 4) vecmath::sincos4(in, so, co);
+  else vecmath::sincos8(in, so, co);
+  for (int i = 0; i < W; ++i) s.v[i] = so[i], c.v[i] = co[i];
+  s = keep_active(s, active), c = keep_active(c, active);
 }
-inline double lane_atan(double x, LaneBits) { return std::atan(x); }
+inline double lane_atan(double x, LaneBits) { return vecmath::atan(x); }
 template <int W>
 inline Lanes<W> lane_atan(const Lanes<W>& x, LaneBits active) {
-  Lanes<W> r = 0.0;
-  for (int i = 0; i < W; ++i)
-    if (active >> i & 1u) r.v[i] = std::atan(x.v[i]);
-  return r;
+  alignas(64) double in[W], out[W];
+  for (int i = 0; i < W; ++i) in[i] = x.v[i];
+  if constexpr (W == 2) vecmath::atan2_lanes(in, out);
+  else if constexpr (W == 4) vecmath::atan4(in, out);
+  else vecmath::atan8(in, out);
+  Lanes<W> r;
+  for (int i = 0; i < W; ++i) r.v[i] = out[i];
+  return keep_active(r, active);
 }
 /// u / 3 (rounded down) for every lane with u < 2^63, with 32-bit multiplies only (x86 has no
 /// vector 64-bit division; GCC would divide lane by lane in scalar registers). With

@@ -73,7 +73,7 @@ class LaneGroup {
     const detail::State X0 = detail::initial<K>(b_.sc, models_[lane]);
     for (int j = 0; j < kStateSize; ++j) X_[j].set(lane, X0[j]);
     double sn, cs;
-    ::sincos(X0[kTH], &sn, &cs);
+    closed_loop::vecmath::sincos(X0[kTH], sn, cs);
     sn_.set(lane, sn), cs_.set(lane, cs);
     mode2_.set(lane, false);
     k_[lane] = 0;

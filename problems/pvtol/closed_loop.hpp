@@ -193,7 +193,7 @@ inline void rhs(const ModelT<T>& m, const SignalsOf<T>& r, const StateOf<T>& X, 
 template <ControllerKind K>
 inline void rhs(const Model& m, const Signals& r, const State& X, int mode, State& dX, StageOut* out) {
   double sn, cs;
-  ::sincos(X[kTH], &sn, &cs);
+  closed_loop::vecmath::sincos(X[kTH], sn, cs);
   rhs<K, double>(m, r, X, mode == 2, sn, cs, 1u, dX, out);
 }
 
@@ -285,7 +285,10 @@ class MetricsAccumulator {
 
   /// Sample k at time t: position (x, y), reference r, inputs (u1, u2); returns ep.
   double add(std::size_t k, double t, double x, double y, const Signals& r, double u1, double u2, bool mode2) {
-    const double ep = std::hypot(x - r.xd, y - r.yd);
+    // sqrt(dx^2 + dy^2), not hypot: IEEE sqrt gives the same bits in scalar code and in lanes,
+    // and hypot's guard against overflow is not needed inside the divergence envelope.
+    const double dx = x - r.xd, dy = y - r.yd;
+    const double ep = std::sqrt(dx * dx + dy * dy);
     error_.add(k, t, ep);
     inputs_.add(k, {u1, u2});
     if (mode2) ++n_mode2_;

@@ -67,7 +67,7 @@ template <ControllerKind K, class Log>
   StageOut out;
   bool mode2 = false;
   double sn, cs;  // of X[kTH]: used by the first stage of the step and by the switching test
-  ::sincos(X[kTH], &sn, &cs);
+  closed_loop::vecmath::sincos(X[kTH], sn, cs);
   for (std::size_t k = 0; k < n; ++k) {
     const double t = sc.time(k);
     const Signals& r = sc.at(k);
@@ -75,7 +75,7 @@ template <ControllerKind K, class Log>
     log(k, t, X, r, out, mode2 ? 2 : 1, acc.add(k, t, X[kX], X[kY], r, out.u1, out.u2, mode2));
     if (detail::diverged(Xn, envelope)) return acc.finish(sc, setup.weights, true, sc.time(k + 1));
     X = Xn;
-    ::sincos(X[kTH], &sn, &cs);
+    closed_loop::vecmath::sincos(X[kTH], sn, cs);
     if constexpr (K == ControllerKind::hob)  // mode logic after every accepted step (§9, §15)
       mode2 = detail::next_mode(m, mode2, detail::switching_error(m, X, sc.at(k + 1), sn, cs));
   }
