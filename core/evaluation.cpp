@@ -1,7 +1,9 @@
 #include "core/evaluation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "core/parallel.hpp"
@@ -18,6 +20,19 @@ std::string to_string(StopReason reason) {
     case StopReason::failed: return "failed";
   }
   return "?";
+}
+
+namespace {
+std::atomic<int> capping_default{-1};  // -1: not set (the environment, else on)
+}
+
+void set_default_capping(bool on) { capping_default.store(on ? 1 : 0); }
+
+bool default_capping() {
+  const int v = capping_default.load();
+  if (v >= 0) return v == 1;
+  const char* env = std::getenv("GAINTUNE_CAPPING");
+  return !(env && std::string(env) == "off");
 }
 
 EvaluationContext::EvaluationContext(const Problem& problem, Budget budget, int threads)
@@ -83,8 +98,35 @@ std::size_t EvaluationContext::evaluate_batch(const Eigen::Ref<const Eigen::Matr
   return evaluate_batch(X, f, v);
 }
 
+double EvaluationContext::evaluate_capped(std::span<const double> x, double cap) {
+  if (!capping()) return evaluate(x);
+  if (remaining() == 0 || time_is_up()) throw BudgetExhausted();
+  check_inside(x);
+  const double f = problem_.evaluate_capped(x, std::max(cap, best_f_));
+  record(x, f, 0.0);
+  report_progress();
+  return f;
+}
+
+std::size_t EvaluationContext::evaluate_batch_capped(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f,
+                                                     std::span<double> v, std::span<const double> caps) {
+  const auto n = static_cast<std::size_t>(X.cols());
+  if (caps.size() < n) throw std::logic_error("evaluate_batch_capped: fewer caps than columns");
+  if (!capping()) return run_batch(X, f, v, {});
+  // The caps as the problem sees them: never below the best so far (before this batch), so a
+  // capped column can neither become the best nor enter the trace.
+  std::vector<double> c(caps.begin(), caps.begin() + static_cast<long>(n));
+  for (double& ci : c) ci = std::max(ci, best_f_);
+  return run_batch(X, f, v, c);
+}
+
 std::size_t EvaluationContext::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f,
                                               std::span<double> v) {
+  return run_batch(X, f, v, {});
+}
+
+std::size_t EvaluationContext::run_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
+                                         std::span<const double> caps) {
   const auto n = static_cast<std::size_t>(X.cols());
   if (f.size() < n || v.size() < n) throw std::logic_error("evaluate_batch: result span smaller than the batch");
   const std::size_t m = std::min(n, remaining());
@@ -95,11 +137,12 @@ std::size_t EvaluationContext::evaluate_batch(const Eigen::Ref<const Eigen::Matr
   std::size_t first = 0;
   if (m > 0 && evals_ == 0 && budget_.max_seconds) {  // a time limit never stops a run before its first evaluation
     problem_.evaluate_batch(X.leftCols(1), f.first(1), constrained_ ? v.first(1) : std::span<double>(),
-                            std::span<unsigned char>(done).first(1), BatchControl{1, std::nullopt});
+                            std::span<unsigned char>(done).first(1),
+                            BatchControl{1, std::nullopt, caps.empty() ? caps : caps.first(1)});
     first = 1;
   }
   if (m > first) {
-    BatchControl control{threads_, std::nullopt};
+    BatchControl control{threads_, std::nullopt, caps.empty() ? caps : caps.subspan(first, m - first)};
     if (budget_.max_seconds)
       control.deadline = start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                       std::chrono::duration<double>(*budget_.max_seconds));

@@ -45,6 +45,11 @@ struct BudgetExhausted : std::exception {
 /// Progress callback: (evaluations done, budget, best f, seconds elapsed).
 using ProgressFn = std::function<void(std::size_t, std::size_t, double, double)>;
 
+/// The process-wide default of EvaluationContext's capping switch (`gaintune --capping on|off`,
+/// else $GAINTUNE_CAPPING, else on). Results do not depend on it; only the work does.
+void set_default_capping(bool on);
+bool default_capping();
+
 class EvaluationContext {
  public:
   EvaluationContext(const Problem& problem, Budget budget, int threads = 1);
@@ -72,6 +77,19 @@ class EvaluationContext {
   /// feasibility_better.
   std::size_t evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v);
   bool constrained() const { return constrained_; }
+  /// Exact capping (docs/optimizers.md, "Capping") for algorithms whose only use of f(x) is
+  /// whether it beats an incumbent's value `cap` (random search: the best so far; PSO: the
+  /// particle's best; DE: the target's value): as evaluate / evaluate_batch, but the problem
+  /// may stop a point as soon as it knows f(x) > cap and return a value in (cap, f(x)]. The
+  /// cap used is max(cap, best so far), so the best point, the trace and every comparison
+  /// against `cap` are those of the uncapped run, bit for bit. Unconstrained problems only (a
+  /// constrained one, or capping switched off, evaluates in full).
+  double evaluate_capped(std::span<const double> x, double cap);
+  std::size_t evaluate_batch_capped(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
+                                    std::span<const double> caps);
+  /// Capping on (default) or off; results are the same, only the work differs.
+  void set_capping(bool on) { capping_ = on; }
+  bool capping() const { return capping_ && !constrained_ && problem_.supports_capping(); }
   /// One residual evaluation (for least-squares refinement): counts as one evaluation, but
   /// updates neither best nor trace, since it does not produce the true cost.
   void evaluate_residuals(std::span<const double> x, std::span<double> r);
@@ -130,6 +148,8 @@ class EvaluationContext {
 
  private:
   void check_inside(std::span<const double> x) const;
+  std::size_t run_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
+                        std::span<const double> caps);
   void record(std::span<const double> x, double f, double v);
 
   const Problem& problem_;
@@ -144,6 +164,7 @@ class EvaluationContext {
   std::vector<TracePoint> trace_;
   std::map<std::string, std::string> notes_;
   bool converged_ = false, failed_ = false;
+  bool capping_ = default_capping();
   std::string stop_detail_;
   std::chrono::steady_clock::time_point start_;
   ProgressFn progress_;

@@ -16,7 +16,8 @@ void AskTellOptimizer::run(EvaluationContext& ctx, Rng& rng) {
     const Eigen::MatrixXd X = ask();
     f.assign(static_cast<std::size_t>(X.cols()), 0.0);
     v.assign(static_cast<std::size_t>(X.cols()), 0.0);
-    const std::size_t done = ctx.evaluate_batch(X, f, v);
+    const std::vector<double> c = ctx.capping() ? caps() : std::vector<double>{};
+    const std::size_t done = c.empty() ? ctx.evaluate_batch(X, f, v) : ctx.evaluate_batch_capped(X, f, v, c);
     if (done < static_cast<std::size_t>(X.cols())) break;
     tell(X, f, v);
   }

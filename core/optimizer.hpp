@@ -53,6 +53,13 @@ class AskTellOptimizer : public Optimizer {
   /// Values and total violations of the columns of the last ask(), in order (v is all 0 on an
   /// unconstrained problem). Compare points with feasibility_better(f_a, v_a, f_b, v_b).
   virtual void tell(const Eigen::MatrixXd& X, std::span<const double> f, std::span<const double> v) = 0;
+  /// Exact capping (docs/optimizers.md, "Capping"): for each column of the last ask(), the
+  /// incumbent value tell() compares it against — an algorithm may return them only if tell()
+  /// uses f[i] for nothing but "does f[i] beat caps[i]" once f[i] > caps[i] (random search:
+  /// -inf, only the best so far counts; PSO: the particle's best; DE: the target's value).
+  /// A capped column's f[i] is then some value in (caps[i], f(x)]. Empty (the default): every
+  /// value is used in full (rankings, means: CMA-ES, FA, FOFA).
+  virtual std::vector<double> caps() const { return {}; }
   /// The algorithm's own termination (tolerances); false by default.
   virtual bool converged() const { return false; }
   /// Which criterion ended the run (the stop detail of the result); empty by default.

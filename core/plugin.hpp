@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#define GAINTUNE_PLUGIN_ABI_VERSION 3u  // 2: min_budget, memory_estimate, check_problem; 3: constraints (tell gets violations)
+#define GAINTUNE_PLUGIN_ABI_VERSION 4u  // 2: min_budget, memory_estimate, check_problem; 3: constraints (tell gets violations); 4: caps (exact capping)
 
 extern "C" {
 struct gaintune_plugin_v1 {

@@ -44,7 +44,7 @@ void Problem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::sp
     const auto k = static_cast<std::size_t>(i);
     const std::span<const double> x(X.col(i).data(), d);
     if (nc == 0) {
-      f[k] = evaluate(x);
+      f[k] = control.caps.empty() ? evaluate(x) : evaluate_capped(x, control.caps[k]);
     } else {
       ConstraintBuffer c(nc);
       f[k] = evaluate_constrained(x, c.span());

@@ -30,6 +30,8 @@ struct Bounds {
 struct BatchControl {
   int threads = 1;
   std::optional<std::chrono::steady_clock::time_point> deadline;
+  /// Optional exact capping (Problem::evaluate_capped): caps[i] for column i, or empty.
+  std::span<const double> caps = {};
   bool expired() const { return deadline && std::chrono::steady_clock::now() >= *deadline; }
 };
 
@@ -74,6 +76,16 @@ class Problem {
   virtual std::vector<std::string> variable_names() const;
   /// Objective to minimise. Thread-safe; finite for every x inside the bounds.
   virtual double evaluate(std::span<const double> x) const = 0;
+  /// Exact capping (de Souza, Ritt & López-Ibáñez 2021; docs/optimizers.md, "Capping"): f(x)
+  /// when f(x) <= cap; otherwise f(x) or any value v with cap < v <= f(x) — a problem whose
+  /// cost only grows while it is computed (a closed loop's J over simulated time) may stop as
+  /// soon as it exceeds cap. Unconstrained problems only. The default ignores the cap.
+  virtual double evaluate_capped(std::span<const double> x, double cap) const {
+    (void)cap;
+    return evaluate(x);
+  }
+  /// True when evaluate_capped can stop early (else capping saves nothing).
+  virtual bool supports_capping() const { return false; }
 
   /// Batch evaluation: column i of X (dimension x n) -> f[i], done[i] = 1; a column skipped
   /// because the deadline passed gets done[i] = 0. The default evaluates the columns in
@@ -82,7 +94,8 @@ class Problem {
   /// behave the same (an exception never crosses the OpenMP region). A problem with a faster
   /// batch path may override it, but must keep "result i in slot i" and these rules.
   /// For a constrained problem `violation` (same size as f) receives violation(c(x)) of each
-  /// column; for an unconstrained one it may be empty.
+  /// column; for an unconstrained one it may be empty. With control.caps (unconstrained
+  /// problems), f[i] is evaluate_capped(column i, caps[i]); ignoring the caps is always allowed.
   virtual void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f,
                               std::span<double> violation, std::span<unsigned char> done,
                               const BatchControl& control) const;

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/evaluation.hpp"
 #include "core/parse.hpp"
 #include "core/plugin.hpp"
 #include "problems/closed_loop/simd.hpp"
@@ -157,6 +158,12 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
                  "SIMD path of closed-loop batches: auto, scalar, sse2, avx2, avx512 (default: $GAINTUNE_SIMD, else auto)")
       ->type_name("PATH");
 
+  // Exact capping of incumbent comparisons (docs/optimizers.md, "Capping"): same results.
+  std::string capping;
+  app.add_option("--capping", capping,
+                 "Exact capping for random search, PSO and DE: on, off (default: $GAINTUNE_CAPPING, else on; results are the same)")
+      ->type_name("on|off");
+
   command_line_storage() = "gaintune";
   for (const auto& a : args) command_line_storage() += " " + a;
   std::vector<std::string> names;
@@ -193,6 +200,12 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   for (auto* sub : app.get_subcommands()) {
     try {
       if (!simd.empty()) closed_loop::set_simd_path(closed_loop::parse_simd_path(simd, "--simd"));
+      if (!capping.empty() && capping != "on" && capping != "off")
+        throw InputError("--capping: " + quote_text(capping) + " not allowed (allowed: on, off)");
+      if (!capping.empty()) set_default_capping(capping == "on");
+      if (const char* env = std::getenv("GAINTUNE_CAPPING"); capping.empty() && env && std::string(env) != "on" &&
+                                                             std::string(env) != "off")
+        throw InputError("GAINTUNE_CAPPING: " + quote_text(env) + " not allowed (allowed: on, off)");
       closed_loop::simd_path();  // a bad GAINTUNE_SIMD is an input error before anything runs
       for (const auto& dir : plugin_dirs_from_env()) load_plugin_dir(dir);
       for (const auto& dir : plugin_dirs) load_plugin_dir(dir);

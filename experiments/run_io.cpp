@@ -43,6 +43,7 @@ RunResult drive_run(const Problem& problem, std::unique_ptr<Problem> pooled, Opt
                                    {"optimizer", r.optimizer_spec},
                                    {"threads", ro.threads},
                                    {"simd", closed_loop::to_string(closed_loop::simd_path())},
+                                   {"capping", default_capping()},
                                    {"mpi_rank", origin.mpi_rank},
                                    {"pooled", origin.pooled},
                                    {"seconds", r.seconds},

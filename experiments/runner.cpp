@@ -52,6 +52,7 @@ nlohmann::json machine_json() {
   if (::gethostname(host, sizeof host - 1) == 0) m["hostname"] = host;
   m["hardware_threads"] = std::thread::hardware_concurrency();
   m["simd"] = closed_loop::to_string(closed_loop::simd_path());  // of closed-loop batches
+  m["capping"] = default_capping();                              // exact capping (same results)
   std::ifstream cpu("/proc/cpuinfo");
   for (std::string line; std::getline(cpu, line);)
     if (line.rfind("model name", 0) == 0) {

@@ -41,6 +41,8 @@ class ParticleSwarm final : public AskTellOptimizer {
   void initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng) override;
   Eigen::MatrixXd ask() override;
   void tell(const Eigen::MatrixXd& X, std::span<const double> f, std::span<const double> v) override;
+  /// The particles' best values: tell() only asks whether a new value beats them.
+  std::vector<double> caps() const override { return {Pf_.data(), Pf_.data() + Pf_.size()}; }
   bool supports_constraints() const override { return true; }
   std::size_t min_budget(std::size_t) const override { return static_cast<std::size_t>(opt_.population); }
   /// Positions, velocities, personal bests and the batch: about 5 population x n doubles; for

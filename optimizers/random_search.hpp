@@ -1,5 +1,7 @@
 #pragma once
 // Uniform random search in the box: the floor every method must beat.
+#include <limits>
+
 #include "core/optimizer.hpp"
 #include "core/options.hpp"
 
@@ -18,6 +20,10 @@ class RandomSearch final : public AskTellOptimizer {
   void initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng) override;
   Eigen::MatrixXd ask() override;
   void tell(const Eigen::MatrixXd&, std::span<const double>, std::span<const double>) override {}
+  /// Only the best so far counts (the evaluation context keeps it): every point may be capped there.
+  std::vector<double> caps() const override {
+    return std::vector<double>(opt_.batch, -std::numeric_limits<double>::infinity());
+  }
   bool supports_constraints() const override { return true; }  // the context keeps the best by the feasibility rules
   /// One batch and its copy in the run loop.
   double memory_estimate(const Problem& problem, std::size_t) const override {

@@ -58,6 +58,9 @@ gaintune_add_test(test_framework SOURCES test_framework.cpp LIBS ${GAINTUNE_ALL_
 gaintune_add_test(test_optimizers SOURCES test_optimizers.cpp LIBS ${GAINTUNE_ALL_LIBS})
 gaintune_add_test(test_constraints SOURCES test_constraints.cpp LIBS ${GAINTUNE_ALL_LIBS})
 gaintune_add_test(test_pid SOURCES test_pid.cpp LIBS ${GAINTUNE_ALL_LIBS})
+gaintune_add_test(test_capping SOURCES test_capping.cpp LIBS ${GAINTUNE_ALL_LIBS})
+target_compile_definitions(test_capping PRIVATE GAINTUNE_TEST_PLUGIN="$<TARGET_FILE:gaintune_plugin_de>")
+add_dependencies(test_capping gaintune_plugin_de)
 
 # Plugins: the example plugin runs through the real binary; three broken ones are refused.
 foreach(bad MISSING_SYMBOL VERSION DUPLICATE)

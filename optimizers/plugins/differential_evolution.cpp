@@ -63,6 +63,11 @@ class DifferentialEvolution final : public AskTellOptimizer {
     return T;
   }
   bool supports_constraints() const override { return true; }
+  // Exact capping: a trial only has to beat its target's value (the first generation has none).
+  std::vector<double> caps() const override {
+    if (X_.size() == 0) return {};
+    return F_;
+  }
   void tell(const Eigen::MatrixXd& T, std::span<const double> f, std::span<const double> v) override {
     if (X_.size() == 0) {
       X_ = T;

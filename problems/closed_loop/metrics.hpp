@@ -36,6 +36,8 @@ class ErrorAccumulator {
     if (e > band_) last_out_ = t;
     ++n_;
   }
+  /// The running sum of t e so far (finish's itae before the factor dt).
+  double itae_sum() const { return itae_; }
   ErrorMetrics finish(double dt, bool failed) const {
     constexpr double inf = std::numeric_limits<double>::infinity();
     ErrorMetrics m;
@@ -90,6 +92,9 @@ class InputAccumulator {
     }
     if (k >= window_) ++window_n_;
   }
+  /// The running sums so far (finish's effort_dev before the factor dt, and tv).
+  double effort_dev_sum() const { return effort_dev_; }
+  double tv_sum(std::size_t i) const { return tv_[i]; }
   InputMetrics<N> finish(double dt) const {
     InputMetrics<N> m;
     m.effort = effort_ * dt;

@@ -29,6 +29,7 @@ struct Batch {
   std::span<const Gains> gains;
   std::span<Metrics> out;
   std::span<unsigned char> done;
+  std::span<const double> caps;  // empty: no capping
 };
 
 template <class T>
@@ -78,6 +79,7 @@ class LaneGroup {
     mode2_.set(lane, false);
     k_[lane] = 0;
     candidate_[lane] = i;
+    cap_[lane] = b_.caps.empty() ? std::numeric_limits<double>::infinity() : b_.caps[i];
     acc_[lane] = MetricsAccumulator(b_.sc, b_.setup.weights.settle_band);
     return true;
   }
@@ -110,8 +112,11 @@ class LaneGroup {
       if (!(busy >> l & 1u)) continue;
       const std::size_t k = k_[l];
       acc_[l].add(k, sc.time(k), X_[kX][l], X_[kY][l], sc.at(k), out.u1[l], out.u2[l], mode2_.lane(l));
+      if ((k & 63) == 63 && acc_[l].exceeds(cap_[l], b_.setup.weights, h_, sc.horizon())) capped_ |= 1u << l;
     }
+    // A lane that diverged at this step ends as diverged, as simulate() tests that first.
     const LaneBits diverged = closed_loop::bits(detail::diverged(Xn, envelope_)) & busy;
+    capped_ &= ~diverged;
     X_ = Xn;
     closed_loop::lane_sincos(X_[kTH], sn_, cs_, busy & ~diverged);
     if constexpr (K == ControllerKind::hob) {  // mode logic after every accepted step (§9, §15)
@@ -122,7 +127,7 @@ class LaneGroup {
         for (int l = 0; l < W; ++l) set_lane_signals(rn, l, sc.at(busy >> l & 1u ? k_[l] + 1 : 0));
       mode2_ = detail::next_mode(m_, mode2_, detail::switching_error(m_, X_, rn, sn_, cs_));
     }
-    LaneBits ended = diverged;
+    LaneBits ended = diverged | (capped_ & busy);
     for (int l = 0; l < W; ++l) {
       if (!(busy >> l & 1u)) continue;
       if (++k_[l] == n_) ended |= 1u << l;
@@ -135,7 +140,10 @@ class LaneGroup {
     const Scenario& sc = b_.sc;
     const std::size_t i = candidate_[lane];
     MetricsAccumulator& acc = acc_[lane];
-    if (failed_ >> lane & 1u) {
+    if (capped_ >> lane & 1u) {
+      b_.out[i] = acc.capped(b_.setup.weights, h_, sc.horizon());
+      capped_ &= ~(1u << lane);
+    } else if (failed_ >> lane & 1u) {
       b_.out[i] = acc.finish(sc, b_.setup.weights, true, sc.time(k_[lane]));
     } else {  // the control at t_N, for the last sample only (§15), as simulate() does
       detail::State X, dX;
@@ -162,7 +170,8 @@ class LaneGroup {
   T sn_, cs_;  // sin, cos of X_[kTH] (busy lanes)
   closed_loop::LaneMask<W> mode2_;
   std::array<std::size_t, W> k_{}, candidate_{};
-  LaneBits failed_ = 0;
+  std::array<double, W> cap_{};
+  LaneBits failed_ = 0, capped_ = 0;
   std::array<MetricsAccumulator, W> acc_;
 };
 
@@ -184,12 +193,12 @@ void simulate_batch(const Scenario& sc, const LoopSetup& setup, std::span<const 
       const auto k = static_cast<std::size_t>(i);
       LoopSetup s = setup;
       s.gains = gains[k];
-      out[k] = simulate(sc, s);
+      out[k] = control.caps.empty() ? simulate(sc, s) : simulate(sc, s, control.caps[k]);
       done[k] = 1;
     });
     return;
   }
-  const Batch batch{sc, setup, gains, out, done};
+  const Batch batch{sc, setup, gains, out, done, control.caps};
   switch (setup.controller) {
     case ControllerKind::hob: return run_batch<ControllerKind::hob>(batch, control, path);
     case ControllerKind::smc: return run_batch<ControllerKind::smc>(batch, control, path);

@@ -297,9 +297,35 @@ class MetricsAccumulator {
 
   Metrics finish(const Scenario& sc, const CostWeights& w, bool failed, double t_fail) const;
 
+  /// Exact capping (docs/optimizers.md, "Capping"): true when the run's J is already known to
+  /// exceed `cap` — the cost of the samples so far, computed as finish() computes J, is above
+  /// it. J's terms are sums of non-negative samples, so the running value (in floating point
+  /// too: rounding is monotone) never exceeds the final one; below kSoftCost J is that value,
+  /// above it J >= kSoftCost > cap, and a later divergence costs >= kFailureBase > kSoftCost.
+  bool exceeds(double cap, const CostWeights& w, double dt, double tf) const {
+    return cap < closed_loop::kSoftCost && raw_cost(w, tf, error_.itae_sum() * dt, inputs_.effort_dev_sum() * dt,
+                                                   inputs_.tv_sum(0), inputs_.tv_sum(1)) > cap;
+  }
+  /// The value a capped run reports: a lower bound of its J above the cap (exceeds() held).
+  Metrics capped(const CostWeights& w, double dt, double tf) const {
+    Metrics m;
+    m.capped = true;
+    m.cost = std::min(raw_cost(w, tf, error_.itae_sum() * dt, inputs_.effort_dev_sum() * dt, inputs_.tv_sum(0), inputs_.tv_sum(1)),
+                      closed_loop::kSoftCost);
+    return m;
+  }
+
  private:
   MetricsAccumulator(std::size_t window_start, double settle_band)
       : error_(window_start, settle_band), inputs_(window_start, {1.0, 0.0}) {}
+  /// J before its compression (§12), from the run's ITAE, effort about hover and total
+  /// variations: finish() and the capping test compute it with this one expression.
+  /// A zero weight drops its term even if the term overflowed (0 * inf would be NaN).
+  /// (Evaluated as (w v) / d, the order the golden file pins.)
+  static double raw_cost(const CostWeights& w, double tf, double itae, double effort_dev, double tv1, double tv2) {
+    auto term = [](double weight, double value, double d) { return weight == 0.0 ? 0.0 : weight * value / d; };
+    return term(w.w_e, itae, tf * tf) + term(w.w_u, effort_dev, tf) + term(w.w_tv, tv1 + tv2, tf);
+  }
   closed_loop::ErrorAccumulator error_;
   closed_loop::InputAccumulator<2> inputs_;
   std::size_t n_mode2_ = 0;
@@ -322,12 +348,7 @@ inline Metrics MetricsAccumulator::finish(const Scenario& sc, const CostWeights&
   m.effort_dev = u.effort_dev;
   m.tv_u1 = u.tv[0], m.tv_u2 = u.tv[1], m.tv_u1_half = u.tv_window[0], m.tv_u2_half = u.tv_window[1];
   m.mode2_fraction = e.samples ? static_cast<double>(n_mode2_) / static_cast<double>(e.samples) : 0.0;
-  // A zero weight drops its term even if the term overflowed (0 * inf would be NaN).
-  // (Evaluated as (w v) / d, the order the golden file pins.)
-  auto term = [](double weight, double value, double d) { return weight == 0.0 ? 0.0 : weight * value / d; };
-  m.cost = failed ? failure_cost(t_fail, tf)
-                  : compress_cost(term(w.w_e, m.itae, tf * tf) + term(w.w_u, m.effort_dev, tf) +
-                                  term(w.w_tv, m.tv_u1 + m.tv_u2, tf));
+  m.cost = failed ? failure_cost(t_fail, tf) : compress_cost(raw_cost(w, tf, m.itae, m.effort_dev, m.tv_u1, m.tv_u2));
   return m;
 }
 

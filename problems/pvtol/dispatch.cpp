@@ -17,12 +17,14 @@ void PvtolProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, st
   // The columns with finite gains go to the lanes; the others are infeasible at once.
   std::vector<std::size_t> column;
   std::vector<Gains> gains;
+  std::vector<double> caps;  // of the columns in `gains` (control.caps, when given)
   for (std::size_t i = 0; i < n; ++i) {
     const std::span<const double> x(X.col(static_cast<long>(i)).data(), d);
     const Gains g = gains_at(x);
     if (all_finite(x)) {
       column.push_back(i);
       gains.push_back(g);
+      if (!control.caps.empty()) caps.push_back(control.caps[i]);
     } else {
       f[i] = nonfinite_metrics().cost;
       done[i] = 1;
@@ -30,31 +32,55 @@ void PvtolProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, st
   }
   std::vector<Metrics> out(gains.size());
   std::vector<unsigned char> ran(gains.size());
+  BatchControl lanes = control;
+  lanes.caps = caps;
   if (robust_.empty()) {
-    simulate_batch(*scenario_, spec_.setup, gains, out, ran, control, path);
+    simulate_batch(*scenario_, spec_.setup, gains, out, ran, lanes, path);
     for (std::size_t j = 0; j < gains.size(); ++j) {
       done[column[j]] = ran[j];
       if (ran[j]) f[column[j]] = out[j].cost;
     }
     return;
   }
-  // Robust: one lockstep batch per scenario (all candidates share it); a candidate is done when
-  // every scenario ran. Structurally infeasible candidates keep their own tier, as in evaluate().
+  // Robust: one lockstep batch per scenario (the candidates still open share it); a candidate
+  // is done when every scenario ran, or — with caps — as soon as the scenarios so far prove its
+  // score above its cap (robust_lower_bound, as evaluate_capped). Structurally infeasible
+  // candidates keep their own tier, as in evaluate(): every scenario's answer (not simulated,
+  // its own cost) is the same.
   std::vector<std::vector<double>> costs(gains.size());
   std::vector<unsigned char> all(gains.size(), 1);
-  for (const RobustCase& c : robust_) {
-    simulate_batch(*c.scenario, c.setup, gains, out, ran, control, path);
-    for (std::size_t j = 0; j < gains.size(); ++j) {
-      all[j] = all[j] && ran[j];
-      if (ran[j]) costs[j].push_back(out[j].cost);
+  std::vector<std::size_t> open(gains.size());  // indices into gains
+  for (std::size_t j = 0; j < open.size(); ++j) open[j] = j, done[column[j]] = 0;
+  BatchControl scenario_control = control;
+  scenario_control.caps = {};  // the caps bound the score, not one scenario's J
+  for (std::size_t s = 0; s < robust_.size() && !open.empty(); ++s) {
+    std::vector<Gains> g(open.size());
+    for (std::size_t j = 0; j < open.size(); ++j) g[j] = gains[open[j]];
+    std::vector<Metrics> o(open.size());
+    std::vector<unsigned char> r(open.size());
+    simulate_batch(*robust_[s].scenario, robust_[s].setup, g, o, r, scenario_control, path);
+    std::vector<std::size_t> still;
+    for (std::size_t j = 0; j < open.size(); ++j) {
+      const std::size_t c = open[j];
+      all[c] = all[c] && r[j];
+      if (!r[j]) continue;
+      if (o[j].infeasible) {
+        f[column[c]] = o[j].cost;
+        done[column[c]] = all[c];
+        continue;
+      }
+      costs[c].push_back(o[j].cost);
+      if (costs[c].size() == robust_.size()) {
+        f[column[c]] = robust_score(std::move(costs[c]));
+        done[column[c]] = all[c];
+      } else if (!caps.empty() && caps[c] < HUGE_VAL && robust_lower_bound(costs[c]) > caps[c]) {
+        f[column[c]] = robust_lower_bound(costs[c]);
+        done[column[c]] = all[c];
+      } else {
+        still.push_back(c);
+      }
     }
-  }
-  for (std::size_t j = 0; j < gains.size(); ++j) {
-    done[column[j]] = all[j];
-    if (!all[j]) continue;
-    // Infeasibility does not depend on the scenario: the last batch's answer (not simulated, its
-    // own cost) stands for all of them.
-    f[column[j]] = out[j].infeasible ? out[j].cost : robust_score(std::move(costs[j]));
+    open = std::move(still);
   }
 }
 

@@ -68,6 +68,18 @@ double PvtolProblem::evaluate(std::span<const double> x) const {
   return robust_cost(g);
 }
 
+double PvtolProblem::evaluate_capped(std::span<const double> x, double cap) const {
+  const Gains g = gains_at(x);
+  if (!all_finite(x)) return nonfinite_metrics().cost;
+  if (robust_.empty()) {
+    LoopSetup setup = spec_.setup;
+    setup.gains = g;
+    return simulate(*scenario_, setup, cap).cost;
+  }
+  if (const double penalty = structural_penalty(g); penalty > 0.0) return closed_loop::infeasible_cost(penalty);
+  return robust_cost(g, cap);
+}
+
 std::string PvtolProblem::name() const {
   return "pvtol:controller=" + std::string(to_string(spec_.setup.controller)) +
          ",trajectory=" + std::string(to_string(spec_.scenario.trajectory.kind));

@@ -7,6 +7,7 @@
 // shared read-only, each call works on its own stack copy of the setup) and allocation-free.
 // Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,6 +50,11 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   std::string name() const override;
   /// J at x: the nominal run's, or with robust scenarios their mean or CVaR.
   double evaluate(std::span<const double> x) const override;
+  /// Exact capping (docs/optimizers.md, "Capping"): the nominal run stops once its J exceeds
+  /// cap; robust scores stop after the scenario that proves the score exceeds it (the mean's
+  /// and the CVaR's values over the scenarios so far are lower bounds of the final ones).
+  double evaluate_capped(std::span<const double> x, double cap) const override;
+  bool supports_capping() const override { return true; }
   /// The batch in lockstep SIMD lanes (simulate_batch on closed_loop::simd_path()); the same
   /// values as evaluate() column by column.
   void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
@@ -90,7 +96,10 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   std::vector<RobustCase> robust_;
   // problems/pvtol/robust.cpp
   static std::vector<RobustCase> robust_cases(const PvtolSpec& spec);  // InputError for a bad RobustSpec
-  double robust_cost(const Gains& g) const;
+  double robust_cost(const Gains& g, double cap = std::numeric_limits<double>::infinity()) const;
+  /// A lower bound of robust_score over all the scenarios from the costs of the first ones
+  /// (the same sums in the same order: never above the final score in floating point).
+  double robust_lower_bound(std::vector<double> costs) const;
   void add_scenario_report(std::span<const double> x, const Metrics& nominal, bool with_series, PointReport& rep) const;
   static bool all_finite(std::span<const double> x);
   static Metrics nonfinite_metrics();  // the metrics of a point with a non-finite gain

@@ -38,12 +38,28 @@ double PvtolProblem::robust_score(std::vector<double> costs) const {
   return sum / static_cast<double>(costs.size());
 }
 
-double PvtolProblem::robust_cost(const Gains& g) const {
+double PvtolProblem::robust_lower_bound(std::vector<double> costs) const {
+  // mean: the sum so far (non-negative costs, the same order) over all K; CVaR: the worst
+  // min(m, k) so far, summed in descending order as robust_score sums the worst k of all K
+  // (each of them is at most the same-rank value of all K), over k.
+  const std::size_t k = spec_.robust.score == "cvar10" ? (robust_.size() + 9) / 10 : robust_.size();
+  if (spec_.robust.score == "cvar10") {
+    std::sort(costs.begin(), costs.end(), std::greater<>());
+    if (costs.size() > k) costs.resize(k);
+  }
+  double sum = 0.0;
+  for (double c : costs) sum += c;
+  return sum / static_cast<double>(k);
+}
+
+double PvtolProblem::robust_cost(const Gains& g, double cap) const {
   std::vector<double> costs;
   for (const RobustCase& c : robust_) {
     LoopSetup setup = c.setup;
     setup.gains = g;
     costs.push_back(simulate(*c.scenario, setup).cost);
+    if (costs.size() < robust_.size() && cap < HUGE_VAL)  // exact capping between scenarios
+      if (const double bound = robust_lower_bound(costs); bound > cap) return bound;
   }
   return robust_score(std::move(costs));
 }

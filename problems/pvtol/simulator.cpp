@@ -57,7 +57,7 @@ struct ResidualLog {
 };
 
 template <ControllerKind K, class Log>
-[[gnu::flatten]] Metrics run(const Scenario& sc, const LoopSetup& setup, Log& log) {
+[[gnu::flatten]] Metrics run(const Scenario& sc, const LoopSetup& setup, Log& log, double cap) {
   const Model m = detail::make_model(setup);
   const double h = sc.dt();
   const std::size_t n = sc.steps();
@@ -74,6 +74,7 @@ template <ControllerKind K, class Log>
     detail::rk4_step<K>(m, r, sc.mid(k), sc.end(k), h, mode2, sn, cs, 1u, X, Xn, &out);
     log(k, t, X, r, out, mode2 ? 2 : 1, acc.add(k, t, X[kX], X[kY], r, out.u1, out.u2, mode2));
     if (detail::diverged(Xn, envelope)) return acc.finish(sc, setup.weights, true, sc.time(k + 1));
+    if ((k & 63) == 63 && acc.exceeds(cap, setup.weights, h, sc.horizon())) return acc.capped(setup.weights, h, sc.horizon());
     X = Xn;
     closed_loop::vecmath::sincos(X[kTH], sn, cs);
     if constexpr (K == ControllerKind::hob)  // mode logic after every accepted step (§9, §15)
@@ -87,13 +88,13 @@ template <ControllerKind K, class Log>
 }
 
 template <class Log>
-Metrics dispatch(const Scenario& sc, const LoopSetup& setup, Log& log) {
+Metrics dispatch(const Scenario& sc, const LoopSetup& setup, Log& log, double cap = std::numeric_limits<double>::infinity()) {
   const double penalty = structural_penalty(setup.gains);
   if (penalty > 0.0) return detail::infeasible_metrics(penalty);  // not simulated: worse than any diverged run (§15)
   switch (setup.controller) {
-    case ControllerKind::hob: return run<ControllerKind::hob>(sc, setup, log);
-    case ControllerKind::smc: return run<ControllerKind::smc>(sc, setup, log);
-    case ControllerKind::ismc: return run<ControllerKind::ismc>(sc, setup, log);
+    case ControllerKind::hob: return run<ControllerKind::hob>(sc, setup, log, cap);
+    case ControllerKind::smc: return run<ControllerKind::smc>(sc, setup, log, cap);
+    case ControllerKind::ismc: return run<ControllerKind::ismc>(sc, setup, log, cap);
   }
   return {};
 }
@@ -139,6 +140,11 @@ std::vector<double> initial_state(const Scenario& sc, const LoopSetup& setup) {
 Metrics simulate(const Scenario& sc, const LoopSetup& setup) {
   NoLog log;
   return dispatch(sc, setup, log);
+}
+
+Metrics simulate(const Scenario& sc, const LoopSetup& setup, double cap) {
+  NoLog log;
+  return dispatch(sc, setup, log, cap);
 }
 
 std::size_t residual_count(const Scenario& sc) { return 3 * (sc.steps() + 1); }

@@ -48,6 +48,7 @@ struct Metrics {
   double max_u2_half = 0.0;  // max |u2| over the second half
   double mode2_fraction = 0.0;  // fraction of samples in the second control (HOB only)
   double cost = 0.0;         // the tuning cost J (§12), always finite
+  bool capped = false;       // stopped once J was known to exceed the cap: cost is a lower bound above it, the rest unset
 };
 
 /// Structural feasibility penalty of §12 (0 when feasible).
@@ -57,11 +58,15 @@ std::vector<double> initial_state(const Scenario& scenario, const LoopSetup& set
 
 /// Runs the closed loop; no heap allocation.
 Metrics simulate(const Scenario& scenario, const LoopSetup& setup);
+/// The same with exact capping: stops once J is known to exceed `cap` (checked every 64 steps)
+/// and returns Metrics with capped = true and cost in (cap, J]; otherwise simulate()'s result.
+Metrics simulate(const Scenario& scenario, const LoopSetup& setup, double cap);
 /// Runs the closed loops of several gain sets (the rest of `setup` shared) on control.threads
 /// threads: out[i] = simulate(scenario, setup with gains[i]), bit for bit, whatever the path and
 /// thread count. path = scalar simulates one candidate at a time; the others W at a time in
 /// SIMD lanes (closed_loop/lockstep.hpp), each lane refilled as soon as its run ends.
 /// done[i] = 1 for every run started before control's deadline, 0 for the others.
+/// With control.caps, candidate i is capped at caps[i] (as simulate(..., cap)).
 void simulate_batch(const Scenario& scenario, const LoopSetup& setup, std::span<const Gains> gains,
                     std::span<Metrics> out, std::span<unsigned char> done, const BatchControl& control,
                     closed_loop::SimdPath path);
