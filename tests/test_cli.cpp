@@ -421,6 +421,7 @@ TEST_CASE("bad input, table-driven: exit 2, one line naming the item, nothing al
       {{"simulate", "--bogus"}, "--bogus"},
       {{"--simd", "avx3", "simulate", "--out", f}, "--simd: unknown SIMD path 'avx3' (allowed: auto, scalar, sse2"},
       {{"simulate", "--out", f, "--simd", "AVX2"}, "--simd: unknown SIMD path 'AVX2'"},
+      {{"--capping", "maybe", "simulate", "--out", f}, "--capping: 'maybe' not allowed (allowed: on, off)"},
       // simulate --out: only a regular file or a new path
       {{"simulate", "--problem", "pvtol:horizon=1", "--out", (p.file / "under_a_file.csv").string()}, "--out"},
       {{"simulate", "--problem", "pvtol:horizon=1", "--out", p.fifo.string()}, "is a FIFO; gaintune writes only regular files"},
