@@ -3,7 +3,6 @@
 HOB-DSMC, the paper's three gains and all 12, and the sentences the table supports.
 Usage: analysis/first_look.py SUITE_DIR [--gaintune BIN] [--write docs/optimizers.md]
 """
-import argparse
 import json
 import os
 import statistics
@@ -49,23 +48,18 @@ def block(rows, box):
     return "\n".join(out)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("suite")
-    ap.add_argument("--gaintune", default="build/release/experiments/gaintune")
-    ap.add_argument("--write", metavar="DOC")
-    a = ap.parse_args()
+def text_of(a):
     rows = gaintune_rows.suite_rows(a.gaintune, a.suite)
     for i, r in enumerate(rows):
         r["suite_order"] = i
     box = {v["name"]: (v["lower"], v["upper"]) for v in
            json.loads(subprocess.run([a.gaintune, "list", "--problem", "pvtol", "--json"], check=True, capture_output=True,
                                      text=True).stdout)["variables"]}
-    text = block(rows, box)
-    if a.write:
-        gaintune_rows.replace_block(a.write, "first-look", text, "first-look")
-    else:
-        print(text)
+    return block(rows, box)
+
+
+def main():
+    gaintune_rows.render_main(__doc__, "first-look", "first-look", text_of)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """The helpers every renderer shares (analysis/*.py, scripts/*): a suite's runs and its studies'
 cells as flat rows (`gaintune results`, the one reader of run directories), atomic writes of
 files, figures and marked blocks of a document."""
+import argparse
 import json
 import os
 import re
@@ -64,3 +65,18 @@ def best_point(row):
     """(variables, values) of a results row's best point, in the problem's order."""
     variables = [k[2:] for k in row if k.startswith("x.")]
     return variables, [row["x." + v] for v in variables]
+
+
+def render_main(doc, block, prog, text_of):
+    """The command line of a renderer of one suite's rows: SUITE_DIR [--gaintune BIN] [--write
+    DOC]; text_of(args) makes the text, printed or written into DOC's marked block."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("suite")
+    ap.add_argument("--gaintune", default="build/release/experiments/gaintune")
+    ap.add_argument("--write", metavar="DOC")
+    a = ap.parse_args()
+    text = text_of(a)
+    if a.write:
+        replace_block(a.write, block, text, prog)
+    else:
+        print(text, end="" if text.endswith("\n") else "\n")

@@ -7,7 +7,6 @@ larger Ms buys its IAE with robustness), the best feasible value of the study's 
 ms_max = the rule's Ms.
 Usage: analysis/pid_table.py SUITE_DIR [--gaintune BIN] [--write docs/pid.md]
 """
-import argparse
 import math
 import os
 import statistics
@@ -84,16 +83,8 @@ def table(runs, study):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("suite")
-    ap.add_argument("--gaintune", default="build/release/experiments/gaintune")
-    ap.add_argument("--write", metavar="DOC")
-    a = ap.parse_args()
-    text = table(gaintune_rows.suite_rows(a.gaintune, a.suite), gaintune_rows.study_rows(a.gaintune, a.suite, "optimum-at-rule-ms"))
-    if a.write:
-        gaintune_rows.replace_block(a.write, "pid-table", text, "pid-table")
-    else:
-        print(text, end="")
+    gaintune_rows.render_main(__doc__, "pid-table", "pid-table", lambda a: table(
+        gaintune_rows.suite_rows(a.gaintune, a.suite), gaintune_rows.study_rows(a.gaintune, a.suite, "optimum-at-rule-ms")))
 
 
 if __name__ == "__main__":

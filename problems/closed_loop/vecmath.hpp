@@ -30,6 +30,14 @@ inline void sincos2(const double* x, double* s, double* c) {
 }
 inline void atan2_lanes(const double* x, double* r) { _mm_storeu_pd(r, Sleef_cinz_atand2_u35sse2(_mm_loadu_pd(x))); }
 
+// The wrappers' one definition, expanded once per width in vecmath_avx.cpp / vecmath_avx512.cpp.
+#define GAINTUNE_VECMATH_WRAPPERS(W, ISA, PAIR, LOAD, STORE)                           \
+  void sincos##W(const double* x, double* s, double* c) {                              \
+    const PAIR r = Sleef_cinz_sincosd##W##_u35##ISA(LOAD(x));                          \
+    STORE(s, r.x), STORE(c, r.y);                                                      \
+  }                                                                                    \
+  void atan##W(const double* x, double* r) { STORE(r, Sleef_cinz_atand##W##_u35##ISA(LOAD(x))); }
+
 void sincos4(const double* x, double* s, double* c);  // AVX
 void atan4(const double* x, double* r);
 void sincos8(const double* x, double* s, double* c);  // AVX-512F

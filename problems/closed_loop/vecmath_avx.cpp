@@ -4,10 +4,6 @@
 
 namespace gaintune::closed_loop::vecmath {
 
-void sincos4(const double* x, double* s, double* c) {
-  const Sleef___m256d_2 r = Sleef_cinz_sincosd4_u35avx(_mm256_loadu_pd(x));
-  _mm256_storeu_pd(s, r.x), _mm256_storeu_pd(c, r.y);
-}
-void atan4(const double* x, double* r) { _mm256_storeu_pd(r, Sleef_cinz_atand4_u35avx(_mm256_loadu_pd(x))); }
+GAINTUNE_VECMATH_WRAPPERS(4, avx, Sleef___m256d_2, _mm256_loadu_pd, _mm256_storeu_pd)
 
 }  // namespace gaintune::closed_loop::vecmath

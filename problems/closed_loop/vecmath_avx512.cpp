@@ -4,10 +4,6 @@
 
 namespace gaintune::closed_loop::vecmath {
 
-void sincos8(const double* x, double* s, double* c) {
-  const Sleef___m512d_2 r = Sleef_cinz_sincosd8_u35avx512fnofma(_mm512_loadu_pd(x));
-  _mm512_storeu_pd(s, r.x), _mm512_storeu_pd(c, r.y);
-}
-void atan8(const double* x, double* r) { _mm512_storeu_pd(r, Sleef_cinz_atand8_u35avx512fnofma(_mm512_loadu_pd(x))); }
+GAINTUNE_VECMATH_WRAPPERS(8, avx512fnofma, Sleef___m512d_2, _mm512_loadu_pd, _mm512_storeu_pd)
 
 }  // namespace gaintune::closed_loop::vecmath
