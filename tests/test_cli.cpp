@@ -559,9 +559,18 @@ TEST_CASE("spec strings name every parameter and option, the registries rebuild 
   const std::string pv = problems.canonical("pvtol:horizon=10.0,gains=paper");
   CHECK(pv == "pvtol:controller=hob,trajectory=spiral_eight,gains=paper,horizon=10,dt=0.001,w_e=1,w_u=0.001,w_tv=1e-04,"
               "settle_band=0.05,tau=0.01,u1_max=1e+09,u2_max=inf,L=2,om_c1=2,om_c2=2.12,om_c3=1.1,e0=0.05,e_exit=2,"
-              "sigma1=1,kappa=4,wf=50,fy_min=0.1,K1=0.6,K2=0.35,c=0.5,disturbance=1,scenarios=0,scenario_seed=1,robust=mean");
+              "sigma1=1,kappa=4,wf=50,fy_min=0.1,disturbance=1,scenarios=0,scenario_seed=1,robust=mean");
   CHECK(problems.canonical(pv) == pv);  // a fixed point
   CHECK(problems.make("pvtol:horizon=10,gains=paper")->spec() == pv);
+  // A constant the controller ignores is left out of its canonical spec and refused when set.
+  const std::string smc = problems.canonical("pvtol:controller=smc,gains=a1");
+  CHECK(smc.find(",K1=0.6,K2=0.35,") != std::string::npos);
+  for (const char* k : {",e0=", ",e_exit=", ",sigma1=", ",c="}) CHECK(smc.find(k) == std::string::npos);
+  CHECK(problems.canonical("pvtol:controller=ismc,gains=a1").find(",c=0.5,") != std::string::npos);
+  CHECK(problems.canonical("pvtol:controller=smc,gains=a1,e0=0.05") == smc);  // the default: earlier canonical specs
+  CHECK_THROWS_WITH(problems.canonical("pvtol:controller=smc,e0=0.1"),
+                    Catch::Contains("parameter 'e0' does not apply here (it applies to controller=hob)"));
+  CHECK_THROWS_WITH(problems.canonical("pvtol:K1=1"), Catch::Contains("parameter 'K1' does not apply here (it applies to controller=smc, ismc)"));
   CHECK(problems.canonical("sphere:dim=3,shift=yes") == problems.canonical("sphere:shift=true,dim=3.0"));
   CHECK(problems.canonical("sphere:dim=3") != problems.canonical("sphere:dim=4"));
   auto& opts = gaintune::OptimizerRegistry::global();

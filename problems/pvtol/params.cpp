@@ -55,7 +55,7 @@ constexpr std::array<Entry<Constants>, 17> kConstantsTable{{
     {{"om_c3", 1.1, 0.0, kInf, false, "observer gain Om3 = om_c3 L"}, &Constants::om_c3},
     {{"e0", 0.05, 0.0, kInf, false, "HOB: enter the second control when e <= e0"}, &Constants::e0},
     {{"e_exit", 2.0, 1.0, kInf, false, "HOB: leave it when e > e_exit e0 (hysteresis)"}, &Constants::e_exit},
-    {{"sigma1", 1.0, 0.0, kInf, false, "eq. (33) threshold on |eta1|"}, &Constants::sigma1},
+    {{"sigma1", 1.0, 0.0, kInf, false, "HOB: eq. (33) threshold on |eta1|"}, &Constants::sigma1},
     {{"kappa", 4.0, 0.0, kInf, false, "first attitude control bandwidth factor"}, &Constants::kappa},
     {{"wf", 50.0, 0.0, kInf, false, "attitude command filter: triple pole at -wf"}, &Constants::wf},
     {{"fy_min", 0.1, 1e-6, kInf, false, "thrust vectoring: minimum vertical force (> 0)"}, &Constants::fy_min},

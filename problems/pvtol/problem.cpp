@@ -195,9 +195,20 @@ double pvtol_memory(const std::map<std::string, std::string>& v) {
   return (1.0 + *scenarios) * pvtol::scenario_bytes(*horizon, *dt);
 }
 
+/// The constants one controller ignores: refused when given (unless at their default, as
+/// earlier canonical specs list them) and left out of the canonical spec (docs/pvtol.md).
+std::string pvtol_applies_to(const std::string& param, const std::map<std::string, std::string>& v) {
+  const std::string& c = v.at("controller");
+  if ((param == "e0" || param == "e_exit" || param == "sigma1") && c != "hob") return "controller=hob";
+  if ((param == "K1" || param == "K2") && c == "hob") return "controller=smc, ismc";
+  if (param == "c" && c != "ismc") return "controller=ismc";
+  return "";
+}
+
 ProblemEntry pvtol_problem_entry() {
   ProblemEntry e{"pvtol", "PVTOL closed loop, gains -> tuning cost J (docs/pvtol.md)", PvtolParams::table().schema(), make_pvtol};
   e.memory_estimate = pvtol_memory;
+  e.applies_to = pvtol_applies_to;
   return e;
 }
 const ProblemRegistrar pvtol_entry{pvtol_problem_entry()};
