@@ -1,7 +1,7 @@
 #pragma once
 // The closed loop's transcendental functions: SLEEF's deterministic ("cinz": no FMA, the same
 // algorithm in every build) functions, so the scalar path and the SSE2, AVX2 and AVX-512 lanes
-// get the same bits (docs/performance.md, "A deterministic vector libm"). glibc's functions are
+// get the same bits (docs/performance.md, "A deterministic vector libm in every path"). glibc's functions are
 // faster per call than SLEEF's scalar build but have no vector versions with the same results;
 // the lanes therefore called them lane by lane, and that was the lanes' floor.
 //   sincos, atan: 3.5 ULP (u35; the u10 versions are 1.5x slower here, and an error of a few ULP

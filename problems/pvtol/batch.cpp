@@ -3,7 +3,8 @@
 // Each lane is one candidate with its own gains, state, mode, time index and metrics; the
 // lanes step together, a lane whose run ended (diverged or at the horizon) is refilled with
 // the next waiting candidate. A lane's result is bit for bit simulate()'s: the same templated
-// code, lane-wise IEEE arithmetic, the same libm calls per lane, the same scalar final sample.
+// code, lane-wise IEEE arithmetic, SLEEF's vector functions (the scalar bits: vecmath.hpp), the same
+// scalar final sample.
 // This file is compiled with -Wno-psabi: GCC notes that the lane helpers' vector arguments
 // would be passed differently on AVX targets, but they are all inlined (flatten) into one
 // function per target and never called across targets.

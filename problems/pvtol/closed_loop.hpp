@@ -105,7 +105,7 @@ using StageOut = StageOutOf<double>;
 /// dX = f(t, X) for controller K; mode2 = HOB's second control (eq. 33) is on. sn, cs are
 /// sin and cos of X[kTH] (the caller computes them, so the first stage of a step reuses the
 /// switching test's). The control is re-evaluated at every RK4 stage (§11). `active`: the lanes
-/// that need the libm calls.
+/// that need the transcendental functions (inactive lanes get 0).
 template <ControllerKind K, class T>
 inline void rhs(const ModelT<T>& m, const SignalsOf<T>& r, const StateOf<T>& X, const MaskOf<T>& mode2, const T& sn,
                 const T& cs, LaneBits active, StateOf<T>& dX, StageOutOf<T>* out) {
