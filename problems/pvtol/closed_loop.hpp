@@ -303,15 +303,13 @@ class MetricsAccumulator {
   /// too: rounding is monotone) never exceeds the final one; below kSoftCost J is that value,
   /// above it J >= kSoftCost > cap, and a later divergence costs >= kFailureBase > kSoftCost.
   bool exceeds(double cap, const CostWeights& w, double dt, double tf) const {
-    return cap < closed_loop::kSoftCost && raw_cost(w, tf, error_.itae_sum() * dt, inputs_.effort_dev_sum() * dt,
-                                                   inputs_.tv_sum(0), inputs_.tv_sum(1)) > cap;
+    return cap < closed_loop::kSoftCost && running_raw_cost(w, dt, tf) > cap;
   }
   /// The value a capped run reports: a lower bound of its J above the cap (exceeds() held).
   Metrics capped(const CostWeights& w, double dt, double tf) const {
     Metrics m;
     m.capped = true;
-    m.cost = std::min(raw_cost(w, tf, error_.itae_sum() * dt, inputs_.effort_dev_sum() * dt, inputs_.tv_sum(0), inputs_.tv_sum(1)),
-                      closed_loop::kSoftCost);
+    m.cost = std::min(running_raw_cost(w, dt, tf), closed_loop::kSoftCost);
     return m;
   }
 
@@ -325,6 +323,10 @@ class MetricsAccumulator {
   static double raw_cost(const CostWeights& w, double tf, double itae, double effort_dev, double tv1, double tv2) {
     auto term = [](double weight, double value, double d) { return weight == 0.0 ? 0.0 : weight * value / d; };
     return term(w.w_e, itae, tf * tf) + term(w.w_u, effort_dev, tf) + term(w.w_tv, tv1 + tv2, tf);
+  }
+  /// raw_cost of the samples so far (the capping test's running J).
+  double running_raw_cost(const CostWeights& w, double dt, double tf) const {
+    return raw_cost(w, tf, error_.itae_sum() * dt, inputs_.effort_dev_sum() * dt, inputs_.tv_sum(0), inputs_.tv_sum(1));
   }
   closed_loop::ErrorAccumulator error_;
   closed_loop::InputAccumulator<2> inputs_;

@@ -73,8 +73,10 @@ void PvtolProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, st
       if (costs[c].size() == robust_.size()) {
         f[column[c]] = robust_score(std::move(costs[c]));
         done[column[c]] = all[c];
-      } else if (!caps.empty() && caps[c] < HUGE_VAL && robust_lower_bound(costs[c]) > caps[c]) {
-        f[column[c]] = robust_lower_bound(costs[c]);
+      } else if (const double cap = caps.empty() ? HUGE_VAL : caps[c],
+                 bound = cap < HUGE_VAL ? robust_lower_bound(costs[c]) : -HUGE_VAL;
+                 bound > cap) {
+        f[column[c]] = bound;
         done[column[c]] = all[c];
       } else {
         still.push_back(c);

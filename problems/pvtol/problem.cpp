@@ -60,16 +60,12 @@ Metrics PvtolProblem::nonfinite_metrics() {  // a non-finite gain is infeasible,
 }
 
 double PvtolProblem::evaluate(std::span<const double> x) const {
-  if (robust_.empty()) return metrics(x).cost;
-  const Gains g = gains_at(x);
-  // Infeasible points are not simulated and keep their own tier, as in the nominal cost.
-  if (!all_finite(x)) return nonfinite_metrics().cost;
-  if (const double penalty = structural_penalty(g); penalty > 0.0) return closed_loop::infeasible_cost(penalty);
-  return robust_cost(g);
+  return evaluate_capped(x, std::numeric_limits<double>::infinity());  // an infinite cap never stops a run
 }
 
 double PvtolProblem::evaluate_capped(std::span<const double> x, double cap) const {
   const Gains g = gains_at(x);
+  // Infeasible points are not simulated and keep their own tier, as in the nominal cost.
   if (!all_finite(x)) return nonfinite_metrics().cost;
   if (robust_.empty()) {
     LoopSetup setup = spec_.setup;
