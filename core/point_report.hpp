@@ -69,9 +69,19 @@ struct PointReport {
   const TimeSeries* find_series(const std::string& name) const;
 };
 
+/// A series' name and channels, as report() returns it.
+struct SeriesLayout {
+  std::string name;
+  std::vector<std::string> channels;
+  bool operator==(const SeriesLayout&) const = default;
+};
+
 class PointReporter {
  public:
   virtual ~PointReporter() = default;
+  /// The series report(x, every, true) returns for a finite x, in order, known without
+  /// simulating (suite files naming a series or channels are checked against it at load).
+  virtual std::vector<SeriesLayout> series_layout() const = 0;
   /// The report of x (inside or outside the box; InputError for a wrong size). Time series are
   /// sampled every `every`-th step (and the last); with_series = false skips them.
   virtual PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const = 0;

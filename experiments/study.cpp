@@ -58,7 +58,7 @@ namespace suite_detail {
 namespace {
 
 /// A simulate study's series (and channels) exist in the point report of problem `p` under the
-/// study's first literal values: one report of its first reference point (or the box's centre).
+/// study's first literal values (its series_layout: nothing is simulated).
 void check_series(const Reader& r, const toml::table& t, const std::string& at, const SuiteStudy& s, const SuiteProblem& p) {
   std::vector<KeyValue> first;
   for (const auto& key : s.vary)
@@ -66,21 +66,17 @@ void check_series(const Reader& r, const toml::table& t, const std::string& at, 
   const auto problem = ProblemRegistry::global().make(with_parameters(p.spec, first));
   const PointReporter* reporter = problem->reporter();
   if (!reporter) r.fail(t.get("series"), at + "series", "problem " + quote_text(p.label) + " has no point report (no series)");
-  std::vector<double> x;
-  if (const auto refs = problem->reference_points(); !refs.empty()) {
-    x = refs.front().x;
-  } else {
-    const auto b = problem->bounds();
-    for (std::size_t d = 0; d < b.lower.size(); ++d) x.push_back(0.5 * (b.lower[d] + b.upper[d]));
-  }
-  const PointReport rep = reporter->report(x, 1000000000, true);
-  const TimeSeries* series = rep.find_series(s.series);
-  if (!series)
+  const auto layout = reporter->series_layout();  // known without simulating
+  const auto found = std::find_if(layout.begin(), layout.end(), [&](const SeriesLayout& l) { return l.name == s.series; });
+  if (found == layout.end()) {
+    std::vector<std::string> names;
+    for (const auto& l : layout) names.push_back(l.name);
     r.fail(t.get("series"), at + "series", quote_text(s.series) + " is not a series of problem " + quote_text(p.label) +
-                                                " (allowed: " + (rep.series_names.empty() ? std::string("none") : join(rep.series_names)) + ")");
+                                                " (allowed: " + (names.empty() ? std::string("none") : join(names)) + ")");
+  }
   for (std::size_t k = 0; k < s.channels.size(); ++k) {
     const std::string& c = s.channels[k];
-    const auto& have = series->channels();
+    const auto& have = found->channels;
     if (std::find(s.channels.begin(), s.channels.begin() + static_cast<long>(k), c) != s.channels.begin() + static_cast<long>(k))
       r.fail(t.get("channels"), at + "channels", "the channel " + quote_text(c) + " is listed twice");
     if (std::find(have.begin(), have.end(), c) == have.end())

@@ -116,6 +116,13 @@ std::vector<NamedPoint> PidProblem::reference_points() const {
           {"zn", "Ziegler–Nichols step response from the tangent FOTD model", vec(zn_)}};
 }
 
+std::vector<SeriesLayout> PidProblem::series_layout() const {
+  return {{"load", SampledLoop::channels()},
+          {"setpoint", SampledLoop::channels()},
+          {"frequency", {"w", "abs_L", "abs_S"}},
+          {"nyquist", {"w", "re_L", "im_L"}}};
+}
+
 PointReport PidProblem::report(std::span<const double> x, std::size_t every, bool with_series) const {
   PointReport rep;
   const Controller k = controller(x);
@@ -159,7 +166,8 @@ PointReport PidProblem::report(std::span<const double> x, std::size_t every, boo
                     {"tau", tangent_.tau(), "normalised dead time L / (L + T) of that model"}};
   if (with_series) {
     // The refined frequency curve, and its part near the critical point for the Nyquist plot.
-    TimeSeries freq({"w", "abs_L", "abs_S"}), nyq({"w", "re_L", "im_L"});
+    const auto layout = series_layout();
+    TimeSeries freq(layout[2].channels), nyq(layout[3].channels);
     for (const auto& [w, l] : freq_->curve(k)) {
       const double f_row[] = {w, std::abs(l), 1.0 / std::abs(1.0 + l)};
       freq.add_row(f_row);
@@ -168,7 +176,7 @@ PointReport PidProblem::report(std::span<const double> x, std::size_t every, boo
         nyq.add_row(n_row);
       }
     }
-    rep.series_names = {"load", "setpoint", "frequency", "nyquist"};
+    for (const auto& l : layout) rep.series_names.push_back(l.name);
     rep.series.push_back(std::move(load_rec.series));
     rep.series.push_back(std::move(sp_rec.series));
     rep.series.push_back(std::move(freq));

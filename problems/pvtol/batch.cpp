@@ -187,6 +187,7 @@ void simulate_batch(const Scenario& sc, const LoopSetup& setup, std::span<const 
                     std::span<unsigned char> done, const BatchControl& control, closed_loop::SimdPath path) {
   const std::size_t n = gains.size();
   if (out.size() < n || done.size() < n) throw std::logic_error("simulate_batch: result span smaller than the batch");
+  sc.prepare();
   std::fill(done.begin(), done.begin() + static_cast<long>(n), static_cast<unsigned char>(0));
   if (path == closed_loop::SimdPath::scalar) {
     parallel_for_by_index(static_cast<long>(n), control.threads, [&](long i) {

@@ -81,6 +81,7 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   std::vector<double> default_point() const override { return base_point(); }
   std::vector<NamedPoint> reference_points() const override;
   PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const override;
+  std::vector<SeriesLayout> series_layout() const override;
 
   const PvtolSpec& spec() const { return spec_; }
   const Scenario& scenario() const { return *scenario_; }
@@ -100,6 +101,8 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   /// A lower bound of robust_score over all the scenarios from the costs of the first ones
   /// (the same sums in the same order: never above the final score in floating point).
   double robust_lower_bound(std::vector<double> costs) const;
+  /// The channels of the series "scenarios" (one row per scenario of a robust cost).
+  static std::vector<std::string> scenario_channels();
   void add_scenario_report(std::span<const double> x, const Metrics& nominal, bool with_series, PointReport& rep) const;
   static bool all_finite(std::span<const double> x);
   static Metrics nonfinite_metrics();  // the metrics of a point with a non-finite gain

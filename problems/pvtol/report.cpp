@@ -28,6 +28,12 @@ std::vector<Metric> metric_list(const Metrics& m) {
   };
 }
 
+std::vector<SeriesLayout> PvtolProblem::series_layout() const {
+  std::vector<SeriesLayout> out{{"run", series_channels()}};
+  if (!robust_.empty()) out.push_back({"scenarios", scenario_channels()});
+  return out;
+}
+
 PointReport PvtolProblem::report(std::span<const double> x, std::size_t every, bool with_series) const {
   variables().check_size(x, "gain vector");
   PointReport rep;

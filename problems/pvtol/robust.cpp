@@ -22,7 +22,7 @@ std::vector<PvtolProblem::RobustCase> PvtolProblem::robust_cases(const PvtolSpec
     s.shape = d.shape, s.offset_x = d.offset_x, s.offset_y = d.offset_y;
     LoopSetup setup = spec.setup;
     setup.constants.tau = d.tau;
-    cases.push_back({std::make_shared<const Scenario>(s), setup});
+    cases.push_back({std::make_shared<const Scenario>(s, true), setup});  // grids on first use
   }
   return cases;
 }
@@ -74,14 +74,18 @@ double quantile(std::vector<double>& v, double p) {
 }
 }  // namespace
 
+std::vector<std::string> PvtolProblem::scenario_channels() {
+  return {"k", "tau", "offset_x", "offset_y", "gust_start", "cost", "failed", "rms_error", "max_error",
+          "settling_time", "tv_u1", "tv_u2", "effort"};
+}
+
 void PvtolProblem::add_scenario_report(std::span<const double> x, const Metrics& nominal, bool with_series,
                                     PointReport& rep) const {
   // The tuning cost is the robust score; the figures stay the nominal run's. Every scenario's
   // metrics go into the series "scenarios" (one row per draw) and their distribution into the
   // metrics: failure rate, median and 90th percentile (nearest rank) over the scenarios that
   // did not fail.
-  TimeSeries table({"k", "tau", "offset_x", "offset_y", "gust_start", "cost", "failed", "rms_error", "max_error",
-                    "settling_time", "tv_u1", "tv_u2", "effort"});
+  TimeSeries table(scenario_channels());
   std::vector<double> costs, rms, settle, tv2;
   std::size_t failures = 0;
   const Gains g = gains_at(x);

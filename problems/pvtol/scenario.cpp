@@ -13,13 +13,19 @@
 namespace gaintune::pvtol {
 
 // 10^7 steps at most: three grids of 64-byte samples are already ~2 GB.
-Scenario::Scenario(const ScenarioSpec& spec)
+Scenario::Scenario(const ScenarioSpec& spec, bool lazy)
     : spec_(spec), grid_t_(spec.sim.dt, spec.sim.horizon, 0.1, 1e4, 10000000) {
   if (!(spec.trajectory.ramp_time > 0.0)) throw InputError("ramp_time: must be > 0");
   if (!(spec.sim.envelope > 0.0)) throw InputError("envelope: must be > 0");
   if (!std::isfinite(spec.offset_x) || !std::isfinite(spec.offset_y)) throw InputError("initial offset: must be finite");
   if (!(spec.disturbance_scale >= 0.0) || !std::isfinite(spec.disturbance_scale))
     throw InputError("disturbance_scale: must be finite and >= 0");
+  if (!lazy) prepare();
+}
+
+void Scenario::prepare() const { std::call_once(filled_, [this] { fill(); }); }
+
+void Scenario::fill() const {
   const std::size_t n = steps();
   grid_.resize(n + 1);
   grid_mid_.resize(n);

@@ -6,6 +6,7 @@
 // and t_k + h is not always t_{k+1} = (k+1) h in the last bit.
 // Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <cstddef>
+#include <mutex>
 #include <vector>
 
 #include "problems/closed_loop/time_grid.hpp"
@@ -52,8 +53,17 @@ double scenario_bytes(double horizon, double dt);
 
 class Scenario {
  public:
-  /// Validates the spec (InputError naming the field) and fills the grids.
-  explicit Scenario(const ScenarioSpec& spec);
+  /// Validates the spec (InputError naming the field) and fills the grids, or with
+  /// `lazy` leaves them to the first prepare(): a Monte-Carlo cost object of hundreds of
+  /// scenarios is built (and checked, e.g. when a suite file is loaded) without computing
+  /// signals it may never use.
+  explicit Scenario(const ScenarioSpec& spec, bool lazy = false);
+  Scenario(const Scenario&) = delete;
+  Scenario& operator=(const Scenario&) = delete;
+
+  /// Fills the grids once (thread-safe; cheap after the first call). Every simulation entry
+  /// point (simulator.hpp) calls it; at(), mid() and end() need it done.
+  void prepare() const;
 
   const ScenarioSpec& spec() const { return spec_; }
   /// The time grid (the closed-loop layer's): N = TF / dt; samples are k = 0..N.
@@ -74,9 +84,11 @@ class Scenario {
   Signals signals(double t) const;
 
  private:
+  void fill() const;
   ScenarioSpec spec_;
   closed_loop::TimeGrid grid_t_;
-  std::vector<Signals> grid_, grid_mid_, grid_end_;
+  mutable std::once_flag filled_;
+  mutable std::vector<Signals> grid_, grid_mid_, grid_end_;
 };
 
 }  // namespace gaintune::pvtol

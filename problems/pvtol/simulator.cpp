@@ -89,6 +89,7 @@ template <ControllerKind K, class Log>
 
 template <class Log>
 Metrics dispatch(const Scenario& sc, const LoopSetup& setup, Log& log, double cap = std::numeric_limits<double>::infinity()) {
+  sc.prepare();
   const double penalty = structural_penalty(setup.gains);
   if (penalty > 0.0) return detail::infeasible_metrics(penalty);  // not simulated: worse than any diverged run (§15)
   switch (setup.controller) {
@@ -127,6 +128,7 @@ double structural_penalty(const Gains& g) {
 }
 
 std::vector<double> initial_state(const Scenario& sc, const LoopSetup& setup) {
+  sc.prepare();
   const Model m = detail::make_model(setup);
   State X;
   switch (setup.controller) {
