@@ -1,6 +1,7 @@
 # core: interfaces (problem, optimizer, evaluation context, registry, plugins, RNG streams,
-# options) and utilities; depends on nothing of ours. A shared library, so that run-time
-# plugins use the same registry and context as the program that loads them.
+# options), Pareto utilities (the hypervolume is pagmo2's) and other utilities; depends on
+# nothing of ours. A shared library, so that run-time plugins use the same registry and
+# context as the program that loads them.
 add_library(gaintune_core SHARED
   parse.cpp
   atomic_file.cpp
@@ -13,7 +14,8 @@ add_library(gaintune_core SHARED
   registry.cpp
   plugin.cpp
   toml_options.cpp
+  pareto.cpp
 )
 target_include_directories(gaintune_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(gaintune_core PUBLIC cxx_std_20)
-target_link_libraries(gaintune_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus OpenSSL::Crypto ${CMAKE_DL_LIBS})
+target_link_libraries(gaintune_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus OpenSSL::Crypto Pagmo::pagmo ${CMAKE_DL_LIBS})

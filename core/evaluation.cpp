@@ -37,9 +37,14 @@ bool default_capping() {
 
 EvaluationContext::EvaluationContext(const Problem& problem, Budget budget, int threads)
     : problem_(problem), budget_(budget), threads_(std::max(1, threads)), limit_(budget.max_evals),
-      constrained_(problem.constraint_count() > 0), start_(std::chrono::steady_clock::now()) {
+      constrained_(problem.constraint_count() > 0), objectives_(problem.objective_count()),
+      reference_objectives_(objectives_ > 1 ? problem.reference_objectives() : std::vector<double>{}),
+      start_(std::chrono::steady_clock::now()) {
   budget_.validate();
   problem_.bounds().validate("problem " + problem_.name());
+  if (objectives_ > 1 && reference_objectives_.size() != objectives_)
+    throw std::logic_error("problem " + problem_.name() + ": a multi-objective problem needs a reference point of " +
+                           std::to_string(objectives_) + " objectives");
 }
 
 void EvaluationContext::check_inside(std::span<const double> x) const {
@@ -162,6 +167,70 @@ std::size_t EvaluationContext::run_batch(const Eigen::Ref<const Eigen::MatrixXd>
   }
   report_progress();
   return count;
+}
+
+std::size_t EvaluationContext::evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::MatrixXd& F,
+                                                         std::span<double> v) {
+  const auto n = static_cast<std::size_t>(X.cols());
+  const auto mo = static_cast<long>(objectives_);
+  if (v.size() < n) throw std::logic_error("evaluate_objectives_batch: violation span smaller than the batch");
+  const std::size_t m = std::min(n, remaining());
+  for (std::size_t i = 0; i < m; ++i) check_inside(std::span<const double>(X.col(static_cast<long>(i)).data(), dimension()));
+  F.setConstant(mo, X.cols(), std::numeric_limits<double>::infinity());
+  std::fill(v.begin(), v.end(), constrained_ ? std::numeric_limits<double>::infinity() : 0.0);
+  std::vector<unsigned char> done(m, 0);
+  auto run = [&](std::size_t first, std::size_t count, const BatchControl& control) {
+    problem_.evaluate_objectives_batch(X.middleCols(static_cast<long>(first), static_cast<long>(count)),
+                                       F.middleCols(static_cast<long>(first), static_cast<long>(count)),
+                                       constrained_ ? v.subspan(first, count) : std::span<double>(),
+                                       std::span<unsigned char>(done).subspan(first, count), control);
+  };
+  std::size_t first = 0;
+  if (m > 0 && evals_ == 0 && budget_.max_seconds) {  // a time limit never stops a run before its first evaluation
+    run(0, 1, BatchControl{1, std::nullopt, {}});
+    first = 1;
+  }
+  if (m > first) {
+    BatchControl control{threads_, std::nullopt, {}};
+    if (budget_.max_seconds)
+      control.deadline = start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                      std::chrono::duration<double>(*budget_.max_seconds));
+    run(first, m - first, control);
+  }
+  std::size_t count = 0;
+  bool grew = false;
+  for (std::size_t i = 0; i < m; ++i) {
+    const auto c = static_cast<long>(i);
+    if (!done[i]) {
+      F.col(c).setConstant(std::numeric_limits<double>::infinity());
+      v[i] = constrained_ ? std::numeric_limits<double>::infinity() : 0.0;
+      continue;
+    }
+    for (long k = 0; k < mo; ++k)  // NaN never enters the archive (a second line, as in record())
+      if (std::isnan(F(k, c))) F(k, c) = std::numeric_limits<double>::infinity();
+    ++evals_;
+    ++count;
+    grew = archive_.offer(std::span<const double>(X.col(c).data(), dimension()),
+                          std::span<const double>(F.col(c).data(), objectives_), v[i], evals_) || grew;
+  }
+  // Once per batch (a front of thousands of points makes a hypervolume per evaluation costly):
+  // the trace holds the value after the batch, at its last evaluation.
+  if (grew) record_archive();
+  report_progress();
+  return count;
+}
+
+void EvaluationContext::record_archive() {
+  hypervolume_ = gaintune::hypervolume(archive_.feasible_objectives(), reference_objectives_);
+  double least = std::numeric_limits<double>::infinity();
+  for (const auto& e : archive_.entries()) least = std::min(least, e.violation);
+  const double f = hypervolume_ > 0.0 ? -hypervolume_ : 0.0;  // the hypervolume never shrinks
+  if (best_x_.empty() || feasibility_better(f, least, best_f_, best_v_)) {
+    best_f_ = f;
+    best_v_ = least;
+    trace_.push_back({evals_, f, least});
+  }
+  best_x_ = archive_.entries().front().x;
 }
 
 void EvaluationContext::evaluate_residuals(std::span<const double> x, std::span<double> r) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/budget.hpp"
+#include "core/pareto.hpp"
 #include "core/problem.hpp"
 
 namespace gaintune {
@@ -87,6 +88,20 @@ class EvaluationContext {
   double evaluate_capped(std::span<const double> x, double cap);
   std::size_t evaluate_batch_capped(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
                                     std::span<const double> caps);
+  /// Objectives of the problem (1, or more for a multi-objective one: docs/multiobjective.md).
+  std::size_t objective_count() const { return objectives_; }
+  /// Multi-objective batch: evaluates the first min(n, remaining()) columns of X in parallel
+  /// into the columns of F (objective_count() x n, resized; +inf for the columns not
+  /// evaluated) and their violations into v, offers them to the archive in column order and
+  /// then takes the archive's hypervolume up to problem().reference_objectives(). The run's
+  /// scalar is best_f() = -hypervolume (minimised like every other cost, so budgets, targets,
+  /// traces and the report's statistics apply to fronts unchanged), best_violation() the
+  /// archive's least violation, best_x() its first member. Never depends on the thread count.
+  std::size_t evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::MatrixXd& F, std::span<double> v);
+  /// The non-dominated archive of every point evaluated so far (multi-objective runs).
+  const ParetoArchive& archive() const { return archive_; }
+  /// The archive's hypervolume (its feasible members; 0 before any is inside the reference box).
+  double hypervolume() const { return hypervolume_; }
   /// Capping on (default) or off; results are the same, only the work differs.
   void set_capping(bool on) { capping_ = on; }
   bool capping() const { return capping_ && !constrained_ && problem_.supports_capping(); }
@@ -151,6 +166,7 @@ class EvaluationContext {
   std::size_t run_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
                         std::span<const double> caps);
   void record(std::span<const double> x, double f, double v);
+  void record_archive();  // after a point entered the archive: hypervolume, best, trace
 
   const Problem& problem_;
   Budget budget_;
@@ -158,6 +174,10 @@ class EvaluationContext {
   std::size_t evals_ = 0;
   std::size_t limit_;
   bool constrained_;
+  std::size_t objectives_;
+  std::vector<double> reference_objectives_;
+  ParetoArchive archive_;
+  double hypervolume_ = 0.0;
   double best_f_ = std::numeric_limits<double>::infinity();
   double best_v_ = std::numeric_limits<double>::infinity();
   std::vector<double> best_x_;

@@ -41,6 +41,13 @@ std::string RunResult::brief() const {
   const std::string why = stop_detail.empty() ? to_string(stop) : to_string(stop) + ", " + stop_detail;
   char feas[64] = "";
   if (constrained) std::snprintf(feas, sizeof feas, best_violation == 0.0 ? " (feasible)" : " (infeasible, violation %.3g)", best_violation);
+  if (objective_names.size() > 1) {
+    char ind[64] = "";
+    if (igd_plus) std::snprintf(ind, sizeof ind, ", IGD+ %.4g", *igd_plus);
+    std::snprintf(buf, sizeof buf, "%s on %s: hypervolume %.10g (front of %zu points%s)%s after %zu of %zu evaluations (stop: %s)",
+                  algorithm.c_str(), problem.c_str(), hypervolume, archive.size(), ind, feas, evaluations, max_evals, why.c_str());
+    return buf;
+  }
   std::snprintf(buf, sizeof buf, "%s on %s: best f = %.10g%s after %zu of %zu evaluations (stop: %s)", algorithm.c_str(),
                 problem.c_str(), best_f, feas, evaluations, max_evals, why.c_str());
   return buf;
@@ -53,6 +60,12 @@ void check_run(const Problem& problem, const Optimizer& optimizer, const Budget&
     throw InputError("optimizer " + optimizer.name() + ": does not handle constraints, and problem " + problem.name() +
                      " has " + std::to_string(problem.constraint_count()) +
                      " (use fa, fofa, cmaes, random, de or nlopt:LN_COBYLA, nlopt:GN_ISRES, nlopt:AUGLAG; see 'gaintune optimizers')");
+  if (problem.objective_count() > 1 && !optimizer.supports_multiobjective())
+    throw InputError("optimizer " + optimizer.name() + ": minimises one objective, and problem " + problem.name() + " has " +
+                     std::to_string(problem.objective_count()) + " (use nsga2, or see 'gaintune optimizers')");
+  if (problem.objective_count() == 1 && optimizer.supports_multiobjective())
+    throw InputError("optimizer " + optimizer.name() + ": builds fronts of two or more objectives, and problem " + problem.name() +
+                     " has one (use a single-objective optimizer; see 'gaintune optimizers')");
   optimizer.check_problem(problem);
   const std::size_t n = problem.dimension();
   const std::size_t need = optimizer.min_budget(n);
@@ -61,8 +74,12 @@ void check_run(const Problem& problem, const Optimizer& optimizer, const Budget&
                      " evaluations on this " + std::to_string(n) + "-dimensional problem (given " +
                      std::to_string(budget.max_evals) + ")");
   // The context keeps the best point and at most one trace entry per evaluation.
+  // A multi-objective run's archive holds at most every point evaluated (x, f and bookkeeping).
+  const double archive = problem.objective_count() > 1
+                             ? static_cast<double>(budget.max_evals) * (8.0 * static_cast<double>(n + problem.objective_count()) + 80.0)
+                             : 0.0;
   const double bytes = optimizer.memory_estimate(problem, budget.max_evals) + 16.0 * static_cast<double>(budget.max_evals) +
-                       8.0 * static_cast<double>(n) + problem.memory_bytes();
+                       8.0 * static_cast<double>(n) + problem.memory_bytes() + archive;
   if (bytes > max_memory_bytes) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
@@ -106,6 +123,17 @@ RunResult minimize(const Problem& problem, Optimizer& optimizer, const Budget& b
   r.stop_detail = ctx.stop_detail();
   r.notes = ctx.notes();
   r.trace = ctx.trace();
+  if (problem.objective_count() > 1) {
+    r.objective_names = problem.objective_names();
+    r.reference_objectives = problem.reference_objectives();
+    r.archive = ctx.archive().entries();
+    r.hypervolume = ctx.hypervolume();
+    if (const auto truth = problem.true_front(kTrueFrontPoints); !truth.empty()) {
+      const auto front = ctx.archive().feasible_objectives();
+      r.igd_plus = igd_plus(front, truth);
+      r.epsilon = additive_epsilon(front, truth);
+    }
+  }
   r.seconds = ctx.elapsed_seconds();
   return r;
 }

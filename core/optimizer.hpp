@@ -41,6 +41,10 @@ class Optimizer {
   /// True if the algorithm handles inequality constraints (ranks by feasibility_better or
   /// passes them to a solver that does). A constrained problem is refused otherwise.
   virtual bool supports_constraints() const { return false; }
+  /// True for the algorithms that build fronts of a multi-objective problem (they evaluate
+  /// through EvaluationContext::evaluate_objectives_batch). Such an algorithm runs only on
+  /// problems of two or more objectives, the others only on problems of one.
+  virtual bool supports_multiobjective() const { return false; }
 };
 
 /// Population methods: ask() proposes candidates, tell() receives their values.
@@ -89,6 +93,14 @@ struct RunResult {
   std::string stop_detail;  // e.g. NLopt's result code, CMA-ES's termination criterion
   std::map<std::string, std::string> notes;
   std::vector<TracePoint> trace;
+  // Multi-objective runs (objective_names.size() > 1; docs/multiobjective.md): best_f is
+  // -hypervolume, the trace its history; the archive is the non-dominated set of every point
+  // evaluated, and IGD+ and the additive epsilon are taken against the problem's true front.
+  std::vector<std::string> objective_names;
+  std::vector<double> reference_objectives;
+  std::vector<ParetoArchive::Entry> archive;
+  double hypervolume = 0.0;
+  std::optional<double> igd_plus, epsilon;
   double seconds = 0.0;  // wall clock; goes to manifests and logs, never into result files
   /// One line: algorithm, problem, best f, evaluations, stop reason.
   std::string brief() const;

@@ -54,6 +54,34 @@ void Problem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::sp
   });
 }
 
+void Problem::evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
+                                        std::span<double> violation, std::span<unsigned char> done,
+                                        const BatchControl& control) const {
+  const auto n = static_cast<long>(X.cols());
+  const auto d = static_cast<std::size_t>(X.rows());
+  const std::size_t nc = constraint_count(), m = objective_count();
+  std::fill(done.begin(), done.begin() + n, static_cast<unsigned char>(0));
+  parallel_for_by_index(n, control.threads, [&](long i) {
+    if (control.expired()) return;
+    const auto k = static_cast<std::size_t>(i);
+    ConstraintBuffer c(nc);
+    evaluate_objectives(std::span<const double>(X.col(i).data(), d), std::span<double>(F.col(i).data(), m), c.span());
+    if (nc > 0) violation[k] = this->violation(c.span());
+    done[k] = 1;
+  });
+}
+
+std::vector<std::string> Problem::objective_names() const {
+  if (objective_count() == 1) return {"f"};
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < objective_count(); ++i) names.push_back("f" + std::to_string(i));
+  return names;
+}
+
+void Problem::evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const {
+  f[0] = constraint_count() == 0 ? evaluate(x) : evaluate_constrained(x, c);
+}
+
 std::vector<std::string> Problem::constraint_names() const {
   std::vector<std::string> names;
   for (std::size_t i = 0; i < constraint_count(); ++i) names.push_back("c" + std::to_string(i));

@@ -113,6 +113,30 @@ class Problem {
   /// feasible); a NaN constraint counts as the largest finite violation.
   double violation(std::span<const double> c) const;
 
+  /// Optional: several objectives, all minimised (docs/multiobjective.md). With
+  /// objective_count() > 1, evaluate_objectives writes them (objective_count() entries of f)
+  /// and the constraint values (constraint_count() entries of c); evaluate() and
+  /// evaluate_constrained() return the first objective (what single-objective code sees; the
+  /// optimizers refuse such a problem unless they build fronts). The default (one objective)
+  /// writes evaluate_constrained's value.
+  virtual std::size_t objective_count() const { return 1; }
+  /// Names of the objectives, in order (default f0, f1, ...; "f" for one objective).
+  virtual std::vector<std::string> objective_names() const;
+  virtual void evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const;
+  /// The hypervolume's fixed reference point in objective space (objective_count() entries;
+  /// required when objective_count() > 1): every point of interest is below it in each
+  /// objective, and runs are compared by the volume they dominate up to it.
+  virtual std::vector<double> reference_objectives() const { return {}; }
+  /// Optional: about n points of the true Pareto front (benchmarks with known fronts), for
+  /// IGD+ and the additive epsilon indicator; empty if unknown.
+  virtual std::vector<std::vector<double>> true_front(std::size_t /*n*/) const { return {}; }
+  /// Batch of objective vectors: column i of X -> column i of F (objective_count() x n),
+  /// violation[i] (constrained problems; else may be empty), done[i] = 1; the rules of
+  /// evaluate_batch (parallel by index, lowest index's exception, deadline).
+  virtual void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
+                                         std::span<double> violation, std::span<unsigned char> done,
+                                         const BatchControl& control) const;
+
   /// Optional: a residual vector r(x) whose 1/2 |r|^2 is the cost or a monotone surrogate of
   /// it (for least-squares refinement). residual_count() == 0 means "not offered".
   virtual std::size_t residual_count() const { return 0; }

@@ -4,15 +4,17 @@ find_package(NLopt REQUIRED)
 find_package(Ceres REQUIRED)
 add_library(gaintune_optimizers STATIC
   random_search.cpp
+  nsga2.cpp
   reference_point.cpp
   firefly.cpp
   pso.cpp
   cmaes.cpp
   nlopt_adapter.cpp
   ceres_refine.cpp
+  pagmo_adapter.cpp
 )
 target_link_libraries(gaintune_optimizers PUBLIC gaintune_core)
-target_link_libraries(gaintune_optimizers PRIVATE NLopt::nlopt Ceres::ceres)
+target_link_libraries(gaintune_optimizers PRIVATE NLopt::nlopt Ceres::ceres Pagmo::pagmo)
 
 # The example run-time plugin (not linked into anything; loaded with --plugin).
 add_library(gaintune_plugin_de MODULE plugins/differential_evolution.cpp)

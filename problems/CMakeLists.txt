@@ -20,6 +20,7 @@ add_library(gaintune_problems STATIC
   benchmarks/bbob.cpp
   benchmarks/textbook.cpp
   benchmarks/constrained.cpp
+  benchmarks/multiobjective.cpp
   pid/plant.cpp
   pid/loop.cpp
   pid/rules.cpp

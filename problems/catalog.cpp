@@ -5,6 +5,7 @@
 #include "core/registry.hpp"
 #include "problems/benchmarks/bbob.hpp"
 #include "problems/benchmarks/constrained.hpp"
+#include "problems/benchmarks/multiobjective.hpp"
 #include "problems/benchmarks/textbook.hpp"
 
 namespace gaintune {
@@ -67,6 +68,47 @@ ProblemEntry cec2006_entry(benchmarks::Cec2006 kind, const std::string& summary)
 const ProblemRegistrar g06_entry{cec2006_entry(benchmarks::Cec2006::g06, "CEC 2006 g06: cubic, 2 nonlinear constraints, f* = -6961.81")};
 const ProblemRegistrar g08_entry{cec2006_entry(benchmarks::Cec2006::g08, "CEC 2006 g08: multimodal, 2 constraints, f* = -0.0958")};
 const ProblemRegistrar g24_entry{cec2006_entry(benchmarks::Cec2006::g24, "CEC 2006 g24: linear f, 2 polynomial constraints, f* = -5.508")};
+
+/// ZDT: n; DTLZ: M objectives and k distance variables (defaults as in the papers).
+struct MultiObjectiveParams {
+  int dim = 30, objectives = 3, k = 5;
+  static OptionTable<MultiObjectiveParams> table(benchmarks::MultiObjective kind) {
+    using benchmarks::MultiObjective;
+    auto t = OptionTable<MultiObjectiveParams>("problem " + benchmarks::to_string(kind));
+    if (kind == MultiObjective::dtlz1 || kind == MultiObjective::dtlz2)
+      return t.integer("objectives", &MultiObjectiveParams::objectives, 2, 10, "objectives M")
+          .integer("k", &MultiObjectiveParams::k, 1, 1000, "distance variables (n = M + k - 1)");
+    if (kind == MultiObjective::binh_korn) return t;
+    return t.integer("dim", &MultiObjectiveParams::dim, 2, 1000, "variables n");
+  }
+  static MultiObjectiveParams defaults(benchmarks::MultiObjective kind) {
+    using benchmarks::MultiObjective;
+    MultiObjectiveParams p;
+    if (kind == MultiObjective::zdt4 || kind == MultiObjective::zdt6) p.dim = 10;
+    if (kind == MultiObjective::dtlz2) p.k = 10;
+    return p;
+  }
+};
+ProblemEntry multiobjective_entry(benchmarks::MultiObjective kind, const std::string& summary) {
+  MultiObjectiveParams defaults = MultiObjectiveParams::defaults(kind);
+  return {benchmarks::to_string(kind), summary, MultiObjectiveParams::table(kind).schema(defaults),
+          [kind](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Problem> {
+            MultiObjectiveParams p = MultiObjectiveParams::defaults(kind);
+            MultiObjectiveParams::table(kind).set_all(p, kvs);
+            return std::make_unique<benchmarks::MultiObjectiveProblem>(kind, static_cast<std::size_t>(p.dim),
+                                                                       static_cast<std::size_t>(p.objectives),
+                                                                       static_cast<std::size_t>(p.k));
+          }};
+}
+using benchmarks::MultiObjective;
+const ProblemRegistrar zdt1_entry{multiobjective_entry(MultiObjective::zdt1, "ZDT1: 2 objectives, convex front f2 = 1 - sqrt(f1), n = 30")};
+const ProblemRegistrar zdt2_entry{multiobjective_entry(MultiObjective::zdt2, "ZDT2: 2 objectives, concave front f2 = 1 - f1^2, n = 30")};
+const ProblemRegistrar zdt3_entry{multiobjective_entry(MultiObjective::zdt3, "ZDT3: 2 objectives, front of five disconnected pieces, n = 30")};
+const ProblemRegistrar zdt4_entry{multiobjective_entry(MultiObjective::zdt4, "ZDT4: 2 objectives, 21^9 local fronts (Rastrigin g), n = 10")};
+const ProblemRegistrar zdt6_entry{multiobjective_entry(MultiObjective::zdt6, "ZDT6: 2 objectives, non-uniform concave front, n = 10")};
+const ProblemRegistrar dtlz1_entry{multiobjective_entry(MultiObjective::dtlz1, "DTLZ1: M objectives, linear front sum f = 1/2, multimodal g")};
+const ProblemRegistrar dtlz2_entry{multiobjective_entry(MultiObjective::dtlz2, "DTLZ2: M objectives, spherical front |f| = 1")};
+const ProblemRegistrar binh_korn_entry{multiobjective_entry(MultiObjective::binh_korn, "Binh-Korn: 2 objectives, 2 inequality constraints, n = 2")};
 
 const ProblemRegistrar sphere_entry{textbook_entry(benchmarks::Textbook::sphere, "sum z^2 on [-5, 5]^D")};
 const ProblemRegistrar ellipsoid_entry{textbook_entry(benchmarks::Textbook::ellipsoid, "sum 1e6^(i/(D-1)) z_i^2 on [-5, 5]^D")};

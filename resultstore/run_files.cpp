@@ -32,6 +32,22 @@ nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra) {
     trace.push_back(r.constrained ? nlohmann::json{t.evals, json_number(t.best_f), json_number(t.violation)}
                                   : nlohmann::json{t.evals, json_number(t.best_f)});
   j["trace"] = trace;
+  if (r.objective_names.size() > 1) {  // a front (docs/multiobjective.md): best_f is -hypervolume
+    j["objectives"] = r.objective_names;
+    j["reference_objectives"] = r.reference_objectives;
+    j["hypervolume"] = json_number(r.hypervolume);
+    j["igd_plus"] = r.igd_plus ? json_number(*r.igd_plus) : nlohmann::json(nullptr);
+    j["epsilon"] = r.epsilon ? json_number(*r.epsilon) : nlohmann::json(nullptr);
+    nlohmann::json archive = nlohmann::json::array();
+    for (const auto& e : r.archive) {
+      nlohmann::json a = {{"evaluation", e.evaluation}, {"x", e.x}};
+      a["f"] = nlohmann::json::array();
+      for (double v : e.f) a["f"].push_back(json_number(v));
+      if (r.constrained) a["violation"] = json_number(e.violation);
+      archive.push_back(std::move(a));
+    }
+    j["archive"] = std::move(archive);
+  }
   if (extra.is_object())
     for (const auto& [k, v] : extra.items()) j[k] = v;
   return j;

@@ -1,0 +1,171 @@
+#include "optimizers/nsga2.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/error.hpp"
+#include "core/pareto.hpp"
+#include "core/registry.hpp"
+
+namespace gaintune {
+
+const OptionTable<Nsga2Options>& Nsga2Options::table(const std::string&) {
+  static const auto t = OptionTable<Nsga2Options>("optimizer nsga2")
+                            .integer("population", &Nsga2Options::population, 8, 1000000, "population (a multiple of 4)")
+                            .real("cr", &Nsga2Options::cr, 0.0, 1.0, "crossover probability per pair of parents")
+                            .real("eta_c", &Nsga2Options::eta_c, 0.0, 1000.0, "SBX distribution index")
+                            .real("pm", &Nsga2Options::pm, 0.0, 1.0, "mutation probability per variable (0 = 1/n)")
+                            .real("eta_m", &Nsga2Options::eta_m, 0.0, 1000.0, "polynomial mutation distribution index");
+  return t;
+}
+
+Nsga2::Nsga2(Nsga2Options options, std::string name) : opt_(options), name_(std::move(name)) {
+  Nsga2Options::table(name_).validate(opt_);
+  if (opt_.population % 4 != 0)
+    throw InputError("optimizer " + name_ + ": population must be a multiple of 4 (given " + std::to_string(opt_.population) + ")");
+}
+
+namespace {
+
+/// Ranks (front index) and crowding distances of a population, for the tournaments.
+struct Standing {
+  std::vector<std::size_t> rank;
+  std::vector<double> crowding;
+};
+
+/// The `keep` survivors of the columns of F (with violations v): whole fronts first, then the
+/// most crowding-distant members of the first front that does not fit (ties by index).
+std::vector<std::size_t> survivors(const Eigen::MatrixXd& F, std::span<const double> v, std::size_t keep, Standing& out) {
+  const auto fronts = nondominated_fronts(F, v);
+  std::vector<std::size_t> chosen;
+  out.rank.clear();
+  out.crowding.clear();
+  for (std::size_t r = 0; r < fronts.size() && chosen.size() < keep; ++r) {
+    const auto& front = fronts[r];
+    const std::vector<double> d = crowding_distance(F, front);
+    std::vector<std::size_t> order(front.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    if (chosen.size() + front.size() > keep)
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return d[a] > d[b]; });
+    for (std::size_t j = 0; j < order.size() && chosen.size() < keep; ++j) {
+      chosen.push_back(front[order[j]]);
+      out.rank.push_back(r);
+      out.crowding.push_back(d[order[j]]);
+    }
+  }
+  return chosen;
+}
+
+/// Deb's crowded comparison: the lower rank, else the larger crowding distance, else a.
+std::size_t tournament(const Standing& s, std::size_t a, std::size_t b) {
+  if (s.rank[a] != s.rank[b]) return s.rank[a] < s.rank[b] ? a : b;
+  return s.crowding[b] > s.crowding[a] ? b : a;
+}
+
+std::vector<std::size_t> permutation(std::size_t n, Rng& rng) {
+  std::vector<std::size_t> p(n);
+  std::iota(p.begin(), p.end(), std::size_t{0});
+  for (std::size_t i = n; i > 1; --i) std::swap(p[i - 1], p[rng.below(i)]);  // Fisher-Yates
+  return p;
+}
+
+/// One side of the bounded SBX spread factor (Deb's reference code): beta from the distance to
+/// the nearer bound.
+double sbx_betaq(double beta, double eta, double u) {
+  const double alpha = 2.0 - std::pow(beta, -(eta + 1.0));
+  return u <= 1.0 / alpha ? std::pow(u * alpha, 1.0 / (eta + 1.0)) : std::pow(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0));
+}
+
+}  // namespace
+
+void Nsga2::run(EvaluationContext& ctx, Rng& rng) {
+  const Bounds& b = ctx.bounds();
+  const auto d = static_cast<long>(b.size());
+  const auto n = static_cast<long>(opt_.population);
+  const double pm = opt_.pm > 0.0 ? opt_.pm : 1.0 / static_cast<double>(d);
+  Eigen::MatrixXd P(d, n), FP, Q(d, n), FQ;
+  std::vector<double> vp(static_cast<std::size_t>(n)), vq(static_cast<std::size_t>(n));
+  for (long i = 0; i < n; ++i)
+    for (long k = 0; k < d; ++k) P(k, i) = rng.uniform(b.lower[k], b.upper[k]);
+  if (ctx.evaluate_objectives_batch(P, FP, vp) < static_cast<std::size_t>(n)) return;
+  Standing standing;
+  auto take = [&](const Eigen::MatrixXd& X, const Eigen::MatrixXd& F, std::span<const double> v) {
+    // The survivors, in the order survivors() lists them (rank and crowding by index).
+    const auto keep = survivors(F, v, static_cast<std::size_t>(n), standing);
+    Eigen::MatrixXd NP(d, n), NF(F.rows(), n);
+    for (long j = 0; j < n; ++j) {
+      const auto src = static_cast<long>(keep[static_cast<std::size_t>(j)]);
+      NP.col(j) = X.col(src);
+      NF.col(j) = F.col(src);
+      vp[static_cast<std::size_t>(j)] = v[static_cast<std::size_t>(src)];
+    }
+    P = std::move(NP);
+    FP = std::move(NF);
+  };
+  take(Eigen::MatrixXd(P), Eigen::MatrixXd(FP), std::vector<double>(vp));
+  auto mutate = [&](Eigen::Ref<Eigen::VectorXd> x) {
+    for (long k = 0; k < d; ++k) {
+      const double lo = b.lower[k], hi = b.upper[k];
+      if (!(hi > lo) || !(rng.uniform() < pm)) continue;
+      const double y = x[k], d1 = (y - lo) / (hi - lo), d2 = (hi - y) / (hi - lo), u = rng.uniform();
+      const double power = 1.0 / (opt_.eta_m + 1.0);
+      double dq;
+      if (u <= 0.5) {
+        const double val = 2.0 * u + (1.0 - 2.0 * u) * std::pow(1.0 - d1, opt_.eta_m + 1.0);
+        dq = std::pow(val, power) - 1.0;
+      } else {
+        const double val = 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * std::pow(1.0 - d2, opt_.eta_m + 1.0);
+        dq = 1.0 - std::pow(val, power);
+      }
+      x[k] = std::clamp(y + dq * (hi - lo), lo, hi);
+    }
+  };
+  auto crossover = [&](long p1, long p2, long c1, long c2) {
+    Q.col(c1) = P.col(p1);
+    Q.col(c2) = P.col(p2);
+    if (rng.uniform() < opt_.cr) {
+      for (long k = 0; k < d; ++k) {
+        const double lo = b.lower[k], hi = b.upper[k];
+        const double a = P(k, p1), c = P(k, p2);
+        if (!(rng.uniform() <= 0.5) || !(std::abs(a - c) > 1e-14) || !(hi > lo)) continue;
+        const double y1 = std::min(a, c), y2 = std::max(a, c), u = rng.uniform();
+        double v1 = 0.5 * ((y1 + y2) - sbx_betaq(1.0 + 2.0 * (y1 - lo) / (y2 - y1), opt_.eta_c, u) * (y2 - y1));
+        double v2 = 0.5 * ((y1 + y2) + sbx_betaq(1.0 + 2.0 * (hi - y2) / (y2 - y1), opt_.eta_c, u) * (y2 - y1));
+        v1 = std::clamp(v1, lo, hi), v2 = std::clamp(v2, lo, hi);
+        if (rng.uniform() <= 0.5) std::swap(v1, v2);
+        Q(k, c1) = v1, Q(k, c2) = v2;
+      }
+    }
+    mutate(Q.col(c1));
+    mutate(Q.col(c2));
+  };
+  Eigen::MatrixXd R(d, 2 * n), FR;
+  std::vector<double> vr(static_cast<std::size_t>(2 * n));
+  while (!ctx.should_stop()) {
+    // Two shuffles, four tournaments per pair of children each: every member competes twice.
+    for (int pass = 0; pass < 2; ++pass) {
+      const auto s = permutation(static_cast<std::size_t>(n), rng);
+      for (long i = 0; i < n; i += 4) {
+        const auto at = [&](long j) { return s[static_cast<std::size_t>(i + j)]; };
+        const auto p1 = static_cast<long>(tournament(standing, at(0), at(1)));
+        const auto p2 = static_cast<long>(tournament(standing, at(2), at(3)));
+        crossover(p1, p2, pass * (n / 2) + i / 2, pass * (n / 2) + i / 2 + 1);
+      }
+    }
+    if (ctx.evaluate_objectives_batch(Q, FQ, vq) < static_cast<std::size_t>(n)) break;  // the budget ended in this batch
+    R << P, Q;
+    FR.resize(FP.rows(), 2 * n);
+    FR << FP, FQ;
+    std::copy(vp.begin(), vp.end(), vr.begin());
+    std::copy(vq.begin(), vq.end(), vr.begin() + n);
+    take(R, FR, vr);
+  }
+}
+
+namespace {
+const OptimizerRegistrar registrar{make_entry<Nsga2, Nsga2Options>(
+    "nsga2", "NSGA-II (Deb et al. 2002): fronts of 2+ objectives, SBX + polynomial mutation, constrained domination")};
+}
+
+}  // namespace gaintune

@@ -1,0 +1,51 @@
+#pragma once
+// pagmo2's algorithms behind the optimizer interface, as `pagmo:NAME` (docs/multiobjective.md,
+// docs/optimizers.md): the anchor's own implementations beside ours in the same suites. pagmo
+// evolves a population whose fitness calls go through the evaluation context (counted,
+// budgeted, archived; generational batches in parallel through pagmo's member_bfe where the
+// algorithm supports a batch evaluator). Seeds come from the run's generator, so a run is
+// reproducible and independent of the thread count. pagmo runs whole generations: the
+// generations that fit in the budget are run (gen = (budget - population) / evaluations per
+// generation) and the rest of the budget is left unused.
+//   multi-objective: nsga2, moead;   single-objective: de, sade, pso, cmaes, xnes, gwo, bee_colony.
+// Unconstrained problems only (pagmo's nsga2 and moead refuse constraints).
+#include <string>
+
+#include "core/optimizer.hpp"
+#include "core/options.hpp"
+
+namespace gaintune {
+
+struct PagmoOptions {
+  int population = 100;
+  // nsga2 (pagmo's defaults)
+  double cr = 0.95, eta_c = 10.0, m = 0.01, eta_m = 50.0;
+  // moead (pagmo's defaults; "low_discrepancy" is pagmo's "low discrepancy")
+  std::string weights = "grid", decomposition = "tchebycheff";
+  int neighbours = 20;
+  double CR = 1.0, F = 0.5, realb = 0.9;
+  int limit = 2;
+  bool preserve_diversity = true;
+  static const OptionTable<PagmoOptions>& table(const std::string& name);
+  static PagmoOptions defaults(const std::string& name);
+};
+
+class PagmoAlgorithm final : public Optimizer {
+ public:
+  PagmoAlgorithm(PagmoOptions options, std::string name);
+  std::string name() const override { return name_; }
+  std::map<std::string, std::string> options() const override { return PagmoOptions::table(name_).to_strings(opt_); }
+  void run(EvaluationContext& ctx, Rng& rng) override;
+  bool supports_multiobjective() const override { return multiobjective_; }
+  std::size_t min_budget(std::size_t) const override { return 2 * static_cast<std::size_t>(opt_.population); }
+  double memory_estimate(const Problem& problem, std::size_t) const override {
+    return 8.0 * 4.0 * static_cast<double>(opt_.population) * static_cast<double>(problem.dimension() + problem.objective_count());
+  }
+
+ private:
+  PagmoOptions opt_;
+  std::string name_;
+  bool multiobjective_;
+};
+
+}  // namespace gaintune

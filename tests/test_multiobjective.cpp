@@ -1,0 +1,302 @@
+// Multi-objective tuning (docs/multiobjective.md): dominance and non-dominated sorting against
+// brute force, the hypervolume against independent exact computations, IGD+ and epsilon on
+// hand-computed cases, the benchmark problems' true fronts, the run's archive and hypervolume
+// trace, NSGA-II converging to the true fronts, and results that do not depend on threads.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "core/error.hpp"
+#include "core/pareto.hpp"
+#include "core/registry.hpp"
+#include "core/rng.hpp"
+#include "resultstore/run_files.hpp"
+
+using namespace gaintune;
+
+namespace {
+
+Eigen::MatrixXd columns(const std::vector<std::vector<double>>& pts) {
+  Eigen::MatrixXd F(static_cast<long>(pts.front().size()), static_cast<long>(pts.size()));
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    for (std::size_t k = 0; k < pts[i].size(); ++k) F(static_cast<long>(k), static_cast<long>(i)) = pts[i][k];
+  return F;
+}
+
+/// Random points on a coarse grid (ties and duplicates happen).
+std::vector<std::vector<double>> random_points(Rng& rng, std::size_t n, std::size_t m, double grid) {
+  std::vector<std::vector<double>> out(n, std::vector<double>(m));
+  for (auto& p : out)
+    for (double& v : p) v = std::floor(rng.uniform() * grid) / grid;
+  return out;
+}
+
+/// Exact hypervolume by inclusion-exclusion over every subset (small sets only): the union of
+/// the boxes [p, ref] is the alternating sum of their intersections' volumes.
+double hv_inclusion_exclusion(const std::vector<std::vector<double>>& pts, const std::vector<double>& ref) {
+  const std::size_t n = pts.size(), m = ref.size();
+  double total = 0.0;
+  for (std::size_t mask = 1; mask < (std::size_t{1} << n); ++mask) {
+    std::vector<double> corner(m, -HUGE_VAL);
+    int bits = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (mask >> i & 1u) {
+        ++bits;
+        for (std::size_t k = 0; k < m; ++k) corner[k] = std::max(corner[k], pts[i][k]);
+      }
+    double vol = 1.0;
+    for (std::size_t k = 0; k < m; ++k) vol *= std::max(0.0, ref[k] - corner[k]);
+    total += bits % 2 ? vol : -vol;
+  }
+  return total;
+}
+
+RunResult run(const std::string& problem, const std::string& optimizer, std::size_t budget, std::uint64_t seed,
+              int threads = 1) {
+  const auto p = ProblemRegistry::global().make(problem);
+  const auto o = OptimizerRegistry::global().make_spec(optimizer);
+  RunOptions ro;
+  ro.seed = seed;
+  ro.threads = threads;
+  return minimize(*p, *o, Budget{budget, std::nullopt, std::nullopt}, ro);
+}
+
+}  // namespace
+
+TEST_CASE("pareto: non-dominated sorting equals the brute-force definition, with ties and violations", "[pareto]") {
+  Rng rng(7);
+  for (int rep = 0; rep < 30; ++rep) {
+    const std::size_t n = 1 + rng.below(60), m = 2 + rng.below(3);
+    const auto pts = random_points(rng, n, m, 6.0);
+    std::vector<double> v(n, 0.0);
+    if (rep % 2)
+      for (double& vi : v) vi = rng.uniform() < 0.3 ? std::floor(rng.uniform() * 3.0) : 0.0;
+    const Eigen::MatrixXd F = columns(pts);
+    const auto fronts = nondominated_fronts(F, v);
+    // Brute force: peel the set of points no remaining point dominates.
+    std::set<std::size_t> left;
+    for (std::size_t i = 0; i < n; ++i) left.insert(i);
+    std::size_t total = 0;
+    for (const auto& front : fronts) {
+      std::vector<std::size_t> expect;
+      for (std::size_t i : left) {
+        bool dominated = false;
+        for (std::size_t j : left) dominated = dominated || constrained_dominates(pts[j], v[j], pts[i], v[i]);
+        if (!dominated) expect.push_back(i);
+      }
+      CHECK(front == expect);
+      for (std::size_t i : expect) left.erase(i);
+      total += front.size();
+    }
+    CHECK(total == n);
+  }
+  CHECK(dominates(std::vector<double>{1, 2}, std::vector<double>{1, 3}));
+  CHECK_FALSE(dominates(std::vector<double>{1, 2}, std::vector<double>{1, 2}));
+  CHECK(constrained_dominates(std::vector<double>{9, 9}, 0.0, std::vector<double>{0, 0}, 0.5));
+  CHECK(constrained_dominates(std::vector<double>{9, 9}, 0.1, std::vector<double>{0, 0}, 0.5));
+}
+
+TEST_CASE("pareto: crowding distance on a hand-computed front", "[pareto]") {
+  const Eigen::MatrixXd F = columns({{0, 4}, {1, 2}, {2, 1}, {4, 0}});
+  const auto d = crowding_distance(F, {0, 1, 2, 3});
+  CHECK(std::isinf(d[0]));
+  CHECK(std::isinf(d[3]));
+  CHECK(d[1] == Approx((2.0 - 0.0) / 4.0 + (4.0 - 1.0) / 4.0));
+  CHECK(d[2] == Approx((4.0 - 1.0) / 4.0 + (2.0 - 0.0) / 4.0));
+}
+
+TEST_CASE("pareto: the hypervolume equals exact inclusion-exclusion on random fronts of 2-4 objectives", "[pareto]") {
+  Rng rng(11);
+  for (std::size_t m = 2; m <= 4; ++m)
+    for (int rep = 0; rep < 20; ++rep) {
+      const std::size_t n = 1 + rng.below(10);
+      std::vector<std::vector<double>> pts(n, std::vector<double>(m));
+      for (auto& p : pts)
+        for (double& v : p) v = rng.uniform();
+      const std::vector<double> ref(m, 1.2);
+      const double expect = hv_inclusion_exclusion(pts, ref);
+      CHECK(hypervolume(pts, ref) == Approx(expect).epsilon(1e-12).margin(1e-15));
+      // Points outside the reference box add nothing.
+      auto with_outside = pts;
+      with_outside.push_back(std::vector<double>(m, 1.5));
+      with_outside.push_back(std::vector<double>(m, 0.0));
+      with_outside.back()[0] = 1.2;  // on the box's face: volume 0
+      CHECK(hypervolume(with_outside, ref) == Approx(expect).epsilon(1e-12).margin(1e-15));
+    }
+  // 2-D by hand: staircase of (1, 3), (2, 2), (3, 1) up to (4, 4): 3 + 2 + 1 = 6.
+  CHECK(hypervolume({{1, 3}, {2, 2}, {3, 1}}, std::vector<double>{4, 4}) == 6.0);
+  CHECK(hypervolume({}, std::vector<double>{4, 4}) == 0.0);
+}
+
+TEST_CASE("pareto: IGD+ and the additive epsilon on hand-computed cases", "[pareto]") {
+  const std::vector<std::vector<double>> truth{{0, 1}, {0.5, 0.5}, {1, 0}};
+  CHECK(igd_plus(truth, truth) == 0.0);
+  CHECK(additive_epsilon(truth, truth) == 0.0);
+  // One point (1, 1): d+ to (0,1) = 1, to (0.5,0.5) = sqrt(0.5), to (1,0) = 1.
+  const std::vector<std::vector<double>> one{{1, 1}};
+  CHECK(igd_plus(one, truth) == Approx((2.0 + std::sqrt(0.5)) / 3.0));
+  CHECK(additive_epsilon(one, truth) == Approx(1.0));
+  // A point that dominates the whole truth: IGD+ 0, epsilon negative.
+  const std::vector<std::vector<double>> better{{-0.25, -0.25}};
+  CHECK(igd_plus(better, truth) == 0.0);
+  CHECK(additive_epsilon(better, truth) == Approx(-0.25));  // max over z of max_i(a_i - z_i): z = (0, 1) gives -0.25
+  CHECK(std::isinf(igd_plus({}, truth)));
+}
+
+TEST_CASE("pareto: the archive keeps the non-dominated set in arrival order, feasible first", "[pareto]") {
+  ParetoArchive a;
+  const double x[1] = {0};
+  CHECK(a.offer(x, std::vector<double>{1, 1}, 0.5, 1));  // infeasible, alone
+  CHECK(a.offer(x, std::vector<double>{9, 9}, 0.0, 2));  // a feasible point removes it
+  CHECK(a.entries().size() == 1);
+  CHECK_FALSE(a.offer(x, std::vector<double>{1, 1}, 0.2, 3));
+  CHECK(a.offer(x, std::vector<double>{1, 10}, 0.0, 4));
+  CHECK(a.offer(x, std::vector<double>{10, 1}, 0.0, 5));
+  CHECK_FALSE(a.offer(x, std::vector<double>{10, 1}, 0.0, 6));  // a duplicate stays out
+  CHECK(a.offer(x, std::vector<double>{5, 5}, 0.0, 7));          // dominates (9, 9)
+  std::vector<std::size_t> order;
+  for (const auto& e : a.entries()) order.push_back(e.evaluation);
+  CHECK(order == std::vector<std::size_t>{4, 5, 7});
+}
+
+TEST_CASE("multiobjective: the benchmark problems' true fronts lie on their Pareto sets", "[pareto][benchmarks]") {
+  for (const std::string name : {"zdt1", "zdt2", "zdt4", "zdt6", "dtlz1", "dtlz2", "zdt3", "binh_korn"}) {
+    CAPTURE(name);
+    const auto p = ProblemRegistry::global().make(name);
+    REQUIRE(p->objective_count() >= 2);
+    const auto front = p->true_front(200);
+    REQUIRE(front.size() >= 100);
+    const auto ref = p->reference_objectives();
+    for (const auto& z : front)
+      for (std::size_t k = 0; k < z.size(); ++k) CHECK(z[k] < ref[k]);
+    // Mutually non-dominated.
+    CHECK(nondominated_fronts(columns(front)).size() == 1);
+    // Random feasible points never dominate a front point.
+    Rng rng(3);
+    std::vector<double> x(p->dimension()), f(p->objective_count()), c(p->constraint_count());
+    for (int i = 0; i < 2000; ++i) {
+      for (std::size_t k = 0; k < x.size(); ++k) x[k] = rng.uniform(p->bounds().lower[k], p->bounds().upper[k]);
+      p->evaluate_objectives(x, f, c);
+      if (p->violation(c) > 0.0) continue;
+      for (const auto& z : front) REQUIRE_FALSE(dominates(f, z));
+    }
+  }
+  // ZDT1 with x2..xn = 0 and DTLZ2 with the distance variables at 0.5 evaluate onto the front.
+  const auto z = ProblemRegistry::global().make("zdt1:dim=5");
+  std::vector<double> x{0.25, 0, 0, 0, 0}, f(2), c;
+  z->evaluate_objectives(x, f, c);
+  CHECK(f[1] == Approx(0.5));
+  const auto d = ProblemRegistry::global().make("dtlz2:objectives=3,k=4");
+  std::vector<double> xd{0.3, 0.7, 0.5, 0.5, 0.5, 0.5}, fd(3);
+  d->evaluate_objectives(xd, fd, c);
+  CHECK(fd[0] * fd[0] + fd[1] * fd[1] + fd[2] * fd[2] == Approx(1.0));
+}
+
+TEST_CASE("nsga2: converges to the true fronts of ZDT1, ZDT2 and DTLZ2; the trace is the archive's hypervolume",
+          "[nsga2][slow]") {
+  for (const auto& [problem, bound] : std::vector<std::pair<std::string, double>>{{"zdt1", 0.01}, {"zdt2", 0.01}, {"dtlz2", 0.03}}) {
+    CAPTURE(problem);
+    const RunResult r = run(problem, "nsga2", 25000, 1);
+    REQUIRE(r.igd_plus);
+    CHECK(*r.igd_plus < bound);
+    CHECK(r.hypervolume > 0.0);
+    CHECK(r.best_f == -r.hypervolume);
+    CHECK(r.evaluations == 25000);
+    // The trace only improves; its last value is the final hypervolume.
+    for (std::size_t i = 1; i < r.trace.size(); ++i) CHECK(r.trace[i].best_f < r.trace[i - 1].best_f);
+    CHECK(r.trace.back().best_f == r.best_f);
+    // The archive is non-dominated and its hypervolume is the result's.
+    std::vector<std::vector<double>> fs;
+    for (const auto& e : r.archive) fs.push_back(e.f);
+    CHECK(nondominated_fronts(columns(fs)).size() == 1);
+    CHECK(hypervolume(fs, r.reference_objectives) == r.hypervolume);
+  }
+}
+
+TEST_CASE("nsga2: the constrained Binh-Korn front is reached with feasible points only", "[nsga2]") {
+  const RunResult r = run("binh_korn", "nsga2:population=40", 4000, 2);
+  REQUIRE(r.igd_plus);
+  CHECK(*r.igd_plus < 0.5);  // objectives span [0, 136] x [4, 50]
+  CHECK(r.best_violation == 0.0);
+  for (const auto& e : r.archive) CHECK(e.violation == 0.0);
+}
+
+TEST_CASE("nsga2: result.json is identical for 1 and 2 threads and across reruns", "[nsga2]") {
+  for (const std::string problem : {"zdt3", "binh_korn", "dtlz1:objectives=3"}) {
+    CAPTURE(problem);
+    const auto a = results::result_json(run(problem, "nsga2:population=24", 1200, 5, 1)).dump();
+    const auto b = results::result_json(run(problem, "nsga2:population=24", 1200, 5, 2)).dump();
+    CHECK(a == b);
+    const auto c = results::result_json(run(problem, "nsga2:population=24", 1200, 6, 2)).dump();
+    CHECK(a != c);
+  }
+}
+
+TEST_CASE("multiobjective: single- and multi-objective optimizers and problems do not mix; bad options", "[nsga2]") {
+  CHECK_THROWS_WITH(run("zdt1", "cmaes", 1000, 1), Catch::Contains("minimises one objective") && Catch::Contains("nsga2"));
+  CHECK_THROWS_WITH(run("sphere", "nsga2", 1000, 1), Catch::Contains("builds fronts"));
+  CHECK_THROWS_WITH(run("zdt1", "nsga2:population=50", 1000, 1), Catch::Contains("multiple of 4"));
+  CHECK_THROWS_AS(ProblemRegistry::global().make("dtlz2:objectives=1"), InputError);
+  CHECK_THROWS_AS(ProblemRegistry::global().make("binh_korn:dim=3"), InputError);
+}
+
+namespace {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+}  // namespace
+
+TEST_CASE("nsga2: median hypervolume within 1 % of pagmo's nsga2 on ZDT1-3 at Deb's budget, 31 seeds", "[nsga2][pagmo][slow]") {
+  // Deb et al. 2002: population 100, 250 generations (25 000 evaluations); both with pagmo's
+  // operator settings, so only the implementations differ.
+  const std::string ours = "nsga2:population=100,cr=0.95,eta_c=10,pm=0.01,eta_m=50";
+  const std::string anchor = "pagmo:nsga2:population=100,cr=0.95,eta_c=10,m=0.01,eta_m=50";
+  for (const std::string problem : {"zdt1", "zdt2", "zdt3"}) {
+    CAPTURE(problem);
+    std::vector<double> a, b;
+    for (std::uint64_t seed = 1; seed <= 31; ++seed) {
+      a.push_back(run(problem, ours, 25000, seed).hypervolume);
+      b.push_back(run(problem, anchor, 25000, seed).hypervolume);
+    }
+    CAPTURE(median(a), median(b));
+    CHECK(std::abs(median(a) - median(b)) <= 0.01 * median(b));
+  }
+}
+
+TEST_CASE("pagmo: the anchor's algorithms run through the context, reproducibly and independent of threads", "[pagmo]") {
+  // Multi-objective: whole generations within the budget, the archive and indicators as ours.
+  const RunResult mo = run("zdt1", "pagmo:nsga2:population=40", 2000, 3, 2);
+  CHECK(mo.evaluations == 2000);  // 40 + 49 x 40
+  REQUIRE(mo.igd_plus);
+  CHECK(mo.hypervolume > 0.15);  // an early front (ZDT1 true front: 0.8767)
+  for (const std::string spec : {"pagmo:nsga2:population=24", "pagmo:moead:population=24"}) {
+    CAPTURE(spec);
+    const auto a = results::result_json(run("dtlz2:objectives=2,k=5", spec, 1000, 4, 1)).dump();
+    const auto b = results::result_json(run("dtlz2:objectives=2,k=5", spec, 1000, 4, 2)).dump();
+    CHECK(a == b);
+  }
+  // Single-objective: each minimises the sphere, and a run repeats bit for bit.
+  for (const std::string name : {"pagmo:de", "pagmo:sade", "pagmo:pso", "pagmo:cmaes", "pagmo:xnes", "pagmo:gwo", "pagmo:bee_colony"}) {
+    CAPTURE(name);
+    const RunResult r = run("sphere:dim=5", name + ":population=20", 3000, 1, 2);
+    CHECK(r.best_f < 1e-2);
+    CHECK(r.evaluations <= 3000);
+    CHECK(results::result_json(run("sphere:dim=5", name + ":population=20", 3000, 1, 1)).dump() == results::result_json(r).dump());
+  }
+  // pagmo's own refusals become one-line input errors.
+  CHECK_THROWS_WITH(run("zdt1", "pagmo:nsga2:population=30", 1000, 1), Catch::Contains("multiple of 4"));
+  CHECK_THROWS_AS(run("dtlz2", "pagmo:moead:population=20", 1000, 1), InputError);  // no 3-objective grid of 20 weights
+  CHECK_THROWS_WITH(run("binh_korn", "pagmo:nsga2", 1000, 1), Catch::Contains("constraints"));
+}
+
+TEST_CASE("moead: pagmo's MOEA/D converges to the fronts of ZDT1 and DTLZ2", "[pagmo][slow]") {
+  const RunResult z = run("zdt1", "pagmo:moead:population=100", 50000, 1);
+  REQUIRE(z.igd_plus);
+  CHECK(*z.igd_plus < 0.02);
+  const RunResult d = run("dtlz2", "pagmo:moead:population=105", 30000, 1);  // 105 = C(14 + 2, 2): the grid for H = 13
+  REQUIRE(d.igd_plus);
+  CHECK(*d.igd_plus < 0.03);
+}
