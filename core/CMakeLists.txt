@@ -15,6 +15,7 @@ add_library(gaintune_core SHARED
   plugin.cpp
   toml_options.cpp
   pareto.cpp
+  goals.cpp
 )
 target_include_directories(gaintune_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(gaintune_core PUBLIC cxx_std_20)

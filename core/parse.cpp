@@ -82,7 +82,9 @@ bool parse_bool(std::string_view text, const std::string& what) {
 KeyValue parse_key_value(std::string_view text, const std::string& what) {
   const auto eq = text.find('=');
   if (eq == std::string_view::npos || eq == 0 || text.find('=', eq + 1) != std::string_view::npos) {
-    throw InputError(what + ": " + quote_text(text) + " is not of the form key=value");
+    const bool relation = text.find("<=") != std::string_view::npos || text.find(">=") != std::string_view::npos;
+    throw InputError(what + ": " + quote_text(text) + " is not of the form key=value" +
+                     (relation ? " (a requirement is written METRIC<BOUND or METRIC>BOUND: a value cannot hold '=')" : ""));
   }
   return {std::string(text.substr(0, eq)), std::string(text.substr(eq + 1))};
 }

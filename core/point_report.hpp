@@ -82,6 +82,9 @@ class PointReporter {
   /// The series report(x, every, true) returns for a finite x, in order, known without
   /// simulating (suite files naming a series or channels are checked against it at load).
   virtual std::vector<SeriesLayout> series_layout() const = 0;
+  /// The names of report()'s metrics, in order, known without simulating (requirements and
+  /// objectives on metrics are checked against them: core/goals.hpp).
+  virtual std::vector<std::string> metric_names() const = 0;
   /// The report of x (inside or outside the box; InputError for a wrong size). Time series are
   /// sampled every `every`-th step (and the last); with_series = false skips them.
   virtual PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const = 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/goals.hpp"
 
 namespace gaintune {
 namespace {
@@ -107,8 +108,21 @@ ProblemRegistry& ProblemRegistry::global() {
   return registry;
 }
 
+namespace {
+const std::vector<std::string> kGoalKeys = {"require", "objectives", "reference"};
+bool is_goal_key(const std::string& key) { return std::find(kGoalKeys.begin(), kGoalKeys.end(), key) != kGoalKeys.end(); }
+}  // namespace
+
 void ProblemRegistry::add(ProblemEntry entry) {
   if (entries_.count(entry.name)) throw InputError("problem '" + entry.name + "' is already registered");
+  if (entry.metric_goals) {
+    entry.params.push_back({"require", OptionType::text, "", 0, 0, {},
+                            "hard requirements on metrics, METRIC<BOUND or METRIC>BOUND joined by + (docs/multiobjective.md)"});
+    entry.params.push_back({"objectives", OptionType::text, "", 0, 0, {},
+                            "two or more metrics to minimise as a front, joined by + (docs/multiobjective.md)"});
+    entry.params.push_back({"reference", OptionType::text, "", 0, 0, {},
+                            "hypervolume reference point, one value per objective joined by + (default: 1.1 x the worst at the reference points)"});
+  }
   const std::string name = entry.name;
   entries_.emplace(name, std::move(entry));
 }
@@ -189,6 +203,12 @@ ParsedSpec parse_problem_spec(const std::map<std::string, ProblemEntry>& entries
   return {e, name, params};
 }
 
+/// The requirements and objectives a spec gives (problems with metric_goals).
+MetricGoals goals_of(const ParsedSpec& parsed) {
+  const auto values = resolved_values(*parsed.entry, parsed.params);
+  return parse_metric_goals(values.at("require"), values.at("objectives"), values.at("reference"), "problem " + parsed.name);
+}
+
 /// "NAME:every=parameter,..." of a parsed spec (see ProblemRegistry::canonical).
 std::string canonical_of(const ParsedSpec& parsed) {
   std::string out = parsed.name;
@@ -196,12 +216,18 @@ std::string canonical_of(const ParsedSpec& parsed) {
   const auto values = resolved_values(*parsed.entry, parsed.params);
   for (const auto& p : parsed.entry->params) {
     if (parsed.entry->applies_to && !parsed.entry->applies_to(p.name, values).empty()) continue;
+    if (parsed.entry->metric_goals && is_goal_key(p.name)) continue;  // appended below, when given
     std::string value = p.default_value;
     for (const auto& kv : parsed.params)
       if (kv.key == p.name) value = kv.value;
     out += (first ? ":" : ",") + p.name + "=" + canonical_value(p, value, "problem " + parsed.name + ": option '" + p.name + "'");
     first = false;
   }
+  if (parsed.entry->metric_goals)
+    for (const auto& [key, text] : canonical_goal_keys(goals_of(parsed))) {
+      out += (first ? ":" : ",") + key + "=" + text;
+      first = false;
+    }
   return out;
 }
 
@@ -218,7 +244,16 @@ std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec, double m
       throw InputError("problem " + parsed.name + ": " + buf + " (lower its size, e.g. scenarios or horizon, or raise --max-memory)");
     }
   }
-  auto problem = parsed.entry->make(parsed.params);
+  std::unique_ptr<Problem> problem;
+  if (parsed.entry->metric_goals) {
+    std::vector<KeyValue> own;
+    for (const auto& kv : parsed.params)
+      if (!is_goal_key(kv.key)) own.push_back(kv);
+    const MetricGoals goals = goals_of(parsed);  // checked before the problem is built
+    problem = with_metric_goals(parsed.entry->make(own), goals);
+  } else {
+    problem = parsed.entry->make(parsed.params);
+  }
   problem->set_spec(canonical_of(parsed));
   return problem;
 }

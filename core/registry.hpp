@@ -76,6 +76,9 @@ struct ProblemEntry {
   /// too large for the limit is refused before the allocation, not by the kernel's OOM killer.
   /// A text that does not parse may be ignored (the builder reports it).
   std::function<double(const std::map<std::string, std::string>& values)> memory_estimate = nullptr;
+  /// True for problems whose report has metrics (closed loops): the registry adds the
+  /// parameters require, objectives and reference (core/goals.hpp) and wraps what make builds.
+  bool metric_goals = false;
 };
 
 class ProblemRegistry {

@@ -300,3 +300,77 @@ TEST_CASE("moead: pagmo's MOEA/D converges to the fronts of ZDT1 and DTLZ2", "[p
   REQUIRE(d.igd_plus);
   CHECK(*d.igd_plus < 0.03);
 }
+
+TEST_CASE("goals: requirements are normalised constraints on the report's metrics, with margins", "[goals]") {
+  const auto p = ProblemRegistry::global().make("pvtol:controller=hob,horizon=8,require=rms_error<0.01+settling_time>1");
+  CHECK(p->spec().find(",require=rms_error<0.01+settling_time>1") != std::string::npos);
+  REQUIRE(p->constraint_count() == 2);
+  CHECK(p->constraint_names() == std::vector<std::string>{"rms_error<0.01", "settling_time>1"});
+  const auto x = p->reference_points().front().x;
+  std::vector<double> c(2);
+  const double f = p->evaluate_constrained(x, c);
+  const auto plain = ProblemRegistry::global().make("pvtol:controller=hob,horizon=8");
+  const PointReport rep = plain->reporter()->report(x, 1000000, false);
+  auto metric = [&](const std::string& name) {
+    for (const auto& m : rep.metrics)
+      if (m.name == name) return m.value;
+    FAIL("no metric " << name);
+    return 0.0;
+  };
+  CHECK(f == plain->evaluate(x));  // the cost stays the problem's own
+  CHECK(c[0] == metric("rms_error") / 0.01 - 1.0);
+  CHECK(c[1] == 1.0 - metric("settling_time") / 1.0);
+  const PointReport with = p->reporter()->report(x, 1000000, false);
+  CHECK(with.metrics.back().name == "margin:settling_time>1");
+  CHECK(with.metrics.back().value == -c[1]);
+  // The same spec rebuilt from its canonical form is the same problem.
+  CHECK(ProblemRegistry::global().make(p->spec())->spec() == p->spec());
+}
+
+TEST_CASE("goals: the PID optimum with require=ms<1.4 is the built-in Ms-constrained optimum", "[goals]") {
+  // The built-in constraint ms <= ms_max, and the same as a requirement with the built-in one
+  // relaxed (ms_max = 10): one feasible set, so one optimum.
+  const RunResult a = run("pid:plant=fotd,controller=pi,ms_max=1.4", "nlopt:LN_COBYLA", 400, 1);
+  const RunResult b = run("pid:plant=fotd,controller=pi,ms_max=10,require=ms<1.4", "nlopt:LN_COBYLA", 400, 1);
+  REQUIRE(a.best_violation == 0.0);
+  REQUIRE(b.best_violation == 0.0);
+  CHECK(b.best_f == Approx(a.best_f).epsilon(1e-4));
+  for (std::size_t i = 0; i < a.best_x.size(); ++i) CHECK(b.best_x[i] == Approx(a.best_x[i]).epsilon(1e-3));
+}
+
+TEST_CASE("goals: objectives make a closed loop a front problem; the reference is 1.1 x the reference points' worst",
+          "[goals][nsga2]") {
+  const std::string spec = "pid:plant=fotd,controller=pi,objectives=iae_load+ms";
+  const auto p = ProblemRegistry::global().make(spec);
+  REQUIRE(p->objective_count() == 2);
+  CHECK(p->objective_names() == std::vector<std::string>{"iae_load", "ms"});
+  std::vector<double> worst(2, -HUGE_VAL), f(2), c(p->constraint_count());
+  for (const auto& r : p->reference_points()) {
+    p->evaluate_objectives(r.x, f, c);
+    for (std::size_t k = 0; k < 2; ++k) worst[k] = std::max(worst[k], f[k]);
+  }
+  CHECK(p->reference_objectives() == std::vector<double>{1.1 * worst[0], 1.1 * worst[1]});
+  const auto a = results::result_json(run(spec, "nsga2:population=16", 320, 2, 1)).dump();
+  CHECK(a == results::result_json(run(spec, "nsga2:population=16", 320, 2, 2)).dump());
+  const RunResult r = run(spec, "nsga2:population=16", 320, 2, 2);
+  CHECK(r.hypervolume > 0.0);
+  CHECK(r.archive.size() >= 3);  // a trade-off, not one point
+  CHECK(ProblemRegistry::global().make(spec + ",reference=10+2")->reference_objectives() == std::vector<double>{10, 2});
+}
+
+TEST_CASE("goals: bad requirements and objectives are refused with one line naming the key", "[goals]") {
+  auto refused = [](const std::string& spec, const std::string& part) {
+    CAPTURE(spec);
+    CHECK_THROWS_WITH(ProblemRegistry::global().make(spec), Catch::Contains(part));
+  };
+  refused("pvtol:require=rms<0.01", "unknown metric 'rms' (allowed: cost, rms_error");
+  refused("pvtol:require=rms_error<=0.01", "METRIC<BOUND");
+  refused("pvtol:require=rms_error", "is not METRIC<BOUND or METRIC>BOUND");
+  refused("pvtol:require=rms_error<x", "require: rms_error");
+  refused("pvtol:require=rms_error<0.1+rms_error<0.2", "bounded twice");
+  refused("pvtol:objectives=rms_error", "two or more metrics");
+  refused("pvtol:objectives=rms_error+effort+rms_error", "listed twice");
+  refused("pvtol:reference=1+2", "needs objectives");
+  refused("pvtol:objectives=rms_error+effort,reference=1", "1 values for 2 objectives");
+  refused("sphere:require=f<1", "unknown parameter 'require'");
+}

@@ -277,12 +277,14 @@ TEST_CASE("pid: AMIGO against the optimum at its own Ms — PI close everywhere,
   CHECK(pid_lag > pid_delay + 0.15);
 }
 
-TEST_CASE("reports: series_layout() names the series and channels report() returns", "[pid][pvtol]") {
+TEST_CASE("reports: series_layout() and metric_names() name the series, channels and metrics report() returns", "[pid][pvtol]") {
   // Suite files are checked against series_layout() at load, without simulating: it must be
   // what report() writes, for every closed-loop problem and variant.
   for (const std::string spec : {"pid", "pid:plant=fotd,controller=pi", "pvtol:controller=hob,horizon=2",
                                  "pvtol:controller=smc,horizon=2,robust=mean,scenarios=3",
-                                 "pvtol:controller=hob,horizon=2,robust=cvar10,scenarios=2"}) {
+                                 "pvtol:controller=hob,horizon=2,robust=cvar10,scenarios=2",
+                                 "pvtol:controller=hob,horizon=2,require=rms_error<0.01+settling_time<5",
+                                 "pid:require=overshoot<0.2,objectives=iae_load+ms"}) {
     CAPTURE(spec);
     const auto problem = ProblemRegistry::global().make(spec);
     const PointReporter* reporter = problem->reporter();
@@ -292,5 +294,8 @@ TEST_CASE("reports: series_layout() names the series and channels report() retur
     for (std::size_t i = 0; i < rep.series.size(); ++i) from_report.push_back({rep.series_names[i], rep.series[i].channels()});
     CHECK(reporter->series_layout() == from_report);
     CHECK(!from_report.empty());
+    std::vector<std::string> metrics;
+    for (const auto& m : rep.metrics) metrics.push_back(m.name);
+    CHECK(reporter->metric_names() == metrics);
   }
 }

@@ -123,6 +123,11 @@ std::vector<SeriesLayout> PidProblem::series_layout() const {
           {"nyquist", {"w", "re_L", "im_L"}}};
 }
 
+std::vector<std::string> PidProblem::metric_names() const {
+  return {"cost",      "ms",           "w_ms",      "rhp_poles", "iae_load",          "ise_load",       "itae_load", "peak_load",
+          "settling_load", "tv_u_load", "iae_setpoint", "overshoot", "rise_time", "settling_setpoint", "peak_u_setpoint"};
+}
+
 PointReport PidProblem::report(std::span<const double> x, std::size_t every, bool with_series) const {
   PointReport rep;
   const Controller k = controller(x);
@@ -252,6 +257,7 @@ ProblemEntry pid_problem_entry() {
   ProblemEntry e{"pid", "PI/PID on the Åström–Hägglund batch: load-step IAE subject to Ms <= ms_max (docs/pid.md)",
                  PidParams::table().schema(), make_pid};
   e.applies_to = pid_applies_to;
+  e.metric_goals = true;  // require=, objectives=, reference= (core/goals.hpp)
   return e;
 }
 const ProblemRegistrar pid_entry{pid_problem_entry()};

@@ -41,6 +41,7 @@ class PidProblem final : public closed_loop::ClosedLoopProblem {
   std::vector<NamedPoint> reference_points() const override;
   PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const override;
   std::vector<SeriesLayout> series_layout() const override;
+  std::vector<std::string> metric_names() const override;
 
   const Plant& plant() const { return plant_; }
   const PidSpec& spec() const { return spec_; }

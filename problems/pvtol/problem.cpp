@@ -205,6 +205,7 @@ ProblemEntry pvtol_problem_entry() {
   ProblemEntry e{"pvtol", "PVTOL closed loop, gains -> tuning cost J (docs/pvtol.md)", PvtolParams::table().schema(), make_pvtol};
   e.memory_estimate = pvtol_memory;
   e.applies_to = pvtol_applies_to;
+  e.metric_goals = true;  // require=, objectives=, reference= (core/goals.hpp)
   return e;
 }
 const ProblemRegistrar pvtol_entry{pvtol_problem_entry()};

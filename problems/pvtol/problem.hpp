@@ -82,6 +82,7 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   std::vector<NamedPoint> reference_points() const override;
   PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const override;
   std::vector<SeriesLayout> series_layout() const override;
+  std::vector<std::string> metric_names() const override;
 
   const PvtolSpec& spec() const { return spec_; }
   const Scenario& scenario() const { return *scenario_; }
@@ -103,6 +104,8 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   double robust_lower_bound(std::vector<double> costs) const;
   /// The channels of the series "scenarios" (one row per scenario of a robust cost).
   static std::vector<std::string> scenario_channels();
+  /// The metrics a robust cost adds after "cost" (scenario statistics), in report order.
+  static std::vector<std::string> scenario_metric_names();
   void add_scenario_report(std::span<const double> x, const Metrics& nominal, bool with_series, PointReport& rep) const;
   static bool all_finite(std::span<const double> x);
   static Metrics nonfinite_metrics();  // the metrics of a point with a non-finite gain

@@ -34,6 +34,16 @@ std::vector<SeriesLayout> PvtolProblem::series_layout() const {
   return out;
 }
 
+std::vector<std::string> PvtolProblem::metric_names() const {
+  std::vector<std::string> names;
+  for (const Metric& m : metric_list(Metrics{})) names.push_back(m.name);
+  if (!robust_.empty()) {
+    const auto extra = scenario_metric_names();
+    names.insert(names.begin() + 1, extra.begin(), extra.end());
+  }
+  return names;
+}
+
 PointReport PvtolProblem::report(std::span<const double> x, std::size_t every, bool with_series) const {
   variables().check_size(x, "gain vector");
   PointReport rep;

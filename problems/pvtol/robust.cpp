@@ -74,6 +74,11 @@ double quantile(std::vector<double>& v, double p) {
 }
 }  // namespace
 
+std::vector<std::string> PvtolProblem::scenario_metric_names() {
+  return {"nominal_cost", "failure_rate", "rms_error_median", "rms_error_p90", "settling_time_median", "settling_time_p90",
+          "tv_u2_median", "tv_u2_p90"};
+}
+
 std::vector<std::string> PvtolProblem::scenario_channels() {
   return {"k", "tau", "offset_x", "offset_y", "gust_start", "cost", "failed", "rms_error", "max_error",
           "settling_time", "tv_u1", "tv_u2", "effort"};

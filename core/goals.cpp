@@ -1,0 +1,196 @@
+#include "core/goals.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include "core/error.hpp"
+#include "core/parse.hpp"
+
+namespace gaintune {
+
+std::string Requirement::text() const { return metric + (at_most ? "<" : ">") + format_exact(bound); }
+
+double Requirement::constraint(double value) const {
+  if (!std::isfinite(value)) return std::numeric_limits<double>::infinity();
+  if (bound > 0.0) return at_most ? value / bound - 1.0 : 1.0 - value / bound;
+  return at_most ? value - bound : bound - value;  // no relative scale at or below 0
+}
+
+MetricGoals parse_metric_goals(const std::string& require, const std::string& objectives, const std::string& reference,
+                               const std::string& what) {
+  MetricGoals g;
+  if (!require.empty())
+    for (const std::string& item : split(require, '+')) {
+      const auto at = item.find_first_of("<>");
+      if (at == std::string::npos || at == 0 || item.find_first_of("<>", at + 1) != std::string::npos)
+        throw InputError(what + ": require: " + quote_text(item) + " is not METRIC<BOUND or METRIC>BOUND (e.g. rms_error<0.0033)");
+      Requirement r{item.substr(0, at), item[at] == '<', parse_double(item.substr(at + 1), what + ": require: " + item.substr(0, at))};
+      if (!std::isfinite(r.bound)) throw InputError(what + ": require: the bound of " + quote_text(r.metric) + " must be finite");
+      for (const auto& other : g.require)
+        if (other.metric == r.metric && other.at_most == r.at_most)
+          throw InputError(what + ": require: " + quote_text(r.metric) + " is bounded twice in the same direction");
+      g.require.push_back(std::move(r));
+    }
+  if (!objectives.empty()) {
+    g.objectives = split(objectives, '+');
+    if (g.objectives.size() < 2) throw InputError(what + ": objectives: give two or more metrics joined by '+' (e.g. rms_error+effort)");
+    for (std::size_t i = 0; i < g.objectives.size(); ++i)
+      if (std::find(g.objectives.begin(), g.objectives.begin() + static_cast<long>(i), g.objectives[i]) != g.objectives.begin() + static_cast<long>(i))
+        throw InputError(what + ": objectives: " + quote_text(g.objectives[i]) + " is listed twice");
+  }
+  if (!reference.empty()) {
+    if (g.objectives.empty()) throw InputError(what + ": reference: needs objectives=...");
+    for (const std::string& v : split(reference, '+')) g.reference.push_back(parse_double(v, what + ": reference"));
+    if (g.reference.size() != g.objectives.size())
+      throw InputError(what + ": reference: " + std::to_string(g.reference.size()) + " values for " +
+                       std::to_string(g.objectives.size()) + " objectives");
+    for (double v : g.reference)
+      if (!std::isfinite(v)) throw InputError(what + ": reference: values must be finite");
+  }
+  return g;
+}
+
+std::vector<std::pair<std::string, std::string>> canonical_goal_keys(const MetricGoals& goals) {
+  std::vector<std::pair<std::string, std::string>> out;
+  auto joined = [](const auto& items, auto text) {
+    std::string s;
+    for (const auto& i : items) s += (s.empty() ? "" : "+") + text(i);
+    return s;
+  };
+  if (!goals.require.empty()) out.push_back({"require", joined(goals.require, [](const Requirement& r) { return r.text(); })});
+  if (!goals.objectives.empty()) out.push_back({"objectives", joined(goals.objectives, [](const std::string& o) { return o; })});
+  if (!goals.reference.empty()) out.push_back({"reference", joined(goals.reference, [](double v) { return format_exact(v); })});
+  return out;
+}
+
+namespace {
+
+/// The decorator: the inner problem's box, names and reference points; its cost (or the named
+/// objectives) and constraints plus one per requirement, all from one report of the point.
+class GoalProblem final : public Problem, public PointReporter {
+ public:
+  GoalProblem(std::unique_ptr<Problem> inner, MetricGoals goals) : inner_(std::move(inner)), goals_(std::move(goals)) {
+    reporter_ = inner_->reporter();
+    const std::string what = "problem " + inner_->name();
+    if (!reporter_) throw InputError(what + ": require/objectives need a problem with a point report (a closed loop)");
+    const auto names = reporter_->metric_names();
+    auto index = [&](const std::string& metric, const std::string& key) {
+      const auto it = std::find(names.begin(), names.end(), metric);
+      if (it == names.end()) throw InputError(what + ": " + key + ": unknown metric " + quote_text(metric) + " (allowed: " + join(names) + ")");
+      return static_cast<std::size_t>(it - names.begin());
+    };
+    for (const auto& r : goals_.require) require_at_.push_back(index(r.metric, "require"));
+    for (const auto& o : goals_.objectives) objective_at_.push_back(index(o, "objectives"));
+    if (inner_->objective_count() > 1) throw InputError(what + ": already has several objectives");
+  }
+
+  std::string name() const override { return inner_->name(); }
+  const Bounds& bounds() const override { return inner_->bounds(); }
+  std::vector<std::string> variable_names() const override { return inner_->variable_names(); }
+  std::vector<NamedPoint> reference_points() const override { return inner_->reference_points(); }
+  const PointReporter* reporter() const override { return this; }
+  double memory_bytes() const override { return inner_->memory_bytes(); }
+
+  std::size_t constraint_count() const override { return inner_->constraint_count() + goals_.require.size(); }
+  std::vector<std::string> constraint_names() const override {
+    auto names = inner_->constraint_count() ? inner_->constraint_names() : std::vector<std::string>{};
+    for (const auto& r : goals_.require) names.push_back(r.text());
+    return names;
+  }
+  std::size_t objective_count() const override { return goals_.objectives.empty() ? 1 : goals_.objectives.size(); }
+  std::vector<std::string> objective_names() const override {
+    return goals_.objectives.empty() ? std::vector<std::string>{"f"} : goals_.objectives;
+  }
+
+  double evaluate(std::span<const double> x) const override {
+    ConstraintBuffer c(constraint_count());
+    return evaluate_constrained(x, c.span());
+  }
+  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override {
+    std::vector<double> f(objective_count());
+    evaluate_objectives(x, f, c);
+    return f[0];
+  }
+  void evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const override {
+    const std::size_t own = inner_->constraint_count();
+    if (own > 0) inner_->evaluate_constrained(x, c.first(own));  // the problem's own constraints (e.g. PID's Ms)
+    const PointReport rep = reporter_->report(x, std::numeric_limits<std::size_t>::max(), false);
+    for (std::size_t j = 0; j < goals_.require.size(); ++j)
+      c[own + j] = goals_.require[j].constraint(rep.metrics[require_at_[j]].value);
+    if (goals_.objectives.empty()) {
+      f[0] = rep.metrics[0].value;  // the problem's own cost (the report's first metric)
+      return;
+    }
+    for (std::size_t k = 0; k < objective_at_.size(); ++k) {
+      const double v = rep.metrics[objective_at_[k]].value;
+      f[k] = std::isnan(v) ? std::numeric_limits<double>::infinity() : v;
+    }
+  }
+
+  /// Given, or 1.1 x the worst value of each objective over the problem's reference points (the
+  /// designs every front is compared with), computed once.
+  std::vector<double> reference_objectives() const override {
+    if (goals_.objectives.empty()) return {};
+    std::call_once(reference_once_, [this] {
+      if (!goals_.reference.empty()) {
+        reference_ = goals_.reference;
+        return;
+      }
+      const auto refs = inner_->reference_points();
+      if (refs.empty())
+        throw InputError("problem " + inner_->name() + ": no reference points to place the hypervolume's reference; give reference=...");
+      std::vector<double> worst(objective_count(), -std::numeric_limits<double>::infinity());
+      std::vector<double> f(objective_count());
+      ConstraintBuffer c(constraint_count());
+      for (const auto& r : refs) {
+        evaluate_objectives(r.x, f, c.span());
+        for (std::size_t k = 0; k < f.size(); ++k) {
+          if (!std::isfinite(f[k]))
+            throw InputError("problem " + inner_->name() + ": objective " + quote_text(goals_.objectives[k]) +
+                             " is not finite at reference point " + quote_text(r.name) + "; give reference=...");
+          worst[k] = std::max(worst[k], f[k]);
+        }
+      }
+      for (double& w : worst) w = w > 0.0 ? 1.1 * w : (w < 0.0 ? 0.9 * w : 1.0);
+      reference_ = worst;
+    });
+    return reference_;
+  }
+
+  std::vector<SeriesLayout> series_layout() const override { return reporter_->series_layout(); }
+  std::vector<std::string> metric_names() const override {
+    auto names = reporter_->metric_names();
+    for (const auto& r : goals_.require) names.push_back("margin:" + r.text());
+    return names;
+  }
+  /// The inner report, plus each requirement's margin: -constraint, > 0 when met (relative to
+  /// the bound when it is > 0).
+  PointReport report(std::span<const double> x, std::size_t every, bool with_series) const override {
+    PointReport rep = reporter_->report(x, every, with_series);
+    for (std::size_t j = 0; j < goals_.require.size(); ++j) {
+      const auto& r = goals_.require[j];
+      rep.metrics.push_back({"margin:" + r.text(), -r.constraint(rep.metrics[require_at_[j]].value),
+                             "requirement " + r.text() + ": margin (> 0 met; relative to the bound when it is > 0)"});
+    }
+    return rep;
+  }
+
+ private:
+  std::unique_ptr<Problem> inner_;
+  MetricGoals goals_;
+  const PointReporter* reporter_ = nullptr;
+  std::vector<std::size_t> require_at_, objective_at_;
+  mutable std::once_flag reference_once_;
+  mutable std::vector<double> reference_;
+};
+
+}  // namespace
+
+std::unique_ptr<Problem> with_metric_goals(std::unique_ptr<Problem> inner, MetricGoals goals) {
+  if (goals.empty()) return inner;
+  return std::make_unique<GoalProblem>(std::move(inner), std::move(goals));
+}
+
+}  // namespace gaintune
