@@ -311,7 +311,7 @@ TEST_CASE("optimizers and problems list the registries with their options", "[cl
     INFO(s);
     CHECK(p.out.find(s) != std::string::npos);
   }
-  CHECK(nlohmann::json::parse(cli({"problems", "--json"}).out).size() == 12);
+  CHECK(nlohmann::json::parse(cli({"problems", "--json"}).out).size() == 20);
 }
 
 TEST_CASE("tune --opt-file reads optimizer options from TOML, --opt overrides it", "[cli][tune][toml]") {
@@ -596,8 +596,13 @@ TEST_CASE("rerun repeats every algorithm's run byte for byte from its result.jso
     INFO(name);
     const auto a = dir / ("a" + std::to_string(k)), b = dir / ("b" + std::to_string(k));
     ++k;
-    const auto t = cli({"tune", "--problem", "ellipsoid:dim=3,shift=1,seed=4", "--optimizer", name, "--budget", "60",
-                        "--seed", "5", "--run", "2", "--out", a.string(), "--quiet"});
+    // Front builders on a front problem; pagmo's algorithms with a population that fits 60 evaluations.
+    const bool fronts = gaintune::OptimizerRegistry::global().make(name)->supports_multiobjective();
+    std::vector<std::string> args{"tune", "--problem", fronts ? "zdt3:dim=4" : "ellipsoid:dim=3,shift=1,seed=4", "--optimizer", name,
+                                  "--budget", "60", "--seed", "5", "--run", "2", "--out", a.string(), "--quiet"};
+    if (name.rfind("pagmo:", 0) == 0 || name == "nsga2") args.insert(args.end(), {"--opt", "population=12"});
+    if (name == "pagmo:moead") args.push_back("neighbours=4");
+    const auto t = cli(args);
     REQUIRE(t.status == 0);
     const auto r = cli({"rerun", (a / "result.json").string(), "--out", b.string(), "--threads", "2", "--quiet"});
     REQUIRE(r.status == 0);

@@ -339,22 +339,24 @@ TEST_CASE("every algorithm evaluates a point with its minimum budget and refuses
   for (const auto* e : OptimizerRegistry::global().entries())
     if (e->name != "reference") names.push_back(e->name);  // needs a problem with reference points (test_constraints)
   for (const char* c : {"fa+ceres", "fofa+ceres", "cmaes+ceres", "random+ceres", "nlopt:LN_BOBYQA+ceres"}) names.push_back(c);
+  const auto front_problem = ProblemRegistry::global().make("zdt1:dim=3");  // for the algorithms that build fronts
   for (const auto& name : names) {
     INFO(name);
     auto opt = OptimizerRegistry::global().make(name);
-    const std::size_t need = opt->min_budget(fn.dimension());
+    const Problem& p = opt->supports_multiobjective() ? *front_problem : static_cast<const Problem&>(fn);
+    const std::size_t need = opt->min_budget(p.dimension());
     REQUIRE(need >= 1);
-    const auto r = minimize(fn, *opt, Budget{need, std::nullopt, std::nullopt}, RunOptions{});
+    const auto r = minimize(p, *opt, Budget{need, std::nullopt, std::nullopt}, RunOptions{});
     CHECK(r.evaluations >= 1);
     CHECK(r.evaluations <= need);
     CHECK(std::isfinite(r.best_f));
     CHECK(r.best_x.size() == 3);
-    CHECK(r.best_f == fn.evaluate(r.best_x));
+    if (!opt->supports_multiobjective()) CHECK(r.best_f == fn.evaluate(r.best_x));
     if (need > 1) {
-      CHECK_THROWS_AS(minimize(fn, *opt, Budget{need - 1, std::nullopt, std::nullopt}, RunOptions{}), InputError);
+      CHECK_THROWS_AS(minimize(p, *opt, Budget{need - 1, std::nullopt, std::nullopt}, RunOptions{}), InputError);
     }
     // A budget of 1 evaluates exactly one point wherever it is allowed.
-    if (need == 1) CHECK(minimize(fn, *opt, Budget{1, std::nullopt, std::nullopt}, RunOptions{}).evaluations == 1);
+    if (need == 1) CHECK(minimize(p, *opt, Budget{1, std::nullopt, std::nullopt}, RunOptions{}).evaluations == 1);
   }
 }
 

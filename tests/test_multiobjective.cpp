@@ -193,7 +193,7 @@ TEST_CASE("multiobjective: the benchmark problems' true fronts lie on their Pare
   CHECK(fd[0] * fd[0] + fd[1] * fd[1] + fd[2] * fd[2] == Approx(1.0));
 }
 
-TEST_CASE("nsga2: converges to the true fronts of ZDT1, ZDT2 and DTLZ2; the trace is the archive's hypervolume",
+TEST_CASE("nsga2: converges to the true fronts of ZDT1, ZDT2 and DTLZ2, the trace is the archive hypervolume",
           "[nsga2][slow]") {
   for (const auto& [problem, bound] : std::vector<std::pair<std::string, double>>{{"zdt1", 0.01}, {"zdt2", 0.01}, {"dtlz2", 0.03}}) {
     CAPTURE(problem);
@@ -233,7 +233,7 @@ TEST_CASE("nsga2: result.json is identical for 1 and 2 threads and across reruns
   }
 }
 
-TEST_CASE("multiobjective: single- and multi-objective optimizers and problems do not mix; bad options", "[nsga2]") {
+TEST_CASE("multiobjective: single- and multi-objective optimizers and problems do not mix, bad options are refused", "[nsga2]") {
   CHECK_THROWS_WITH(run("zdt1", "cmaes", 1000, 1), Catch::Contains("minimises one objective") && Catch::Contains("nsga2"));
   CHECK_THROWS_WITH(run("sphere", "nsga2", 1000, 1), Catch::Contains("builds fronts"));
   CHECK_THROWS_WITH(run("zdt1", "nsga2:population=50", 1000, 1), Catch::Contains("multiple of 4"));
@@ -338,7 +338,7 @@ TEST_CASE("goals: the PID optimum with require=ms<1.4 is the built-in Ms-constra
   for (std::size_t i = 0; i < a.best_x.size(); ++i) CHECK(b.best_x[i] == Approx(a.best_x[i]).epsilon(1e-3));
 }
 
-TEST_CASE("goals: objectives make a closed loop a front problem; the reference is 1.1 x the reference points' worst",
+TEST_CASE("goals: objectives make a closed loop a front problem whose reference is 1.1 x the reference points worst",
           "[goals][nsga2]") {
   const std::string spec = "pid:plant=fotd,controller=pi,objectives=iae_load+ms";
   const auto p = ProblemRegistry::global().make(spec);
