@@ -59,7 +59,9 @@ void check_run(const Problem& problem, const Optimizer& optimizer, const Budget&
   if (problem.constraint_count() > 0 && !optimizer.supports_constraints())
     throw InputError("optimizer " + optimizer.name() + ": does not handle constraints, and problem " + problem.name() +
                      " has " + std::to_string(problem.constraint_count()) +
-                     " (use fa, fofa, cmaes, random, de or nlopt:LN_COBYLA, nlopt:GN_ISRES, nlopt:AUGLAG; see 'gaintune optimizers')");
+                     (problem.objective_count() > 1 ? std::string(" (use nsga2; see 'gaintune optimizers')")
+                                                    : std::string(" (use fa, fofa, cmaes, random, de or nlopt:LN_COBYLA, nlopt:GN_ISRES, "
+                                                                  "nlopt:AUGLAG; see 'gaintune optimizers')")));
   if (problem.objective_count() > 1 && !optimizer.supports_multiobjective())
     throw InputError("optimizer " + optimizer.name() + ": minimises one objective, and problem " + problem.name() + " has " +
                      std::to_string(problem.objective_count()) + " (use nsga2, or see 'gaintune optimizers')");

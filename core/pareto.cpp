@@ -100,6 +100,40 @@ double hypervolume(const std::vector<std::vector<double>>& points, std::span<con
   return hv.compute(std::vector<double>(ref.begin(), ref.end()));
 }
 
+std::vector<std::vector<double>> simplex_lattice(std::size_t m, std::size_t n) {
+  std::vector<std::vector<double>> out;
+  if (m == 2) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const double a = n > 1 ? static_cast<double>(k) / static_cast<double>(n - 1) : 0.5;
+      out.push_back({a, 1.0 - a});
+    }
+    return out;
+  }
+  auto count = [m](std::size_t h) {  // C(h + m - 1, m - 1)
+    double c = 1.0;
+    for (std::size_t i = 1; i < m; ++i) c = c * static_cast<double>(h + i) / static_cast<double>(i);
+    return c;
+  };
+  std::size_t h = 1;
+  while (count(h) < static_cast<double>(n)) ++h;
+  std::vector<std::size_t> j(m, 0);
+  auto rec = [&](auto&& self, std::size_t i, std::size_t left) -> void {  // compositions of h into m parts
+    if (i + 1 == m) {
+      j[i] = left;
+      std::vector<double> w(m);
+      for (std::size_t a = 0; a < m; ++a) w[a] = static_cast<double>(j[a]) / static_cast<double>(h);
+      out.push_back(std::move(w));
+      return;
+    }
+    for (std::size_t v = 0; v <= left; ++v) {
+      j[i] = v;
+      self(self, i + 1, left - v);
+    }
+  };
+  rec(rec, 0, h);
+  return out;
+}
+
 namespace {
 template <class Distance>
 double mean_of_min(const std::vector<std::vector<double>>& approx, const std::vector<std::vector<double>>& truth,

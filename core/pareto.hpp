@@ -37,6 +37,11 @@ std::vector<double> crowding_distance(const Eigen::MatrixXd& F, const std::vecto
 /// not strictly dominate ref contribute nothing and are dropped; 0 for none.
 double hypervolume(const std::vector<std::vector<double>>& points, std::span<const double> ref);
 
+/// The simplex lattice of Das & Dennis: every w >= 0 with sum 1 and w_i = j_i / h, for the
+/// smallest h that gives at least n points of m components (lexicographic order); for m = 2,
+/// exactly n evenly spaced points.
+std::vector<std::vector<double>> simplex_lattice(std::size_t m, std::size_t n);
+
 /// IGD+ of `approx` against the reference front `truth`: the mean over z in truth of
 /// min over a in approx of |max(a - z, 0)|_2 (0 when approx weakly dominates truth; +inf if approx is empty).
 double igd_plus(const std::vector<std::vector<double>>& approx, const std::vector<std::vector<double>>& truth);

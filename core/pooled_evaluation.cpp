@@ -144,6 +144,18 @@ double PooledProblem::evaluate_constrained(std::span<const double> x, std::span<
   return own_.evaluate_constrained(x, c);
 }
 
+void PooledProblem::evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const {
+  std::lock_guard<std::mutex> busy(gate_.compute());
+  own_.evaluate_objectives(x, f, c);
+}
+
+void PooledProblem::evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
+                                              std::span<double> violation, std::span<unsigned char> done,
+                                              const BatchControl& control) const {
+  std::lock_guard<std::mutex> busy(gate_.compute());
+  own_.evaluate_objectives_batch(X, F, violation, done, control);
+}
+
 void PooledProblem::residuals(std::span<const double> x, std::span<double> r) const {
   std::lock_guard<std::mutex> busy(gate_.compute());
   own_.residuals(x, r);

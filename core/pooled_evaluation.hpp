@@ -101,6 +101,16 @@ class PooledProblem final : public Problem {
   std::vector<NamedPoint> reference_points() const override { return own_.reference_points(); }
   std::optional<double> known_optimum() const override { return own_.known_optimum(); }
   std::optional<std::vector<double>> known_minimizer() const override { return own_.known_minimizer(); }
+  // Fronts are not pooled (every run of a gate shares the spec, so none of them waits for a
+  // round): they evaluate alone, holding the group's compute mutex.
+  std::size_t objective_count() const override { return own_.objective_count(); }
+  std::vector<std::string> objective_names() const override { return own_.objective_names(); }
+  void evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const override;
+  void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
+                                 std::span<double> violation, std::span<unsigned char> done,
+                                 const BatchControl& control) const override;
+  std::vector<double> reference_objectives() const override { return own_.reference_objectives(); }
+  std::vector<std::vector<double>> true_front(std::size_t n) const override { return own_.true_front(n); }
 
  private:
   const Problem& own_;

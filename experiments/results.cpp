@@ -55,6 +55,11 @@ void run_fields(const json& res, const json& man, std::uint64_t budget, std::uin
   row["seed"] = seed;
   row["best_f"] = res.contains("best_f") ? take(res.at("best_f")) : ordered_json(nullptr);
   if (res.contains("best_violation")) row["best_violation"] = take(res.at("best_violation"));
+  if (res.contains("archive")) {  // a front (docs/multiobjective.md): best_f is -hypervolume
+    for (const char* k : {"hypervolume", "igd_plus", "epsilon"})
+      row[k] = res.contains(k) ? take(res.at(k)) : ordered_json(nullptr);
+    row["front_size"] = res.at("archive").size();
+  }
   row["evaluations"] = res.contains("evaluations") ? take(res.at("evaluations")) : ordered_json(nullptr);
   row["stop"] = res.value("stop", "");
   row["seconds"] = man.contains("seconds") ? take(man.at("seconds")) : ordered_json(nullptr);

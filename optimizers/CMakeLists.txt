@@ -12,6 +12,7 @@ add_library(gaintune_optimizers STATIC
   nlopt_adapter.cpp
   ceres_refine.cpp
   pagmo_adapter.cpp
+  sweep.cpp
 )
 target_link_libraries(gaintune_optimizers PUBLIC gaintune_core)
 target_link_libraries(gaintune_optimizers PRIVATE NLopt::nlopt Ceres::ceres Pagmo::pagmo)

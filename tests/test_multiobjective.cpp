@@ -374,3 +374,28 @@ TEST_CASE("goals: bad requirements and objectives are refused with one line nami
   refused("pvtol:objectives=rms_error+effort,reference=1", "1 values for 2 objectives");
   refused("sphere:require=f<1", "unknown parameter 'require'");
 }
+
+TEST_CASE("sweep: single-objective algorithms build fronts by Chebyshev and epsilon-constraint sweeps", "[sweep]") {
+  // CMA-ES on 10 Chebyshev subproblems of ZDT1 (n = 5): points near the true front, spread.
+  const RunResult c = run("zdt1:dim=5", "cmaes+sweep:sweep.points=10", 6000, 1, 2);
+  REQUIRE(c.igd_plus);
+  CHECK(*c.igd_plus < 0.05);
+  CHECK(c.archive.size() >= 10);
+  CHECK(c.evaluations <= 6000);
+  // The epsilon-constraint sweep with a constrained algorithm (COBYLA) on Binh-Korn (its own
+  // constraints join each subproblem's): feasible points along the front.
+  const RunResult e = run("binh_korn", "nlopt:LN_COBYLA+sweep:sweep.method=epsilon,sweep.points=8", 2400, 1);
+  REQUIRE(e.igd_plus);
+  CHECK(*e.igd_plus < 1.0);
+  CHECK(e.best_violation == 0.0);
+  // Reproducible and independent of threads; the spec rebuilds the same driver.
+  CHECK(results::result_json(run("zdt2:dim=4", "pso+sweep:sweep.points=4", 1600, 3, 1)).dump() ==
+        results::result_json(run("zdt2:dim=4", "pso+sweep:sweep.points=4", 1600, 3, 2)).dump());
+  const auto o = OptimizerRegistry::global().make_spec("cmaes+sweep:sweep.points=7,sweep.method=epsilon");
+  CHECK(OptimizerRegistry::global().make_spec(o->spec())->spec() == o->spec());
+  // Refusals: epsilon with three objectives, a base without constraints, a front builder as base.
+  CHECK_THROWS_WITH(run("dtlz2", "cmaes+sweep:sweep.method=epsilon", 5000, 1), Catch::Contains("two objectives"));
+  CHECK_THROWS_WITH(run("zdt1", "nlopt:LN_BOBYQA+sweep:sweep.method=epsilon", 5000, 1), Catch::Contains("constraints"));
+  CHECK_THROWS_WITH(run("zdt1", "nsga2+sweep", 5000, 1), Catch::Contains("builds fronts itself"));
+  CHECK_THROWS_WITH(run("zdt1", "cmaes+ceres+sweep", 5000, 1), Catch::Contains("residual"));
+}

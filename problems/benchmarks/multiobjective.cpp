@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "core/pareto.hpp"
 
 namespace gaintune::benchmarks {
 
@@ -24,36 +25,6 @@ std::string to_string(MultiObjective kind) {
 namespace {
 constexpr double kPi = std::numbers::pi;
 bool is_dtlz(MultiObjective k) { return k == MultiObjective::dtlz1 || k == MultiObjective::dtlz2; }
-
-/// The simplex lattice of Das & Dennis: every w >= 0 with sum 1 and w_i = j_i / h; the
-/// smallest h that gives at least n points.
-std::vector<std::vector<double>> simplex_lattice(std::size_t m, std::size_t n) {
-  auto count = [m](std::size_t h) {  // C(h + m - 1, m - 1)
-    double c = 1.0;
-    for (std::size_t i = 1; i < m; ++i) c = c * static_cast<double>(h + i) / static_cast<double>(i);
-    return c;
-  };
-  std::size_t h = 1;
-  while (count(h) < static_cast<double>(n)) ++h;
-  std::vector<std::vector<double>> out;
-  std::vector<std::size_t> j(m, 0);
-  // Enumerate compositions of h into m parts (lexicographic, deterministic).
-  auto rec = [&](auto&& self, std::size_t i, std::size_t left) -> void {
-    if (i + 1 == m) {
-      j[i] = left;
-      std::vector<double> w(m);
-      for (std::size_t a = 0; a < m; ++a) w[a] = static_cast<double>(j[a]) / static_cast<double>(h);
-      out.push_back(std::move(w));
-      return;
-    }
-    for (std::size_t v = 0; v <= left; ++v) {
-      j[i] = v;
-      self(self, i + 1, left - v);
-    }
-  };
-  rec(rec, 0, h);
-  return out;
-}
 
 /// The non-dominated members of a 2-objective curve sampled with f1 ascending: a sweep keeps
 /// each point whose f2 is below every earlier one (O(n), where sorting all pairs is O(n^2)).

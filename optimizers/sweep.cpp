@@ -1,0 +1,184 @@
+#include "optimizers/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "core/pareto.hpp"
+#include "core/parse.hpp"
+#include "core/registry.hpp"
+
+namespace gaintune {
+
+const OptionTable<SweepOptions>& SweepOptions::table(const std::string&) {
+  static const auto t = OptionTable<SweepOptions>("optimizer +sweep")
+                            .integer("points", &SweepOptions::points, 2, 100000, "scalarised subproblems (weights or eps values)")
+                            .choice("method", &SweepOptions::method, {"chebyshev", "epsilon"},
+                                    "chebyshev (weighted, any number of objectives) or epsilon (two objectives)");
+  return t;
+}
+
+SweepDriver::SweepDriver(std::unique_ptr<Optimizer> base, SweepOptions options) : base_(std::move(base)), opt_(std::move(options)) {
+  SweepOptions::table("").validate(opt_);
+  if (base_->supports_multiobjective())
+    throw InputError("optimizer " + name() + ": " + base_->name() + " builds fronts itself (sweep a single-objective algorithm)");
+}
+
+std::map<std::string, std::string> SweepDriver::options() const {
+  auto out = base_->options();
+  for (const auto& [k, v] : SweepOptions::table("").to_strings(opt_)) out["sweep." + k] = v;
+  return out;
+}
+
+void SweepDriver::check_problem(const Problem& problem) const {
+  if (opt_.method == "epsilon" && problem.objective_count() != 2)
+    throw InputError("optimizer " + name() + ": sweep.method=epsilon needs two objectives (the problem has " +
+                     std::to_string(problem.objective_count()) + "; use sweep.method=chebyshev)");
+  if ((opt_.method == "epsilon" || problem.constraint_count() > 0) && !base_->supports_constraints())
+    throw InputError("optimizer " + name() + ": " + base_->name() + " does not handle constraints, which " +
+                     (opt_.method == "epsilon" ? std::string("sweep.method=epsilon needs") : std::string("this problem has")) +
+                     " (use fa, fofa, cmaes, random, pso, nlopt:LN_COBYLA, ...)");
+  // A's own checks on what its subproblems look like: the box, constraints, no residuals.
+  class Probe final : public Problem {
+   public:
+    Probe(const Problem& p, std::size_t constraints) : p_(p), nc_(constraints) {}
+    std::string name() const override { return p_.name() + " (scalarised)"; }
+    const Bounds& bounds() const override { return p_.bounds(); }
+    double evaluate(std::span<const double>) const override { return 0.0; }
+    std::size_t constraint_count() const override { return nc_; }
+
+   private:
+    const Problem& p_;
+    std::size_t nc_;
+  };
+  base_->check_problem(Probe(problem, (problem.constraint_count() > 0 ? 1 : 0) + (opt_.method == "epsilon" ? 1 : 0)));
+}
+
+namespace {
+
+/// One scalarised subproblem: the run's problem seen through its context.
+class Scalarised final : public Problem {
+ public:
+  Scalarised(EvaluationContext& ctx, std::vector<double> weights, std::vector<double> utopia, double eps)
+      : ctx_(ctx), w_(std::move(weights)), z_(std::move(utopia)), eps_(eps), ref_(ctx.problem().reference_objectives()) {}
+  std::string name() const override { return ctx_.problem().name() + " (scalarised)"; }
+  const Bounds& bounds() const override { return ctx_.bounds(); }
+  std::vector<std::string> variable_names() const override { return ctx_.problem().variable_names(); }
+  std::size_t constraint_count() const override {
+    return (ctx_.constrained() ? 1 : 0) + (std::isnan(eps_) ? 0 : 1);
+  }
+  double evaluate(std::span<const double> x) const override {
+    ConstraintBuffer c(constraint_count());
+    return evaluate_constrained(x, c.span());
+  }
+  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override {
+    const Eigen::Map<const Eigen::MatrixXd> X(x.data(), static_cast<long>(x.size()), 1);
+    double f = 0.0;
+    unsigned char done = 0;
+    batch(X, std::span<double>(&f, 1), c, 1, std::span<unsigned char>(&done, 1));
+    if (!done) throw BudgetExhausted();
+    return f;
+  }
+  /// One batch of the run's context (which evaluates in parallel); never called concurrently
+  /// (the sub-run's context calls it from the run's thread).
+  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
+                      std::span<unsigned char> done, const BatchControl&) const override {
+    const std::size_t nc = constraint_count();
+    std::vector<double> c(nc * static_cast<std::size_t>(X.cols()));
+    batch(X, f, c, nc, done);
+    for (long i = 0; i < X.cols(); ++i)
+      if (nc > 0) violation[static_cast<std::size_t>(i)] = this->violation(std::span<const double>(c).subspan(static_cast<std::size_t>(i) * nc, nc));
+  }
+
+ private:
+  /// f and the constraints (nc per column, column-major) of the columns of X.
+  void batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> c, std::size_t nc,
+             std::span<unsigned char> done) const {
+    Eigen::MatrixXd F;
+    std::vector<double> v(static_cast<std::size_t>(X.cols()));
+    const std::size_t evaluated = ctx_.evaluate_objectives_batch(X, F, v);
+    for (long i = 0; i < X.cols(); ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      done[k] = k < evaluated ? 1 : 0;
+      std::size_t at = k * nc;
+      if (ctx_.constrained()) c[at++] = v[k];  // the problem's own constraints, as their total violation
+      if (std::isnan(eps_)) {
+        double worst = -std::numeric_limits<double>::infinity(), sum = 0.0;
+        for (long j = 0; j < F.rows(); ++j) {
+          const auto m = static_cast<std::size_t>(j);
+          const double g = (F(j, i) - z_[m]) / (ref_[m] - z_[m]);
+          worst = std::max(worst, w_[m] * g);
+          sum += g;
+        }
+        f[k] = worst + 1e-4 * sum;
+      } else {
+        c[at] = eps_ > 0.0 ? F(0, i) / eps_ - 1.0 : F(0, i) - eps_;
+        f[k] = F(1, i);
+      }
+      if (std::isnan(f[k])) f[k] = std::numeric_limits<double>::infinity();
+    }
+  }
+
+  EvaluationContext& ctx_;
+  std::vector<double> w_, z_;
+  double eps_;  // NaN: Chebyshev
+  std::vector<double> ref_;
+};
+
+}  // namespace
+
+void SweepDriver::run(EvaluationContext& ctx, Rng& rng) {
+  const std::size_t m = ctx.objective_count();
+  const std::vector<double> ref = ctx.problem().reference_objectives();
+  const bool eps = opt_.method == "epsilon";
+  const auto weights = eps ? std::vector<std::vector<double>>(static_cast<std::size_t>(opt_.points)) : simplex_lattice(m, static_cast<std::size_t>(opt_.points));
+  const std::size_t k_total = weights.size();
+  for (std::size_t k = 0; k < k_total && !ctx.should_stop(); ++k) {
+    // The utopia: below every objective value seen so far (and 0), strictly below the reference.
+    std::vector<double> z(m, 0.0);
+    for (const auto& e : ctx.archive().entries())
+      for (std::size_t i = 0; i < m; ++i) z[i] = std::min(z[i], e.f[i]);
+    for (std::size_t i = 0; i < m; ++i) z[i] = std::min(z[i], ref[i] - 1.0);
+    std::vector<double> w = weights[k];
+    double e = std::numeric_limits<double>::quiet_NaN();
+    if (eps) {
+      w.assign(m, 0.0);
+      if (k == 0) {
+        w[0] = 1.0;  // the first subproblem minimises f_1 alone (Chebyshev with weight (1, 0))
+      } else {
+        double least = ref[0];
+        for (const auto& a : ctx.archive().entries())
+          if (a.violation == 0.0) least = std::min(least, a.f[0]);
+        e = least + (ref[0] - least) * static_cast<double>(k - 1) / static_cast<double>(std::max<std::size_t>(k_total - 2, 1));
+      }
+    }
+    const Scalarised sub(ctx, w, z, e);
+    const std::size_t share = ctx.remaining() / (k_total - k);  // later subproblems inherit what earlier ones left
+    if (share < base_->min_budget(ctx.dimension())) break;
+    EvaluationContext sub_ctx(sub, Budget{share, std::nullopt, std::nullopt}, ctx.threads());
+    Rng sub_rng(rng.next());
+    try {
+      base_->run(sub_ctx, sub_rng);
+    } catch (const BudgetExhausted&) {
+      // The subproblem's share is used up.
+    }
+  }
+}
+
+namespace {
+const CompositeRegistrar sweep_registrar{CompositeEntry{
+    "+sweep", "sweep.", "A+sweep: a front from single-objective A by a Chebyshev or epsilon-constraint sweep",
+    [] {
+      auto opts = SweepOptions::table("").schema();
+      for (auto& s : opts) s.name = "sweep." + s.name;
+      return opts;
+    }(),
+    [](std::unique_ptr<Optimizer> base, const std::vector<KeyValue>& kvs) -> std::unique_ptr<Optimizer> {
+      SweepOptions o;
+      for (const auto& kv : kvs) SweepOptions::table("").set(o, kv.key, kv.value);
+      return std::make_unique<SweepDriver>(std::move(base), o);
+    }}};
+}  // namespace
+
+}  // namespace gaintune
