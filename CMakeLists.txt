@@ -25,6 +25,11 @@ option(GAINTUNE_BUILD_BENCH "Build the benchmarks" ON)
 if(GAINTUNE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen falls back to its own aligned allocator under ASan (it does not trust ASan's malloc to
+  # align to 16 bytes; on x86-64 it does). Libraries built without ASan (pagmo2, Ceres) allocate
+  # Eigen members with plain malloc, and a destructor inlined here would free them with Eigen's
+  # handmade free (a heap-buffer-overflow in pagmo::cmaes' destructor): one allocator for all.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

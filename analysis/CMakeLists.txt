@@ -5,6 +5,7 @@ add_library(gaintune_analysis
   statistics.cpp
   convergence.cpp
   report.cpp
+  attainment.cpp
   document.cpp
 )
 target_link_libraries(gaintune_analysis PUBLIC gaintune_core nlohmann_json::nlohmann_json PRIVATE Boost::headers)

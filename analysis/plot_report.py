@@ -4,6 +4,7 @@ this script only draws them). Writes into OUT, per problem i (the order of repor
   p{i}_convergence.png  median best-so-far with the quartile band, log scale
   p{i}_ecdf.png         runtime ECDF over (run, target) pairs
   p{i}_final.png        box plot of the final values with every run drawn as a point
+  p{i}_attainment.png   two-objective fronts: each optimizer's median, best and worst attainment
 and ranking_cd.png (mean ranks with Nemenyi's critical difference) when there are >= 2 blocks.
 Usage: plot_report.py REPORT.json OUT_DIR. Exit status 2 on bad input."""
 import json
@@ -131,6 +132,25 @@ def main():
         ax.set_ylabel(f"final {p['quality']}")
         ax.set_title(f"{p['label']}: final values, {max(len(v) for v in data)} seeds")
         finish(fig, ax, os.path.join(out, f"p{i}_final.png"), logx=False)
+
+        if len(p.get("objectives", [])) == 2 and all("attainment" in o for o in p["optimizers"]):
+            fig, ax = plt.subplots(figsize=(7, 4.8))
+            for o in p["optimizers"]:
+                a = o["attainment"]
+                med = a["median"]
+                if not med:
+                    continue
+                line, = ax.step([q[0] for q in med], [q[1] for q in med], where="post",
+                                label=f"{o['label']} (median of {a['k']['worst']})")
+                for key in ("best", "worst"):
+                    pts = a[key]
+                    if pts:
+                        ax.step([q[0] for q in pts], [q[1] for q in pts], where="post", color=line.get_color(),
+                                lw=0.8, ls=":")
+            ax.set_xlabel(p["objectives"][0])
+            ax.set_ylabel(p["objectives"][1])
+            ax.set_title(f"{p['label']}: attainment surfaces (solid: median; dotted: best and worst)")
+            finish(fig, ax, os.path.join(out, f"p{i}_attainment.png"), logx=False)
 
     rk = report.get("ranking", {})
     if "cd" in rk and rk.get("mean_ranks"):

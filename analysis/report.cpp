@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "analysis/attainment.hpp"
 #include "analysis/json.hpp"
 #include "analysis/statistics.hpp"
 #include "analysis/summary.hpp"
@@ -41,6 +42,26 @@ std::uint64_t stream(std::uint64_t seed, std::size_t a, std::size_t b, std::size
   return seed * 0x9E3779B97F4A7C15ull + 1000003ull * a + 1009ull * b + c;
 }
 
+/// The best, median and worst attainment surfaces of the runs' two-objective fronts
+/// (k = 1, ceil(n / 2), n), each a list of [f1, f2] corners.
+json attainment_json(const std::vector<const RunRecord*>& rs) {
+  std::vector<std::vector<Point2>> fronts;
+  for (const auto* r : rs) {
+    std::vector<Point2> f;
+    for (const auto& v : r->front) f.push_back({v[0], v[1]});
+    fronts.push_back(std::move(f));
+  }
+  json out;
+  const std::size_t n = fronts.size();
+  for (const auto& [name, k] : std::vector<std::pair<std::string, std::size_t>>{{"best", 1}, {"median", (n + 1) / 2}, {"worst", n}}) {
+    json pts = json::array();
+    for (const auto& p : attainment_surface(fronts, k)) pts.push_back({json_number(p[0]), json_number(p[1])});
+    out[name] = std::move(pts);
+  }
+  out["k"] = {{"best", 1}, {"median", (n + 1) / 2}, {"worst", n}};
+  return out;
+}
+
 }  // namespace
 
 RunRecord run_record(const json& j, const std::filesystem::path& d) {
@@ -68,6 +89,11 @@ RunRecord run_record(const json& j, const std::filesystem::path& d) {
       r.trace.trace.push_back({t.at(0).get<std::size_t>(),
                                t.size() > 2 && t.at(2).get<double>() > 0.0 ? kInf : t.at(1).get<double>()});
     r.trace.evaluations = j.at("evaluations").get<std::size_t>();
+    if (j.contains("archive")) {
+      r.objectives = j.at("objectives").get<std::vector<std::string>>();
+      for (const auto& e : j.at("archive"))
+        if (!e.contains("violation") || e.at("violation").get<double>() == 0.0) r.front.push_back(e.at("f").get<std::vector<double>>());
+    }
     if (j.contains("closed_loop")) r.extra["closed_loop"] = j.at("closed_loop");
     r.dir = d;
     return r;
@@ -142,7 +168,8 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
     p["spec"] = first.problem_spec;
     p["dimension"] = first.variables.size();
     p["known_optimum"] = first.fopt.has_value();
-    p["quality"] = first.fopt ? "f - f*" : "f";
+    p["quality"] = first.fopt ? "f - f*" : (first.objectives.empty() ? "f" : "-hypervolume");
+    if (!first.objectives.empty()) p["objectives"] = first.objectives;
     // Targets on the quality.
     std::vector<double> targets = cfg.target_values;
     std::string rule = "values";
@@ -224,6 +251,7 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
       o["best_run"] = {{"seed", best->seed}, {"best_f", json_number(best->best_f)}, {"variables", best->variables},
                        {"best_x", num_array(best->best_x)}, {"dir", best->dir.filename().string()}};
       if (best->extra.contains("closed_loop")) o["best_run"]["closed_loop"] = best->extra.at("closed_loop");
+      if (first.objectives.size() == 2) o["attainment"] = attainment_json(rs);
       p["optimizers"].push_back(o);
     }
     // Pairwise comparisons of the final values, Holm-corrected within the problem.

@@ -27,6 +27,10 @@ struct RunRecord {
   double best_violation = 0.0;  // total violation of the run's best point
   std::optional<double> fopt;  // known optimum (benchmarks): quality is f - f*
   RunTrace trace;
+  // Fronts (docs/multiobjective.md): the objective names and the feasible archive's objectives;
+  // best_f is -hypervolume.
+  std::vector<std::string> objectives;
+  std::vector<std::vector<double>> front;
   nlohmann::json extra;  // the problem's part of result.json ("closed_loop")
   std::filesystem::path dir;
 };

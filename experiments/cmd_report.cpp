@@ -128,7 +128,7 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
   // file's place is refused and nothing is written.
   std::vector<std::string> names{"report.json", "report.md", "report.html", "ranking_cd.png"};
   for (std::size_t i = 0; i < report.at("problems").size(); ++i)
-    for (const char* f : {"_convergence.png", "_ecdf.png", "_final.png"}) names.push_back("p" + std::to_string(i) + f);
+    for (const char* f : {"_convergence.png", "_ecdf.png", "_final.png", "_attainment.png"}) names.push_back("p" + std::to_string(i) + f);
   for (const auto& n : names) check_output_file(report_dir / n, "--out");
   if (!ioh.empty()) ensure_directory(std::filesystem::absolute(ioh), "--ioh");
   remove_stale_staging(report_dir);
@@ -166,6 +166,9 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     doc.figure(stage / (pre + "_convergence.png"), pl + ": convergence (median, quartiles, best-so-far steps)", pre + "_convergence.png");
     doc.figure(stage / (pre + "_ecdf.png"), pl + ": runtime ECDF", pre + "_ecdf.png");
     doc.figure(stage / (pre + "_final.png"), pl + ": final values", pre + "_final.png");
+    if (p.contains("objectives") && p.at("objectives").size() == 2)
+      doc.figure(stage / (pre + "_attainment.png"),
+                 pl + ": median attainment surface of each optimizer's fronts (band: best to worst attainment)", pre + "_attainment.png");
     auto fin = report_table(pl + ": final values", {"optimizer", "runs", "median", "95% CI of median", "IQR", "mean", "sd", "best", "worst"});
     auto ert = report_table(pl + ": ERT (evaluations) to the median target and the last target, with successes", {"optimizer"});
     const auto& targets = p.at("targets");

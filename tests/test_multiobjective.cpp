@@ -11,6 +11,8 @@
 #include "core/pareto.hpp"
 #include "core/registry.hpp"
 #include "core/rng.hpp"
+#include "analysis/attainment.hpp"
+#include "analysis/report.hpp"
 #include "resultstore/run_files.hpp"
 
 using namespace gaintune;
@@ -398,4 +400,48 @@ TEST_CASE("sweep: single-objective algorithms build fronts by Chebyshev and epsi
   CHECK_THROWS_WITH(run("zdt1", "nlopt:LN_BOBYQA+sweep:sweep.method=epsilon", 5000, 1), Catch::Contains("constraints"));
   CHECK_THROWS_WITH(run("zdt1", "nsga2+sweep", 5000, 1), Catch::Contains("builds fronts itself"));
   CHECK_THROWS_WITH(run("zdt1", "cmaes+ceres+sweep", 5000, 1), Catch::Contains("residual"));
+}
+
+TEST_CASE("attainment: surfaces of two-objective fronts on a hand-computed case and in the report", "[attainment]") {
+  using analysis::Point2;
+  // Run A: (1, 3), (3, 1); run B: (2, 2); run C: (4, 4).
+  const std::vector<std::vector<Point2>> fronts{{{1, 3}, {3, 1}}, {{2, 2}}, {{4, 4}}};
+  CHECK(analysis::attainment_surface(fronts, 1) == std::vector<Point2>{{1, 3}, {2, 2}, {3, 1}});  // the union's front
+  CHECK(analysis::attainment_surface(fronts, 2) == std::vector<Point2>{{2, 3}, {3, 2}});          // by two of three
+  CHECK(analysis::attainment_surface(fronts, 3) == std::vector<Point2>{{4, 4}});                  // by all
+  CHECK_THROWS(analysis::attainment_surface(fronts, 0));
+  // The k-surface is attained by k fronts at each of its corners, and by fewer just below it.
+  Rng rng(5);
+  std::vector<std::vector<Point2>> many(7);
+  for (auto& f : many)
+    for (int i = 0; i < 6; ++i) f.push_back({rng.uniform(), rng.uniform()});
+  auto attained = [&](const Point2& z) {
+    std::size_t count = 0;
+    for (const auto& f : many)
+      count += std::any_of(f.begin(), f.end(), [&](const Point2& p) { return p[0] <= z[0] && p[1] <= z[1]; });
+    return count;
+  };
+  for (std::size_t k = 1; k <= many.size(); ++k)
+    for (const auto& z : analysis::attainment_surface(many, k)) {
+      CHECK(attained(z) >= k);
+      CHECK(attained({z[0], std::nextafter(z[1], -1.0)}) < k);
+    }
+  // In the report: each optimizer's surfaces, from the runs' archives.
+  std::vector<analysis::RunRecord> records;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    auto j = results::result_json(run("zdt1:dim=5", "nsga2:population=20", 600, seed));
+    j["suite"] = {{"problem", "zdt1"}, {"optimizer", "NSGA-II"}, {"budget", 600}, {"seed", seed}};
+    records.push_back(analysis::run_record(j, "."));
+  }
+  analysis::ReportConfig cfg;
+  const auto report = analysis::compute_report(records, cfg);
+  const auto& p = report.at("problems").at(0);
+  CHECK(p.at("quality") == "-hypervolume");
+  CHECK(p.at("objectives") == nlohmann::json{"f0", "f1"});
+  const auto& med = p.at("optimizers").at(0).at("attainment").at("median");
+  REQUIRE(med.size() >= 2);
+  for (std::size_t i = 1; i < med.size(); ++i) {
+    CHECK(med[i][0].get<double>() > med[i - 1][0].get<double>());
+    CHECK(med[i][1].get<double>() < med[i - 1][1].get<double>());
+  }
 }
