@@ -3,6 +3,7 @@
 // every problem that offers a point report (core/point_report.hpp).
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <omp.h>
 #include <nlohmann/json.hpp>
 #include <ostream>
@@ -10,11 +11,13 @@
 #include "analysis/json.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/goals.hpp"
 #include "core/parallel.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/point_report_io.hpp"
+#include "resultstore/run_files.hpp"
 
 namespace gaintune::cli {
 namespace {
@@ -28,7 +31,52 @@ struct SimulateArgs {
   std::uint64_t every = 1;
   std::uint64_t threads = 0;
   bool json = false;
+  // The decision view (docs/multiobjective.md): a front run's point that meets --pick with the
+  // least of --least.
+  std::string front, pick, least;
+  bool problem_given = false;
 };
+
+/// The archive point of the front run in `a.front` that meets every requirement of a.pick (on
+/// objective names) with the least value of a.least (default: the first objective); the first
+/// to arrive wins ties. Sets `spec` to the run's problem.
+std::vector<double> pick_from_front(const SimulateArgs& a, std::string& spec, std::string& chosen) {
+  const std::string what = "--front " + quote_path(a.front);
+  if (a.problem_given || !a.point.empty() || !a.reference.empty() || !a.points.empty())
+    throw InputError(what + ": the problem and the point come from the run (leave out --problem, --point, --reference, --points)");
+  const results::StoredRun run = results::read_run(a.front, "--front");
+  const nlohmann::json& j = run.result;
+  if (!j.contains("archive") || !j.contains("objectives"))
+    throw InputError(what + ": not a front (its problem has one objective; see docs/multiobjective.md)");
+  const auto names = j.at("objectives").get<std::vector<std::string>>();
+  auto index = [&](const std::string& name, const std::string& flag) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw InputError(flag + ": unknown objective " + quote_text(name) + " (allowed: " + join(names) + ")");
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  const MetricGoals goals = parse_metric_goals(a.pick, "", "", "--pick");
+  std::vector<std::size_t> at;
+  for (const auto& r : goals.require) at.push_back(index(r.metric, "--pick"));
+  const std::size_t least = a.least.empty() ? 0 : index(a.least, "--least");
+  const nlohmann::json* best = nullptr;
+  double best_value = std::numeric_limits<double>::infinity();
+  std::size_t feasible = 0;
+  for (const auto& e : j.at("archive")) {
+    if (e.contains("violation") && e.at("violation").get<double>() > 0.0) continue;
+    ++feasible;
+    auto f = [&](std::size_t k) { return e.at("f").at(k).is_number() ? e.at("f").at(k).get<double>() : std::numeric_limits<double>::infinity(); };
+    bool meets = true;
+    for (std::size_t r = 0; r < at.size(); ++r) meets = meets && goals.require[r].constraint(f(at[r])) <= 0.0;
+    if (meets && (best == nullptr || f(least) < best_value)) best = &e, best_value = f(least);
+  }
+  if (!best)
+    throw InputError("--pick: no feasible point of the front (" + std::to_string(feasible) + " of " +
+                     std::to_string(j.at("archive").size()) + ") meets " + quote_text(a.pick));
+  spec = j.at("problem").get<std::string>();
+  chosen = "front point: evaluation " + std::to_string(best->at("evaluation").get<std::size_t>()) + " of " + run.dir.string();
+  for (std::size_t k = 0; k < names.size(); ++k) chosen += ", " + names[k] + " = " + best->at("f").at(k).dump();
+  return best->at("x").get<std::vector<double>>();
+}
 
 /// The reference point of --reference (the problem's first by default; the box centre if it
 /// has none).
@@ -128,13 +176,17 @@ int run_points(const Problem& problem, const PointReporter& reporter, const Simu
 }
 
 int run_simulate(const SimulateArgs& a, std::ostream& out) {
-  const auto problem = ProblemRegistry::global().make(a.problem);
+  std::string spec = a.problem, chosen;
+  std::vector<double> picked;
+  if (!a.front.empty()) picked = pick_from_front(a, spec, chosen);
+  else if (!a.pick.empty() || !a.least.empty()) throw InputError("--pick, --least: need --front RUN_DIR (a front run)");
+  const auto problem = ProblemRegistry::global().make(spec);
   const PointReporter* reporter = problem->reporter();
   if (!reporter)
     throw InputError("--problem: " + quote_text(problem->name()) +
                      " offers no point report (simulate runs closed-loop problems, e.g. pvtol, pid)");
   if (!a.points.empty()) return run_points(*problem, *reporter, a, out);
-  const std::vector<double> x = chosen_point(*problem, a);
+  const std::vector<double> x = a.front.empty() ? chosen_point(*problem, a) : picked;
   if (!a.out.empty()) {  // before the run: a refused target fails fast
     ensure_directory(std::filesystem::absolute(a.out).parent_path(), "--out");
     check_output_file(a.out, "--out");
@@ -158,6 +210,7 @@ int run_simulate(const SimulateArgs& a, std::ostream& out) {
     out << j.dump() << "\n";
     return 0;
   }
+  if (!chosen.empty()) out << chosen << "\n";
   out << "problem " << problem->spec() << "\n" << variables_table(*problem, {"value"}, {x}).text() << "\n";
   out << metrics_table({"value"}, {&rep}).text();
   if (series) out << "time series: " << a.out << " (" << series->rows() << " samples)\n";
@@ -170,8 +223,9 @@ int run_simulate(const SimulateArgs& a, std::ostream& out) {
 Action add_simulate(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   auto* cmd = app.add_subcommand("simulate", "Simulate one point of a closed-loop problem; print its metrics, write its time series and figures");
-  cmd->add_option("--problem", args->problem, "NAME[:key=value,...], e.g. pvtol:controller=smc,trajectory=circle (see 'gaintune list --problem NAME')")
-      ->capture_default_str();
+  auto* problem_opt =
+      cmd->add_option("--problem", args->problem, "NAME[:key=value,...], e.g. pvtol:controller=smc,trajectory=circle (see 'gaintune list --problem NAME')")
+          ->capture_default_str();
   cmd->add_option("--point", args->point, "Variable values name=value (the rest from the reference point)")->type_name("K=V ...");
   cmd->add_option("--reference", args->reference, "Start from this reference point (default: the problem's first, e.g. table1, amigo)")
       ->type_name("NAME");
@@ -185,7 +239,17 @@ Action add_simulate(CLI::App& app) {
                   "reference point); print one JSON object per line, in order (with --series NAME: that series too)")
       ->type_name("FILE");
   add_uint_flag(cmd, "--threads", args->threads, 0, 4096, "Threads for --points (0 = all)");
-  return [args](std::ostream& out, std::ostream&) { return run_simulate(*args, out); };
+  cmd->add_option("--front", args->front,
+                  "A front run's directory: simulate the point of its archive that meets --pick with the least of --least "
+                  "(docs/multiobjective.md)")
+      ->type_name("RUN_DIR");
+  cmd->add_option("--pick", args->pick, "Requirements on the front's objectives, e.g. rms_error<0.0033+tv_u2<2000")->type_name("REQS");
+  cmd->add_option("--least", args->least, "The objective to minimise among the points that meet --pick (default: the first)")
+      ->type_name("NAME");
+  return [args, problem_opt](std::ostream& out, std::ostream&) {
+    args->problem_given = problem_opt->count() > 0;
+    return run_simulate(*args, out);
+  };
 }
 
 }  // namespace gaintune::cli

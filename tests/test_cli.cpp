@@ -783,3 +783,30 @@ TEST_CASE("suite expansion: problems x optimizers x budgets x seeds, an optimize
   }
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("simulate --front picks the front point that meets --pick with the least of --least", "[cli][front]") {
+  const auto dir = temp_dir("gaintune_cli_front");
+  const auto run = dir / "run";
+  REQUIRE(cli({"tune", "--problem", "pid:plant=fotd,controller=pi,objectives=iae_load+ms", "--optimizer", "nsga2", "--opt",
+               "population=20", "--budget", "600", "--out", run.string(), "--quiet"}).status == 0);
+  const auto j = nlohmann::json::parse(read(run / "result.json"));
+  // The expected pick, by hand: feasible, ms <= 1.2, least iae_load.
+  double best = HUGE_VAL, ms = 0.0;
+  for (const auto& e : j.at("archive"))
+    if (e.at("f").at(1).get<double>() <= 1.2 && e.at("f").at(0).get<double>() < best)
+      best = e.at("f").at(0).get<double>(), ms = e.at("f").at(1).get<double>();
+  REQUIRE(best < HUGE_VAL);
+  const auto r = cli({"simulate", "--front", run.string(), "--pick", "ms<1.2", "--least", "iae_load", "--json"});
+  REQUIRE(r.status == 0);
+  const auto s = nlohmann::json::parse(r.out);
+  const auto& metrics = s.at("metrics");
+  CHECK(metrics.at("iae_load").get<double>() == best);  // the simulation repeats the archived objectives
+  CHECK(metrics.at("ms").get<double>() == ms);
+  expect_bad_input({{"simulate", "--front", run.string(), "--pick", "ms<0.5"},
+                    {"simulate", "--front", run.string(), "--pick", "foo<1"},
+                    {"simulate", "--front", run.string(), "--least", "bar"},
+                    {"simulate", "--front", run.string(), "--problem", "pid"},
+                    {"simulate", "--pick", "ms<1"},
+                    {"simulate", "--front", (dir / "missing").string()}},
+                   [] {});
+}
