@@ -62,6 +62,24 @@ json attainment_json(const std::vector<const RunRecord*>& rs) {
   return out;
 }
 
+/// Median and quartiles of the fronts' indicators across the runs: hypervolume (-best_f),
+/// IGD+ and epsilon (null where the true front is unknown), front size.
+json front_json(const std::vector<const RunRecord*>& rs) {
+  std::vector<double> hv, igd, eps, size;
+  for (const auto* r : rs) {
+    hv.push_back(std::isfinite(r->best_f) ? -r->best_f : 0.0);  // no feasible point: nothing dominated
+    if (r->igd_plus) igd.push_back(*r->igd_plus);
+    if (r->epsilon) eps.push_back(*r->epsilon);
+    size.push_back(static_cast<double>(r->front.size()));
+  }
+  auto stats = [](const std::vector<double>& v) -> json {
+    if (v.empty()) return nullptr;
+    const Summary s = summarize(v);
+    return {{"median", json_number(s.median)}, {"q1", json_number(s.q1)}, {"q3", json_number(s.q3)}};
+  };
+  return {{"hypervolume", stats(hv)}, {"igd_plus", stats(igd)}, {"epsilon", stats(eps)}, {"front_size", stats(size)}};
+}
+
 }  // namespace
 
 RunRecord run_record(const json& j, const std::filesystem::path& d) {
@@ -93,6 +111,8 @@ RunRecord run_record(const json& j, const std::filesystem::path& d) {
       r.objectives = j.at("objectives").get<std::vector<std::string>>();
       for (const auto& e : j.at("archive"))
         if (!e.contains("violation") || e.at("violation").get<double>() == 0.0) r.front.push_back(e.at("f").get<std::vector<double>>());
+      if (j.contains("igd_plus") && j.at("igd_plus").is_number()) r.igd_plus = j.at("igd_plus").get<double>();
+      if (j.contains("epsilon") && j.at("epsilon").is_number()) r.epsilon = j.at("epsilon").get<double>();
     }
     if (j.contains("closed_loop")) r.extra["closed_loop"] = j.at("closed_loop");
     r.dir = d;
@@ -252,6 +272,7 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
                        {"best_x", num_array(best->best_x)}, {"dir", best->dir.filename().string()}};
       if (best->extra.contains("closed_loop")) o["best_run"]["closed_loop"] = best->extra.at("closed_loop");
       if (first.objectives.size() == 2) o["attainment"] = attainment_json(rs);
+      if (!first.objectives.empty()) o["front"] = front_json(rs);
       p["optimizers"].push_back(o);
     }
     // Pairwise comparisons of the final values, Holm-corrected within the problem.

@@ -31,6 +31,7 @@ struct RunRecord {
   // best_f is -hypervolume.
   std::vector<std::string> objectives;
   std::vector<std::vector<double>> front;
+  std::optional<double> igd_plus, epsilon;  // against the true front, where it is known
   nlohmann::json extra;  // the problem's part of result.json ("closed_loop")
   std::filesystem::path dir;
 };

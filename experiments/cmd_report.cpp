@@ -191,6 +191,20 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     }
     doc.table(fin);
     doc.table(ert);
+    if (p.contains("objectives")) {  // fronts: the indicators across seeds (docs/multiobjective.md)
+      auto fr = report_table(pl + ": fronts across seeds, median [q1, q3] (hypervolume up to the problem's reference point; "
+                                  "IGD+ and epsilon against the true front where it is known)",
+                             {"optimizer", "hypervolume", "IGD+", "epsilon", "front size"});
+      auto q = [](const json& x) {
+        return x.is_null() ? std::string("-") : cell(x.at("median")) + " [" + cell(x.at("q1")) + ", " + cell(x.at("q3")) + "]";
+      };
+      for (const auto& o : p.at("optimizers")) {
+        const auto& f = o.at("front");
+        fr.add_row({o.at("label"), q(f.at("hypervolume")), q(f.at("igd_plus")), q(f.at("epsilon")),
+                    f.at("front_size").is_null() ? std::string("-") : cell(f.at("front_size").at("median"))});
+      }
+      doc.table(fr);
+    }
     auto pw = report_table(pl + ": pairwise tests of the final values", {"a", "b", "test", "p", "p (Holm)", "P(a better)", "effect"});
     for (const auto& pr : p.at("pairwise")) {
       std::vector<analysis::CellMark> marks(7);

@@ -438,6 +438,9 @@ TEST_CASE("attainment: surfaces of two-objective fronts on a hand-computed case 
   const auto& p = report.at("problems").at(0);
   CHECK(p.at("quality") == "-hypervolume");
   CHECK(p.at("objectives") == nlohmann::json{"f0", "f1"});
+  const auto& fr = p.at("optimizers").at(0).at("front");
+  CHECK(fr.at("hypervolume").at("median").get<double>() > 0.0);
+  CHECK(fr.at("igd_plus").at("median").get<double>() > 0.0);
   const auto& med = p.at("optimizers").at(0).at("attainment").at("median");
   REQUIRE(med.size() >= 2);
   for (std::size_t i = 1; i < med.size(); ++i) {
