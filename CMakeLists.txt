@@ -53,6 +53,10 @@ add_subdirectory(problems)
 add_subdirectory(optimizers)
 add_subdirectory(analysis)
 add_subdirectory(experiments)
+option(GAINTUNE_BUILD_PYTHON "Build the Python package (pybind11)" ON)
+if(GAINTUNE_BUILD_PYTHON AND NOT GAINTUNE_SANITIZE)  # an ASan module would need libasan preloaded into python
+  add_subdirectory(python)
+endif()
 
 if(GAINTUNE_BUILD_TESTS)
   enable_testing()

@@ -1,4 +1,5 @@
 #include "core/evaluation.hpp"
+#include "core/interrupt.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -280,6 +281,7 @@ void EvaluationContext::set_progress(ProgressFn fn, double interval_seconds) {
 }
 
 void EvaluationContext::report_progress(bool force) {
+  if (!force && interrupt_requested()) throw Interrupted();
   if (!progress_) return;
   const double now = elapsed_seconds();
   if (!force && last_progress_ >= 0.0 && now - last_progress_ < progress_interval_) return;

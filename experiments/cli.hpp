@@ -66,6 +66,14 @@ struct RunRequest {
   nlohmann::json block;        // and its identity block, kept in result.json
 };
 int execute_run(const RunRequest& request, std::ostream& out);
+/// The same run and files, returning the result (the Python package's `tune`, so its files are
+/// the CLI's byte for byte). With `problem` the run minimises that object (a problem defined
+/// in Python) instead of building request.problem.
+RunResult execute_run_result(const RunRequest& request, std::ostream& out, const Problem* problem = nullptr,
+                             Optimizer* optimizer = nullptr);
+/// `gaintune report DIR [--out REPORT_DIR] [--ioh IOH_DIR] [--quiet]`; returns the exit status.
+int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,
+               std::ostream& out);
 /// InputError unless `out_dir` may receive a new run of tune or rerun: it must not hold a
 /// finished run (a COMPLETE marker), a suite's output, or lie inside a suite's runs/.
 void check_new_run_directory(const std::filesystem::path& out_dir);

@@ -99,6 +99,8 @@ std::vector<std::pair<std::string, std::filesystem::path>> closed_loop_figures(c
   return draw_figures(out / ("closed_loop_p" + std::to_string(index)), labels, ptrs, "--out");
 }
 
+}  // namespace
+
 int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,
                std::ostream& out) {
   const auto dir = std::filesystem::absolute(dir_text);
@@ -290,6 +292,8 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
       << " tables; numbers in report.json, text in report.md)\n";
   return 0;
 }
+
+namespace {
 
 }  // namespace
 

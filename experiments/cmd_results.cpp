@@ -32,16 +32,20 @@ std::string csv_cell(const ordered_json& v) {
   return q + "\"";
 }
 
-int run_results(const std::string& dir_text, const std::string& format, const std::string& study, std::ostream& out) {
+int run_results(const std::string& dir_text, const std::string& format, const std::string& study, bool traces,
+                std::ostream& out) {
   if (format != "csv" && format != "json") throw InputError("--format: " + quote_text(format) + " not allowed (allowed: csv, json)");
   const auto dir = std::filesystem::absolute(dir_text);
   check_real_directory(dir, "results");
   const SuiteOutput output = read_suite_output(dir, "results");
-  const std::vector<ordered_json> rows = study.empty() ? run_rows(output) : study_rows(dir, output, study);
+  if (traces && !study.empty()) throw InputError("--traces: not with --study (a study's rows are its cells)");
+  const std::vector<ordered_json> rows =
+      traces ? trace_rows(output) : study.empty() ? run_rows(output) : study_rows(dir, output, study);
   if (format == "json") {
     ordered_json doc{{"format", "gaintune-results/1"}, {"suite", output.suite.name}, {"declared_runs", output.declared.size()},
                      {"complete_runs", output.complete.size()}};
     if (!study.empty()) doc["study"] = study;
+    if (traces) doc["traces"] = true;
     doc["rows"] = rows;
     out << doc.dump(1) << "\n";
     return 0;
@@ -68,13 +72,15 @@ int run_results(const std::string& dir_text, const std::string& format, const st
 Action add_results(CLI::App& app) {
   struct Args {
     std::string dir, format = "csv", study;
+    bool traces = false;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("results", "A suite's complete runs as flat rows (CSV or JSON) for scripts and pandas");
   cmd->add_option("dir", a->dir, "a suite's output directory (gaintune run ... --out DIR)")->required()->type_name("DIR");
   cmd->add_option("--format", a->format, "csv (default) or json")->type_name("FORMAT");
   cmd->add_option("--study", a->study, "the rows of a study of the suite (one per simulated point or tuned cell; a study's series in JSON only)")->type_name("LABEL");
-  return [a](std::ostream& out, std::ostream&) { return run_results(a->dir, a->format, a->study, out); };
+  cmd->add_flag("--traces", a->traces, "the runs' best-so-far traces, one row per trace point (long form)");
+  return [a](std::ostream& out, std::ostream&) { return run_results(a->dir, a->format, a->study, a->traces, out); };
 }
 
 }  // namespace gaintune::cli

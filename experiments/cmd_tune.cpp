@@ -77,29 +77,39 @@ void check_new_run_directory(const std::filesystem::path& out_dir) {
                          "; its runs and study cells are written by 'gaintune run' only (choose another --out)");
 }
 
-int execute_run(const RunRequest& req, std::ostream& out) {
+RunResult execute_run_result(const RunRequest& req, std::ostream& out, const Problem* given_problem,
+                             Optimizer* given_optimizer) {
   const double max_memory = req.max_memory_bytes > 0.0 ? req.max_memory_bytes : kDefaultMaxMemoryBytes;
-  const auto problem = ProblemRegistry::global().make(req.problem, max_memory);  // refused before its allocation
-  const auto optimizer = OptimizerRegistry::global().make(req.optimizer, req.options);
+  std::unique_ptr<Problem> built_problem;
+  std::unique_ptr<Optimizer> built_optimizer;
+  if (!given_problem) built_problem = ProblemRegistry::global().make(req.problem, max_memory);  // refused before its allocation
+  if (!given_optimizer) built_optimizer = OptimizerRegistry::global().make(req.optimizer, req.options);
+  const Problem& problem = given_problem ? *given_problem : *built_problem;
+  Optimizer& optimizer = given_optimizer ? *given_optimizer : *built_optimizer;
   if (req.out.empty()) throw InputError("--out: a directory for the result files is required");
   Budget budget{req.max_evals, req.target, req.max_seconds};
   RunOptions ro;
   ro.seed = req.seed;
   ro.run = req.run;
   ro.max_memory_bytes = max_memory;
-  check_run(*problem, *optimizer, budget, ro.max_memory_bytes);  // a refused run creates no directory
+  check_run(problem, optimizer, budget, ro.max_memory_bytes);  // a refused run creates no directory
   const auto out_dir = std::filesystem::absolute(req.out);
   check_new_run_directory(out_dir);
   RunDirectory unit(out_dir, "--out");  // created and locked before the run: fail fast, not after it
   check_new_run_directory(out_dir);     // again under the lock: another process may have finished one
   ro.threads = req.threads > 0 ? req.threads : omp_get_max_threads();
-  if (!req.quiet) ro.progress = stderr_progress(req.label + " " + optimizer->name());
+  if (!req.quiet) ro.progress = stderr_progress(req.label + " " + optimizer.name());
   RunOrigin origin;
   origin.command = req.label;
   origin.block_name = req.block_name;  // a suite's run or a study's cell, repeated byte for byte
   origin.block = req.block;
-  drive_run(*problem, nullptr, *optimizer, budget, ro, origin, unit, out);
+  RunResult r = drive_run(problem, nullptr, optimizer, budget, ro, origin, unit, out);
   out << "results: " << (out_dir / "result.json").string() << ", " << (out_dir / "trace.csv").string() << "\n";
+  return r;
+}
+
+int execute_run(const RunRequest& req, std::ostream& out) {
+  execute_run_result(req, out);
   return 0;
 }
 

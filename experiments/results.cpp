@@ -89,6 +89,26 @@ std::vector<ordered_json> run_rows(const SuiteOutput& output) {
   return rows;
 }
 
+std::vector<ordered_json> trace_rows(const SuiteOutput& output) {
+  std::vector<ordered_json> rows;
+  for (std::size_t i = 0; i < output.complete.size(); ++i) {
+    const SuiteRun* r = output.complete[i];
+    for (const auto& t : output.stored[i].result.at("trace")) {
+      ordered_json row;
+      row["suite"] = output.suite.name;
+      row["problem"] = r->problem->label;
+      row["optimizer"] = r->optimizer->label;
+      row["budget"] = r->budget;
+      row["seed"] = r->seed;
+      row["evals"] = take(t.at(0));
+      row["best_f"] = take(t.at(1));
+      if (t.size() > 2) row["violation"] = take(t.at(2));
+      rows.push_back(std::move(row));
+    }
+  }
+  return rows;
+}
+
 std::vector<ordered_json> study_rows(const std::filesystem::path& dir, const SuiteOutput& output, const std::string& label) {
   const Suite& suite = output.suite;
   std::vector<std::string> labels;

@@ -18,6 +18,10 @@ namespace gaintune::cli {
 /// problems with a point report status, metric.NAME and parameter.NAME at the best point.
 std::vector<nlohmann::ordered_json> run_rows(const SuiteOutput& output);
 
+/// The best-so-far traces of the suite's complete runs, long form: one row per trace point with
+/// suite, problem, optimizer (labels), budget, seed, evals, best_f, and violation (constrained).
+std::vector<nlohmann::ordered_json> trace_rows(const SuiteOutput& output);
+
 /// The rows of study `label` (InputError if the suite has no such study, or a cell is not
 /// complete or not its declared cell). Every row starts with suite, study, kind, problem, cell
 /// (the combination's index), vary.KEY (the values, those taken from runs resolved), then

@@ -1,0 +1,801 @@
+// The Python package's native module (`gaintune._gaintune`; docs/python.md): a thin layer over
+// the same C++ objects the CLI uses — the registries, the evaluation context, the run driver,
+// the suite runner, the results module and the statistics. Nothing is implemented twice:
+// tune() with an output directory goes through the CLI's run driver, so its files are the CLI's
+// byte for byte; the results reader is experiments/results.hpp's.
+//
+// The GIL: every call that simulates or runs releases it; Python callbacks (problems and
+// algorithms defined in Python) take it back. Long calls run on a worker thread while the
+// calling thread polls for Ctrl-C every 50 ms; on a signal it requests an interrupt
+// (core/interrupt.hpp), which every evaluation context turns into an exception at its next batch
+// boundary, and KeyboardInterrupt is raised once the work has stopped.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <thread>
+#include <omp.h>
+
+#include "analysis/statistics.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/interrupt.hpp"
+#include "core/optimizer.hpp"
+#include "core/parse.hpp"
+#include "core/plugin.hpp"
+#include "core/registry.hpp"
+#include "core/rng.hpp"
+#include "experiments/cli.hpp"
+#include "experiments/results.hpp"
+#include "experiments/run_io.hpp"
+#include "experiments/runner.hpp"
+#include "experiments/suite.hpp"
+#include "problems/closed_loop/simd.hpp"
+
+namespace py = pybind11;
+using namespace gaintune;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// ---------------------------------------------------------------------------------------------
+// Interruptible work: the C++ call runs on a worker thread; this thread keeps the GIL released
+// except to check for signals.
+template <class F>
+auto interruptible(F&& work) -> decltype(work()) {
+  using R = decltype(work());
+  std::optional<R> result;
+  std::exception_ptr error;
+  std::optional<py::error_already_set> signal;
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  request_interrupt(false);
+  {
+    py::gil_scoped_release release;
+    std::thread worker([&] {
+      try {
+        result.emplace(work());
+      } catch (...) {
+        error = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(m);
+      done = true;
+      cv.notify_all();
+    });
+    for (;;) {
+      std::unique_lock<std::mutex> lock(m);
+      if (cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) break;
+      lock.unlock();
+      if (signal) continue;
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {
+        signal.emplace();  // fetches KeyboardInterrupt (or the handler's exception)
+        request_interrupt(true);
+      }
+    }
+    worker.join();
+  }
+  request_interrupt(false);
+  if (signal) throw std::move(*signal);
+  if (error) std::rethrow_exception(error);
+  return std::move(*result);
+}
+
+std::vector<double> to_vector(const Array& a, const std::string& what, std::size_t n) {
+  if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n)
+    throw InputError(what + ": expected a vector of " + std::to_string(n) + " numbers, got shape " +
+                     (a.ndim() == 1 ? "(" + std::to_string(a.shape(0)) + ",)" : std::to_string(a.ndim()) + "-D"));
+  std::vector<double> v(a.data(), a.data() + n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) throw InputError(what + ": entry " + std::to_string(i) + " is " + format_exact(v[i]) + " (finite numbers only)");
+  return v;
+}
+
+/// Columns of the (n x d) row-major block as a d x n matrix (one point per column).
+Eigen::MatrixXd to_columns(const Array& a, const std::string& what, std::size_t d) {
+  if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != d)
+    throw InputError(what + ": expected an (N x " + std::to_string(d) + ") array, one point per row, got " +
+                     (a.ndim() == 2 ? "(" + std::to_string(a.shape(0)) + " x " + std::to_string(a.shape(1)) + ")"
+                                    : std::to_string(a.ndim()) + "-D"));
+  const auto n = a.shape(0);
+  Eigen::MatrixXd X(static_cast<long>(d), n);
+  auto r = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < d; ++k) {
+      const double v = r(i, static_cast<py::ssize_t>(k));
+      if (!std::isfinite(v))
+        throw InputError(what + ": row " + std::to_string(i) + ", column " + std::to_string(k) + " is " + format_exact(v) +
+                         " (finite numbers only)");
+      X(static_cast<long>(k), i) = v;
+    }
+  return X;
+}
+
+py::array_t<double> rows_of(const Eigen::MatrixXd& X) {  // d x n columns -> (n x d) array
+  py::array_t<double> out({static_cast<py::ssize_t>(X.cols()), static_cast<py::ssize_t>(X.rows())});
+  auto w = out.mutable_unchecked<2>();
+  for (long i = 0; i < X.cols(); ++i)
+    for (long k = 0; k < X.rows(); ++k) w(i, k) = X(k, i);
+  return out;
+}
+
+py::array_t<double> array_of(const std::vector<double>& v) { return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data()); }
+
+// ---------------------------------------------------------------------------------------------
+// The random streams, for Python algorithms: the run's own generator while it runs (borrowed,
+// invalid afterwards), or one made from a seed.
+class PyRng {
+ public:
+  explicit PyRng(std::uint64_t seed) : owned_(std::make_shared<Rng>(seed)), rng_(owned_.get()), alive_(std::make_shared<bool>(true)) {}
+  PyRng(Rng& borrowed, std::shared_ptr<bool> alive) : rng_(&borrowed), alive_(std::move(alive)) {}
+  Rng& get() const {
+    if (!*alive_) throw std::runtime_error("gaintune.Rng: this generator belonged to a run that has ended");
+    return *rng_;
+  }
+
+ private:
+  std::shared_ptr<Rng> owned_;
+  Rng* rng_;
+  std::shared_ptr<bool> alive_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// A problem defined in Python: bounds (an attribute or get_bounds()), fitness(x) -> float, and
+// optionally batch_fitness(X) on an (N x d) block, name / get_name(), variable_names.
+class PythonProblem final : public Problem {
+ public:
+  explicit PythonProblem(py::object obj) : obj_(std::move(obj)) {
+    py::object b = py::hasattr(obj_, "get_bounds") ? obj_.attr("get_bounds")() : py::getattr(obj_, "bounds", py::none());
+    if (b.is_none()) throw InputError("python problem: no 'bounds' attribute or get_bounds() method (a pair: lower, upper)");
+    if (py::isinstance<py::function>(b) || py::hasattr(b, "__func__")) b = b();
+    py::sequence pair = py::cast<py::sequence>(b);
+    if (py::len(pair) != 2) throw InputError("python problem: bounds must be a pair (lower, upper)");
+    const Array lo = py::cast<Array>(pair[0]), hi = py::cast<Array>(pair[1]);
+    if (lo.ndim() != 1) throw InputError("python problem: bounds: lower must be a vector");
+    const auto d = static_cast<std::size_t>(lo.shape(0));
+    if (d == 0) throw InputError("python problem: bounds: the dimension must be at least 1");
+    bounds_.lower = to_vector(lo, "python problem: bounds: lower", d);
+    bounds_.upper = to_vector(hi, "python problem: bounds: upper", d);
+    bounds_.validate("python problem: bounds");
+    if (!py::hasattr(obj_, "fitness")) throw InputError("python problem: no fitness(x) method");
+    has_batch_ = py::hasattr(obj_, "batch_fitness");
+    if (py::hasattr(obj_, "get_name")) name_ = py::cast<std::string>(obj_.attr("get_name")());
+    else if (py::hasattr(obj_, "name")) name_ = py::str(obj_.attr("name"));
+    else name_ = py::str(obj_.get_type().attr("__name__"));
+    name_ = "python:" + name_;
+    if (py::hasattr(obj_, "variable_names")) {
+      py::object v = obj_.attr("variable_names");
+      if (py::hasattr(v, "__call__") && !py::isinstance<py::sequence>(v)) v = v();
+      names_ = py::cast<std::vector<std::string>>(v);
+      if (names_.size() != d) throw InputError("python problem: variable_names: " + std::to_string(names_.size()) + " names for dimension " + std::to_string(d));
+    }
+  }
+  ~PythonProblem() override {
+    py::gil_scoped_acquire gil;
+    obj_ = py::object();
+  }
+  std::string name() const override { return name_; }
+  const Bounds& bounds() const override { return bounds_; }
+  std::vector<std::string> variable_names() const override { return names_.empty() ? Problem::variable_names() : names_; }
+  double evaluate(std::span<const double> x) const override {
+    py::gil_scoped_acquire gil;
+    py::array_t<double> a(static_cast<py::ssize_t>(x.size()), x.data());
+    return value(obj_.attr("fitness")(a), x);
+  }
+  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
+                      std::span<unsigned char> done, const BatchControl& control) const override {
+    if (!has_batch_) return Problem::evaluate_batch(X, f, violation, done, control);
+    py::gil_scoped_acquire gil;
+    const py::array_t<double> block = rows_of(X);
+    const Array out = py::cast<Array>(obj_.attr("batch_fitness")(block));
+    if (out.ndim() != 1 || out.shape(0) != X.cols())
+      throw InputError(name_ + ": batch_fitness returned shape " + shape_text(out) + " for " + std::to_string(X.cols()) + " points (expected (" +
+                       std::to_string(X.cols()) + ",))");
+    for (long i = 0; i < X.cols(); ++i) {
+      f[i] = checked(out.data()[i], i);
+      done[i] = 1;
+    }
+  }
+
+ private:
+  static std::string shape_text(const Array& a) {
+    std::string s = "(";
+    for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
+    return s + (a.ndim() == 1 ? ",)" : ")");
+  }
+  double checked(double v, long index) const {
+    if (std::isnan(v)) throw InputError(name_ + ": fitness returned nan (point " + std::to_string(index) + "); return a finite penalty instead");
+    return v;
+  }
+  double value(const py::object& r, std::span<const double>) const {
+    if (py::isinstance<py::float_>(r) || py::isinstance<py::int_>(r)) return checked(py::cast<double>(r), 0);
+    const Array a = py::cast<Array>(r);
+    if (a.size() != 1) throw InputError(name_ + ": fitness returned " + std::to_string(a.size()) + " values (expected one number)");
+    return checked(a.data()[0], 0);
+  }
+  py::object obj_;
+  Bounds bounds_;
+  bool has_batch_ = false;
+  std::string name_;
+  std::vector<std::string> names_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// An algorithm defined in Python (ask/tell), registered by name: usable wherever a built-in is.
+struct PythonAlgorithmClass {
+  std::string name;
+  py::object cls;  // never released: the registry lives until the process ends
+  std::vector<std::pair<std::string, py::object>> defaults;
+  bool constraints = false;
+};
+
+class PythonAlgorithm final : public AskTellOptimizer {
+ public:
+  PythonAlgorithm(const PythonAlgorithmClass* klass, py::object obj, std::map<std::string, std::string> options)
+      : klass_(klass), obj_(std::move(obj)), options_(std::move(options)) {}
+  ~PythonAlgorithm() override {
+    py::gil_scoped_acquire gil;
+    obj_ = py::object();
+  }
+  std::string name() const override { return klass_->name; }
+  std::map<std::string, std::string> options() const override { return options_; }
+  bool supports_constraints() const override { return klass_->constraints; }
+  void run(EvaluationContext& ctx, Rng& rng) override {
+    alive_ = std::make_shared<bool>(true);
+    struct End {
+      std::shared_ptr<bool>& alive;
+      ~End() { *alive = false; }
+    } end{alive_};
+    AskTellOptimizer::run(ctx, rng);
+  }
+  void initialize(const Bounds& bounds, std::size_t budget, Rng& rng) override {
+    dim_ = bounds.size();
+    if (!alive_) alive_ = std::make_shared<bool>(true);
+    py::gil_scoped_acquire gil;
+    if (py::hasattr(obj_, "initialize"))
+      obj_.attr("initialize")(array_of(bounds.lower), array_of(bounds.upper), budget, PyRng(rng, alive_));
+  }
+  Eigen::MatrixXd ask() override {
+    py::gil_scoped_acquire gil;
+    const Array a = py::cast<Array>(obj_.attr("ask")());
+    return to_columns(a, "algorithm " + klass_->name + ": ask()", dim_);
+  }
+  void tell(const Eigen::MatrixXd& X, std::span<const double> f, std::span<const double> v) override {
+    py::gil_scoped_acquire gil;
+    obj_.attr("tell")(rows_of(X), py::array_t<double>(static_cast<py::ssize_t>(f.size()), f.data()),
+                      py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data()));
+  }
+  bool converged() const override {
+    py::gil_scoped_acquire gil;
+    return py::hasattr(obj_, "converged") && py::cast<bool>(obj_.attr("converged")());
+  }
+
+ private:
+  const PythonAlgorithmClass* klass_;
+  py::object obj_;
+  std::map<std::string, std::string> options_;
+  std::size_t dim_ = 0;
+  std::shared_ptr<bool> alive_;
+};
+
+/// An option value's canonical text and its Python value, by the default's type.
+py::object parse_option(const std::string& owner, const std::string& key, const std::string& text, const py::object& def,
+                        std::string& canonical) {
+  const std::string where = owner + ": option '" + key + "'";
+  if (py::isinstance<py::bool_>(def)) {
+    if (text != "true" && text != "false") throw InputError(where + ": " + quote_text(text) + " not allowed (allowed: true, false)");
+    canonical = text;
+    return py::bool_(text == "true");
+  }
+  if (py::isinstance<py::int_>(def)) {
+    const double v = parse_double(text, where);
+    if (v != std::floor(v) || std::fabs(v) > 9007199254740992.0) throw InputError(where + ": " + quote_text(text) + " is not an integer");
+    canonical = std::to_string(static_cast<long long>(v));
+    return py::int_(static_cast<long long>(v));
+  }
+  if (py::isinstance<py::float_>(def)) {
+    const double v = parse_double(text, where);
+    canonical = format_exact(v);
+    return py::float_(v);
+  }
+  canonical = text;
+  return py::str(text);
+}
+
+std::string option_text(const py::object& v) {
+  if (py::isinstance<py::bool_>(v)) return py::cast<bool>(v) ? "true" : "false";
+  if (py::isinstance<py::int_>(v)) return std::to_string(py::cast<long long>(v));
+  if (py::isinstance<py::float_>(v)) return format_exact(py::cast<double>(v));
+  return py::str(v);
+}
+
+void register_algorithm(const std::string& name, py::object cls, const std::string& summary, py::dict defaults, bool constraints) {
+  if (name.empty() || name.find_first_of(":,=+ ") != std::string::npos)
+    throw InputError("register_algorithm: name " + quote_text(name) + " may not be empty or hold ':', ',', '=', '+' or spaces");
+  auto* klass = new PythonAlgorithmClass{name, cls, {}, constraints};  // lives as long as the registry
+  OptimizerEntry e;
+  e.name = name;
+  e.summary = summary.empty() ? "an algorithm defined in Python" : summary;
+  e.origin = "python";
+  for (auto item : defaults) {
+    const std::string key = py::str(item.first);
+    py::object def = py::reinterpret_borrow<py::object>(item.second);
+    klass->defaults.emplace_back(key, def);
+    OptionSpec s;
+    s.name = key;
+    s.type = py::isinstance<py::bool_>(def) ? OptionType::boolean
+             : py::isinstance<py::int_>(def) ? OptionType::integer
+             : py::isinstance<py::float_>(def) ? OptionType::real
+                                               : OptionType::text;
+    if (s.type == OptionType::integer) s.lower = -9007199254740992.0, s.upper = 9007199254740992.0;
+    if (s.type == OptionType::real) s.lower = -std::numeric_limits<double>::max(), s.upper = std::numeric_limits<double>::max();
+    s.default_value = option_text(def);
+    s.help = "Python option";
+    e.options.push_back(s);
+  }
+  e.make = [klass](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Optimizer> {
+    py::gil_scoped_acquire gil;
+    py::dict kwargs;
+    std::map<std::string, std::string> canonical;
+    for (const auto& [k, def] : klass->defaults) {
+      kwargs[py::str(k)] = def;
+      canonical[k] = option_text(def);
+    }
+    std::vector<std::string> allowed;
+    for (const auto& d : klass->defaults) allowed.push_back(d.first);
+    for (const auto& kv : kvs) {
+      auto it = std::find_if(klass->defaults.begin(), klass->defaults.end(), [&](const auto& d) { return d.first == kv.key; });
+      if (it == klass->defaults.end())
+        throw InputError("optimizer " + klass->name + ": unknown option " + quote_text(kv.key) + " (allowed: " +
+                         (allowed.empty() ? std::string("none") : join(allowed)) + ")");
+      std::string text;
+      kwargs[py::str(kv.key)] = parse_option("optimizer " + klass->name, kv.key, kv.value, it->second, text);
+      canonical[kv.key] = text;
+    }
+    py::object obj = klass->cls(**kwargs);
+    return std::make_unique<PythonAlgorithm>(klass, std::move(obj), std::move(canonical));
+  };
+  OptimizerRegistry::global().add(std::move(e));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Problems and optimizers by spec.
+struct ProblemHandle {
+  std::shared_ptr<Problem> p;
+  bool python = false;
+};
+
+ProblemHandle make_problem(py::object spec_or_object) {
+  if (py::isinstance<py::str>(spec_or_object)) {
+    const std::string spec = py::cast<std::string>(spec_or_object);
+    return {std::shared_ptr<Problem>(ProblemRegistry::global().make(spec)), false};
+  }
+  return {std::make_shared<PythonProblem>(spec_or_object), true};
+}
+
+struct OptimizerHandle {
+  std::string name;
+  std::vector<KeyValue> options;
+  std::unique_ptr<Optimizer> build() const { return OptimizerRegistry::global().make(name, options); }
+};
+
+OptimizerHandle make_optimizer(const std::string& spec, py::kwargs kwargs) {
+  auto [name, kvs] = OptimizerRegistry::split_spec(spec);
+  for (auto item : kwargs) {
+    py::object v = py::reinterpret_borrow<py::object>(item.second);
+    kvs.push_back({std::string(py::str(item.first)), option_text(v)});
+  }
+  OptimizerHandle h{name, kvs};
+  h.build();  // an unknown name or option fails here
+  return h;
+}
+
+py::dict report_dict(const PointReport& r) {
+  py::dict d;
+  d["status"] = r.status;
+  py::dict metrics, parameters, series;
+  for (const auto& m : r.metrics) metrics[py::str(m.name)] = m.value;
+  for (const auto& m : r.parameters) parameters[py::str(m.name)] = m.value;
+  for (std::size_t s = 0; s < r.series.size(); ++s) {
+    const TimeSeries& t = r.series[s];
+    py::dict cols;
+    for (std::size_t c = 0; c < t.channels().size(); ++c) {
+      py::array_t<double> a(static_cast<py::ssize_t>(t.rows()));
+      auto w = a.mutable_unchecked<1>();
+      for (std::size_t i = 0; i < t.rows(); ++i) w(static_cast<py::ssize_t>(i)) = t.at(i, c);
+      cols[py::str(t.channels()[c])] = a;
+    }
+    series[py::str(r.series_names[s])] = cols;
+  }
+  d["metrics"] = metrics;
+  d["parameters"] = parameters;
+  d["series"] = series;
+  return d;
+}
+
+// ---------------------------------------------------------------------------------------------
+// A run's outcome: the RunResult and, as the CLI writes them, its result.json and trace.csv.
+struct PyResult {
+  RunResult r;
+  std::string result_json, trace_csv, directory, text;
+};
+
+PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, std::uint64_t budget, std::uint64_t seed, int threads,
+              std::optional<std::string> out, std::uint64_t run, std::optional<double> target, std::optional<double> max_seconds,
+              bool quiet) {
+  if (budget == 0) throw InputError("budget: must be at least 1");
+  if (threads < 0) throw InputError("threads: must be >= 0 (0 = all cores)");
+  return interruptible([&] {
+    PyResult res;
+    std::ostringstream text;
+    const auto opt = optimizer.build();
+    if (out) {
+      cli::RunRequest req;
+      req.problem = problem.p->spec();
+      req.optimizer = optimizer.name;
+      req.options = optimizer.options;
+      req.max_evals = budget;
+      req.target = target;
+      req.max_seconds = max_seconds;
+      req.seed = seed;
+      req.run = run;
+      req.threads = threads;
+      req.out = *out;
+      req.quiet = quiet;
+      // A registry problem is rebuilt from its spec exactly as `gaintune tune` builds it.
+      res.r = cli::execute_run_result(req, text, problem.python ? problem.p.get() : nullptr, opt.get());
+      res.directory = std::filesystem::absolute(*out).string();
+    } else {
+      RunOptions ro;
+      ro.seed = seed;
+      ro.run = run;
+      ro.threads = threads > 0 ? threads : omp_get_max_threads();
+      if (!quiet) ro.progress = cli::stderr_progress("tune " + opt->name());
+      res.r = minimize(*problem.p, *opt, Budget{budget, target, max_seconds}, ro);
+      text << res.r.brief() << "\n";
+    }
+    if (!out) {  // the files the CLI would write (with a directory they are on disk already)
+      const nlohmann::json extra = cli::run_extra(*problem.p, res.r, text);
+      res.result_json = results::result_json(res.r, extra).dump(1) + "\n";
+      res.trace_csv = results::trace_csv(res.r);
+    }
+    res.text = text.str();
+    return res;
+  });
+}
+
+// A built-in (or registered) algorithm stepped from Python.
+class Stepper {
+ public:
+  Stepper(const ProblemHandle& problem, const OptimizerHandle& optimizer, std::uint64_t budget, std::uint64_t seed, std::uint64_t run)
+      : problem_(problem), opt_(optimizer.build()), rng_(derive_seed(seed, run, Stream::optimizer)) {
+    at_ = dynamic_cast<AskTellOptimizer*>(opt_.get());
+    if (!at_)
+      throw InputError("optimizer " + opt_->name() + ": drives its own loop (no ask/tell); use gaintune.tune, or one of the population methods");
+    check_run(*problem.p, *opt_, Budget{budget, std::nullopt, std::nullopt}, kDefaultMaxMemoryBytes);
+    at_->initialize(problem.p->bounds(), budget, rng_);
+  }
+  py::array_t<double> ask() {
+    last_ = at_->ask();
+    return rows_of(last_);
+  }
+  void tell(const Array& X, const Array& f, std::optional<Array> v) {
+    const Eigen::MatrixXd cols = to_columns(X, "tell: X", problem_.p->dimension());
+    if (cols.cols() != last_.cols() || cols != last_) throw InputError("tell: X must be the points of the last ask(), in order");
+    const auto n = static_cast<std::size_t>(cols.cols());
+    std::vector<double> fv(static_cast<std::size_t>(f.size())), vv(n, 0.0);
+    if (f.ndim() != 1 || fv.size() != n) throw InputError("tell: f must hold one value per point (" + std::to_string(n) + ")");
+    std::copy(f.data(), f.data() + n, fv.begin());
+    for (double x : fv)
+      if (std::isnan(x)) throw InputError("tell: f holds nan (use a finite penalty)");
+    if (v) {
+      if (v->ndim() != 1 || static_cast<std::size_t>(v->size()) != n) throw InputError("tell: v must hold one violation per point");
+      std::copy(v->data(), v->data() + n, vv.begin());
+    }
+    at_->tell(cols, fv, vv);
+  }
+  bool converged() const { return at_->converged(); }
+
+ private:
+  ProblemHandle problem_;
+  std::unique_ptr<Optimizer> opt_;
+  AskTellOptimizer* at_;
+  Rng rng_;
+  Eigen::MatrixXd last_;
+};
+
+std::string rows_json(const std::vector<nlohmann::ordered_json>& rows) {
+  nlohmann::ordered_json doc = rows;
+  return doc.dump();
+}
+
+analysis::Alternative parse_alternative(const std::string& a) {
+  if (a == "two-sided") return analysis::Alternative::two_sided;
+  if (a == "less") return analysis::Alternative::less;
+  if (a == "greater") return analysis::Alternative::greater;
+  throw InputError("alternative: " + quote_text(a) + " not allowed (allowed: two-sided, less, greater)");
+}
+
+std::vector<double> sample(const Array& a, const std::string& what) {
+  if (a.ndim() != 1 || a.size() < 1) throw InputError(what + ": expected a non-empty vector of numbers");
+  return to_vector(a, what, static_cast<std::size_t>(a.size()));
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_gaintune, m) {
+  m.doc() = "gaintune's native module (use the package: import gaintune)";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const Interrupted&) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, "interrupted");
+    }
+  });
+
+  py::class_<PyRng>(m, "Rng", "A random stream (mt19937_64 with the project's portable transforms; core/rng.hpp)")
+      .def(py::init<std::uint64_t>(), py::arg("seed"))
+      .def("uniform", [](PyRng& r) { return r.get().uniform(); }, "uniform in [0, 1)")
+      .def("uniform", [](PyRng& r, double lo, double hi) { return r.get().uniform(lo, hi); }, py::arg("lo"), py::arg("hi"))
+      .def(
+          "uniform_rows",
+          [](PyRng& r, const Array& lo, const Array& hi, std::size_t n) {
+            const auto d = static_cast<std::size_t>(lo.size());
+            const auto l = to_vector(lo, "uniform_rows: lower", d), u = to_vector(hi, "uniform_rows: upper", d);
+            py::array_t<double> out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(d)});
+            auto w = out.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < n; ++i)
+              for (std::size_t k = 0; k < d; ++k) w(i, k) = r.get().uniform(l[k], u[k]);
+            return out;
+          },
+          py::arg("lower"), py::arg("upper"), py::arg("n"), "n points uniform in the box, drawn row by row (as the random search draws)")
+      .def("normal", [](PyRng& r) { return r.get().normal(); })
+      .def("below", [](PyRng& r, std::uint64_t n) {
+        if (n == 0) throw InputError("below: n must be at least 1");
+        return r.get().below(n);
+      })
+      .def("next", [](PyRng& r) { return r.get().next(); });
+  m.def("derive_seed", [](std::uint64_t master, std::uint64_t run, std::uint64_t stream) { return derive_seed(master, run, stream); },
+        py::arg("master"), py::arg("run"), py::arg("stream"));
+  m.attr("STREAM_OPTIMIZER") = static_cast<std::uint64_t>(Stream::optimizer);
+
+  py::class_<ProblemHandle>(m, "Problem")
+      .def(py::init(&make_problem), py::arg("spec"))
+      .def_property_readonly("spec", [](const ProblemHandle& h) { return h.p->spec(); })
+      .def_property_readonly("name", [](const ProblemHandle& h) { return h.p->name(); })
+      .def_property_readonly("dimension", [](const ProblemHandle& h) { return h.p->dimension(); })
+      .def_property_readonly("bounds", [](const ProblemHandle& h) { return py::make_tuple(array_of(h.p->bounds().lower), array_of(h.p->bounds().upper)); })
+      .def_property_readonly("variable_names", [](const ProblemHandle& h) { return h.p->variable_names(); })
+      .def_property_readonly("constraint_count", [](const ProblemHandle& h) { return h.p->constraint_count(); })
+      .def_property_readonly("constraint_names", [](const ProblemHandle& h) { return h.p->constraint_names(); })
+      .def_property_readonly("objective_count", [](const ProblemHandle& h) { return h.p->objective_count(); })
+      .def_property_readonly("objective_names", [](const ProblemHandle& h) { return h.p->objective_names(); })
+      .def_property_readonly("reference_objectives", [](const ProblemHandle& h) { return h.p->reference_objectives(); })
+      .def_property_readonly("has_report", [](const ProblemHandle& h) { return h.p->reporter() != nullptr; })
+      .def_property_readonly("metric_names", [](const ProblemHandle& h) {
+        return h.p->reporter() ? h.p->reporter()->metric_names() : std::vector<std::string>{};
+      })
+      .def_property_readonly("reference_points", [](const ProblemHandle& h) {
+        py::dict d;
+        for (const auto& r : h.p->reference_points()) d[py::str(r.name)] = array_of(r.x);
+        return d;
+      })
+      .def("evaluate", [](const ProblemHandle& h, const Array& x) {
+        const auto v = to_vector(x, "evaluate: x", h.p->dimension());
+        py::gil_scoped_release release;
+        return h.p->evaluate(v);
+      }, py::arg("x"))
+      .def("constraints", [](const ProblemHandle& h, const Array& x) {
+        const auto v = to_vector(x, "constraints: x", h.p->dimension());
+        std::vector<double> c(h.p->constraint_count());
+        {
+          py::gil_scoped_release release;
+          if (!c.empty()) h.p->evaluate_constrained(v, c);
+        }
+        return array_of(c);
+      }, py::arg("x"))
+      .def("evaluate_objectives", [](const ProblemHandle& h, const Array& x) {
+        const auto v = to_vector(x, "evaluate_objectives: x", h.p->dimension());
+        std::vector<double> f(h.p->objective_count()), c(h.p->constraint_count());
+        {
+          py::gil_scoped_release release;
+          h.p->evaluate_objectives(v, f, c);
+        }
+        return array_of(f);
+      }, py::arg("x"))
+      .def("evaluate_batch", [](const ProblemHandle& h, const Array& X, int threads) {
+        if (threads < 0) throw InputError("evaluate_batch: threads must be >= 0 (0 = all cores)");
+        const Eigen::MatrixXd cols = to_columns(X, "evaluate_batch: X", h.p->dimension());
+        const auto n = static_cast<std::size_t>(cols.cols());
+        std::vector<double> f(n), v(h.p->constraint_count() ? n : 0);
+        std::vector<unsigned char> done(n, 0);
+        BatchControl control;
+        control.threads = threads > 0 ? threads : omp_get_max_threads();
+        {
+          py::gil_scoped_release release;
+          h.p->evaluate_batch(cols, f, v, done, control);
+        }
+        return array_of(f);
+      }, py::arg("X"), py::arg("threads") = 1)
+      .def("report", [](const ProblemHandle& h, const Array& x, std::size_t every, bool series) {
+        if (!h.p->reporter()) throw InputError("report: problem " + h.p->name() + " has no point report (closed loops do)");
+        if (every == 0) throw InputError("report: every must be at least 1");
+        const auto v = to_vector(x, "report: x", h.p->dimension());
+        PointReport r;
+        {
+          py::gil_scoped_release release;
+          r = h.p->reporter()->report(v, every, series);
+        }
+        return report_dict(r);
+      }, py::arg("x"), py::arg("every") = 1, py::arg("series") = true);
+
+  py::class_<OptimizerHandle>(m, "Optimizer")
+      .def(py::init(&make_optimizer), py::arg("spec"))
+      .def_property_readonly("name", [](const OptimizerHandle& h) { return h.name; })
+      .def_property_readonly("spec", [](const OptimizerHandle& h) { return h.build()->spec(); })
+      .def_property_readonly("options", [](const OptimizerHandle& h) { return h.build()->options(); });
+
+  py::class_<Stepper>(m, "AskTell")
+      .def(py::init<const ProblemHandle&, const OptimizerHandle&, std::uint64_t, std::uint64_t, std::uint64_t>(), py::arg("problem"),
+           py::arg("optimizer"), py::arg("budget"), py::arg("seed") = 1, py::arg("run") = 0)
+      .def("ask", &Stepper::ask)
+      .def("tell", &Stepper::tell, py::arg("X"), py::arg("f"), py::arg("v") = py::none())
+      .def_property_readonly("converged", &Stepper::converged);
+
+  py::class_<PyResult>(m, "RunResult")
+      .def_property_readonly("algorithm", [](const PyResult& r) { return r.r.algorithm; })
+      .def_property_readonly("optimizer", [](const PyResult& r) { return r.r.optimizer_spec; })
+      .def_property_readonly("problem", [](const PyResult& r) { return r.r.problem; })
+      .def_property_readonly("variable_names", [](const PyResult& r) { return r.r.variable_names; })
+      .def_property_readonly("seed", [](const PyResult& r) { return r.r.seed; })
+      .def_property_readonly("run", [](const PyResult& r) { return r.r.run; })
+      .def_property_readonly("best_x", [](const PyResult& r) { return array_of(r.r.best_x); })
+      .def_property_readonly("best_f", [](const PyResult& r) { return r.r.best_f; })
+      .def_property_readonly("best_violation", [](const PyResult& r) { return r.r.best_violation; })
+      .def_property_readonly("evaluations", [](const PyResult& r) { return r.r.evaluations; })
+      .def_property_readonly("stop", [](const PyResult& r) { return to_string(r.r.stop); })
+      .def_property_readonly("stop_detail", [](const PyResult& r) { return r.r.stop_detail; })
+      .def_property_readonly("notes", [](const PyResult& r) { return r.r.notes; })
+      .def_property_readonly("seconds", [](const PyResult& r) { return r.r.seconds; })
+      .def_property_readonly("hypervolume", [](const PyResult& r) { return r.r.hypervolume; })
+      .def_property_readonly("trace_evals", [](const PyResult& r) {
+        py::array_t<std::uint64_t> a(static_cast<py::ssize_t>(r.r.trace.size()));
+        for (std::size_t i = 0; i < r.r.trace.size(); ++i) a.mutable_at(i) = r.r.trace[i].evals;
+        return a;
+      })
+      .def_property_readonly("trace_best_f", [](const PyResult& r) {
+        std::vector<double> v;
+        for (const auto& t : r.r.trace) v.push_back(t.best_f);
+        return array_of(v);
+      })
+      .def_property_readonly("trace_violation", [](const PyResult& r) {
+        std::vector<double> v;
+        for (const auto& t : r.r.trace) v.push_back(t.violation);
+        return array_of(v);
+      })
+      .def_property_readonly("archive_f", [](const PyResult& r) {
+        std::vector<std::vector<double>> f;
+        for (const auto& e : r.r.archive) f.push_back(e.f);
+        return f;
+      })
+      .def_property_readonly("archive_x", [](const PyResult& r) {
+        std::vector<std::vector<double>> x;
+        for (const auto& e : r.r.archive) x.push_back(e.x);
+        return x;
+      })
+      .def_property_readonly("directory", [](const PyResult& r) { return r.directory.empty() ? py::object(py::none()) : py::object(py::str(r.directory)); })
+      .def_property_readonly("text", [](const PyResult& r) { return r.text; })
+      .def("_result_json", [](const PyResult& r) { return r.result_json; })
+      .def("_trace_csv", [](const PyResult& r) { return r.trace_csv; })
+      .def("__repr__", [](const PyResult& r) { return "<gaintune.RunResult " + r.r.brief() + ">"; });
+
+  m.def("tune", &tune, py::arg("problem"), py::arg("optimizer"), py::arg("budget"), py::arg("seed") = 1, py::arg("threads") = 1,
+        py::arg("out") = py::none(), py::arg("run") = 0, py::arg("target") = py::none(), py::arg("max_seconds") = py::none(),
+        py::arg("quiet") = false);
+
+  m.def("register_algorithm", &register_algorithm, py::arg("name"), py::arg("cls"), py::arg("summary") = "",
+        py::arg("options") = py::dict(), py::arg("constraints") = false);
+  m.def("load_plugin", [](const std::string& path) { return load_plugin(path); }, py::arg("path"));
+  m.def("optimizers", [] {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto* e : OptimizerRegistry::global().entries()) out.emplace_back(e->name, e->summary);
+    return out;
+  });
+  m.def("problems", [] {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto* e : ProblemRegistry::global().entries()) out.emplace_back(e->name, e->summary);
+    return out;
+  });
+  m.def("canonical_problem", [](const std::string& spec) { return ProblemRegistry::global().canonical(spec); });
+  m.def("set_simd", [](const std::string& path) {
+    closed_loop::set_simd_path(path.empty() ? std::nullopt : std::optional(closed_loop::parse_simd_path(path, "set_simd")));
+  }, py::arg("path"));
+  m.def("simd", [] { return closed_loop::to_string(closed_loop::simd_path()); });
+  m.def("set_capping", [](bool on) { set_default_capping(on); }, py::arg("on"));
+
+  m.def("run_suite", [](const std::string& path, std::optional<std::string> out, bool resume, int threads, int pool, bool quiet) {
+    if (threads < 0) throw InputError("run_suite: threads must be >= 0 (0 = all cores)");
+    if (pool < 1 || pool > 256) throw InputError("run_suite: pool must be in [1, 256]");
+    return interruptible([&] {
+      const cli::Suite suite = cli::load_suite(path);
+      cli::RunnerOptions o;
+      o.out = out.value_or("");
+      o.threads = threads;
+      o.pool = pool;
+      o.resume = resume;
+      o.quiet = quiet;
+      o.command_line = "python: gaintune.run_suite(" + path + ")";
+      std::ostringstream text;
+      const int status = cli::run_suite(suite, o, text);
+      if (status != 0) throw std::runtime_error("run_suite: the runner exited with status " + std::to_string(status));
+      return std::filesystem::absolute(o.out.empty() ? suite.output : o.out).string();
+    });
+  }, py::arg("path"), py::arg("out") = py::none(), py::arg("resume") = true, py::arg("threads") = 0, py::arg("pool") = 16,
+     py::arg("quiet") = false);
+  m.def("report", [](const std::string& dir, std::optional<std::string> out, bool quiet) {
+    return interruptible([&] {
+      std::ostringstream text;
+      cli::run_report(dir, out.value_or(""), "", quiet, text);
+      return text.str();
+    });
+  }, py::arg("dir"), py::arg("out") = py::none(), py::arg("quiet") = true);
+  m.def("_rows", [](const std::string& dir, const std::string& study, bool traces) {
+    std::string text;
+    {
+      py::gil_scoped_release release;
+      const auto abs = std::filesystem::absolute(dir);
+      check_real_directory(abs, "results");
+      const cli::SuiteOutput output = cli::read_suite_output(abs, "results");
+      if (traces) text = rows_json(cli::trace_rows(output));
+      else text = rows_json(study.empty() ? cli::run_rows(output) : cli::study_rows(abs, output, study));
+    }
+    return text;
+  }, py::arg("dir"), py::arg("study") = "", py::arg("traces") = false);
+
+  // Statistics (analysis/statistics.hpp): the report's tests on user samples.
+  m.def("mann_whitney_u", [](const Array& x, const Array& y, const std::string& alternative) {
+    const auto r = analysis::mann_whitney_u(sample(x, "x"), sample(y, "y"), parse_alternative(alternative));
+    return py::make_tuple(r.statistic, r.pvalue, r.exact);
+  }, py::arg("x"), py::arg("y"), py::arg("alternative") = "two-sided");
+  m.def("wilcoxon", [](const Array& d, const std::string& alternative) {
+    const auto r = analysis::wilcoxon_signed_rank(sample(d, "d"), parse_alternative(alternative));
+    return py::make_tuple(r.statistic, r.pvalue, r.exact);
+  }, py::arg("d"), py::arg("alternative") = "two-sided");
+  m.def("a12", [](const Array& x, const Array& y) { return analysis::vargha_delaney_a12(sample(x, "x"), sample(y, "y")); },
+        py::arg("x"), py::arg("y"));
+  m.def("a12_magnitude", &analysis::a12_magnitude, py::arg("a12"));
+  m.def("holm", [](const Array& p) { return analysis::holm_adjust(sample(p, "p")); }, py::arg("p"));
+  m.def("bootstrap_median_interval", [](const Array& x, std::uint64_t seed, double level, std::size_t resamples) {
+    if (!(level > 0.0 && level < 1.0)) throw InputError("level: must be in (0, 1)");
+    if (resamples < 1) throw InputError("resamples: must be at least 1");
+    const auto r = analysis::bootstrap_median_interval(sample(x, "x"), seed, level, resamples);
+    return py::make_tuple(r.low, r.high);
+  }, py::arg("x"), py::arg("seed") = 1, py::arg("level") = 0.95, py::arg("resamples") = 2000);
+  m.def("friedman", [](const std::vector<std::vector<double>>& table) {
+    try {
+      const auto r = analysis::friedman(table);
+      py::dict d;
+      d["chi2"] = r.chi2;
+      d["pvalue"] = r.pvalue;
+      d["iman_davenport_f"] = r.iman_davenport_f;
+      d["f_pvalue"] = r.f_pvalue;
+      d["mean_ranks"] = r.mean_ranks;
+      return d;
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("friedman: ") + e.what());
+    }
+  }, py::arg("table"));
+}
