@@ -159,3 +159,16 @@ add_test(NAME "paper reproduction: the document from miniature suites has every 
 add_test(NAME "docs: parameters.md equals the problems' own descriptions"
   COMMAND env GAINTUNE=$<TARGET_FILE:gaintune> bash ${PROJECT_SOURCE_DIR}/scripts/param-docs --check)
 set_tests_properties("docs: parameters.md equals the problems' own descriptions" PROPERTIES LABELS "fast")
+
+# The Python package (python/; docs/python.md): pytest, one ctest entry per file, with the build's
+# package on PYTHONPATH and the CLI of the same build for the byte-identity tests.
+if(TARGET _gaintune)
+  file(GLOB GAINTUNE_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(t ${GAINTUNE_PY_TESTS})
+    get_filename_component(n ${t} NAME_WE)
+    add_test(NAME "python: ${n}" COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
+             WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    set_tests_properties("python: ${n}" PROPERTIES LABELS "python" ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GAINTUNE=$<TARGET_FILE:gaintune>;GAINTUNE_DE_PLUGIN=$<TARGET_FILE:gaintune_plugin_de>")
+  endforeach()
+endif()
