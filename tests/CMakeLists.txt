@@ -172,3 +172,11 @@ if(TARGET _gaintune)
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GAINTUNE=$<TARGET_FILE:gaintune>;GAINTUNE_DE_PLUGIN=$<TARGET_FILE:gaintune_plugin_de>")
   endforeach()
 endif()
+if(TARGET _gaintune)
+  # The example notebook, executed (python3-nbconvert + python3-ipykernel), so it never rots.
+  add_test(NAME "python: examples/tuning.ipynb executes"
+           COMMAND ${Python3_EXECUTABLE} -m nbconvert --to notebook --execute --ExecutePreprocessor.timeout=600
+                   --output-dir ${CMAKE_BINARY_DIR}/test_out/notebook ${PROJECT_SOURCE_DIR}/examples/tuning.ipynb)
+  set_tests_properties("python: examples/tuning.ipynb executes" PROPERTIES LABELS "python" ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYDEVD_DISABLE_FILE_VALIDATION=1")
+endif()
