@@ -23,5 +23,10 @@ endforeach()
 # cmake --install puts the package into the interpreter's site directory.
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
                 OUTPUT_VARIABLE GAINTUNE_PY_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(GAINTUNE_PY_SITE ${GAINTUNE_PY_SITE} CACHE INTERNAL "the interpreter's site directory (tests/CMakeLists.txt)")
+# The core is a shared library (plugins link against its registry): it goes beside the module,
+# which finds it through $ORIGIN.
+set_target_properties(_gaintune PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(TARGETS _gaintune LIBRARY DESTINATION ${GAINTUNE_PY_SITE}/gaintune)
+install(TARGETS gaintune_core LIBRARY DESTINATION ${GAINTUNE_PY_SITE}/gaintune)
 install(FILES ${GAINTUNE_PY_SOURCES} DESTINATION ${GAINTUNE_PY_SITE}/gaintune)

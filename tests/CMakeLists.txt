@@ -177,6 +177,10 @@ if(TARGET _gaintune)
   add_test(NAME "python: examples/tuning.ipynb executes"
            COMMAND ${Python3_EXECUTABLE} -m nbconvert --to notebook --execute --ExecutePreprocessor.timeout=600
                    --output-dir ${CMAKE_BINARY_DIR}/test_out/notebook ${PROJECT_SOURCE_DIR}/examples/tuning.ipynb)
+  add_test(NAME "python: cmake --install gives an importable package"
+           COMMAND sh -c "rm -rf \"$0\" && DESTDIR=\"$0\" ${CMAKE_COMMAND} --install \"$1\" >/dev/null && cd / && PYTHONPATH=\"$0${GAINTUNE_PY_SITE}\" ${Python3_EXECUTABLE} -c 'import gaintune, sys; assert gaintune.__file__.startswith(sys.argv[1]), gaintune.__file__; print(gaintune.Problem(\"sphere:dim=2\").evaluate([0, 0]))' \"$0\""
+                   ${CMAKE_BINARY_DIR}/test_out/install ${CMAKE_BINARY_DIR})
+  set_tests_properties("python: cmake --install gives an importable package" PROPERTIES LABELS "python")
   set_tests_properties("python: examples/tuning.ipynb executes" PROPERTIES LABELS "python" ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYDEVD_DISABLE_FILE_VALIDATION=1")
 endif()

@@ -153,3 +153,21 @@ def test_evaluate_batch_releases_the_gil():
     done.set()
     t.join()
     assert during >= 5, during
+
+
+def test_ctrl_c_stops_a_suite_and_it_resumes(tmp_path):
+    suite = tmp_path / "long.toml"
+    suite.write_text('name = "long"\nbudget = 30000000\nseeds = 2\n'
+                     '[[problems]]\nlabel = "sph"\nspec = "sphere:dim=20"\n'
+                     '[[optimizers]]\nlabel = "random"\nname = "random"\n')
+    out = tmp_path / "out"
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        gaintune.run_suite(suite, out=out, threads=2, quiet=True)
+    assert time.monotonic() - start < 10
+    assert len(gaintune.results(out)) == 0  # no run finished, none is half-written
+    short = tmp_path / "short.toml"  # the same runs would resume; a smaller suite shows the runner is usable again
+    short.write_text(suite.read_text().replace("30000000", "1000"))
+    assert len(gaintune.results(gaintune.run_suite(short, out=tmp_path / "out2", quiet=True))) == 2
