@@ -148,6 +148,99 @@ BENCHMARK(BM_StepFa)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepFofa)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepCmaes)->Unit(benchmark::kMicrosecond);
 
+// The cost of a front run's bookkeeping (issue 18: archive and hypervolume <= 5 % of a PVTOL
+// front suite's time). NSGA-II's evaluations of a PVTOL front problem (3 objectives) are recorded
+// once; BM_FrontBookkeeping replays them through an evaluation context (archive, hypervolume,
+// trace) with a problem that only returns the recorded objectives, BM_FrontPvtolEvaluate
+// evaluates the same points' objectives without a context. Their ratio is the share.
+const char* kFrontSpec = "pvtol:controller=hob,trajectory=spiral_eight,gains=all,objectives=rms_error+effort+tv_u2";
+constexpr std::size_t kFrontEvals = 2000;
+
+class Recording final : public Problem {
+ public:
+  explicit Recording(const Problem& p) : p_(p) {}
+  std::string name() const override { return p_.name(); }
+  const Bounds& bounds() const override { return p_.bounds(); }
+  double evaluate(std::span<const double> x) const override { return p_.evaluate(x); }
+  std::size_t objective_count() const override { return p_.objective_count(); }
+  std::vector<double> reference_objectives() const override { return p_.reference_objectives(); }
+  void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F, std::span<double> v,
+                                 std::span<unsigned char> done, const BatchControl& c) const override {
+    p_.evaluate_objectives_batch(X, F, v, done, c);
+    for (long i = 0; i < X.cols(); ++i) xs.push_back(X.col(i)), fs.push_back(F.col(i));
+  }
+  mutable std::vector<Eigen::VectorXd> xs, fs;
+
+ private:
+  const Problem& p_;
+};
+
+class Replay final : public Problem {
+ public:
+  explicit Replay(const Recording& r, const Problem& p) : r_(r), p_(p) {}
+  std::string name() const override { return "replay"; }
+  const Bounds& bounds() const override { return p_.bounds(); }
+  double evaluate(std::span<const double>) const override { return 0.0; }
+  std::size_t objective_count() const override { return p_.objective_count(); }
+  std::vector<double> reference_objectives() const override { return reference_; }
+  void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F, std::span<double>,
+                                 std::span<unsigned char> done, const BatchControl&) const override {
+    for (long i = 0; i < X.cols(); ++i, ++next) F.col(i) = r_.fs[next], done[i] = 1;
+  }
+  std::vector<double> reference_;
+  mutable std::size_t next = 0;
+
+ private:
+  const Recording& r_;
+  const Problem& p_;
+};
+
+const Recording& front_recording() {
+  static const auto problem = ProblemRegistry::global().make(kFrontSpec);
+  static const Recording rec = [] {
+    Recording r(*problem);
+    auto opt = OptimizerRegistry::global().make("nsga2", {{"population", "100"}});
+    RunOptions ro;
+    ro.threads = omp_get_max_threads();
+    minimize(r, *opt, Budget{kFrontEvals, std::nullopt, std::nullopt}, ro);
+    return r;
+  }();
+  return rec;
+}
+
+void BM_FrontBookkeeping(benchmark::State& state) {
+  const Recording& rec = front_recording();
+  const auto problem = ProblemRegistry::global().make(kFrontSpec);
+  for (auto _ : state) {
+    Replay replay(rec, *problem);
+    replay.reference_ = problem->reference_objectives();  // the fixed reference point of the suite's runs
+    EvaluationContext ctx(replay, Budget{rec.fs.size(), std::nullopt, std::nullopt}, 1);
+    Eigen::MatrixXd X(static_cast<long>(problem->dimension()), 100), F;
+    std::vector<double> v(100);
+    for (std::size_t k = 0; k < rec.xs.size(); k += 100) {
+      for (long i = 0; i < 100; ++i) X.col(i) = rec.xs[k + static_cast<std::size_t>(i)];
+      ctx.evaluate_objectives_batch(X, F, v);
+    }
+    benchmark::DoNotOptimize(ctx.hypervolume());
+    state.counters["archive"] = static_cast<double>(ctx.archive().entries().size());
+  }
+  state.SetLabel(std::to_string(rec.fs.size()) + " evaluations of NSGA-II on " + kFrontSpec);
+}
+BENCHMARK(BM_FrontBookkeeping)->Unit(benchmark::kMillisecond);
+
+void BM_FrontPvtolEvaluate(benchmark::State& state) {
+  const Recording& rec = front_recording();
+  const auto problem = ProblemRegistry::global().make(kFrontSpec);
+  Eigen::MatrixXd X(static_cast<long>(problem->dimension()), 100), F(problem->objective_count(), 100);
+  for (long i = 0; i < 100; ++i) X.col(i) = rec.xs[static_cast<std::size_t>(i)];
+  std::vector<double> v(100);
+  std::vector<unsigned char> done(100);
+  BatchControl c;
+  for (auto _ : state) problem->evaluate_objectives_batch(X, F, v, done, c);
+  state.SetLabel("100 of the same points, 1 thread, no context (per evaluation: divide by 100)");
+}
+BENCHMARK(BM_FrontPvtolEvaluate)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 }  // namespace
 
 BENCHMARK_MAIN();

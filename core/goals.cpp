@@ -117,16 +117,25 @@ class GoalProblem final : public Problem, public PointReporter {
     const std::size_t own = inner_->constraint_count();
     if (own > 0) inner_->evaluate_constrained(x, c.first(own));  // the problem's own constraints (e.g. PID's Ms)
     const PointReport rep = reporter_->report(x, std::numeric_limits<std::size_t>::max(), false);
-    for (std::size_t j = 0; j < goals_.require.size(); ++j)
-      c[own + j] = goals_.require[j].constraint(rep.metrics[require_at_[j]].value);
-    if (goals_.objectives.empty()) {
-      f[0] = rep.metrics[0].value;  // the problem's own cost (the report's first metric)
-      return;
-    }
-    for (std::size_t k = 0; k < objective_at_.size(); ++k) {
-      const double v = rep.metrics[objective_at_[k]].value;
-      f[k] = std::isnan(v) ? std::numeric_limits<double>::infinity() : v;
-    }
+    std::vector<double> values;
+    for (const Metric& m : rep.metrics) values.push_back(m.value);
+    from_metrics(values, f, c);
+  }
+  // Batches: the metrics of all columns from the inner problem's batch path (PVTOL: the SIMD
+  // lanes), the same values as evaluate_objectives column by column. A problem with constraints
+  // of its own (PID's Ms) keeps the column-by-column default.
+  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
+                      std::span<unsigned char> done, const BatchControl& control) const override {
+    if (inner_->constraint_count() > 0) return Problem::evaluate_batch(X, f, violation, done, control);
+    Eigen::MatrixXd F(static_cast<long>(objective_count()), X.cols());
+    batch(X, F, violation, done, control);
+    for (long i = 0; i < X.cols(); ++i) f[i] = F(0, i);
+  }
+  void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
+                                 std::span<double> violation, std::span<unsigned char> done,
+                                 const BatchControl& control) const override {
+    if (inner_->constraint_count() > 0) return Problem::evaluate_objectives_batch(X, F, violation, done, control);
+    batch(X, F, violation, done, control);
   }
 
   /// Given, or 1.1 x the worst value of each objective over the problem's reference points (the
@@ -178,6 +187,39 @@ class GoalProblem final : public Problem, public PointReporter {
   }
 
  private:
+  /// Objectives (or the cost) and the requirements' constraints from the metric values.
+  void from_metrics(const std::vector<double>& values, std::span<double> f, std::span<double> c) const {
+    const std::size_t own = inner_->constraint_count();
+    for (std::size_t j = 0; j < goals_.require.size(); ++j) c[own + j] = goals_.require[j].constraint(values[require_at_[j]]);
+    if (goals_.objectives.empty()) {
+      f[0] = values[0];  // the problem's own cost (the report's first metric)
+      return;
+    }
+    for (std::size_t k = 0; k < objective_at_.size(); ++k) {
+      const double v = values[objective_at_[k]];
+      f[k] = std::isnan(v) ? std::numeric_limits<double>::infinity() : v;
+    }
+  }
+  void batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F, std::span<double> violation,
+             std::span<unsigned char> done, const BatchControl& control) const {
+    const auto n = static_cast<std::size_t>(X.cols());
+    if (control.expired()) {  // nothing started before the deadline
+      std::fill(done.begin(), done.begin() + static_cast<long>(n), 0);
+      return;
+    }
+    std::vector<std::vector<double>> xs(n), values;
+    for (std::size_t i = 0; i < n; ++i) xs[i].assign(X.col(static_cast<long>(i)).data(), X.col(static_cast<long>(i)).data() + X.rows());
+    reporter_->metric_values_batch(xs, values, control.threads);
+    ConstraintBuffer c(constraint_count());
+    std::vector<double> f(objective_count());
+    for (std::size_t i = 0; i < n; ++i) {
+      from_metrics(values[i], f, c.span());
+      for (std::size_t k = 0; k < f.size(); ++k) F(static_cast<long>(k), static_cast<long>(i)) = f[k];
+      if (!violation.empty()) violation[i] = constraint_count() ? Problem::violation(c.span()) : 0.0;
+      done[i] = 1;
+    }
+  }
+
   std::unique_ptr<Problem> inner_;
   MetricGoals goals_;
   const PointReporter* reporter_ = nullptr;

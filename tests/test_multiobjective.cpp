@@ -11,6 +11,7 @@
 #include "core/pareto.hpp"
 #include "core/registry.hpp"
 #include "core/rng.hpp"
+#include "problems/closed_loop/simd.hpp"
 #include "analysis/attainment.hpp"
 #include "analysis/report.hpp"
 #include "resultstore/run_files.hpp"
@@ -358,6 +359,47 @@ TEST_CASE("goals: objectives make a closed loop a front problem whose reference 
   CHECK(r.hypervolume > 0.0);
   CHECK(r.archive.size() >= 3);  // a trade-off, not one point
   CHECK(ProblemRegistry::global().make(spec + ",reference=10+2")->reference_objectives() == std::vector<double>{10, 2});
+}
+
+TEST_CASE("goals: a batch of PVTOL objectives and requirements in the SIMD lanes equals the points one by one",
+          "[goals]") {
+  // 12 gains in [0.6, 1.4] x Table 1, plus a non-finite point and a structurally infeasible one.
+  for (const std::string spec : {"pvtol:controller=hob,trajectory=spiral_eight,gains=all,objectives=rms_error+effort+tv_u2",
+                                 "pvtol:controller=smc,gains=a1+a2,require=rms_error<0.01+settling_time<20",
+                                 "pvtol:controller=ismc,horizon=5,objectives=itae+effort,require=max_error<1"}) {
+    const auto p = ProblemRegistry::global().make(spec);
+    const std::size_t d = p->dimension(), m = p->objective_count(), nc = p->constraint_count();
+    const auto t1 = p->reference_points().front().x;
+    Rng rng(5);
+    Eigen::MatrixXd X(static_cast<long>(d), 11);
+    for (long i = 0; i < X.cols(); ++i)
+      for (std::size_t k = 0; k < d; ++k)
+        X(static_cast<long>(k), i) = std::clamp(t1[k] * rng.uniform(0.6, 1.4), p->bounds().lower[k], p->bounds().upper[k]);
+    X(0, 9) = p->bounds().lower[0];  // the box's corner: fails or is penalised, still finite
+    X(0, 10) = std::nan("");
+    for (const auto path : {closed_loop::SimdPath::scalar, closed_loop::SimdPath::avx2}) {
+      closed_loop::set_simd_path(path);
+      Eigen::MatrixXd F(static_cast<long>(m), X.cols());
+      std::vector<double> v(static_cast<std::size_t>(X.cols())), fb(v.size()), vb(v.size());
+      std::vector<unsigned char> done(v.size());
+      BatchControl control;
+      control.threads = 2;
+      p->evaluate_objectives_batch(X, F, v, done, control);
+      p->evaluate_batch(X, fb, vb, done, control);
+      for (long i = 0; i < X.cols(); ++i) {
+        const std::span<const double> x(X.col(i).data(), d);
+        std::vector<double> f(m), c(nc);
+        p->evaluate_objectives(x, f, c);
+        INFO(spec << " column " << i);
+        CHECK(done[static_cast<std::size_t>(i)] == 1);
+        for (std::size_t k = 0; k < m; ++k) CHECK(F(static_cast<long>(k), i) == f[k]);
+        CHECK(fb[static_cast<std::size_t>(i)] == f[0]);
+        if (nc) CHECK(v[static_cast<std::size_t>(i)] == p->violation(c));
+        if (nc) CHECK(vb[static_cast<std::size_t>(i)] == p->violation(c));
+      }
+    }
+    closed_loop::set_simd_path(std::nullopt);
+  }
 }
 
 TEST_CASE("goals: bad requirements and objectives are refused with one line naming the key", "[goals]") {

@@ -86,4 +86,33 @@ void PvtolProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, st
   }
 }
 
+void PvtolProblem::metric_values_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& values,
+                                       int threads) const {
+  const closed_loop::SimdPath path = closed_loop::simd_path();
+  if (!robust_.empty() || path == closed_loop::SimdPath::scalar) return PointReporter::metric_values_batch(xs, values, threads);
+  auto values_of = [](const Metrics& m) {
+    std::vector<double> v;
+    for (const Metric& metric : metric_list(m)) v.push_back(metric.value);
+    return v;
+  };
+  values.assign(xs.size(), {});
+  std::vector<std::size_t> column;
+  std::vector<Gains> gains;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    variables().check_size(xs[i], "gain vector");
+    if (all_finite(xs[i])) {
+      column.push_back(i);
+      gains.push_back(gains_at(xs[i]));
+    } else {
+      values[i] = values_of(nonfinite_metrics());  // as report(): metrics(x) of a non-finite x
+    }
+  }
+  std::vector<Metrics> out(gains.size());
+  std::vector<unsigned char> ran(gains.size());
+  BatchControl control;
+  control.threads = threads;
+  simulate_batch(*scenario_, spec_.setup, gains, out, ran, control, path);  // bit for bit simulate()'s
+  for (std::size_t j = 0; j < gains.size(); ++j) values[column[j]] = values_of(out[j]);
+}
+
 }  // namespace gaintune::pvtol

@@ -81,6 +81,10 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   std::vector<double> default_point() const override { return base_point(); }
   std::vector<NamedPoint> reference_points() const override;
   PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const override;
+  /// The nominal metrics of many points in the SIMD lanes (robust problems and the scalar
+  /// path: the default, one report per point).
+  void metric_values_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& values,
+                           int threads) const override;
   std::vector<SeriesLayout> series_layout() const override;
   std::vector<std::string> metric_names() const override;
 
