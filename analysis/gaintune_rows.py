@@ -3,6 +3,7 @@ cells as flat rows (`gaintune results`, the one reader of run directories), atom
 files, figures and marked blocks of a document."""
 import argparse
 import json
+import math
 import os
 import re
 import subprocess
@@ -21,6 +22,25 @@ def study_rows(binary, suite_dir, study):
     out = subprocess.run([binary, "results", suite_dir, "--study", study, "--format", "json"], check=True, capture_output=True,
                          text=True).stdout
     return json.loads(out)["rows"]
+
+
+def compare(binary, comparisons):
+    """`gaintune compare` on our own samples (the report's tests; non-finite values become null,
+    +inf): a dict name -> result."""
+    clean = []
+    for c in comparisons:
+        c = dict(c)
+        for k in ("a", "b"):
+            c[k] = [None if (v is None or not math.isfinite(v)) else v for v in c[k]]
+        clean.append(c)
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        json.dump({"comparisons": clean}, f)
+        name = f.name
+    try:
+        out = subprocess.run([binary, "compare", name], check=True, capture_output=True, text=True).stdout
+    finally:
+        os.unlink(name)
+    return {c["name"]: c for c in json.loads(out)["comparisons"]}
 
 
 def atomic_write(path, data, mode="w"):

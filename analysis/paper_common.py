@@ -3,13 +3,10 @@
 `gaintune compare`, number formatting and the Markdown document builder."""
 import hashlib
 import itertools
-import json
 import math
 import os
 import statistics
-import subprocess
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import gaintune_rows  # noqa: E402
@@ -65,20 +62,7 @@ def study(suite, label):
 
 def compare(comparisons):
     """`gaintune compare`: the report's tests on our own samples."""
-    clean = []
-    for c in comparisons:
-        c = dict(c)
-        for k in ("a", "b"):
-            c[k] = [None if (v is None or not math.isfinite(v)) else v for v in c[k]]
-        clean.append(c)
-    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-        json.dump({"comparisons": clean}, f)
-        name = f.name
-    try:
-        out = subprocess.run([G, "compare", name], check=True, capture_output=True, text=True).stdout
-    finally:
-        os.unlink(name)
-    return {c["name"]: c for c in json.loads(out)["comparisons"]}
+    return gaintune_rows.compare(G, comparisons)
 
 
 def load_runs(suite_dir):

@@ -4,6 +4,8 @@ this script only draws them). Writes into OUT, per problem i (the order of repor
   p{i}_convergence.png  median best-so-far with the quartile band, log scale
   p{i}_ecdf.png         runtime ECDF over (run, target) pairs
   p{i}_final.png        box plot of the final values with every run drawn as a point
+  p{i}_eafdiff.png      two-objective fronts: differences of the optimizers' attainment functions
+  p{i}_parallel.png     three or more objectives: parallel coordinates of the median fronts
   p{i}_attainment.png   two-objective fronts: each optimizer's median, best and worst attainment
 and ranking_cd.png (mean ranks with Nemenyi's critical difference) when there are >= 2 blocks.
 Usage: plot_report.py REPORT.json OUT_DIR. Exit status 2 on bad input."""
@@ -49,6 +51,22 @@ def readable_log_axis(axis, lo, hi):
     axis.set_minor_formatter(ticker.NullFormatter())
     if span < 0.6:
         axis.set_minor_locator(ticker.NullLocator())
+
+
+def reference_objectives(p):
+    """(name, objective vector) of the problem's reference points (Table 1, tuning rules), read
+    from the best run's closed-loop metrics; empty for problems without a point report."""
+    names = p.get("objectives", [])
+    for o in p["optimizers"]:
+        refs = o.get("best_run", {}).get("closed_loop", {}).get("references", {})
+        out = []
+        for name, r in refs.items():
+            m = r.get("metrics", {})
+            if all(isinstance(m.get(k), (int, float)) for k in names):
+                out.append((name, [m[k] for k in names]))
+        if out:
+            return out
+    return []
 
 
 def finish(fig, ax, path, logx=True):
@@ -147,10 +165,56 @@ def main():
                     if pts:
                         ax.step([q[0] for q in pts], [q[1] for q in pts], where="post", color=line.get_color(),
                                 lw=0.8, ls=":")
+            for name, point in reference_objectives(p):
+                ax.plot([point[0]], [point[1]], marker="*", ms=11, color="black", ls="none")
+                ax.annotate(name, point, textcoords="offset points", xytext=(5, 5), fontsize=8)
             ax.set_xlabel(p["objectives"][0])
             ax.set_ylabel(p["objectives"][1])
             ax.set_title(f"{p['label']}: attainment surfaces (solid: median; dotted: best and worst)")
             finish(fig, ax, os.path.join(out, f"p{i}_attainment.png"), logx=False)
+
+        diffs = p.get("attainment_differences") or []
+        if diffs:
+            shown = diffs[:6]
+            cols = min(3, len(shown))
+            rows = (len(shown) + cols - 1) // cols
+            fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.6 * rows), squeeze=False)
+            for k, d in enumerate(shown):
+                ax = axes[k // cols][k % cols]
+                x, y = d["x"], d["y"]
+                # diff[i][j] is at (x[i], y[j]): rows of the image are y.
+                img = [[d["diff"][a][b] for a in range(len(x))] for b in range(len(y))]
+                mesh = ax.pcolormesh(x, y, img, cmap="RdBu_r", vmin=-1, vmax=1, shading="nearest")
+                ax.set_title(f"{d['a']} - {d['b']}", fontsize=9)
+                ax.set_xlabel(p["objectives"][0], fontsize=8)
+                ax.set_ylabel(p["objectives"][1], fontsize=8)
+            for k in range(len(shown), rows * cols):
+                axes[k // cols][k % cols].axis("off")
+            fig.colorbar(mesh, ax=axes, shrink=0.8, label="EAF(a) - EAF(b)")
+            fig.savefig(os.path.join(out, f"p{i}_eafdiff.png"), dpi=110)
+            plt.close(fig)
+
+        if len(p.get("objectives", [])) >= 3 and all("median_front" in o for o in p["optimizers"]):
+            names = p["objectives"]
+            refs = reference_objectives(p)
+            every = [q for o in p["optimizers"] for q in o["median_front"]["points"]] + [r for _, r in refs]
+            if every:
+                lo = [min(q[k] for q in every) for k in range(len(names))]
+                hi = [max(q[k] for q in every) for k in range(len(names))]
+                scale = lambda q: [(q[k] - lo[k]) / (hi[k] - lo[k]) if hi[k] > lo[k] else 0.5 for k in range(len(names))]
+                fig, ax = plt.subplots(figsize=(7, 4.2))
+                cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+                for k, o in enumerate(p["optimizers"]):
+                    for j, q in enumerate(o["median_front"]["points"]):
+                        ax.plot(range(len(names)), scale(q), color=cycle[k % len(cycle)], alpha=0.35, lw=0.8,
+                                label=f"{o['label']} (seed {o['median_front']['seed']})" if j == 0 else None)
+                for name, r in refs:
+                    ax.plot(range(len(names)), scale(r), color="black", lw=2, label=name)
+                ax.set_xticks(range(len(names)))
+                ax.set_xticklabels(names)
+                ax.set_ylabel("scaled objective (0 = best seen, 1 = worst)")
+                ax.set_title(f"{p['label']}: median-hypervolume fronts")
+                finish(fig, ax, os.path.join(out, f"p{i}_parallel.png"), logx=False)
 
     rk = report.get("ranking", {})
     if "cd" in rk and rk.get("mean_ranks"):

@@ -62,9 +62,10 @@ json attainment_json(const std::vector<const RunRecord*>& rs) {
   return out;
 }
 
-/// Median and quartiles of the fronts' indicators across the runs: hypervolume (-best_f),
-/// IGD+ and epsilon (null where the true front is unknown), front size.
-json front_json(const std::vector<const RunRecord*>& rs) {
+/// Median, quartiles and a seeded bootstrap interval of the median of the fronts' indicators
+/// across the runs: hypervolume (-best_f), IGD+ and epsilon (null where the true front is
+/// unknown), front size.
+json front_json(const std::vector<const RunRecord*>& rs, std::uint64_t seed) {
   std::vector<double> hv, igd, eps, size;
   for (const auto* r : rs) {
     hv.push_back(std::isfinite(r->best_f) ? -r->best_f : 0.0);  // no feasible point: nothing dominated
@@ -72,10 +73,14 @@ json front_json(const std::vector<const RunRecord*>& rs) {
     if (r->epsilon) eps.push_back(*r->epsilon);
     size.push_back(static_cast<double>(r->front.size()));
   }
-  auto stats = [](const std::vector<double>& v) -> json {
+  std::uint64_t k = 0;
+  auto stats = [&](const std::vector<double>& v) -> json {
+    ++k;
     if (v.empty()) return nullptr;
     const Summary s = summarize(v);
-    return {{"median", json_number(s.median)}, {"q1", json_number(s.q1)}, {"q3", json_number(s.q3)}};
+    const Interval ci = bootstrap_median_interval(v, seed + k);
+    return {{"median", json_number(s.median)}, {"q1", json_number(s.q1)}, {"q3", json_number(s.q3)},
+            {"ci95_low", json_number(ci.low)}, {"ci95_high", json_number(ci.high)}};
   };
   return {{"hypervolume", stats(hv)}, {"igd_plus", stats(igd)}, {"epsilon", stats(eps)}, {"front_size", stats(size)}};
 }
@@ -229,6 +234,7 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
     p["optimizers"] = json::array();
     std::map<std::string, std::vector<double>> finals;
     std::map<std::string, std::vector<std::uint64_t>> seeds;
+    std::map<std::string, std::vector<std::vector<Point2>>> fronts2;  // two-objective fronts by optimizer
     for (std::size_t oi = 0; oi < names.size(); ++oi) {
       const auto& rs = opts[names[oi]];
       std::vector<RunTrace> traces;
@@ -272,8 +278,49 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
                        {"best_x", num_array(best->best_x)}, {"dir", best->dir.filename().string()}};
       if (best->extra.contains("closed_loop")) o["best_run"]["closed_loop"] = best->extra.at("closed_loop");
       if (first.objectives.size() == 2) o["attainment"] = attainment_json(rs);
-      if (!first.objectives.empty()) o["front"] = front_json(rs);
+      if (!first.objectives.empty()) {
+        o["front"] = front_json(rs, stream(cfg.seed, gi, oi, 1u << 20));
+        // The run of median hypervolume (ties: the lower seed): its front for the figures
+        // (parallel coordinates for three or more objectives).
+        std::vector<const RunRecord*> by_hv(rs.begin(), rs.end());
+        std::sort(by_hv.begin(), by_hv.end(), [](const RunRecord* a, const RunRecord* b) {
+          return a->best_f < b->best_f || (a->best_f == b->best_f && a->seed < b->seed);
+        });
+        const RunRecord* med = by_hv[(by_hv.size() - 1) / 2];
+        json pts = json::array();
+        for (const auto& f : med->front) pts.push_back(num_array(f));
+        o["median_front"] = {{"seed", med->seed}, {"hypervolume", json_number(std::isfinite(med->best_f) ? -med->best_f : 0.0)}, {"points", pts}};
+        if (first.objectives.size() == 2) {
+          std::vector<std::vector<Point2>> fr;
+          for (const auto* r : rs) {
+            std::vector<Point2> f;
+            for (const auto& v : r->front) f.push_back({v[0], v[1]});
+            fr.push_back(std::move(f));
+          }
+          fronts2[names[oi]] = std::move(fr);
+        }
+      }
       p["optimizers"].push_back(o);
+    }
+    // Two-objective fronts: the differences of every pair's empirical attainment functions on a
+    // 41 x 41 grid over the box of all their points (docs/multiobjective.md).
+    if (fronts2.size() == names.size() && names.size() >= 2) {
+      Point2 lo{HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL};
+      for (const auto& [name, fr] : fronts2)
+        for (const auto& f : fr)
+          for (const auto& q : f)
+            for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
+      json diffs = json::array();
+      if (lo[0] < hi[0] && lo[1] < hi[1])
+        for (std::size_t i = 0; i < names.size(); ++i)
+          for (std::size_t j = i + 1; j < names.size(); ++j) {
+            const auto d = attainment_difference(fronts2[names[i]], fronts2[names[j]], lo, hi, 41);
+            json rows = json::array();
+            for (const auto& row : d.diff) rows.push_back(num_array(row));
+            diffs.push_back({{"a", names[i]}, {"b", names[j]}, {"x", num_array(d.x)}, {"y", num_array(d.y)}, {"diff", rows},
+                             {"a_better", json_number(d.a_better)}, {"b_better", json_number(d.b_better)}});
+          }
+      p["attainment_differences"] = diffs;
     }
     // Pairwise comparisons of the final values, Holm-corrected within the problem.
     json pairs = json::array();

@@ -130,7 +130,8 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
   // file's place is refused and nothing is written.
   std::vector<std::string> names{"report.json", "report.md", "report.html", "ranking_cd.png"};
   for (std::size_t i = 0; i < report.at("problems").size(); ++i)
-    for (const char* f : {"_convergence.png", "_ecdf.png", "_final.png", "_attainment.png"}) names.push_back("p" + std::to_string(i) + f);
+    for (const char* f : {"_convergence.png", "_ecdf.png", "_final.png", "_attainment.png", "_eafdiff.png", "_parallel.png"})
+      names.push_back("p" + std::to_string(i) + f);
   for (const auto& n : names) check_output_file(report_dir / n, "--out");
   if (!ioh.empty()) ensure_directory(std::filesystem::absolute(ioh), "--ioh");
   remove_stale_staging(report_dir);
@@ -170,7 +171,16 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     doc.figure(stage / (pre + "_final.png"), pl + ": final values", pre + "_final.png");
     if (p.contains("objectives") && p.at("objectives").size() == 2)
       doc.figure(stage / (pre + "_attainment.png"),
-                 pl + ": median attainment surface of each optimizer's fronts (band: best to worst attainment)", pre + "_attainment.png");
+                 pl + ": median attainment surface of each optimizer's fronts (dotted: best and worst attainment; markers: the "
+                      "problem's reference points)", pre + "_attainment.png");
+    if (p.contains("attainment_differences") && !p.at("attainment_differences").empty())
+      doc.figure(stage / (pre + "_eafdiff.png"),
+                 pl + ": differences of the empirical attainment functions, pair by pair (red: the first attains the region in more "
+                      "of its runs; blue: the second)", pre + "_eafdiff.png");
+    if (p.contains("objectives") && p.at("objectives").size() >= 3 && std::filesystem::exists(stage / (pre + "_parallel.png")))
+      doc.figure(stage / (pre + "_parallel.png"),
+                 pl + ": parallel coordinates of each optimizer's median-hypervolume front (objectives scaled to [0, 1]; black: "
+                      "reference points)", pre + "_parallel.png");
     auto fin = report_table(pl + ": final values", {"optimizer", "runs", "median", "95% CI of median", "IQR", "mean", "sd", "best", "worst"});
     auto ert = report_table(pl + ": ERT (evaluations) to the median target and the last target, with successes", {"optimizer"});
     const auto& targets = p.at("targets");
@@ -194,18 +204,30 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     doc.table(fin);
     doc.table(ert);
     if (p.contains("objectives")) {  // fronts: the indicators across seeds (docs/multiobjective.md)
-      auto fr = report_table(pl + ": fronts across seeds, median [q1, q3] (hypervolume up to the problem's reference point; "
-                                  "IGD+ and epsilon against the true front where it is known)",
-                             {"optimizer", "hypervolume", "IGD+", "epsilon", "front size"});
+      auto fr = report_table(pl + ": fronts across seeds, median [q1, q3] and the 95% bootstrap interval of the median "
+                                  "(hypervolume up to the problem's reference point; IGD+ and epsilon against the true front where it "
+                                  "is known)",
+                             {"optimizer", "hypervolume", "HV 95% CI", "IGD+", "IGD+ 95% CI", "epsilon", "front size"});
       auto q = [](const json& x) {
         return x.is_null() ? std::string("-") : cell(x.at("median")) + " [" + cell(x.at("q1")) + ", " + cell(x.at("q3")) + "]";
       };
+      auto ci = [](const json& x) {
+        return x.is_null() ? std::string("-") : "[" + cell(x.at("ci95_low")) + ", " + cell(x.at("ci95_high")) + "]";
+      };
       for (const auto& o : p.at("optimizers")) {
         const auto& f = o.at("front");
-        fr.add_row({o.at("label"), q(f.at("hypervolume")), q(f.at("igd_plus")), q(f.at("epsilon")),
-                    f.at("front_size").is_null() ? std::string("-") : cell(f.at("front_size").at("median"))});
+        fr.add_row({o.at("label"), q(f.at("hypervolume")), ci(f.at("hypervolume")), q(f.at("igd_plus")), ci(f.at("igd_plus")),
+                    q(f.at("epsilon")), f.at("front_size").is_null() ? std::string("-") : cell(f.at("front_size").at("median"))});
       }
       doc.table(fr);
+      if (p.contains("attainment_differences") && !p.at("attainment_differences").empty()) {
+        auto ad = report_table(pl + ": attainment differences — the share of the objective box (all fronts' points) that one "
+                                    "optimizer attains in at least half of its runs more often than the other",
+                               {"a", "b", "a better", "b better"});
+        for (const auto& d : p.at("attainment_differences"))
+          ad.add_row({d.at("a"), d.at("b"), cell(d.at("a_better"), 3), cell(d.at("b_better"), 3)});
+        doc.table(ad);
+      }
     }
     auto pw = report_table(pl + ": pairwise tests of the final values", {"a", "b", "test", "p", "p (Holm)", "P(a better)", "effect"});
     for (const auto& pr : p.at("pairwise")) {

@@ -489,4 +489,36 @@ TEST_CASE("attainment: surfaces of two-objective fronts on a hand-computed case 
     CHECK(med[i][0].get<double>() > med[i - 1][0].get<double>());
     CHECK(med[i][1].get<double>() < med[i - 1][1].get<double>());
   }
+  CHECK(fr.at("hypervolume").at("ci95_low").get<double>() <= fr.at("hypervolume").at("median").get<double>());
+  CHECK(p.at("optimizers").at(0).at("median_front").at("points").size() > 0);
+}
+
+TEST_CASE("attainment: differences of two optimizers' attainment functions, by hand and in the report", "[attainment]") {
+  using analysis::Point2;
+  // A: runs {(1, 3)} and {(2, 2)}; B: one run {(3, 1)}.
+  const std::vector<std::vector<Point2>> a{{{1, 3}}, {{2, 2}}}, b{{{3, 1}}};
+  CHECK(analysis::attainment_fraction(a, {2, 3}) == 1.0);
+  CHECK(analysis::attainment_fraction(a, {3, 2}) == 0.5);
+  CHECK(analysis::attainment_fraction(a, {1.5, 2.5}) == 0.0);
+  const auto d = analysis::attainment_difference(a, b, {1, 1}, {3, 3}, 3);
+  CHECK(d.x == std::vector<double>{1, 2, 3});
+  CHECK(d.diff == std::vector<std::vector<double>>{{0, 0, 0.5}, {0, 0.5, 1}, {-1, -0.5, 0}});
+  CHECK(d.a_better == 3.0 / 9.0);
+  CHECK(d.b_better == 2.0 / 9.0);
+  CHECK_THROWS(analysis::attainment_difference(a, b, {1, 1}, {3, 3}, 1));
+  // In the report: ours against the anchor on ZDT1, one pair.
+  std::vector<analysis::RunRecord> records;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    for (const auto& [label, opt] : std::vector<std::pair<std::string, std::string>>{{"NSGA-II", "nsga2:population=20"},
+                                                                                     {"pagmo", "pagmo:nsga2:population=20"}}) {
+      auto j = results::result_json(run("zdt1:dim=5", opt, 600, seed));
+      j["suite"] = {{"problem", "zdt1"}, {"optimizer", label}, {"budget", 600}, {"seed", seed}};
+      records.push_back(analysis::run_record(j, "."));
+    }
+  const auto report = analysis::compute_report(records, analysis::ReportConfig{});
+  const auto& diffs = report.at("problems").at(0).at("attainment_differences");
+  REQUIRE(diffs.size() == 1);
+  CHECK(diffs[0].at("diff").size() == 41);
+  const double ab = diffs[0].at("a_better").get<double>(), bb = diffs[0].at("b_better").get<double>();
+  CHECK((ab >= 0.0 && bb >= 0.0 && ab + bb <= 1.0));
 }
