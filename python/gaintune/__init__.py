@@ -63,20 +63,20 @@ class Result:
         return {"evals": self._r.trace_evals, "best_f": self._r.trace_best_f,
                 "violation": self._r.trace_violation}
 
+    def _file(self, name, native):
+        if self._r.directory:
+            with open(os.path.join(self._r.directory, name), encoding="utf-8") as f:
+                return f.read()
+        return native()
+
     @property
     def result_json_text(self):
         """result.json's text (the CLI's bytes for the same arguments)."""
-        if self._r.directory:
-            with open(os.path.join(self._r.directory, "result.json"), encoding="utf-8") as f:
-                return f.read()
-        return self._r._result_json()
+        return self._file("result.json", self._r._result_json)
 
     @property
     def trace_csv_text(self):
-        if self._r.directory:
-            with open(os.path.join(self._r.directory, "trace.csv"), encoding="utf-8") as f:
-                return f.read()
-        return self._r._trace_csv()
+        return self._file("trace.csv", self._r._trace_csv)
 
     @property
     def json(self):
