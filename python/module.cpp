@@ -170,6 +170,10 @@ class PythonProblem final : public Problem {
     bounds_.validate("python problem: bounds");
     if (!py::hasattr(obj_, "fitness")) throw InputError("python problem: no fitness(x) method");
     has_batch_ = py::hasattr(obj_, "batch_fitness");
+    // Inequality constraints c(x) <= 0, pygmo style: get_nic() (or an attribute nic) > 0 makes
+    // fitness return [f, c_1, ..., c_nic].
+    if (py::hasattr(obj_, "get_nic")) nic_ = py::cast<std::size_t>(obj_.attr("get_nic")());
+    else if (py::hasattr(obj_, "nic")) nic_ = py::cast<std::size_t>(obj_.attr("nic"));
     if (py::hasattr(obj_, "get_name")) name_ = py::cast<std::string>(obj_.attr("get_name")());
     else if (py::hasattr(obj_, "name")) name_ = py::str(obj_.attr("name"));
     else name_ = py::str(obj_.get_type().attr("__name__"));
@@ -189,9 +193,21 @@ class PythonProblem final : public Problem {
   const Bounds& bounds() const override { return bounds_; }
   std::vector<std::string> variable_names() const override { return names_.empty() ? Problem::variable_names() : names_; }
   double evaluate(std::span<const double> x) const override {
+    ConstraintBuffer c(nic_);
+    return evaluate_constrained(x, c.span());
+  }
+  std::size_t constraint_count() const override { return nic_; }
+  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override {
     py::gil_scoped_acquire gil;
     py::array_t<double> a(static_cast<py::ssize_t>(x.size()), x.data());
-    return value(obj_.attr("fitness")(a), x);
+    const py::object r = obj_.attr("fitness")(a);
+    if (nic_ == 0 && (py::isinstance<py::float_>(r) || py::isinstance<py::int_>(r))) return checked(py::cast<double>(r), 0);
+    const Array v = py::cast<Array>(r);
+    if (static_cast<std::size_t>(v.size()) != 1 + nic_)
+      throw InputError(name_ + ": fitness returned " + std::to_string(v.size()) + " values (expected " +
+                       (nic_ ? "[f, c_1, ..., c_" + std::to_string(nic_) + "]" : std::string("one number")) + ")");
+    for (std::size_t k = 0; k < nic_; ++k) c[k] = v.data()[1 + k];  // NaN counts as the largest violation (Problem::violation)
+    return checked(v.data()[0], 0);
   }
   void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
                       std::span<unsigned char> done, const BatchControl& control) const override {
@@ -199,11 +215,19 @@ class PythonProblem final : public Problem {
     py::gil_scoped_acquire gil;
     const py::array_t<double> block = rows_of(X);
     const Array out = py::cast<Array>(obj_.attr("batch_fitness")(block));
-    if (out.ndim() != 1 || out.shape(0) != X.cols())
+    const bool ok = nic_ == 0 ? (out.ndim() == 1 && out.shape(0) == X.cols())
+                              : (out.ndim() == 2 && out.shape(0) == X.cols() && static_cast<std::size_t>(out.shape(1)) == 1 + nic_);
+    if (!ok)
       throw InputError(name_ + ": batch_fitness returned shape " + shape_text(out) + " for " + std::to_string(X.cols()) + " points (expected (" +
-                       std::to_string(X.cols()) + ",))");
+                       std::to_string(X.cols()) + (nic_ ? ", " + std::to_string(1 + nic_) + ")" : std::string(",)")) + ")");
+    ConstraintBuffer c(nic_);
     for (long i = 0; i < X.cols(); ++i) {
-      f[i] = checked(out.data()[i], i);
+      const double* row = out.data() + i * static_cast<long>(1 + nic_);
+      f[i] = checked(row[0], i);
+      if (nic_) {
+        for (std::size_t k = 0; k < nic_; ++k) c.span()[k] = row[1 + k];
+        violation[i] = Problem::violation(c.span());
+      }
       done[i] = 1;
     }
   }
@@ -218,15 +242,10 @@ class PythonProblem final : public Problem {
     if (std::isnan(v)) throw InputError(name_ + ": fitness returned nan (point " + std::to_string(index) + "); return a finite penalty instead");
     return v;
   }
-  double value(const py::object& r, std::span<const double>) const {
-    if (py::isinstance<py::float_>(r) || py::isinstance<py::int_>(r)) return checked(py::cast<double>(r), 0);
-    const Array a = py::cast<Array>(r);
-    if (a.size() != 1) throw InputError(name_ + ": fitness returned " + std::to_string(a.size()) + " values (expected one number)");
-    return checked(a.data()[0], 0);
-  }
   py::object obj_;
   Bounds bounds_;
   bool has_batch_ = false;
+  std::size_t nic_ = 0;
   std::string name_;
   std::vector<std::string> names_;
 };

@@ -124,3 +124,36 @@ def test_option_errors_name_the_allowed_keys():
         gaintune.Optimizer("pyhill:step=abc")
     with pytest.raises(ValueError, match="already registered"):
         gaintune.register_algorithm("pyrandom", PyRandom)
+
+
+class Disc:
+    """min x^2 + y^2 subject to x + y >= 1 (pygmo's convention: get_nic, fitness -> [f, c])."""
+    bounds = ([-2.0, -2.0], [2.0, 2.0])
+
+    def get_nic(self):
+        return 1
+
+    def fitness(self, x):
+        return [x[0] ** 2 + x[1] ** 2, 1.0 - x[0] - x[1]]
+
+
+class BatchDisc(Disc):
+    def batch_fitness(self, X):
+        return np.column_stack([(X ** 2).sum(axis=1), 1.0 - X.sum(axis=1)])
+
+
+def test_python_problem_with_constraints():
+    p = gaintune.Problem(Disc())
+    assert p.constraint_count == 1
+    a = gaintune.tune(Disc(), "cmaes", budget=1500, seed=2, quiet=True)
+    b = gaintune.tune(BatchDisc(), "cmaes", budget=1500, seed=2, quiet=True)
+    assert a.result_json_text.replace("BatchDisc", "Disc") == b.result_json_text.replace("BatchDisc", "Disc")
+    assert a.best_violation == 0.0 and a.best_f == pytest.approx(0.5, abs=1e-3)
+    with pytest.raises(ValueError, match="does not handle constraints"):
+        gaintune.tune(Disc(), "nlopt:LN_BOBYQA", budget=100, quiet=True)
+
+    class Wrong(Disc):
+        def fitness(self, x):
+            return [1.0]
+    with pytest.raises(ValueError, match=r"expected \[f, c_1, ..., c_1\]"):
+        gaintune.tune(Wrong(), "cmaes", budget=50, quiet=True)
