@@ -106,6 +106,9 @@ def render(a):
             alone *= max(r - v, 0.0) if v is not None else 0.0
         out.append(f"| {name} | {quart(hv[label])} | {statistics.median(r['front_size'] for r in rs):.0f} | "
                    f"{g(f[0], 3)} | {g(f[1], 3)} | {g(f[2], 3)} | {g(alone, 3)} |")
+    t1s = {label: dict(references(problem(rep, label)[1])).get("table1", {}) for label, _ in CONTROLLERS}
+    ratio_effort = min(t1s[b]["effort"] for b in ("smc3", "ismc3")) / t1s["hob3"]["effort"]
+    ratio_tv = min(t1s[b]["tv_u2"] for b in ("smc3", "ismc3")) / t1s["hob3"]["tv_u2"]
     tests = gaintune_rows.compare(a.gaintune, [
         {"name": f"hob-{b}", "a": [-v for v in hv["hob3"]], "b": [-v for v in hv[b]], "paired": False, "family": "a"}
         for b in ("smc3", "ismc3")])
@@ -119,10 +122,11 @@ def render(a):
              f"(smallest HOB-DSMC hypervolume {g(worst_hob, 4)}, largest SMC/ISMC {g(best_base, 4)}): "
              if worst_hob > best_base else
              f"The fronts overlap: the smallest HOB-DSMC hypervolume is {g(worst_hob, 4)}, the largest SMC/ISMC one {g(best_base, 4)}. "),
-            "the paper's comparison of HOB-DSMC with the sliding-mode baselines holds without a weighted sum, on all three",
-            "criteria at once — an RMS error as low as theirs costs HOB-DSMC far less effort and far less control chatter",
-            "(the effort and TV(u2) at Table 1 differ by one to two orders of magnitude)." if worst_hob > best_base else
-            "the comparison depends on the region of the trade-off (see the parallel coordinates below).", ""]
+            ("the paper's comparison of HOB-DSMC with the sliding-mode baselines holds without a weighted sum, on the three "
+             "criteria at once." if worst_hob > best_base else "the comparison depends on the region of the trade-off "
+             "(see the parallel coordinates below).") +
+            f" At Table 1 the baselines need {ratio_effort:.0f}x HOB-DSMC's effort and {ratio_tv:.0f}x its TV(u2) "
+            "for a larger RMS error.", ""]
     for label, name in CONTROLLERS:
         i, _ = problem(rep, label)
         rel = copy_figure(os.path.join(a.pareto, "report"), f"p{i}_parallel.png", fig_dir, f"{label}_parallel.png")
@@ -131,7 +135,8 @@ def render(a):
     out.append("")
     # (c) PID.
     out += ["## (c) PI and PID: IAE against Ms, with the tuning rules", "",
-            "NSGA-II on (IAE of the load-step response, Ms) for three processes of the batch; the AMIGO, SIMC and",
+            "NSGA-II on (IAE of the load-step response, Ms) for three processes of the batch, Ms <= 2 (instead of the",
+            "PID problem's default 1.4, so that the front spans the rules); the AMIGO, SIMC and",
             "Ziegler-Nichols settings are the problems' reference points. A rule is *dominated* when the median attainment",
             "surface of the NSGA-II runs (the trade-off reached by at least half of them) holds a point at least as good in",
             "both criteria.", "",
@@ -143,8 +148,9 @@ def render(a):
             surface = optimizer(p, "NSGA-II")["attainment"]["median"]
             for name, m in references(p):
                 pt = [m["iae_load"], m["ms"]]
-                out.append(f"| {text} | {ctl.upper()} | {name} | {g(pt[0], 4)} | {g(pt[1], 3)} | "
-                           f"{'yes' if dominated_by_surface(pt, surface) else 'no'} |")
+                verdict = ("outside the searched region (Ms > 2)" if pt[1] > 2 else
+                           "yes" if dominated_by_surface(pt, surface) else "no")
+                out.append(f"| {text} | {ctl.upper()} | {name} | {g(pt[0], 4)} | {g(pt[1], 3)} | {verdict} |")
             rel = copy_figure(os.path.join(a.pareto, "report"), f"p{i}_attainment.png", fig_dir, f"{key}-{ctl}_attainment.png")
             if rel:
                 figs.append(f"![{text}, {ctl.upper()}: attainment surfaces of IAE against Ms, rules marked]({rel})")
@@ -168,8 +174,8 @@ def render(a):
     i, p = problem(rep, "hob2")
     d = next((x for x in p.get("attainment_differences", [])), None)
     if d:
-        out += ["", f"On HOB-DSMC's front the attainment functions differ little: {d['a']} attains "
-                f"{100 * d['a_better']:.1f} % of the objective box in at least half of its runs more than {d['b']}, and "
+        out += ["", f"On HOB-DSMC's front (the box of the runs' points up to the reference point), {d['a']} attains "
+                f"{100 * d['a_better']:.1f} % of the box in at least half of its runs more than {d['b']}, and "
                 f"{d['b']} {100 * d['b_better']:.1f} % more than {d['a']}."]
         rel = copy_figure(os.path.join(a.pareto, "report"), f"p{i}_eafdiff.png", fig_dir, "hob2_eafdiff.png")
         if rel:

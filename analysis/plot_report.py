@@ -186,6 +186,8 @@ def main():
                 img = [[d["diff"][a][b] for a in range(len(x))] for b in range(len(y))]
                 mesh = ax.pcolormesh(x, y, img, cmap="RdBu_r", vmin=-1, vmax=1, shading="nearest")
                 ax.set_title(f"{d['a']} - {d['b']}", fontsize=9)
+                ax.xaxis.set_major_locator(ticker.MaxNLocator(4))
+                ax.tick_params(labelsize=8)
                 ax.set_xlabel(p["objectives"][0], fontsize=8)
                 ax.set_ylabel(p["objectives"][1], fontsize=8)
             for k in range(len(shown), rows * cols):

@@ -114,6 +114,7 @@ RunRecord run_record(const json& j, const std::filesystem::path& d) {
     r.trace.evaluations = j.at("evaluations").get<std::size_t>();
     if (j.contains("archive")) {
       r.objectives = j.at("objectives").get<std::vector<std::string>>();
+      if (j.contains("reference_objectives")) r.reference_objectives = j.at("reference_objectives").get<std::vector<double>>();
       for (const auto& e : j.at("archive"))
         if (!e.contains("violation") || e.at("violation").get<double>() == 0.0) r.front.push_back(e.at("f").get<std::vector<double>>());
       if (j.contains("igd_plus") && j.at("igd_plus").is_number()) r.igd_plus = j.at("igd_plus").get<double>();
@@ -195,6 +196,7 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
     p["known_optimum"] = first.fopt.has_value();
     p["quality"] = first.fopt ? "f - f*" : (first.objectives.empty() ? "f" : "-hypervolume");
     if (!first.objectives.empty()) p["objectives"] = first.objectives;
+    if (!first.reference_objectives.empty()) p["reference_objectives"] = num_array(first.reference_objectives);
     // Targets on the quality.
     std::vector<double> targets = cfg.target_values;
     std::string rule = "values";
@@ -303,13 +305,16 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
       p["optimizers"].push_back(o);
     }
     // Two-objective fronts: the differences of every pair's empirical attainment functions on a
-    // 41 x 41 grid over the box of all their points (docs/multiobjective.md).
+    // 41 x 41 grid over the box of all their points, cut at the hypervolume's reference point
+    // (the region the runs are compared in; docs/multiobjective.md).
     if (fronts2.size() == names.size() && names.size() >= 2) {
       Point2 lo{HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL};
       for (const auto& [name, fr] : fronts2)
         for (const auto& f : fr)
           for (const auto& q : f)
             for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
+      if (first.reference_objectives.size() == 2)
+        for (int k = 0; k < 2; ++k) hi[k] = std::min(hi[k], first.reference_objectives[static_cast<std::size_t>(k)]);
       json diffs = json::array();
       if (lo[0] < hi[0] && lo[1] < hi[1])
         for (std::size_t i = 0; i < names.size(); ++i)

@@ -30,6 +30,7 @@ struct RunRecord {
   // Fronts (docs/multiobjective.md): the objective names and the feasible archive's objectives;
   // best_f is -hypervolume.
   std::vector<std::string> objectives;
+  std::vector<double> reference_objectives;  // the hypervolume's reference point
   std::vector<std::vector<double>> front;
   std::optional<double> igd_plus, epsilon;  // against the true front, where it is known
   nlohmann::json extra;  // the problem's part of result.json ("closed_loop")

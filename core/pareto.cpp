@@ -166,6 +166,10 @@ double additive_epsilon(const std::vector<std::vector<double>>& approx, const st
 }
 
 bool ParetoArchive::offer(std::span<const double> x, std::span<const double> f, double violation, std::size_t evaluation) {
+  // A point with a non-finite objective (a closed loop that diverged or was not simulated: its
+  // RMS error is +inf while its effort may be 0) is comparable with nothing: it never enters.
+  for (double v : f)
+    if (!std::isfinite(v)) return false;
   for (const Entry& e : entries_) {
     if (constrained_dominates(e.f, e.violation, f, violation)) return false;
     // Equal objectives and violation: the earlier point stays (weak domination refuses).

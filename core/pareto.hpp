@@ -59,7 +59,7 @@ class ParetoArchive {
     double violation = 0.0;
     std::size_t evaluation = 0;  // 1-based index of the evaluation that found it
   };
-  /// True when the point entered the archive.
+  /// True when the point entered the archive. A point with a non-finite objective never does.
   bool offer(std::span<const double> x, std::span<const double> f, double violation, std::size_t evaluation);
   const std::vector<Entry>& entries() const { return entries_; }
   bool empty() const { return entries_.empty(); }

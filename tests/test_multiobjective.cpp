@@ -161,6 +161,13 @@ TEST_CASE("pareto: the archive keeps the non-dominated set in arrival order, fea
   std::vector<std::size_t> order;
   for (const auto& e : a.entries()) order.push_back(e.evaluation);
   CHECK(order == std::vector<std::size_t>{4, 5, 7});
+  // A diverged closed loop (RMS error +inf, effort 0) would be non-dominated: it never enters.
+  ParetoArchive b;
+  const std::vector<double> x0{0.0};
+  CHECK_FALSE(b.offer(x0, std::vector<double>{HUGE_VAL, 0.0}, 0.0, 1));
+  CHECK_FALSE(b.offer(x0, std::vector<double>{std::nan(""), 0.0}, 0.0, 2));
+  CHECK(b.offer(x0, std::vector<double>{1.0, 2.0}, 0.0, 3));
+  CHECK(b.entries().size() == 1);
 }
 
 TEST_CASE("multiobjective: the benchmark problems' true fronts lie on their Pareto sets", "[pareto][benchmarks]") {
