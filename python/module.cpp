@@ -342,7 +342,9 @@ std::string option_text(const py::object& v) {
 void register_algorithm(const std::string& name, py::object cls, const std::string& summary, py::dict defaults, bool constraints) {
   if (name.empty() || name.find_first_of(":,=+ ") != std::string::npos)
     throw InputError("register_algorithm: name " + quote_text(name) + " may not be empty or hold ':', ',', '=', '+' or spaces");
-  auto* klass = new PythonAlgorithmClass{name, cls, {}, constraints};  // lives as long as the registry
+  // Lives as long as the registry once registered (released below); freed if the name is taken.
+  auto owner = std::make_unique<PythonAlgorithmClass>(PythonAlgorithmClass{name, cls, {}, constraints});
+  PythonAlgorithmClass* klass = owner.get();
   OptimizerEntry e;
   e.name = name;
   e.summary = summary.empty() ? "an algorithm defined in Python" : summary;
@@ -386,6 +388,7 @@ void register_algorithm(const std::string& name, py::object cls, const std::stri
     return std::make_unique<PythonAlgorithm>(klass, std::move(obj), std::move(canonical));
   };
   OptimizerRegistry::global().add(std::move(e));
+  owner.release();
 }
 
 // ---------------------------------------------------------------------------------------------
