@@ -32,7 +32,11 @@ def write_tuning_sections(ctx_):
               f"{manifests[k]['seconds'] / 60:.1f} min" + (f" ({manifests[k]['runs_resumed']} runs from an earlier process)" if manifests[k]["runs_resumed"] else ""),
               f"{run_seconds(SUITES[k]) / 60:.1f} min", f"`{manifests[k]['git_revision'][:10]}`"] for k in SUITES],
             [False, False, True, False, True, True, False])
-    d.p("Revision: as the suite's manifest records it. Binaries built before 2026-12-15 recorded the commit CMake was "
+    d.p("The runs' times are each run's own wall time from its manifest: pooled runs (`--pool`, the default) share "
+        "their cohort's batches, and a process stopped and continued (SIGSTOP) counts the stop in every run in flight, "
+        "so their sum is not a cost. Measured wall times of whole suites from nothing are in docs/performance.md "
+        "(\"The paper's study measured\").",
+        "Revision: as the suite's manifest records it. Binaries built before 2026-12-15 recorded the commit CMake was "
         "last configured at, which can be older than the code that ran; it is now stamped at every build "
         "(cmake/git_revision.cmake, with -dirty for uncommitted changes). The runs' results do not depend on it: "
         "result.json holds the problem's and the optimizer's full spec, and `gaintune rerun` repeats any run byte for byte.")
