@@ -46,8 +46,9 @@ for f in result.json trace.csv; do  # (manifest.json holds timings)
 done
 echo "ok: rerun after the kills equals the uninterrupted run, temporaries removed"
 
-# 2. Two concurrent runs into one directory (the first is slow: PVTOL, 1 thread).
-"$g" tune --problem pvtol:horizon=30 --optimizer random --budget 150 --threads 1 --quiet --out "$work/c" > /dev/null &
+# 2. Two concurrent runs into one directory (the first is slow: PVTOL, 1 thread, one point at a time,
+#    no capping: about 3 s, so it still holds the lock when the second starts).
+"$g" --simd scalar --capping off tune --problem pvtol:horizon=30 --optimizer random --budget 300 --threads 1 --quiet --out "$work/c" > /dev/null &
 first=$!
 for _ in $(seq 1 200); do  # wait until the first run holds the lock
   [ -e "$work/c/.lock" ] && ! flock -n "$work/c/.lock" true && break
