@@ -44,13 +44,18 @@ std::uint64_t stream(std::uint64_t seed, std::size_t a, std::size_t b, std::size
 
 /// The best, median and worst attainment surfaces of the runs' two-objective fronts
 /// (k = 1, ceil(n / 2), n), each a list of [f1, f2] corners.
-json attainment_json(const std::vector<const RunRecord*>& rs) {
+/// The runs' two-objective fronts as points of the attainment functions.
+std::vector<std::vector<Point2>> two_objective_fronts(const std::vector<const RunRecord*>& rs) {
   std::vector<std::vector<Point2>> fronts;
   for (const auto* r : rs) {
     std::vector<Point2> f;
     for (const auto& v : r->front) f.push_back({v[0], v[1]});
     fronts.push_back(std::move(f));
   }
+  return fronts;
+}
+
+json attainment_json(const std::vector<std::vector<Point2>>& fronts) {
   json out;
   const std::size_t n = fronts.size();
   for (const auto& [name, k] : std::vector<std::pair<std::string, std::size_t>>{{"best", 1}, {"median", (n + 1) / 2}, {"worst", n}}) {
@@ -279,7 +284,10 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
       o["best_run"] = {{"seed", best->seed}, {"best_f", json_number(best->best_f)}, {"variables", best->variables},
                        {"best_x", num_array(best->best_x)}, {"dir", best->dir.filename().string()}};
       if (best->extra.contains("closed_loop")) o["best_run"]["closed_loop"] = best->extra.at("closed_loop");
-      if (first.objectives.size() == 2) o["attainment"] = attainment_json(rs);
+      if (first.objectives.size() == 2) {
+        fronts2[names[oi]] = two_objective_fronts(rs);
+        o["attainment"] = attainment_json(fronts2[names[oi]]);
+      }
       if (!first.objectives.empty()) {
         o["front"] = front_json(rs, stream(cfg.seed, gi, oi, 1u << 20));
         // The run of median hypervolume (ties: the lower seed): its front for the figures
@@ -292,15 +300,6 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
         json pts = json::array();
         for (const auto& f : med->front) pts.push_back(num_array(f));
         o["median_front"] = {{"seed", med->seed}, {"hypervolume", json_number(std::isfinite(med->best_f) ? -med->best_f : 0.0)}, {"points", pts}};
-        if (first.objectives.size() == 2) {
-          std::vector<std::vector<Point2>> fr;
-          for (const auto* r : rs) {
-            std::vector<Point2> f;
-            for (const auto& v : r->front) f.push_back({v[0], v[1]});
-            fr.push_back(std::move(f));
-          }
-          fronts2[names[oi]] = std::move(fr);
-        }
       }
       p["optimizers"].push_back(o);
     }
