@@ -70,7 +70,7 @@ int execute_run(const RunRequest& request, std::ostream& out);
 /// the CLI's byte for byte). With `problem` the run minimises that object (a problem defined
 /// in Python) instead of building request.problem.
 RunResult execute_run_result(const RunRequest& request, std::ostream& out, const Problem* problem = nullptr,
-                             Optimizer* optimizer = nullptr);
+                             Optimizer* optimizer = nullptr, nlohmann::json* extra_out = nullptr);
 /// `gaintune report DIR [--out REPORT_DIR] [--ioh IOH_DIR] [--quiet]`; returns the exit status.
 int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,
                std::ostream& out);

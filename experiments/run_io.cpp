@@ -28,7 +28,8 @@ nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostrea
 }
 
 RunResult drive_run(const Problem& problem, std::unique_ptr<Problem> pooled, Optimizer& optimizer, const Budget& budget,
-                    const RunOptions& ro, const RunOrigin& origin, RunDirectory& unit, std::ostream& text) {
+                    const RunOptions& ro, const RunOrigin& origin, RunDirectory& unit, std::ostream& text,
+                    nlohmann::json* extra_out) {
   unit.check_targets(kRunFiles);
   const RunResult r = minimize(pooled ? *pooled : problem, optimizer, budget, ro);
   pooled.reset();  // leave the gate now: a cohort's other runs must not wait for this one's files
@@ -49,6 +50,7 @@ RunResult drive_run(const Problem& problem, std::unique_ptr<Problem> pooled, Opt
                                    {"seconds", r.seconds},
                                    {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
   write_run(unit, r, extra, manifest);
+  if (extra_out) *extra_out = std::move(extra);
   return r;
 }
 

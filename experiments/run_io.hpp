@@ -41,7 +41,8 @@ nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostrea
 /// evaluations_per_second) into `unit` as one unit. The run's summary and its point table go to
 /// `text`.
 RunResult drive_run(const Problem& problem, std::unique_ptr<Problem> pooled, Optimizer& optimizer, const Budget& budget,
-                    const RunOptions& ro, const RunOrigin& origin, RunDirectory& unit, std::ostream& text);
+                    const RunOptions& ro, const RunOrigin& origin, RunDirectory& unit, std::ostream& text,
+                    nlohmann::json* extra_out = nullptr);  // receives what result.json holds beyond the run
 
 /// Progress on stderr: evaluations done / budget, best f, ETA (the context calls it at most once a second).
 ProgressFn stderr_progress(const std::string& label);

@@ -476,8 +476,11 @@ PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, st
       req.out = *out;
       req.quiet = quiet;
       // A registry problem is rebuilt from its spec exactly as `gaintune tune` builds it.
-      res.r = cli::execute_run_result(req, text, problem.python ? problem.p.get() : nullptr, opt.get());
+      nlohmann::json extra;
+      res.r = cli::execute_run_result(req, text, problem.python ? problem.p.get() : nullptr, opt.get(), &extra);
       res.directory = std::filesystem::absolute(*out).string();
+      res.result_json = results::result_json(res.r, extra).dump(1) + "\n";  // the bytes write_run wrote
+      res.trace_csv = results::trace_csv(res.r);
     } else {
       RunOptions ro;
       ro.seed = seed;
@@ -487,7 +490,7 @@ PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, st
       res.r = minimize(*problem.p, *opt, Budget{budget, target, max_seconds}, ro);
       text << res.r.brief() << "\n";
     }
-    if (!out) {  // the files the CLI would write (with a directory they are on disk already)
+    if (!out) {  // the files the CLI would write
       const nlohmann::json extra = cli::run_extra(*problem.p, res.r, text);
       res.result_json = results::result_json(res.r, extra).dump(1) + "\n";
       res.trace_csv = results::trace_csv(res.r);

@@ -50,7 +50,7 @@ def _optimizer(o):
 
 class Result:
     """One run: best_x, best_f, evaluations, stop, trace (evals, best_f, violation arrays), and
-    ``json``: the run's result.json as a dict (with ``out`` given, the file's content)."""
+    ``json``: the run's result.json as a dict (with ``out`` given, what the file holds)."""
 
     def __init__(self, native):
         self._r = native
@@ -63,20 +63,14 @@ class Result:
         return {"evals": self._r.trace_evals, "best_f": self._r.trace_best_f,
                 "violation": self._r.trace_violation}
 
-    def _file(self, name, native):
-        if self._r.directory:
-            with open(os.path.join(self._r.directory, name), encoding="utf-8") as f:
-                return f.read()
-        return native()
-
     @property
     def result_json_text(self):
-        """result.json's text (the CLI's bytes for the same arguments)."""
-        return self._file("result.json", self._r._result_json)
+        """result.json's text (the CLI's bytes for the same arguments; with ``out``, the file's)."""
+        return self._r._result_json()
 
     @property
     def trace_csv_text(self):
-        return self._file("trace.csv", self._r._trace_csv)
+        return self._r._trace_csv()
 
     @property
     def json(self):

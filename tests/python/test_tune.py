@@ -30,6 +30,8 @@ def test_files_are_the_clis_byte_for_byte(tmp_path, cli, problem, optimizer, opt
     assert m.result_json_text.encode() == (tmp_path / "cli" / "result.json").read_bytes()
     assert m.trace_csv_text.encode() == (tmp_path / "cli" / "trace.csv").read_bytes()
     assert (tmp_path / "py" / "COMPLETE").exists()
+    assert r.result_json_text.encode() == (tmp_path / "py" / "result.json").read_bytes()
+    assert r.trace_csv_text.encode() == (tmp_path / "py" / "trace.csv").read_bytes()
     assert r.best_f == m.best_f and list(r.best_x) == list(m.best_x)
     assert r.json["best_f"] == r.best_f
     assert list(r.trace["evals"]) == [t[0] for t in r.json["trace"]]
