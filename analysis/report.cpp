@@ -13,6 +13,7 @@
 #include "analysis/summary.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/goals.hpp"
 #include "core/parse.hpp"
 
 namespace gaintune::analysis {
@@ -121,7 +122,10 @@ RunRecord run_record(const json& j, const std::filesystem::path& d) {
       r.objectives = j.at("objectives").get<std::vector<std::string>>();
       if (j.contains("reference_objectives")) r.reference_objectives = j.at("reference_objectives").get<std::vector<double>>();
       for (const auto& e : j.at("archive"))
-        if (!e.contains("violation") || e.at("violation").get<double>() == 0.0) r.front.push_back(e.at("f").get<std::vector<double>>());
+        if (!e.contains("violation") || e.at("violation").get<double>() == 0.0) {
+          r.front.push_back(e.at("f").get<std::vector<double>>());
+          r.front_x.push_back(e.at("x").get<std::vector<double>>());
+        }
       if (j.contains("igd_plus") && j.at("igd_plus").is_number()) r.igd_plus = j.at("igd_plus").get<double>();
       if (j.contains("epsilon") && j.at("epsilon").is_number()) r.epsilon = j.at("epsilon").get<double>();
     }
@@ -160,6 +164,28 @@ json compare_samples(const std::vector<double>& a, const std::vector<double>& b,
           {"median_a", json_number(median(a))},
           {"median_b", json_number(median(b))}};
 }
+
+namespace {
+/// One optimizer's part of the decision view: over the union of its runs' fronts (in seed
+/// order, each in arrival order), the point that meets the picks with the least of `least`, and
+/// how many runs hold such a point.
+json decision_json(const Decision& d, const std::vector<const RunRecord*>& rs) {
+  std::vector<std::vector<double>> all;
+  std::vector<std::pair<const RunRecord*, std::size_t>> from;
+  std::size_t meeting = 0;
+  for (const RunRecord* r : rs) {
+    if (std::any_of(r->front.begin(), r->front.end(), [&](const std::vector<double>& f) { return meets(d, f); })) ++meeting;
+    for (std::size_t i = 0; i < r->front.size(); ++i) all.push_back(r->front[i]), from.push_back({r, i});
+  }
+  json o{{"runs_meeting", meeting}, {"runs", rs.size()}, {"point", nullptr}};
+  if (const long at = decide(d, all); at >= 0) {
+    const auto& [r, i] = from[static_cast<std::size_t>(at)];
+    o["point"] = {{"seed", r->seed}, {"dir", r->dir.filename().string()}, {"f", num_array(r->front[i])},
+                  {"x", num_array(r->front_x[i])}, {"variables", r->variables}};
+  }
+  return o;
+}
+}  // namespace
 
 json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg) {
   // Groups: (problem, budget) -> optimizer -> runs, in first-seen order.
@@ -239,6 +265,14 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
     const auto grid = log_grid(budget, 10);
     p["grid"] = grid;
     p["optimizers"] = json::array();
+    // The decision view of a front problem (the suite's pick / least): checked here against the
+    // runs' objective names (InputError naming the problem).
+    std::optional<Decision> decision;
+    if (const auto it = cfg.decisions.find(label); it != cfg.decisions.end() && !first.objectives.empty()) {
+      decision = parse_decision(it->second.first, it->second.second, first.objectives, "report: problem " + quote_text(label),
+                                "pick", "least");
+      p["decision"] = {{"pick", it->second.first}, {"least", decision->least_name}};
+    }
     std::map<std::string, std::vector<double>> finals;
     std::map<std::string, std::vector<std::uint64_t>> seeds;
     std::map<std::string, std::vector<std::vector<Point2>>> fronts2;  // two-objective fronts by optimizer
@@ -300,6 +334,7 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
         json pts = json::array();
         for (const auto& f : med->front) pts.push_back(num_array(f));
         o["median_front"] = {{"seed", med->seed}, {"hypervolume", json_number(std::isfinite(med->best_f) ? -med->best_f : 0.0)}, {"points", pts}};
+        if (decision) o["decision"] = decision_json(*decision, rs);
       }
       p["optimizers"].push_back(o);
     }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -32,6 +33,7 @@ struct RunRecord {
   std::vector<std::string> objectives;
   std::vector<double> reference_objectives;  // the hypervolume's reference point
   std::vector<std::vector<double>> front;
+  std::vector<std::vector<double>> front_x;  // the points of `front`
   std::optional<double> igd_plus, epsilon;  // against the true front, where it is known
   nlohmann::json extra;  // the problem's part of result.json ("closed_loop")
   std::filesystem::path dir;
@@ -50,6 +52,9 @@ struct ReportConfig {
   std::size_t target_count = 20;      // otherwise log-spaced targets (see docs/experiments.md)
   bool paired = true;                 // same seeds for every optimizer: Wilcoxon signed-rank
   std::uint64_t seed = 1;             // bootstrap streams
+  /// The decision view of front problems, by problem label: (pick, least) as the suite gives
+  /// them (core/goals.hpp, parse_decision).
+  std::map<std::string, std::pair<std::string, std::string>> decisions;
   double alpha = 0.05;
   /// The baseline of a problem without a known optimum, by its canonical spec: the name and the
   /// value of its first reference point (PVTOL: Table 1, f = J there), or nullopt. The target

@@ -52,6 +52,40 @@ MetricGoals parse_metric_goals(const std::string& require, const std::string& ob
   return g;
 }
 
+Decision parse_decision(const std::string& pick, const std::string& least, const std::vector<std::string>& objectives,
+                        const std::string& what, const std::string& pick_key, const std::string& least_key) {
+  Decision d;
+  d.pick_text = pick;
+  d.least_name = least.empty() ? (objectives.empty() ? "" : objectives.front()) : least;
+  auto index = [&](const std::string& name, const std::string& key) {
+    const auto it = std::find(objectives.begin(), objectives.end(), name);
+    if (it == objectives.end())
+      throw InputError(what + ": " + key + ": unknown objective " + quote_text(name) + " (allowed: " + join(objectives) + ")");
+    return static_cast<std::size_t>(it - objectives.begin());
+  };
+  if (!pick.empty()) {
+    d.pick = parse_metric_goals(pick, "", "", what + ": " + pick_key).require;
+    for (const auto& r : d.pick) d.at.push_back(index(r.metric, pick_key));
+  }
+  d.least = index(d.least_name, least_key);
+  return d;
+}
+
+bool meets(const Decision& d, const std::vector<double>& f) {
+  for (std::size_t r = 0; r < d.pick.size(); ++r)
+    if (!(d.pick[r].constraint(f.at(d.at[r])) <= 0.0)) return false;
+  return true;
+}
+
+long decide(const Decision& d, const std::vector<std::vector<double>>& front) {
+  long best = -1;
+  for (std::size_t i = 0; i < front.size(); ++i) {
+    const double v = front[i].at(d.least);
+    if (meets(d, front[i]) && (best < 0 || v < front[static_cast<std::size_t>(best)][d.least])) best = static_cast<long>(i);
+  }
+  return best;
+}
+
 std::vector<std::pair<std::string, std::string>> canonical_goal_keys(const MetricGoals& goals) {
   std::vector<std::pair<std::string, std::string>> out;
   auto joined = [](const auto& items, auto text) {

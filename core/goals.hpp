@@ -39,6 +39,24 @@ MetricGoals parse_metric_goals(const std::string& require, const std::string& ob
 /// The canonical texts of the three keys (empty when not set), for the problem's spec.
 std::vector<std::pair<std::string, std::string>> canonical_goal_keys(const MetricGoals& goals);
 
+/// The decision view (docs/multiobjective.md): among the points of a front, the one that meets
+/// every requirement `pick` (the require= syntax, on the objective names) with the least value
+/// of the objective `least` (empty: the first); the first listed wins ties.
+struct Decision {
+  std::vector<Requirement> pick;
+  std::vector<std::size_t> at;  // the objective index of each pick
+  std::size_t least = 0;        // index of the objective minimised
+  std::string pick_text, least_name;
+};
+/// Parses and checks a decision against the objective names; InputError naming `what`,
+/// `pick_key` / `least_key` and the allowed names.
+Decision parse_decision(const std::string& pick, const std::string& least, const std::vector<std::string>& objectives,
+                        const std::string& what, const std::string& pick_key, const std::string& least_key);
+/// Whether objective vector f meets every pick.
+bool meets(const Decision& d, const std::vector<double>& f);
+/// The index in `front` (objective vectors) of the decision's point; -1 when none meets it.
+long decide(const Decision& d, const std::vector<std::vector<double>>& front);
+
 /// `inner` with requirements and objectives on its report's metrics. InputError if it has no
 /// report, names a metric it does not have (listing those it has), or gives a reference of the
 /// wrong size or without objectives.

@@ -16,6 +16,7 @@
 #include "analysis/table.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/json_number.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"
 #include "experiments/cli.hpp"
@@ -65,6 +66,8 @@ DeclaredSuite read_declared(const std::filesystem::path& dir) {
   cfg.target_values = d.suite.targets.values;
   cfg.target_count = d.suite.targets.count;
   for (const auto& o : d.suite.optimizers) cfg.optimizer_order.push_back(o.label);
+  for (const auto& p : d.suite.problems)
+    if (!p.pick.empty() || !p.least.empty()) cfg.decisions[p.label] = {p.pick, p.least};
   d.declared = output.declared.size();
   for (std::size_t i = 0; i < output.complete.size(); ++i)
     d.runs.push_back(analysis::run_record(output.stored[i].result, dir / output.complete[i]->dir));
@@ -97,6 +100,36 @@ std::vector<std::pair<std::string, std::filesystem::path>> closed_loop_figures(c
   std::vector<const PointReport*> ptrs;
   for (const auto& r : reps) ptrs.push_back(&r);
   return draw_figures(out / ("closed_loop_p" + std::to_string(index)), labels, ptrs, "--out");
+}
+
+/// The decision view's points simulated again: the point of every optimizer that meets the
+/// problem's picks with the least of `least` (report.json optimizers[].decision) and the first
+/// reference point, their metrics, and their figures from the problem's own figure list.
+struct DecisionView {
+  std::vector<std::string> labels;
+  std::vector<PointReport> reports;
+  std::vector<std::pair<std::string, std::filesystem::path>> figures;
+};
+DecisionView decision_view(const json& problem, std::size_t index, const std::filesystem::path& out) {
+  DecisionView v;
+  const auto built = ProblemRegistry::global().make(problem.at("spec").get<std::string>());
+  const PointReporter* reporter = built->reporter();
+  if (!reporter) return v;
+  for (const auto& o : problem.at("optimizers"))
+    if (o.contains("decision") && !o.at("decision").at("point").is_null()) {
+      v.reports.push_back(reporter->report(o.at("decision").at("point").at("x").get<std::vector<double>>(), 10));
+      v.labels.push_back(o.at("label").get<std::string>());
+    }
+  if (v.reports.empty()) return v;
+  const auto refs = built->reference_points();
+  if (!refs.empty()) {
+    v.reports.push_back(reporter->report(refs.front().x, 10));
+    v.labels.push_back(refs.front().name);
+  }
+  std::vector<const PointReport*> ptrs;
+  for (const auto& r : v.reports) ptrs.push_back(&r);
+  v.figures = draw_figures(out / ("decision_p" + std::to_string(index)), v.labels, ptrs, "--out");
+  return v;
 }
 
 }  // namespace
@@ -280,6 +313,52 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
         doc.figure(png, pl + ": best point vs the first reference point (" + name + ")",
                    std::filesystem::relative(png, stage));
     }
+  }
+  // The decision view: per optimizer, the front point meeting the picks with the least of the
+  // rest, its objectives and how many runs reach the picks; the points simulated again.
+  for (std::size_t i = 0; i < report.at("problems").size(); ++i) {
+    const auto& p = report.at("problems")[i];
+    if (!p.contains("decision")) continue;
+    const std::string pl = p.at("label").get<std::string>();
+    const std::string pick = p.at("decision").at("pick").get<std::string>();
+    const std::string least = p.at("decision").at("least").get<std::string>();
+    doc.heading(2, pl + ": decision view");
+    doc.paragraph("Among every run's feasible front points, the one that meets " + (pick.empty() ? std::string("no requirement") : pick) +
+                  " with the least " + least + " (`pick` and `least` of the suite's problem; docs/multiobjective.md).");
+    std::vector<std::string> head{"optimizer", "runs meeting the picks", "seed"};
+    for (const auto& n : p.at("objectives")) head.push_back(n.get<std::string>());
+    auto t = report_table(pl + ": the decision point of each optimizer", head);
+    for (const auto& o : p.at("optimizers")) {
+      const auto& d = o.at("decision");
+      std::vector<std::string> row{o.at("label"), std::to_string(d.at("runs_meeting").get<std::size_t>()) + " of " +
+                                                      std::to_string(d.at("runs").get<std::size_t>())};
+      if (d.at("point").is_null()) {
+        row.push_back("—");
+        for (std::size_t k = 0; k < p.at("objectives").size(); ++k) row.push_back("—");
+      } else {
+        row.push_back(std::to_string(d.at("point").at("seed").get<std::uint64_t>()));
+        for (const auto& v : d.at("point").at("f")) row.push_back(cell(v, 5));
+      }
+      t.add_row(row);
+    }
+    doc.table(t);
+    const DecisionView view = decision_view(p, i, stage);
+    if (!view.reports.empty()) {
+      std::vector<std::string> mh{"metric"};
+      mh.insert(mh.end(), view.labels.begin(), view.labels.end());
+      auto m = report_table(pl + ": closed-loop metrics of the decision points and the first reference point", mh);
+      std::vector<std::string> status{"status"};
+      for (const auto& r : view.reports) status.push_back(r.status);
+      m.add_row(status);
+      for (std::size_t k = 0; k < view.reports.front().metrics.size(); ++k) {
+        std::vector<std::string> row{view.reports.front().metrics[k].name};
+        for (const auto& r : view.reports) row.push_back(cell(json_number(r.metrics[k].value), 5));
+        m.add_row(row);
+      }
+      doc.table(m);
+    }
+    for (const auto& [name, png] : view.figures)
+      doc.figure(png, pl + ": decision points vs the first reference point (" + name + ")", std::filesystem::relative(png, stage));
   }
   const auto& rk = report.at("ranking");
   const bool by_seeds = rk.value("block_kind", "problems") == "seeds";

@@ -49,29 +49,21 @@ std::vector<double> pick_from_front(const SimulateArgs& a, std::string& spec, st
   if (!j.contains("archive") || !j.contains("objectives"))
     throw InputError(what + ": not a front (its problem has one objective; see docs/multiobjective.md)");
   const auto names = j.at("objectives").get<std::vector<std::string>>();
-  auto index = [&](const std::string& name, const std::string& flag) {
-    const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) throw InputError(flag + ": unknown objective " + quote_text(name) + " (allowed: " + join(names) + ")");
-    return static_cast<std::size_t>(it - names.begin());
-  };
-  const MetricGoals goals = parse_metric_goals(a.pick, "", "", "--pick");
-  std::vector<std::size_t> at;
-  for (const auto& r : goals.require) at.push_back(index(r.metric, "--pick"));
-  const std::size_t least = a.least.empty() ? 0 : index(a.least, "--least");
-  const nlohmann::json* best = nullptr;
-  double best_value = std::numeric_limits<double>::infinity();
-  std::size_t feasible = 0;
+  const Decision decision = parse_decision(a.pick, a.least, names, "simulate", "--pick", "--least");
+  std::vector<const nlohmann::json*> entries;  // the feasible archive points, in arrival order
+  std::vector<std::vector<double>> front;
   for (const auto& e : j.at("archive")) {
     if (e.contains("violation") && e.at("violation").get<double>() > 0.0) continue;
-    ++feasible;
-    auto f = [&](std::size_t k) { return e.at("f").at(k).is_number() ? e.at("f").at(k).get<double>() : std::numeric_limits<double>::infinity(); };
-    bool meets = true;
-    for (std::size_t r = 0; r < at.size(); ++r) meets = meets && goals.require[r].constraint(f(at[r])) <= 0.0;
-    if (meets && (best == nullptr || f(least) < best_value)) best = &e, best_value = f(least);
+    std::vector<double> f;
+    for (const auto& v : e.at("f")) f.push_back(v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity());
+    entries.push_back(&e);
+    front.push_back(std::move(f));
   }
-  if (!best)
-    throw InputError("--pick: no feasible point of the front (" + std::to_string(feasible) + " of " +
+  const long at = decide(decision, front);
+  if (at < 0)
+    throw InputError("--pick: no feasible point of the front (" + std::to_string(front.size()) + " of " +
                      std::to_string(j.at("archive").size()) + ") meets " + quote_text(a.pick));
+  const nlohmann::json* best = entries[static_cast<std::size_t>(at)];
   spec = j.at("problem").get<std::string>();
   chosen = "front point: evaluation " + std::to_string(best->at("evaluation").get<std::size_t>()) + " of " + run.dir.string();
   for (std::size_t k = 0; k < names.size(); ++k) chosen += ", " + names[k] + " = " + best->at("f").at(k).dump();

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/goals.hpp"
 #include "core/optimizer.hpp"
 #include "core/parse.hpp"
 #include "core/plugin.hpp"
@@ -152,9 +153,11 @@ Suite load_suite(const std::string& path, bool build) {
   for (std::size_t i = 0; i < probs->as_array()->size(); ++i) {
     const auto& t = *probs->as_array()->get(i)->as_table();
     const std::string at = "problems[" + std::to_string(i) + "].";
-    r.only_keys(t, at, {"label", "spec"});
+    r.only_keys(t, at, {"label", "spec", "pick", "least"});
     SuiteProblem p;
     p.spec = r.string(t, "spec", at + "spec", true);
+    p.pick = r.string(t, "pick", at + "pick", false, "");
+    p.least = r.string(t, "least", at + "least", false, "");
     std::unique_ptr<Problem> built;
     try {
       if (build) built = ProblemRegistry::global().make(p.spec);
@@ -165,6 +168,18 @@ Suite load_suite(const std::string& path, bool build) {
     p.label = r.string(t, "label", at + "label", false, default_label(p.spec.substr(0, p.spec.find(':'))));
     check_label(r, t.get("label") ? t.get("label") : &t, at + "label", p.label);
     if (!labels.insert(p.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(p.label));
+    // The report's decision view (docs/multiobjective.md): a front problem's point that meets
+    // `pick` with the least of `least`, checked against the problem's objective names.
+    if ((t.get("pick") || t.get("least")) && build) {
+      const toml::node* key = t.get("pick") ? t.get("pick") : t.get("least");
+      if (built->objective_count() < 2)
+        r.fail(key, at + (t.get("pick") ? "pick" : "least"), "a decision needs a problem with objectives=... (a front)");
+      try {
+        parse_decision(p.pick, p.least, built->objective_names(), "decision", "pick", "least");
+      } catch (const InputError& e) {
+        r.fail(key, at + (t.get("pick") ? "pick" : "least"), e.what());
+      }
+    }
     // Every optimizer that runs on it must accept this problem with every budget (minimum
     // budget, memory, residuals).
     for (std::size_t j = 0; j < suite.optimizers.size() && build; ++j) {

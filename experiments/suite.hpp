@@ -18,6 +18,7 @@ namespace gaintune::cli {
 struct SuiteProblem {
   std::string label;  // unique; a directory name
   std::string spec;   // as written; the runs record the canonical form
+  std::string pick, least;  // the report's decision view on a front (empty: none)
 };
 
 struct SuiteOptimizer {

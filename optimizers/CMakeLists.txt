@@ -5,6 +5,7 @@ find_package(Ceres REQUIRED)
 add_library(gaintune_optimizers STATIC
   random_search.cpp
   nsga2.cpp
+  moead.cpp
   reference_point.cpp
   firefly.cpp
   pso.cpp

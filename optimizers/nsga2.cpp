@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/pareto.hpp"
 #include "core/registry.hpp"
+#include "optimizers/variation.hpp"
 
 namespace gaintune {
 
@@ -108,17 +109,7 @@ void Nsga2::run(EvaluationContext& ctx, Rng& rng) {
     for (long k = 0; k < d; ++k) {
       const double lo = b.lower[k], hi = b.upper[k];
       if (!(hi > lo) || !(rng.uniform() < pm)) continue;
-      const double y = x[k], d1 = (y - lo) / (hi - lo), d2 = (hi - y) / (hi - lo), u = rng.uniform();
-      const double power = 1.0 / (opt_.eta_m + 1.0);
-      double dq;
-      if (u <= 0.5) {
-        const double val = 2.0 * u + (1.0 - 2.0 * u) * std::pow(1.0 - d1, opt_.eta_m + 1.0);
-        dq = std::pow(val, power) - 1.0;
-      } else {
-        const double val = 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * std::pow(1.0 - d2, opt_.eta_m + 1.0);
-        dq = 1.0 - std::pow(val, power);
-      }
-      x[k] = std::clamp(y + dq * (hi - lo), lo, hi);
+      x[k] = polynomial_mutation(x[k], lo, hi, opt_.eta_m, rng.uniform());
     }
   };
   auto crossover = [&](long p1, long p2, long c1, long c2) {

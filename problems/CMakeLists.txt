@@ -34,4 +34,5 @@ set_source_files_properties(closed_loop/vecmath_avx.cpp PROPERTIES COMPILE_OPTIO
 set_source_files_properties(closed_loop/vecmath_avx512.cpp PROPERTIES COMPILE_OPTIONS -mavx512f)
 # The lane kernels' vector helpers are inlined into one function per target (AVX2, AVX-512),
 # never called across targets: GCC's note that their ABI would differ there does not apply.
-set_source_files_properties(pvtol/batch.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+# -fno-math-errno: sqrt need not set errno (its result is the same), so it can stay in registers.
+set_source_files_properties(pvtol/batch.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-fno-math-errno")

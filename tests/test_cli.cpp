@@ -810,3 +810,60 @@ TEST_CASE("simulate --front picks the front point that meets --pick with the lea
                     {"simulate", "--front", (dir / "missing").string()}},
                    [] {});
 }
+
+TEST_CASE("report: the decision view picks each optimizer's front point that meets the suite's pick with the least of least",
+          "[cli][front][report]") {
+  const auto dir = temp_dir("gaintune_cli_decision");
+  const auto file = dir / "s.toml", out = dir / "out";
+  const std::string head = "budget = 400\nseeds = 2\n[[problems]]\nlabel = \"pi\"\n"
+                           "spec = \"pid:plant=fotd,controller=pi,ms_max=2,objectives=iae_load+ms\"\n";
+  const std::string opts = "[[optimizers]]\nname = \"nsga2\"\noptions = { population = 20 }\n"
+                           "[[optimizers]]\nname = \"moead\"\noptions = { population = 20 }\n";
+  { std::ofstream(file) << head << "pick = \"ms<1.4\"\nleast = \"iae_load\"\n" << opts; }
+  REQUIRE(cli({"run", file.string(), "--out", out.string(), "--quiet"}).status == 0);
+  REQUIRE(cli({"report", out.string(), "--quiet"}).status == 0);
+  const auto rep = nlohmann::json::parse(read(out / "report" / "report.json"));
+  const auto& p = rep.at("problems").at(0);
+  CHECK(p.at("decision") == nlohmann::json({{"pick", "ms<1.4"}, {"least", "iae_load"}}));
+  for (const auto& o : p.at("optimizers")) {
+    // By hand over the runs' archives (seed order, arrival order): feasible, ms < 1.4, least IAE.
+    double best = HUGE_VAL;
+    std::size_t meeting = 0;
+    nlohmann::json x;
+    for (const char* seed : {"s1", "s2"}) {
+      const auto j = nlohmann::json::parse(read(out / "runs" / "pi" / o.at("label").get<std::string>() / "b400" / seed / "result.json"));
+      bool any = false;
+      for (const auto& e : j.at("archive")) {
+        if (e.contains("violation") && e.at("violation").get<double>() > 0.0) continue;
+        if (!(e.at("f").at(1).get<double>() < 1.4)) continue;
+        any = true;
+        if (e.at("f").at(0).get<double>() < best) best = e.at("f").at(0).get<double>(), x = e.at("x");
+      }
+      meeting += any;
+    }
+    const auto& d = o.at("decision");
+    REQUIRE(best < HUGE_VAL);
+    CHECK(d.at("runs_meeting").get<std::size_t>() == meeting);
+    CHECK(d.at("point").at("f").at(0).get<double>() == best);
+    CHECK(d.at("point").at("x") == x);
+  }
+  const std::string md = read(out / "report" / "report.md");
+  CHECK(md.find("## pi: decision view") != std::string::npos);
+  CHECK(md.find("closed-loop metrics of the decision points") != std::string::npos);
+  CHECK(std::filesystem::exists(out / "report" / "decision_p0" / "load.png"));
+  // A pick on an unknown objective, a decision on a one-objective problem: one line naming the key.
+  for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
+           {head + "pick = \"foo<1\"\n" + opts, "key 'problems[0].pick'"},
+           {head + "least = \"ms2\"\n" + opts, "unknown objective 'ms2' (allowed: iae_load, ms)"},
+           {"budget = 400\nseeds = 2\n[[problems]]\nspec = \"pid\"\npick = \"ms<1.4\"\n[[optimizers]]\nname = \"cmaes\"\n",
+            "a decision needs a problem with objectives="}}) {
+    { std::ofstream(dir / "bad.toml") << text; }
+    const auto r = cli({"run", (dir / "bad.toml").string(), "--out", (dir / "o2").string(), "--quiet"});
+    INFO(text << "\n=> " << r.err);
+    CHECK(r.status == 2);
+    CHECK(one_line(r.err));
+    CHECK(r.err.find(message) != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir / "o2"));
+  }
+  std::filesystem::remove_all(dir);
+}

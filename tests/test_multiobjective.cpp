@@ -311,6 +311,40 @@ TEST_CASE("moead: pagmo's MOEA/D converges to the fronts of ZDT1 and DTLZ2", "[p
   CHECK(*d.igd_plus < 0.03);
 }
 
+TEST_CASE("moead: ours converges to the fronts of ZDT1 and DTLZ2, beside pagmo's at the same budget", "[moead][slow]") {
+  const RunResult z = run("zdt1", "moead", 25000, 1);
+  REQUIRE(z.igd_plus);
+  CHECK(*z.igd_plus < 0.02);
+  CHECK(z.evaluations == 25000);
+  const RunResult d = run("dtlz2", "moead:population=105", 30000, 1);
+  REQUIRE(d.igd_plus);
+  CHECK(*d.igd_plus < 0.03);
+  // The anchor at the same budget and population (its defaults are Li & Zhang's, as ours).
+  const RunResult pz = run("zdt1", "pagmo:moead:population=100", 25000, 1);
+  CAPTURE(z.hypervolume, pz.hypervolume);
+  CHECK(z.hypervolume > 0.98 * pz.hypervolume);
+}
+
+TEST_CASE("moead: constrained fronts, results independent of threads, the lattice's size, bad options", "[moead]") {
+  const RunResult bk = run("binh_korn", "moead:population=40", 4000, 2);
+  REQUIRE(bk.igd_plus);
+  CHECK(*bk.igd_plus < 1.0);  // objectives span [0, 136] x [4, 50]
+  CHECK(bk.best_violation == 0.0);
+  for (const auto& e : bk.archive) CHECK(e.violation == 0.0);
+  for (const std::string problem : {"zdt3", "binh_korn", "dtlz1:objectives=3"}) {
+    CAPTURE(problem);
+    const auto a = results::result_json(run(problem, "moead:population=24", 1200, 5, 1)).dump();
+    CHECK(a == results::result_json(run(problem, "moead:population=24", 1200, 5, 2)).dump());
+    CHECK(a != results::result_json(run(problem, "moead:population=24", 1200, 6, 2)).dump());
+  }
+  // Three objectives: the lattice for at least 20 subproblems has 21 (H = 5); the budget runs out
+  // inside a generation and every evaluation is counted.
+  const RunResult d = run("dtlz2", "moead:population=20", 1000, 3);
+  CHECK(d.evaluations == 1000);
+  CHECK_THROWS_WITH(run("zdt1", "moead:neighbours=1", 1000, 1), Catch::Contains("neighbours"));
+  CHECK_THROWS_WITH(run("sphere", "moead", 1000, 1), Catch::Contains("builds fronts"));
+}
+
 TEST_CASE("goals: requirements are normalised constraints on the report's metrics, with margins", "[goals]") {
   const auto p = ProblemRegistry::global().make("pvtol:controller=hob,horizon=8,require=rms_error<0.01+settling_time>1");
   CHECK(p->spec().find(",require=rms_error<0.01+settling_time>1") != std::string::npos);
@@ -373,7 +407,10 @@ TEST_CASE("goals: a batch of PVTOL objectives and requirements in the SIMD lanes
   // 12 gains in [0.6, 1.4] x Table 1, plus a non-finite point and a structurally infeasible one.
   for (const std::string spec : {"pvtol:controller=hob,trajectory=spiral_eight,gains=all,objectives=rms_error+effort+tv_u2",
                                  "pvtol:controller=smc,gains=a1+a2,require=rms_error<0.01+settling_time<20",
-                                 "pvtol:controller=ismc,horizon=5,objectives=itae+effort,require=max_error<1"}) {
+                                 "pvtol:controller=ismc,horizon=5,objectives=itae+effort,require=max_error<1",
+                                 "pvtol:controller=hob,horizon=6,scenarios=3,objectives=rms_error_p90+tv_u2_p90",
+                                 "pvtol:controller=hob,horizon=8,trajectory=all,gains=b1+b2+b3+a1,w_e=0,w_tv=0,"
+                                 "require=settling_time_max<5+rms_error_eight<0.01"}) {
     const auto p = ProblemRegistry::global().make(spec);
     const std::size_t d = p->dimension(), m = p->objective_count(), nc = p->constraint_count();
     const auto t1 = p->reference_points().front().x;

@@ -65,9 +65,12 @@ struct LaneMask {
   typename Lanes<W>::M m;
   /// The lanes that are true, as bits.
   LaneBits bits() const {
-    LaneBits b = 0;
-    for (int i = 0; i < W; ++i) b |= static_cast<LaneBits>(m[i] != 0) << i;
-    return b;
+    typename Lanes<W>::M bit;  // lane i: bit i where true (one AND), then an OR over the lanes
+    for (int i = 0; i < W; ++i) bit[i] = std::int64_t{1} << i;
+    const typename Lanes<W>::M on = m & bit;
+    std::int64_t b = 0;
+    for (int i = 0; i < W; ++i) b |= on[i];
+    return static_cast<LaneBits>(b);
   }
   bool lane(int i) const { return m[i] != 0; }
   void set(int i, bool on) { m[i] = on ? -1 : 0; }
@@ -186,39 +189,55 @@ inline T sgn(const T& v) { return select(v > 0.0, T(1.0), select(v < 0.0, T(-1.0
 /// sat(v) = v clamped to [-1, 1].
 template <class T>
 inline T sat(const T& v) { return select(v > 1.0, T(1.0), select(v < -1.0, T(-1.0), v)); }
+/// sqrt(x), correctly rounded (IEEE), lane by lane. (The lane kernels are compiled with
+/// -fno-math-errno, which changes no result, so the compiler may use vector square roots.)
+inline double sqrt_of(double x) { return std::sqrt(x); }
+template <int W>
+inline Lanes<W> sqrt_of(const Lanes<W>& x) {
+  Lanes<W> r;
+  for (int i = 0; i < W; ++i) r.v[i] = std::sqrt(x.v[i]);
+  return r;
+}
 /// True where x is finite (|x| <= DBL_MAX: false for inf and NaN).
 template <class T>
 inline MaskOf<T> finite(const T& x) { return abs_of(x) <= std::numeric_limits<double>::max(); }
 
 // ---- the transcendental functions: vecmath.hpp's on every lane (inactive lanes get 0) ---------
 /// Lane i of the result = f(lane i) where `active`, 0 elsewhere; `f4`/`f8` take pointers.
+/// The lanes of `active` as a mask: lane i tests bit i (one vector AND and compare).
+template <int W>
+inline LaneMask<W> mask_of_bits(LaneBits active) {
+  using M = typename Lanes<W>::M;
+  M bit;
+  for (int i = 0; i < W; ++i) bit[i] = std::int64_t{1} << i;
+  return {(bit & static_cast<std::int64_t>(active)) != 0};
+}
 template <int W>
 inline Lanes<W> keep_active(const Lanes<W>& r, LaneBits active) {
-  typename Lanes<W>::M on{};
-  for (int i = 0; i < W; ++i) on[i] = (active >> i & 1u) ? -1 : 0;
-  return Lanes<W>(on ? r.v : typename Lanes<W>::V{});
+  return Lanes<W>(mask_of_bits<W>(active).m ? r.v : typename Lanes<W>::V{});
 }
 inline void lane_sincos(double x, double& s, double& c, LaneBits) { vecmath::sincos(x, s, c); }
+// The vector functions read and write the lanes in place (GCC's vector types alias their
+// element type, so a double* into one is valid).
+template <int W>
+inline const double* lane_data(const Lanes<W>& x) { return reinterpret_cast<const double*>(&x.v); }
+template <int W>
+inline double* lane_data(Lanes<W>& x) { return reinterpret_cast<double*>(&x.v); }
 template <int W>
 inline void lane_sincos(const Lanes<W>& x, Lanes<W>& s, Lanes<W>& c, LaneBits active) {
-  alignas(64) double in[W], so[W], co[W];
-  for (int i = 0; i < W; ++i) in[i] = x.v[i];
-  if constexpr (W == 2) vecmath::sincos2(in, so, co);
-  else if constexpr (W == 4) vecmath::sincos4(in, so, co);
-  else vecmath::sincos8(in, so, co);
-  for (int i = 0; i < W; ++i) s.v[i] = so[i], c.v[i] = co[i];
-  s = keep_active(s, active), c = keep_active(c, active);
+  Lanes<W> so, co;
+  if constexpr (W == 2) vecmath::sincos2(lane_data(x), lane_data(so), lane_data(co));
+  else if constexpr (W == 4) vecmath::sincos4(lane_data(x), lane_data(so), lane_data(co));
+  else vecmath::sincos8(lane_data(x), lane_data(so), lane_data(co));
+  s = keep_active(so, active), c = keep_active(co, active);
 }
 inline double lane_atan(double x, LaneBits) { return vecmath::atan(x); }
 template <int W>
 inline Lanes<W> lane_atan(const Lanes<W>& x, LaneBits active) {
-  alignas(64) double in[W], out[W];
-  for (int i = 0; i < W; ++i) in[i] = x.v[i];
-  if constexpr (W == 2) vecmath::atan2_lanes(in, out);
-  else if constexpr (W == 4) vecmath::atan4(in, out);
-  else vecmath::atan8(in, out);
   Lanes<W> r;
-  for (int i = 0; i < W; ++i) r.v[i] = out[i];
+  if constexpr (W == 2) vecmath::atan2_lanes(lane_data(x), lane_data(r));
+  else if constexpr (W == 4) vecmath::atan4(lane_data(x), lane_data(r));
+  else vecmath::atan8(lane_data(x), lane_data(r));
   return keep_active(r, active);
 }
 /// u / 3 (rounded down) for every lane with u < 2^63, with 32-bit multiplies only (x86 has no

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <type_traits>
+
+#include "problems/closed_loop/lanes.hpp"
 
 namespace gaintune::closed_loop {
 
@@ -19,43 +22,80 @@ struct ErrorMetrics {
   std::size_t samples = 0;
 };
 
-class ErrorAccumulator {
+/// Where a sample lies on the time grid, as the accumulators need it: has_prev (k > 0: an input
+/// pair (k-1, k) exists), in_window (k >= window start), pair_in_window (k - 1 >= window start,
+/// k > 0). One bool each for one loop; a lane mask each for lanes (lanes.hpp).
+template <class T>
+struct SamplePosition {
+  MaskOf<T> has_prev, in_window, pair_in_window;
+};
+inline SamplePosition<double> sample_position(std::size_t k, std::size_t window_start) {
+  return {k > 0, k >= window_start, k > 0 && k - 1 >= window_start};
+}
+
+/// The accumulators are written once for T = double (one loop) and T = Lanes<W> (W loops in
+/// lockstep, each lane its own run): the lanes' sums are the scalar sums lane by lane, so a
+/// lane's metrics have the bits of the one-loop run. A sample outside the window adds +0.0 to
+/// the window's sums, which leaves them unchanged (they are +0.0 or positive). Counts are held
+/// as doubles (exact below 2^53). lane(i) / set_lane(i, a) move one lane's state in and out.
+template <class T>
+class BasicErrorAccumulator {
  public:
   /// window_start: first sample index of the window; band: the settling band.
-  ErrorAccumulator(std::size_t window_start, double band) : window_(window_start), band_(band) {}
-  void add(std::size_t k, double t, double e) {
-    iae_ += e;
-    ise_ += e * e;
-    itae_ += t * e;
-    max_ = std::max(max_, e);
-    if (k >= window_) {
-      window_sq_ += e * e;
-      window_max_ = std::max(window_max_, e);
-      ++window_n_;
-    }
-    if (e > band_) last_out_ = t;
-    ++n_;
+  BasicErrorAccumulator(std::size_t window_start, double band) : window_(window_start), band_(band) {}
+  /// Sample k (at pos) at time t with error e.
+  void add(const SamplePosition<T>& pos, const T& t, const T& e) {
+    const T e2 = e * e;
+    iae_ = iae_ + e;
+    ise_ = ise_ + e2;
+    itae_ = itae_ + t * e;
+    max_ = max_of(max_, e);
+    window_sq_ = window_sq_ + select(pos.in_window, e2, T(0.0));
+    window_max_ = select(pos.in_window, max_of(window_max_, e), window_max_);
+    window_n_ = window_n_ + select(pos.in_window, T(1.0), T(0.0));
+    last_out_ = select(e > band_, t, last_out_);
+    n_ = n_ + 1.0;
   }
+  void add(std::size_t k, double t, double e) requires std::is_same_v<T, double> {
+    add(sample_position(k, window_), t, e);
+  }
+  std::size_t window_start() const { return window_; }
   /// The running sum of t e so far (finish's itae before the factor dt).
-  double itae_sum() const { return itae_; }
-  ErrorMetrics finish(double dt, bool failed) const {
+  const T& itae_sum() const { return itae_; }
+  ErrorMetrics finish(double dt, bool failed) const requires std::is_same_v<T, double> {
     constexpr double inf = std::numeric_limits<double>::infinity();
     ErrorMetrics m;
     m.iae = iae_ * dt, m.ise = ise_ * dt, m.itae = itae_ * dt;
     m.max = max_;
-    m.rms_window = window_n_ ? std::sqrt(window_sq_ / static_cast<double>(window_n_)) : inf;
-    m.max_window = window_n_ ? window_max_ : inf;
+    m.rms_window = window_n_ > 0.0 ? std::sqrt(window_sq_ / window_n_) : inf;
+    m.max_window = window_n_ > 0.0 ? window_max_ : inf;
     m.settling_time = failed ? inf : last_out_;
-    m.samples = n_;
+    m.samples = static_cast<std::size_t>(n_);
     return m;
+  }
+  BasicErrorAccumulator<double> lane(int i) const {
+    BasicErrorAccumulator<double> a(window_, band_);
+    zip(a, *this, [i](double& x, const T& v) { x = closed_loop::lane(v, i); });
+    return a;
+  }
+  void set_lane(int i, const BasicErrorAccumulator<double>& a) {
+    zip(*this, a, [i](T& x, double v) { closed_loop::set_lane(x, i, v); });
   }
 
  private:
+  template <class>
+  friend class BasicErrorAccumulator;
+  template <class A, class B, class F>
+  static void zip(A& a, B& b, F&& f) {
+    f(a.iae_, b.iae_), f(a.ise_, b.ise_), f(a.itae_, b.itae_), f(a.max_, b.max_), f(a.window_sq_, b.window_sq_);
+    f(a.window_max_, b.window_max_), f(a.last_out_, b.last_out_), f(a.n_, b.n_), f(a.window_n_, b.window_n_);
+  }
   std::size_t window_;
   double band_;
-  double iae_ = 0, ise_ = 0, itae_ = 0, max_ = 0, window_sq_ = 0, window_max_ = 0, last_out_ = 0;
-  std::size_t n_ = 0, window_n_ = 0;
+  T iae_ = 0.0, ise_ = 0.0, itae_ = 0.0, max_ = 0.0, window_sq_ = 0.0, window_max_ = 0.0, last_out_ = 0.0;
+  T n_ = 0.0, window_n_ = 0.0;
 };
+using ErrorAccumulator = BasicErrorAccumulator<double>;
 
 /// Input metrics of N control inputs: effort, effort about an operating point, total
 /// variation and peaks, over the run and over the window.
@@ -67,51 +107,78 @@ struct InputMetrics {
   std::array<double, N> peak{}, peak_window{};  // max |u_i|; peak_window inf if the window is empty
 };
 
-template <std::size_t N>
-class InputAccumulator {
+template <class T, std::size_t N>
+class BasicInputAccumulator {
  public:
   /// u0: the operating point of effort_dev (e.g. hover thrust).
-  InputAccumulator(std::size_t window_start, std::array<double, N> u0) : window_(window_start), u0_(u0) {}
-  void add(std::size_t k, const std::array<double, N>& u) {
-    double s = u[0] * u[0], sd = (u[0] - u0_[0]) * (u[0] - u0_[0]);
+  BasicInputAccumulator(std::size_t window_start, std::array<double, N> u0) : window_(window_start), u0_(u0) {}
+  void add(const SamplePosition<T>& pos, const std::array<T, N>& u) {
+    T s = u[0] * u[0], sd = (u[0] - u0_[0]) * (u[0] - u0_[0]);
     for (std::size_t i = 1; i < N; ++i) {
-      s += u[i] * u[i];
-      sd += (u[i] - u0_[i]) * (u[i] - u0_[i]);
+      s = s + u[i] * u[i];
+      sd = sd + (u[i] - u0_[i]) * (u[i] - u0_[i]);
     }
-    effort_ += s;
-    effort_dev_ += sd;
+    effort_ = effort_ + s;
+    effort_dev_ = effort_dev_ + sd;
     for (std::size_t i = 0; i < N; ++i) {
-      if (k > 0) {
-        const double d = std::abs(u[i] - prev_[i]);
-        tv_[i] += d;
-        if (k - 1 >= window_) tv_window_[i] += d;
-      }
+      const T d = abs_of(u[i] - prev_[i]);
+      tv_[i] = tv_[i] + select(pos.has_prev, d, T(0.0));
+      tv_window_[i] = tv_window_[i] + select(pos.pair_in_window, d, T(0.0));
       prev_[i] = u[i];
-      peak_[i] = std::max(peak_[i], std::abs(u[i]));
-      if (k >= window_) peak_window_[i] = std::max(peak_window_[i], std::abs(u[i]));
+      const T a = abs_of(u[i]);
+      peak_[i] = max_of(peak_[i], a);
+      peak_window_[i] = select(pos.in_window, max_of(peak_window_[i], a), peak_window_[i]);
     }
-    if (k >= window_) ++window_n_;
+    window_n_ = window_n_ + select(pos.in_window, T(1.0), T(0.0));
+  }
+  void add(std::size_t k, const std::array<double, N>& u) requires std::is_same_v<T, double> {
+    add(sample_position(k, window_), u);
   }
   /// The running sums so far (finish's effort_dev before the factor dt, and tv).
-  double effort_dev_sum() const { return effort_dev_; }
-  double tv_sum(std::size_t i) const { return tv_[i]; }
-  InputMetrics<N> finish(double dt) const {
+  const T& effort_dev_sum() const { return effort_dev_; }
+  const T& tv_sum(std::size_t i) const { return tv_[i]; }
+  InputMetrics<N> finish(double dt) const requires std::is_same_v<T, double> {
     InputMetrics<N> m;
     m.effort = effort_ * dt;
     m.effort_dev = effort_dev_ * dt;
     m.tv = tv_, m.tv_window = tv_window_, m.peak = peak_;
     for (std::size_t i = 0; i < N; ++i)
-      m.peak_window[i] = window_n_ ? peak_window_[i] : std::numeric_limits<double>::infinity();
+      m.peak_window[i] = window_n_ > 0.0 ? peak_window_[i] : std::numeric_limits<double>::infinity();
     return m;
+  }
+  BasicInputAccumulator<double, N> lane(int i) const {
+    BasicInputAccumulator<double, N> a(window_, u0_);
+    zip(a, *this, [i](double& x, const T& v) { x = closed_loop::lane(v, i); });
+    return a;
+  }
+  void set_lane(int i, const BasicInputAccumulator<double, N>& a) {
+    zip(*this, a, [i](T& x, double v) { closed_loop::set_lane(x, i, v); });
   }
 
  private:
+  template <class, std::size_t>
+  friend class BasicInputAccumulator;
+  template <class A, class B, class F>
+  static void zip(A& a, B& b, F&& f) {
+    f(a.effort_, b.effort_), f(a.effort_dev_, b.effort_dev_), f(a.window_n_, b.window_n_);
+    for (std::size_t i = 0; i < N; ++i) {
+      f(a.tv_[i], b.tv_[i]), f(a.tv_window_[i], b.tv_window_[i]), f(a.peak_[i], b.peak_[i]);
+      f(a.peak_window_[i], b.peak_window_[i]), f(a.prev_[i], b.prev_[i]);
+    }
+  }
   std::size_t window_;
   std::array<double, N> u0_;
-  double effort_ = 0, effort_dev_ = 0;
-  std::array<double, N> tv_{}, tv_window_{}, peak_{}, peak_window_{}, prev_{};
-  std::size_t window_n_ = 0;
+  T effort_ = 0.0, effort_dev_ = 0.0;
+  std::array<T, N> tv_ = filled(), tv_window_ = filled(), peak_ = filled(), peak_window_ = filled(), prev_ = filled();
+  T window_n_ = 0.0;
+  static std::array<T, N> filled() {
+    std::array<T, N> a;
+    a.fill(T(0.0));
+    return a;
+  }
 };
+template <std::size_t N>
+using InputAccumulator = BasicInputAccumulator<double, N>;
 
 /// Step-response metrics of y toward a constant target r != 0 (set-point responses).
 struct StepMetrics {

@@ -45,6 +45,11 @@ SignalsOf<T> broadcast(const Signals& s) {
   return {s.xd, s.xd1, s.xd2, s.yd, s.yd1, s.yd2, s.psi1, s.psi2};
 }
 
+template <int W>
+closed_loop::LaneMask<W> broadcast_mask(bool on) {
+  return {typename closed_loop::Lanes<W>::M{} + (on ? -1 : 0)};
+}
+
 template <ControllerKind K, int W>
 class LaneGroup {
  public:
@@ -52,11 +57,12 @@ class LaneGroup {
   using T = Lanes<W>;
 
   explicit LaneGroup(const Batch& batch)
-      : b_(batch), h_(batch.sc.dt()), n_(batch.sc.steps()), envelope_(batch.sc.spec().sim.envelope) {
+      : b_(batch), h_(batch.sc.dt()), n_(batch.sc.steps()), envelope_(batch.sc.spec().sim.envelope),
+        window_(batch.sc, batch.setup.weights.settle_band), acc_(batch.sc, batch.setup.weights.settle_band) {
     const Model base = detail::make_model(batch.setup);
     static_cast<detail::ModelConstants&>(m_) = base;
     detail::zip_gain_fields(m_, base, [](T& lanes, double v) { lanes = v; });
-    X_.fill(0.0);
+    X_[0].fill(0.0), X_[1].fill(0.0);
     sn_ = 0.0, cs_ = 0.0;
     mode2_ = T(0.0) > 0.0;
   }
@@ -73,7 +79,7 @@ class LaneGroup {
     models_[lane] = detail::make_model(setup);
     detail::zip_gain_fields(m_, models_[lane], [lane](T& lanes, double v) { lanes.set(lane, v); });
     const detail::State X0 = detail::initial<K>(b_.sc, models_[lane]);
-    for (int j = 0; j < kStateSize; ++j) X_[j].set(lane, X0[j]);
+    for (int j = 0; j < kStateSize; ++j) X()[j].set(lane, X0[j]);
     double sn, cs;
     closed_loop::vecmath::sincos(X0[kTH], sn, cs);
     sn_.set(lane, sn), cs_.set(lane, cs);
@@ -81,7 +87,8 @@ class LaneGroup {
     k_[lane] = 0;
     candidate_[lane] = i;
     cap_[lane] = b_.caps.empty() ? std::numeric_limits<double>::infinity() : b_.caps[i];
-    acc_[lane] = MetricsAccumulator(b_.sc, b_.setup.weights.settle_band);
+    capping_ = capping_ || cap_[lane] < closed_loop::kSoftCost;  // exceeds() is false for any lane otherwise
+    acc_.set_lane(lane, MetricsAccumulator(b_.sc, b_.setup.weights.settle_band));
     return true;
   }
 
@@ -97,42 +104,51 @@ class LaneGroup {
       aligned = aligned && k_[l] == k0;
     }
     SignalsOf<T> r0, rm, r1;
+    T t;  // each lane's time, and where its sample lies (the metrics' window)
+    closed_loop::SamplePosition<T> pos;
     if (aligned) {
       r0 = broadcast<T>(sc.at(k0)), rm = broadcast<T>(sc.mid(k0)), r1 = broadcast<T>(sc.end(k0));
+      t = sc.time(k0);
+      const closed_loop::SamplePosition<double> p = window_.position(k0);
+      pos = {broadcast_mask<W>(p.has_prev), broadcast_mask<W>(p.in_window), broadcast_mask<W>(p.pair_in_window)};
     } else {
       for (int l = 0; l < W; ++l) {
         set_lane_signals(r0, l, sc.at(k_[l]));
         set_lane_signals(rm, l, sc.mid(k_[l]));
         set_lane_signals(r1, l, sc.end(k_[l]));
+        t.set(l, sc.time(k_[l]));
+        const closed_loop::SamplePosition<double> p = window_.position(k_[l]);
+        pos.has_prev.set(l, p.has_prev), pos.in_window.set(l, p.in_window), pos.pair_in_window.set(l, p.pair_in_window);
       }
     }
-    detail::StateOf<T> Xn;
+    detail::StateOf<T>& Xn = X_[cur_ ^ 1];  // the next state, written in place of the one before
     detail::StageOutOf<T> out;
-    detail::rk4_step<K>(m_, r0, rm, r1, h_, mode2_, sn_, cs_, busy, X_, Xn, &out);
-    for (int l = 0; l < W; ++l) {
-      if (!(busy >> l & 1u)) continue;
-      const std::size_t k = k_[l];
-      acc_[l].add(k, sc.time(k), X_[kX][l], X_[kY][l], sc.at(k), out.u1[l], out.u2[l], mode2_.lane(l));
-      if ((k & 63) == 63 && acc_[l].exceeds(cap_[l], b_.setup.weights, h_, sc.horizon())) capped_ |= 1u << l;
-    }
+    detail::rk4_step<K>(m_, r0, rm, r1, h_, mode2_, sn_, cs_, busy, X(), Xn, &out);
+    // The metrics of every lane at once (idle lanes add to accumulators that start() resets).
+    acc_.add(pos, t, X()[kX], X()[kY], r0.xd, r0.yd, out.u1, out.u2, mode2_);
+    // The capping test every 64 samples of a lane (an aligned group: all lanes at once, or none).
+    if (capping_ && (!aligned || (k0 & 63) == 63))
+      for (int l = 0; l < W; ++l) {
+        if (!(busy >> l & 1u) || (k_[l] & 63) != 63) continue;
+        if (acc_.lane(l).exceeds(cap_[l], b_.setup.weights, h_, sc.horizon())) capped_ |= 1u << l;
+      }
     // A lane that diverged at this step ends as diverged, as simulate() tests that first.
     const LaneBits diverged = closed_loop::bits(detail::diverged(Xn, envelope_)) & busy;
     capped_ &= ~diverged;
-    X_ = Xn;
-    closed_loop::lane_sincos(X_[kTH], sn_, cs_, busy & ~diverged);
+    cur_ ^= 1;  // the accepted step: Xn is the state now
+    closed_loop::lane_sincos(X()[kTH], sn_, cs_, busy & ~diverged);
     if constexpr (K == ControllerKind::hob) {  // mode logic after every accepted step (§9, §15)
       SignalsOf<T> rn;
       if (aligned)
         rn = broadcast<T>(sc.at(k0 + 1));
       else
         for (int l = 0; l < W; ++l) set_lane_signals(rn, l, sc.at(busy >> l & 1u ? k_[l] + 1 : 0));
-      mode2_ = detail::next_mode(m_, mode2_, detail::switching_error(m_, X_, rn, sn_, cs_));
+      mode2_ = detail::next_mode(m_, mode2_, detail::switching_error(m_, X(), rn, sn_, cs_));
     }
     LaneBits ended = diverged | (capped_ & busy);
-    for (int l = 0; l < W; ++l) {
-      if (!(busy >> l & 1u)) continue;
-      if (++k_[l] == n_) ended |= 1u << l;
-    }
+    for (int l = 0; l < W; ++l) k_[l] += busy >> l & 1u;  // branch-free: the compiler vectorises it
+    if (!aligned || k0 + 1 == n_)
+      for (int l = 0; l < W; ++l) ended |= static_cast<LaneBits>(k_[l] == n_ && (busy >> l & 1u)) << l;
     failed_ = (failed_ & ~busy) | diverged;
     return ended;
   }
@@ -140,23 +156,23 @@ class LaneGroup {
   void finish(int lane) {
     const Scenario& sc = b_.sc;
     const std::size_t i = candidate_[lane];
-    MetricsAccumulator& acc = acc_[lane];
+    MetricsAccumulator acc = acc_.lane(lane);
     if (capped_ >> lane & 1u) {
       b_.out[i] = acc.capped(b_.setup.weights, h_, sc.horizon());
       capped_ &= ~(1u << lane);
     } else if (failed_ >> lane & 1u) {
       b_.out[i] = acc.finish(sc, b_.setup.weights, true, sc.time(k_[lane]));
     } else {  // the control at t_N, for the last sample only (§15), as simulate() does
-      detail::State X, dX;
-      for (int j = 0; j < kStateSize; ++j) X[j] = X_[j][lane];
+      detail::State x, dx;
+      for (int j = 0; j < kStateSize; ++j) x[j] = X()[j][lane];
       const bool mode2 = mode2_.lane(lane);
       detail::StageOut o;
-      detail::rhs<K>(models_[lane], sc.at(n_), X, mode2 ? 2 : 1, dX, &o);
-      acc.add(n_, sc.time(n_), X[kX], X[kY], sc.at(n_), o.u1, o.u2, mode2);
+      detail::rhs<K>(models_[lane], sc.at(n_), x, mode2 ? 2 : 1, dx, &o);
+      acc.add(n_, sc.time(n_), x[kX], x[kY], sc.at(n_), o.u1, o.u2, mode2);
       b_.out[i] = acc.finish(sc, b_.setup.weights, false, 0.0);
     }
     b_.done[i] = 1;
-    for (int j = 0; j < kStateSize; ++j) X_[j].set(lane, 0.0);  // a quiet idle lane (no inf, NaN or subnormals)
+    for (int j = 0; j < kStateSize; ++j) X()[j].set(lane, 0.0);  // a quiet idle lane (no inf, NaN or subnormals)
     k_[lane] = 0;
   }
 
@@ -167,13 +183,17 @@ class LaneGroup {
   double envelope_;
   detail::ModelT<T> m_;
   std::array<Model, W> models_{};
-  detail::StateOf<T> X_;
-  T sn_, cs_;  // sin, cos of X_[kTH] (busy lanes)
+  std::array<detail::StateOf<T>, 2> X_;  // the state (X_[cur_]) and the next one
+  int cur_ = 0;
+  detail::StateOf<T>& X() { return X_[cur_]; }
+  T sn_, cs_;  // sin, cos of X()[kTH] (busy lanes)
   closed_loop::LaneMask<W> mode2_;
   std::array<std::size_t, W> k_{}, candidate_{};
   std::array<double, W> cap_{};
   LaneBits failed_ = 0, capped_ = 0;
-  std::array<MetricsAccumulator, W> acc_;
+  bool capping_ = false;  // some lane since the group started has a cap below kSoftCost
+  MetricsAccumulator window_;  // a fresh accumulator: where a sample lies
+  detail::BasicMetricsAccumulator<T> acc_;
 };
 
 template <ControllerKind K>

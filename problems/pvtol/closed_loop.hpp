@@ -278,43 +278,69 @@ State initial(const Scenario& sc, const Model& m) {
 /// (effort, effort about hover (1, 0), total variation, peak |u2| over the second half), and
 /// the fraction of samples in HOB's second control. One per closed loop (a lane kernel keeps
 /// one per lane).
-class MetricsAccumulator {
+template <class T>
+class BasicMetricsAccumulator {
  public:
-  MetricsAccumulator() : MetricsAccumulator(0, 0.0) {}
-  MetricsAccumulator(const Scenario& sc, double settle_band) : MetricsAccumulator(sc.second_half_start(), settle_band) {}
+  BasicMetricsAccumulator() : BasicMetricsAccumulator(0, 0.0) {}
+  BasicMetricsAccumulator(const Scenario& sc, double settle_band)
+      : BasicMetricsAccumulator(sc.second_half_start(), settle_band) {}
 
-  /// Sample k at time t: position (x, y), reference r, inputs (u1, u2); returns ep.
-  double add(std::size_t k, double t, double x, double y, const Signals& r, double u1, double u2, bool mode2) {
+  /// A sample at pos, time t: position (x, y), reference position (xd, yd), inputs (u1, u2).
+  T add(const closed_loop::SamplePosition<T>& pos, const T& t, const T& x, const T& y, const T& xd, const T& yd,
+        const T& u1, const T& u2, const MaskOf<T>& mode2) {
     // sqrt(dx^2 + dy^2), not hypot: IEEE sqrt gives the same bits in scalar code and in lanes,
     // and hypot's guard against overflow is not needed inside the divergence envelope.
-    const double dx = x - r.xd, dy = y - r.yd;
-    const double ep = std::sqrt(dx * dx + dy * dy);
-    error_.add(k, t, ep);
-    inputs_.add(k, {u1, u2});
-    if (mode2) ++n_mode2_;
+    const T dx = x - xd, dy = y - yd;
+    const T ep = closed_loop::sqrt_of(dx * dx + dy * dy);
+    error_.add(pos, t, ep);
+    inputs_.add(pos, {u1, u2});
+    n_mode2_ = n_mode2_ + closed_loop::select(mode2, T(1.0), T(0.0));
     return ep;
   }
+  /// Sample k at time t of one loop (reference r); returns ep.
+  double add(std::size_t k, double t, double x, double y, const Signals& r, double u1, double u2, bool mode2)
+    requires std::is_same_v<T, double>
+  {
+    return add(position(k), t, x, y, r.xd, r.yd, u1, u2, mode2);
+  }
+  /// Where sample k lies (the window is the second half).
+  closed_loop::SamplePosition<double> position(std::size_t k) const {
+    return closed_loop::sample_position(k, error_.window_start());
+  }
 
-  Metrics finish(const Scenario& sc, const CostWeights& w, bool failed, double t_fail) const;
+  Metrics finish(const Scenario& sc, const CostWeights& w, bool failed, double t_fail) const
+    requires std::is_same_v<T, double>;
 
   /// Exact capping (docs/optimizers.md, "Capping"): true when the run's J is already known to
   /// exceed `cap` — the cost of the samples so far, computed as finish() computes J, is above
   /// it. J's terms are sums of non-negative samples, so the running value (in floating point
   /// too: rounding is monotone) never exceeds the final one; below kSoftCost J is that value,
   /// above it J >= kSoftCost > cap, and a later divergence costs >= kFailureBase > kSoftCost.
-  bool exceeds(double cap, const CostWeights& w, double dt, double tf) const {
+  bool exceeds(double cap, const CostWeights& w, double dt, double tf) const requires std::is_same_v<T, double> {
     return cap < closed_loop::kSoftCost && running_raw_cost(w, dt, tf) > cap;
   }
   /// The value a capped run reports: a lower bound of its J above the cap (exceeds() held).
-  Metrics capped(const CostWeights& w, double dt, double tf) const {
+  Metrics capped(const CostWeights& w, double dt, double tf) const requires std::is_same_v<T, double> {
     Metrics m;
     m.capped = true;
     m.cost = std::min(running_raw_cost(w, dt, tf), closed_loop::kSoftCost);
     return m;
   }
 
+  /// One lane's accumulator (lanes), and a lane set from one.
+  BasicMetricsAccumulator<double> lane(int i) const {
+    BasicMetricsAccumulator<double> a;
+    a.error_ = error_.lane(i), a.inputs_ = inputs_.lane(i), a.n_mode2_ = closed_loop::lane(n_mode2_, i);
+    return a;
+  }
+  void set_lane(int i, const BasicMetricsAccumulator<double>& a) {
+    error_.set_lane(i, a.error_), inputs_.set_lane(i, a.inputs_), closed_loop::set_lane(n_mode2_, i, a.n_mode2_);
+  }
+
  private:
-  MetricsAccumulator(std::size_t window_start, double settle_band)
+  template <class>
+  friend class BasicMetricsAccumulator;
+  BasicMetricsAccumulator(std::size_t window_start, double settle_band)
       : error_(window_start, settle_band), inputs_(window_start, {1.0, 0.0}) {}
   /// J before its compression (§12), from the run's ITAE, effort about hover and total
   /// variations: finish() and the capping test compute it with this one expression.
@@ -325,15 +351,19 @@ class MetricsAccumulator {
     return term(w.w_e, itae, tf * tf) + term(w.w_u, effort_dev, tf) + term(w.w_tv, tv1 + tv2, tf);
   }
   /// raw_cost of the samples so far (the capping test's running J).
-  double running_raw_cost(const CostWeights& w, double dt, double tf) const {
+  double running_raw_cost(const CostWeights& w, double dt, double tf) const requires std::is_same_v<T, double> {
     return raw_cost(w, tf, error_.itae_sum() * dt, inputs_.effort_dev_sum() * dt, inputs_.tv_sum(0), inputs_.tv_sum(1));
   }
-  closed_loop::ErrorAccumulator error_;
-  closed_loop::InputAccumulator<2> inputs_;
-  std::size_t n_mode2_ = 0;
+  closed_loop::BasicErrorAccumulator<T> error_;
+  closed_loop::BasicInputAccumulator<T, 2> inputs_;
+  T n_mode2_ = 0.0;
 };
+using MetricsAccumulator = BasicMetricsAccumulator<double>;
 
-inline Metrics MetricsAccumulator::finish(const Scenario& sc, const CostWeights& w, bool failed, double t_fail) const {
+template <class T>
+inline Metrics BasicMetricsAccumulator<T>::finish(const Scenario& sc, const CostWeights& w, bool failed, double t_fail) const
+  requires std::is_same_v<T, double>
+{
   const double dt = sc.dt(), tf = sc.horizon();
   const closed_loop::ErrorMetrics e = error_.finish(dt, failed);
   const closed_loop::InputMetrics<2> u = inputs_.finish(dt);
@@ -349,7 +379,7 @@ inline Metrics MetricsAccumulator::finish(const Scenario& sc, const CostWeights&
   m.effort = u.effort;
   m.effort_dev = u.effort_dev;
   m.tv_u1 = u.tv[0], m.tv_u2 = u.tv[1], m.tv_u1_half = u.tv_window[0], m.tv_u2_half = u.tv_window[1];
-  m.mode2_fraction = e.samples ? static_cast<double>(n_mode2_) / static_cast<double>(e.samples) : 0.0;
+  m.mode2_fraction = e.samples ? n_mode2_ / static_cast<double>(e.samples) : 0.0;
   m.cost = failed ? failure_cost(t_fail, tf) : compress_cost(raw_cost(w, tf, m.itae, m.effort_dev, m.tv_u1, m.tv_u2));
   return m;
 }

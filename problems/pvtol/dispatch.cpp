@@ -89,10 +89,19 @@ void PvtolProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, st
 void PvtolProblem::metric_values_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& values,
                                        int threads) const {
   const closed_loop::SimdPath path = closed_loop::simd_path();
-  if (!robust_.empty() || path == closed_loop::SimdPath::scalar) return PointReporter::metric_values_batch(xs, values, threads);
-  auto values_of = [](const Metrics& m) {
+  if (path == closed_loop::SimdPath::scalar) return PointReporter::metric_values_batch(xs, values, threads);
+  // report()'s metric values: the nominal run's, and with a robust cost the robust score as
+  // "cost" and the scenario statistics after it (robust_metrics, as add_scenario_report).
+  auto values_of = [&](const Metrics& nominal, const std::vector<Metrics>& cases) {
     std::vector<double> v;
-    for (const Metric& metric : metric_list(m)) v.push_back(metric.value);
+    for (const Metric& metric : metric_list(nominal)) v.push_back(metric.value);
+    if (!robust_.empty()) {
+      const std::vector<Metric> robust = robust_metrics(nominal, cases);
+      v[0] = robust.front().value;
+      std::vector<double> extra;
+      for (auto it = robust.begin() + 1; it != robust.end(); ++it) extra.push_back(it->value);
+      v.insert(v.begin() + 1, extra.begin(), extra.end());
+    }
     return v;
   };
   values.assign(xs.size(), {});
@@ -104,15 +113,28 @@ void PvtolProblem::metric_values_batch(const std::vector<std::vector<double>>& x
       column.push_back(i);
       gains.push_back(gains_at(xs[i]));
     } else {
-      values[i] = values_of(nonfinite_metrics());  // as report(): metrics(x) of a non-finite x
+      values[i] = values_of(nonfinite_metrics(), {});  // as report(): metrics(x) of a non-finite x
     }
   }
-  std::vector<Metrics> out(gains.size());
-  std::vector<unsigned char> ran(gains.size());
   BatchControl control;
   control.threads = threads;
-  simulate_batch(*scenario_, spec_.setup, gains, out, ran, control, path);  // bit for bit simulate()'s
-  for (std::size_t j = 0; j < gains.size(); ++j) values[column[j]] = values_of(out[j]);
+  auto run = [&](const Scenario& sc, const LoopSetup& setup) {  // bit for bit simulate()'s, point by point
+    std::vector<Metrics> out(gains.size());
+    std::vector<unsigned char> ran(gains.size());
+    simulate_batch(sc, setup, gains, out, ran, control, path);
+    return out;
+  };
+  const std::vector<Metrics> nominal = run(*scenario_, spec_.setup);
+  std::vector<std::vector<Metrics>> per_case;  // [scenario][point]
+  // trajectory=all: the first case is the nominal scenario itself (the circle), not run twice.
+  for (std::size_t k = 0; k < robust_.size(); ++k)
+    per_case.push_back(spec_.robust.trajectories && k == 0 ? nominal : run(*robust_[k].scenario, robust_[k].setup));
+  for (std::size_t j = 0; j < gains.size(); ++j) {
+    std::vector<Metrics> cases;  // none for an infeasible point (report() simulates none)
+    if (!nominal[j].infeasible)
+      for (const auto& c : per_case) cases.push_back(c[j]);
+    values[column[j]] = values_of(nominal[j], cases);
+  }
 }
 
 }  // namespace gaintune::pvtol

@@ -78,7 +78,7 @@ double PvtolProblem::evaluate_capped(std::span<const double> x, double cap) cons
 
 std::string PvtolProblem::name() const {
   return "pvtol:controller=" + std::string(to_string(spec_.setup.controller)) +
-         ",trajectory=" + std::string(to_string(spec_.scenario.trajectory.kind));
+         ",trajectory=" + (spec_.robust.trajectories ? std::string("all") : std::string(to_string(spec_.scenario.trajectory.kind)));
 }
 
 Gains PvtolProblem::gains_at(std::span<const double> x) const {
@@ -133,8 +133,8 @@ struct PvtolParams {
     static const auto t = [] {
       auto t = OptionTable<PvtolParams>("problem pvtol")
                    .choice("controller", &PvtolParams::controller, {"hob", "smc", "ismc"}, "controller")
-                   .choice("trajectory", &PvtolParams::trajectory, {"circle", "spiral_circle", "eight", "spiral_eight"},
-                           "reference trajectory")
+                   .choice("trajectory", &PvtolParams::trajectory, {"circle", "spiral_circle", "eight", "spiral_eight", "all"},
+                           "reference trajectory (all: J over the four, each one's metrics; docs/pvtol.md)")
                    .text("gains", &PvtolParams::gains, "tuned gains: all (12), paper (b1+b2+b3) or names joined by '+'")
                    .real("horizon", [](PvtolParams& p) -> double& { return p.sim.horizon; }, 1e-3, 1e4, "simulated time TF [s]")
                    .real("dt", [](PvtolParams& p) -> double& { return p.sim.dt; }, 1e-5, 0.1, "RK4 step [s]");
@@ -158,11 +158,15 @@ std::unique_ptr<Problem> make_pvtol(const std::vector<KeyValue>& kvs) {
   PvtolParams::table().set_all(p, kvs);
   pvtol::PvtolSpec spec;
   spec.setup.controller = pvtol::parse_controller(p.controller);
-  spec.scenario.trajectory.kind = pvtol::parse_trajectory(p.trajectory);
+  const bool all = p.trajectory == "all";
+  if (all && p.scenarios > 0)
+    throw InputError("problem pvtol: trajectory=all and scenarios=" + std::to_string(p.scenarios) +
+                     " exclude each other (the set is the four trajectories or sampled scenarios)");
+  spec.scenario.trajectory.kind = all ? pvtol::TrajectoryKind::circle : pvtol::parse_trajectory(p.trajectory);
   spec.scenario.sim = p.sim;
   spec.setup.constants = p.constants;
   spec.setup.weights = p.weights;
-  spec.robust = {p.scenarios, static_cast<std::uint64_t>(p.scenario_seed), p.robust};
+  spec.robust = {p.scenarios, static_cast<std::uint64_t>(p.scenario_seed), p.robust, all};
   if (p.gains == "all" || p.gains == "paper") {
     spec.tuned = pvtol::preset_gains(p.gains);
   } else {
@@ -186,8 +190,10 @@ double pvtol_memory(const std::map<std::string, std::string>& v) {
       return std::nullopt;
     }
   };
-  const auto horizon = value("horizon"), dt = value("dt"), scenarios = value("scenarios");
+  const auto horizon = value("horizon"), dt = value("dt");
+  auto scenarios = value("scenarios");
   if (!horizon || !dt || !scenarios) return 0.0;
+  if (v.count("trajectory") && v.at("trajectory") == "all") scenarios = static_cast<double>(pvtol::kAllTrajectories.size());
   return (1.0 + *scenarios) * pvtol::scenario_bytes(*horizon, *dt);
 }
 

@@ -20,10 +20,13 @@ namespace gaintune::pvtol {
 
 /// Robust tuning: score a gain vector over `scenarios` fixed draws of sample_scenarios (common
 /// random numbers: every candidate sees the same scenarios) instead of the nominal scenario.
+/// trajectory=all: the set is instead the four reference trajectories of §3 (nominal
+/// disturbances and offsets), and the report gives each trajectory's metrics and their worst.
 struct RobustSpec {
   int scenarios = 0;              // 0 = the nominal scenario only
   std::uint64_t seed = 1;         // the scenario set
   std::string score = "mean";     // mean | cvar10 (the mean of the worst 10 %, at least one)
+  bool trajectories = false;      // the set is the four trajectories (trajectory=all)
 };
 
 struct PvtolSpec {
@@ -81,8 +84,9 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   std::vector<double> default_point() const override { return base_point(); }
   std::vector<NamedPoint> reference_points() const override;
   PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const override;
-  /// The nominal metrics of many points in the SIMD lanes (robust problems and the scalar
-  /// path: the default, one report per point).
+  /// report()'s metric values of many points in the SIMD lanes: the nominal run's and, with a
+  /// robust cost, every scenario's, each as one batch (the scalar path: the default, one report
+  /// per point).
   void metric_values_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& values,
                            int threads) const override;
   std::vector<SeriesLayout> series_layout() const override;
@@ -108,9 +112,13 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   double robust_lower_bound(std::vector<double> costs) const;
   /// The channels of the series "scenarios" (one row per scenario of a robust cost).
   static std::vector<std::string> scenario_channels();
-  /// The metrics a robust cost adds after "cost" (scenario statistics), in report order.
-  static std::vector<std::string> scenario_metric_names();
+  /// The metrics a robust cost adds after "cost" (scenario statistics; with trajectory=all
+  /// also each trajectory's), in report order.
+  std::vector<std::string> scenario_metric_names() const;
   void add_scenario_report(std::span<const double> x, const Metrics& nominal, bool with_series, PointReport& rep) const;
+  /// The report's metrics of a robust cost from the nominal run and every scenario's (none when
+  /// the point is infeasible): the robust score as "cost", then the scenario statistics.
+  std::vector<Metric> robust_metrics(const Metrics& nominal, const std::vector<Metrics>& cases) const;
   static bool all_finite(std::span<const double> x);
   static Metrics nonfinite_metrics();  // the metrics of a point with a non-finite gain
 };

@@ -17,6 +17,14 @@ std::vector<PvtolProblem::RobustCase> PvtolProblem::robust_cases(const PvtolSpec
   if (r.scenarios < 0 || r.scenarios > kMaxScenarios)
     throw InputError("scenarios: " + std::to_string(r.scenarios) + " outside [0, " + std::to_string(kMaxScenarios) + "]");
   if (r.score != "mean" && r.score != "cvar10") throw InputError("robust: " + quote_text(r.score) + " not allowed (allowed: mean | cvar10)");
+  if (r.trajectories) {  // the four trajectories, nominal otherwise (grids on first use)
+    for (const TrajectoryKind kind : kAllTrajectories) {
+      ScenarioSpec s = spec.scenario;
+      s.trajectory.kind = kind;
+      cases.push_back({std::make_shared<const Scenario>(s, true), spec.setup});
+    }
+    return cases;
+  }
   for (const ScenarioDraw& d : sample_scenarios(static_cast<std::size_t>(r.scenarios), r.seed, spec.setup.constants.tau)) {
     ScenarioSpec s = spec.scenario;
     s.shape = d.shape, s.offset_x = d.offset_x, s.offset_y = d.offset_y;
@@ -74,9 +82,31 @@ double quantile(std::vector<double>& v, double p) {
 }
 }  // namespace
 
-std::vector<std::string> PvtolProblem::scenario_metric_names() {
-  return {"nominal_cost", "failure_rate", "rms_error_median", "rms_error_p90", "settling_time_median", "settling_time_p90",
-          "tv_u2_median", "tv_u2_p90"};
+namespace {
+/// The per-trajectory metrics of trajectory=all: name prefix, value, description.
+struct TrajectoryMetric {
+  const char* name;
+  double Metrics::*value;
+  const char* help;
+};
+constexpr TrajectoryMetric kTrajectoryMetrics[] = {
+    {"cost", &Metrics::cost, "J"},
+    {"rms_error", &Metrics::rms_error, "RMS position error, second half"},
+    {"settling_time", &Metrics::settling_time, "settling time"},
+    {"effort", &Metrics::effort, "effort"},
+    {"tv_u2", &Metrics::tv_u2, "total variation of u2"},
+};
+}  // namespace
+
+std::vector<std::string> PvtolProblem::scenario_metric_names() const {
+  std::vector<std::string> names{"nominal_cost",         "failure_rate",      "rms_error_median", "rms_error_p90",
+                                 "settling_time_median", "settling_time_p90", "tv_u2_median",     "tv_u2_p90"};
+  if (spec_.robust.trajectories) {
+    for (const char* n : {"rms_error_max", "settling_time_max", "effort_total"}) names.emplace_back(n);
+    for (const TrajectoryKind kind : kAllTrajectories)
+      for (const TrajectoryMetric& m : kTrajectoryMetrics) names.push_back(std::string(m.name) + "_" + std::string(to_string(kind)));
+  }
+  return names;
 }
 
 std::vector<std::string> PvtolProblem::scenario_channels() {
@@ -84,38 +114,23 @@ std::vector<std::string> PvtolProblem::scenario_channels() {
           "settling_time", "tv_u1", "tv_u2", "effort"};
 }
 
-void PvtolProblem::add_scenario_report(std::span<const double> x, const Metrics& nominal, bool with_series,
-                                    PointReport& rep) const {
-  // The tuning cost is the robust score; the figures stay the nominal run's. Every scenario's
-  // metrics go into the series "scenarios" (one row per draw) and their distribution into the
-  // metrics: failure rate, median and 90th percentile (nearest rank) over the scenarios that
-  // did not fail.
-  TimeSeries table(scenario_channels());
+std::vector<Metric> PvtolProblem::robust_metrics(const Metrics& nominal, const std::vector<Metrics>& cases) const {
   std::vector<double> costs, rms, settle, tv2;
   std::size_t failures = 0;
-  const Gains g = gains_at(x);
-  for (std::size_t k = 0; k < robust_.size() && !nominal.infeasible; ++k) {
-    const RobustCase& c = robust_[k];
-    LoopSetup setup = c.setup;
-    setup.gains = g;
-    const Metrics mk = simulate(*c.scenario, setup);
+  for (const Metrics& mk : cases) {
     costs.push_back(mk.cost);
     if (mk.failed) {
       ++failures;
     } else {
       rms.push_back(mk.rms_error), settle.push_back(mk.settling_time), tv2.push_back(mk.tv_u2);
     }
-    const ScenarioSpec& sp = c.scenario->spec();
-    const double row[] = {static_cast<double>(k), setup.constants.tau, sp.offset_x, sp.offset_y, sp.shape.gust_start,
-                          mk.cost, mk.failed ? 1.0 : 0.0, mk.rms_error, mk.max_error, mk.settling_time, mk.tv_u1,
-                          mk.tv_u2, mk.effort};
-    table.add_row(row);
   }
-  const std::string over = " over " + std::to_string(robust_.size()) + " sampled scenarios";
-  rep.metrics[0] = {"cost", nominal.infeasible ? nominal.cost : robust_score(costs),
-                    "tuning cost: " + spec_.robust.score + " of J" + over + " (docs/pvtol.md)"};
+  const std::string over = " over " + std::to_string(robust_.size()) +
+                           (spec_.robust.trajectories ? " trajectories" : " sampled scenarios");
   const double n = static_cast<double>(robust_.size());
-  const std::vector<Metric> extra{
+  std::vector<Metric> out{
+      {"cost", nominal.infeasible ? nominal.cost : robust_score(costs),
+       "tuning cost: " + spec_.robust.score + " of J" + over + " (docs/pvtol.md)"},
       {"nominal_cost", nominal.cost, "J of the nominal scenario (spec §12)"},
       {"failure_rate", nominal.infeasible ? 1.0 : static_cast<double>(failures) / n, "fraction of the scenarios that diverged"},
       {"rms_error_median", quantile(rms, 0.5), "median RMS position error" + over + " (not failed)"},
@@ -125,7 +140,54 @@ void PvtolProblem::add_scenario_report(std::span<const double> x, const Metrics&
       {"tv_u2_median", quantile(tv2, 0.5), "median total variation of u2 (not failed)"},
       {"tv_u2_p90", quantile(tv2, 0.9), "90th percentile of the total variation of u2"},
   };
-  rep.metrics.insert(rep.metrics.begin() + 1, extra.begin(), extra.end());
+  if (spec_.robust.trajectories) {
+    // Worst and total over the four (inf when the point is infeasible or a trajectory diverged:
+    // a requirement on them then fails), and each trajectory's own.
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const bool all_ran = cases.size() == robust_.size();
+    double rms_max = all_ran ? 0.0 : inf, settle_max = all_ran ? 0.0 : inf, effort = all_ran ? 0.0 : inf;
+    for (const Metrics& mk : cases) {
+      rms_max = mk.failed ? inf : std::max(rms_max, mk.rms_error);
+      settle_max = std::max(settle_max, mk.settling_time);
+      effort += mk.effort;
+    }
+    out.push_back({"rms_error_max", rms_max, "largest RMS position error" + over});
+    out.push_back({"settling_time_max", settle_max, "largest settling time" + over});
+    out.push_back({"effort_total", effort, "effort summed" + over});
+    for (std::size_t k = 0; k < robust_.size(); ++k) {
+      const std::string traj(to_string(kAllTrajectories[k]));
+      for (const TrajectoryMetric& m : kTrajectoryMetrics)
+        out.push_back({std::string(m.name) + "_" + traj, k < cases.size() ? cases[k].*m.value : inf,
+                       std::string(m.help) + " on " + traj});
+    }
+  }
+  return out;
+}
+
+void PvtolProblem::add_scenario_report(std::span<const double> x, const Metrics& nominal, bool with_series,
+                                    PointReport& rep) const {
+  // The tuning cost is the robust score; the figures stay the nominal run's. Every scenario's
+  // metrics go into the series "scenarios" (one row per draw) and their distribution into the
+  // metrics: failure rate, median and 90th percentile (nearest rank) over the scenarios that
+  // did not fail.
+  TimeSeries table(scenario_channels());
+  std::vector<Metrics> cases;
+  const Gains g = gains_at(x);
+  for (std::size_t k = 0; k < robust_.size() && !nominal.infeasible; ++k) {
+    const RobustCase& c = robust_[k];
+    LoopSetup setup = c.setup;
+    setup.gains = g;
+    const Metrics mk = simulate(*c.scenario, setup);
+    cases.push_back(mk);
+    const ScenarioSpec& sp = c.scenario->spec();
+    const double row[] = {static_cast<double>(k), setup.constants.tau, sp.offset_x, sp.offset_y, sp.shape.gust_start,
+                          mk.cost, mk.failed ? 1.0 : 0.0, mk.rms_error, mk.max_error, mk.settling_time, mk.tv_u1,
+                          mk.tv_u2, mk.effort};
+    table.add_row(row);
+  }
+  const std::vector<Metric> robust = robust_metrics(nominal, cases);
+  rep.metrics[0] = robust.front();
+  rep.metrics.insert(rep.metrics.begin() + 1, robust.begin() + 1, robust.end());
   if (with_series) {
     rep.series_names.push_back("scenarios");
     rep.series.push_back(std::move(table));

@@ -1,0 +1,151 @@
+#include "optimizers/moead.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "core/error.hpp"
+#include "core/pareto.hpp"
+#include "core/registry.hpp"
+#include "optimizers/variation.hpp"
+
+namespace gaintune {
+
+const OptionTable<MoeadOptions>& MoeadOptions::table(const std::string&) {
+  static const auto t = OptionTable<MoeadOptions>("optimizer moead")
+                            .integer("population", &MoeadOptions::population, 4, 1000000, "subproblems (weight vectors)")
+                            .integer("neighbours", &MoeadOptions::neighbours, 2, 1000000, "neighbourhood size T")
+                            .real("cr", &MoeadOptions::cr, 0.0, 1.0, "DE crossover rate")
+                            .real("f", &MoeadOptions::f, 0.0, 2.0, "DE scale factor")
+                            .real("eta_m", &MoeadOptions::eta_m, 0.0, 1000.0, "polynomial mutation distribution index")
+                            .real("pm", &MoeadOptions::pm, 0.0, 1.0, "mutation probability per variable (0 = 1/n)")
+                            .real("delta", &MoeadOptions::delta, 0.0, 1.0, "probability of mating within the neighbourhood")
+                            .integer("replacements", &MoeadOptions::replacements, 1, 1000000, "most subproblems one child replaces");
+  return t;
+}
+
+Moead::Moead(MoeadOptions options, std::string name) : opt_(options), name_(std::move(name)) {
+  MoeadOptions::table(name_).validate(opt_);
+}
+
+namespace {
+
+/// The Tchebycheff value of objectives f for weight w and ideal point z (a zero weight counts
+/// as 1e-6, as in Zhang & Li's code, so that no objective is ignored entirely).
+double tchebycheff(const Eigen::Ref<const Eigen::VectorXd>& f, const std::vector<double>& w, const std::vector<double>& z) {
+  double g = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const double wk = w[k] == 0.0 ? 1e-6 : w[k];
+    g = std::max(g, wk * std::abs(f[static_cast<long>(k)] - z[k]));
+  }
+  return g;
+}
+
+/// The T nearest weight vectors of each (Euclidean; itself first, ties by index).
+std::vector<std::vector<std::size_t>> neighbourhoods(const std::vector<std::vector<double>>& w, std::size_t t) {
+  const std::size_t n = w.size();
+  std::vector<std::vector<std::size_t>> b(n);
+  std::vector<double> d(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      double s = 0.0;
+      for (std::size_t k = 0; k < w[i].size(); ++k) s += (w[i][k] - w[j][k]) * (w[i][k] - w[j][k]);
+      d[j] = s;
+    }
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t c) { return d[a] < d[c]; });
+    order.resize(std::min(t, n));
+    b[i] = std::move(order);
+  }
+  return b;
+}
+
+}  // namespace
+
+void Moead::run(EvaluationContext& ctx, Rng& rng) {
+  const Bounds& b = ctx.bounds();
+  const auto d = static_cast<long>(b.size());
+  const std::size_t m = ctx.problem().objective_count();
+  const std::vector<std::vector<double>> weights = simplex_lattice(m, static_cast<std::size_t>(opt_.population));
+  const std::size_t n = weights.size();
+  const auto neighbours = neighbourhoods(weights, static_cast<std::size_t>(opt_.neighbours));
+  const double pm = opt_.pm > 0.0 ? opt_.pm : 1.0 / static_cast<double>(d);
+  const auto cols = static_cast<long>(n);
+
+  Eigen::MatrixXd P(d, cols), FP, Q(d, cols), FQ;
+  std::vector<double> vp(n), vq(n);
+  for (long i = 0; i < cols; ++i)
+    for (long k = 0; k < d; ++k) P(k, i) = rng.uniform(b.lower[k], b.upper[k]);
+  if (ctx.evaluate_objectives_batch(P, FP, vp) < n) return;
+  std::vector<double> z(m, std::numeric_limits<double>::infinity());  // the ideal point so far
+  auto update_ideal = [&](const Eigen::Ref<const Eigen::VectorXd>& f) {
+    for (std::size_t k = 0; k < m; ++k)
+      if (std::isfinite(f[static_cast<long>(k)])) z[k] = std::min(z[k], f[static_cast<long>(k)]);
+  };
+  for (long i = 0; i < cols; ++i) update_ideal(FP.col(i));
+
+  std::vector<std::size_t> all(n);
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  std::vector<char> local(n);  // subproblem i mated (and replaces) within its neighbourhood
+  while (!ctx.should_stop()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      local[i] = rng.uniform() < opt_.delta;
+      const std::vector<std::size_t>& pool = local[i] ? neighbours[i] : all;
+      const std::size_t r1 = pool[rng.below(pool.size())];
+      std::size_t r2 = r1;
+      while (r2 == r1) r2 = pool[rng.below(pool.size())];  // two different parents (pools hold >= 2)
+      const auto c = static_cast<long>(i);
+      const long jrand = static_cast<long>(rng.below(static_cast<std::size_t>(d)));
+      for (long k = 0; k < d; ++k) {
+        const double lo = b.lower[k], hi = b.upper[k], xi = P(k, c);
+        double y = xi;
+        if (k == jrand || rng.uniform() < opt_.cr)
+          y = xi + opt_.f * (P(k, static_cast<long>(r1)) - P(k, static_cast<long>(r2)));
+        // Outside the box: a uniform point between the bound and the parent (Li & Zhang's repair
+        // draws anew in the box; this keeps the child near its parent).
+        if (y < lo) y = lo + rng.uniform() * (xi - lo);
+        if (y > hi) y = hi - rng.uniform() * (hi - xi);
+        if (hi > lo && rng.uniform() < pm) y = polynomial_mutation(y, lo, hi, opt_.eta_m, rng.uniform());
+        Q(k, c) = y;
+      }
+    }
+    const std::size_t done = ctx.evaluate_objectives_batch(Q, FQ, vq);
+    // The replacements, subproblem by subproblem in a random order (each child against its pool,
+    // visited in a random order, until nr were replaced). A child the budget left unevaluated
+    // takes no part.
+    std::vector<std::size_t> order = all;
+    for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);  // Fisher-Yates
+    for (const std::size_t i : order) {
+      if (i >= done) continue;
+      const auto c = static_cast<long>(i);
+      update_ideal(FQ.col(c));
+      std::vector<std::size_t> pool = local[i] ? neighbours[i] : all;
+      for (std::size_t j = pool.size(); j > 1; --j) std::swap(pool[j - 1], pool[rng.below(j)]);
+      int replaced = 0;
+      for (const std::size_t j : pool) {
+        if (replaced >= opt_.replacements) break;
+        const auto jc = static_cast<long>(j);
+        const double vc = vq[i], vj = vp[j];
+        bool better;
+        if ((vc > 0.0) != (vj > 0.0)) better = vc == 0.0;
+        else if (vc > 0.0) better = vc < vj;
+        else better = tchebycheff(FQ.col(c), weights[j], z) <= tchebycheff(FP.col(jc), weights[j], z);
+        if (!better) continue;
+        P.col(jc) = Q.col(c);
+        FP.col(jc) = FQ.col(c);
+        vp[j] = vc;
+        ++replaced;
+      }
+    }
+    if (done < n) break;  // the budget ended in this batch
+  }
+}
+
+namespace {
+const OptimizerRegistrar registrar{make_entry<Moead, MoeadOptions>(
+    "moead", "MOEA/D-DE (Zhang & Li 2007, Li & Zhang 2009): Tchebycheff subproblems, neighbourhood mating, feasibility rules")};
+}
+
+}  // namespace gaintune

@@ -1,0 +1,57 @@
+#pragma once
+// MOEA/D-DE (Zhang & Li, IEEE TEC 11(6), 2007; Li & Zhang, IEEE TEC 13(2), 2009;
+// docs/multiobjective.md): the front as N scalar subproblems, each a Tchebycheff
+// decomposition g(x | w, z*) = max_k w_k |f_k(x) - z*_k| with its weight vector w from the simplex
+// lattice and the ideal point z* of every point evaluated; each subproblem mates within its
+// neighbourhood (the T nearest weight vectors) with probability delta, a child from DE/rand/1
+// and polynomial mutation replaces at most nr neighbours it improves on. Constraints by the
+// feasibility rules (a feasible point beats an infeasible one, the smaller violation beats the
+// larger, two feasible ones compare by g).
+//
+// Synchronous: the N children of a generation are bred from the same population and evaluated
+// as one batch of the context (in parallel), then the replacements are made subproblem by
+// subproblem in a random order, as the steady-state original makes them one child at a time;
+// a child never mates within its own generation. Every draw comes from the run's generator on
+// the calling thread, so the run does not depend on the thread count.
+#include <string>
+
+#include "core/optimizer.hpp"
+#include "core/options.hpp"
+
+namespace gaintune {
+
+struct MoeadOptions {
+  int population = 100;     // subproblems: the simplex lattice's size for this many (m = 2: exactly this many)
+  int neighbours = 20;      // T, the neighbourhood size (Li & Zhang 2009: 20)
+  double cr = 1.0;          // DE crossover rate (Li & Zhang 2009: 1.0)
+  double f = 0.5;           // DE scale factor (0.5)
+  double eta_m = 20.0;      // polynomial mutation distribution index (20)
+  double pm = 0.0;          // mutation probability per variable (0 = 1/n)
+  double delta = 0.9;       // probability of mating within the neighbourhood (0.9)
+  int replacements = 2;     // nr, the most subproblems one child replaces (2)
+  static const OptionTable<MoeadOptions>& table(const std::string& name);
+};
+
+class Moead final : public Optimizer {
+ public:
+  explicit Moead(MoeadOptions options = {}, std::string name = "moead");
+  std::string name() const override { return name_; }
+  std::map<std::string, std::string> options() const override { return MoeadOptions::table(name_).to_strings(opt_); }
+  void run(EvaluationContext& ctx, Rng& rng) override;
+  bool supports_constraints() const override { return true; }  // the feasibility rules
+  bool supports_multiobjective() const override { return true; }
+  std::size_t min_budget(std::size_t) const override { return static_cast<std::size_t>(opt_.population); }
+  /// Population, children, weights and objectives (the lattice may exceed `population` for
+  /// m > 2 by less than a factor of two); the archive is the context's.
+  double memory_estimate(const Problem& problem, std::size_t) const override {
+    const auto m = static_cast<double>(problem.objective_count());
+    const double row = 8.0 * (2.0 * static_cast<double>(problem.dimension()) + 3.0 * m + opt_.neighbours + 2.0);
+    return 2.0 * static_cast<double>(opt_.population) * row;
+  }
+
+ private:
+  MoeadOptions opt_;
+  std::string name_;
+};
+
+}  // namespace gaintune
