@@ -1,9 +1,10 @@
-"""docs/pareto.md from experiments/pareto.toml and experiments/pareto-zdt.toml (issue 18): the
-paper's controllers compared by their fronts, PID fronts against the tuning rules, and our
-NSGA-II against pagmo2's. Every number comes from the suites' rows (`gaintune results`) and
+"""docs/pareto.md from experiments/pareto.toml, experiments/pareto-zdt.toml and
+experiments/requirements.toml (issue 18): the paper's controllers compared by their fronts,
+requirement-based tuning on all four trajectories, PID fronts against the tuning rules, and our
+NSGA-II and MOEA/D against pagmo2's. Every number comes from the suites' rows (`gaintune results`) and
 their reports (`gaintune report`: report.json and its figures); the tests are `gaintune
 compare`'s. Nothing here reads a run file.
-Usage: analysis/pareto.py [--gaintune BIN] [--pareto DIR] [--zdt DIR] [--write docs/pareto.md]
+Usage: analysis/pareto.py [--gaintune BIN] [--pareto DIR] [--zdt DIR] [--req DIR] [--write docs/pareto.md]
 """
 import argparse
 import json
@@ -84,7 +85,8 @@ def render(a):
            "keeps the non-dominated archive of every point it evaluated, and runs are compared by the hypervolume of that",
            "front up to a fixed reference point, by attainment surfaces, and by where the reference designs (Table 1, the",
            "tuning rules) lie against the fronts (docs/multiobjective.md). Suites: `experiments/pareto.toml` and",
-           "`experiments/pareto-zdt.toml`; `bash scripts/pareto` runs (or resumes) them, reports them and writes this file.", ""]
+           "`experiments/pareto-zdt.toml` and `experiments/requirements.toml`; `bash scripts/pareto` runs (or resumes) them,",
+           "reports them and writes this file.", ""]
     seeds = sorted({r["seed"] for r in rows})
     # (a) controllers.
     out += ["## (a) HOB-DSMC, SMC and ISMC on (RMS error, effort, TV(u2))", "",
@@ -133,6 +135,30 @@ def render(a):
         if rel:
             out.append(f"![{name}: the median-hypervolume run's front in parallel coordinates]({rel})")
     out.append("")
+    # The decision view of (a): the report's, per controller.
+    _, p0 = problem(rep, "hob3")
+    pick = p0["decision"]["pick"]
+    out += ["**Decision view** (the report's, from the suite's `pick` and `least`): the least effort among all runs' front",
+            f"points with {pick.replace('+', ' and ').replace('<', ' < ')} — HOB-DSMC's own Table-1 RMS error and TV(u2) on this",
+            "trajectory as hard requirements.", "",
+            "| controller | runs with a point meeting them | least effort | its RMS error | its TV(u2) | Table 1's effort |",
+            "|---|---:|---:|---:|---:|---:|"]
+    for label, name in CONTROLLERS:
+        _, p = problem(rep, label)
+        d = optimizer(p, "NSGA-II")["decision"]
+        t1 = t1s[label]
+        if d["point"] is None:
+            out.append(f"| {name} | {d['runs_meeting']} of {d['runs']} | none | - | - | {g(t1['effort'], 4)} |")
+        else:
+            f = dict(zip(p["objectives"], d["point"]["f"]))
+            out.append(f"| {name} | {d['runs_meeting']} of {d['runs']} | {g(f['effort'], 4)} | {g(f['rms_error'], 3)} | "
+                       f"{g(f['tv_u2'], 4)} | {g(t1['effort'], 4)} |")
+    out.append("")
+    i, _ = problem(rep, "hob3")
+    rel = copy_figure(os.path.join(a.pareto, "report", f"decision_p{i}"), "inputs.png", fig_dir, "hob3_decision_inputs.png")
+    if rel:
+        out += [f"![HOB-DSMC: the inputs of the decision point against Table 1's]({rel})", ""]
+    out += requirements_section(a, fig_dir)
     # (c) PID.
     out += ["## (c) PI and PID: IAE against Ms, with the tuning rules", "",
             "NSGA-II on (IAE of the load-step response, Ms) for three processes of the batch, Ms <= 2 (instead of the",
@@ -163,14 +189,25 @@ def render(a):
             "HOB-DSMC's (RMS error, effort) front at 40 x 50.", "",
             "| problem | evaluations | NSGA-II hypervolume | pagmo hypervolume | difference of medians | p (Holm) | IGD+ NSGA-II | IGD+ pagmo |",
             "|---|---:|---:|---:|---:|---:|---:|---:|"]
-    for report, rs_all, label in [(zrep, zrows, "zdt1"), (zrep, zrows, "zdt2"), (zrep, zrows, "zdt3"), (rep, rows, "hob2")]:
-        _, p = problem(report, label)
-        ours, anchor = optimizer(p, "NSGA-II")["front"], optimizer(p, "pagmo-nsga2")["front"]
-        pr = next(x for x in p["pairwise"] if {x["a"], x["b"]} == {"NSGA-II", "pagmo-nsga2"})
+    igd = lambda f: g(f["igd_plus"]["median"], 3) if f.get("igd_plus") else "-"
+
+    def versus(p, a_label, b_label):
+        ours, anchor = optimizer(p, a_label)["front"], optimizer(p, b_label)["front"]
+        pr = next(x for x in p["pairwise"] if {x["a"], x["b"]} == {a_label, b_label})
         m_o, m_a = ours["hypervolume"]["median"], anchor["hypervolume"]["median"]
-        igd = lambda f: g(f["igd_plus"]["median"], 3) if f.get("igd_plus") else "-"
-        out.append(f"| {label} | {p['budget']} | {g(m_o, 5)} | {g(m_a, 5)} | {100 * (m_o - m_a) / m_a:+.2f} % | "
-                   f"{g(pr['p_holm'], 2)} | {igd(ours)} | {igd(anchor)} |")
+        return (f"| {p['label']} | {p['budget']} | {g(m_o, 5)} | {g(m_a, 5)} | {100 * (m_o - m_a) / m_a:+.2f} % | "
+                f"{g(pr['p_holm'], 2)} | {igd(ours)} | {igd(anchor)} |")
+    for report, label in [(zrep, "zdt1"), (zrep, "zdt2"), (zrep, "zdt3"), (rep, "hob2")]:
+        out.append(versus(problem(report, label)[1], "NSGA-II", "pagmo-nsga2"))
+    out += ["", "Our MOEA/D-DE against pagmo2's moead, both with Li & Zhang's settings (Tchebycheff, 20 neighbours, DE",
+            "CR = 1 and F = 0.5, polynomial mutation index 20, mating in the neighbourhood with probability 0.9, at most two",
+            "replacements per child), 100 subproblems, the same budget and seeds; ours evaluates its children in batches of",
+            "16 (pagmo's is steady-state, one child at a time). p: the report's Holm-corrected test over all four",
+            "optimizers' pairs.", "",
+            "| problem | evaluations | MOEA/D hypervolume | pagmo hypervolume | difference of medians | p (Holm) | IGD+ MOEA/D | IGD+ pagmo |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for label in ("zdt1", "zdt2", "zdt3"):
+        out.append(versus(problem(zrep, label)[1], "MOEA-D", "pagmo-moead"))
     i, p = problem(rep, "hob2")
     d = next((x for x in p.get("attainment_differences", [])), None)
     if d:
@@ -180,10 +217,71 @@ def render(a):
         rel = copy_figure(os.path.join(a.pareto, "report"), f"p{i}_eafdiff.png", fig_dir, "hob2_eafdiff.png")
         if rel:
             out += ["", f"![HOB-DSMC (RMS error, effort): the difference of the two attainment functions]({rel})"]
-    out += ["", "## What is not here yet", "",
-            "Study (b) of issue 18 — least effort subject to RMS error <= Table 1's and settling <= 5 s on all four",
-            "trajectories at once — needs a PVTOL problem whose metrics span several trajectories; it is not built yet.", ""]
+    out.append("")
     return "\n".join(out)
+
+
+TRAJECTORIES = ["circle", "spiral_circle", "eight", "spiral_eight"]
+
+
+def requirements_section(a, fig_dir):
+    """(b): least effort subject to settling <= 5 s and Table 1's RMS error on all four trajectories."""
+    rows = gaintune_rows.suite_rows(a.gaintune, a.req)
+    rep = load_report(a.req)
+    _, p = problem(rep, "hob-all")
+    t1 = dict(references(p)).get("table1", {})
+    out = ["## (b) Requirements on all four trajectories at once", "",
+           "Claim C1 (docs/paper-reproduction.md) says HOB-DSMC tracks every trajectory with the error almost zero within",
+           "5 s; Table 1's gains settle in " + ", ".join(f"{g(t1['settling_time_' + t], 3)} s" for t in TRAJECTORIES) +
+           " (circle, spiral circle, eight, spiral eight). Here the question is turned into a tuning problem with hard",
+           "requirements instead of a weighted sum: HOB-DSMC's 12 gains on the four trajectories at once",
+           "(`pvtol:trajectory=all`), **least effort** (J with w_e = w_tv = 0: the mean over the four of J's effort term",
+           "about hover) **subject to** settling within 5 s on every trajectory and each trajectory's RMS error at most",
+           "Table 1's (rounded up to four digits). Each requirement is a normalised constraint (metric / bound - 1 <= 0,",
+           f"as systune's hard goals); {p['budget']} evaluations per run, {len({r['seed'] for r in rows})} seeds.", "",
+           "| optimizer | runs meeting every requirement | effort cost J, median [q1, q3] (feasible runs) | largest settling time | total effort |",
+           "|---|---:|---:|---:|---:|"]
+    best = None
+    for o in p["optimizers"]:
+        rs = [r for r in rows if r["optimizer"] == o["label"]]
+        ok = [r for r in rs if r.get("best_violation", 0.0) == 0.0]
+        js = [r["best_f"] for r in ok]
+        st = [r["metric.settling_time_max"] for r in ok]
+        ef = [r["metric.effort_total"] for r in ok]
+        out.append(f"| {o['label']} | {len(ok)} of {len(rs)} | {quart(js) if js else '-'} | {quart(st, 3) if st else '-'} | "
+                   f"{quart(ef) if ef else '-'} |")
+        for r in ok:
+            if best is None or r["best_f"] < best["best_f"]:
+                best = r
+    pr = p["pairwise"][0] if p.get("pairwise") else None
+    out += ["", f"Table 1 itself: effort cost J = {g(t1['cost'], 4)}, largest settling time {g(t1['settling_time_max'], 3)} s "
+            f"(infeasible), total effort {g(t1['effort_total'], 4)}."]
+    if pr:
+        out += ["", f"{pr['a']} against {pr['b']} on J ({pr['test']}, infeasible runs count as worst): p = {g(pr['p'], 2)}, "
+                f"P({pr['a']} better) = {g(pr['p_a_better'], 3)}."]
+    if best:
+        out += ["", f"The least-effort gain set that meets every requirement ({best['optimizer']}, seed {best['seed']}), against",
+                "Table 1, trajectory by trajectory:", "",
+                "| trajectory | Table 1: RMS error | settling | effort | tuned: RMS error | settling | effort |",
+                "|---|---:|---:|---:|---:|---:|---:|"]
+        for t in TRAJECTORIES:
+            out.append(f"| {t} | {g(t1['rms_error_' + t], 4)} | {g(t1['settling_time_' + t], 3)} | {g(t1['effort_' + t], 4)} | "
+                       f"{g(best['metric.rms_error_' + t], 4)} | {g(best['metric.settling_time_' + t], 3)} | "
+                       f"{g(best['metric.effort_' + t], 4)} |")
+        out += ["", "**A gain set exists that makes claim C1 true** — settling within 5 s on all four trajectories with no",
+                "trajectory tracked worse than at Table 1 — and it needs "
+                f"{100 * best['metric.effort_total'] / t1['effort_total']:.1f} % of Table 1's total effort. Its gains:", "",
+                "| " + " | ".join(k[2:] for k in best if k.startswith("x.")) + " |",
+                "|" + "---:|" * len([k for k in best if k.startswith("x.")]),
+                "| " + " | ".join(g(best[k], 4) for k in best if k.startswith("x.")) + " |"]
+    else:
+        out += ["", "**No run found a gain set that meets every requirement**: within this budget claim C1 stays refuted."]
+    i, _ = problem(rep, "hob-all")
+    rel = copy_figure(os.path.join(a.req, "report", f"closed_loop_p{i}"), "error.png", fig_dir, "requirements_error.png")
+    if rel:
+        out += ["", f"![The best run's position error on the circle (the nominal trajectory) against Table 1's]({rel})"]
+    out.append("")
+    return out
 
 
 def main():
@@ -191,6 +289,7 @@ def main():
     ap.add_argument("--gaintune", default="build/release/experiments/gaintune")
     ap.add_argument("--pareto", default="results/suite-pareto")
     ap.add_argument("--zdt", default="results/suite-pareto-zdt")
+    ap.add_argument("--req", default="results/suite-requirements")
     ap.add_argument("--write", metavar="DOC")
     a = ap.parse_args()
     text = render(a)

@@ -250,10 +250,9 @@ void EvaluationContext::evaluate_residuals(std::span<const double> x, std::span<
 
 void EvaluationContext::evaluate_residuals_batch(const std::vector<std::vector<double>>& xs,
                                                  std::vector<std::vector<double>>& rs) {
-  const auto n = static_cast<long>(xs.size());
   if (remaining() < xs.size() || time_is_up()) throw BudgetExhausted();
   for (const auto& x : xs) check_inside(x);
-  parallel_for_by_index(n, threads_, [&](long i) { problem_.residuals(xs[static_cast<std::size_t>(i)], rs[static_cast<std::size_t>(i)]); });
+  problem_.residuals_batch(xs, rs, threads_);  // PVTOL: in SIMD lanes
   evals_ += xs.size();
   report_progress();
 }

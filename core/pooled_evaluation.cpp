@@ -161,4 +161,10 @@ void PooledProblem::residuals(std::span<const double> x, std::span<double> r) co
   own_.residuals(x, r);
 }
 
+void PooledProblem::residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
+                                    int threads) const {
+  std::lock_guard<std::mutex> busy(gate_.compute());
+  own_.residuals_batch(xs, rs, threads);
+}
+
 }  // namespace gaintune

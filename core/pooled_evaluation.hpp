@@ -97,6 +97,8 @@ class PooledProblem final : public Problem {
   double constraint_tolerance() const override { return own_.constraint_tolerance(); }
   std::size_t residual_count() const override { return own_.residual_count(); }
   void residuals(std::span<const double> x, std::span<double> r) const override;
+  void residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
+                       int threads) const override;
   const PointReporter* reporter() const override { return own_.reporter(); }
   std::vector<NamedPoint> reference_points() const override { return own_.reference_points(); }
   std::optional<double> known_optimum() const override { return own_.known_optimum(); }

@@ -104,4 +104,10 @@ void Problem::residuals(std::span<const double>, std::span<double>) const {
   throw std::logic_error("problem '" + name() + "' offers no residuals");
 }
 
+void Problem::residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
+                              int threads) const {
+  parallel_for_by_index(static_cast<long>(xs.size()), threads,
+                        [&](long i) { residuals(xs[static_cast<std::size_t>(i)], rs[static_cast<std::size_t>(i)]); });
+}
+
 }  // namespace gaintune

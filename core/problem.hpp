@@ -141,6 +141,11 @@ class Problem {
   /// it (for least-squares refinement). residual_count() == 0 means "not offered".
   virtual std::size_t residual_count() const { return 0; }
   virtual void residuals(std::span<const double> x, std::span<double> r) const;
+  /// The residual vectors of many points (rs[i] sized residual_count()), `threads` at most;
+  /// the same values as residuals() point by point. Default: residuals() in parallel by index
+  /// (the lowest index's exception is rethrown).
+  virtual void residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
+                               int threads) const;
 
   /// Optional: a report of a point (metrics, time series, figures); nullptr = not offered.
   /// Closed-loop problems return themselves.

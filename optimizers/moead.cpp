@@ -21,7 +21,8 @@ const OptionTable<MoeadOptions>& MoeadOptions::table(const std::string&) {
                             .real("eta_m", &MoeadOptions::eta_m, 0.0, 1000.0, "polynomial mutation distribution index")
                             .real("pm", &MoeadOptions::pm, 0.0, 1.0, "mutation probability per variable (0 = 1/n)")
                             .real("delta", &MoeadOptions::delta, 0.0, 1.0, "probability of mating within the neighbourhood")
-                            .integer("replacements", &MoeadOptions::replacements, 1, 1000000, "most subproblems one child replaces");
+                            .integer("replacements", &MoeadOptions::replacements, 1, 1000000, "most subproblems one child replaces")
+                            .integer("batch", &MoeadOptions::batch, 0, 1000000, "children per evaluated batch (0 = the population)");
   return t;
 }
 
@@ -74,8 +75,9 @@ void Moead::run(EvaluationContext& ctx, Rng& rng) {
   const double pm = opt_.pm > 0.0 ? opt_.pm : 1.0 / static_cast<double>(d);
   const auto cols = static_cast<long>(n);
 
-  Eigen::MatrixXd P(d, cols), FP, Q(d, cols), FQ;
-  std::vector<double> vp(n), vq(n);
+  const std::size_t chunk = opt_.batch > 0 ? std::min<std::size_t>(static_cast<std::size_t>(opt_.batch), n) : n;
+  Eigen::MatrixXd P(d, cols), FP, Q(d, static_cast<long>(chunk)), FQ;
+  std::vector<double> vp(n), vq(chunk);
   for (long i = 0; i < cols; ++i)
     for (long k = 0; k < d; ++k) P(k, i) = rng.uniform(b.lower[k], b.upper[k]);
   if (ctx.evaluate_objectives_batch(P, FP, vp) < n) return;
@@ -88,58 +90,61 @@ void Moead::run(EvaluationContext& ctx, Rng& rng) {
 
   std::vector<std::size_t> all(n);
   std::iota(all.begin(), all.end(), std::size_t{0});
-  std::vector<char> local(n);  // subproblem i mated (and replaces) within its neighbourhood
+  std::vector<char> local(chunk);  // the chunk's subproblem mated (and replaces) within its neighbourhood
+  std::vector<std::size_t> order = all;
+  // Child c of the chunk for subproblem i: DE/rand/1 on x_i (two different parents from its
+  // pool, crossover rate cr), the repair into the box, polynomial mutation.
+  auto breed = [&](std::size_t i, long c) {
+    local[static_cast<std::size_t>(c)] = rng.uniform() < opt_.delta;
+    const std::vector<std::size_t>& pool = local[static_cast<std::size_t>(c)] ? neighbours[i] : all;
+    const std::size_t r1 = pool[rng.below(pool.size())];
+    std::size_t r2 = r1;
+    while (r2 == r1) r2 = pool[rng.below(pool.size())];  // pools hold >= 2
+    const auto xi_col = static_cast<long>(i);
+    const long jrand = static_cast<long>(rng.below(static_cast<std::size_t>(d)));
+    for (long k = 0; k < d; ++k) {
+      const double lo = b.lower[k], hi = b.upper[k], xi = P(k, xi_col);
+      double y = xi;
+      if (k == jrand || rng.uniform() < opt_.cr) y = xi + opt_.f * (P(k, static_cast<long>(r1)) - P(k, static_cast<long>(r2)));
+      // Outside the box: a uniform point between the bound and the parent (as Zhang & Li's code).
+      if (y < lo) y = lo + rng.uniform() * (xi - lo);
+      if (y > hi) y = hi - rng.uniform() * (hi - xi);
+      if (hi > lo && rng.uniform() < pm) y = polynomial_mutation(y, lo, hi, opt_.eta_m, rng.uniform());
+      Q(k, c) = y;
+    }
+  };
+  // Child c (of subproblem i) against its pool, visited in a random order, until nr were replaced.
+  auto replace = [&](std::size_t i, long c) {
+    update_ideal(FQ.col(c));
+    std::vector<std::size_t> pool = local[static_cast<std::size_t>(c)] ? neighbours[i] : all;
+    for (std::size_t j = pool.size(); j > 1; --j) std::swap(pool[j - 1], pool[rng.below(j)]);
+    int replaced = 0;
+    const double vc = vq[static_cast<std::size_t>(c)];
+    for (const std::size_t j : pool) {
+      if (replaced >= opt_.replacements) break;
+      const auto jc = static_cast<long>(j);
+      const double vj = vp[j];
+      bool better;
+      if ((vc > 0.0) != (vj > 0.0)) better = vc == 0.0;
+      else if (vc > 0.0) better = vc < vj;
+      else better = tchebycheff(FQ.col(c), weights[j], z) <= tchebycheff(FP.col(jc), weights[j], z);
+      if (!better) continue;
+      P.col(jc) = Q.col(c);
+      FP.col(jc) = FQ.col(c);
+      vp[j] = vc;
+      ++replaced;
+    }
+  };
   while (!ctx.should_stop()) {
-    for (std::size_t i = 0; i < n; ++i) {
-      local[i] = rng.uniform() < opt_.delta;
-      const std::vector<std::size_t>& pool = local[i] ? neighbours[i] : all;
-      const std::size_t r1 = pool[rng.below(pool.size())];
-      std::size_t r2 = r1;
-      while (r2 == r1) r2 = pool[rng.below(pool.size())];  // two different parents (pools hold >= 2)
-      const auto c = static_cast<long>(i);
-      const long jrand = static_cast<long>(rng.below(static_cast<std::size_t>(d)));
-      for (long k = 0; k < d; ++k) {
-        const double lo = b.lower[k], hi = b.upper[k], xi = P(k, c);
-        double y = xi;
-        if (k == jrand || rng.uniform() < opt_.cr)
-          y = xi + opt_.f * (P(k, static_cast<long>(r1)) - P(k, static_cast<long>(r2)));
-        // Outside the box: a uniform point between the bound and the parent (Li & Zhang's repair
-        // draws anew in the box; this keeps the child near its parent).
-        if (y < lo) y = lo + rng.uniform() * (xi - lo);
-        if (y > hi) y = hi - rng.uniform() * (hi - xi);
-        if (hi > lo && rng.uniform() < pm) y = polynomial_mutation(y, lo, hi, opt_.eta_m, rng.uniform());
-        Q(k, c) = y;
-      }
-    }
-    const std::size_t done = ctx.evaluate_objectives_batch(Q, FQ, vq);
-    // The replacements, subproblem by subproblem in a random order (each child against its pool,
-    // visited in a random order, until nr were replaced). A child the budget left unevaluated
-    // takes no part.
-    std::vector<std::size_t> order = all;
+    // One generation: every subproblem once, in a random order, `chunk` children per batch.
     for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);  // Fisher-Yates
-    for (const std::size_t i : order) {
-      if (i >= done) continue;
-      const auto c = static_cast<long>(i);
-      update_ideal(FQ.col(c));
-      std::vector<std::size_t> pool = local[i] ? neighbours[i] : all;
-      for (std::size_t j = pool.size(); j > 1; --j) std::swap(pool[j - 1], pool[rng.below(j)]);
-      int replaced = 0;
-      for (const std::size_t j : pool) {
-        if (replaced >= opt_.replacements) break;
-        const auto jc = static_cast<long>(j);
-        const double vc = vq[i], vj = vp[j];
-        bool better;
-        if ((vc > 0.0) != (vj > 0.0)) better = vc == 0.0;
-        else if (vc > 0.0) better = vc < vj;
-        else better = tchebycheff(FQ.col(c), weights[j], z) <= tchebycheff(FP.col(jc), weights[j], z);
-        if (!better) continue;
-        P.col(jc) = Q.col(c);
-        FP.col(jc) = FQ.col(c);
-        vp[j] = vc;
-        ++replaced;
-      }
+    for (std::size_t first = 0; first < n && !ctx.should_stop(); first += chunk) {
+      const std::size_t len = std::min(chunk, n - first);
+      for (std::size_t c = 0; c < len; ++c) breed(order[first + c], static_cast<long>(c));
+      const std::size_t done = ctx.evaluate_objectives_batch(Q.leftCols(static_cast<long>(len)), FQ, vq);
+      for (std::size_t c = 0; c < done; ++c) replace(order[first + c], static_cast<long>(c));  // unevaluated: no part
+      if (done < len) return;  // the budget ended in this batch
     }
-    if (done < n) break;  // the budget ended in this batch
   }
 }
 

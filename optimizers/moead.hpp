@@ -8,11 +8,14 @@
 // feasibility rules (a feasible point beats an infeasible one, the smaller violation beats the
 // larger, two feasible ones compare by g).
 //
-// Synchronous: the N children of a generation are bred from the same population and evaluated
-// as one batch of the context (in parallel), then the replacements are made subproblem by
-// subproblem in a random order, as the steady-state original makes them one child at a time;
-// a child never mates within its own generation. Every draw comes from the run's generator on
-// the calling thread, so the run does not depend on the thread count.
+// Batched: each generation visits the subproblems in a random order, `batch` at a time: their
+// children are bred from the same population and evaluated as one batch of the context (in
+// parallel), then the replacements are made child by child in that order. batch = 1 is the
+// steady-state original (every child sees every earlier replacement); batch = 0 is the
+// synchronous variant, one batch per generation: the most parallel, and far slower to converge
+// on ZDT2 (docs/multiobjective.md measures them). The default, 16, fills two threads' 8 SIMD
+// lanes and converges as the steady-state one does. Every draw comes from the
+// run's generator on the calling thread, so the run does not depend on the thread count.
 #include <string>
 
 #include "core/optimizer.hpp"
@@ -29,6 +32,7 @@ struct MoeadOptions {
   double pm = 0.0;          // mutation probability per variable (0 = 1/n)
   double delta = 0.9;       // probability of mating within the neighbourhood (0.9)
   int replacements = 2;     // nr, the most subproblems one child replaces (2)
+  int batch = 16;           // children bred and evaluated together (0 = the population: one batch per generation)
   static const OptionTable<MoeadOptions>& table(const std::string& name);
 };
 

@@ -319,6 +319,11 @@ TEST_CASE("moead: ours converges to the fronts of ZDT1 and DTLZ2, beside pagmo's
   const RunResult d = run("dtlz2", "moead:population=105", 30000, 1);
   REQUIRE(d.igd_plus);
   CHECK(*d.igd_plus < 0.03);
+  // ZDT2 (concave): batches of 16 children converge as the steady-state original does; one
+  // batch per generation (batch=0) does not (docs/multiobjective.md).
+  const RunResult z2 = run("zdt2", "moead", 25000, 1);
+  REQUIRE(z2.igd_plus);
+  CHECK(*z2.igd_plus < 0.03);
   // The anchor at the same budget and population (its defaults are Li & Zhang's, as ours).
   const RunResult pz = run("zdt1", "pagmo:moead:population=100", 25000, 1);
   CAPTURE(z.hypervolume, pz.hypervolume);

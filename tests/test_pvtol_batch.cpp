@@ -7,10 +7,12 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/registry.hpp"
 #include "core/rng.hpp"
 #include "problems/closed_loop/lanes.hpp"
 #include "problems/closed_loop/lockstep.hpp"
@@ -227,6 +229,50 @@ TEST_CASE("lockstep batches equal simulate() bit for bit: 203 gain vectors, 3 co
   }
 }
 
+TEST_CASE("residual batches in lanes equal simulate_residuals() bit for bit: 203 gain vectors, 3 controllers, every path",
+          "[pvtol][batch][residuals]") {
+  ScenarioSpec spec;
+  spec.sim.horizon = 6.0;  // short: the residual vectors are 3 (N + 1) long
+  const Scenario sc(spec);
+  const auto gains = test_gains(200, 11);
+  const std::size_t m = residual_count(sc);
+  for (const auto controller : kAllControllers) {
+    LoopSetup setup;
+    setup.controller = controller;
+    std::vector<std::vector<double>> expected(gains.size(), std::vector<double>(m));
+    std::size_t diverged = 0;
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      LoopSetup s = setup;
+      s.gains = gains[i];
+      diverged += simulate_residuals(sc, s, expected[i]).failed;
+    }
+    CHECK(diverged >= 20);  // penalty fills after divergence, and lanes refilled
+    for (const auto path : closed_loop::available_simd_paths()) {
+      for (int threads : {1, 2}) {
+        if (threads == 2 && path != closed_loop::widest_simd_path()) continue;
+        INFO(to_string(controller) << ", path " << closed_loop::to_string(path) << ", " << threads << " threads");
+        std::vector<std::vector<double>> rs(gains.size(), std::vector<double>(m, -1.0));
+        std::vector<std::span<double>> spans(rs.begin(), rs.end());
+        simulate_residuals_batch(sc, setup, gains, spans, threads, path);
+        std::size_t mismatches = 0;
+        for (std::size_t i = 0; i < gains.size(); ++i)
+          for (std::size_t k = 0; k < m; ++k) mismatches += !same_bits(rs[i][k], expected[i][k]);
+        CHECK(mismatches == 0);
+      }
+    }
+  }
+  // Through the problem: PvtolProblem::residuals_batch against residuals() on the simd path in use.
+  const auto p = ProblemRegistry::global().make("pvtol:controller=hob,horizon=4,gains=b1+b2+b3");
+  std::vector<std::vector<double>> xs{{9, 6.8, 7.3}, {0.5, 0.5, 0.5}, {20, 30, 30}, {12, 3, 25}};
+  std::vector<std::vector<double>> rs(xs.size(), std::vector<double>(p->residual_count()));
+  p->residuals_batch(xs, rs, 2);
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    std::vector<double> r(p->residual_count());
+    p->residuals(xs[i], r);
+    CHECK(r == rs[i]);
+  }
+}
+
 TEST_CASE("lockstep batch: a passed deadline starts nothing, results do not depend on batch order", "[pvtol][batch]") {
   const Scenario sc = short_scenario();
   auto gains = test_gains(24, 4);
@@ -367,4 +413,41 @@ TEST_CASE("robust report: every scenario's metrics as a series, their distributi
     else CHECK(failed == 0.0);
     CHECK(rep.find_series("run"));  // the nominal run for the figures
   }
+}
+
+TEST_CASE("trajectory=all: J over the four trajectories, each one's metrics and their worst, refused with scenarios=",
+          "[pvtol][scenarios]") {
+  const auto p = ProblemRegistry::global().make("pvtol:controller=hob,trajectory=all,horizon=8,gains=b1+b2+b3");
+  CHECK(p->name() == "pvtol:controller=hob,trajectory=all");
+  const auto x = p->reference_points().front().x;
+  const PointReport rep = p->reporter()->report(x, 100, false);
+  std::map<std::string, double> m;
+  for (const auto& metric : rep.metrics) m[metric.name] = metric.value;
+  CHECK(rep.metrics.size() == p->reporter()->metric_names().size());
+  // Each trajectory's metrics are those of the one-trajectory problem; J is their mean.
+  double sum = 0.0, settle = 0.0, rms = 0.0, effort = 0.0;
+  for (const std::string t : {"circle", "spiral_circle", "eight", "spiral_eight"}) {
+    CAPTURE(t);
+    const auto one = ProblemRegistry::global().make("pvtol:controller=hob,trajectory=" + t + ",horizon=8,gains=b1+b2+b3");
+    std::map<std::string, double> o;
+    for (const auto& metric : one->reporter()->report(x, 100, false).metrics) o[metric.name] = metric.value;
+    CHECK(m.at("cost_" + t) == o.at("cost"));
+    CHECK(m.at("rms_error_" + t) == o.at("rms_error"));
+    CHECK(m.at("settling_time_" + t) == o.at("settling_time"));
+    CHECK(m.at("effort_" + t) == o.at("effort"));
+    CHECK(m.at("tv_u2_" + t) == o.at("tv_u2"));
+    sum += o.at("cost"), settle = std::max(settle, o.at("settling_time")), rms = std::max(rms, o.at("rms_error"));
+    effort += o.at("effort");
+  }
+  CHECK(m.at("cost") == p->evaluate(x));
+  CHECK(m.at("cost") == sum / 4.0);
+  CHECK(m.at("settling_time_max") == settle);
+  CHECK(m.at("rms_error_max") == rms);
+  CHECK(m.at("effort_total") == effort);
+  CHECK(m.at("nominal_cost") == m.at("cost_circle"));  // the nominal run is the circle's
+  // robust=cvar10 of four: the worst trajectory's J.
+  const auto worst = ProblemRegistry::global().make("pvtol:controller=hob,trajectory=all,horizon=8,gains=b1+b2+b3,robust=cvar10");
+  CHECK(worst->evaluate(x) == std::max({m.at("cost_circle"), m.at("cost_spiral_circle"), m.at("cost_eight"), m.at("cost_spiral_eight")}));
+  CHECK_THROWS_WITH(ProblemRegistry::global().make("pvtol:trajectory=all,scenarios=3"), Catch::Contains("exclude each other"));
+  CHECK_THROWS_WITH(ProblemRegistry::global().make("pvtol:trajectory=moon"), Catch::Contains("all"));
 }

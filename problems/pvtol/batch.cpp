@@ -13,6 +13,7 @@
 
 #include "core/parallel.hpp"
 #include "problems/closed_loop/lockstep.hpp"
+#include "problems/closed_loop/series.hpp"
 #include "problems/pvtol/closed_loop.hpp"
 
 namespace gaintune::pvtol {
@@ -31,6 +32,10 @@ struct Batch {
   std::span<Metrics> out;
   std::span<unsigned char> done;
   std::span<const double> caps;  // empty: no capping
+  // Residual runs (simulate_residuals_batch): candidate i's residual vector, and the
+  // coefficients of simulate_residuals; empty: none.
+  std::span<const std::span<double>> residuals;
+  double c_e = 0.0, c_u = 0.0;
 };
 
 template <class T>
@@ -71,6 +76,7 @@ class LaneGroup {
     const Gains& g = b_.gains[i];
     if (const double penalty = structural_penalty(g); penalty > 0.0) {
       b_.out[i] = detail::infeasible_metrics(penalty);
+      if (!b_.residuals.empty()) closed_loop::fill_penalty_residuals(b_.residuals[i], 0, b_.out[i].cost);
       b_.done[i] = 1;
       return false;
     }
@@ -125,7 +131,10 @@ class LaneGroup {
     detail::StageOutOf<T> out;
     detail::rk4_step<K>(m_, r0, rm, r1, h_, mode2_, sn_, cs_, busy, X(), Xn, &out);
     // The metrics of every lane at once (idle lanes add to accumulators that start() resets).
-    acc_.add(pos, t, X()[kX], X()[kY], r0.xd, r0.yd, out.u1, out.u2, mode2_);
+    const T ep = acc_.add(pos, t, X()[kX], X()[kY], r0.xd, r0.yd, out.u1, out.u2, mode2_);
+    if (!b_.residuals.empty())
+      for (int l = 0; l < W; ++l)
+        if (busy >> l & 1u) write_residuals(l, k_[l], ep[l], out.u1[l], out.u2[l]);
     // The capping test every 64 samples of a lane (an aligned group: all lanes at once, or none).
     if (capping_ && (!aligned || (k0 & 63) == 63))
       for (int l = 0; l < W; ++l) {
@@ -162,13 +171,16 @@ class LaneGroup {
       capped_ &= ~(1u << lane);
     } else if (failed_ >> lane & 1u) {
       b_.out[i] = acc.finish(sc, b_.setup.weights, true, sc.time(k_[lane]));
+      // Samples 0..k of the step that diverged are written (k_ is past it), the rest is penalty.
+      if (!b_.residuals.empty()) closed_loop::fill_penalty_residuals(b_.residuals[i], 3 * k_[lane], b_.out[i].cost);
     } else {  // the control at t_N, for the last sample only (§15), as simulate() does
       detail::State x, dx;
       for (int j = 0; j < kStateSize; ++j) x[j] = X()[j][lane];
       const bool mode2 = mode2_.lane(lane);
       detail::StageOut o;
       detail::rhs<K>(models_[lane], sc.at(n_), x, mode2 ? 2 : 1, dx, &o);
-      acc.add(n_, sc.time(n_), x[kX], x[kY], sc.at(n_), o.u1, o.u2, mode2);
+      const double ep = acc.add(n_, sc.time(n_), x[kX], x[kY], sc.at(n_), o.u1, o.u2, mode2);
+      if (!b_.residuals.empty()) write_residuals(lane, n_, ep, o.u1, o.u2);
       b_.out[i] = acc.finish(sc, b_.setup.weights, false, 0.0);
     }
     b_.done[i] = 1;
@@ -177,6 +189,13 @@ class LaneGroup {
   }
 
  private:
+  /// Sample k of the lane's residual vector, as simulate_residuals writes it.
+  void write_residuals(int lane, std::size_t k, double ep, double u1, double u2) {
+    const std::span<double> r = b_.residuals[candidate_[lane]];
+    r[3 * k] = b_.c_e * std::sqrt(b_.sc.time(k)) * ep;
+    r[3 * k + 1] = b_.c_u * (u1 - 1.0);
+    r[3 * k + 2] = b_.c_u * u2;
+  }
   const Batch& b_;
   double h_;
   std::size_t n_;
@@ -201,6 +220,14 @@ void run_batch(const Batch& batch, const BatchControl& control, closed_loop::Sim
   closed_loop::lockstep_batch(path, batch.gains.size(), control, [&]<int W>() { return LaneGroup<K, W>(batch); });
 }
 
+void run_batch(const Batch& batch, const BatchControl& control, closed_loop::SimdPath path) {
+  switch (batch.setup.controller) {
+    case ControllerKind::hob: return run_batch<ControllerKind::hob>(batch, control, path);
+    case ControllerKind::smc: return run_batch<ControllerKind::smc>(batch, control, path);
+    case ControllerKind::ismc: return run_batch<ControllerKind::ismc>(batch, control, path);
+  }
+}
+
 }  // namespace
 
 void simulate_batch(const Scenario& sc, const LoopSetup& setup, std::span<const Gains> gains, std::span<Metrics> out,
@@ -220,12 +247,31 @@ void simulate_batch(const Scenario& sc, const LoopSetup& setup, std::span<const 
     });
     return;
   }
-  const Batch batch{sc, setup, gains, out, done, control.caps};
-  switch (setup.controller) {
-    case ControllerKind::hob: return run_batch<ControllerKind::hob>(batch, control, path);
-    case ControllerKind::smc: return run_batch<ControllerKind::smc>(batch, control, path);
-    case ControllerKind::ismc: return run_batch<ControllerKind::ismc>(batch, control, path);
+  run_batch(Batch{sc, setup, gains, out, done, control.caps, {}}, control, path);
+}
+
+void simulate_residuals_batch(const Scenario& sc, const LoopSetup& setup, std::span<const Gains> gains,
+                              std::span<const std::span<double>> residuals, int threads, closed_loop::SimdPath path) {
+  const std::size_t n = gains.size();
+  if (residuals.size() < n) throw std::logic_error("simulate_residuals_batch: fewer residual vectors than gain sets");
+  sc.prepare();
+  std::vector<Metrics> out(n);
+  if (path == closed_loop::SimdPath::scalar) {
+    parallel_for_by_index(static_cast<long>(n), threads, [&](long i) {
+      const auto k = static_cast<std::size_t>(i);
+      LoopSetup s = setup;
+      s.gains = gains[k];
+      out[k] = simulate_residuals(sc, s, residuals[k]);
+    });
+    return;
   }
+  std::vector<unsigned char> done(n);
+  BatchControl control;
+  control.threads = threads;
+  const double dt = sc.dt(), tf = sc.horizon();
+  Batch batch{sc, setup, gains, out, done, {}, residuals};
+  batch.c_e = std::sqrt(setup.weights.w_e * dt) / tf, batch.c_u = std::sqrt(setup.weights.w_u * dt / tf);  // as simulate_residuals
+  run_batch(batch, control, path);
 }
 
 }  // namespace gaintune::pvtol

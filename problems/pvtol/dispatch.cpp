@@ -137,4 +137,16 @@ void PvtolProblem::metric_values_batch(const std::vector<std::vector<double>>& x
   }
 }
 
+void PvtolProblem::residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
+                                   int threads) const {
+  std::vector<Gains> gains;
+  std::vector<std::span<double>> spans;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    gains.push_back(gains_at(xs[i]));
+    if (rs[i].size() != residual_count()) throw std::logic_error("residuals_batch: a residual vector of the wrong size");
+    spans.emplace_back(rs[i]);
+  }
+  simulate_residuals_batch(*scenario_, spec_.setup, gains, spans, threads, closed_loop::simd_path());
+}
+
 }  // namespace gaintune::pvtol

@@ -67,6 +67,10 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   /// only, so not offered when the cost is robust.
   std::size_t residual_count() const override { return robust_.empty() ? pvtol::residual_count(*scenario_) : 0; }
   void residuals(std::span<const double> x, std::span<double> r) const override;
+  /// The residual vectors of a batch in SIMD lanes (simulate_residuals_batch), bit for bit
+  /// residuals() point by point.
+  void residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
+                       int threads) const override;
 
   /// All metrics of the nominal run at x.
   Metrics metrics(std::span<const double> x) const;

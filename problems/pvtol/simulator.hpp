@@ -84,6 +84,11 @@ std::size_t residual_count(const Scenario& scenario);
 /// smooth and left out). A diverged or infeasible run fills the rest of r with equal entries
 /// whose squares add up to its cost J, so the surrogate keeps the penalty ordering.
 Metrics simulate_residuals(const Scenario& scenario, const LoopSetup& setup, std::span<double> r);
+/// simulate_residuals of several gain sets into residuals[i] (each residual_count() long), bit
+/// for bit, on `threads` threads: path = scalar one at a time, the others in SIMD lanes as
+/// simulate_batch (Ceres's Jacobian batches, problems/pvtol/dispatch.cpp).
+void simulate_residuals_batch(const Scenario& scenario, const LoopSetup& setup, std::span<const Gains> gains,
+                              std::span<const std::span<double>> residuals, int threads, closed_loop::SimdPath path);
 
 
 /// Open-loop plant check of §11: plant only, psi = 0, the given inputs, RK4 with dt.
