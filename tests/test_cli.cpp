@@ -600,7 +600,7 @@ TEST_CASE("rerun repeats every algorithm's run byte for byte from its result.jso
     const bool fronts = gaintune::OptimizerRegistry::global().make(name)->supports_multiobjective();
     std::vector<std::string> args{"tune", "--problem", fronts ? "zdt3:dim=4" : "ellipsoid:dim=3,shift=1,seed=4", "--optimizer", name,
                                   "--budget", "60", "--seed", "5", "--run", "2", "--out", a.string(), "--quiet"};
-    if (name.rfind("pagmo:", 0) == 0 || name == "nsga2") args.insert(args.end(), {"--opt", "population=12"});
+    if (name.rfind("pagmo:", 0) == 0 || name == "nsga2" || name == "moead") args.insert(args.end(), {"--opt", "population=12"});
     if (name == "pagmo:moead") args.push_back("neighbours=4");
     const auto t = cli(args);
     REQUIRE(t.status == 0);

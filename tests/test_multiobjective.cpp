@@ -224,23 +224,25 @@ TEST_CASE("nsga2: converges to the true fronts of ZDT1, ZDT2 and DTLZ2, the trac
   }
 }
 
-TEST_CASE("nsga2: the constrained Binh-Korn front is reached with feasible points only", "[nsga2]") {
-  const RunResult r = run("binh_korn", "nsga2:population=40", 4000, 2);
-  REQUIRE(r.igd_plus);
-  CHECK(*r.igd_plus < 0.5);  // objectives span [0, 136] x [4, 50]
-  CHECK(r.best_violation == 0.0);
-  for (const auto& e : r.archive) CHECK(e.violation == 0.0);
+TEST_CASE("nsga2, moead: the constrained Binh-Korn front is reached with feasible points only", "[nsga2][moead]") {
+  for (const auto& [optimizer, bound] : std::vector<std::pair<std::string, double>>{{"nsga2", 0.5}, {"moead", 1.0}}) {
+    CAPTURE(optimizer);
+    const RunResult r = run("binh_korn", optimizer + ":population=40", 4000, 2);
+    REQUIRE(r.igd_plus);
+    CHECK(*r.igd_plus < bound);  // objectives span [0, 136] x [4, 50]
+    CHECK(r.best_violation == 0.0);
+    for (const auto& e : r.archive) CHECK(e.violation == 0.0);
+  }
 }
 
-TEST_CASE("nsga2: result.json is identical for 1 and 2 threads and across reruns", "[nsga2]") {
-  for (const std::string problem : {"zdt3", "binh_korn", "dtlz1:objectives=3"}) {
-    CAPTURE(problem);
-    const auto a = results::result_json(run(problem, "nsga2:population=24", 1200, 5, 1)).dump();
-    const auto b = results::result_json(run(problem, "nsga2:population=24", 1200, 5, 2)).dump();
-    CHECK(a == b);
-    const auto c = results::result_json(run(problem, "nsga2:population=24", 1200, 6, 2)).dump();
-    CHECK(a != c);
-  }
+TEST_CASE("nsga2, moead: result.json is identical for 1 and 2 threads and across reruns", "[nsga2][moead]") {
+  for (const std::string optimizer : {"nsga2:population=24", "moead:population=24", "moead:population=24,batch=0"})
+    for (const std::string problem : {"zdt3", "binh_korn", "dtlz1:objectives=3"}) {
+      CAPTURE(optimizer, problem);
+      const auto a = results::result_json(run(problem, optimizer, 1200, 5, 1)).dump();
+      CHECK(a == results::result_json(run(problem, optimizer, 1200, 5, 2)).dump());
+      CHECK(a != results::result_json(run(problem, optimizer, 1200, 6, 2)).dump());
+    }
 }
 
 TEST_CASE("multiobjective: single- and multi-objective optimizers and problems do not mix, bad options are refused", "[nsga2]") {
@@ -330,18 +332,7 @@ TEST_CASE("moead: ours converges to the fronts of ZDT1 and DTLZ2, beside pagmo's
   CHECK(z.hypervolume > 0.98 * pz.hypervolume);
 }
 
-TEST_CASE("moead: constrained fronts, results independent of threads, the lattice's size, bad options", "[moead]") {
-  const RunResult bk = run("binh_korn", "moead:population=40", 4000, 2);
-  REQUIRE(bk.igd_plus);
-  CHECK(*bk.igd_plus < 1.0);  // objectives span [0, 136] x [4, 50]
-  CHECK(bk.best_violation == 0.0);
-  for (const auto& e : bk.archive) CHECK(e.violation == 0.0);
-  for (const std::string problem : {"zdt3", "binh_korn", "dtlz1:objectives=3"}) {
-    CAPTURE(problem);
-    const auto a = results::result_json(run(problem, "moead:population=24", 1200, 5, 1)).dump();
-    CHECK(a == results::result_json(run(problem, "moead:population=24", 1200, 5, 2)).dump());
-    CHECK(a != results::result_json(run(problem, "moead:population=24", 1200, 6, 2)).dump());
-  }
+TEST_CASE("moead: the lattice's size, the budget's end inside a generation, bad options", "[moead]") {
   // Three objectives: the lattice for at least 20 subproblems has 21 (H = 5); the budget runs out
   // inside a generation and every evaluation is counted.
   const RunResult d = run("dtlz2", "moead:population=20", 1000, 3);
