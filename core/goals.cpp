@@ -55,7 +55,6 @@ MetricGoals parse_metric_goals(const std::string& require, const std::string& ob
 Decision parse_decision(const std::string& pick, const std::string& least, const std::vector<std::string>& objectives,
                         const std::string& what, const std::string& pick_key, const std::string& least_key) {
   Decision d;
-  d.pick_text = pick;
   d.least_name = least.empty() ? (objectives.empty() ? "" : objectives.front()) : least;
   auto index = [&](const std::string& name, const std::string& key) {
     const auto it = std::find(objectives.begin(), objectives.end(), name);

@@ -46,7 +46,7 @@ struct Decision {
   std::vector<Requirement> pick;
   std::vector<std::size_t> at;  // the objective index of each pick
   std::size_t least = 0;        // index of the objective minimised
-  std::string pick_text, least_name;
+  std::string least_name;        // its name
 };
 /// Parses and checks a decision against the objective names; InputError naming `what`,
 /// `pick_key` / `least_key` and the allowed names.

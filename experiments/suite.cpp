@@ -170,16 +170,17 @@ Suite load_suite(const std::string& path, bool build) {
     if (!labels.insert(p.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(p.label));
     // The report's decision view (docs/multiobjective.md): a front problem's point that meets
     // `pick` with the least of `least`, checked against the problem's objective names.
-    if ((t.get("pick") || t.get("least")) && build) {
-      const toml::node* key = t.get("pick") ? t.get("pick") : t.get("least");
-      if (built->objective_count() < 2)
-        r.fail(key, at + (t.get("pick") ? "pick" : "least"), "a decision needs a problem with objectives=... (a front)");
-      try {
-        parse_decision(p.pick, p.least, built->objective_names(), "decision", "pick", "least");
-      } catch (const InputError& e) {
-        r.fail(key, at + (t.get("pick") ? "pick" : "least"), e.what());
+    if (build)
+      for (const char* key : {"pick", "least"}) {  // each checked on its own, so the error names its key
+        if (!t.get(key)) continue;
+        if (built->objective_count() < 2) r.fail(t.get(key), at + key, "a decision needs a problem with objectives=... (a front)");
+        try {
+          parse_decision(key == std::string("pick") ? p.pick : "", key == std::string("least") ? p.least : "",
+                         built->objective_names(), "decision", "pick", "least");
+        } catch (const InputError& e) {
+          r.fail(t.get(key), at + key, e.what());
+        }
       }
-    }
     // Every optimizer that runs on it must accept this problem with every budget (minimum
     // budget, memory, residuals).
     for (std::size_t j = 0; j < suite.optimizers.size() && build; ++j) {

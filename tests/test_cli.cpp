@@ -854,7 +854,7 @@ TEST_CASE("report: the decision view picks each optimizer's front point that mee
   // A pick on an unknown objective, a decision on a one-objective problem: one line naming the key.
   for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
            {head + "pick = \"foo<1\"\n" + opts, "key 'problems[0].pick'"},
-           {head + "least = \"ms2\"\n" + opts, "unknown objective 'ms2' (allowed: iae_load, ms)"},
+           {head + "least = \"ms2\"\n" + opts, "key 'problems[0].least': decision: least: unknown objective 'ms2' (allowed: iae_load, ms)"},
            {"budget = 400\nseeds = 2\n[[problems]]\nspec = \"pid\"\npick = \"ms<1.4\"\n[[optimizers]]\nname = \"cmaes\"\n",
             "a decision needs a problem with objectives="}}) {
     { std::ofstream(dir / "bad.toml") << text; }

@@ -59,15 +59,21 @@ struct Lanes {
   void set(int i, double x) { v[i] = x; }
 };
 
+/// Lane i holds 1 << i: the bit of lane i in a LaneBits set, as a vector (mask <-> bits).
+template <int W>
+inline typename LaneVector<W>::M lane_bit_values() {
+  typename LaneVector<W>::M bit;
+  for (int i = 0; i < W; ++i) bit[i] = std::int64_t{1} << i;
+  return bit;
+}
+
 /// Comparison result of Lanes<W>: a lane is true when all its bits are set.
 template <int W>
 struct LaneMask {
   typename Lanes<W>::M m;
   /// The lanes that are true, as bits.
   LaneBits bits() const {
-    typename Lanes<W>::M bit;  // lane i: bit i where true (one AND), then an OR over the lanes
-    for (int i = 0; i < W; ++i) bit[i] = std::int64_t{1} << i;
-    const typename Lanes<W>::M on = m & bit;
+    const typename Lanes<W>::M on = m & lane_bit_values<W>();  // lane i: bit i where true, then an OR over the lanes
     std::int64_t b = 0;
     for (int i = 0; i < W; ++i) b |= on[i];
     return static_cast<LaneBits>(b);
@@ -203,15 +209,12 @@ template <class T>
 inline MaskOf<T> finite(const T& x) { return abs_of(x) <= std::numeric_limits<double>::max(); }
 
 // ---- the transcendental functions: vecmath.hpp's on every lane (inactive lanes get 0) ---------
-/// Lane i of the result = f(lane i) where `active`, 0 elsewhere; `f4`/`f8` take pointers.
 /// The lanes of `active` as a mask: lane i tests bit i (one vector AND and compare).
 template <int W>
 inline LaneMask<W> mask_of_bits(LaneBits active) {
-  using M = typename Lanes<W>::M;
-  M bit;
-  for (int i = 0; i < W; ++i) bit[i] = std::int64_t{1} << i;
-  return {(bit & static_cast<std::int64_t>(active)) != 0};
+  return {(lane_bit_values<W>() & static_cast<std::int64_t>(active)) != 0};
 }
+/// r where `active`, 0 elsewhere (the transcendental functions' inactive lanes).
 template <int W>
 inline Lanes<W> keep_active(const Lanes<W>& r, LaneBits active) {
   return Lanes<W>(mask_of_bits<W>(active).m ? r.v : typename Lanes<W>::V{});

@@ -169,13 +169,8 @@ class BasicInputAccumulator {
   std::size_t window_;
   std::array<double, N> u0_;
   T effort_ = 0.0, effort_dev_ = 0.0;
-  std::array<T, N> tv_ = filled(), tv_window_ = filled(), peak_ = filled(), peak_window_ = filled(), prev_ = filled();
+  std::array<T, N> tv_{}, tv_window_{}, peak_{}, peak_window_{}, prev_{};  // value-initialised: zeros
   T window_n_ = 0.0;
-  static std::array<T, N> filled() {
-    std::array<T, N> a;
-    a.fill(T(0.0));
-    return a;
-  }
 };
 template <std::size_t N>
 using InputAccumulator = BasicInputAccumulator<double, N>;

@@ -50,11 +50,6 @@ SignalsOf<T> broadcast(const Signals& s) {
   return {s.xd, s.xd1, s.xd2, s.yd, s.yd1, s.yd2, s.psi1, s.psi2};
 }
 
-template <int W>
-closed_loop::LaneMask<W> broadcast_mask(bool on) {
-  return {typename closed_loop::Lanes<W>::M{} + (on ? -1 : 0)};
-}
-
 template <ControllerKind K, int W>
 class LaneGroup {
  public:
@@ -63,7 +58,7 @@ class LaneGroup {
 
   explicit LaneGroup(const Batch& batch)
       : b_(batch), h_(batch.sc.dt()), n_(batch.sc.steps()), envelope_(batch.sc.spec().sim.envelope),
-        window_(batch.sc, batch.setup.weights.settle_band), acc_(batch.sc, batch.setup.weights.settle_band) {
+        window_start_(batch.sc.second_half_start()), acc_(batch.sc, batch.setup.weights.settle_band) {
     const Model base = detail::make_model(batch.setup);
     static_cast<detail::ModelConstants&>(m_) = base;
     detail::zip_gain_fields(m_, base, [](T& lanes, double v) { lanes = v; });
@@ -115,15 +110,17 @@ class LaneGroup {
     if (aligned) {
       r0 = broadcast<T>(sc.at(k0)), rm = broadcast<T>(sc.mid(k0)), r1 = broadcast<T>(sc.end(k0));
       t = sc.time(k0);
-      const closed_loop::SamplePosition<double> p = window_.position(k0);
-      pos = {broadcast_mask<W>(p.has_prev), broadcast_mask<W>(p.in_window), broadcast_mask<W>(p.pair_in_window)};
+      const closed_loop::SamplePosition<double> p = closed_loop::sample_position(k0, window_start_);
+      constexpr LaneBits all = (1u << W) - 1;
+      pos = {closed_loop::mask_of_bits<W>(p.has_prev ? all : 0), closed_loop::mask_of_bits<W>(p.in_window ? all : 0),
+             closed_loop::mask_of_bits<W>(p.pair_in_window ? all : 0)};
     } else {
       for (int l = 0; l < W; ++l) {
         set_lane_signals(r0, l, sc.at(k_[l]));
         set_lane_signals(rm, l, sc.mid(k_[l]));
         set_lane_signals(r1, l, sc.end(k_[l]));
         t.set(l, sc.time(k_[l]));
-        const closed_loop::SamplePosition<double> p = window_.position(k_[l]);
+        const closed_loop::SamplePosition<double> p = closed_loop::sample_position(k_[l], window_start_);
         pos.has_prev.set(l, p.has_prev), pos.in_window.set(l, p.in_window), pos.pair_in_window.set(l, p.pair_in_window);
       }
     }
@@ -211,7 +208,7 @@ class LaneGroup {
   std::array<double, W> cap_{};
   LaneBits failed_ = 0, capped_ = 0;
   bool capping_ = false;  // some lane since the group started has a cap below kSoftCost
-  MetricsAccumulator window_;  // a fresh accumulator: where a sample lies
+  std::size_t window_start_;  // the metrics' window: the second half (MetricsAccumulator's)
   detail::BasicMetricsAccumulator<T> acc_;
 };
 
@@ -255,16 +252,16 @@ void simulate_residuals_batch(const Scenario& sc, const LoopSetup& setup, std::s
   const std::size_t n = gains.size();
   if (residuals.size() < n) throw std::logic_error("simulate_residuals_batch: fewer residual vectors than gain sets");
   sc.prepare();
-  std::vector<Metrics> out(n);
   if (path == closed_loop::SimdPath::scalar) {
     parallel_for_by_index(static_cast<long>(n), threads, [&](long i) {
       const auto k = static_cast<std::size_t>(i);
       LoopSetup s = setup;
       s.gains = gains[k];
-      out[k] = simulate_residuals(sc, s, residuals[k]);
+      simulate_residuals(sc, s, residuals[k]);
     });
     return;
   }
+  std::vector<Metrics> out(n);  // the kernel writes them; the residuals are the result
   std::vector<unsigned char> done(n);
   BatchControl control;
   control.threads = threads;

@@ -301,11 +301,7 @@ class BasicMetricsAccumulator {
   double add(std::size_t k, double t, double x, double y, const Signals& r, double u1, double u2, bool mode2)
     requires std::is_same_v<T, double>
   {
-    return add(position(k), t, x, y, r.xd, r.yd, u1, u2, mode2);
-  }
-  /// Where sample k lies (the window is the second half).
-  closed_loop::SamplePosition<double> position(std::size_t k) const {
-    return closed_loop::sample_position(k, error_.window_start());
+    return add(closed_loop::sample_position(k, error_.window_start()), t, x, y, r.xd, r.yd, u1, u2, mode2);
   }
 
   Metrics finish(const Scenario& sc, const CostWeights& w, bool failed, double t_fail) const

@@ -90,18 +90,9 @@ void PvtolProblem::metric_values_batch(const std::vector<std::vector<double>>& x
                                        int threads) const {
   const closed_loop::SimdPath path = closed_loop::simd_path();
   if (path == closed_loop::SimdPath::scalar) return PointReporter::metric_values_batch(xs, values, threads);
-  // report()'s metric values: the nominal run's, and with a robust cost the robust score as
-  // "cost" and the scenario statistics after it (robust_metrics, as add_scenario_report).
-  auto values_of = [&](const Metrics& nominal, const std::vector<Metrics>& cases) {
+  auto values_of = [&](const Metrics& nominal, const std::vector<Metrics>& cases) {  // report()'s metric values
     std::vector<double> v;
-    for (const Metric& metric : metric_list(nominal)) v.push_back(metric.value);
-    if (!robust_.empty()) {
-      const std::vector<Metric> robust = robust_metrics(nominal, cases);
-      v[0] = robust.front().value;
-      std::vector<double> extra;
-      for (auto it = robust.begin() + 1; it != robust.end(); ++it) extra.push_back(it->value);
-      v.insert(v.begin() + 1, extra.begin(), extra.end());
-    }
+    for (const Metric& metric : report_metrics(nominal, cases)) v.push_back(metric.value);
     return v;
   };
   values.assign(xs.size(), {});

@@ -164,6 +164,15 @@ std::vector<Metric> PvtolProblem::robust_metrics(const Metrics& nominal, const s
   return out;
 }
 
+std::vector<Metric> PvtolProblem::report_metrics(const Metrics& nominal, const std::vector<Metrics>& cases) const {
+  std::vector<Metric> out = metric_list(nominal);
+  if (robust_.empty()) return out;
+  const std::vector<Metric> robust = robust_metrics(nominal, cases);
+  out[0] = robust.front();  // the robust score is the cost
+  out.insert(out.begin() + 1, robust.begin() + 1, robust.end());
+  return out;
+}
+
 void PvtolProblem::add_scenario_report(std::span<const double> x, const Metrics& nominal, bool with_series,
                                     PointReport& rep) const {
   // The tuning cost is the robust score; the figures stay the nominal run's. Every scenario's
@@ -177,7 +186,8 @@ void PvtolProblem::add_scenario_report(std::span<const double> x, const Metrics&
     const RobustCase& c = robust_[k];
     LoopSetup setup = c.setup;
     setup.gains = g;
-    const Metrics mk = simulate(*c.scenario, setup);
+    // trajectory=all: the first case is the nominal scenario itself (the circle), not run twice.
+    const Metrics mk = spec_.robust.trajectories && k == 0 ? nominal : simulate(*c.scenario, setup);
     cases.push_back(mk);
     const ScenarioSpec& sp = c.scenario->spec();
     const double row[] = {static_cast<double>(k), setup.constants.tau, sp.offset_x, sp.offset_y, sp.shape.gust_start,
@@ -185,9 +195,7 @@ void PvtolProblem::add_scenario_report(std::span<const double> x, const Metrics&
                           mk.tv_u2, mk.effort};
     table.add_row(row);
   }
-  const std::vector<Metric> robust = robust_metrics(nominal, cases);
-  rep.metrics[0] = robust.front();
-  rep.metrics.insert(rep.metrics.begin() + 1, robust.begin() + 1, robust.end());
+  rep.metrics = report_metrics(nominal, cases);
   if (with_series) {
     rep.series_names.push_back("scenarios");
     rep.series.push_back(std::move(table));
