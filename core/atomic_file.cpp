@@ -34,7 +34,8 @@ std::string kind_of(const struct stat& st) {
   if (S_ISBLK(st.st_mode)) return "a block device";
   if (S_ISFIFO(st.st_mode)) return "a FIFO";
   if (S_ISSOCK(st.st_mode)) return "a socket";
-  return "not a regular file";
+  if (S_ISREG(st.st_mode)) return "a regular file";
+  return "of an unknown kind";
 }
 
 [[noreturn]] void fail(const std::string& what, const std::filesystem::path& path, const std::string& why) {
@@ -70,7 +71,8 @@ void ensure_directory(const std::filesystem::path& dir, const std::string& what)
 
 void check_real_directory(const std::filesystem::path& dir, const std::string& what) {
   struct stat st {};
-  if (::lstat(dir.c_str(), &st) != 0) fail(what, dir, std::string("cannot open the directory (") + std::strerror(errno) + ")");
+  if (::lstat(dir.c_str(), &st) != 0)
+    fail(what, dir, errno == ENOENT ? std::string("does not exist") : std::string("cannot open the directory (") + std::strerror(errno) + ")");
   if (!S_ISDIR(st.st_mode)) fail(what, dir, "is " + kind_of(st) + ", not a directory");
 }
 
@@ -191,12 +193,17 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<vo
   write_file_atomic(path, buffer.view(), what);
 }
 
-std::string read_text_file(const std::string& path, const std::string& what, std::size_t max_bytes) {
+std::string read_text_file(const std::string& path, const std::string& what, std::size_t max_bytes, bool follow_links) {
   if (path.empty()) throw InputError(what + ": the file name is empty");
   // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer; the type is
   // checked on the open descriptor (no window between a stat and the open).
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) fail(what, path, std::string("cannot read the file (") + std::strerror(errno) + ")");
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | (follow_links ? 0 : O_NOFOLLOW));
+  if (fd < 0) {
+    const int e = errno;
+    if (e == ENOENT) fail(what, path, "does not exist");
+    if (e == ELOOP && !follow_links) fail(what, path, "is a symbolic link (a run's files are regular files; remove it)");
+    fail(what, path, std::string("cannot read the file (") + std::strerror(e) + ")");
+  }
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     const std::string kind = ::fstat(fd, &st) == 0 ? kind_of(st) : "unreadable";

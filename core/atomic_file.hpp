@@ -56,8 +56,10 @@ inline constexpr std::string_view kTempMarker = ".tmp.";
 
 /// Reads a whole regular file (at most `max_bytes`). InputError naming `what` and the path for
 /// an empty path, a missing file, a directory or other non-regular file, a read error (e.g.
-/// /proc/self/mem) or an oversized file.
-std::string read_text_file(const std::string& path, const std::string& what, std::size_t max_bytes = 64u << 20);
+/// /proc/self/mem) or an oversized file; with `follow_links` false, also for a symbolic link
+/// (a run's own files are never links).
+std::string read_text_file(const std::string& path, const std::string& what, std::size_t max_bytes = 64u << 20,
+                           bool follow_links = true);
 
 /// A 64-bit FNV-1a-style checksum of `data` as 16 hex digits (the suite hash of manifests and
 /// `--resume`; its offset basis is 1469598103934665603, one digit short of FNV's, kept so that

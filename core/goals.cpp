@@ -18,23 +18,38 @@ double Requirement::constraint(double value) const {
   return at_most ? value - bound : bound - value;  // no relative scale at or below 0
 }
 
+void check_reference_volume(std::span<const double> reference, const std::string& what) {
+  double volume = 1.0;
+  for (double r : reference) volume *= 1.0 + std::fabs(r);
+  if (!(volume <= kMaxReferenceVolume))
+    throw InputError(what + ": the box of the reference point is too large for a finite hypervolume (the product of 1 + |r_k| "
+                     "must be at most 1e300; scale the objectives or give a smaller reference)");
+}
+
 MetricGoals parse_metric_goals(const std::string& require, const std::string& objectives, const std::string& reference,
                                const std::string& what) {
   MetricGoals g;
   if (!require.empty())
-    for (const std::string& item : split(require, '+')) {
+    for (const std::string& item : split_list(require)) {
       const auto at = item.find_first_of("<>");
+      if (item.find("<=") != std::string::npos || item.find(">=") != std::string::npos)
+        throw InputError(what + ": require: " + quote_text(item) + ": write METRIC<BOUND (at most) or METRIC>BOUND (at least), "
+                         "without '=' (e.g. rms_error<0.0033: a bound is met when equal)");
       if (at == std::string::npos || at == 0 || item.find_first_of("<>", at + 1) != std::string::npos)
         throw InputError(what + ": require: " + quote_text(item) + " is not METRIC<BOUND or METRIC>BOUND (e.g. rms_error<0.0033)");
       Requirement r{item.substr(0, at), item[at] == '<', parse_double(item.substr(at + 1), what + ": require: " + item.substr(0, at))};
       if (!std::isfinite(r.bound)) throw InputError(what + ": require: the bound of " + quote_text(r.metric) + " must be finite");
+      if (r.bound != 0.0 && std::fabs(r.bound) < std::numeric_limits<double>::min())
+        throw InputError(what + ": require: the bound of " + quote_text(r.metric) + " (" + format_exact(r.bound) +
+                         ") is below the smallest normal double 2.2250738585072014e-308 in magnitude (metric / bound would overflow); "
+                         "give 0 or a larger bound");
       for (const auto& other : g.require)
         if (other.metric == r.metric && other.at_most == r.at_most)
           throw InputError(what + ": require: " + quote_text(r.metric) + " is bounded twice in the same direction");
       g.require.push_back(std::move(r));
     }
   if (!objectives.empty()) {
-    g.objectives = split(objectives, '+');
+    g.objectives = split_list(objectives);
     if (g.objectives.size() < 2) throw InputError(what + ": objectives: give two or more metrics joined by '+' (e.g. rms_error+effort)");
     for (std::size_t i = 0; i < g.objectives.size(); ++i)
       if (std::find(g.objectives.begin(), g.objectives.begin() + static_cast<long>(i), g.objectives[i]) != g.objectives.begin() + static_cast<long>(i))
@@ -42,12 +57,13 @@ MetricGoals parse_metric_goals(const std::string& require, const std::string& ob
   }
   if (!reference.empty()) {
     if (g.objectives.empty()) throw InputError(what + ": reference: needs objectives=...");
-    for (const std::string& v : split(reference, '+')) g.reference.push_back(parse_double(v, what + ": reference"));
+    for (const std::string& v : split_list(reference)) g.reference.push_back(parse_double(v, what + ": reference"));
     if (g.reference.size() != g.objectives.size())
       throw InputError(what + ": reference: " + std::to_string(g.reference.size()) + " values for " +
                        std::to_string(g.objectives.size()) + " objectives");
     for (double v : g.reference)
       if (!std::isfinite(v)) throw InputError(what + ": reference: values must be finite");
+    check_reference_volume(g.reference, what + ": reference");
   }
   return g;
 }
@@ -195,7 +211,10 @@ class GoalProblem final : public Problem, public PointReporter {
           worst[k] = std::max(worst[k], f[k]);
         }
       }
+      // 1.1 x a positive worst, 0.9 x a negative one (both slightly worse), 1 for a worst of 0
+      // (docs/multiobjective.md).
       for (double& w : worst) w = w > 0.0 ? 1.1 * w : (w < 0.0 ? 0.9 * w : 1.0);
+      check_reference_volume(worst, "problem " + inner_->name() + ": the default reference point");
       reference_ = worst;
     });
     return reference_;

@@ -9,6 +9,7 @@
 // handled by the feasibility rules and NLopt's native constraints like any other. The problem's
 // own constraints come first. Without objectives the cost stays the problem's own.
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,12 @@ struct MetricGoals {
   std::vector<double> reference;  // empty: from the problem's reference points
   bool empty() const { return require.empty() && objectives.empty() && reference.empty(); }
 };
+
+/// The largest product of (1 + |r_k|) a hypervolume reference point may have: fronts inside its
+/// box then have a finite hypervolume (a reference of 1e155 per objective would overflow it).
+inline constexpr double kMaxReferenceVolume = 1e300;
+/// InputError naming `what` when the reference point's box is past kMaxReferenceVolume.
+void check_reference_volume(std::span<const double> reference, const std::string& what);
 
 /// The spec keys' texts ("" = not given) -> goals; InputError naming `what` and the key.
 MetricGoals parse_metric_goals(const std::string& require, const std::string& objectives, const std::string& reference,

@@ -68,6 +68,10 @@ void check_run(const Problem& problem, const Optimizer& optimizer, const Budget&
   if (problem.objective_count() == 1 && optimizer.supports_multiobjective())
     throw InputError("optimizer " + optimizer.name() + ": builds fronts of two or more objectives, and problem " + problem.name() +
                      " has one (use a single-objective optimizer; see 'gaintune optimizers')");
+  if (budget.target && problem.objective_count() > 1)
+    throw InputError("--target: problem " + problem.name() + " has " + std::to_string(problem.objective_count()) +
+                     " objectives; a front's best f is -hypervolume, so a target on it has no meaning (leave --target out; "
+                     "stop a front run by its budget)");
   optimizer.check_problem(problem);
   const std::size_t n = problem.dimension();
   const std::size_t need = optimizer.min_budget(n);

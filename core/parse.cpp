@@ -108,6 +108,22 @@ std::vector<std::string> split(std::string_view text, char sep) {
   return out;
 }
 
+std::vector<std::string> split_list(std::string_view text) {
+  auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    if (i < text.size() && text[i] != '+') continue;
+    // "1e+05", "2.5E+3": the '+' follows an exponent mark that follows a mantissa's digit or point.
+    const bool exponent = i < text.size() && i >= 2 && (text[i - 1] == 'e' || text[i - 1] == 'E') &&
+                          (digit(text[i - 2]) || text[i - 2] == '.') && i + 1 < text.size() && digit(text[i + 1]);
+    if (exponent) continue;
+    out.emplace_back(text.substr(start, i - start));
+    start = i + 1;
+  }
+  return out;
+}
+
 std::string format_exact(double value) {
   char buf[64];
   const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, value);  // shortest round-trip form

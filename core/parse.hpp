@@ -33,6 +33,10 @@ std::vector<KeyValue> parse_key_value_list(std::string_view text, const std::str
 void check_unique_keys(const std::vector<KeyValue>& kvs, const std::string& what);
 /// Splits on a separator, keeping empty fields.
 std::vector<std::string> split(std::string_view text, char sep);
+/// Splits a spec's '+'-joined list ("rms_error<1e+05+effort<2", "1e+05+3"): a '+' that is a
+/// number's exponent sign (after a mantissa's 'e' or 'E', before a digit) stays in its item, so
+/// every number format_exact writes ("1e+05") reads back inside a list.
+std::vector<std::string> split_list(std::string_view text);
 /// Formats a double in the shortest form that parses back to the same bits ("0.1", "inf").
 std::string format_exact(double value);
 

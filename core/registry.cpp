@@ -61,7 +61,19 @@ std::unique_ptr<Optimizer> OptimizerRegistry::make(const std::string& name, cons
         else if (own_bare) own_opts.push_back(kv);
         else base_opts.push_back(kv);
       }
-      return c.wrap(make(base_name, base_opts), own_opts);
+      try {
+        return c.wrap(make(base_name, base_opts), own_opts);
+      } catch (const InputError& e) {
+        // The wrapper's option tables name it by its suffix ("optimizer +sweep", "optimizer
+        // ceres"): name it as written, "cmaes+sweep".
+        std::string msg = e.what();
+        for (const std::string& own : {"optimizer " + c.suffix + ":", "optimizer " + c.option_prefix.substr(0, c.option_prefix.size() - 1) + ":"})
+          if (msg.starts_with(own)) {
+            msg = "optimizer " + name + ":" + msg.substr(own.size());
+            break;
+          }
+        throw InputError(msg);
+      }
     }
   }
   const OptimizerEntry* e = find(name);
@@ -259,6 +271,36 @@ std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec, double m
 }
 
 std::string ProblemRegistry::canonical(const std::string& spec) const { return canonical_of(parse_problem_spec(entries_, spec)); }
+
+std::string spec_difference(const std::string& here, const std::string& there) {
+  if (here == there) return "";
+  auto pieces = [](const std::string& spec) {
+    const auto colon = spec.find(':');
+    std::vector<std::pair<std::string, std::string>> kvs;
+    if (colon != std::string::npos)
+      for (const auto& item : split(spec.substr(colon + 1), ',')) {
+        const auto eq = item.find('=');
+        kvs.emplace_back(item.substr(0, eq), eq == std::string::npos ? "" : item.substr(eq + 1));
+      }
+    return std::make_pair(spec.substr(0, colon), kvs);
+  };
+  const auto [name_a, a] = pieces(here);
+  const auto [name_b, b] = pieces(there);
+  if (name_a != name_b) return "problem " + quote_text(name_a) + " here, " + quote_text(name_b) + " there";
+  auto find = [](const auto& kvs, const std::string& key) -> const std::string* {
+    for (const auto& [k, v] : kvs)
+      if (k == key) return &v;
+    return nullptr;
+  };
+  for (const auto& [k, v] : a) {
+    const std::string* other = find(b, k);
+    if (!other) return "parameter " + quote_text(k) + " is " + quote_text<200>(v) + " here, not given there";
+    if (*other != v) return "parameter " + quote_text(k) + " is " + quote_text<200>(v) + " here, " + quote_text<200>(*other) + " there";
+  }
+  for (const auto& [k, v] : b)
+    if (!find(a, k)) return "parameter " + quote_text(k) + " is not given here, " + quote_text<200>(v) + " there";
+  return "the same parameters in another order";
+}
 
 }  // namespace gaintune
 

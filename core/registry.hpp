@@ -100,6 +100,11 @@ class ProblemRegistry {
   std::map<std::string, ProblemEntry> entries_;
 };
 
+/// Where two problem specs differ, for a message: "parameter 'require' is 'a<1' here, 'a<2'
+/// there" (the first key, in the order of `here`, whose value differs or is missing), or the
+/// names when they differ; "" when they are equal.
+std::string spec_difference(const std::string& here, const std::string& there);
+
 /// Static self-registration helpers (one object per source file).
 struct OptimizerRegistrar {
   explicit OptimizerRegistrar(OptimizerEntry entry) { OptimizerRegistry::global().add(std::move(entry)); }

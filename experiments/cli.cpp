@@ -19,10 +19,10 @@ namespace gaintune::cli {
 namespace {
 
 /// CLI11's message on one line, cut to a readable length (an argument can be 100 KB).
-std::string one_line(std::string msg) {
+std::string one_line(std::string msg, std::size_t max = 300) {
   for (auto& ch : msg)
     if (ch == '\n' || ch == '\r') ch = ' ';
-  if (msg.size() > 300) msg = msg.substr(0, 300) + "... (" + std::to_string(msg.size()) + " characters)";
+  if (msg.size() > max) msg = msg.substr(0, max) + "... (" + std::to_string(msg.size()) + " characters)";
   return msg;
 }
 
@@ -197,6 +197,17 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
         << " --help')\n";
     return bad_input(err, err_line.str());
   }
+  // A flag given an empty value ("--pick ''", "--front ''") is a mistake, never "not given".
+  for (const CLI::App* scope : std::vector<const CLI::App*>{&app, app.get_subcommands().empty() ? nullptr : app.get_subcommands().front()})
+    if (scope)
+      for (const CLI::Option* opt : scope->get_options())
+        if (opt->count() > 0 && opt->get_type_size_max() > 0)
+          for (const auto& value : opt->results())
+            if (value.empty()) {
+              const std::string name = opt->get_lnames().empty() ? opt->get_name() : "--" + opt->get_lnames().front();
+              err_line << "gaintune: error: " << name << ": an empty value (give a value, or leave the flag out)\n";
+              return bad_input(err, err_line.str());
+            }
   for (auto* sub : app.get_subcommands()) {
     try {
       if (!simd.empty()) closed_loop::set_simd_path(closed_loop::parse_simd_path(simd, "--simd"));
@@ -211,8 +222,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       for (const auto& dir : plugin_dirs) load_plugin_dir(dir);
       for (const auto& file : plugins) load_plugin(file);
       return actions.at(sub)(out, err);
-    } catch (const InputError& e) {
-      err_line << "gaintune: error: " << one_line(e.what()) << "\n";
+    } catch (const InputError& e) {  // our own messages: whole (lists of names are not cut)
+      err_line << "gaintune: error: " << one_line(e.what(), 4096) << "\n";
       return bad_input(err, err_line.str());
     } catch (const std::bad_alloc&) {
       err << "gaintune: error: out of memory (reduce the dimension, population or budget)\n";

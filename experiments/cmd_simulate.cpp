@@ -45,29 +45,29 @@ std::vector<double> pick_from_front(const SimulateArgs& a, std::string& spec, st
   if (a.problem_given || !a.point.empty() || !a.reference.empty() || !a.points.empty())
     throw InputError(what + ": the problem and the point come from the run (leave out --problem, --point, --reference, --points)");
   const results::StoredRun run = results::read_run(a.front, "--front");
-  const nlohmann::json& j = run.result;
-  if (!j.contains("archive") || !j.contains("objectives"))
-    throw InputError(what + ": not a front (its problem has one objective; see docs/multiobjective.md)");
-  const auto names = j.at("objectives").get<std::vector<std::string>>();
+  const auto stored = results::decode_front(run, "--front");
+  if (!stored) throw InputError(what + ": not a front (its problem has one objective; see docs/multiobjective.md)");
+  const auto& names = stored->objectives;
   const Decision decision = parse_decision(a.pick, a.least, names, "simulate", "--pick", "--least");
-  std::vector<const nlohmann::json*> entries;  // the feasible archive points, in arrival order
+  std::vector<const results::ArchivePoint*> entries;  // the feasible archive points, in arrival order
   std::vector<std::vector<double>> front;
-  for (const auto& e : j.at("archive")) {
-    if (e.contains("violation") && e.at("violation").get<double>() > 0.0) continue;
-    std::vector<double> f;
-    for (const auto& v : e.at("f")) f.push_back(v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity());
+  for (const auto& e : stored->archive) {
+    if (e.violation > 0.0) continue;
     entries.push_back(&e);
-    front.push_back(std::move(f));
+    front.push_back(e.f);
   }
   const long at = decide(decision, front);
   if (at < 0)
     throw InputError("--pick: no feasible point of the front (" + std::to_string(front.size()) + " of " +
-                     std::to_string(j.at("archive").size()) + ") meets " + quote_text(a.pick));
-  const nlohmann::json* best = entries[static_cast<std::size_t>(at)];
-  spec = j.at("problem").get<std::string>();
-  chosen = "front point: evaluation " + std::to_string(best->at("evaluation").get<std::size_t>()) + " of " + run.dir.string();
-  for (std::size_t k = 0; k < names.size(); ++k) chosen += ", " + names[k] + " = " + best->at("f").at(k).dump();
-  return best->at("x").get<std::vector<double>>();
+                     std::to_string(stored->archive.size()) + ") meets " + quote_text(a.pick));
+  const results::ArchivePoint* best = entries[static_cast<std::size_t>(at)];
+  const auto& problem = run.result.contains("problem") ? run.result.at("problem") : nlohmann::json();
+  if (!problem.is_string())
+    throw InputError(what + ": " + quote_path((run.dir / "result.json").string()) + ": problem: not a spec string");
+  spec = problem.get<std::string>();
+  chosen = "front point: evaluation " + std::to_string(best->evaluation) + " of " + run.dir.string();
+  for (std::size_t k = 0; k < names.size(); ++k) chosen += ", " + names[k] + " = " + format_exact(best->f[k]);
+  return best->x;
 }
 
 /// The reference point of --reference (the problem's first by default; the box centre if it

@@ -167,7 +167,9 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
       // --resume trusts nothing it did not declare: every complete folder must hold its
       // declared run (a copied, swapped or symlinked folder is refused, not skipped or redone).
       if (options.resume) check_declared_runs(out_dir, suite, expand(suite));
-      write_file_atomic(stored, suite.text, "--out");
+      // A resumed suite whose studies changed keeps its old suite.toml until its studies are
+      // planned (below): a refused study leaves the finished suite as it was.
+      if (!std::filesystem::exists(stored, ec)) write_file_atomic(stored, suite.text, "--out");
     } catch (const InputError& e) {
       refused = e.what();
     }
@@ -237,6 +239,7 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
     return kExitBadInput;
   }
   if (!refused.empty()) ranks.abort(refused);  // this rank alone disagrees with rank 0: its files differ
+  if (ranks.rank() == 0 && read_text_file(stored.string(), "--resume") != suite.text) write_file_atomic(stored, suite.text, "--out");
   std::vector<Unit> simulate_units, tune_units;
   for (std::size_t i = 0; i < stage.cells.size(); ++i) {
     const StudyCell& c = stage.cells[i];

@@ -162,11 +162,23 @@ void load_studies(const toml::table& root, const Reader& r, Suite& suite, bool b
             value.of = r.string(*from, "of", full + ".of", true);
             const SuiteOptimizer* of = find_optimizer(suite, value.of);
             if (!of) r.fail(from->get("of"), full + ".of", "unknown optimizer label " + quote_text(value.of));
-            for (const auto* p : problems)
+            for (const auto* p : problems) {
               if (!of->runs_on(p->label))
                 r.fail(from->get("of"), full + ".of", "optimizer " + quote_text(value.of) + " has no run on problem " + quote_text(p->label));
+              if (!build) continue;
+              // The metric is read from the run's best point report: the problem must have it.
+              const auto built = ProblemRegistry::global().make(p->spec);
+              const std::vector<std::string> names = built->reporter() ? built->reporter()->metric_names() : std::vector<std::string>{};
+              if (std::find(names.begin(), names.end(), value.metric) == names.end())
+                r.fail(from->get("metric"), full + ".metric",
+                       "problem " + quote_text(p->label) + " has no metric " + quote_text(value.metric) +
+                           (names.empty() ? std::string(" (it has no point report)") : " (allowed: " + join(names) + ")"));
+            }
           } else {
             value.text = r.scalar(e, full);
+            // A value is spliced into a spec as key=value: a separator inside it would add keys.
+            if (value.text.find_first_of(",=") != std::string::npos)
+              r.fail(&e, full, quote_text(value.text) + " holds ',' or '=' (a value of one parameter; vary each key on its own)");
           }
           for (const auto& other : key.values)
             if (other.describe() == value.describe()) r.fail(&e, full, "the value " + quote_text(value.describe()) + " is listed twice");
@@ -212,12 +224,22 @@ void load_studies(const toml::table& root, const Reader& r, Suite& suite, bool b
         ++optimizers;
         if (!build) continue;
         const auto opt = OptimizerRegistry::global().make(o.name, o.options);
-        for (const auto* p : problems) try {
-            check_run(*ProblemRegistry::global().make(p->spec), *opt, Budget{s.budget, std::nullopt, std::nullopt},
-                      kDefaultMaxMemoryBytes);
-          } catch (const InputError& e) {
-            r.fail(&t, at + "budget", "optimizer " + quote_text(o.label) + " on problem " + quote_text(p->label) + ": " + e.what());
-          }
+        for (const auto* p : problems) {
+          // The problem as given and with each literal value of each key (objectives= varied
+          // onto a single-objective optimizer is refused here, not after the runs).
+          std::vector<std::pair<std::string, std::vector<KeyValue>>> variants = {{"budget", {}}};
+          for (const auto& key : s.vary)
+            for (const auto& value : key.values)
+              if (!value.from_run()) variants.push_back({"vary." + key.key, {{key.key, value.text}}});
+          for (const auto& [where, set] : variants) try {
+              check_run(*ProblemRegistry::global().make(with_parameters(p->spec, set)), *opt,
+                        Budget{s.budget, std::nullopt, std::nullopt}, kDefaultMaxMemoryBytes);
+            } catch (const InputError& e) {
+              const std::string with = set.empty() ? "" : " with " + set.front().key + "=" + set.front().value;
+              r.fail(set.empty() ? static_cast<const toml::node*>(&t) : t.get("vary"), at + where,
+                     "optimizer " + quote_text(o.label) + " on problem " + quote_text(p->label) + with + ": " + e.what());
+            }
+        }
       }
       per_combination = optimizers * s.seeds.size();
     }
@@ -355,7 +377,9 @@ ResolvedCell StudyInputs::resolve(const StudyCell& cell) const {
 DeclaredRun check_declared_cell(const std::filesystem::path& out_dir, const StudyCell& cell, const ResolvedCell& resolved,
                                 results::StoredRun* stored) {
   const auto at = out_dir / cell.dir;
-  if (!real_folder_chain(out_dir, cell.dir, "study cell folder") || !is_complete_run(at)) return DeclaredRun::absent;
+  if (!real_folder_chain(out_dir, cell.dir, "study cell folder")) return DeclaredRun::absent;
+  results::check_no_links(at, "study cell folder");
+  if (!is_complete_run(at)) return DeclaredRun::absent;
   const bool tune = cell.study->kind == "tune";
   const std::string file = tune ? "result.json" : results::kCellFile;
   const std::string where = "study cell folder " + quote_path(at.string());

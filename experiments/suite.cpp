@@ -276,7 +276,9 @@ bool real_folder_chain(const std::filesystem::path& out_dir, const std::filesyst
 DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const SuiteRun& run, const std::string& canonical_spec,
                                results::StoredRun* stored) {
   const auto at = out_dir / run.dir;
-  if (!real_folder_chain(out_dir, run.dir, "run folder") || !is_complete_run(at)) return DeclaredRun::absent;
+  if (!real_folder_chain(out_dir, run.dir, "run folder")) return DeclaredRun::absent;
+  results::check_no_links(at, "run folder");
+  if (!is_complete_run(at)) return DeclaredRun::absent;
   const std::string where = "run folder " + quote_path(at.string());
   results::StoredRun files = results::read_run(at, "run folder");
   const nlohmann::json& j = files.result;
@@ -295,7 +297,8 @@ DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const Suite
     recorded = j.contains("problem") ? j.at("problem").dump() : std::string("(none)");
   }
   if (recorded != canonical_spec)
-    throw InputError(where + ": its problem " + quote_text(recorded) + " is not the suite's " + quote_text(canonical_spec));
+    throw InputError(where + ": its problem is not the suite's (" + spec_difference(recorded, canonical_spec) +
+                     "; here = the run's result.json, there = the suite; a run of another suite? remove it)");
   if (stored) *stored = std::move(files);
   return DeclaredRun::complete;
 }

@@ -111,6 +111,54 @@ PagmoAlgorithm::PagmoAlgorithm(PagmoOptions options, std::string name)
     throw InputError("optimizer " + name_ + ": population must be a multiple of 4 (given " + std::to_string(opt_.population) + ")");
 }
 
+pagmo::algorithm PagmoAlgorithm::algorithm(unsigned gen, const std::function<unsigned()>& seed) const {
+  const std::string b = bare(name_);
+  if (b == "nsga2") {
+    pagmo::nsga2 a(gen, opt_.cr, opt_.eta_c, opt_.m, opt_.eta_m, seed());
+    a.set_bfe(pagmo::bfe{pagmo::member_bfe{}});
+    return pagmo::algorithm{a};
+  }
+  if (b == "moead") {
+    const std::string w = opt_.weights == "low_discrepancy" ? "low discrepancy" : opt_.weights;
+    return pagmo::algorithm{pagmo::moead(gen, w, opt_.decomposition, static_cast<pagmo::population::size_type>(opt_.neighbours), opt_.CR,
+                                         opt_.F, opt_.eta_m, opt_.realb, static_cast<unsigned>(opt_.limit), opt_.preserve_diversity, seed())};
+  }
+  if (b == "de") return pagmo::algorithm{pagmo::de(gen, 0.8, 0.9, 2u, 0.0, 0.0, seed())};  // no tolerance stop: the budget ends it
+  if (b == "sade") return pagmo::algorithm{pagmo::sade(gen, 2u, 1u, 0.0, 0.0, false, seed())};
+  if (b == "pso") return pagmo::algorithm{pagmo::pso(gen, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, false, seed())};
+  if (b == "cmaes")  // force_bounds: pagmo's CMA-ES would sample outside the box
+    return pagmo::algorithm{pagmo::cmaes(gen, -1, -1, -1, -1, 0.5, 0.0, 0.0, false, true, seed())};
+  if (b == "xnes") return pagmo::algorithm{pagmo::xnes(gen, -1, -1, -1, -1, 0.0, 0.0, false, true, seed())};
+  if (b == "gwo") return pagmo::algorithm{pagmo::gwo(gen, seed())};
+  return pagmo::algorithm{pagmo::bee_colony(gen, 20u, seed())};
+}
+
+namespace {
+/// A stand-in of the problem's shape (bounds, objectives) for pagmo's own checks: fitness 0.
+struct ShapeProblem {
+  Bounds box;
+  std::size_t nobj = 1;
+  pagmo::vector_double fitness(const pagmo::vector_double&) const { return pagmo::vector_double(nobj, 0.0); }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const { return {box.lower, box.upper}; }
+  pagmo::vector_double::size_type get_nobj() const { return nobj; }
+};
+}  // namespace
+
+void PagmoAlgorithm::check_problem(const Problem& problem) const {
+  // pagmo checks its settings against the population when it evolves (moead's grid of weights,
+  // its neighbourhood, the smallest population of each algorithm): a one-generation evolve on
+  // a population of the problem's shape runs those checks before any run folder is made.
+  try {
+    unsigned next = 1;
+    const pagmo::algorithm algo = algorithm(1, [&] { return next++; });  // pagmo checks nothing for 0 generations
+    pagmo::population pop(pagmo::problem{ShapeProblem{problem.bounds(), problem.objective_count()}},
+                          static_cast<pagmo::population::size_type>(opt_.population), 1u);
+    algo.evolve(pop);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("optimizer " + name_ + ": " + pagmo_message(e));
+  }
+}
+
 void PagmoAlgorithm::run(EvaluationContext& ctx, Rng& rng) {
   const std::string b = bare(name_);
   const auto pop = static_cast<std::size_t>(opt_.population);
@@ -119,33 +167,9 @@ void PagmoAlgorithm::run(EvaluationContext& ctx, Rng& rng) {
   if (left < pop) return;
   const auto gen = static_cast<unsigned>(std::min<std::size_t>((left - pop) / per_generation, 4000000000u));
   const auto seed = [&] { return static_cast<unsigned>(rng.next() >> 32); };
-  pagmo::algorithm algo;
   const pagmo::bfe batch{pagmo::member_bfe{}};
   try {
-    if (b == "nsga2") {
-      pagmo::nsga2 a(gen, opt_.cr, opt_.eta_c, opt_.m, opt_.eta_m, seed());
-      a.set_bfe(batch);
-      algo = pagmo::algorithm{a};
-    } else if (b == "moead") {
-      const std::string w = opt_.weights == "low_discrepancy" ? "low discrepancy" : opt_.weights;
-      algo = pagmo::algorithm{pagmo::moead(gen, w, opt_.decomposition, static_cast<pagmo::population::size_type>(opt_.neighbours),
-                                           opt_.CR, opt_.F, opt_.eta_m, opt_.realb, static_cast<unsigned>(opt_.limit),
-                                           opt_.preserve_diversity, seed())};
-    } else if (b == "de") {
-      algo = pagmo::algorithm{pagmo::de(gen, 0.8, 0.9, 2u, 0.0, 0.0, seed())};  // no tolerance stop: the budget ends it
-    } else if (b == "sade") {
-      algo = pagmo::algorithm{pagmo::sade(gen, 2u, 1u, 0.0, 0.0, false, seed())};
-    } else if (b == "pso") {
-      algo = pagmo::algorithm{pagmo::pso(gen, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, false, seed())};
-    } else if (b == "cmaes") {  // force_bounds: pagmo's CMA-ES would sample outside the box
-      algo = pagmo::algorithm{pagmo::cmaes(gen, -1, -1, -1, -1, 0.5, 0.0, 0.0, false, true, seed())};
-    } else if (b == "xnes") {
-      algo = pagmo::algorithm{pagmo::xnes(gen, -1, -1, -1, -1, 0.0, 0.0, false, true, seed())};
-    } else if (b == "gwo") {
-      algo = pagmo::algorithm{pagmo::gwo(gen, seed())};
-    } else {
-      algo = pagmo::algorithm{pagmo::bee_colony(gen, 20u, seed())};
-    }
+    const pagmo::algorithm algo = algorithm(gen, seed);
     pagmo::problem prob{ContextProblem{&ctx, ctx.objective_count()}};
     pagmo::population population(prob, batch, pop, seed());
     algo.evolve(population);

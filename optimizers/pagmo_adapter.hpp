@@ -9,7 +9,10 @@
 // generation) and the rest of the budget is left unused.
 //   multi-objective: nsga2, moead;   single-objective: de, sade, pso, cmaes, xnes, gwo, bee_colony.
 // Unconstrained problems only (pagmo's nsga2 and moead refuse constraints).
+#include <functional>
 #include <string>
+
+#include <pagmo/algorithm.hpp>
 
 #include "core/optimizer.hpp"
 #include "core/options.hpp"
@@ -36,6 +39,8 @@ class PagmoAlgorithm final : public Optimizer {
   std::string name() const override { return name_; }
   std::map<std::string, std::string> options() const override { return PagmoOptions::table(name_).to_strings(opt_); }
   void run(EvaluationContext& ctx, Rng& rng) override;
+  /// pagmo's own checks of the settings against a population of the problem's shape.
+  void check_problem(const Problem& problem) const override;
   bool supports_multiobjective() const override { return multiobjective_; }
   std::size_t min_budget(std::size_t) const override { return 2 * static_cast<std::size_t>(opt_.population); }
   double memory_estimate(const Problem& problem, std::size_t) const override {
@@ -43,6 +48,8 @@ class PagmoAlgorithm final : public Optimizer {
   }
 
  private:
+  /// The pagmo algorithm for `gen` generations, its seeds drawn from `seed`.
+  pagmo::algorithm algorithm(unsigned gen, const std::function<unsigned()>& seed) const;
   PagmoOptions opt_;
   std::string name_;
   bool multiobjective_;

@@ -27,10 +27,13 @@ ReferencePoint::ReferencePoint(ReferencePointOptions options, std::string name) 
 void ReferencePoint::check_problem(const Problem& problem) const {
   const auto points = problem.reference_points();
   if (find_point(points, opt_.point)) return;
+  if (points.empty())
+    throw InputError("optimizer reference: evaluates one of a problem's published designs, and problem " + problem.name() +
+                     " has none (closed loops have them: pvtol's table1, pid's amigo, simc, zn; see 'gaintune list --problem SPEC')");
   std::vector<std::string> names;
   for (const auto& p : points) names.push_back(p.name);
-  throw InputError("optimizer reference: problem " + problem.name() + " has no reference point " +
-                   quote_text(opt_.point) + " (allowed: " + (names.empty() ? std::string("none") : join(names)) + ")");
+  throw InputError("optimizer reference: problem " + problem.name() + " has no reference point " + quote_text(opt_.point) +
+                   " (allowed: " + join(names) + ")");
 }
 
 void ReferencePoint::run(EvaluationContext& ctx, Rng&) {

@@ -23,6 +23,9 @@ SweepDriver::SweepDriver(std::unique_ptr<Optimizer> base, SweepOptions options) 
   SweepOptions::table("").validate(opt_);
   if (base_->supports_multiobjective())
     throw InputError("optimizer " + name() + ": " + base_->name() + " builds fronts itself (sweep a single-objective algorithm)");
+  if (base_->name() == "reference")
+    throw InputError("optimizer " + name() + ": reference evaluates one fixed design, the same for every subproblem, so a sweep of "
+                     "it builds no front (sweep a search algorithm, e.g. cmaes+sweep; or simulate the design with 'gaintune simulate')");
 }
 
 std::map<std::string, std::string> SweepDriver::options() const {

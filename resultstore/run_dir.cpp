@@ -32,9 +32,17 @@ std::unique_ptr<RunDirectory> RunDirectory::try_claim(std::filesystem::path dir,
 
 RunDirectory::RunDirectory(std::filesystem::path dir, std::string what, NoThrow)
     : dir_(std::move(dir)), what_(std::move(what)) {
+  std::error_code ec;
+  // The folders this object creates (the deepest first), removed again if nothing is committed.
+  for (auto p = std::filesystem::absolute(dir_, ec); !p.empty() && !std::filesystem::exists(std::filesystem::symlink_status(p, ec));
+       p = p.parent_path()) {
+    created_.push_back(p);
+    if (p == p.parent_path()) break;
+  }
   ensure_directory(dir_, what_);
   const auto lock = dir_ / ".lock";
   check_output_file(lock, what_);
+  created_lock_ = !std::filesystem::exists(std::filesystem::symlink_status(lock, ec));
   lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (lock_fd_ < 0)
     throw InputError(what_ + ": " + quote_path(dir_.string()) + ": cannot create the lock file (" + std::strerror(errno) + ")");
@@ -47,7 +55,14 @@ RunDirectory::RunDirectory(std::filesystem::path dir, std::string what, NoThrow)
 }
 
 RunDirectory::~RunDirectory() {
-  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the flock
+  if (lock_fd_ < 0) return;
+  // A writer that failed before its first commit leaves nothing behind: no lock file of its
+  // own making, no folder it created (an empty one; anything else in it stays).
+  if (!committed_ && created_lock_) ::unlink((dir_ / ".lock").c_str());
+  ::close(lock_fd_);  // releases the flock
+  if (!committed_)
+    for (const auto& p : created_)
+      if (::rmdir(p.c_str()) != 0) break;
 }
 
 void RunDirectory::remove_stale_temporaries() const {
@@ -68,6 +83,7 @@ void RunDirectory::commit(const std::vector<std::pair<std::string, std::string>>
   std::vector<std::string> names;
   for (const auto& [name, content] : files) names.push_back(name);
   check_targets(names);
+  committed_ = true;  // from here on the folder holds (or held) a unit: it stays
   std::error_code ec;
   std::filesystem::remove(dir_ / kCompleteMarker, ec);  // from here on the old unit is gone
   sync_directory(dir_);
@@ -85,7 +101,7 @@ void RunDirectory::commit(const std::vector<std::pair<std::string, std::string>>
 bool is_complete_run(const std::filesystem::path& dir) {
   std::string text;
   try {
-    text = read_text_file((dir / kCompleteMarker).string(), "marker", 1u << 20);
+    text = read_text_file((dir / kCompleteMarker).string(), "marker", 1u << 20, false);
   } catch (const InputError&) {
     return false;
   }
@@ -103,7 +119,7 @@ bool is_complete_run(const std::filesystem::path& dir) {
     if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") return false;
     std::string content;
     try {
-      content = read_text_file((dir / name).string(), "run file");
+      content = read_text_file((dir / name).string(), "run file", 64u << 20, false);
     } catch (const InputError&) {
       return false;
     }

@@ -24,7 +24,9 @@ inline constexpr const char* kCompleteMarker = "COMPLETE";
 class RunDirectory {
  public:
   /// Creates `dir` if missing and takes its lock. InputError naming `what` if the directory
-  /// cannot be created or another process holds the lock (a concurrent run into it).
+  /// cannot be created or another process holds the lock (a concurrent run into it). Destroyed
+  /// before its first commit (the work failed), it removes the lock file and the folders it
+  /// created, when empty: a refused run leaves nothing behind.
   RunDirectory(std::filesystem::path dir, std::string what);
   ~RunDirectory();
   /// The same, but nullptr instead of the InputError when another process or thread holds the
@@ -46,6 +48,9 @@ class RunDirectory {
   std::filesystem::path dir_;
   std::string what_;
   int lock_fd_ = -1;
+  std::vector<std::filesystem::path> created_;  // folders this object made, deepest first
+  bool created_lock_ = false;
+  bool committed_ = false;
 };
 
 /// True if `dir` holds a COMPLETE marker whose every file is present with its size and checksum.

@@ -1,5 +1,7 @@
 #include "resultstore/run_files.hpp"
 
+#include <limits>
+
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/json_number.hpp"
@@ -74,22 +76,77 @@ namespace {
 
 nlohmann::json read_json(const std::filesystem::path& file, const std::string& what) {
   try {
-    return nlohmann::json::parse(read_text_file(file.string(), what));
+    return nlohmann::json::parse(read_text_file(file.string(), what, 64u << 20, false));
   } catch (const nlohmann::json::exception&) {
     throw InputError(what + ": " + quote_path(file.string()) + ": not JSON");
   }
 }
 
 void require_complete(const std::filesystem::path& dir, const std::string& what) {
+  check_no_links(dir, what);
   if (!is_complete_run(dir))
     throw InputError(what + ": " + quote_path(dir.string()) + ": not complete (no COMPLETE marker matching its files)");
 }
 
 }  // namespace
 
+void check_no_links(const std::filesystem::path& dir, const std::string& what) {
+  // A link among a run's files would make another file (or another run's) read as this run's.
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec))
+    if (entry.is_symlink(ec))
+      throw InputError(what + ": " + quote_path(entry.path().string()) + ": is a symbolic link; a run's files are regular files (remove it)");
+}
+
 StoredRun read_run(const std::filesystem::path& dir, const std::string& what) {
   require_complete(dir, what);
   return {dir, read_json(dir / "result.json", what), read_json(dir / "manifest.json", what)};
+}
+
+std::optional<StoredFront> decode_front(const StoredRun& run, const std::string& what) {
+  const nlohmann::json& j = run.result;
+  const std::string file = what + ": " + quote_path((run.dir / "result.json").string());
+  const bool has_objectives = j.is_object() && j.contains("objectives"), has_archive = j.is_object() && j.contains("archive");
+  if (!has_objectives && !has_archive) return std::nullopt;
+  auto bad = [&](const std::string& field, const std::string& why) -> InputError { return InputError(file + ": " + field + ": " + why); };
+  if (!has_objectives) throw bad("objectives", "missing (the file has an archive)");
+  if (!has_archive) throw bad("archive", "missing (the file has objectives)");
+  StoredFront out;
+  const auto& names = j.at("objectives");
+  if (!names.is_array() || names.size() < 2) throw bad("objectives", "not a list of two or more names");
+  for (const auto& n : names) {
+    if (!n.is_string()) throw bad("objectives", "not a list of names");
+    out.objectives.push_back(n.get<std::string>());
+  }
+  const auto& archive = j.at("archive");
+  if (!archive.is_array()) throw bad("archive", "not an array");
+  const std::size_t d = j.contains("variables") && j.at("variables").is_array() ? j.at("variables").size() : 0;
+  for (std::size_t i = 0; i < archive.size(); ++i) {
+    const auto& e = archive[i];
+    const std::string at = "archive[" + std::to_string(i) + "]";
+    if (!e.is_object()) throw bad(at, "not an object");
+    ArchivePoint p;
+    if (!e.contains("evaluation") || !e.at("evaluation").is_number_unsigned()) throw bad(at + ".evaluation", "not a count");
+    p.evaluation = e.at("evaluation").get<std::size_t>();
+    if (!e.contains("x") || !e.at("x").is_array() || (d && e.at("x").size() != d))
+      throw bad(at + ".x", "not a list of " + std::to_string(d) + " numbers");
+    for (const auto& v : e.at("x")) {
+      if (!v.is_number()) throw bad(at + ".x", "holds a value that is not a number");
+      p.x.push_back(v.get<double>());
+    }
+    if (!e.contains("f") || !e.at("f").is_array() || e.at("f").size() != out.objectives.size())
+      throw bad(at + ".f", "not a list of " + std::to_string(out.objectives.size()) + " objective values");
+    for (const auto& v : e.at("f")) {
+      if (!v.is_number() && !v.is_null()) throw bad(at + ".f", "holds a value that is not a number");
+      p.f.push_back(v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity());
+    }
+    if (e.contains("violation")) {
+      if (!e.at("violation").is_number()) throw bad(at + ".violation", "not a number");
+      p.violation = e.at("violation").get<double>();
+    }
+    out.archive.push_back(std::move(p));
+  }
+  return out;
 }
 
 void write_cell(RunDirectory& dir, const nlohmann::json& cell, const nlohmann::json& manifest) {

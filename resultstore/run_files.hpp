@@ -4,6 +4,7 @@
 // manifest.json (timings, threads, the SIMD path), committed as one unit with a COMPLETE marker
 // (resultstore/run_dir.hpp). The results module is the only code that writes or reads them.
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -26,9 +27,27 @@ struct StoredRun {
   std::filesystem::path dir;
   nlohmann::json result, manifest;
 };
+/// InputError naming `what` and the entry when a run folder holds a symbolic link.
+void check_no_links(const std::filesystem::path& dir, const std::string& what);
 /// Reads a run that is_complete_run (its COMPLETE marker's checksums verified) — InputError
 /// naming `what` and the folder if it is not, or a file that is not JSON.
 StoredRun read_run(const std::filesystem::path& dir, const std::string& what);
+
+/// One point of a front run's archive (docs/multiobjective.md).
+struct ArchivePoint {
+  std::size_t evaluation = 0;
+  std::vector<double> x, f;  // f: +inf where the file holds null
+  double violation = 0.0;    // 0 = feasible (and for unconstrained problems)
+};
+/// A front run's objectives and archive, decoded and checked.
+struct StoredFront {
+  std::vector<std::string> objectives;
+  std::vector<ArchivePoint> archive;
+};
+/// The front of a run's result.json; nullopt when the run has one objective (neither
+/// "objectives" nor "archive"). InputError naming `what`, the file and the field when either is
+/// malformed (not an array, a point with the wrong number of objectives or variables...).
+std::optional<StoredFront> decode_front(const StoredRun& run, const std::string& what);
 
 /// A simulate study's cell (docs/experiments.md, "Studies"): cell.json (format
 /// gaintune-study-cell/1) and manifest.json, one unit.

@@ -458,7 +458,7 @@ TEST_CASE("bad input, table-driven: exit 2, one line naming the item, nothing al
       {{"tune", "--problem", "sphere", "--opt-file", d, "--out", fresh}, "is a directory, not a regular file"},
       {{"tune", "--problem", "sphere", "--opt-file", "", "--out", fresh}, "options file: the file name is empty"},
       {{"tune", "--problem", "sphere", "--opt-file", "/proc/self/mem", "--out", fresh}, "cannot read the file"},
-      {{"tune", "--problem", "sphere", "--opt-file", (p.dir / "missing.toml").string(), "--out", fresh}, "cannot read the file"},
+      {{"tune", "--problem", "sphere", "--opt-file", (p.dir / "missing.toml").string(), "--out", fresh}, "does not exist"},
       {{"tune", "--problem", "sphere"}, "--out"},
       // tune: runs that cannot work are refused before they start
       {{"tune", "--problem", "rastrigin", "--optimizer", "ceres", "--out", fresh}, "offers no residual vector"},
@@ -639,7 +639,7 @@ TEST_CASE("rerun repeats every algorithm's run byte for byte from its result.jso
   { std::ofstream(dir / "missing.json") << "{\"format\": \"gaintune-run/1\", \"problem\": \"sphere\"}"; }
   for (const auto& [file, message] : std::vector<std::pair<std::string, std::string>>{
            {"bad.json", "not a gaintune result file"}, {"notjson.json", "not JSON"},
-           {"missing.json", "key 'optimizer' is missing"}, {"nope.json", "cannot read the file"}}) {
+           {"missing.json", "key 'optimizer' is missing"}, {"nope.json", "does not exist"}}) {
     const auto r = cli({"rerun", (dir / file).string(), "--out", (dir / "never").string()});
     INFO(file << ": " << r.err);
     CHECK(r.status == 2);

@@ -10,7 +10,7 @@ namespace gaintune::pvtol {
 
 std::vector<Metric> metric_list(const Metrics& m) {
   return {
-      {"cost", m.cost, "tuning cost J (spec §12)"},
+      {"cost", m.cost, "tuning cost J (docs/design/pvtol-control.md §12)"},
       {"rms_error", m.rms_error, "RMS position error, second half"},
       {"max_error", m.max_error, "max position error, second half"},
       {"settling_time", m.settling_time, "last t with error > settle_band"},

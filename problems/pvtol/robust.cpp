@@ -131,7 +131,7 @@ std::vector<Metric> PvtolProblem::robust_metrics(const Metrics& nominal, const s
   std::vector<Metric> out{
       {"cost", nominal.infeasible ? nominal.cost : robust_score(costs),
        "tuning cost: " + spec_.robust.score + " of J" + over + " (docs/pvtol.md)"},
-      {"nominal_cost", nominal.cost, "J of the nominal scenario (spec §12)"},
+      {"nominal_cost", nominal.cost, "J of the nominal scenario (docs/design/pvtol-control.md §12)"},
       {"failure_rate", nominal.infeasible ? 1.0 : static_cast<double>(failures) / n, "fraction of the scenarios that diverged"},
       {"rms_error_median", quantile(rms, 0.5), "median RMS position error" + over + " (not failed)"},
       {"rms_error_p90", quantile(rms, 0.9), "90th percentile of the RMS position error"},
