@@ -57,7 +57,15 @@ bool write_all(int fd, std::string_view data) {
 
 }  // namespace
 
+void check_path_text(const std::filesystem::path& path, const std::string& what) {
+  const std::string& text = path.native();
+  if (text.empty()) throw InputError(what + ": the path is empty");
+  if (text.find('\0') != std::string::npos) throw InputError(what + ": " + quote_path(text) + ": a path cannot hold a NUL byte");
+  if (text.size() >= 4096) throw InputError(what + ": " + quote_text(text) + ": longer than PATH_MAX (4096 bytes)");
+}
+
 void ensure_directory(const std::filesystem::path& dir, const std::string& what) {
+  check_path_text(dir, what);
   // A symbolic link in the directory's place would send every file written "into" it
   // somewhere else (the user's promise: outputs only under the directory named).
   struct stat st {};
@@ -70,6 +78,7 @@ void ensure_directory(const std::filesystem::path& dir, const std::string& what)
 }
 
 void check_real_directory(const std::filesystem::path& dir, const std::string& what) {
+  check_path_text(dir, what);
   struct stat st {};
   if (::lstat(dir.c_str(), &st) != 0)
     fail(what, dir, errno == ENOENT ? std::string("does not exist") : std::string("cannot open the directory (") + std::strerror(errno) + ")");
@@ -146,7 +155,7 @@ void check_output_file(const std::filesystem::path& path, const std::string& wha
 }
 
 void check_output_file_in(const std::filesystem::path& path, const std::string& what, bool parent_may_be_missing) {
-  if (path.empty()) throw InputError(what + ": the path is empty");
+  check_path_text(path, what);
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0) {
     if (!S_ISREG(st.st_mode)) fail(what, path, "is " + kind_of(st) + "; gaintune writes only regular files or new paths");
@@ -195,6 +204,7 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<vo
 
 std::string read_text_file(const std::string& path, const std::string& what, std::size_t max_bytes, bool follow_links) {
   if (path.empty()) throw InputError(what + ": the file name is empty");
+  check_path_text(path, what);
   // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer; the type is
   // checked on the open descriptor (no window between a stat and the open).
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | (follow_links ? 0 : O_NOFOLLOW));

@@ -54,6 +54,11 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<vo
 /// Name prefix and marker of this process's temporary files: ".NAME.tmp.PID.N".
 inline constexpr std::string_view kTempMarker = ".tmp.";
 
+/// InputError naming `what` for a path no file can have: empty, holding a NUL byte (the C
+/// calls would cut it there and write elsewhere) or longer than PATH_MAX. Every function of
+/// this header checks its paths with it.
+void check_path_text(const std::filesystem::path& path, const std::string& what);
+
 /// Reads a whole regular file (at most `max_bytes`). InputError naming `what` and the path for
 /// an empty path, a missing file, a directory or other non-regular file, a read error (e.g.
 /// /proc/self/mem) or an oversized file; with `follow_links` false, also for a symbolic link

@@ -4,12 +4,16 @@
 // machine's speed; use it for safety, not in comparisons.
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 
 #include "core/error.hpp"
 
 namespace gaintune {
+
+/// The largest evaluation budget any command or binding accepts (the CLI's --budget bound).
+inline constexpr std::uint64_t kMaxBudget = 1000000000000ull;
 
 struct Budget {
   std::size_t max_evals = 1000;       // every evaluation counts, penalised ones included

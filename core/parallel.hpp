@@ -9,6 +9,9 @@
 
 namespace gaintune {
 
+/// The most threads any command or binding accepts (the CLI's --threads bound).
+inline constexpr int kMaxThreads = 1024;
+
 template <class Body>
 void parallel_for_by_index(long n, int threads, Body&& body) {
   if (threads <= 1 || n <= 1) {  // no OpenMP region at all: it costs ~1 us even when serial

@@ -15,6 +15,9 @@
 
 namespace gaintune {
 
+/// The most inequality constraints a problem may declare (a bound for user-defined problems).
+inline constexpr std::size_t kMaxConstraints = 100000;
+
 /// Box bounds, lower[i] <= upper[i], all finite.
 struct Bounds {
   std::vector<double> lower;

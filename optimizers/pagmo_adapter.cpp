@@ -139,6 +139,9 @@ struct ShapeProblem {
   Bounds box;
   std::size_t nobj = 1;
   pagmo::vector_double fitness(const pagmo::vector_double&) const { return pagmo::vector_double(nobj, 0.0); }
+  pagmo::vector_double batch_fitness(const pagmo::vector_double& dvs) const {
+    return pagmo::vector_double(dvs.size() / box.size() * nobj, 0.0);
+  }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const { return {box.lower, box.upper}; }
   pagmo::vector_double::size_type get_nobj() const { return nobj; }
 };

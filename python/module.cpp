@@ -30,6 +30,7 @@
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
 #include "core/optimizer.hpp"
+#include "core/parallel.hpp"
 #include "core/parse.hpp"
 #include "core/plugin.hpp"
 #include "core/registry.hpp"
@@ -90,6 +91,44 @@ auto interruptible(F&& work) -> decltype(work()) {
   if (signal) throw std::move(*signal);
   if (error) std::rethrow_exception(error);
   return std::move(*result);
+}
+
+/// A Python value as its repr, for a message (cut at 80 characters).
+std::string repr_text(const py::handle& v) {
+  std::string r = py::str(py::repr(v)).cast<std::string>();
+  for (auto& c : r)
+    if (static_cast<unsigned char>(c) < 0x20) c = '?';
+  return r.size() > 80 ? r.substr(0, 80) + "..." : r;
+}
+
+/// An integer argument checked as the CLI checks its flag (parse_uint_in's one-line text): a
+/// Python int, a NumPy integer or an integral float; anything else is a ValueError naming it.
+std::uint64_t uint_arg(const py::handle& v, const std::string& what, std::uint64_t lo, std::uint64_t hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!py::isinstance<py::bool_>(v) && PyIndex_Check(v.ptr()))
+    return parse_uint_in(py::str(py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()))).cast<std::string>(), what, lo, hi);
+  if (py::isinstance<py::float_>(v)) {
+    const double d = v.cast<double>();
+    if (std::isfinite(d) && d == std::floor(d)) return parse_uint_in(py::str(py::int_(py::reinterpret_borrow<py::object>(v))).cast<std::string>(), what, lo, hi);
+  }
+  throw InputError(what + ": " + repr_text(v) + " is not an integer in " + range);
+}
+
+/// The thread count as the CLI bounds it (0 = all cores), resolved.
+int threads_arg(const py::handle& v, const std::string& what) {
+  const auto t = static_cast<int>(uint_arg(v, what, 0, kMaxThreads));
+  return t > 0 ? t : omp_get_max_threads();
+}
+
+/// Numbers as a float array: a ragged list, None or strings are a ValueError naming `what`.
+Array array_arg(const py::handle& v, const std::string& what) {
+  Array a = Array::ensure(v);
+  if (!a) {
+    PyErr_Clear();
+    throw InputError(what + ": expected numbers (an array, or a list of equal-length lists of numbers), got " +
+                     quote_text(py::str(py::type::of(v).attr("__name__")).cast<std::string>()));
+  }
+  return a;
 }
 
 std::vector<double> to_vector(const Array& a, const std::string& what, std::size_t n) {
@@ -172,8 +211,8 @@ class PythonProblem final : public Problem {
     has_batch_ = py::hasattr(obj_, "batch_fitness");
     // Inequality constraints c(x) <= 0, pygmo style: get_nic() (or an attribute nic) > 0 makes
     // fitness return [f, c_1, ..., c_nic].
-    if (py::hasattr(obj_, "get_nic")) nic_ = py::cast<std::size_t>(obj_.attr("get_nic")());
-    else if (py::hasattr(obj_, "nic")) nic_ = py::cast<std::size_t>(obj_.attr("nic"));
+    if (py::hasattr(obj_, "get_nic")) nic_ = uint_arg(obj_.attr("get_nic")(), "python problem: get_nic()", 0, kMaxConstraints);
+    else if (py::hasattr(obj_, "nic")) nic_ = uint_arg(obj_.attr("nic"), "python problem: nic", 0, kMaxConstraints);
     if (py::hasattr(obj_, "get_name")) name_ = py::cast<std::string>(obj_.attr("get_name")());
     else if (py::hasattr(obj_, "name")) name_ = py::str(obj_.attr("name"));
     else name_ = py::str(obj_.get_type().attr("__name__"));
@@ -201,8 +240,12 @@ class PythonProblem final : public Problem {
     py::gil_scoped_acquire gil;
     py::array_t<double> a(static_cast<py::ssize_t>(x.size()), x.data());
     const py::object r = obj_.attr("fitness")(a);
-    if (nic_ == 0 && (py::isinstance<py::float_>(r) || py::isinstance<py::int_>(r))) return checked(py::cast<double>(r), 0);
-    const Array v = py::cast<Array>(r);
+    if (nic_ == 0 && !py::isinstance<py::bool_>(r) && (py::isinstance<py::float_>(r) || py::isinstance<py::int_>(r)))
+      return checked(py::cast<double>(r), 0);
+    if (r.is_none() || py::isinstance<py::str>(r) || py::isinstance<py::bytes>(r))
+      throw InputError(name_ + ": fitness returned " + repr_text(r) + " (expected " +
+                       (nic_ ? "[f, c_1, ..., c_" + std::to_string(nic_) + "]" : std::string("a float")) + ")");
+    const Array v = array_arg(r, name_ + ": fitness");
     if (static_cast<std::size_t>(v.size()) != 1 + nic_)
       throw InputError(name_ + ": fitness returned " + std::to_string(v.size()) + " values (expected " +
                        (nic_ ? "[f, c_1, ..., c_" + std::to_string(nic_) + "]" : std::string("one number")) + ")");
@@ -214,7 +257,7 @@ class PythonProblem final : public Problem {
     if (!has_batch_) return Problem::evaluate_batch(X, f, violation, done, control);
     py::gil_scoped_acquire gil;
     const py::array_t<double> block = rows_of(X);
-    const Array out = py::cast<Array>(obj_.attr("batch_fitness")(block));
+    const Array out = array_arg(obj_.attr("batch_fitness")(block), name_ + ": batch_fitness");
     const bool ok = nic_ == 0 ? (out.ndim() == 1 && out.shape(0) == X.cols())
                               : (out.ndim() == 2 && out.shape(0) == X.cols() && static_cast<std::size_t>(out.shape(1)) == 1 + nic_);
     if (!ok)
@@ -239,7 +282,9 @@ class PythonProblem final : public Problem {
     return s + (a.ndim() == 1 ? ",)" : ")");
   }
   double checked(double v, long index) const {
-    if (std::isnan(v)) throw InputError(name_ + ": fitness returned nan (point " + std::to_string(index) + "); return a finite penalty instead");
+    if (!std::isfinite(v))
+      throw InputError(name_ + ": fitness returned " + format_exact(v) + " (point " + std::to_string(index) +
+                       "); return a finite penalty instead");
     return v;
   }
   py::object obj_;
@@ -280,6 +325,8 @@ class PythonAlgorithm final : public AskTellOptimizer {
   }
   void initialize(const Bounds& bounds, std::size_t budget, Rng& rng) override {
     dim_ = bounds.size();
+    lower_ = bounds.lower;
+    upper_ = bounds.upper;
     if (!alive_) alive_ = std::make_shared<bool>(true);
     py::gil_scoped_acquire gil;
     if (py::hasattr(obj_, "initialize"))
@@ -287,8 +334,18 @@ class PythonAlgorithm final : public AskTellOptimizer {
   }
   Eigen::MatrixXd ask() override {
     py::gil_scoped_acquire gil;
-    const Array a = py::cast<Array>(obj_.attr("ask")());
-    return to_columns(a, "algorithm " + klass_->name + ": ask()", dim_);
+    const std::string what = "algorithm " + klass_->name + ": ask()";
+    const py::object r = obj_.attr("ask")();
+    if (r.is_none()) throw InputError(what + " returned None (return an (N x " + std::to_string(dim_) + ") array of points, N >= 1)");
+    const Eigen::MatrixXd X = to_columns(array_arg(r, what), what, dim_);
+    if (X.cols() == 0) throw InputError(what + " returned no points (return at least one row; a run ends by its budget or converged())");
+    for (long i = 0; i < X.cols(); ++i)
+      for (long k = 0; k < X.rows(); ++k)
+        if (!(X(k, i) >= lower_[static_cast<std::size_t>(k)] && X(k, i) <= upper_[static_cast<std::size_t>(k)]))
+          throw InputError(what + ": row " + std::to_string(i) + ", column " + std::to_string(k) + " is " + format_exact(X(k, i)) +
+                           ", outside the box [" + format_exact(lower_[static_cast<std::size_t>(k)]) + ", " +
+                           format_exact(upper_[static_cast<std::size_t>(k)]) + "] (clip or repair the points)");
+    return X;
   }
   void tell(const Eigen::MatrixXd& X, std::span<const double> f, std::span<const double> v) override {
     py::gil_scoped_acquire gil;
@@ -297,7 +354,13 @@ class PythonAlgorithm final : public AskTellOptimizer {
   }
   bool converged() const override {
     py::gil_scoped_acquire gil;
-    return py::hasattr(obj_, "converged") && py::cast<bool>(obj_.attr("converged")());
+    if (!py::hasattr(obj_, "converged")) return false;
+    const py::object r = obj_.attr("converged")();
+    const std::string type = py::str(py::type::of(r).attr("__name__")).cast<std::string>();
+    if (!py::isinstance<py::bool_>(r) && type != "bool_")  // Python's or NumPy's bool
+      throw InputError("algorithm " + klass_->name + ": converged() returned " + repr_text(r) +
+                       " (expected True or False)");
+    return r.cast<bool>();
   }
 
  private:
@@ -305,6 +368,7 @@ class PythonAlgorithm final : public AskTellOptimizer {
   py::object obj_;
   std::map<std::string, std::string> options_;
   std::size_t dim_ = 0;
+  std::vector<double> lower_, upper_;
   std::shared_ptr<bool> alive_;
 };
 
@@ -453,11 +517,15 @@ struct PyResult {
   std::string result_json, trace_csv, directory, text;
 };
 
-PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, std::uint64_t budget, std::uint64_t seed, int threads,
-              std::optional<std::string> out, std::uint64_t run, std::optional<double> target, std::optional<double> max_seconds,
-              bool quiet) {
-  if (budget == 0) throw InputError("budget: must be at least 1");
-  if (threads < 0) throw InputError("threads: must be >= 0 (0 = all cores)");
+PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, const py::object& budget_arg, const py::object& seed_arg,
+              const py::object& threads_arg_, std::optional<std::string> out, const py::object& run_arg, std::optional<double> target,
+              std::optional<double> max_seconds, bool quiet) {
+  // The CLI's bounds, checked before anything is made.
+  const std::uint64_t budget = uint_arg(budget_arg, "budget", 1, kMaxBudget);
+  const std::uint64_t seed = uint_arg(seed_arg, "seed", 0, std::numeric_limits<std::uint64_t>::max());
+  const std::uint64_t run = uint_arg(run_arg, "run", 0, std::numeric_limits<std::uint64_t>::max());
+  const int threads = static_cast<int>(uint_arg(threads_arg_, "threads", 0, kMaxThreads));
+  if (out) check_path_text(*out, "out");
   return interruptible([&] {
     PyResult res;
     std::ostringstream text;
@@ -505,17 +573,31 @@ class Stepper {
  public:
   Stepper(const ProblemHandle& problem, const OptimizerHandle& optimizer, std::uint64_t budget, std::uint64_t seed, std::uint64_t run)
       : problem_(problem), opt_(optimizer.build()), rng_(derive_seed(seed, run, Stream::optimizer)) {
+    start(budget);
+  }
+  /// AskTell(problem, optimizer, budget, seed=1, run=0, **options): keywords past these are
+  /// the optimizer's options (as Optimizer(spec, **options)); an unknown one is refused by it.
+  static std::unique_ptr<Stepper> make(const ProblemHandle& problem, const py::object& optimizer, const py::object& budget,
+                                       const py::object& seed, const py::object& run, const py::kwargs& options);
+
+ private:
+  void start(std::uint64_t budget) {
     at_ = dynamic_cast<AskTellOptimizer*>(opt_.get());
     if (!at_)
       throw InputError("optimizer " + opt_->name() + ": drives its own loop (no ask/tell); use gaintune.tune, or one of the population methods");
-    check_run(*problem.p, *opt_, Budget{budget, std::nullopt, std::nullopt}, kDefaultMaxMemoryBytes);
-    at_->initialize(problem.p->bounds(), budget, rng_);
+    check_run(*problem_.p, *opt_, Budget{budget, std::nullopt, std::nullopt}, kDefaultMaxMemoryBytes);
+    at_->initialize(problem_.p->bounds(), budget, rng_);
   }
+
+ public:
   py::array_t<double> ask() {
     last_ = at_->ask();
     return rows_of(last_);
   }
-  void tell(const Array& X, const Array& f, std::optional<Array> v) {
+  void tell(const py::object& X_arg, const py::object& f_arg, const py::object& v_arg) {
+    const Array X = array_arg(X_arg, "tell: X"), f = array_arg(f_arg, "tell: f");
+    const bool has_v = !v_arg.is_none();
+    const Array v = has_v ? array_arg(v_arg, "tell: v") : Array(0);
     const Eigen::MatrixXd cols = to_columns(X, "tell: X", problem_.p->dimension());
     if (cols.cols() != last_.cols() || cols != last_) throw InputError("tell: X must be the points of the last ask(), in order");
     const auto n = static_cast<std::size_t>(cols.cols());
@@ -524,9 +606,9 @@ class Stepper {
     std::copy(f.data(), f.data() + n, fv.begin());
     for (double x : fv)
       if (std::isnan(x)) throw InputError("tell: f holds nan (use a finite penalty)");
-    if (v) {
-      if (v->ndim() != 1 || static_cast<std::size_t>(v->size()) != n) throw InputError("tell: v must hold one violation per point");
-      std::copy(v->data(), v->data() + n, vv.begin());
+    if (has_v) {
+      if (v.ndim() != 1 || static_cast<std::size_t>(v.size()) != n) throw InputError("tell: v must hold one violation per point");
+      std::copy(v.data(), v.data() + n, vv.begin());
     }
     at_->tell(cols, fv, vv);
   }
@@ -539,6 +621,21 @@ class Stepper {
   Rng rng_;
   Eigen::MatrixXd last_;
 };
+
+std::unique_ptr<Stepper> Stepper::make(const ProblemHandle& problem, const py::object& optimizer, const py::object& budget,
+                                       const py::object& seed, const py::object& run, const py::kwargs& options) {
+  OptimizerHandle h = py::isinstance<OptimizerHandle>(optimizer) ? optimizer.cast<OptimizerHandle>()
+                                                                  : make_optimizer(py::str(optimizer).cast<std::string>(), py::kwargs());
+  if (!py::isinstance<py::str>(optimizer) && !py::isinstance<OptimizerHandle>(optimizer))
+    throw InputError("AskTell: optimizer: expected a spec string or a gaintune.Optimizer");
+  if (options.size() > 0) {
+    for (auto item : options) h.options.push_back({std::string(py::str(item.first)), option_text(py::reinterpret_borrow<py::object>(item.second))});
+    h.build();  // an unknown keyword is an unknown option of the optimizer: its one-line error
+  }
+  return std::make_unique<Stepper>(problem, h, uint_arg(budget, "AskTell: budget", 1, kMaxBudget),
+                                   uint_arg(seed, "AskTell: seed", 0, std::numeric_limits<std::uint64_t>::max()),
+                                   uint_arg(run, "AskTell: run", 0, std::numeric_limits<std::uint64_t>::max()));
+}
 
 std::string rows_json(const std::vector<nlohmann::ordered_json>& rows) {
   nlohmann::ordered_json doc = rows;
@@ -618,13 +715,13 @@ PYBIND11_MODULE(_gaintune, m) {
         for (const auto& r : h.p->reference_points()) d[py::str(r.name)] = array_of(r.x);
         return d;
       })
-      .def("evaluate", [](const ProblemHandle& h, const Array& x) {
-        const auto v = to_vector(x, "evaluate: x", h.p->dimension());
+      .def("evaluate", [](const ProblemHandle& h, const py::object& x) {
+        const auto v = to_vector(array_arg(x, "evaluate: x"), "evaluate: x", h.p->dimension());
         py::gil_scoped_release release;
         return h.p->evaluate(v);
       }, py::arg("x"))
-      .def("constraints", [](const ProblemHandle& h, const Array& x) {
-        const auto v = to_vector(x, "constraints: x", h.p->dimension());
+      .def("constraints", [](const ProblemHandle& h, const py::object& x) {
+        const auto v = to_vector(array_arg(x, "constraints: x"), "constraints: x", h.p->dimension());
         std::vector<double> c(h.p->constraint_count());
         {
           py::gil_scoped_release release;
@@ -632,8 +729,8 @@ PYBIND11_MODULE(_gaintune, m) {
         }
         return array_of(c);
       }, py::arg("x"))
-      .def("evaluate_objectives", [](const ProblemHandle& h, const Array& x) {
-        const auto v = to_vector(x, "evaluate_objectives: x", h.p->dimension());
+      .def("evaluate_objectives", [](const ProblemHandle& h, const py::object& x) {
+        const auto v = to_vector(array_arg(x, "evaluate_objectives: x"), "evaluate_objectives: x", h.p->dimension());
         std::vector<double> f(h.p->objective_count()), c(h.p->constraint_count());
         {
           py::gil_scoped_release release;
@@ -641,24 +738,24 @@ PYBIND11_MODULE(_gaintune, m) {
         }
         return array_of(f);
       }, py::arg("x"))
-      .def("evaluate_batch", [](const ProblemHandle& h, const Array& X, int threads) {
-        if (threads < 0) throw InputError("evaluate_batch: threads must be >= 0 (0 = all cores)");
-        const Eigen::MatrixXd cols = to_columns(X, "evaluate_batch: X", h.p->dimension());
+      .def("evaluate_batch", [](const ProblemHandle& h, const py::object& X, const py::object& threads_given) {
+        const int threads = threads_arg(threads_given, "evaluate_batch: threads");
+        const Eigen::MatrixXd cols = to_columns(array_arg(X, "evaluate_batch: X"), "evaluate_batch: X", h.p->dimension());
         const auto n = static_cast<std::size_t>(cols.cols());
         std::vector<double> f(n), v(h.p->constraint_count() ? n : 0);
         std::vector<unsigned char> done(n, 0);
         BatchControl control;
-        control.threads = threads > 0 ? threads : omp_get_max_threads();
+        control.threads = threads;
         {
           py::gil_scoped_release release;
           h.p->evaluate_batch(cols, f, v, done, control);
         }
         return array_of(f);
       }, py::arg("X"), py::arg("threads") = 1)
-      .def("report", [](const ProblemHandle& h, const Array& x, std::size_t every, bool series) {
+      .def("report", [](const ProblemHandle& h, const py::object& x, const py::object& every_given, bool series) {
         if (!h.p->reporter()) throw InputError("report: problem " + h.p->name() + " has no point report (closed loops do)");
-        if (every == 0) throw InputError("report: every must be at least 1");
-        const auto v = to_vector(x, "report: x", h.p->dimension());
+        const auto every = static_cast<std::size_t>(uint_arg(every_given, "report: every", 1, 1000000000));  // simulate's --every
+        const auto v = to_vector(array_arg(x, "report: x"), "report: x", h.p->dimension());
         PointReport r;
         {
           py::gil_scoped_release release;
@@ -674,8 +771,8 @@ PYBIND11_MODULE(_gaintune, m) {
       .def_property_readonly("options", [](const OptimizerHandle& h) { return h.build()->options(); });
 
   py::class_<Stepper>(m, "AskTell")
-      .def(py::init<const ProblemHandle&, const OptimizerHandle&, std::uint64_t, std::uint64_t, std::uint64_t>(), py::arg("problem"),
-           py::arg("optimizer"), py::arg("budget"), py::arg("seed") = 1, py::arg("run") = 0)
+      .def(py::init(&Stepper::make), py::arg("problem"), py::arg("optimizer"), py::arg("budget"), py::arg("seed") = 1,
+           py::arg("run") = 0)
       .def("ask", &Stepper::ask)
       .def("tell", &Stepper::tell, py::arg("X"), py::arg("f"), py::arg("v") = py::none())
       .def_property_readonly("converged", &Stepper::converged);
@@ -751,9 +848,12 @@ PYBIND11_MODULE(_gaintune, m) {
   m.def("simd", [] { return closed_loop::to_string(closed_loop::simd_path()); });
   m.def("set_capping", [](bool on) { set_default_capping(on); }, py::arg("on"));
 
-  m.def("run_suite", [](const std::string& path, std::optional<std::string> out, bool resume, int threads, int pool, bool quiet) {
-    if (threads < 0) throw InputError("run_suite: threads must be >= 0 (0 = all cores)");
-    if (pool < 1 || pool > 256) throw InputError("run_suite: pool must be in [1, 256]");
+  m.def("run_suite", [](const std::string& path, std::optional<std::string> out, bool resume, const py::object& threads_given,
+                        const py::object& pool_given, bool quiet) {
+    // The CLI's bounds (gaintune run --threads, --pool), before anything is made.
+    const int threads = static_cast<int>(uint_arg(threads_given, "run_suite: threads", 0, kMaxThreads));
+    const int pool = static_cast<int>(uint_arg(pool_given, "run_suite: pool", 1, 256));
+    if (out) check_path_text(*out, "run_suite: out");
     return interruptible([&] {
       const cli::Suite suite = cli::load_suite(path);
       cli::RunnerOptions o;

@@ -456,7 +456,7 @@ TEST_CASE("bad input, table-driven: exit 2, one line naming the item, nothing al
       {{"tune", "--problem", "sphere", "--opt", "population=5", "--opt", "population=6", "--out", fresh},
        "--opt: 'population' given twice"},
       {{"tune", "--problem", "sphere", "--opt-file", d, "--out", fresh}, "is a directory, not a regular file"},
-      {{"tune", "--problem", "sphere", "--opt-file", "", "--out", fresh}, "options file: the file name is empty"},
+      {{"tune", "--problem", "sphere", "--opt-file", "", "--out", fresh}, "--opt-file: an empty value"},
       {{"tune", "--problem", "sphere", "--opt-file", "/proc/self/mem", "--out", fresh}, "cannot read the file"},
       {{"tune", "--problem", "sphere", "--opt-file", (p.dir / "missing.toml").string(), "--out", fresh}, "does not exist"},
       {{"tune", "--problem", "sphere"}, "--out"},

@@ -164,5 +164,5 @@ TEST_CASE("the reference optimizer evaluates the problem's named reference point
   auto pvtol = ProblemRegistry::global().make("pvtol:horizon=1");
   CHECK(run(*pvtol, "reference", 5, 1).best_x == pvtol->reference_points().front().x);
   auto sphere = ProblemRegistry::global().make("sphere:dim=2");
-  CHECK_THROWS_WITH(run(*sphere, "reference", 1, 1), Catch::Contains("(allowed: none)"));
+  CHECK_THROWS_WITH(run(*sphere, "reference", 1, 1), Catch::Contains("has none"));
 }

@@ -471,6 +471,14 @@ TEST_CASE("the reader trusts nothing it did not declare: report and --resume rea
     fs::create_symlink(root / "elsewhere_s3", d / runs / "random/b40/s3");
     refused(d, "random/b40/s3': is a symbolic link");
   }
+  for (const std::string name : {"result.json", "trace.csv", "COMPLETE"}) {
+    // One file of a run that is a link (to an identical copy: the marker's checksums match).
+    const auto d = copy("linked_file_" + name);
+    const auto at = d / runs / "random/b40/s2";
+    fs::rename(at / name, root / ("elsewhere_" + name));
+    fs::create_symlink(root / ("elsewhere_" + name), at / name);
+    refused(d, "random/b40/s2/" + name + "': is a symbolic link");
+  }
   {
     const auto d = copy("linked_problem");  // the problem folder is a link
     fs::rename(d / runs, root / "elsewhere_sph");
@@ -487,7 +495,7 @@ TEST_CASE("the reader trusts nothing it did not declare: report and --resume rea
       gaintune::RunDirectory unit(run, "test");
       unit.commit({{"result.json", j.dump(1) + "\n"}, {"trace.csv", read(run / "trace.csv")}, {"manifest.json", read(run / "manifest.json")}});
     }
-    refused(d, "its problem 'sphere:dim=3");
+    refused(d, "its problem is not the suite's (parameter 'dim' is '3' here, '2' there");
   }
   {
     // A killed suite: the report says how many of the declared runs it covers.

@@ -85,8 +85,9 @@ def tune(problem, optimizer, budget=2500, seed=1, threads=1, out=None, run=0, ta
     """Minimises ``problem`` with ``optimizer`` as ``gaintune tune`` does. With ``out`` the run's
     files are written there (the CLI's bytes for the same arguments); threads=0 uses all cores
     (results do not depend on it)."""
-    native = _gaintune.tune(_problem(problem), _optimizer(optimizer), int(budget), int(seed), int(threads),
-                            None if out is None else os.fspath(out), int(run), target, max_seconds, bool(quiet))
+    # Integers go through as given: the native layer checks them as the CLI checks its flags.
+    native = _gaintune.tune(_problem(problem), _optimizer(optimizer), budget, seed, threads,
+                            None if out is None else os.fspath(out), run, target, max_seconds, bool(quiet))
     return Result(native)
 
 
@@ -107,8 +108,8 @@ def register_algorithm(name, cls, summary="", options=None, constraints=False):
 
 def run_suite(path, out=None, resume=True, threads=0, pool=16, quiet=False):
     """Runs (or resumes) a suite file as ``gaintune run``; returns its output directory."""
-    return _gaintune.run_suite(os.fspath(path), None if out is None else os.fspath(out), bool(resume), int(threads),
-                               int(pool), bool(quiet))
+    return _gaintune.run_suite(os.fspath(path), None if out is None else os.fspath(out), bool(resume), threads, pool,
+                               bool(quiet))
 
 
 def report(dir, out=None, quiet=True):

@@ -87,7 +87,7 @@ def test_a_callback_exception_surfaces_with_its_traceback(tmp_path):
         with pytest.raises(ZeroDivisionError, match="the user's bug") as e:
             gaintune.tune(Broken(after=120), "cmaes", budget=500, threads=threads, out=out, quiet=True)
         assert "fitness" in "".join(traceback.format_tb(e.tb))
-        assert out.exists() and not (out / "COMPLETE").exists() and not (out / "result.json").exists()
+        assert not out.exists()  # a failed run leaves nothing behind (no folder, no .lock)
     with pytest.raises(ValueError, match="nan"):
         gaintune.tune(NanProblem(0), "random", budget=10, quiet=True)
 
