@@ -111,13 +111,19 @@ std::string Document::html(const std::string& title) const {
     << "table.data td,table.data th{border:1px solid #ccc;padding:3px 8px;text-align:right}"
     << "table.data td:first-child,table.data th:first-child{text-align:left}"
     << "caption{font-weight:bold;text-align:left;padding:4px 0}img.figure{max-width:100%}"
-    << "figure{margin:1em 0}figcaption{font-size:85%;color:#555}</style></head>\n<body data-figures=\"" << figures_
+    << "figure{margin:1em 0}figcaption{font-size:85%;color:#555}"
+    // Specs are long unbroken words (commas do not break a line): let them wrap anywhere, so
+    // the page never scrolls sideways.
+    << "p,li,td,th,caption,figcaption,code,pre{overflow-wrap:anywhere;word-break:break-word}pre{white-space:pre-wrap}"
+    << "</style></head>\n<body data-figures=\"" << figures_
     << "\" data-tables=\"" << tables_ << "\">\n"
     << html_.str()
     // For a person nothing; for the browser test: which images really decoded.
     << "<script>window.addEventListener('load',function(){var i=Array.prototype.slice.call(document.images);"
        "document.body.setAttribute('data-images-total',i.length);"
        "document.body.setAttribute('data-images-loaded',i.filter(function(x){return x.complete&&x.naturalWidth>0;}).length);"
+       "document.body.setAttribute('data-scroll-width',document.documentElement.scrollWidth);"
+       "document.body.setAttribute('data-client-width',document.documentElement.clientWidth);"
        "});</script>\n</body></html>\n";
   return o.str();
 }

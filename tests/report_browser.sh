@@ -12,7 +12,7 @@ rm -rf "$work" && mkdir -p "$work" || exit 1
 "$g" report "$work/suite" --ioh "$work/ioh" --quiet > "$work/report.txt" || fail "report: $(cat "$work/report.txt")"
 html="$work/suite/report/report.html"
 [ -s "$html" ] || fail "no report.html"
-timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --virtual-time-budget=10000 \
+timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --virtual-time-budget=10000 --window-size=1400,1000 \
   --dump-dom "file://$html" > "$work/dom.html" 2> "$work/chromium.log" || fail "chromium: $(tail -3 "$work/chromium.log")"
 /usr/bin/python3 - "$work/dom.html" "$work/suite/report/report.json" "$work/ioh" <<'PY' || exit 1
 import json, os, sys
@@ -48,12 +48,16 @@ if total is None: fail("the page's load script did not run (no data-images-total
 if int(total) != figures or dom.imgs != figures: fail(f"{dom.imgs} images ({total} counted), expected {figures}")
 if int(loaded) != figures: fail(f"only {loaded} of {figures} images decoded")
 if dom.tables != tables: fail(f"{dom.tables} tables, expected {tables}")
+# Long spec lines wrap: a 1400-pixel-wide window never scrolls sideways.
+scroll, client = dom.body.get("data-scroll-width"), dom.body.get("data-client-width")
+if scroll is None or client is None: fail("the page's load script did not measure its width")
+if int(scroll) > int(client): fail(f"the page scrolls sideways in a 1400-pixel window: {scroll} px wide, {client} px shown")
 expected = [pr["p_holm"] for p in problems for pr in p["pairwise"]]
 shown = [float(v) for v in dom.pvalues]
 if shown != expected: fail(f"p-values shown {shown[:5]}... differ from report.json {expected[:5]}...")
 infos = [f for d, _, fs in os.walk(sys.argv[3]) for f in fs if f.endswith(".info")]
 dats = [f for d, _, fs in os.walk(sys.argv[3]) for f in fs if f.endswith(".dat")]
 if not infos or len(infos) != len(dats): fail(f"IOH export: {len(infos)} .info, {len(dats)} .dat files")
-print(f"ok: {figures} images all decoded, {tables} tables, {len(shown)} Holm p-values equal report.json; "
+print(f"ok: {figures} images all decoded, width {scroll} of {client} px, {tables} tables, {len(shown)} Holm p-values equal report.json; "
       f"IOH export {len(infos)} .info + .dat")
 PY
