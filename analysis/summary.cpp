@@ -16,7 +16,8 @@ double quantile(std::span<const double> values, double q) {
   const auto lo = static_cast<std::size_t>(std::floor(pos));
   const auto hi = std::min(lo + 1, v.size() - 1);
   const double frac = pos - static_cast<double>(lo);
-  return frac == 0.0 ? v[lo] : v[lo] + frac * (v[hi] - v[lo]);
+  // Equal ends (two failed runs, +inf each) are the value itself: inf - inf would make NaN.
+  return frac == 0.0 || v[hi] == v[lo] ? v[lo] : v[lo] + frac * (v[hi] - v[lo]);
 }
 
 double median(std::span<const double> values) { return quantile(values, 0.5); }

@@ -1,6 +1,7 @@
 // `gaintune rerun RESULT.json --out DIR`: repeats a run from its result file alone. The file
 // names the problem and the optimizer by canonical spec strings (every parameter and option),
 // so the rerun's result.json is byte-identical to the original (for any thread count).
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <tuple>
 
@@ -18,7 +19,13 @@ struct RerunArgs {
   bool quiet = false;
 };
 
-int run_rerun(const RerunArgs& a, std::ostream& out) {
+int run_rerun(const RerunArgs& given, std::ostream& out) {
+  RerunArgs a = given;
+  // A run's folder stands for its result.json (the file rerun reads).
+  std::error_code ec;
+  if (!a.file.empty() && a.file.find('\0') == std::string::npos && std::filesystem::is_directory(a.file, ec) &&
+      !std::filesystem::is_symlink(a.file, ec))
+    a.file = (std::filesystem::path(a.file) / "result.json").string();
   const std::string where = "rerun: " + quote_path(a.file);
   const nlohmann::json j = read_json_file(a.file, "rerun", where);
   if (!j.is_object() || j.value("format", "") != "gaintune-run/1")
@@ -68,7 +75,7 @@ int run_rerun(const RerunArgs& a, std::ostream& out) {
 Action add_rerun(CLI::App& app) {
   auto a = std::make_shared<RerunArgs>();
   auto* cmd = app.add_subcommand("rerun", "Repeat a run from its result.json (byte-identical result)");
-  cmd->add_option("file", a->file, "a result.json written by tune, run or rerun")->required()->type_name("RESULT.json");
+  cmd->add_option("file", a->file, "a result.json written by tune, run or rerun, or the run's folder")->required()->type_name("RESULT.json");
   cmd->add_option("--out", a->out, "directory for the new result files")->required();
   add_uint_flag(cmd, "--threads", a->threads, 0, 1024, "evaluation threads (0 = all cores); results do not depend on it");
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");

@@ -58,8 +58,10 @@ std::vector<double> pick_from_front(const SimulateArgs& a, std::string& spec, st
   }
   const long at = decide(decision, front);
   if (at < 0)
-    throw InputError("--pick: no feasible point of the front (" + std::to_string(front.size()) + " of " +
-                     std::to_string(stored->archive.size()) + ") meets " + quote_text(a.pick));
+    throw InputError(front.empty() ? what + ": no point of the front is feasible (0 of " + std::to_string(stored->archive.size()) +
+                                         "; tune longer, or loosen the requirements)"
+                                   : "--pick: no feasible point of the front (" + std::to_string(front.size()) + " of " +
+                                         std::to_string(stored->archive.size()) + ") meets " + quote_text(a.pick));
   const results::ArchivePoint* best = entries[static_cast<std::size_t>(at)];
   const auto& problem = run.result.contains("problem") ? run.result.at("problem") : nlohmann::json();
   if (!problem.is_string())

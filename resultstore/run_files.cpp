@@ -83,6 +83,7 @@ nlohmann::json read_json(const std::filesystem::path& file, const std::string& w
 }
 
 void require_complete(const std::filesystem::path& dir, const std::string& what) {
+  check_real_directory(dir, what);  // "does not exist", "is a regular file, not a directory"
   check_no_links(dir, what);
   if (!is_complete_run(dir))
     throw InputError(what + ": " + quote_path(dir.string()) + ": not complete (no COMPLETE marker matching its files)");

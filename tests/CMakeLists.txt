@@ -49,6 +49,7 @@ gaintune_add_test(test_cli SOURCES test_cli.cpp LIBS gaintune_experiments)
 gaintune_add_test(test_reliability SOURCES test_reliability.cpp LIBS gaintune_experiments)
 target_compile_definitions(test_reliability PRIVATE GAINTUNE_TEST_PLUGIN="$<TARGET_FILE:gaintune_plugin_de>")
 add_dependencies(test_reliability gaintune_plugin_de)
+gaintune_add_test(test_specs SOURCES test_specs.cpp LIBS gaintune_experiments)
 gaintune_add_test(test_statistics SOURCES test_statistics.cpp LIBS gaintune_analysis nlohmann_json::nlohmann_json)
 gaintune_add_test(test_benchmarks SOURCES test_benchmarks.cpp
   LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>" nlohmann_json::nlohmann_json)
