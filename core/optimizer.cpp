@@ -12,7 +12,8 @@ void AskTellOptimizer::run(EvaluationContext& ctx, Rng& rng) {
   // The evaluations this run may use: the budget, or a stage's limit inside a composite.
   initialize(ctx.bounds(), ctx.evaluations() + ctx.remaining(), rng);
   std::vector<double> f, v;
-  while (!ctx.should_stop() && !converged()) {
+  // The first batch is always asked: a run has at least one evaluation (a best point).
+  for (bool first = true; !ctx.should_stop() && (first || !converged()); first = false) {
     const Eigen::MatrixXd X = ask();
     f.assign(static_cast<std::size_t>(X.cols()), 0.0);
     v.assign(static_cast<std::size_t>(X.cols()), 0.0);
