@@ -112,6 +112,7 @@ RunRecord run_record(const json& j, const std::filesystem::path& d) {
     // feasible value yet; the statistics see +inf, worse than every feasible value.
     if (j.contains("best_violation")) {
       r.best_violation = j.at("best_violation").get<double>();
+      r.constrained = true;
       if (r.best_violation > 0.0) r.best_f = kInf;
     }
     for (const auto& t : j.at("trace"))
@@ -262,6 +263,7 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
     }
     p["targets"] = num_array(targets);
     p["target_rule"] = rule;
+    p["constrained"] = first.constrained;
     const auto grid = log_grid(budget, 10);
     p["grid"] = grid;
     p["optimizers"] = json::array();

@@ -26,6 +26,7 @@ struct RunRecord {
   std::vector<double> best_x;
   double best_f = 0.0;          // +inf when the run found no feasible point (constrained problems)
   double best_violation = 0.0;  // total violation of the run's best point
+  bool constrained = false;     // the problem has constraints (requirements count as such)
   std::optional<double> fopt;  // known optimum (benchmarks): quality is f - f*
   RunTrace trace;
   // Fronts (docs/multiobjective.md): the objective names and the feasible archive's objectives;

@@ -214,7 +214,15 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
       doc.figure(stage / (pre + "_parallel.png"),
                  pl + ": parallel coordinates of each optimizer's median-hypervolume front (objectives scaled to [0, 1]; black: "
                       "reference points)", pre + "_parallel.png");
-    auto fin = report_table(pl + ": final values", {"optimizer", "runs", "median", "95% CI of median", "IQR", "mean", "sd", "best", "worst"});
+    // A constrained problem (requirements, PID's Ms): how many runs met every constraint; the
+    // others' values are +inf (shown as —) in the statistics.
+    const bool constrained = p.value("constrained", false);
+    auto fin = report_table(pl + (constrained ? ": final values (a run that met every constraint is feasible; the others count as +inf, shown —)"
+                                              : ": final values"),
+                            constrained ? std::vector<std::string>{"optimizer", "runs", "feasible", "median", "95% CI of median", "IQR", "mean",
+                                                                   "sd", "best", "worst"}
+                                        : std::vector<std::string>{"optimizer", "runs", "median", "95% CI of median", "IQR", "mean", "sd",
+                                                                   "best", "worst"});
     auto ert = report_table(pl + ": ERT (evaluations) to the median target and the last target, with successes", {"optimizer"});
     const auto& targets = p.at("targets");
     const std::size_t tmid = targets.size() / 2, tlast = targets.size() - 1;
@@ -224,9 +232,12 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     ert.add_column("succ.");
     for (const auto& o : p.at("optimizers")) {
       const auto& f = o.at("final");
-      fin.add_row({o.at("label"), cell(o.at("runs")), cell(f.at("median")),
-                          "[" + cell(f.at("ci95_low")) + ", " + cell(f.at("ci95_high")) + "]", cell(f.at("iqr")),
-                          cell(f.at("mean")), cell(f.at("sd")), cell(f.at("best")), cell(f.at("worst"))});
+      std::vector<std::string> row = {o.at("label"), cell(o.at("runs"))};
+      if (constrained) row.push_back(cell(o.at("feasible_runs")) + "/" + cell(o.at("runs")));
+      for (const std::string& v : {cell(f.at("median")), "[" + cell(f.at("ci95_low")) + ", " + cell(f.at("ci95_high")) + "]", cell(f.at("iqr")),
+                                   cell(f.at("mean")), cell(f.at("sd")), cell(f.at("best")), cell(f.at("worst"))})
+        row.push_back(v);
+      fin.add_row(row);
       const auto& e = o.at("ert");
       auto ert_cell = [](const json& x) {
         return x.at("ert").is_null() ? std::string("inf") : cell(x.at("ert")) + " [" + cell(x.at("low")) + ", " + cell(x.at("high")) + "]";
