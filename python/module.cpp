@@ -177,6 +177,7 @@ py::array_t<double> array_of(const std::vector<double>& v) { return py::array_t<
 class PyRng {
  public:
   explicit PyRng(std::uint64_t seed) : owned_(std::make_shared<Rng>(seed)), rng_(owned_.get()), alive_(std::make_shared<bool>(true)) {}
+  static PyRng from(const py::object& seed) { return PyRng(uint_arg(seed, "Rng: seed", 0, std::numeric_limits<std::uint64_t>::max())); }
   PyRng(Rng& borrowed, std::shared_ptr<bool> alive) : rng_(&borrowed), alive_(std::move(alive)) {}
   Rng& get() const {
     if (!*alive_) throw std::runtime_error("gaintune.Rng: this generator belonged to a run that has ended");
@@ -198,9 +199,11 @@ class PythonProblem final : public Problem {
     py::object b = py::hasattr(obj_, "get_bounds") ? obj_.attr("get_bounds")() : py::getattr(obj_, "bounds", py::none());
     if (b.is_none()) throw InputError("python problem: no 'bounds' attribute or get_bounds() method (a pair: lower, upper)");
     if (py::isinstance<py::function>(b) || py::hasattr(b, "__func__")) b = b();
-    py::sequence pair = py::cast<py::sequence>(b);
+    if (!py::isinstance<py::sequence>(b) || py::isinstance<py::str>(b))
+      throw InputError("python problem: bounds: " + repr_text(b) + " is not a pair (lower, upper)");
+    py::sequence pair = py::reinterpret_borrow<py::sequence>(b);
     if (py::len(pair) != 2) throw InputError("python problem: bounds must be a pair (lower, upper)");
-    const Array lo = py::cast<Array>(pair[0]), hi = py::cast<Array>(pair[1]);
+    const Array lo = array_arg(pair[0], "python problem: bounds: lower"), hi = array_arg(pair[1], "python problem: bounds: upper");
     if (lo.ndim() != 1) throw InputError("python problem: bounds: lower must be a vector");
     const auto d = static_cast<std::size_t>(lo.shape(0));
     if (d == 0) throw InputError("python problem: bounds: the dimension must be at least 1");
@@ -216,11 +219,20 @@ class PythonProblem final : public Problem {
     if (py::hasattr(obj_, "get_name")) name_ = py::cast<std::string>(obj_.attr("get_name")());
     else if (py::hasattr(obj_, "name")) name_ = py::str(obj_.attr("name"));
     else name_ = py::str(obj_.get_type().attr("__name__"));
+    // The name is the run's problem spec ("python:NAME"): no spec separators or control bytes.
+    if (name_.empty() || std::any_of(name_.begin(), name_.end(), [](char c) {
+          return c == ',' || c == '=' || c == ':' || static_cast<unsigned char>(c) < 0x20;
+        }))
+      throw InputError("python problem: name " + quote_text(name_) + " may not be empty or hold ',', '=', ':' or control characters");
     name_ = "python:" + name_;
     if (py::hasattr(obj_, "variable_names")) {
       py::object v = obj_.attr("variable_names");
       if (py::hasattr(v, "__call__") && !py::isinstance<py::sequence>(v)) v = v();
-      names_ = py::cast<std::vector<std::string>>(v);
+      try {
+        names_ = py::cast<std::vector<std::string>>(v);
+      } catch (const py::cast_error&) {
+        throw InputError("python problem: variable_names: " + repr_text(v) + " is not a list of strings");
+      }
       if (names_.size() != d) throw InputError("python problem: variable_names: " + std::to_string(names_.size()) + " names for dimension " + std::to_string(d));
     }
   }
@@ -392,6 +404,8 @@ py::object parse_option(const std::string& owner, const std::string& key, const 
     canonical = format_exact(v);
     return py::float_(v);
   }
+  if (text.find_first_of(",=") != std::string::npos)
+    throw InputError(where + ": " + quote_text(text) + " may not hold ',' or '=' (it is written into the run's optimizer spec)");
   canonical = text;
   return py::str(text);
 }
@@ -416,6 +430,12 @@ void register_algorithm(const std::string& name, py::object cls, const std::stri
   for (auto item : defaults) {
     const std::string key = py::str(item.first);
     py::object def = py::reinterpret_borrow<py::object>(item.second);
+    // Options are written into the run's optimizer spec ("name:key=value,..."): no separators.
+    if (key.empty() || key.find_first_of(":,=+ ") != std::string::npos)
+      throw InputError("register_algorithm: option name " + quote_text(key) + " may not be empty or hold ':', ',', '=', '+' or spaces");
+    if (option_text(def).find_first_of(",=") != std::string::npos)
+      throw InputError("register_algorithm: option " + quote_text(key) + ": default " + quote_text(option_text(def)) +
+                       " may not hold ',' or '=' (it is written into the run's optimizer spec)");
     klass->defaults.emplace_back(key, def);
     OptionSpec s;
     s.name = key;
@@ -669,13 +689,15 @@ PYBIND11_MODULE(_gaintune, m) {
   });
 
   py::class_<PyRng>(m, "Rng", "A random stream (mt19937_64 with the project's portable transforms; core/rng.hpp)")
-      .def(py::init<std::uint64_t>(), py::arg("seed"))
+      .def(py::init(&PyRng::from), py::arg("seed"))
       .def("uniform", [](PyRng& r) { return r.get().uniform(); }, "uniform in [0, 1)")
       .def("uniform", [](PyRng& r, double lo, double hi) { return r.get().uniform(lo, hi); }, py::arg("lo"), py::arg("hi"))
       .def(
           "uniform_rows",
-          [](PyRng& r, const Array& lo, const Array& hi, std::size_t n) {
+          [](PyRng& r, const Array& lo, const Array& hi, const py::object& n_given) {
             const auto d = static_cast<std::size_t>(lo.size());
+            // At most 10^8 numbers (800 MB): a larger request is a mistake, not a MemoryError.
+            const auto n = static_cast<std::size_t>(uint_arg(n_given, "uniform_rows: n", 0, 100000000 / std::max<std::size_t>(d, 1)));
             const auto l = to_vector(lo, "uniform_rows: lower", d), u = to_vector(hi, "uniform_rows: upper", d);
             py::array_t<double> out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(d)});
             auto w = out.mutable_unchecked<2>();
@@ -685,12 +707,15 @@ PYBIND11_MODULE(_gaintune, m) {
           },
           py::arg("lower"), py::arg("upper"), py::arg("n"), "n points uniform in the box, drawn row by row (as the random search draws)")
       .def("normal", [](PyRng& r) { return r.get().normal(); })
-      .def("below", [](PyRng& r, std::uint64_t n) {
-        if (n == 0) throw InputError("below: n must be at least 1");
+      .def("below", [](PyRng& r, const py::object& n_given) {
+        const std::uint64_t n = uint_arg(n_given, "below: n", 1, std::numeric_limits<std::uint64_t>::max());
         return r.get().below(n);
       })
       .def("next", [](PyRng& r) { return r.get().next(); });
-  m.def("derive_seed", [](std::uint64_t master, std::uint64_t run, std::uint64_t stream) { return derive_seed(master, run, stream); },
+  m.def("derive_seed", [](const py::object& master, const py::object& run, const py::object& stream) {
+          const auto u = [](const py::object& v, const char* what) { return uint_arg(v, what, 0, std::numeric_limits<std::uint64_t>::max()); };
+          return derive_seed(u(master, "derive_seed: master"), u(run, "derive_seed: run"), u(stream, "derive_seed: stream"));
+        },
         py::arg("master"), py::arg("run"), py::arg("stream"));
   m.attr("STREAM_OPTIMIZER") = static_cast<std::uint64_t>(Stream::optimizer);
 
@@ -921,9 +946,10 @@ PYBIND11_MODULE(_gaintune, m) {
         py::arg("x"), py::arg("y"));
   m.def("a12_magnitude", &analysis::a12_magnitude, py::arg("a12"));
   m.def("holm", [](const Array& p) { return analysis::holm_adjust(sample(p, "p")); }, py::arg("p"));
-  m.def("bootstrap_median_interval", [](const Array& x, std::uint64_t seed, double level, std::size_t resamples) {
+  m.def("bootstrap_median_interval", [](const Array& x, const py::object& seed_given, double level, const py::object& resamples_given) {
     if (!(level > 0.0 && level < 1.0)) throw InputError("level: must be in (0, 1)");
-    if (resamples < 1) throw InputError("resamples: must be at least 1");
+    const std::uint64_t seed = uint_arg(seed_given, "seed", 0, std::numeric_limits<std::uint64_t>::max());
+    const auto resamples = static_cast<std::size_t>(uint_arg(resamples_given, "resamples", 1, 10000000));
     const auto r = analysis::bootstrap_median_interval(sample(x, "x"), seed, level, resamples);
     return py::make_tuple(r.low, r.high);
   }, py::arg("x"), py::arg("seed") = 1, py::arg("level") = 0.95, py::arg("resamples") = 2000);

@@ -184,3 +184,46 @@ def test_a_spec_with_an_exponent_parses_back(tmp_path):
         '"igd_plus": null', "").replace('"epsilon": null', "")
     for line in (tmp_path / "r" / "trace.csv").read_text().splitlines()[1:]:
         assert all(np.isfinite(float(v)) for v in line.split(","))
+
+
+def test_more_of_the_same_kind_found_by_probing():
+    # Every native entry point with an integer argument checks it as the CLI would.
+    for call, text in [
+        (lambda: gaintune.Rng(-1), "Rng: seed: '-1' is not an integer"),
+        (lambda: gaintune.Rng(1).below(0), "below: n: 0 outside [1, "),
+        (lambda: gaintune.derive_seed(-1, 0, 0), "derive_seed: master: '-1' is not an integer"),
+        (lambda: gaintune.Rng(1).uniform_rows([0], [1], 10**12), "uniform_rows: n: 1000000000000 outside [0, 100000000]"),
+        (lambda: gaintune.bootstrap_median_interval([1, 2, 3], resamples=-1), "resamples: '-1' is not an integer"),
+    ]:
+        with pytest.raises(ValueError) as e:
+            call()
+        assert one_line(e).startswith(text)
+    # A Python problem's bounds, names and name; an algorithm's options: never a raw cast error,
+    # never spec syntax in the run's files.
+    def problem(**attrs):
+        return type("P", (object,), {"fitness": lambda self, x: 1.0, **attrs})()
+    for p, text in [
+        (problem(bounds=("ab", "cd")), "python problem: bounds: lower: expected numbers"),
+        (problem(bounds=5), "python problem: bounds: 5 is not a pair (lower, upper)"),
+        (problem(bounds=([0], [1]), variable_names=5), "python problem: variable_names: 5 is not a list of strings"),
+        (problem(bounds=([0], [1]), name="a,b=c"), "python problem: name 'a,b=c' may not be empty or hold ','"),
+    ]:
+        with pytest.raises(ValueError) as e:
+            gaintune.Problem(p)
+        assert one_line(e).startswith(text)
+
+    class WithComma:
+        def __init__(self, mode="a,b"):
+            self.mode = mode
+
+        def ask(self):
+            return np.zeros((1, 2))
+
+        def tell(self, X, f, v):
+            pass
+    with pytest.raises(ValueError) as e:
+        gaintune.register_algorithm("with_comma", WithComma)
+    assert one_line(e).startswith("register_algorithm: option 'mode': default 'a,b' may not hold ',' or '='")
+    gaintune.register_algorithm("with_comma_ok", WithComma, options={"mode": "a"})
+    with pytest.raises(ValueError, match="may not hold ',' or '='"):
+        gaintune.tune("sphere:dim=2", gaintune.Optimizer("with_comma_ok", mode="x=1"), budget=2, quiet=True)
