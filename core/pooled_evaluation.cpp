@@ -1,6 +1,7 @@
 #include "core/pooled_evaluation.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace gaintune {
@@ -39,13 +40,13 @@ std::size_t EvaluationGate::points() const {
 }
 
 void EvaluationGate::evaluate(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
-                              std::span<unsigned char> done) {
+                              std::span<unsigned char> done, std::span<const double> caps) {
   const auto n = static_cast<std::size_t>(X.cols());
-  if (f.size() < n || done.size() < n || (!v.empty() && v.size() < n))
+  if (f.size() < n || done.size() < n || (!v.empty() && v.size() < n) || (!caps.empty() && caps.size() < n))
     throw std::logic_error("EvaluationGate::evaluate: result span smaller than the batch");
   if (static_cast<std::size_t>(X.rows()) != problem_->dimension())
     throw std::logic_error("EvaluationGate::evaluate: points of the wrong dimension");
-  Request request{&X, f.first(n), v.empty() ? v : v.first(n), done.first(n), false, nullptr};
+  Request request{&X, f.first(n), v.empty() ? v : v.first(n), done.first(n), caps.empty() ? caps : caps.first(n), false, nullptr};
   std::unique_lock<std::mutex> lock(mutex_);
   if (members_ == 0) throw std::logic_error("EvaluationGate::evaluate without join");
   waiting_.push_back(&request);
@@ -71,12 +72,20 @@ void EvaluationGate::run_round(std::unique_lock<std::mutex>& lock) {
   }
   std::vector<double> f(n), v(constrained ? n : 0);
   std::vector<unsigned char> done(n, 0);
+  // The round's caps: each capped request's own, +inf (no cap) for the others' columns.
+  std::vector<double> caps;
+  if (std::any_of(round.begin(), round.end(), [](const Request* r) { return !r->caps.empty(); })) {
+    caps.reserve(n);
+    for (const Request* r : round)
+      if (r->caps.empty()) caps.insert(caps.end(), static_cast<std::size_t>(r->X->cols()), std::numeric_limits<double>::infinity());
+      else caps.insert(caps.end(), r->caps.begin(), r->caps.end());
+  }
   bool whole_failed = false;
   const int threads = round_threads_ ? std::max(1, round_threads_()) : 1;
   {
     std::lock_guard<std::mutex> busy(compute_);
     try {
-      problem_->evaluate_batch(all, f, v, done, BatchControl{threads, std::nullopt});
+      problem_->evaluate_batch(all, f, v, done, BatchControl{threads, std::nullopt, caps});
     } catch (...) {
       whole_failed = true;
     }
@@ -87,7 +96,7 @@ void EvaluationGate::run_round(std::unique_lock<std::mutex>& lock) {
         try {
           std::vector<double> rv(constrained ? r->f.size() : 0);
           problem_->evaluate_batch(*r->X, r->f, constrained ? std::span<double>(rv) : std::span<double>(), r->done,
-                                   BatchControl{1, std::nullopt});
+                                   BatchControl{1, std::nullopt, r->caps});
           if (!r->v.empty()) std::copy(rv.begin(), rv.end(), r->v.begin());
         } catch (...) {
           r->error = std::current_exception();
@@ -128,6 +137,14 @@ double PooledProblem::evaluate(std::span<const double> x) const {
   return f;
 }
 
+double PooledProblem::evaluate_capped(std::span<const double> x, double cap) const {
+  const Eigen::Map<const Eigen::MatrixXd> X(x.data(), static_cast<long>(x.size()), 1);
+  double f = 0.0;
+  unsigned char done = 0;
+  gate_.evaluate(X, std::span<double>(&f, 1), {}, std::span<unsigned char>(&done, 1), std::span<const double>(&cap, 1));
+  return f;
+}
+
 void PooledProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f,
                                    std::span<double> violation, std::span<unsigned char> done,
                                    const BatchControl& control) const {
@@ -136,7 +153,7 @@ void PooledProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, s
     own_.evaluate_batch(X, f, violation, done, control);
     return;
   }
-  gate_.evaluate(X, f, violation, done);
+  gate_.evaluate(X, f, violation, done, control.caps);
 }
 
 double PooledProblem::evaluate_constrained(std::span<const double> x, std::span<double> c) const {

@@ -44,8 +44,11 @@ class EvaluationGate {
   /// The columns of X, evaluated in the next round: f[i], v[i] (v empty for an unconstrained
   /// problem), done[i] as Problem::evaluate_batch. Blocks until the round is done. An
   /// exception of one of these columns is rethrown here (the lowest column's), and only here.
+  /// `caps` (empty: none) are the columns' exact caps (Problem::evaluate_capped): they travel
+  /// with the columns into the round, whose other columns are uncapped (+inf), so a column's
+  /// value is the one it would have alone.
   void evaluate(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
-                std::span<unsigned char> done);
+                std::span<unsigned char> done, std::span<const double> caps = {});
 
   /// Threads a round may use (default 1): e.g. 1 + the cores other cohorts have left idle
   /// at the end of a suite. Results do not depend on it (Problem::evaluate_batch's rule).
@@ -62,6 +65,7 @@ class EvaluationGate {
     const Eigen::Ref<const Eigen::MatrixXd>* X;
     std::span<double> f, v;
     std::span<unsigned char> done;
+    std::span<const double> caps;
     bool finished = false;
     std::exception_ptr error;
   };
@@ -89,6 +93,10 @@ class PooledProblem final : public Problem {
   const Bounds& bounds() const override { return own_.bounds(); }
   std::vector<std::string> variable_names() const override { return own_.variable_names(); }
   double evaluate(std::span<const double> x) const override;
+  // Capping goes through the gate with the columns (docs/optimizers.md, "Capping").
+  double evaluate_capped(std::span<const double> x, double cap) const override;
+  bool supports_capping() const override { return own_.supports_capping(); }
+  double memory_bytes() const override { return own_.memory_bytes(); }
   void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
                       std::span<unsigned char> done, const BatchControl& control) const override;
   std::size_t constraint_count() const override { return own_.constraint_count(); }

@@ -1,6 +1,8 @@
 #pragma once
 // Helpers of the in-process CLI tests: run `gaintune ARGS` and capture its streams, temporary
 // directories, whole-file reads.
+#include <catch2/catch.hpp>
+
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -35,6 +37,19 @@ inline std::filesystem::path temp_dir(const std::string& name) {
 inline std::string read(const std::filesystem::path& p) {
   std::ifstream in(p);
   return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// `gaintune ARGS` refused as bad input: exit 2, one line "gaintune: error: ...", holding `message`.
+inline void expect_refused(const std::vector<std::string>& args, const std::string& message) {
+  std::string joined;
+  for (const auto& a : args) joined += a + " ";
+  INFO(joined);
+  const auto r = cli(args);
+  INFO(r.err);
+  CHECK(r.status == 2);
+  CHECK(one_line(r.err));
+  CHECK(r.err.rfind("gaintune: error: ", 0) == 0);
+  CHECK(r.err.find(message) != std::string::npos);
 }
 
 }  // namespace cli_test

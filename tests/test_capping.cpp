@@ -149,3 +149,71 @@ TEST_CASE("capping: random search, PSO, SPSO 2011 and DE give the same results w
     CHECK(r[0].stop == r[1].stop);
   }
 }
+
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "core/pooled_evaluation.hpp"
+
+TEST_CASE("capping: pooled runs cap through the gate, bit for bit the runs alone, capped or not", "[capping][pooled]") {
+  // Random search, PSO and DE on PVTOL (which caps), several runs sharing one gate (the suite
+  // runner's pools): the gate carries each run's caps with its columns, so capping saves
+  // simulation in the pool too, and every run's result equals its run alone with capping on
+  // and off.
+  load_plugin(GAINTUNE_TEST_PLUGIN);
+  const std::string spec = "pvtol:gains=all,horizon=6";
+  const auto problem = ProblemRegistry::global().make(spec);
+  const std::vector<std::string> names = {"random", "pso", "de", "random"};
+  const Budget budget{200, std::nullopt, std::nullopt};
+  auto options = [](std::size_t i) {
+    RunOptions ro;
+    ro.seed = 11 + i;
+    return ro;
+  };
+  std::vector<RunResult> alone;
+  set_default_capping(false);
+  for (std::size_t i = 0; i < names.size(); ++i) alone.push_back(minimize(*problem, *OptimizerRegistry::global().make(names[i]), budget, options(i)));
+  for (const bool capping : {true, false}) {
+    set_default_capping(capping);
+    std::mutex compute;
+    // The gate's problem counts, through a thin view, the capped columns it is given.
+    struct Counting final : Problem {
+      explicit Counting(std::shared_ptr<const Problem> p) : p_(std::move(p)) { set_spec(p_->spec()); }
+      std::string name() const override { return p_->name(); }
+      const Bounds& bounds() const override { return p_->bounds(); }
+      double evaluate(std::span<const double> x) const override { return p_->evaluate(x); }
+      double evaluate_capped(std::span<const double> x, double cap) const override { return p_->evaluate_capped(x, cap); }
+      bool supports_capping() const override { return true; }
+      void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v, std::span<unsigned char> done,
+                          const BatchControl& control) const override {
+        for (double c : control.caps) capped += std::isfinite(c) ? 1 : 0;
+        p_->evaluate_batch(X, f, v, done, control);
+      }
+      std::shared_ptr<const Problem> p_;
+      mutable std::atomic<std::size_t> capped{0};
+    };
+    auto counting = std::make_shared<Counting>(std::shared_ptr<const Problem>(ProblemRegistry::global().make(spec)));
+    EvaluationGate gate(counting, compute);
+    std::vector<RunResult> pooled(names.size());
+    std::vector<std::thread> threads;
+    for (std::size_t i = 0; i < names.size(); ++i)
+      threads.emplace_back([&, i] {
+        PooledProblem view(*problem, gate);
+        CHECK(view.supports_capping());
+        pooled[i] = minimize(view, *OptimizerRegistry::global().make(names[i]), budget, options(i));
+      });
+    for (auto& t : threads) t.join();
+    INFO("capping " << (capping ? "on" : "off"));
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      INFO(names[i] << " seed " << 11 + i);
+      CHECK(same(pooled[i].best_f, alone[i].best_f));
+      CHECK(pooled[i].best_x == alone[i].best_x);
+      CHECK(pooled[i].trace == alone[i].trace);
+      CHECK(pooled[i].evaluations == alone[i].evaluations);
+    }
+    CHECK(gate.rounds() < gate.points());            // pooled
+    CHECK((counting->capped.load() > 0) == capping);  // and capped exactly when capping is on
+  }
+  set_default_capping(true);
+}

@@ -24,6 +24,7 @@
 
 namespace fs = std::filesystem;
 using cli_test::cli;
+using cli_test::expect_refused;
 using cli_test::one_line;
 using cli_test::read;
 using cli_test::temp_dir;
@@ -42,17 +43,6 @@ std::map<std::string, std::string> snapshot(const fs::path& root) {
   return files;
 }
 
-void expect_refused(const std::vector<std::string>& args, const std::string& message) {
-  std::string joined;
-  for (const auto& a : args) joined += a + " ";
-  INFO(joined);
-  const auto r = cli(args);
-  INFO(r.err);
-  CHECK(r.status == 2);
-  CHECK(one_line(r.err));
-  CHECK(r.err.rfind("gaintune: error: ", 0) == 0);
-  CHECK(r.err.find(message) != std::string::npos);
-}
 
 /// A small finished suite (sphere, two optimizers, 3 seeds) in `dir`.
 void small_suite(const fs::path& dir, const fs::path& file) {

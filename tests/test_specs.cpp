@@ -10,6 +10,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -234,19 +235,6 @@ TEST_CASE("writers: every number in result.json, trace.csv, cell files and repor
 
 namespace {
 
-/// exit 2, one line "gaintune: error: ...", holding `message`.
-void refused(const std::vector<std::string>& args, const std::string& message) {
-  std::string joined;
-  for (const auto& a : args) joined += a + " ";
-  INFO(joined);
-  const auto r = cli_run(args);
-  INFO(r.err);
-  CHECK(r.status == 2);
-  CHECK(cli_test::one_line(r.err));
-  CHECK(r.err.rfind("gaintune: error: ", 0) == 0);
-  CHECK(r.err.find(message) != std::string::npos);
-}
-
 fs::path suite_file(const fs::path& dir, const std::string& name, const std::string& text) {
   const auto f = dir / name;
   std::ofstream(f) << text;
@@ -259,10 +247,10 @@ TEST_CASE("everything that can be checked is checked before the first run, and n
   const auto dir = temp_dir("specs_before");
   const auto out = dir / "out";
   // pagmo's own constraints (moead's grid of weights, its neighbourhood): before the folder.
-  refused({"tune", "--problem", "dtlz2", "--optimizer", "pagmo:moead", "--opt", "population=50", "--budget", "1000", "--out",
+  cli_test::expect_refused({"tune", "--problem", "dtlz2", "--optimizer", "pagmo:moead", "--opt", "population=50", "--budget", "1000", "--out",
            (out / "a/b").string()},
           "optimizer pagmo:moead: Population size of 50 is detected, but not supported by the 'grid' weight generation method");
-  refused({"tune", "--problem", "zdt1", "--optimizer", "pagmo:moead", "--opt", "population=10", "--budget", "1000", "--out", out.string()},
+  cli_test::expect_refused({"tune", "--problem", "zdt1", "--optimizer", "pagmo:moead", "--opt", "population=10", "--budget", "1000", "--out", out.string()},
           "The neighbourhood size specified (T) is 20: too large for the input population having size 10");
   CHECK(!fs::exists(out));
   const std::string head = "name = \"x\"\nbudget = 60\nseeds = 1\n[[problems]]\nlabel = \"p\"\nspec = \"pid\"\n"
@@ -270,19 +258,19 @@ TEST_CASE("everything that can be checked is checked before the first run, and n
   // A study's metric that the problem does not have, at load, with the file's line.
   auto f = suite_file(dir, "metric.toml", head + "[[studies]]\nlabel = \"s\"\nkind = \"simulate\"\n"
                                                  "vary.kp = [{ metric = \"no_such_metric\", of = \"cmaes\" }]\n");
-  refused({"run", f.string(), "--out", out.string(), "--quiet"}, "metric.toml:13: key 'studies[0].vary.kp.metric': problem 'p' has no metric 'no_such_metric' (allowed: ");
+  cli_test::expect_refused({"run", f.string(), "--out", out.string(), "--quiet"}, "metric.toml:13: key 'studies[0].vary.kp.metric': problem 'p' has no metric 'no_such_metric' (allowed: ");
   // Objectives varied onto a single-objective optimizer in a tune study.
   f = suite_file(dir, "objectives.toml", head + "[[studies]]\nlabel = \"s\"\nkind = \"tune\"\nvary.objectives = [\"iae_load+ms\"]\n");
-  refused({"run", f.string(), "--out", out.string(), "--quiet"},
+  cli_test::expect_refused({"run", f.string(), "--out", out.string(), "--quiet"},
           "key 'studies[0].vary.objectives': optimizer 'cmaes' on problem 'p' with objectives=iae_load+ms: optimizer cmaes: minimises one objective");
   // A value never becomes spec syntax.
   f = suite_file(dir, "splice.toml", head + "[[studies]]\nlabel = \"s\"\nkind = \"simulate\"\nvary.plant = [\"fotd,require=ms<1\"]\n");
-  refused({"run", f.string(), "--out", out.string(), "--quiet"}, "splice.toml:13: key 'studies[0].vary.plant': 'fotd,require=ms<1' holds ',' or '='");
+  cli_test::expect_refused({"run", f.string(), "--out", out.string(), "--quiet"}, "splice.toml:13: key 'studies[0].vary.plant': 'fotd,require=ms<1' holds ',' or '='");
   CHECK(!fs::exists(out));
   // A suite whose optimizer pagmo refuses: nothing written either.
   f = suite_file(dir, "pagmo.toml", "name = \"x\"\nbudget = 1000\nseeds = 1\n[[problems]]\nlabel = \"z\"\nspec = \"zdt1\"\n"
                                     "[[optimizers]]\nlabel = \"m\"\nname = \"pagmo:moead\"\noptions = { population = 10 }\n");
-  refused({"run", f.string(), "--out", out.string(), "--quiet"}, "too large for the input population having size 10");
+  cli_test::expect_refused({"run", f.string(), "--out", out.string(), "--quiet"}, "too large for the input population having size 10");
   CHECK(!fs::exists(out));
 }
 
@@ -302,42 +290,42 @@ TEST_CASE("simulate --front: a malformed archive or a linked file is one line na
   };
   auto j = good;
   j["archive"][0]["f"] = {1.0};
-  refused({"simulate", "--front", forge("short_f", j)}, "result.json': archive[0].f: not a list of 2 objective values");
+  cli_test::expect_refused({"simulate", "--front", forge("short_f", j)}, "result.json': archive[0].f: not a list of 2 objective values");
   j = good;
   j["archive"] = "none";
-  refused({"simulate", "--front", forge("not_array", j)}, "result.json': archive: not an array");
+  cli_test::expect_refused({"simulate", "--front", forge("not_array", j)}, "result.json': archive: not an array");
   j = good;
   j.erase("archive");
-  refused({"simulate", "--front", forge("no_archive", j)}, "result.json': archive: missing (the file has objectives)");
+  cli_test::expect_refused({"simulate", "--front", forge("no_archive", j)}, "result.json': archive: missing (the file has objectives)");
   j = good;
   j["archive"][1]["x"] = {0.5};
-  refused({"simulate", "--front", forge("short_x", j)}, "archive[1].x: not a list of 3 numbers");
+  cli_test::expect_refused({"simulate", "--front", forge("short_x", j)}, "archive[1].x: not a list of 3 numbers");
   // A linked result.json is not followed.
   const auto linked = dir / "linked";
   fs::create_directories(linked);
   for (const char* f : {"trace.csv", "manifest.json", "COMPLETE"}) fs::copy_file(run / f, linked / f);
   fs::create_symlink(run / "result.json", linked / "result.json");
-  refused({"simulate", "--front", linked.string()}, "linked/result.json': is a symbolic link");
+  cli_test::expect_refused({"simulate", "--front", linked.string()}, "linked/result.json': is a symbolic link");
 }
 
 TEST_CASE("messages a user can act on", "[specs]") {
   const auto dir = temp_dir("specs_messages");
   { std::ofstream(dir / "file.txt") << "x"; }
-  refused({"results", (dir / "file.txt").string()}, "file.txt': is a regular file, not a directory");
-  refused({"results", (dir / "missing").string()}, "missing': does not exist");
-  refused({"simulate", "--front", (dir / "missing").string()}, "does not exist");
-  for (const char* flag : {"--pick", "--least", "--front"}) refused({"simulate", flag, ""}, std::string(flag) + ": an empty value");
-  refused({"results", dir.string(), "--study", ""}, "--study: an empty value");
-  refused({"simulate", "--problem", "pid:objectives=iae_load+ms", "--front", dir.string(), "--pick", "ms<=1.4"},
+  cli_test::expect_refused({"results", (dir / "file.txt").string()}, "file.txt': is a regular file, not a directory");
+  cli_test::expect_refused({"results", (dir / "missing").string()}, "missing': does not exist");
+  cli_test::expect_refused({"simulate", "--front", (dir / "missing").string()}, "does not exist");
+  for (const char* flag : {"--pick", "--least", "--front"}) cli_test::expect_refused({"simulate", flag, ""}, std::string(flag) + ": an empty value");
+  cli_test::expect_refused({"results", dir.string(), "--study", ""}, "--study: an empty value");
+  cli_test::expect_refused({"simulate", "--problem", "pid:objectives=iae_load+ms", "--front", dir.string(), "--pick", "ms<=1.4"},
           "the problem and the point come from the run");
-  refused({"tune", "--problem", "zdt1", "--optimizer", "nsga2", "--target", "-0.5", "--budget", "200", "--out", (dir / "t").string()},
+  cli_test::expect_refused({"tune", "--problem", "zdt1", "--optimizer", "nsga2", "--target", "-0.5", "--budget", "200", "--out", (dir / "t").string()},
           "--target: problem zdt1 has 2 objectives; a front's best f is -hypervolume");
-  refused({"tune", "--problem", "zdt1", "--optimizer", "cmaes+sweep", "--opt", "sweep.points=1", "--budget", "200", "--out",
+  cli_test::expect_refused({"tune", "--problem", "zdt1", "--optimizer", "cmaes+sweep", "--opt", "sweep.points=1", "--budget", "200", "--out",
            (dir / "t").string()},
           "optimizer cmaes+sweep: option 'points'");
-  refused({"tune", "--problem", "zdt1", "--optimizer", "reference+sweep", "--budget", "200", "--out", (dir / "t").string()},
+  cli_test::expect_refused({"tune", "--problem", "zdt1", "--optimizer", "reference+sweep", "--budget", "200", "--out", (dir / "t").string()},
           "reference evaluates one fixed design, the same for every subproblem");
-  refused({"tune", "--problem", "sphere", "--optimizer", "reference", "--budget", "200", "--out", (dir / "t").string()},
+  cli_test::expect_refused({"tune", "--problem", "sphere", "--optimizer", "reference", "--budget", "200", "--out", (dir / "t").string()},
           "has none (closed loops have them");
   // Lists of allowed names are whole: the unknown-optimizer line ends with its pointer.
   const auto r = cli_run({"tune", "--problem", "sphere", "--optimizer", std::string(200, 'q'), "--out", (dir / "t").string()});
@@ -347,4 +335,28 @@ TEST_CASE("messages a user can act on", "[specs]") {
   const auto sim = cli_run({"simulate", "--problem", "pvtol:horizon=2,scenarios=2"});
   CHECK(sim.out.find("(spec §") == std::string::npos);
   CHECK(sim.out.find("docs/design/pvtol-control.md §12") != std::string::npos);
+}
+
+TEST_CASE("suite pools: identical result files with --pool 1, 3 and 16 and capping on and off", "[specs][capping]") {
+  // The pool's gate carries the caps (issue 29): capping works in every pool and moves no bit.
+  const auto dir = temp_dir("specs_pools");
+  const auto file = suite_file(dir, "s.toml",
+                               "name = \"pools\"\nbudget = 200\nseeds = 2\n[[problems]]\nlabel = \"pv\"\nspec = \"pvtol:gains=all,horizon=6\"\n"
+                               "[[optimizers]]\nname = \"random\"\n[[optimizers]]\nname = \"pso\"\n");
+  std::map<std::string, std::string> first;
+  for (const std::string pool : {"1", "3", "16"})
+    for (const std::string capping : {"on", "off"}) {
+      const auto out = dir / ("p" + pool + capping);
+      const auto r = cli_run({"--capping", capping, "run", file.string(), "--out", out.string(), "--pool", pool, "--threads", "2", "--quiet"});
+      INFO(r.err);
+      REQUIRE(r.status == 0);
+      std::map<std::string, std::string> files;
+      for (const auto& e : fs::recursive_directory_iterator(out / "runs"))
+        if (e.path().filename() == "result.json" || e.path().filename() == "trace.csv")
+          files[fs::relative(e.path(), out).string()] = read(e.path());
+      CHECK(files.size() == 8);
+      if (first.empty()) first = files;
+      INFO("--pool " << pool << " --capping " << capping);
+      CHECK(files == first);
+    }
 }
