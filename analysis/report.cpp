@@ -93,49 +93,44 @@ json front_json(const std::vector<const RunRecord*>& rs, std::uint64_t seed) {
 
 }  // namespace
 
-RunRecord run_record(const json& j, const std::filesystem::path& d) {
+RunRecord run_record(const RunResult& res, const json& extra, const std::filesystem::path& d) {
   const std::string file = (d / "result.json").string();
-  try {
-    RunRecord r;
-    const auto& s = j.at("suite");
-    r.problem_label = s.at("problem").get<std::string>();
-    r.optimizer_label = s.at("optimizer").get<std::string>();
-    r.budget = s.at("budget").get<std::uint64_t>();
-    r.seed = s.at("seed").get<std::uint64_t>();
-    r.problem_spec = j.at("problem").get<std::string>();
-    r.optimizer_spec = j.at("optimizer").get<std::string>();
-    r.variables = j.at("variables").get<std::vector<std::string>>();
-    r.best_x = j.at("best_x").get<std::vector<double>>();
-    r.best_f = j.at("best_f").get<double>();
-    if (j.contains("f_minus_fopt")) r.fopt = r.best_f - j.at("f_minus_fopt").get<double>();
-    // Constrained problems: a run (or trace entry) whose best point is infeasible has no
-    // feasible value yet; the statistics see +inf, worse than every feasible value.
-    if (j.contains("best_violation")) {
-      r.best_violation = j.at("best_violation").get<double>();
-      r.constrained = true;
-      if (r.best_violation > 0.0) r.best_f = kInf;
-    }
-    for (const auto& t : j.at("trace"))
-      r.trace.trace.push_back({t.at(0).get<std::size_t>(),
-                               t.size() > 2 && t.at(2).get<double>() > 0.0 ? kInf : t.at(1).get<double>()});
-    r.trace.evaluations = j.at("evaluations").get<std::size_t>();
-    if (j.contains("archive")) {
-      r.objectives = j.at("objectives").get<std::vector<std::string>>();
-      if (j.contains("reference_objectives")) r.reference_objectives = j.at("reference_objectives").get<std::vector<double>>();
-      for (const auto& e : j.at("archive"))
-        if (!e.contains("violation") || e.at("violation").get<double>() == 0.0) {
-          r.front.push_back(e.at("f").get<std::vector<double>>());
-          r.front_x.push_back(e.at("x").get<std::vector<double>>());
-        }
-      if (j.contains("igd_plus") && j.at("igd_plus").is_number()) r.igd_plus = j.at("igd_plus").get<double>();
-      if (j.contains("epsilon") && j.at("epsilon").is_number()) r.epsilon = j.at("epsilon").get<double>();
-    }
-    if (j.contains("closed_loop")) r.extra["closed_loop"] = j.at("closed_loop");
-    r.dir = d;
-    return r;
-  } catch (const json::exception& e) {
-    throw InputError("report: " + quote_path(file) + ": not a suite run's result file (" + std::string(e.what()).substr(0, 120) + ")");
+  const json* s = extra.contains("suite") ? &extra.at("suite") : nullptr;
+  // The block's shape is the results module's to check (resultstore decode_result); here only
+  // whether the run is a suite's.
+  if (!s) throw InputError("report: " + quote_path(file) + ": not a suite run's result file (no suite block)");
+  RunRecord r;
+  r.problem_label = s->at("problem").get<std::string>();
+  r.optimizer_label = s->at("optimizer").get<std::string>();
+  r.budget = s->at("budget").get<std::uint64_t>();
+  r.seed = s->at("seed").get<std::uint64_t>();
+  r.problem_spec = res.problem;
+  r.optimizer_spec = res.optimizer_spec;
+  r.variables = res.variable_names;
+  r.best_x = res.best_x;
+  r.best_f = res.best_f;
+  if (extra.contains("f_minus_fopt") && extra.at("f_minus_fopt").is_number()) r.fopt = r.best_f - extra.at("f_minus_fopt").get<double>();
+  // Constrained problems: a run (or trace entry) whose best point is infeasible has no
+  // feasible value yet; the statistics see +inf, worse than every feasible value.
+  r.constrained = res.constrained;
+  r.best_violation = res.best_violation;
+  if (res.constrained && r.best_violation > 0.0) r.best_f = kInf;
+  for (const auto& t : res.trace) r.trace.trace.push_back({t.evals, res.constrained && t.violation > 0.0 ? kInf : t.best_f});
+  r.trace.evaluations = res.evaluations;
+  if (!res.objective_names.empty()) {
+    r.objectives = res.objective_names;
+    r.reference_objectives = res.reference_objectives;
+    for (const auto& e : res.archive)
+      if (e.violation == 0.0) {
+        r.front.push_back(e.f);
+        r.front_x.push_back(e.x);
+      }
+    r.igd_plus = res.igd_plus;
+    r.epsilon = res.epsilon;
   }
+  if (extra.contains("closed_loop")) r.extra["closed_loop"] = extra.at("closed_loop");
+  r.dir = d;
+  return r;
 }
 
 json compare_samples(const std::vector<double>& a, const std::vector<double>& b, bool paired) {

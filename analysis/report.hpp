@@ -9,6 +9,8 @@
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
+
+#include "core/optimizer.hpp"
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,11 +42,12 @@ struct RunRecord {
   std::filesystem::path dir;
 };
 
-/// The record of a suite run from its result.json as the results module read it (which runs a
-/// report reads, and that each is the one its suite declares, is the caller's to decide;
-/// experiments/suite.hpp, check_declared_run). InputError naming DIR/result.json if it is not a
-/// suite run's result file.
-RunRecord run_record(const nlohmann::json& result, const std::filesystem::path& dir);
+/// The record of a suite run from its result as the results module decoded it (the RunResult
+/// and the extra blocks of result.json: suite, closed_loop, f_minus_fopt). Which runs a report
+/// reads, and that each is the one its suite declares, is the caller's to decide
+/// (experiments/suite.hpp, check_declared_run). InputError naming DIR/result.json if it has no
+/// suite block.
+RunRecord run_record(const RunResult& result, const nlohmann::json& extra, const std::filesystem::path& dir);
 
 struct ReportConfig {
   std::string suite_name;

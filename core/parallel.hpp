@@ -3,7 +3,10 @@
 // exceptions that never cross the parallel region. If bodies throw, indices above the lowest
 // failing one are skipped (lower ones still run), and the lowest index's exception is rethrown
 // after the loop: the exception a serial loop would have met first, whatever the thread count.
+#include <omp.h>
+
 #include <atomic>
+#include <cstdint>
 #include <exception>
 #include <vector>
 
@@ -11,6 +14,12 @@ namespace gaintune {
 
 /// The most threads any command or binding accepts (the CLI's --threads bound).
 inline constexpr int kMaxThreads = 1024;
+
+/// A requested thread count (already within [0, kMaxThreads]) resolved: 0 = all cores, the one
+/// place that rule lives. Results never depend on it.
+inline int resolve_threads(std::uint64_t requested) {
+  return requested > 0 ? static_cast<int>(requested) : omp_get_max_threads();
+}
 
 template <class Body>
 void parallel_for_by_index(long n, int threads, Body&& body) {

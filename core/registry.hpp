@@ -1,7 +1,8 @@
 #pragma once
 // Registries of optimizers and problems by stable lowercase names (Nevergrad style). Entries
-// register themselves from their own source file (GAINTUNE_REGISTER_OPTIMIZER) or from a plugin
-// loaded at run time (core/plugin.hpp); no core file lists them.
+// register themselves from their own source file (a static OptimizerRegistrar or
+// ProblemRegistrar, below) or from a plugin loaded at run time (core/plugin.hpp); no core file
+// lists them.
 #include <functional>
 #include <map>
 #include <memory>

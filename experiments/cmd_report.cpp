@@ -70,7 +70,7 @@ DeclaredSuite read_declared(const std::filesystem::path& dir) {
     if (!p.pick.empty() || !p.least.empty()) cfg.decisions[p.label] = {p.pick, p.least};
   d.declared = output.declared.size();
   for (std::size_t i = 0; i < output.complete.size(); ++i)
-    d.runs.push_back(analysis::run_record(output.stored[i].result, dir / output.complete[i]->dir));
+    d.runs.push_back(analysis::run_record(output.stored[i].decoded.run, output.stored[i].decoded.extra, dir / output.complete[i]->dir));
   if (d.runs.empty())
     throw InputError("report: " + quote_path(dir.string()) + ": none of the suite's " + std::to_string(d.declared) +
                      " runs is complete (run it, or continue it with --resume)");

@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "core/registry.hpp"
 #include "experiments/cli.hpp"
+#include "resultstore/run_files.hpp"
 
 namespace gaintune::cli {
 namespace {
@@ -27,43 +28,25 @@ int run_rerun(const RerunArgs& given, std::ostream& out) {
       !std::filesystem::is_symlink(a.file, ec))
     a.file = (std::filesystem::path(a.file) / "result.json").string();
   const std::string where = "rerun: " + quote_path(a.file);
-  const nlohmann::json j = read_json_file(a.file, "rerun", where);
-  if (!j.is_object() || j.value("format", "") != "gaintune-run/1")
-    throw InputError(where + ": not a gaintune result file (format gaintune-run/1 expected)");
-  auto need = [&](const char* key, nlohmann::json::value_t type) -> const nlohmann::json& {
-    if (!j.contains(key)) throw InputError(where + ": key '" + key + "' is missing");
-    const auto& v = j.at(key);
-    const bool ok = type == nlohmann::json::value_t::number_unsigned ? v.is_number_unsigned() : v.type() == type;
-    if (!ok) throw InputError(where + ": key '" + key + "' has the wrong type");
-    return v;
-  };
+  const results::StoredResult res = results::decode_result(read_json_file(a.file, "rerun", where), where);
+  if (res.not_applicable) throw InputError(where + ": a study cell that did not apply (" + res.reason + "): nothing to repeat");
+  const RunResult& r = res.run;
   RunRequest req;
   req.label = "rerun";
-  req.problem = need("problem", nlohmann::json::value_t::string).get<std::string>();
-  std::tie(req.optimizer, req.options) =
-      OptimizerRegistry::split_spec(need("optimizer", nlohmann::json::value_t::string).get<std::string>());
-  req.seed = need("seed", nlohmann::json::value_t::number_unsigned).get<std::uint64_t>();
-  req.run = need("run", nlohmann::json::value_t::number_unsigned).get<std::uint64_t>();
-  req.max_evals = need("max_evals", nlohmann::json::value_t::number_unsigned).get<std::uint64_t>();
-  for (const char* key : {"target", "max_seconds"}) {
-    if (!j.contains(key) || j.at(key).is_null()) continue;
-    if (!j.at(key).is_number()) throw InputError(where + ": key '" + std::string(key) + "' has the wrong type");
-    (std::string(key) == "target" ? req.target : req.max_seconds) = j.at(key).get<double>();
-  }
-  if (j.contains("suite")) {  // a suite's run: the block is part of the result being repeated
-    const auto& s = j.at("suite");
-    if (!s.is_object() || s.size() != 4 || !s.contains("problem") || !s.at("problem").is_string() || !s.contains("optimizer") ||
-        !s.at("optimizer").is_string() || !s.contains("budget") || !s.at("budget").is_number_unsigned() || !s.contains("seed") ||
-        !s.at("seed").is_number_unsigned())
-      throw InputError(where + ": key 'suite' is not a suite block {problem, optimizer, budget, seed}");
-    req.block_name = "suite";
-    req.block = s;
-  } else if (j.contains("study")) {  // a study's tune cell (docs/experiments.md, "Studies")
-    if (!j.at("study").is_object() || j.at("study").value("kind", "") != "tune")
-      throw InputError(where + ": key 'study' is not a tune cell's study block");
-    req.block_name = "study";
-    req.block = j.at("study");
-  }
+  req.problem = r.problem;
+  std::tie(req.optimizer, req.options) = OptimizerRegistry::split_spec(r.optimizer_spec);
+  req.seed = r.seed;
+  req.run = r.run;
+  req.max_evals = r.max_evals;
+  req.target = r.target;
+  req.max_seconds = r.max_seconds;
+  // A suite's run or a study's tune cell: the identity block is part of the result repeated.
+  for (const char* name : {"suite", "study"})
+    if (const nlohmann::json* block = res.block(name)) {
+      req.block_name = name;
+      req.block = *block;
+      break;
+    }
   req.threads = static_cast<int>(a.threads);
   req.out = a.out;
   req.quiet = a.quiet;

@@ -45,28 +45,26 @@ std::vector<double> pick_from_front(const SimulateArgs& a, std::string& spec, st
   if (a.problem_given || !a.point.empty() || !a.reference.empty() || !a.points.empty())
     throw InputError(what + ": the problem and the point come from the run (leave out --problem, --point, --reference, --points)");
   const results::StoredRun run = results::read_run(a.front, "--front");
-  const auto stored = results::decode_front(run, "--front");
-  if (!stored) throw InputError(what + ": not a front (its problem has one objective; see docs/multiobjective.md)");
-  const auto& names = stored->objectives;
+  const RunResult& stored = run.decoded.run;
+  if (run.decoded.not_applicable || stored.objective_names.empty())
+    throw InputError(what + ": not a front (its problem has one objective; see docs/multiobjective.md)");
+  const auto& names = stored.objective_names;
   const Decision decision = parse_decision(a.pick, a.least, names, "simulate", "--pick", "--least");
-  std::vector<const results::ArchivePoint*> entries;  // the feasible archive points, in arrival order
+  std::vector<const ParetoArchive::Entry*> entries;  // the feasible archive points, in arrival order
   std::vector<std::vector<double>> front;
-  for (const auto& e : stored->archive) {
+  for (const auto& e : stored.archive) {
     if (e.violation > 0.0) continue;
     entries.push_back(&e);
     front.push_back(e.f);
   }
   const long at = decide(decision, front);
   if (at < 0)
-    throw InputError(front.empty() ? what + ": no point of the front is feasible (0 of " + std::to_string(stored->archive.size()) +
+    throw InputError(front.empty() ? what + ": no point of the front is feasible (0 of " + std::to_string(stored.archive.size()) +
                                          "; tune longer, or loosen the requirements)"
                                    : "--pick: no feasible point of the front (" + std::to_string(front.size()) + " of " +
-                                         std::to_string(stored->archive.size()) + ") meets " + quote_text(a.pick));
-  const results::ArchivePoint* best = entries[static_cast<std::size_t>(at)];
-  const auto& problem = run.result.contains("problem") ? run.result.at("problem") : nlohmann::json();
-  if (!problem.is_string())
-    throw InputError(what + ": " + quote_path((run.dir / "result.json").string()) + ": problem: not a spec string");
-  spec = problem.get<std::string>();
+                                         std::to_string(stored.archive.size()) + ") meets " + quote_text(a.pick));
+  const ParetoArchive::Entry* best = entries[static_cast<std::size_t>(at)];
+  spec = stored.problem;
   chosen = "front point: evaluation " + std::to_string(best->evaluation) + " of " + run.dir.string();
   for (std::size_t k = 0; k < names.size(); ++k) chosen += ", " + names[k] + " = " + format_exact(best->f[k]);
   return best->x;
@@ -140,7 +138,7 @@ int run_points(const Problem& problem, const PointReporter& reporter, const Simu
   if (!a.point.empty() || !a.out.empty() || !a.figures.empty())
     throw InputError("--points: cannot be combined with --point, --out or --figures (allowed with it: --reference, --series, --every, --threads)");
   const auto points = points_from_file(problem, a);
-  const int threads = a.threads > 0 ? static_cast<int>(a.threads) : omp_get_max_threads();
+  const int threads = resolve_threads(a.threads);
   const bool with_series = !a.series.empty();
   // Streamed in blocks of a few lines per thread: the output (a series line can be megabytes)
   // is written as it is made, so memory does not grow with the number of points.

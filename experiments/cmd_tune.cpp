@@ -6,6 +6,7 @@
 #include <limits>
 #include <ostream>
 
+#include "core/parallel.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/registry.hpp"
@@ -97,7 +98,7 @@ RunResult execute_run_result(const RunRequest& req, std::ostream& out, const Pro
   check_new_run_directory(out_dir);
   RunDirectory unit(out_dir, "--out");  // created and locked before the run: fail fast, not after it
   check_new_run_directory(out_dir);     // again under the lock: another process may have finished one
-  ro.threads = req.threads > 0 ? req.threads : omp_get_max_threads();
+  ro.threads = resolve_threads(static_cast<std::uint64_t>(req.threads));
   if (!req.quiet) ro.progress = stderr_progress(req.label + " " + optimizer.name());
   RunOrigin origin;
   origin.command = req.label;

@@ -1,5 +1,7 @@
 #include "experiments/results.hpp"
 
+#include <cmath>
+
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/parse.hpp"
@@ -13,6 +15,8 @@ using nlohmann::ordered_json;
 
 /// json and ordered_json convert through their text: numbers keep their exact form.
 ordered_json take(const json& v) { return ordered_json::parse(v.dump()); }
+/// A decoded number as the file wrote it (null where it was not finite).
+ordered_json json_value(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
 
 /// A varied key's value: a number when its text is one (a resolved metric is its exact text).
 ordered_json value_cell(const std::string& text) {
@@ -43,31 +47,30 @@ void point_fields(const json& report, ordered_json& row) {
   }
 }
 
-/// The columns of one run from its result.json and manifest.json.
-void run_fields(const json& res, const json& man, std::uint64_t budget, std::uint64_t seed, ordered_json& row) {
-  row["algorithm"] = res.value("algorithm", "");
-  row["problem_spec"] = res.value("problem", "");
-  row["optimizer_spec"] = res.value("optimizer", "");
-  spec_fields(row["problem_spec"].get<std::string>(), "problem.", row);
-  if (res.contains("options") && res.at("options").is_object())
-    for (const auto& [k, v] : res.at("options").items()) row["optimizer." + k] = v.is_string() ? v.get<std::string>() : v.dump();
+/// The columns of one run from its decoded result.json and its manifest.json.
+void run_fields(const results::StoredResult& res, const json& man, std::uint64_t budget, std::uint64_t seed, ordered_json& row) {
+  const RunResult& r = res.run;
+  row["algorithm"] = r.algorithm;
+  row["problem_spec"] = r.problem;
+  row["optimizer_spec"] = r.optimizer_spec;
+  spec_fields(r.problem, "problem.", row);
+  for (const auto& [k, v] : r.options) row["optimizer." + k] = v;
   row["budget"] = budget;
   row["seed"] = seed;
-  row["best_f"] = res.contains("best_f") ? take(res.at("best_f")) : ordered_json(nullptr);
-  if (res.contains("best_violation")) row["best_violation"] = take(res.at("best_violation"));
-  if (res.contains("archive")) {  // a front (docs/multiobjective.md): best_f is -hypervolume
-    for (const char* k : {"hypervolume", "igd_plus", "epsilon"})
-      row[k] = res.contains(k) ? take(res.at(k)) : ordered_json(nullptr);
-    row["front_size"] = res.at("archive").size();
+  row["best_f"] = json_value(r.best_f);
+  if (r.constrained) row["best_violation"] = json_value(r.best_violation);
+  if (!r.objective_names.empty()) {  // a front (docs/multiobjective.md): best_f is -hypervolume
+    row["hypervolume"] = json_value(r.hypervolume);
+    row["igd_plus"] = r.igd_plus ? json_value(*r.igd_plus) : ordered_json(nullptr);
+    row["epsilon"] = r.epsilon ? json_value(*r.epsilon) : ordered_json(nullptr);
+    row["front_size"] = r.archive.size();
   }
-  row["evaluations"] = res.contains("evaluations") ? take(res.at("evaluations")) : ordered_json(nullptr);
-  row["stop"] = res.value("stop", "");
+  row["evaluations"] = r.evaluations;
+  row["stop"] = to_string(r.stop);
   row["seconds"] = man.contains("seconds") ? take(man.at("seconds")) : ordered_json(nullptr);
-  if (res.contains("variables") && res.contains("best_x") && res.at("variables").size() == res.at("best_x").size())
-    for (std::size_t k = 0; k < res.at("variables").size(); ++k)
-      row["x." + res.at("variables")[k].get<std::string>()] = take(res.at("best_x")[k]);
-  if (res.contains("closed_loop") && res.at("closed_loop").contains("best")) {
-    json best = res.at("closed_loop").at("best");
+  for (std::size_t k = 0; k < r.variable_names.size(); ++k) row["x." + r.variable_names[k]] = json_value(r.best_x[k]);
+  if (res.extra.contains("closed_loop") && res.extra.at("closed_loop").contains("best")) {
+    json best = res.extra.at("closed_loop").at("best");
     best.erase("variables");  // best_x's, above
     point_fields(best, row);
   }
@@ -83,7 +86,7 @@ std::vector<ordered_json> run_rows(const SuiteOutput& output) {
     row["suite"] = output.suite.name;
     row["problem"] = r->problem->label;
     row["optimizer"] = r->optimizer->label;
-    run_fields(output.stored[i].result, output.stored[i].manifest, r->budget, r->seed, row);
+    run_fields(output.stored[i].decoded, output.stored[i].manifest, r->budget, r->seed, row);
     rows.push_back(std::move(row));
   }
   return rows;
@@ -93,16 +96,17 @@ std::vector<ordered_json> trace_rows(const SuiteOutput& output) {
   std::vector<ordered_json> rows;
   for (std::size_t i = 0; i < output.complete.size(); ++i) {
     const SuiteRun* r = output.complete[i];
-    for (const auto& t : output.stored[i].result.at("trace")) {
+    const RunResult& res = output.stored[i].decoded.run;
+    for (const auto& t : res.trace) {
       ordered_json row;
       row["suite"] = output.suite.name;
       row["problem"] = r->problem->label;
       row["optimizer"] = r->optimizer->label;
       row["budget"] = r->budget;
       row["seed"] = r->seed;
-      row["evals"] = take(t.at(0));
-      row["best_f"] = take(t.at(1));
-      if (t.size() > 2) row["violation"] = take(t.at(2));
+      row["evals"] = t.evals;
+      row["best_f"] = json_value(t.best_f);
+      if (res.constrained) row["violation"] = json_value(t.violation);
       rows.push_back(std::move(row));
     }
   }
@@ -133,15 +137,15 @@ std::vector<ordered_json> study_rows(const std::filesystem::path& dir, const Sui
     head["cell"] = cell.combination;
     for (const auto& [k, v] : rc.identity.at("vary").items()) head["vary." + k] = value_cell(v.get<std::string>());
     if (cell.study->kind == "tune") {
-      const json& res = stored.result;
+      const results::StoredResult& res = stored.decoded;
       ordered_json row = head;
       row["optimizer"] = cell.optimizer->label;
-      if (res.value("status", "") == "not_applicable") {
+      if (res.not_applicable) {
         row["problem_spec"] = rc.spec;
         row["budget"] = cell.study->budget;
         row["seed"] = cell.seed;
         row["status"] = "not_applicable";
-        row["reason"] = res.value("reason", "");
+        row["reason"] = res.reason;
       } else {
         run_fields(res, stored.manifest, cell.study->budget, cell.seed, row);
       }

@@ -19,6 +19,7 @@
 #include <thread>
 #include <toml++/toml.h>
 
+#include "core/parallel.hpp"
 #include "core/atomic_file.hpp"
 #include "core/build_info.hpp"
 #include "core/error.hpp"
@@ -113,8 +114,7 @@ void execute(const RunPlan& plan, RunDirectory& unit, int threads, int rank, Sui
 void write_not_applicable(const ResolvedCell& cell, const std::string& reason, RunDirectory& unit, SuiteProgress& progress,
                           std::uint64_t budget) {
   unit.check_targets({"result.json", "manifest.json"});
-  const nlohmann::json result = {{"format", "gaintune-run/1"}, {"study", cell.identity}, {"status", "not_applicable"},
-                                 {"reason", reason}};
+  const nlohmann::json result = results::not_applicable_json(cell.identity, reason);
   const nlohmann::json manifest = {{"format", "gaintune-manifest/1"}, {"command", "run"}, {"seconds", 0.0}};
   unit.commit({{"result.json", result.dump(1) + "\n"}, {"manifest.json", manifest.dump(1) + "\n"}});
   progress.finished(budget, 0, 0);
@@ -180,7 +180,7 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
   }
   const std::string started = utc_now();
   // Under MPI each rank takes one run at a time by default (one thread per rank).
-  const int threads = options.threads > 0 ? options.threads : ranks.distributed() ? 1 : omp_get_max_threads();
+  const int threads = ranks.distributed() && options.threads == 0 ? 1 : resolve_threads(static_cast<std::uint64_t>(options.threads));
   const bool quiet = options.quiet || ranks.rank() != 0;
 
   // Stage 1: the runs.

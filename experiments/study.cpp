@@ -292,7 +292,7 @@ StudyInputs::StudyInputs(const std::filesystem::path& out_dir, const Suite& suit
     if (states[i] != DeclaredRun::complete)
       throw InputError("studies: run folder " + quote_path((out_dir / runs_[i].dir).string()) +
                        " is not complete (the studies start after every run)");
-    results_.push_back(std::move(stored[i].result));
+    results_.push_back(std::move(stored[i].decoded));
   }
 }
 
@@ -301,7 +301,7 @@ StudyInputs::StudyInputs(const SuiteOutput& output) : suite_(output.suite), runs
     if (i >= output.complete.size() || output.complete[i]->index != runs_[i].index)
       throw InputError("studies: run folder " + quote_path((output.dir / runs_[i].dir).string()) +
                        " is not complete (the studies start after every run)");
-  for (const auto& s : output.stored) results_.push_back(s.result);
+  for (const auto& s : output.stored) results_.push_back(s.decoded);
 }
 
 ResolvedCell StudyInputs::resolve(const StudyCell& cell) const {
@@ -319,8 +319,8 @@ ResolvedCell StudyInputs::resolve(const StudyCell& cell) const {
         return r.problem == cell.problem && r.optimizer->label == value.of;
       });
       const std::size_t i = static_cast<std::size_t>(it - runs_.begin());
-      const json& res = results_.at(i);
-      const json metrics = res.contains("closed_loop") ? res.at("closed_loop").at("best").value("metrics", json::object()) : json::object();
+      const json& extra = results_.at(i).extra;
+      const json metrics = extra.contains("closed_loop") ? extra.at("closed_loop").at("best").value("metrics", json::object()) : json::object();
       if (!metrics.contains(value.metric)) {
         std::vector<std::string> names;
         for (const auto& [m, v] : metrics.items()) names.push_back(m);
@@ -359,7 +359,7 @@ ResolvedCell StudyInputs::resolve(const StudyCell& cell) const {
   for (std::size_t i = 0; i < runs_.size(); ++i) {
     const SuiteRun& r = runs_[i];
     if (r.problem != cell.problem || !s.uses_optimizer(r.optimizer->label)) continue;
-    ResolvedCell::Source src{"run", r.optimizer->label, r.budget, r.seed, results_[i].value("best_x", std::vector<double>{})};
+    ResolvedCell::Source src{"run", r.optimizer->label, r.budget, r.seed, results_[i].run.best_x};
     if (src.x.empty()) continue;  // a run without a point (none evaluated)
     sources.push_back({r.optimizer->label, r.budget, r.seed});
     rc.sources.push_back(std::move(src));
@@ -384,8 +384,9 @@ DeclaredRun check_declared_cell(const std::filesystem::path& out_dir, const Stud
   const std::string file = tune ? "result.json" : results::kCellFile;
   const std::string where = "study cell folder " + quote_path(at.string());
   results::StoredRun files = tune ? results::read_run(at, "study cell") : results::read_cell(at, "study cell");
-  const json& j = files.result;
-  const json found = j.is_object() && j.contains("study") ? j.at("study") : json(nullptr);
+  const json* block = tune ? files.decoded.block("study")
+                           : (files.result.is_object() && files.result.contains("study") ? &files.result.at("study") : nullptr);
+  const json found = block ? *block : json(nullptr);
   if (found != resolved.identity)
     throw InputError(where + ": " + file + " holds " + (found.is_null() ? std::string("no study cell") : "another cell") +
                      " than the one the suite declares there (a copied or moved folder, or the study changed? remove it)");

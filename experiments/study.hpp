@@ -62,7 +62,7 @@ class StudyInputs {
  private:
   const Suite& suite_;
   std::vector<SuiteRun> runs_;
-  std::vector<nlohmann::json> results_;  // result.json of runs_[i]
+  std::vector<results::StoredResult> results_;  // result.json of runs_[i], decoded
 };
 
 /// The state of a declared cell, trusting nothing it did not declare (as check_declared_run):

@@ -281,10 +281,10 @@ DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const Suite
   if (!is_complete_run(at)) return DeclaredRun::absent;
   const std::string where = "run folder " + quote_path(at.string());
   results::StoredRun files = results::read_run(at, "run folder");
-  const nlohmann::json& j = files.result;
   const auto declared = nlohmann::json{{"problem", run.problem->label}, {"optimizer", run.optimizer->label},
                                        {"budget", run.budget}, {"seed", run.seed}};
-  const nlohmann::json found = j.is_object() && j.contains("suite") ? j.at("suite") : nlohmann::json(nullptr);
+  const nlohmann::json* block = files.decoded.block("suite");
+  const nlohmann::json found = block ? *block : nlohmann::json(nullptr);
   if (found != declared)
     throw InputError(where + ": holds the run " + (found.is_null() ? std::string("of no suite") : found.dump()) +
                      ", not the one the suite declares there " + declared.dump() + " (a copied or moved folder? remove it)");
@@ -292,9 +292,9 @@ DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const Suite
   // list parameters the canonical form now leaves out).
   std::string recorded;
   try {
-    recorded = ProblemRegistry::global().canonical(j.at("problem").get<std::string>());
+    recorded = ProblemRegistry::global().canonical(files.decoded.run.problem);
   } catch (const std::exception&) {
-    recorded = j.contains("problem") ? j.at("problem").dump() : std::string("(none)");
+    recorded = files.decoded.run.problem;
   }
   if (recorded != canonical_spec)
     throw InputError(where + ": its problem is not the suite's (" + spec_difference(recorded, canonical_spec) +

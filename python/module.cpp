@@ -25,6 +25,7 @@
 #include <thread>
 #include <omp.h>
 
+#include "analysis/report.hpp"
 #include "analysis/statistics.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -116,8 +117,7 @@ std::uint64_t uint_arg(const py::handle& v, const std::string& what, std::uint64
 
 /// The thread count as the CLI bounds it (0 = all cores), resolved.
 int threads_arg(const py::handle& v, const std::string& what) {
-  const auto t = static_cast<int>(uint_arg(v, what, 0, kMaxThreads));
-  return t > 0 ? t : omp_get_max_threads();
+  return resolve_threads(uint_arg(v, what, 0, kMaxThreads));
 }
 
 /// Numbers as a float array: a ragged list, None or strings are a ValueError naming `what`.
@@ -573,7 +573,7 @@ PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, co
       RunOptions ro;
       ro.seed = seed;
       ro.run = run;
-      ro.threads = threads > 0 ? threads : omp_get_max_threads();
+      ro.threads = resolve_threads(static_cast<std::uint64_t>(threads));
       if (!quiet) ro.progress = cli::stderr_progress("tune " + opt->name());
       res.r = minimize(*problem.p, *opt, Budget{budget, target, max_seconds}, ro);
       text << res.r.brief() << "\n";
@@ -942,6 +942,24 @@ PYBIND11_MODULE(_gaintune, m) {
     const auto r = analysis::wilcoxon_signed_rank(sample(d, "d"), parse_alternative(alternative));
     return py::make_tuple(r.statistic, r.pvalue, r.exact);
   }, py::arg("d"), py::arg("alternative") = "two-sided");
+  m.def("_compare_samples", [](const py::object& x, const py::object& y, bool paired) {
+    // The report's comparison itself (analysis/report.hpp): +inf stands for a run without a
+    // feasible point (it ranks worst), NaN is refused.
+    auto costs = [](const py::object& v, const std::string& what) {
+      const Array a = array_arg(v, what);
+      if (a.ndim() != 1 || a.size() < 1) throw InputError(what + ": expected a non-empty vector of costs");
+      std::vector<double> out(a.data(), a.data() + a.size());
+      for (std::size_t i = 0; i < out.size(); ++i)
+        if (std::isnan(out[i]) || out[i] == -std::numeric_limits<double>::infinity())
+          throw InputError(what + ": entry " + std::to_string(i) + " is " + format_exact(out[i]) + " (finite costs, or +inf for a failed run)");
+      return out;
+    };
+    const auto a = costs(x, "compare: x"), b = costs(y, "compare: y");
+    if (paired && a.size() != b.size())
+      throw InputError("compare: paired samples must have the same length (x: " + std::to_string(a.size()) + ", y: " +
+                       std::to_string(b.size()) + ")");
+    return analysis::compare_samples(a, b, paired).dump();
+  }, py::arg("x"), py::arg("y"), py::arg("paired") = false);
   m.def("a12", [](const Array& x, const Array& y) { return analysis::vargha_delaney_a12(sample(x, "x"), sample(y, "y")); },
         py::arg("x"), py::arg("y"));
   m.def("a12_magnitude", &analysis::a12_magnitude, py::arg("a12"));

@@ -1,6 +1,8 @@
 #include "resultstore/run_files.hpp"
 
+#include <algorithm>
 #include <limits>
+#include <map>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -55,6 +57,187 @@ nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra) {
   return j;
 }
 
+namespace {
+
+/// The keys result_json writes from a RunResult; the rest of a result document is `extra`.
+const std::vector<std::string> kSchemaKeys = {
+    "format", "algorithm", "optimizer", "options", "problem", "variables", "seed", "run", "max_evals", "target",
+    "max_seconds", "best_x", "best_f", "best_violation", "evaluations", "stop", "stop_detail", "notes", "trace",
+    "objectives", "reference_objectives", "hypervolume", "igd_plus", "epsilon", "archive"};
+
+/// A non-negative integer (files hold unsigned ones; documents built in memory may be signed).
+bool is_count(const nlohmann::json& v) { return v.is_number_unsigned() || (v.is_number_integer() && v.get<long long>() >= 0); }
+
+/// Reads typed values of one document, naming the key at fault.
+struct Fields {
+  const nlohmann::json& j;
+  const std::string& where;
+  [[noreturn]] void bad(const std::string& key, const std::string& why) const {
+    throw InputError(where + ": key '" + key + "' " + why);
+  }
+  const nlohmann::json& at(const std::string& key) const {
+    if (!j.contains(key)) bad(key, "is missing");
+    return j.at(key);
+  }
+  std::string text(const std::string& key) const {
+    const auto& v = at(key);
+    if (!v.is_string()) bad(key, "is not a string");
+    return v.get<std::string>();
+  }
+  std::uint64_t count(const std::string& key) const {
+    const auto& v = at(key);
+    if (!is_count(v)) bad(key, "is not a count");
+    return v.get<std::uint64_t>();
+  }
+  /// A number; null (a non-finite value, json_number) reads as `null_value`.
+  static double number(const nlohmann::json& v, double null_value, const Fields& f, const std::string& key) {
+    if (v.is_null()) return null_value;
+    if (!v.is_number()) f.bad(key, "holds a value that is not a number");
+    return v.get<double>();
+  }
+  std::optional<double> optional_number(const std::string& key) const {
+    const auto& v = at(key);
+    if (v.is_null()) return std::nullopt;
+    return number(v, 0.0, *this, key);
+  }
+  std::vector<double> numbers(const nlohmann::json& v, const std::string& key) const {
+    if (!v.is_array()) bad(key, "is not a list of numbers");
+    std::vector<double> out;
+    for (const auto& e : v) out.push_back(number(e, std::numeric_limits<double>::infinity(), *this, key));
+    return out;
+  }
+  std::vector<std::string> names(const std::string& key) const {
+    const auto& v = at(key);
+    if (!v.is_array()) bad(key, "is not a list of names");
+    std::vector<std::string> out;
+    for (const auto& e : v) {
+      if (!e.is_string()) bad(key, "is not a list of names");
+      out.push_back(e.get<std::string>());
+    }
+    return out;
+  }
+  std::map<std::string, std::string> texts(const std::string& key) const {
+    const auto& v = at(key);
+    if (!v.is_object()) bad(key, "is not an object of texts");
+    std::map<std::string, std::string> out;
+    for (const auto& [k, e] : v.items()) {
+      if (!e.is_string()) bad(key + "." + k, "is not a string");
+      out[k] = e.get<std::string>();
+    }
+    return out;
+  }
+};
+
+StopReason stop_reason(const Fields& f) {
+  const std::string s = f.text("stop");
+  for (const StopReason r : {StopReason::none, StopReason::max_evals, StopReason::target_reached, StopReason::time_limit,
+                             StopReason::converged, StopReason::failed})
+    if (to_string(r) == s) return r;
+  f.bad("stop", "is " + quote_text(s) + " (allowed: none, max_evals, target_reached, time_limit, converged, failed)");
+}
+
+void decode_front(const Fields& f, RunResult& r) {
+  r.objective_names = f.names("objectives");
+  if (r.objective_names.size() < 2) f.bad("objectives", "is not a list of two or more names");
+  r.reference_objectives = f.numbers(f.at("reference_objectives"), "reference_objectives");
+  r.hypervolume = Fields::number(f.at("hypervolume"), 0.0, f, "hypervolume");
+  r.igd_plus = f.optional_number("igd_plus");
+  r.epsilon = f.optional_number("epsilon");
+  const auto& archive = f.at("archive");
+  if (!archive.is_array()) f.bad("archive", "is not an array");
+  for (std::size_t i = 0; i < archive.size(); ++i) {
+    const auto& e = archive[i];
+    const std::string at = "archive[" + std::to_string(i) + "]";
+    if (!e.is_object()) f.bad(at, "is not an object");
+    ParetoArchive::Entry p;
+    if (!e.contains("evaluation") || !is_count(e.at("evaluation"))) f.bad(at + ".evaluation", "is not a count");
+    p.evaluation = e.at("evaluation").get<std::size_t>();
+    if (!e.contains("x") || !e.at("x").is_array() || e.at("x").size() != r.variable_names.size())
+      f.bad(at + ".x", "is not a list of " + std::to_string(r.variable_names.size()) + " numbers");
+    p.x = f.numbers(e.at("x"), at + ".x");
+    if (!e.contains("f") || !e.at("f").is_array() || e.at("f").size() != r.objective_names.size())
+      f.bad(at + ".f", "is not a list of " + std::to_string(r.objective_names.size()) + " objective values");
+    p.f = f.numbers(e.at("f"), at + ".f");
+    if (r.constrained) {
+      if (!e.contains("violation")) f.bad(at + ".violation", "is missing");
+      p.violation = Fields::number(e.at("violation"), std::numeric_limits<double>::infinity(), f, at + ".violation");
+    }
+    r.archive.push_back(std::move(p));
+  }
+}
+
+/// The origin's identity block: a suite's {problem, optimizer, budget, seed}, or a study's tune
+/// cell (an object with kind "tune"); at most one of them.
+void check_blocks(const Fields& f) {
+  if (f.j.contains("suite")) {
+    const auto& s = f.j.at("suite");
+    if (!s.is_object() || s.size() != 4 || !s.contains("problem") || !s.at("problem").is_string() || !s.contains("optimizer") ||
+        !s.at("optimizer").is_string() || !s.contains("budget") || !is_count(s.at("budget")) || !s.contains("seed") ||
+        !is_count(s.at("seed")))
+      f.bad("suite", "is not a suite block {problem, optimizer, budget, seed}");
+    if (f.j.contains("study")) f.bad("study", "and 'suite' both given (a run has one origin)");
+  }
+  if (f.j.contains("study") && (!f.j.at("study").is_object() || f.j.at("study").value("kind", "") != "tune"))
+    f.bad("study", "is not a tune cell's study block");
+}
+
+}  // namespace
+
+StoredResult decode_result(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object() || j.value("format", "") != "gaintune-run/1")
+    throw InputError(where + ": not a gaintune result file (format gaintune-run/1 expected)");
+  const Fields f{j, where};
+  StoredResult out;
+  if (j.value("status", "") == "not_applicable") {
+    out.not_applicable = true;
+    out.reason = f.text("reason");
+    for (const auto& [k, v] : j.items())
+      if (k != "format" && k != "status" && k != "reason") out.extra[k] = v;
+    if (!out.block("study")) f.bad("study", "is missing (a cell that did not apply names its study cell)");
+    check_blocks(f);
+    return out;
+  }
+  RunResult& r = out.run;
+  r.algorithm = f.text("algorithm");
+  r.optimizer_spec = f.text("optimizer");
+  r.options = f.texts("options");
+  r.problem = f.text("problem");
+  r.variable_names = f.names("variables");
+  r.seed = f.count("seed");
+  r.run = f.count("run");
+  r.max_evals = f.count("max_evals");
+  r.target = f.optional_number("target");
+  r.max_seconds = f.optional_number("max_seconds");
+  r.best_x = f.numbers(f.at("best_x"), "best_x");
+  if (r.best_x.size() != r.variable_names.size()) f.bad("best_x", "does not hold one value per variable");
+  r.best_f = Fields::number(f.at("best_f"), std::numeric_limits<double>::infinity(), f, "best_f");
+  r.constrained = j.contains("best_violation");
+  if (r.constrained) r.best_violation = Fields::number(j.at("best_violation"), std::numeric_limits<double>::infinity(), f, "best_violation");
+  r.evaluations = f.count("evaluations");
+  r.stop = stop_reason(f);
+  r.stop_detail = f.text("stop_detail");
+  r.notes = f.texts("notes");
+  const auto& trace = f.at("trace");
+  if (!trace.is_array()) f.bad("trace", "is not an array");
+  for (const auto& t : trace) {
+    const std::size_t width = r.constrained ? 3 : 2;
+    if (!t.is_array() || t.size() != width || !is_count(t.at(0)))
+      f.bad("trace", "holds an entry that is not [evaluations, best_f" + std::string(r.constrained ? ", violation]" : "]"));
+    TracePoint p{t.at(0).get<std::size_t>(), Fields::number(t.at(1), std::numeric_limits<double>::infinity(), f, "trace"), 0.0};
+    if (r.constrained) p.violation = Fields::number(t.at(2), std::numeric_limits<double>::infinity(), f, "trace");
+    r.trace.push_back(p);
+  }
+  if (j.contains("objectives") || j.contains("archive")) decode_front(f, r);
+  check_blocks(f);
+  for (const auto& [k, v] : j.items())
+    if (std::find(kSchemaKeys.begin(), kSchemaKeys.end(), k) == kSchemaKeys.end()) out.extra[k] = v;
+  return out;
+}
+
+nlohmann::json not_applicable_json(const nlohmann::json& identity, const std::string& reason) {
+  return {{"format", "gaintune-run/1"}, {"study", identity}, {"status", "not_applicable"}, {"reason", reason}};
+}
+
 std::string trace_csv(const RunResult& r) {
   std::string out = r.constrained ? "evaluations,best_f,violation\n" : "evaluations,best_f\n";
   auto row = [&](std::size_t evals, double f, double v) {
@@ -101,53 +284,9 @@ void check_no_links(const std::filesystem::path& dir, const std::string& what) {
 
 StoredRun read_run(const std::filesystem::path& dir, const std::string& what) {
   require_complete(dir, what);
-  return {dir, read_json(dir / "result.json", what), read_json(dir / "manifest.json", what)};
-}
-
-std::optional<StoredFront> decode_front(const StoredRun& run, const std::string& what) {
-  const nlohmann::json& j = run.result;
-  const std::string file = what + ": " + quote_path((run.dir / "result.json").string());
-  const bool has_objectives = j.is_object() && j.contains("objectives"), has_archive = j.is_object() && j.contains("archive");
-  if (!has_objectives && !has_archive) return std::nullopt;
-  auto bad = [&](const std::string& field, const std::string& why) -> InputError { return InputError(file + ": " + field + ": " + why); };
-  if (!has_objectives) throw bad("objectives", "missing (the file has an archive)");
-  if (!has_archive) throw bad("archive", "missing (the file has objectives)");
-  StoredFront out;
-  const auto& names = j.at("objectives");
-  if (!names.is_array() || names.size() < 2) throw bad("objectives", "not a list of two or more names");
-  for (const auto& n : names) {
-    if (!n.is_string()) throw bad("objectives", "not a list of names");
-    out.objectives.push_back(n.get<std::string>());
-  }
-  const auto& archive = j.at("archive");
-  if (!archive.is_array()) throw bad("archive", "not an array");
-  const std::size_t d = j.contains("variables") && j.at("variables").is_array() ? j.at("variables").size() : 0;
-  for (std::size_t i = 0; i < archive.size(); ++i) {
-    const auto& e = archive[i];
-    const std::string at = "archive[" + std::to_string(i) + "]";
-    if (!e.is_object()) throw bad(at, "not an object");
-    ArchivePoint p;
-    if (!e.contains("evaluation") || !e.at("evaluation").is_number_unsigned()) throw bad(at + ".evaluation", "not a count");
-    p.evaluation = e.at("evaluation").get<std::size_t>();
-    if (!e.contains("x") || !e.at("x").is_array() || (d && e.at("x").size() != d))
-      throw bad(at + ".x", "not a list of " + std::to_string(d) + " numbers");
-    for (const auto& v : e.at("x")) {
-      if (!v.is_number()) throw bad(at + ".x", "holds a value that is not a number");
-      p.x.push_back(v.get<double>());
-    }
-    if (!e.contains("f") || !e.at("f").is_array() || e.at("f").size() != out.objectives.size())
-      throw bad(at + ".f", "not a list of " + std::to_string(out.objectives.size()) + " objective values");
-    for (const auto& v : e.at("f")) {
-      if (!v.is_number() && !v.is_null()) throw bad(at + ".f", "holds a value that is not a number");
-      p.f.push_back(v.is_number() ? v.get<double>() : std::numeric_limits<double>::infinity());
-    }
-    if (e.contains("violation")) {
-      if (!e.at("violation").is_number()) throw bad(at + ".violation", "not a number");
-      p.violation = e.at("violation").get<double>();
-    }
-    out.archive.push_back(std::move(p));
-  }
-  return out;
+  StoredRun run{dir, read_json(dir / "result.json", what), read_json(dir / "manifest.json", what), {}};
+  run.decoded = decode_result(run.result, what + ": " + quote_path((dir / "result.json").string()));
+  return run;
 }
 
 void write_cell(RunDirectory& dir, const nlohmann::json& cell, const nlohmann::json& manifest) {
@@ -156,7 +295,7 @@ void write_cell(RunDirectory& dir, const nlohmann::json& cell, const nlohmann::j
 
 StoredRun read_cell(const std::filesystem::path& dir, const std::string& what) {
   require_complete(dir, what);
-  return {dir, read_json(dir / kCellFile, what), read_json(dir / "manifest.json", what)};
+  return {dir, read_json(dir / kCellFile, what), read_json(dir / "manifest.json", what), {}};
 }
 
 }  // namespace gaintune::results

@@ -22,32 +22,42 @@ inline const std::vector<std::string> kRunFiles = {"result.json", "trace.csv", "
 /// Writes result.json, trace.csv and manifest.json into `dir` as one unit.
 void write_run(RunDirectory& dir, const RunResult& r, const nlohmann::json& extra, const nlohmann::json& manifest);
 
+
+
+/// A run's result.json decoded (format gaintune-run/1; docs/experiments.md): `run` is the
+/// RunResult result_json wrote — its exact inverse: result_json(run, extra) is the same document
+/// — and `extra` holds the problem's and the origin's blocks (closed_loop, f_minus_fopt, suite or
+/// study). A study's tune cell that did not apply (not_applicable_json) holds its block and the
+/// reason only. The one decoder of result files: every reader goes through it.
+struct StoredResult {
+  RunResult run;
+  nlohmann::json extra = nlohmann::json::object();
+  bool not_applicable = false;
+  std::string reason;
+  /// The origin's identity block ("suite" or "study"), or nullptr.
+  const nlohmann::json* block(const std::string& name) const {
+    return extra.contains(name) ? &extra.at(name) : nullptr;
+  }
+};
+/// InputError naming `where` (e.g. "rerun: 'DIR/result.json'") and the key at fault when `j` is
+/// not a result document of this schema (a missing key, a value of the wrong type).
+StoredResult decode_result(const nlohmann::json& j, const std::string& where);
+/// The result.json of a study's tune cell whose spec its problem refuses: its identity block and
+/// why (docs/experiments.md, "Studies").
+nlohmann::json not_applicable_json(const nlohmann::json& identity, const std::string& reason);
+
 /// A complete run as its readers see it: result.json and manifest.json, each parsed once.
 struct StoredRun {
   std::filesystem::path dir;
   nlohmann::json result, manifest;
+  StoredResult decoded;  // result.json decoded (read_run; empty for a cell)
 };
 /// InputError naming `what` and the entry when a run folder holds a symbolic link.
 void check_no_links(const std::filesystem::path& dir, const std::string& what);
 /// Reads a run that is_complete_run (its COMPLETE marker's checksums verified) — InputError
-/// naming `what` and the folder if it is not, or a file that is not JSON.
+/// naming `what` and the folder if it is not, a file that is not JSON, or a result.json that is
+/// not of the schema (decode_result).
 StoredRun read_run(const std::filesystem::path& dir, const std::string& what);
-
-/// One point of a front run's archive (docs/multiobjective.md).
-struct ArchivePoint {
-  std::size_t evaluation = 0;
-  std::vector<double> x, f;  // f: +inf where the file holds null
-  double violation = 0.0;    // 0 = feasible (and for unconstrained problems)
-};
-/// A front run's objectives and archive, decoded and checked.
-struct StoredFront {
-  std::vector<std::string> objectives;
-  std::vector<ArchivePoint> archive;
-};
-/// The front of a run's result.json; nullopt when the run has one objective (neither
-/// "objectives" nor "archive"). InputError naming `what`, the file and the field when either is
-/// malformed (not an array, a point with the wrong number of objectives or variables...).
-std::optional<StoredFront> decode_front(const StoredRun& run, const std::string& what);
 
 /// A simulate study's cell (docs/experiments.md, "Studies"): cell.json (format
 /// gaintune-study-cell/1) and manifest.json, one unit.

@@ -639,7 +639,7 @@ TEST_CASE("rerun repeats every algorithm's run byte for byte from its result.jso
   { std::ofstream(dir / "missing.json") << "{\"format\": \"gaintune-run/1\", \"problem\": \"sphere\"}"; }
   for (const auto& [file, message] : std::vector<std::pair<std::string, std::string>>{
            {"bad.json", "not a gaintune result file"}, {"notjson.json", "not JSON"},
-           {"missing.json", "key 'optimizer' is missing"}, {"nope.json", "does not exist"}}) {
+           {"missing.json", "key 'algorithm' is missing"}, {"nope.json", "does not exist"}}) {
     const auto r = cli({"rerun", (dir / file).string(), "--out", (dir / "never").string()});
     INFO(file << ": " << r.err);
     CHECK(r.status == 2);

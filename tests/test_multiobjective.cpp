@@ -67,6 +67,14 @@ RunResult run(const std::string& problem, const std::string& optimizer, std::siz
 
 }  // namespace
 
+namespace {
+/// A suite run's record as the report reads it: result.json decoded by the results module.
+analysis::RunRecord run_record_of(const nlohmann::json& j) {
+  const auto d = results::decode_result(j, "test");
+  return analysis::run_record(d.run, d.extra, ".");
+}
+}  // namespace
+
 TEST_CASE("pareto: non-dominated sorting equals the brute-force definition, with ties and violations", "[pareto]") {
   Rng rng(7);
   for (int rep = 0; rep < 30; ++rep) {
@@ -513,7 +521,7 @@ TEST_CASE("attainment: surfaces of two-objective fronts on a hand-computed case 
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     auto j = results::result_json(run("zdt1:dim=5", "nsga2:population=20", 600, seed));
     j["suite"] = {{"problem", "zdt1"}, {"optimizer", "NSGA-II"}, {"budget", 600}, {"seed", seed}};
-    records.push_back(analysis::run_record(j, "."));
+    records.push_back(run_record_of(j));
   }
   analysis::ReportConfig cfg;
   const auto report = analysis::compute_report(records, cfg);
@@ -553,7 +561,7 @@ TEST_CASE("attainment: differences of two optimizers' attainment functions, by h
                                                                                      {"pagmo", "pagmo:nsga2:population=20"}}) {
       auto j = results::result_json(run("zdt1:dim=5", opt, 600, seed));
       j["suite"] = {{"problem", "zdt1"}, {"optimizer", label}, {"budget", 600}, {"seed", seed}};
-      records.push_back(analysis::run_record(j, "."));
+      records.push_back(run_record_of(j));
     }
   const auto report = analysis::compute_report(records, analysis::ReportConfig{});
   const auto& diffs = report.at("problems").at(0).at("attainment_differences");

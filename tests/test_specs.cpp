@@ -290,16 +290,16 @@ TEST_CASE("simulate --front: a malformed archive or a linked file is one line na
   };
   auto j = good;
   j["archive"][0]["f"] = {1.0};
-  cli_test::expect_refused({"simulate", "--front", forge("short_f", j)}, "result.json': archive[0].f: not a list of 2 objective values");
+  cli_test::expect_refused({"simulate", "--front", forge("short_f", j)}, "result.json': key 'archive[0].f' is not a list of 2 objective values");
   j = good;
   j["archive"] = "none";
-  cli_test::expect_refused({"simulate", "--front", forge("not_array", j)}, "result.json': archive: not an array");
+  cli_test::expect_refused({"simulate", "--front", forge("not_array", j)}, "result.json': key 'archive' is not an array");
   j = good;
   j.erase("archive");
-  cli_test::expect_refused({"simulate", "--front", forge("no_archive", j)}, "result.json': archive: missing (the file has objectives)");
+  cli_test::expect_refused({"simulate", "--front", forge("no_archive", j)}, "result.json': key 'archive' is missing");
   j = good;
   j["archive"][1]["x"] = {0.5};
-  cli_test::expect_refused({"simulate", "--front", forge("short_x", j)}, "archive[1].x: not a list of 3 numbers");
+  cli_test::expect_refused({"simulate", "--front", forge("short_x", j)}, "key 'archive[1].x' is not a list of 3 numbers");
   // A linked result.json is not followed.
   const auto linked = dir / "linked";
   fs::create_directories(linked);
@@ -359,4 +359,49 @@ TEST_CASE("suite pools: identical result files with --pool 1, 3 and 16 and cappi
       INFO("--pool " << pool << " --capping " << capping);
       CHECK(files == first);
     }
+}
+
+#include "resultstore/run_files.hpp"
+
+TEST_CASE("result files: the decoder is the writer's inverse, byte for byte, and names the key at fault", "[specs][results]") {
+  const auto dir = temp_dir("specs_decoder");
+  struct Case {
+    const char* problem;
+    const char* optimizer;
+    const char* budget;
+  };
+  const Case cases[] = {{"sphere:dim=3", "cmaes", "200"},
+                        {"rosenbrock:dim=2", "random", "50"},
+                        {"pid", "cmaes", "120"},
+                        {"zdt1:dim=4", "nsga2:population=8", "80"},
+                        {"pvtol:horizon=2,gains=paper,objectives=rms_error+effort,require=rms_error<0.5", "nsga2:population=8", "40"},
+                        {"pvtol:horizon=2,gains=paper,require=settling_time<1", "random", "20"}};
+  std::size_t i = 0;
+  for (const auto& c : cases) {
+    const auto out = dir / ("r" + std::to_string(i++));
+    const auto [name, options] = OptimizerRegistry::split_spec(c.optimizer);
+    std::vector<std::string> args = {"tune", "--problem", c.problem, "--optimizer", name, "--budget", c.budget, "--out", out.string(), "--quiet"};
+    for (const auto& kv : options) args.insert(args.end(), {"--opt", kv.key + "=" + kv.value});
+    const auto r = cli_run(args);
+    INFO(c.problem << " " << c.optimizer << ": " << r.err);
+    REQUIRE(r.status == 0);
+    const std::string text = read(out / "result.json");
+    const auto stored = results::read_run(out, "test");
+    CHECK(results::result_json(stored.decoded.run, stored.decoded.extra).dump(1) + "\n" == text);
+    CHECK(results::trace_csv(stored.decoded.run) == read(out / "trace.csv"));
+  }
+  // Each key of the schema, broken, is named.
+  const auto good = nlohmann::json::parse(read(dir / "r2/result.json"));
+  for (const auto& [key, value] : std::vector<std::pair<std::string, nlohmann::json>>{
+           {"seed", -1}, {"best_x", "x"}, {"stop", "later"}, {"trace", {{1}}}, {"options", {{"a", 1}}}, {"suite", {{"problem", 1}}},
+           {"best_violation", "none"}, {"variables", 3}}) {
+    auto j = good;
+    j[key] = value;
+    INFO(key);
+    CHECK_THROWS_WITH(results::decode_result(j, "test"), Catch::StartsWith("test: key '" + key));
+  }
+  auto j = good;
+  j.erase("evaluations");
+  CHECK_THROWS_WITH(results::decode_result(j, "test"), "test: key 'evaluations' is missing");
+  CHECK_THROWS_WITH(results::decode_result(nlohmann::json::array(), "test"), Catch::Contains("not a gaintune result file"));
 }

@@ -180,22 +180,9 @@ def bootstrap_median_interval(x, seed=1, level=0.95, resamples=2000):
     return _gaintune.bootstrap_median_interval(_vector(x, "x"), int(seed), float(level), int(resamples))
 
 
-def compare(x, y, paired=False, alternative="two-sided", seed=1):
-    """The report's comparison of two samples of costs (smaller is better): Wilcoxon signed-rank
-    (paired) or Mann–Whitney U, Vargha–Delaney A12 with its magnitude, the probability that x
-    beats y (1 - A12), medians and seeded bootstrap intervals of the medians."""
-    x, y = _vector(x, "x"), _vector(y, "y")
-    if paired:
-        if len(x) != len(y):
-            raise ValueError(f"compare: paired samples must have the same length (x: {len(x)}, y: {len(y)})")
-        stat, p, exact = _gaintune.wilcoxon(x - y, alternative)
-        test = "wilcoxon"
-    else:
-        stat, p, exact = _gaintune.mann_whitney_u(x, y, alternative)
-        test = "mann-whitney-u"
-    a = _gaintune.a12(x, y)
-    return {"test": test, "statistic": stat, "pvalue": p, "exact": exact, "a12": a,
-            "magnitude": _gaintune.a12_magnitude(a), "p_x_beats_y": 1.0 - a,
-            "median_x": float(_np.median(x)), "median_y": float(_np.median(y)),
-            "median_x_interval": _gaintune.bootstrap_median_interval(x, int(seed), 0.95, 2000),
-            "median_y_interval": _gaintune.bootstrap_median_interval(y, int(seed), 0.95, 2000)}
+def compare(x, y, paired=False):
+    """The report's comparison of two samples of costs (smaller is better), the C++ one itself
+    (report.json's pairwise keys): Wilcoxon signed-rank (paired) or Mann–Whitney U, two-sided;
+    ``p_a_better`` = 1 - A12 (x beats y), its ``magnitude``, the sizes and medians. +inf stands
+    for a run without a feasible point; two of them tie."""
+    return _json.loads(_gaintune._compare_samples(x, y, bool(paired)))
