@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <numbers>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace gaintune {
 
@@ -75,6 +77,11 @@ class Rng {
     do v = gen_();
     while (v >= limit);
     return v % n;
+  }
+  /// Fisher–Yates shuffle of `items` in place (from the back, one below() per position).
+  template <class T>
+  void shuffle(std::vector<T>& items) {
+    for (std::size_t i = items.size(); i > 1; --i) std::swap(items[i - 1], items[below(i)]);
   }
 
  private:

@@ -32,17 +32,6 @@ Moead::Moead(MoeadOptions options, std::string name) : opt_(options), name_(std:
 
 namespace {
 
-/// The Tchebycheff value of objectives f for weight w and ideal point z (a zero weight counts
-/// as 1e-6, as in Zhang & Li's code, so that no objective is ignored entirely).
-double tchebycheff(const Eigen::Ref<const Eigen::VectorXd>& f, const std::vector<double>& w, const std::vector<double>& z) {
-  double g = -std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < w.size(); ++k) {
-    const double wk = w[k] == 0.0 ? 1e-6 : w[k];
-    g = std::max(g, wk * std::abs(f[static_cast<long>(k)] - z[k]));
-  }
-  return g;
-}
-
 /// The T nearest weight vectors of each (Euclidean; itself first, ties by index).
 std::vector<std::vector<std::size_t>> neighbourhoods(const std::vector<std::vector<double>>& w, std::size_t t) {
   const std::size_t n = w.size();
@@ -81,7 +70,9 @@ void Moead::run(EvaluationContext& ctx, Rng& rng) {
   for (long i = 0; i < cols; ++i)
     for (long k = 0; k < d; ++k) P(k, i) = rng.uniform(b.lower[k], b.upper[k]);
   if (ctx.evaluate_objectives_batch(P, FP, vp) < n) return;
-  std::vector<double> z(m, std::numeric_limits<double>::infinity());  // the ideal point so far
+  // Zhang & Li's Tchebycheff: on the ideal point so far, unnormalised, zero weights as 1e-6.
+  Tchebycheff tch{std::vector<double>(m, std::numeric_limits<double>::infinity()), {}, 0.0, 1e-6};
+  std::vector<double>& z = tch.ideal;
   auto update_ideal = [&](const Eigen::Ref<const Eigen::VectorXd>& f) {
     for (std::size_t k = 0; k < m; ++k)
       if (std::isfinite(f[static_cast<long>(k)])) z[k] = std::min(z[k], f[static_cast<long>(k)]);
@@ -103,21 +94,17 @@ void Moead::run(EvaluationContext& ctx, Rng& rng) {
     const auto xi_col = static_cast<long>(i);
     const long jrand = static_cast<long>(rng.below(static_cast<std::size_t>(d)));
     for (long k = 0; k < d; ++k) {
-      const double lo = b.lower[k], hi = b.upper[k], xi = P(k, xi_col);
-      double y = xi;
-      if (k == jrand || rng.uniform() < opt_.cr) y = xi + opt_.f * (P(k, static_cast<long>(r1)) - P(k, static_cast<long>(r2)));
-      // Outside the box: a uniform point between the bound and the parent (as Zhang & Li's code).
-      if (y < lo) y = lo + rng.uniform() * (xi - lo);
-      if (y > hi) y = hi - rng.uniform() * (hi - xi);
-      if (hi > lo && rng.uniform() < pm) y = polynomial_mutation(y, lo, hi, opt_.eta_m, rng.uniform());
-      Q(k, c) = y;
+      const double lo = b.lower[k], hi = b.upper[k];
+      const double y = de_variable(P(k, xi_col), P(k, static_cast<long>(r1)), P(k, static_cast<long>(r2)), lo, hi, opt_.f, opt_.cr,
+                                   k == jrand, rng);
+      Q(k, c) = mutate_variable(y, lo, hi, opt_.eta_m, pm, rng);
     }
   };
   // Child c (of subproblem i) against its pool, visited in a random order, until nr were replaced.
   auto replace = [&](std::size_t i, long c) {
     update_ideal(FQ.col(c));
     std::vector<std::size_t> pool = local[static_cast<std::size_t>(c)] ? neighbours[i] : all;
-    for (std::size_t j = pool.size(); j > 1; --j) std::swap(pool[j - 1], pool[rng.below(j)]);
+    rng.shuffle(pool);
     int replaced = 0;
     const double vc = vq[static_cast<std::size_t>(c)];
     for (const std::size_t j : pool) {
@@ -127,7 +114,7 @@ void Moead::run(EvaluationContext& ctx, Rng& rng) {
       bool better;
       if ((vc > 0.0) != (vj > 0.0)) better = vc == 0.0;
       else if (vc > 0.0) better = vc < vj;
-      else better = tchebycheff(FQ.col(c), weights[j], z) <= tchebycheff(FP.col(jc), weights[j], z);
+      else better = tch(FQ.col(c), weights[j]) <= tch(FP.col(jc), weights[j]);
       if (!better) continue;
       P.col(jc) = Q.col(c);
       FP.col(jc) = FQ.col(c);
@@ -137,7 +124,7 @@ void Moead::run(EvaluationContext& ctx, Rng& rng) {
   };
   while (!ctx.should_stop()) {
     // One generation: every subproblem once, in a random order, `chunk` children per batch.
-    for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);  // Fisher-Yates
+    rng.shuffle(order);
     for (std::size_t first = 0; first < n && !ctx.should_stop(); first += chunk) {
       const std::size_t len = std::min(chunk, n - first);
       for (std::size_t c = 0; c < len; ++c) breed(order[first + c], static_cast<long>(c));

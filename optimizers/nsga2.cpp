@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "core/pareto.hpp"
@@ -67,15 +68,8 @@ std::size_t tournament(const Standing& s, std::size_t a, std::size_t b) {
 std::vector<std::size_t> permutation(std::size_t n, Rng& rng) {
   std::vector<std::size_t> p(n);
   std::iota(p.begin(), p.end(), std::size_t{0});
-  for (std::size_t i = n; i > 1; --i) std::swap(p[i - 1], p[rng.below(i)]);  // Fisher-Yates
+  rng.shuffle(p);
   return p;
-}
-
-/// One side of the bounded SBX spread factor (Deb's reference code): beta from the distance to
-/// the nearer bound.
-double sbx_betaq(double beta, double eta, double u) {
-  const double alpha = 2.0 - std::pow(beta, -(eta + 1.0));
-  return u <= 1.0 / alpha ? std::pow(u * alpha, 1.0 / (eta + 1.0)) : std::pow(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0));
 }
 
 }  // namespace
@@ -106,28 +100,13 @@ void Nsga2::run(EvaluationContext& ctx, Rng& rng) {
   };
   take(Eigen::MatrixXd(P), Eigen::MatrixXd(FP), std::vector<double>(vp));
   auto mutate = [&](Eigen::Ref<Eigen::VectorXd> x) {
-    for (long k = 0; k < d; ++k) {
-      const double lo = b.lower[k], hi = b.upper[k];
-      if (!(hi > lo) || !(rng.uniform() < pm)) continue;
-      x[k] = polynomial_mutation(x[k], lo, hi, opt_.eta_m, rng.uniform());
-    }
+    for (long k = 0; k < d; ++k) x[k] = mutate_variable(x[k], b.lower[k], b.upper[k], opt_.eta_m, pm, rng);
   };
   auto crossover = [&](long p1, long p2, long c1, long c2) {
     Q.col(c1) = P.col(p1);
     Q.col(c2) = P.col(p2);
-    if (rng.uniform() < opt_.cr) {
-      for (long k = 0; k < d; ++k) {
-        const double lo = b.lower[k], hi = b.upper[k];
-        const double a = P(k, p1), c = P(k, p2);
-        if (!(rng.uniform() <= 0.5) || !(std::abs(a - c) > 1e-14) || !(hi > lo)) continue;
-        const double y1 = std::min(a, c), y2 = std::max(a, c), u = rng.uniform();
-        double v1 = 0.5 * ((y1 + y2) - sbx_betaq(1.0 + 2.0 * (y1 - lo) / (y2 - y1), opt_.eta_c, u) * (y2 - y1));
-        double v2 = 0.5 * ((y1 + y2) + sbx_betaq(1.0 + 2.0 * (hi - y2) / (y2 - y1), opt_.eta_c, u) * (y2 - y1));
-        v1 = std::clamp(v1, lo, hi), v2 = std::clamp(v2, lo, hi);
-        if (rng.uniform() <= 0.5) std::swap(v1, v2);
-        Q(k, c1) = v1, Q(k, c2) = v2;
-      }
-    }
+    if (rng.uniform() < opt_.cr)
+      for (long k = 0; k < d; ++k) std::tie(Q(k, c1), Q(k, c2)) = sbx_variable(P(k, p1), P(k, p2), b.lower[k], b.upper[k], opt_.eta_c, rng);
     mutate(Q.col(c1));
     mutate(Q.col(c2));
   };

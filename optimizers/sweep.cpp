@@ -8,6 +8,7 @@
 #include "core/pareto.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"
+#include "optimizers/variation.hpp"
 
 namespace gaintune {
 
@@ -64,7 +65,10 @@ namespace {
 class Scalarised final : public Problem {
  public:
   Scalarised(EvaluationContext& ctx, std::vector<double> weights, std::vector<double> utopia, double eps)
-      : ctx_(ctx), w_(std::move(weights)), z_(std::move(utopia)), eps_(eps), ref_(ctx.problem().reference_objectives()) {}
+      : ctx_(ctx), w_(std::move(weights)), eps_(eps),
+        // The augmented Tchebycheff on objectives normalised from the utopia to the reference
+        // point (rho = 1e-4 keeps weakly dominated points out).
+        tch_{std::move(utopia), ctx.problem().reference_objectives(), 1e-4, 0.0} {}
   std::string name() const override { return ctx_.problem().name() + " (scalarised)"; }
   const Bounds& bounds() const override { return ctx_.bounds(); }
   std::vector<std::string> variable_names() const override { return ctx_.problem().variable_names(); }
@@ -107,14 +111,7 @@ class Scalarised final : public Problem {
       std::size_t at = k * nc;
       if (ctx_.constrained()) c[at++] = v[k];  // the problem's own constraints, as their total violation
       if (std::isnan(eps_)) {
-        double worst = -std::numeric_limits<double>::infinity(), sum = 0.0;
-        for (long j = 0; j < F.rows(); ++j) {
-          const auto m = static_cast<std::size_t>(j);
-          const double g = (F(j, i) - z_[m]) / (ref_[m] - z_[m]);
-          worst = std::max(worst, w_[m] * g);
-          sum += g;
-        }
-        f[k] = worst + 1e-4 * sum;
+        f[k] = tch_(F.col(i), w_);
       } else {
         c[at] = eps_ > 0.0 ? F(0, i) / eps_ - 1.0 : F(0, i) - eps_;
         f[k] = F(1, i);
@@ -124,9 +121,9 @@ class Scalarised final : public Problem {
   }
 
   EvaluationContext& ctx_;
-  std::vector<double> w_, z_;
+  std::vector<double> w_;
   double eps_;  // NaN: Chebyshev
-  std::vector<double> ref_;
+  Tchebycheff tch_;
 };
 
 }  // namespace

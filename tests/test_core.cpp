@@ -1,5 +1,8 @@
 #include <Eigen/Core>
 #include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -138,4 +141,21 @@ TEST_CASE("quantiles follow the numpy default (type 7)", "[analysis][summary]") 
   CHECK(s.q3 == 5.5);
   CHECK_THROWS_AS(analysis::quantile(std::vector<double>{}, 0.5), std::invalid_argument);
   CHECK_THROWS_AS(analysis::quantile(v, 1.5), std::invalid_argument);
+}
+
+#include "core/rng.hpp"
+
+TEST_CASE("Rng::shuffle is Fisher-Yates from the back with below(), a permutation, reproducible", "[core][rng]") {
+  std::vector<int> v(50);
+  std::iota(v.begin(), v.end(), 0);
+  gaintune::Rng a(9), b(9);
+  auto w = v;
+  a.shuffle(w);
+  // The same draws by hand.
+  auto h = v;
+  for (std::size_t i = h.size(); i > 1; --i) std::swap(h[i - 1], h[b.below(i)]);
+  CHECK(w == h);
+  CHECK(w != v);
+  std::sort(w.begin(), w.end());
+  CHECK(w == v);
 }

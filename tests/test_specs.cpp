@@ -267,6 +267,17 @@ TEST_CASE("everything that can be checked is checked before the first run, and n
   f = suite_file(dir, "splice.toml", head + "[[studies]]\nlabel = \"s\"\nkind = \"simulate\"\nvary.plant = [\"fotd,require=ms<1\"]\n");
   cli_test::expect_refused({"run", f.string(), "--out", out.string(), "--quiet"}, "splice.toml:13: key 'studies[0].vary.plant': 'fotd,require=ms<1' holds ',' or '='");
   CHECK(!fs::exists(out));
+  // A finished suite resumed with a study that is refused keeps its suite.toml.
+  {
+    const auto done = dir / "done";
+    const auto ok = suite_file(dir, "ok.toml", head);
+    REQUIRE(cli_run({"run", ok.string(), "--out", done.string(), "--quiet"}).status == 0);
+    const std::string before = read(done / "suite.toml");
+    const auto changed = suite_file(dir, "changed.toml", head + "[[studies]]\nlabel = \"s\"\nkind = \"tune\"\nvary.objectives = [\"iae_load+ms\"]\n");
+    cli_test::expect_refused({"run", changed.string(), "--out", done.string(), "--resume", "--quiet"}, "minimises one objective");
+    CHECK(read(done / "suite.toml") == before);
+    CHECK(!fs::exists(done / "studies"));
+  }
   // A suite whose optimizer pagmo refuses: nothing written either.
   f = suite_file(dir, "pagmo.toml", "name = \"x\"\nbudget = 1000\nseeds = 1\n[[problems]]\nlabel = \"z\"\nspec = \"zdt1\"\n"
                                     "[[optimizers]]\nlabel = \"m\"\nname = \"pagmo:moead\"\noptions = { population = 10 }\n");
