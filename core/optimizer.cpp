@@ -8,15 +8,26 @@
 
 namespace gaintune {
 
+void AskTellOptimizer::tell_objectives(const Eigen::MatrixXd&, const Eigen::MatrixXd&, std::span<const double>) {
+  throw std::logic_error("optimizer " + name() + ": minimises one objective (no tell_objectives)");
+}
+
 void AskTellOptimizer::run(EvaluationContext& ctx, Rng& rng) {
   // The evaluations this run may use: the budget, or a stage's limit inside a composite.
+  set_objectives(ctx.objective_count());
   initialize(ctx.bounds(), ctx.evaluations() + ctx.remaining(), rng);
   std::vector<double> f, v;
+  Eigen::MatrixXd F;
   // The first batch is always asked: a run has at least one evaluation (a best point).
   for (bool first = true; !ctx.should_stop() && (first || !converged()); first = false) {
     const Eigen::MatrixXd X = ask();
     f.assign(static_cast<std::size_t>(X.cols()), 0.0);
     v.assign(static_cast<std::size_t>(X.cols()), 0.0);
+    if (objectives_ > 1) {  // a front: the objectives of each column, then a vector tell
+      if (ctx.evaluate_objectives_batch(X, F, v) < static_cast<std::size_t>(X.cols())) break;
+      tell_objectives(X, F, v);
+      continue;
+    }
     const std::vector<double> c = ctx.capping() ? caps() : std::vector<double>{};
     const std::size_t done = c.empty() ? ctx.evaluate_batch(X, f, v) : ctx.evaluate_batch_capped(X, f, v, c);
     if (done < static_cast<std::size_t>(X.cols())) break;

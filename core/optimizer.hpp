@@ -57,6 +57,13 @@ class AskTellOptimizer : public Optimizer {
   /// Values and total violations of the columns of the last ask(), in order (v is all 0 on an
   /// unconstrained problem). Compare points with feasibility_better(f_a, v_a, f_b, v_b).
   virtual void tell(const Eigen::MatrixXd& X, std::span<const double> f, std::span<const double> v) = 0;
+  /// Multi-objective methods (supports_multiobjective): the objectives of the last ask()'s
+  /// columns (objectives x n, column i for column i) and their violations; the single-objective
+  /// ones never get this call. set_objectives() gives the number of objectives before
+  /// initialize (run() and the Python stepper set it from the problem).
+  virtual void tell_objectives(const Eigen::MatrixXd& X, const Eigen::MatrixXd& F, std::span<const double> v);
+  void set_objectives(std::size_t m) { objectives_ = m; }
+  std::size_t objectives() const { return objectives_; }
   /// Exact capping (docs/optimizers.md, "Capping"): for each column of the last ask(), the
   /// incumbent value tell() compares it against — an algorithm may return them only if tell()
   /// uses f[i] for nothing but "does f[i] beat caps[i]" once f[i] > caps[i] (random search:
@@ -68,9 +75,13 @@ class AskTellOptimizer : public Optimizer {
   virtual bool converged() const { return false; }
   /// Which criterion ended the run (the stop detail of the result); empty by default.
   virtual std::string convergence_detail() const { return ""; }
-  /// ask -> evaluate_batch -> tell until the context or the algorithm stops. A batch cut short
-  /// by the budget is evaluated (the context keeps its best) but not told.
+  /// ask -> evaluate_batch -> tell (evaluate_objectives_batch -> tell_objectives for fronts)
+  /// until the context or the algorithm stops. A batch cut short by the budget is evaluated (the
+  /// context keeps its best and its archive) but not told.
   void run(EvaluationContext& ctx, Rng& rng) override;
+
+ private:
+  std::size_t objectives_ = 1;
 };
 
 /// The outcome of one run. No timings: result files must compare byte for byte.

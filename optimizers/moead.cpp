@@ -54,85 +54,105 @@ std::vector<std::vector<std::size_t>> neighbourhoods(const std::vector<std::vect
 
 }  // namespace
 
-void Moead::run(EvaluationContext& ctx, Rng& rng) {
-  const Bounds& b = ctx.bounds();
-  const auto d = static_cast<long>(b.size());
-  const std::size_t m = ctx.problem().objective_count();
-  const std::vector<std::vector<double>> weights = simplex_lattice(m, static_cast<std::size_t>(opt_.population));
-  const std::size_t n = weights.size();
-  const auto neighbours = neighbourhoods(weights, static_cast<std::size_t>(opt_.neighbours));
-  const double pm = opt_.pm > 0.0 ? opt_.pm : 1.0 / static_cast<double>(d);
-  const auto cols = static_cast<long>(n);
+void Moead::initialize(const Bounds& bounds, std::size_t, Rng& rng) {
+  bounds_ = bounds;
+  rng_ = &rng;
+  const auto d = static_cast<long>(bounds.size());
+  const std::size_t m = objectives();
+  weights_ = simplex_lattice(m, static_cast<std::size_t>(opt_.population));
+  const std::size_t n = weights_.size();
+  neighbours_ = neighbourhoods(weights_, static_cast<std::size_t>(opt_.neighbours));
+  pm_ = opt_.pm > 0.0 ? opt_.pm : 1.0 / static_cast<double>(d);
+  chunk_ = opt_.batch > 0 ? std::min<std::size_t>(static_cast<std::size_t>(opt_.batch), n) : n;
+  P_.resize(d, static_cast<long>(n));
+  Q_.resize(d, static_cast<long>(chunk_));
+  for (long i = 0; i < static_cast<long>(n); ++i)
+    for (long k = 0; k < d; ++k) P_(k, i) = rng.uniform(bounds.lower[k], bounds.upper[k]);
+  all_.resize(n);
+  std::iota(all_.begin(), all_.end(), std::size_t{0});
+  order_ = all_;
+  local_.assign(chunk_, 0);
+  ideal_.assign(m, std::numeric_limits<double>::infinity());
+  next_ = n;  // the first ask after the initial population starts a generation
+  initial_ = true;
+}
 
-  const std::size_t chunk = opt_.batch > 0 ? std::min<std::size_t>(static_cast<std::size_t>(opt_.batch), n) : n;
-  Eigen::MatrixXd P(d, cols), FP, Q(d, static_cast<long>(chunk)), FQ;
-  std::vector<double> vp(n), vq(chunk);
-  for (long i = 0; i < cols; ++i)
-    for (long k = 0; k < d; ++k) P(k, i) = rng.uniform(b.lower[k], b.upper[k]);
-  if (ctx.evaluate_objectives_batch(P, FP, vp) < n) return;
-  // Zhang & Li's Tchebycheff: on the ideal point so far, unnormalised, zero weights as 1e-6.
-  Tchebycheff tch{std::vector<double>(m, std::numeric_limits<double>::infinity()), {}, 0.0, 1e-6};
-  std::vector<double>& z = tch.ideal;
-  auto update_ideal = [&](const Eigen::Ref<const Eigen::VectorXd>& f) {
-    for (std::size_t k = 0; k < m; ++k)
-      if (std::isfinite(f[static_cast<long>(k)])) z[k] = std::min(z[k], f[static_cast<long>(k)]);
-  };
-  for (long i = 0; i < cols; ++i) update_ideal(FP.col(i));
+void Moead::update_ideal(const Eigen::Ref<const Eigen::VectorXd>& f) {
+  for (std::size_t k = 0; k < ideal_.size(); ++k)
+    if (std::isfinite(f[static_cast<long>(k)])) ideal_[k] = std::min(ideal_[k], f[static_cast<long>(k)]);
+}
 
-  std::vector<std::size_t> all(n);
-  std::iota(all.begin(), all.end(), std::size_t{0});
-  std::vector<char> local(chunk);  // the chunk's subproblem mated (and replaces) within its neighbourhood
-  std::vector<std::size_t> order = all;
-  // Child c of the chunk for subproblem i: DE/rand/1 on x_i (two different parents from its
-  // pool, crossover rate cr), the repair into the box, polynomial mutation.
-  auto breed = [&](std::size_t i, long c) {
-    local[static_cast<std::size_t>(c)] = rng.uniform() < opt_.delta;
-    const std::vector<std::size_t>& pool = local[static_cast<std::size_t>(c)] ? neighbours[i] : all;
-    const std::size_t r1 = pool[rng.below(pool.size())];
-    std::size_t r2 = r1;
-    while (r2 == r1) r2 = pool[rng.below(pool.size())];  // pools hold >= 2
-    const auto xi_col = static_cast<long>(i);
-    const long jrand = static_cast<long>(rng.below(static_cast<std::size_t>(d)));
-    for (long k = 0; k < d; ++k) {
-      const double lo = b.lower[k], hi = b.upper[k];
-      const double y = de_variable(P(k, xi_col), P(k, static_cast<long>(r1)), P(k, static_cast<long>(r2)), lo, hi, opt_.f, opt_.cr,
-                                   k == jrand, rng);
-      Q(k, c) = mutate_variable(y, lo, hi, opt_.eta_m, pm, rng);
-    }
-  };
-  // Child c (of subproblem i) against its pool, visited in a random order, until nr were replaced.
-  auto replace = [&](std::size_t i, long c) {
-    update_ideal(FQ.col(c));
-    std::vector<std::size_t> pool = local[static_cast<std::size_t>(c)] ? neighbours[i] : all;
-    rng.shuffle(pool);
-    int replaced = 0;
-    const double vc = vq[static_cast<std::size_t>(c)];
-    for (const std::size_t j : pool) {
-      if (replaced >= opt_.replacements) break;
-      const auto jc = static_cast<long>(j);
-      const double vj = vp[j];
-      bool better;
-      if ((vc > 0.0) != (vj > 0.0)) better = vc == 0.0;
-      else if (vc > 0.0) better = vc < vj;
-      else better = tch(FQ.col(c), weights[j]) <= tch(FP.col(jc), weights[j]);
-      if (!better) continue;
-      P.col(jc) = Q.col(c);
-      FP.col(jc) = FQ.col(c);
-      vp[j] = vc;
-      ++replaced;
-    }
-  };
-  while (!ctx.should_stop()) {
-    // One generation: every subproblem once, in a random order, `chunk` children per batch.
-    rng.shuffle(order);
-    for (std::size_t first = 0; first < n && !ctx.should_stop(); first += chunk) {
-      const std::size_t len = std::min(chunk, n - first);
-      for (std::size_t c = 0; c < len; ++c) breed(order[first + c], static_cast<long>(c));
-      const std::size_t done = ctx.evaluate_objectives_batch(Q.leftCols(static_cast<long>(len)), FQ, vq);
-      for (std::size_t c = 0; c < done; ++c) replace(order[first + c], static_cast<long>(c));  // unevaluated: no part
-      if (done < len) return;  // the budget ended in this batch
-    }
+// Child c of the chunk for subproblem i: DE/rand/1 on x_i (two different parents from its pool,
+// crossover rate cr), the repair into the box, polynomial mutation.
+void Moead::breed(std::size_t i, long c) {
+  Rng& rng = *rng_;
+  const auto d = static_cast<long>(bounds_.size());
+  local_[static_cast<std::size_t>(c)] = rng.uniform() < opt_.delta;
+  const std::vector<std::size_t>& pool = local_[static_cast<std::size_t>(c)] ? neighbours_[i] : all_;
+  const std::size_t r1 = pool[rng.below(pool.size())];
+  std::size_t r2 = r1;
+  while (r2 == r1) r2 = pool[rng.below(pool.size())];  // pools hold >= 2
+  const auto xi_col = static_cast<long>(i);
+  const long jrand = static_cast<long>(rng.below(static_cast<std::size_t>(d)));
+  for (long k = 0; k < d; ++k) {
+    const double lo = bounds_.lower[k], hi = bounds_.upper[k];
+    const double y = de_variable(P_(k, xi_col), P_(k, static_cast<long>(r1)), P_(k, static_cast<long>(r2)), lo, hi, opt_.f, opt_.cr,
+                                 k == jrand, rng);
+    Q_(k, c) = mutate_variable(y, lo, hi, opt_.eta_m, pm_, rng);
   }
+}
+
+// Child c (of subproblem i) against its pool, visited in a random order, until nr were replaced;
+// by the feasibility rules, then Zhang & Li's Tchebycheff (on the ideal point, zero weights as 1e-6).
+void Moead::replace(std::size_t i, long c, const Eigen::MatrixXd& FQ, std::span<const double> vq) {
+  update_ideal(FQ.col(c));
+  const Tchebycheff tch{ideal_, {}, 0.0, 1e-6};
+  std::vector<std::size_t> pool = local_[static_cast<std::size_t>(c)] ? neighbours_[i] : all_;
+  rng_->shuffle(pool);
+  int replaced = 0;
+  const double vc = vq[static_cast<std::size_t>(c)];
+  for (const std::size_t j : pool) {
+    if (replaced >= opt_.replacements) break;
+    const auto jc = static_cast<long>(j);
+    const double vj = vp_[j];
+    bool better;
+    if ((vc > 0.0) != (vj > 0.0)) better = vc == 0.0;
+    else if (vc > 0.0) better = vc < vj;
+    else better = tch(FQ.col(c), weights_[j]) <= tch(FP_.col(jc), weights_[j]);
+    if (!better) continue;
+    P_.col(jc) = Q_.col(c);
+    FP_.col(jc) = FQ.col(c);
+    vp_[j] = vc;
+    ++replaced;
+  }
+}
+
+Eigen::MatrixXd Moead::ask() {
+  if (initial_) return P_;
+  const std::size_t n = weights_.size();
+  if (next_ >= n) {  // a generation: every subproblem once, in a random order, `chunk` children per batch
+    rng_->shuffle(order_);
+    next_ = 0;
+  }
+  asked_ = std::min(chunk_, n - next_);
+  for (std::size_t c = 0; c < asked_; ++c) breed(order_[next_ + c], static_cast<long>(c));
+  return Q_.leftCols(static_cast<long>(asked_));
+}
+
+void Moead::tell_objectives(const Eigen::MatrixXd&, const Eigen::MatrixXd& F, std::span<const double> v) {
+  if (initial_) {
+    initial_ = false;
+    FP_ = F;
+    vp_.assign(v.begin(), v.end());
+    for (long i = 0; i < F.cols(); ++i) update_ideal(FP_.col(i));
+    return;
+  }
+  for (std::size_t c = 0; c < asked_; ++c) replace(order_[next_ + c], static_cast<long>(c), F, v);
+  next_ += asked_;
+}
+
+void Moead::tell(const Eigen::MatrixXd&, std::span<const double>, std::span<const double>) {
+  throw std::logic_error("optimizer " + name_ + ": builds fronts (tell_objectives), not one objective");
 }
 
 namespace {

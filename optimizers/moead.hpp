@@ -17,6 +17,7 @@
 // lanes and converges as the steady-state one does. Every draw comes from the
 // run's generator on the calling thread, so the run does not depend on the thread count.
 #include <string>
+#include <vector>
 
 #include "core/optimizer.hpp"
 #include "core/options.hpp"
@@ -36,12 +37,19 @@ struct MoeadOptions {
   static const OptionTable<MoeadOptions>& table(const std::string& name);
 };
 
-class Moead final : public Optimizer {
+/// Ask/tell: the first ask() is the random initial population, each later one the children of
+/// the next `batch` subproblems of the generation (a new random order at each generation's
+/// start); tell_objectives() updates the ideal point and makes their replacements. So Python's
+/// AskTell steps it, and run() is the generic loop.
+class Moead final : public AskTellOptimizer {
  public:
   explicit Moead(MoeadOptions options = {}, std::string name = "moead");
   std::string name() const override { return name_; }
   std::map<std::string, std::string> options() const override { return MoeadOptions::table(name_).to_strings(opt_); }
-  void run(EvaluationContext& ctx, Rng& rng) override;
+  void initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng) override;
+  Eigen::MatrixXd ask() override;
+  void tell(const Eigen::MatrixXd& X, std::span<const double> f, std::span<const double> v) override;
+  void tell_objectives(const Eigen::MatrixXd& X, const Eigen::MatrixXd& F, std::span<const double> v) override;
   bool supports_constraints() const override { return true; }  // the feasibility rules
   bool supports_multiobjective() const override { return true; }
   std::size_t min_budget(std::size_t) const override { return static_cast<std::size_t>(opt_.population); }
@@ -54,8 +62,23 @@ class Moead final : public Optimizer {
   }
 
  private:
+  void breed(std::size_t i, long c);
+  void replace(std::size_t i, long c, const Eigen::MatrixXd& FQ, std::span<const double> vq);
+  void update_ideal(const Eigen::Ref<const Eigen::VectorXd>& f);
   MoeadOptions opt_;
   std::string name_;
+  Bounds bounds_;
+  Rng* rng_ = nullptr;
+  double pm_ = 0.0;
+  std::vector<std::vector<double>> weights_;
+  std::vector<std::vector<std::size_t>> neighbours_;
+  std::vector<std::size_t> all_, order_;
+  std::vector<char> local_;  // each chunk child mated (and replaces) within its neighbourhood
+  std::vector<double> ideal_;
+  Eigen::MatrixXd P_, FP_, Q_;
+  std::vector<double> vp_;
+  std::size_t chunk_ = 0, next_ = 0, asked_ = 0;  // the generation's next subproblem, the chunk asked
+  bool initial_ = true;
 };
 
 }  // namespace gaintune

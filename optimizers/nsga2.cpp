@@ -30,11 +30,7 @@ Nsga2::Nsga2(Nsga2Options options, std::string name) : opt_(options), name_(std:
 
 namespace {
 
-/// Ranks (front index) and crowding distances of a population, for the tournaments.
-struct Standing {
-  std::vector<std::size_t> rank;
-  std::vector<double> crowding;
-};
+using Standing = Nsga2::Standing;
 
 /// The `keep` survivors of the columns of F (with violations v): whole fronts first, then the
 /// most crowding-distant members of the first front that does not fit (ties by index).
@@ -74,63 +70,80 @@ std::vector<std::size_t> permutation(std::size_t n, Rng& rng) {
 
 }  // namespace
 
-void Nsga2::run(EvaluationContext& ctx, Rng& rng) {
-  const Bounds& b = ctx.bounds();
-  const auto d = static_cast<long>(b.size());
+void Nsga2::initialize(const Bounds& bounds, std::size_t, Rng& rng) {
+  bounds_ = bounds;
+  rng_ = &rng;
+  const auto d = static_cast<long>(bounds.size());
   const auto n = static_cast<long>(opt_.population);
-  const double pm = opt_.pm > 0.0 ? opt_.pm : 1.0 / static_cast<double>(d);
-  Eigen::MatrixXd P(d, n), FP, Q(d, n), FQ;
-  std::vector<double> vp(static_cast<std::size_t>(n)), vq(static_cast<std::size_t>(n));
+  pm_ = opt_.pm > 0.0 ? opt_.pm : 1.0 / static_cast<double>(d);
+  P_.resize(d, n);
+  Q_.resize(d, n);
+  vp_.assign(static_cast<std::size_t>(n), 0.0);
   for (long i = 0; i < n; ++i)
-    for (long k = 0; k < d; ++k) P(k, i) = rng.uniform(b.lower[k], b.upper[k]);
-  if (ctx.evaluate_objectives_batch(P, FP, vp) < static_cast<std::size_t>(n)) return;
-  Standing standing;
-  auto take = [&](const Eigen::MatrixXd& X, const Eigen::MatrixXd& F, std::span<const double> v) {
-    // The survivors, in the order survivors() lists them (rank and crowding by index).
-    const auto keep = survivors(F, v, static_cast<std::size_t>(n), standing);
-    Eigen::MatrixXd NP(d, n), NF(F.rows(), n);
-    for (long j = 0; j < n; ++j) {
-      const auto src = static_cast<long>(keep[static_cast<std::size_t>(j)]);
-      NP.col(j) = X.col(src);
-      NF.col(j) = F.col(src);
-      vp[static_cast<std::size_t>(j)] = v[static_cast<std::size_t>(src)];
+    for (long k = 0; k < d; ++k) P_(k, i) = rng.uniform(bounds.lower[k], bounds.upper[k]);
+  initial_ = true;
+}
+
+void Nsga2::crossover(long p1, long p2, long c1, long c2) {
+  Rng& rng = *rng_;
+  const auto d = static_cast<long>(bounds_.size());
+  Q_.col(c1) = P_.col(p1);
+  Q_.col(c2) = P_.col(p2);
+  if (rng.uniform() < opt_.cr)
+    for (long k = 0; k < d; ++k)
+      std::tie(Q_(k, c1), Q_(k, c2)) = sbx_variable(P_(k, p1), P_(k, p2), bounds_.lower[k], bounds_.upper[k], opt_.eta_c, rng);
+  for (const long c : {c1, c2})
+    for (long k = 0; k < d; ++k) Q_(k, c) = mutate_variable(Q_(k, c), bounds_.lower[k], bounds_.upper[k], opt_.eta_m, pm_, rng);
+}
+
+Eigen::MatrixXd Nsga2::ask() {
+  if (initial_) return P_;
+  // Two shuffles, four tournaments per pair of children each: every member competes twice.
+  const auto n = static_cast<long>(opt_.population);
+  for (int pass = 0; pass < 2; ++pass) {
+    const auto s = permutation(static_cast<std::size_t>(n), *rng_);
+    for (long i = 0; i < n; i += 4) {
+      const auto at = [&](long j) { return s[static_cast<std::size_t>(i + j)]; };
+      const auto p1 = static_cast<long>(tournament(standing_, at(0), at(1)));
+      const auto p2 = static_cast<long>(tournament(standing_, at(2), at(3)));
+      crossover(p1, p2, pass * (n / 2) + i / 2, pass * (n / 2) + i / 2 + 1);
     }
-    P = std::move(NP);
-    FP = std::move(NF);
-  };
-  take(Eigen::MatrixXd(P), Eigen::MatrixXd(FP), std::vector<double>(vp));
-  auto mutate = [&](Eigen::Ref<Eigen::VectorXd> x) {
-    for (long k = 0; k < d; ++k) x[k] = mutate_variable(x[k], b.lower[k], b.upper[k], opt_.eta_m, pm, rng);
-  };
-  auto crossover = [&](long p1, long p2, long c1, long c2) {
-    Q.col(c1) = P.col(p1);
-    Q.col(c2) = P.col(p2);
-    if (rng.uniform() < opt_.cr)
-      for (long k = 0; k < d; ++k) std::tie(Q(k, c1), Q(k, c2)) = sbx_variable(P(k, p1), P(k, p2), b.lower[k], b.upper[k], opt_.eta_c, rng);
-    mutate(Q.col(c1));
-    mutate(Q.col(c2));
-  };
-  Eigen::MatrixXd R(d, 2 * n), FR;
-  std::vector<double> vr(static_cast<std::size_t>(2 * n));
-  while (!ctx.should_stop()) {
-    // Two shuffles, four tournaments per pair of children each: every member competes twice.
-    for (int pass = 0; pass < 2; ++pass) {
-      const auto s = permutation(static_cast<std::size_t>(n), rng);
-      for (long i = 0; i < n; i += 4) {
-        const auto at = [&](long j) { return s[static_cast<std::size_t>(i + j)]; };
-        const auto p1 = static_cast<long>(tournament(standing, at(0), at(1)));
-        const auto p2 = static_cast<long>(tournament(standing, at(2), at(3)));
-        crossover(p1, p2, pass * (n / 2) + i / 2, pass * (n / 2) + i / 2 + 1);
-      }
-    }
-    if (ctx.evaluate_objectives_batch(Q, FQ, vq) < static_cast<std::size_t>(n)) break;  // the budget ended in this batch
-    R << P, Q;
-    FR.resize(FP.rows(), 2 * n);
-    FR << FP, FQ;
-    std::copy(vp.begin(), vp.end(), vr.begin());
-    std::copy(vq.begin(), vq.end(), vr.begin() + n);
-    take(R, FR, vr);
   }
+  return Q_;
+}
+
+void Nsga2::survive(const Eigen::MatrixXd& X, const Eigen::MatrixXd& F, std::span<const double> v) {
+  // The survivors, in the order survivors() lists them (rank and crowding by index).
+  const auto n = static_cast<long>(opt_.population);
+  const auto keep = survivors(F, v, static_cast<std::size_t>(n), standing_);
+  Eigen::MatrixXd NP(X.rows(), n), NF(F.rows(), n);
+  for (long j = 0; j < n; ++j) {
+    const auto src = static_cast<long>(keep[static_cast<std::size_t>(j)]);
+    NP.col(j) = X.col(src);
+    NF.col(j) = F.col(src);
+    vp_[static_cast<std::size_t>(j)] = v[static_cast<std::size_t>(src)];
+  }
+  P_ = std::move(NP);
+  FP_ = std::move(NF);
+}
+
+void Nsga2::tell_objectives(const Eigen::MatrixXd& X, const Eigen::MatrixXd& F, std::span<const double> v) {
+  if (initial_) {
+    initial_ = false;
+    survive(X, F, v);
+    return;
+  }
+  const auto n = static_cast<long>(opt_.population);
+  Eigen::MatrixXd R(X.rows(), 2 * n), FR(F.rows(), 2 * n);
+  R << P_, X;
+  FR << FP_, F;
+  std::vector<double> vr(vp_.begin(), vp_.end());
+  vr.insert(vr.end(), v.begin(), v.end());
+  survive(R, FR, vr);
+}
+
+void Nsga2::tell(const Eigen::MatrixXd&, std::span<const double>, std::span<const double>) {
+  throw std::logic_error("optimizer " + name_ + ": builds fronts (tell_objectives), not one objective");
 }
 
 namespace {

@@ -6,6 +6,7 @@
 // batch of the evaluation context (in parallel; ties are broken by index, so the run never
 // depends on the thread count). The context keeps the archive and the hypervolume trace.
 #include <string>
+#include <vector>
 
 #include "core/optimizer.hpp"
 #include "core/options.hpp"
@@ -21,12 +22,23 @@ struct Nsga2Options {
   static const OptionTable<Nsga2Options>& table(const std::string& name);
 };
 
-class Nsga2 final : public Optimizer {
+/// Ask/tell (docs/multiobjective.md): the first ask() is the random initial population, each
+/// later one an offspring population; tell_objectives() makes the (mu + lambda) survival. So
+/// Python's AskTell steps it, and run() is the generic loop.
+class Nsga2 final : public AskTellOptimizer {
  public:
   explicit Nsga2(Nsga2Options options = {}, std::string name = "nsga2");
   std::string name() const override { return name_; }
   std::map<std::string, std::string> options() const override { return Nsga2Options::table(name_).to_strings(opt_); }
-  void run(EvaluationContext& ctx, Rng& rng) override;
+  void initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng) override;
+  Eigen::MatrixXd ask() override;
+  void tell(const Eigen::MatrixXd& X, std::span<const double> f, std::span<const double> v) override;
+  void tell_objectives(const Eigen::MatrixXd& X, const Eigen::MatrixXd& F, std::span<const double> v) override;
+  /// Ranks (front index) and crowding distances of the population, for the tournaments.
+  struct Standing {
+    std::vector<std::size_t> rank;
+    std::vector<double> crowding;
+  };
   bool supports_constraints() const override { return true; }  // Deb's constrained domination
   bool supports_multiobjective() const override { return true; }
   std::size_t min_budget(std::size_t) const override { return static_cast<std::size_t>(opt_.population); }
@@ -38,8 +50,17 @@ class Nsga2 final : public Optimizer {
   }
 
  private:
+  void survive(const Eigen::MatrixXd& X, const Eigen::MatrixXd& F, std::span<const double> v);
+  void crossover(long p1, long p2, long c1, long c2);
   Nsga2Options opt_;
   std::string name_;
+  Bounds bounds_;
+  Rng* rng_ = nullptr;
+  double pm_ = 0.0;
+  Eigen::MatrixXd P_, FP_, Q_;  // the population (and its objectives), the offspring
+  std::vector<double> vp_;
+  Standing standing_;
+  bool initial_ = true;  // the next tell is the initial population's
 };
 
 }  // namespace gaintune

@@ -606,6 +606,7 @@ class Stepper {
     if (!at_)
       throw InputError("optimizer " + opt_->name() + ": drives its own loop (no ask/tell); use gaintune.tune, or one of the population methods");
     check_run(*problem_.p, *opt_, Budget{budget, std::nullopt, std::nullopt}, kDefaultMaxMemoryBytes);
+    at_->set_objectives(problem_.p->objective_count());
     at_->initialize(problem_.p->bounds(), budget, rng_);
   }
 
@@ -621,15 +622,30 @@ class Stepper {
     const Eigen::MatrixXd cols = to_columns(X, "tell: X", problem_.p->dimension());
     if (cols.cols() != last_.cols() || cols != last_) throw InputError("tell: X must be the points of the last ask(), in order");
     const auto n = static_cast<std::size_t>(cols.cols());
-    std::vector<double> fv(static_cast<std::size_t>(f.size())), vv(n, 0.0);
-    if (f.ndim() != 1 || fv.size() != n) throw InputError("tell: f must hold one value per point (" + std::to_string(n) + ")");
-    std::copy(f.data(), f.data() + n, fv.begin());
-    for (double x : fv)
-      if (std::isnan(x)) throw InputError("tell: f holds nan (use a finite penalty)");
+    std::vector<double> vv(n, 0.0);
     if (has_v) {
       if (v.ndim() != 1 || static_cast<std::size_t>(v.size()) != n) throw InputError("tell: v must hold one violation per point");
       std::copy(v.data(), v.data() + n, vv.begin());
     }
+    const std::size_t m = problem_.p->objective_count();
+    if (m > 1) {  // a front: f is (N x objectives), one row per point (as evaluate_objectives gives)
+      if (f.ndim() != 2 || static_cast<std::size_t>(f.shape(0)) != n || static_cast<std::size_t>(f.shape(1)) != m)
+        throw InputError("tell: f must be an (" + std::to_string(n) + " x " + std::to_string(m) + ") array: one row of objectives per point");
+      Eigen::MatrixXd F(static_cast<long>(m), static_cast<long>(n));
+      auto r = f.unchecked<2>();
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t k = 0; k < m; ++k) {
+          const double x = r(static_cast<py::ssize_t>(i), static_cast<py::ssize_t>(k));
+          F(static_cast<long>(k), static_cast<long>(i)) = std::isnan(x) ? std::numeric_limits<double>::infinity() : x;  // as the context does
+        }
+      at_->tell_objectives(cols, F, vv);
+      return;
+    }
+    std::vector<double> fv(static_cast<std::size_t>(f.size()));
+    if (f.ndim() != 1 || fv.size() != n) throw InputError("tell: f must hold one value per point (" + std::to_string(n) + ")");
+    std::copy(f.data(), f.data() + n, fv.begin());
+    for (double x : fv)
+      if (std::isnan(x)) throw InputError("tell: f holds nan (use a finite penalty)");
     at_->tell(cols, fv, vv);
   }
   bool converged() const { return at_->converged(); }

@@ -84,3 +84,31 @@ def test_threads_do_not_change_results():
     a = gaintune.tune(PVTOL, "pso", budget=80, seed=2, threads=1, quiet=True)
     b = gaintune.tune(PVTOL, "pso", budget=80, seed=2, threads=2, quiet=True)
     assert a.result_json_text == b.result_json_text
+
+
+@pytest.mark.parametrize("spec", ["nsga2:population=12", "moead:population=12,batch=4"])
+def test_front_builders_step_through_ask_tell_as_tune_runs_them(spec):
+    # NSGA-II and MOEA/D are ask/tell (a vector tell): stepping them from Python evaluates the
+    # points tune() evaluates, so the non-dominated set of everything told is tune()'s archive.
+    p = gaintune.Problem("zdt1:dim=4")
+    budget = 120
+    s = gaintune.AskTell(p, spec, budget, seed=4)
+    points, values = [], []
+    while len(points) < budget:
+        X = s.ask()
+        X = X[:budget - len(points)]
+        F = np.array([p.evaluate_objectives(x) for x in X])
+        points += list(X)
+        values += list(F)
+        if len(points) < budget:  # a batch cut short by the budget is not told (as in tune)
+            s.tell(X, F)
+    values = np.array(values)
+    front = {tuple(f) for i, f in enumerate(values)
+             if not any(np.all(g <= f) and np.any(g < f) for g in values)}
+    r = gaintune.tune(p, spec, budget=budget, seed=4, quiet=True)
+    archive = {tuple(e["f"]) for e in r.json["archive"]}
+    assert front == archive
+    with pytest.raises(ValueError, match=r"tell: f must be an \(12 x 2\) array"):
+        t = gaintune.AskTell(p, spec, budget, seed=4)
+        X = t.ask()
+        t.tell(X, np.zeros(len(X)))
