@@ -116,11 +116,14 @@ std::vector<std::pair<std::string, std::string>> canonical_goal_keys(const Metri
 
 namespace {
 
-/// The decorator: the inner problem's box, names and reference points; its cost (or the named
-/// objectives) and constraints plus one per requirement, all from one report of the point.
-class GoalProblem final : public Problem, public PointReporter {
+/// The decorator: the inner problem's box, names and reference points (forwarded); its cost (or
+/// the named objectives) and constraints plus one per requirement, all from one report of the
+/// point. What depends on f is its own: no residuals (Ceres would refine the inner cost and miss
+/// the requirements), no capping, no known optimum or front.
+class GoalProblem final : public ForwardingProblem, public PointReporter {
  public:
-  GoalProblem(std::unique_ptr<Problem> inner, MetricGoals goals) : inner_(std::move(inner)), goals_(std::move(goals)) {
+  GoalProblem(std::unique_ptr<Problem> inner, MetricGoals goals)
+      : ForwardingProblem(*inner), inner_(std::move(inner)), goals_(std::move(goals)) {
     reporter_ = inner_->reporter();
     const std::string what = "problem " + inner_->name();
     if (!reporter_) throw InputError(what + ": require/objectives need a problem with a point report (a closed loop)");
@@ -135,12 +138,18 @@ class GoalProblem final : public Problem, public PointReporter {
     if (inner_->objective_count() > 1) throw InputError(what + ": already has several objectives");
   }
 
-  std::string name() const override { return inner_->name(); }
-  const Bounds& bounds() const override { return inner_->bounds(); }
-  std::vector<std::string> variable_names() const override { return inner_->variable_names(); }
-  std::vector<NamedPoint> reference_points() const override { return inner_->reference_points(); }
   const PointReporter* reporter() const override { return this; }
-  double memory_bytes() const override { return inner_->memory_bytes(); }
+  double evaluate_capped(std::span<const double> x, double) const override { return evaluate(x); }
+  bool supports_capping() const override { return false; }
+  std::size_t residual_count() const override { return 0; }
+  void residuals(std::span<const double> x, std::span<double> r) const override { Problem::residuals(x, r); }
+  void residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs, int threads) const override {
+    Problem::residuals_batch(xs, rs, threads);
+  }
+  std::optional<double> known_optimum() const override { return std::nullopt; }
+  std::optional<std::vector<double>> known_minimizer() const override { return std::nullopt; }
+  std::vector<std::vector<double>> true_front(std::size_t) const override { return {}; }
+  double constraint_tolerance() const override { return 0.0; }
 
   std::size_t constraint_count() const override { return inner_->constraint_count() + goals_.require.size(); }
   std::vector<std::string> constraint_names() const override {

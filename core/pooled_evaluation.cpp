@@ -120,10 +120,9 @@ void EvaluationGate::run_round(std::unique_lock<std::mutex>& lock) {
   finished_.notify_all();
 }
 
-PooledProblem::PooledProblem(const Problem& own, EvaluationGate& gate) : own_(own), gate_(gate) {
+PooledProblem::PooledProblem(const Problem& own, EvaluationGate& gate) : ForwardingProblem(own), own_(own), gate_(gate) {
   if (own.dimension() != gate.problem().dimension() || own.spec() != gate.problem().spec())
     throw std::logic_error("PooledProblem: the gate evaluates another problem (" + gate.problem().spec() + ")");
-  set_spec(own.spec());
   gate_.join();
 }
 

@@ -84,43 +84,28 @@ class EvaluationGate {
 /// A run's view of a problem whose evaluations go through a gate: `own` (the run's instance)
 /// answers everything else (bounds, names, reports, ...). Joins the gate on construction and
 /// leaves it on destruction; destroy it as soon as the run is done, or the others wait for it.
-class PooledProblem final : public Problem {
+class PooledProblem final : public ForwardingProblem {
  public:
   PooledProblem(const Problem& own, EvaluationGate& gate);
   ~PooledProblem() override;
 
-  std::string name() const override { return own_.name(); }
-  const Bounds& bounds() const override { return own_.bounds(); }
-  std::vector<std::string> variable_names() const override { return own_.variable_names(); }
+  // Evaluations go through the gate (with their caps: docs/optimizers.md, "Capping"); those a
+  // round cannot take (constrained points, fronts, residuals, batches with a deadline) are the
+  // run's own problem's, holding the group's compute mutex. Everything else is forwarded.
   double evaluate(std::span<const double> x) const override;
-  // Capping goes through the gate with the columns (docs/optimizers.md, "Capping").
   double evaluate_capped(std::span<const double> x, double cap) const override;
-  bool supports_capping() const override { return own_.supports_capping(); }
-  double memory_bytes() const override { return own_.memory_bytes(); }
   void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
                       std::span<unsigned char> done, const BatchControl& control) const override;
-  std::size_t constraint_count() const override { return own_.constraint_count(); }
-  std::vector<std::string> constraint_names() const override { return own_.constraint_names(); }
   double evaluate_constrained(std::span<const double> x, std::span<double> c) const override;
-  double constraint_tolerance() const override { return own_.constraint_tolerance(); }
-  std::size_t residual_count() const override { return own_.residual_count(); }
   void residuals(std::span<const double> x, std::span<double> r) const override;
   void residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
                        int threads) const override;
-  const PointReporter* reporter() const override { return own_.reporter(); }
-  std::vector<NamedPoint> reference_points() const override { return own_.reference_points(); }
-  std::optional<double> known_optimum() const override { return own_.known_optimum(); }
-  std::optional<std::vector<double>> known_minimizer() const override { return own_.known_minimizer(); }
   // Fronts are not pooled (every run of a gate shares the spec, so none of them waits for a
   // round): they evaluate alone, holding the group's compute mutex.
-  std::size_t objective_count() const override { return own_.objective_count(); }
-  std::vector<std::string> objective_names() const override { return own_.objective_names(); }
   void evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const override;
   void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
                                  std::span<double> violation, std::span<unsigned char> done,
                                  const BatchControl& control) const override;
-  std::vector<double> reference_objectives() const override { return own_.reference_objectives(); }
-  std::vector<std::vector<double>> true_front(std::size_t n) const override { return own_.true_front(n); }
 
  private:
   const Problem& own_;

@@ -169,4 +169,54 @@ class Problem {
   std::string spec_;
 };
 
+/// A problem seen through a wrapper (a pool's gate, a decorator, a scalarisation): every
+/// virtual function forwards to `inner`, so a wrapper overrides only what it changes and cannot
+/// drop a capability by forgetting it (pagmo's rule; docs/problems.md). The spec is the inner's.
+class ForwardingProblem : public Problem {
+ public:
+  explicit ForwardingProblem(const Problem& inner) : inner_(inner) { set_spec(inner.spec()); }
+  const Problem& inner() const { return inner_; }
+
+  std::string name() const override { return inner_.name(); }
+  const Bounds& bounds() const override { return inner_.bounds(); }
+  std::vector<std::string> variable_names() const override { return inner_.variable_names(); }
+  double evaluate(std::span<const double> x) const override { return inner_.evaluate(x); }
+  double evaluate_capped(std::span<const double> x, double cap) const override { return inner_.evaluate_capped(x, cap); }
+  bool supports_capping() const override { return inner_.supports_capping(); }
+  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
+                      std::span<unsigned char> done, const BatchControl& control) const override {
+    inner_.evaluate_batch(X, f, violation, done, control);
+  }
+  std::size_t constraint_count() const override { return inner_.constraint_count(); }
+  std::vector<std::string> constraint_names() const override { return inner_.constraint_names(); }
+  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override { return inner_.evaluate_constrained(x, c); }
+  double constraint_tolerance() const override { return inner_.constraint_tolerance(); }
+  std::size_t objective_count() const override { return inner_.objective_count(); }
+  std::vector<std::string> objective_names() const override { return inner_.objective_names(); }
+  void evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const override {
+    inner_.evaluate_objectives(x, f, c);
+  }
+  std::vector<double> reference_objectives() const override { return inner_.reference_objectives(); }
+  std::vector<std::vector<double>> true_front(std::size_t n) const override { return inner_.true_front(n); }
+  void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
+                                 std::span<double> violation, std::span<unsigned char> done,
+                                 const BatchControl& control) const override {
+    inner_.evaluate_objectives_batch(X, F, violation, done, control);
+  }
+  std::size_t residual_count() const override { return inner_.residual_count(); }
+  void residuals(std::span<const double> x, std::span<double> r) const override { inner_.residuals(x, r); }
+  void residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
+                       int threads) const override {
+    inner_.residuals_batch(xs, rs, threads);
+  }
+  const PointReporter* reporter() const override { return inner_.reporter(); }
+  std::vector<NamedPoint> reference_points() const override { return inner_.reference_points(); }
+  double memory_bytes() const override { return inner_.memory_bytes(); }
+  std::optional<double> known_optimum() const override { return inner_.known_optimum(); }
+  std::optional<std::vector<double>> known_minimizer() const override { return inner_.known_minimizer(); }
+
+ private:
+  const Problem& inner_;
+};
+
 }  // namespace gaintune

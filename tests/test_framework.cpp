@@ -505,3 +505,42 @@ TEST_CASE("pooled evaluation: concurrent runs give the results they give alone, 
   const auto other = ProblemRegistry::global().make("sphere:dim=4");
   CHECK_THROWS_AS(PooledProblem(*other, gate), std::logic_error);
 }
+
+TEST_CASE("wrappers forward every capability they do not change (ForwardingProblem)", "[core][problem]") {
+  // A pool's view of each registered kind of problem answers every query as the problem does:
+  // none is dropped (the pool once lost capping this way).
+  for (const std::string spec : {"pvtol:horizon=2,gains=paper", "pid", "zdt1:dim=3", "rosenbrock:dim=3", "g06"}) {
+    INFO(spec);
+    const auto p = ProblemRegistry::global().make(spec);
+    std::mutex compute;
+    EvaluationGate gate(std::shared_ptr<const Problem>(ProblemRegistry::global().make(spec)), compute);
+    const PooledProblem view(*p, gate);
+    CHECK(view.spec() == p->spec());
+    CHECK(view.name() == p->name());
+    CHECK(view.variable_names() == p->variable_names());
+    CHECK(view.supports_capping() == p->supports_capping());
+    CHECK(view.constraint_count() == p->constraint_count());
+    CHECK(view.constraint_names() == p->constraint_names());
+    CHECK(view.constraint_tolerance() == p->constraint_tolerance());
+    CHECK(view.objective_count() == p->objective_count());
+    CHECK(view.objective_names() == p->objective_names());
+    CHECK(view.reference_objectives() == p->reference_objectives());
+    CHECK(view.true_front(5) == p->true_front(5));
+    CHECK(view.residual_count() == p->residual_count());
+    CHECK(view.reporter() == p->reporter());
+    CHECK(view.reference_points().size() == p->reference_points().size());
+    CHECK(view.memory_bytes() == p->memory_bytes());
+    CHECK(view.known_optimum() == p->known_optimum());
+    CHECK(view.known_minimizer() == p->known_minimizer());
+  }
+  // The requirement decorator changes f: what depends on f is its own, the rest forwarded.
+  const auto goal = ProblemRegistry::global().make("pvtol:horizon=2,gains=paper,require=rms_error<0.5");
+  const auto plain = ProblemRegistry::global().make("pvtol:horizon=2,gains=paper");
+  CHECK(plain->supports_capping());
+  CHECK_FALSE(goal->supports_capping());
+  CHECK(plain->residual_count() > 0);
+  CHECK(goal->residual_count() == 0);
+  CHECK(goal->memory_bytes() == plain->memory_bytes());
+  CHECK(goal->reference_points().size() == plain->reference_points().size());
+  CHECK(goal->constraint_count() == 1);
+}
