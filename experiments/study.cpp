@@ -377,9 +377,7 @@ ResolvedCell StudyInputs::resolve(const StudyCell& cell) const {
 DeclaredRun check_declared_cell(const std::filesystem::path& out_dir, const StudyCell& cell, const ResolvedCell& resolved,
                                 results::StoredRun* stored) {
   const auto at = out_dir / cell.dir;
-  if (!real_folder_chain(out_dir, cell.dir, "study cell folder")) return DeclaredRun::absent;
-  results::check_no_links(at, "study cell folder");
-  if (!is_complete_run(at)) return DeclaredRun::absent;
+  if (!real_folder_chain(out_dir, cell.dir, "study cell folder") || !is_complete_run(at)) return DeclaredRun::absent;
   const bool tune = cell.study->kind == "tune";
   const std::string file = tune ? "result.json" : results::kCellFile;
   const std::string where = "study cell folder " + quote_path(at.string());

@@ -270,15 +270,14 @@ bool real_folder_chain(const std::filesystem::path& out_dir, const std::filesyst
       throw InputError(what + " " + quote_path(at.string()) + ": is a symbolic link; a suite's folders are real directories (remove it)");
     if (!S_ISDIR(st.st_mode)) throw InputError(what + " " + quote_path(at.string()) + ": not a directory (remove it)");
   }
+  results::check_no_links(at, what);  // and the unit's own files are no links either
   return true;
 }
 
 DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const SuiteRun& run, const std::string& canonical_spec,
                                results::StoredRun* stored) {
   const auto at = out_dir / run.dir;
-  if (!real_folder_chain(out_dir, run.dir, "run folder")) return DeclaredRun::absent;
-  results::check_no_links(at, "run folder");
-  if (!is_complete_run(at)) return DeclaredRun::absent;
+  if (!real_folder_chain(out_dir, run.dir, "run folder") || !is_complete_run(at)) return DeclaredRun::absent;
   const std::string where = "run folder " + quote_path(at.string());
   results::StoredRun files = results::read_run(at, "run folder");
   const auto declared = nlohmann::json{{"problem", run.problem->label}, {"optimizer", run.optimizer->label},

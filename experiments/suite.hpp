@@ -143,8 +143,9 @@ struct SuiteRun {
 };
 std::vector<SuiteRun> expand(const Suite& suite);
 
-/// True if every folder of `rel` under `out_dir` is a real directory; false at the first that
-/// is missing. InputError naming `what` and the folder for a symbolic link or a non-directory.
+/// True if every folder of `rel` under `out_dir` is a real directory and the last holds no
+/// symbolic link among its files; false at the first folder that is missing. InputError naming
+/// `what` and the folder (or file) for a symbolic link or a non-directory.
 bool real_folder_chain(const std::filesystem::path& out_dir, const std::filesystem::path& rel, const std::string& what);
 
 /// A declared run's folder: absent (missing or without a matching COMPLETE marker) or complete.
