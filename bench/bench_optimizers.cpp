@@ -156,36 +156,29 @@ BENCHMARK(BM_StepCmaes)->Unit(benchmark::kMicrosecond);
 const char* kFrontSpec = "pvtol:controller=hob,trajectory=spiral_eight,gains=all,objectives=rms_error+effort+tv_u2";
 constexpr std::size_t kFrontEvals = 2000;
 
-class Recording final : public Problem {
+class Recording final : public ForwardingProblem {
  public:
-  explicit Recording(const Problem& p) : p_(p) {}
-  std::string name() const override { return p_.name(); }
-  const Bounds& bounds() const override { return p_.bounds(); }
-  double evaluate(std::span<const double> x) const override { return p_.evaluate(x); }
-  std::size_t objective_count() const override { return p_.objective_count(); }
-  std::vector<double> reference_objectives() const override { return p_.reference_objectives(); }
-  void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F, std::span<double> v,
-                                 std::span<unsigned char> done, const BatchControl& c) const override {
-    p_.evaluate_objectives_batch(X, F, v, done, c);
-    for (long i = 0; i < X.cols(); ++i) xs.push_back(X.col(i)), fs.push_back(F.col(i));
+  explicit Recording(const Problem& p) : ForwardingProblem(p) {}
+  void evaluate_batch(const BatchRequest& request) const override {
+    inner().evaluate_batch(request);
+    const auto m = static_cast<long>(objective_count());
+    for (long i = 0; i < request.X.cols(); ++i)
+      xs.push_back(request.X.col(i)), fs.push_back(Eigen::Map<const Eigen::VectorXd>(request.f.data() + i * m, m));
   }
   mutable std::vector<Eigen::VectorXd> xs, fs;
-
- private:
-  const Problem& p_;
 };
 
 class Replay final : public Problem {
  public:
-  explicit Replay(const Recording& r, const Problem& p) : r_(r), p_(p) {}
+  explicit Replay(const Recording& r, const Problem& p) : r_(r), p_(p) { declare(Capabilities{.objectives = p.objective_count()}); }
   std::string name() const override { return "replay"; }
   const Bounds& bounds() const override { return p_.bounds(); }
   double evaluate(std::span<const double>) const override { return 0.0; }
-  std::size_t objective_count() const override { return p_.objective_count(); }
   std::vector<double> reference_objectives() const override { return reference_; }
-  void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F, std::span<double>,
-                                 std::span<unsigned char> done, const BatchControl&) const override {
-    for (long i = 0; i < X.cols(); ++i, ++next) F.col(i) = r_.fs[next], done[i] = 1;
+  void evaluate_batch(const BatchRequest& request) const override {
+    const auto m = static_cast<long>(objective_count());
+    for (long i = 0; i < request.X.cols(); ++i, ++next)
+      Eigen::Map<Eigen::VectorXd>(request.f.data() + i * m, m) = r_.fs[next], request.done[static_cast<std::size_t>(i)] = 1;
   }
   std::vector<double> reference_;
   mutable std::size_t next = 0;
@@ -236,7 +229,9 @@ void BM_FrontPvtolEvaluate(benchmark::State& state) {
   std::vector<double> v(100);
   std::vector<unsigned char> done(100);
   BatchControl c;
-  for (auto _ : state) problem->evaluate_objectives_batch(X, F, v, done, c);
+  for (auto _ : state)
+    problem->evaluate_batch(BatchRequest{.X = X, .f = std::span<double>(F.data(), static_cast<std::size_t>(F.size())), .violation = v,
+                                         .done = done, .control = c});
   state.SetLabel("100 of the same points, 1 thread, no context (per evaluation: divide by 100)");
 }
 BENCHMARK(BM_FrontPvtolEvaluate)->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -131,7 +131,7 @@ void BM_EvaluateBatch(benchmark::State& state) {
   std::vector<unsigned char> done(gains.size());
   state.SetLabel(std::string(gaintune::closed_loop::to_string(gaintune::closed_loop::simd_path())));
   for (auto _ : state) {
-    cost.evaluate_batch(X, f, {}, done, gaintune::BatchControl{threads, std::nullopt});
+    cost.evaluate_costs(X, f, {}, done, gaintune::BatchControl{threads, std::nullopt});
     benchmark::DoNotOptimize(f.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<long>(gains.size()));

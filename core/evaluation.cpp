@@ -137,6 +137,7 @@ std::size_t EvaluationContext::evaluate_batch(const Eigen::Ref<const Eigen::Matr
   return run_batch(X, f, v, {});
 }
 
+
 std::size_t EvaluationContext::run_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
                                          std::span<const double> caps) {
   const auto n = static_cast<std::size_t>(X.cols());
@@ -148,9 +149,8 @@ std::size_t EvaluationContext::run_batch(const Eigen::Ref<const Eigen::MatrixXd>
   std::vector<unsigned char> done(m, 0);
   std::size_t first = 0;
   if (m > 0 && evals_ == 0 && budget_.max_seconds) {  // a time limit never stops a run before its first evaluation
-    problem_.evaluate_batch(X.leftCols(1), f.first(1), constrained_ ? v.first(1) : std::span<double>(),
-                            std::span<unsigned char>(done).first(1),
-                            BatchControl{1, std::nullopt, caps.empty() ? caps : caps.first(1)});
+    problem_.evaluate_costs(X.leftCols(1), f.first(1), constrained_ ? v.first(1) : std::span<double>(),
+                     std::span<unsigned char>(done).first(1), BatchControl{1, std::nullopt, caps.empty() ? caps : caps.first(1)});
     first = 1;
   }
   if (m > first) {
@@ -158,9 +158,9 @@ std::size_t EvaluationContext::run_batch(const Eigen::Ref<const Eigen::MatrixXd>
     if (budget_.max_seconds)
       control.deadline = start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                       std::chrono::duration<double>(*budget_.max_seconds));
-    problem_.evaluate_batch(X.middleCols(static_cast<long>(first), static_cast<long>(m - first)), f.subspan(first, m - first),
-                            constrained_ ? v.subspan(first, m - first) : std::span<double>(),
-                            std::span<unsigned char>(done).subspan(first), control);
+    problem_.evaluate_costs(X.middleCols(static_cast<long>(first), static_cast<long>(m - first)), f.subspan(first, m - first),
+                     constrained_ ? v.subspan(first, m - first) : std::span<double>(), std::span<unsigned char>(done).subspan(first),
+                     control);
   }
   std::size_t count = 0;
   for (std::size_t i = 0; i < m; ++i) {
@@ -187,10 +187,12 @@ std::size_t EvaluationContext::evaluate_objectives_batch(const Eigen::Ref<const 
   std::fill(v.begin(), v.end(), constrained_ ? std::numeric_limits<double>::infinity() : 0.0);
   std::vector<unsigned char> done(m, 0);
   auto run = [&](std::size_t first, std::size_t count, const BatchControl& control) {
-    problem_.evaluate_objectives_batch(X.middleCols(static_cast<long>(first), static_cast<long>(count)),
-                                       F.middleCols(static_cast<long>(first), static_cast<long>(count)),
-                                       constrained_ ? v.subspan(first, count) : std::span<double>(),
-                                       std::span<unsigned char>(done).subspan(first, count), control);
+    // F is column-major with objective_count() rows: its columns are the request's f layout.
+    problem_.evaluate_batch(BatchRequest{.X = X.middleCols(static_cast<long>(first), static_cast<long>(count)),
+                                         .f = std::span<double>(F.col(static_cast<long>(first)).data(), count * objectives_),
+                                         .violation = constrained_ ? v.subspan(first, count) : std::span<double>(),
+                                         .done = std::span<unsigned char>(done).subspan(first, count),
+                                         .control = control});
   };
   std::size_t first = 0;
   if (m > 0 && evals_ == 0 && budget_.max_seconds) {  // a time limit never stops a run before its first evaluation
@@ -252,7 +254,15 @@ void EvaluationContext::evaluate_residuals_batch(const std::vector<std::vector<d
                                                  std::vector<std::vector<double>>& rs) {
   if (remaining() < xs.size() || time_is_up()) throw BudgetExhausted();
   for (const auto& x : xs) check_inside(x);
-  problem_.residuals_batch(xs, rs, threads_);  // PVTOL: in SIMD lanes
+  const std::size_t nr = problem_.residual_count(), d = dimension();
+  for (const auto& r : rs)
+    if (r.size() != nr) throw std::logic_error("evaluate_residuals_batch: a residual vector of the wrong size");
+  Eigen::MatrixXd X(static_cast<long>(d), static_cast<long>(xs.size()));
+  for (std::size_t i = 0; i < xs.size(); ++i) std::copy(xs[i].begin(), xs[i].end(), X.col(static_cast<long>(i)).data());
+  std::vector<double> r(nr * xs.size());
+  std::vector<unsigned char> done(xs.size());
+  problem_.evaluate_batch(BatchRequest{.X = X, .r = r, .done = done, .control = BatchControl{.threads = threads_}});  // PVTOL: in SIMD lanes
+  for (std::size_t i = 0; i < xs.size(); ++i) std::copy_n(r.begin() + static_cast<long>(i * nr), nr, rs[i].begin());
   evals_ += xs.size();
   report_progress();
 }

@@ -128,6 +128,7 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
     const std::string what = "problem " + inner_->name();
     if (!reporter_) throw InputError(what + ": require/objectives need a problem with a point report (a closed loop)");
     const auto names = reporter_->metric_names();
+    metric_count_ = names.size();
     auto index = [&](const std::string& metric, const std::string& key) {
       const auto it = std::find(names.begin(), names.end(), metric);
       if (it == names.end()) throw InputError(what + ": " + key + ": unknown metric " + quote_text(metric) + " (allowed: " + join(names) + ")");
@@ -136,64 +137,67 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
     for (const auto& r : goals_.require) require_at_.push_back(index(r.metric, "require"));
     for (const auto& o : goals_.objectives) objective_at_.push_back(index(o, "objectives"));
     if (inner_->objective_count() > 1) throw InputError(what + ": already has several objectives");
+    // What depends on f is this problem's own: no residuals, capping, known optimum or front.
+    Capabilities caps = inner_->capabilities();
+    caps.constraints = inner_->constraint_count() + goals_.require.size();
+    caps.constraint_names = inner_->constraint_count() ? inner_->constraint_names() : std::vector<std::string>{};
+    for (const auto& r : goals_.require) caps.constraint_names.push_back(r.text());
+    caps.constraint_tolerance = 0.0;
+    caps.objectives = goals_.objectives.empty() ? 1 : goals_.objectives.size();
+    caps.objective_names = goals_.objectives.empty() ? std::vector<std::string>{"f"} : goals_.objectives;
+    caps.residuals = 0;
+    caps.capping = false;
+    caps.known_optimum.reset();
+    caps.known_minimizer.reset();
+    declare(std::move(caps));
   }
 
   const PointReporter* reporter() const override { return this; }
-  double evaluate_capped(std::span<const double> x, double) const override { return evaluate(x); }
-  bool supports_capping() const override { return false; }
-  std::size_t residual_count() const override { return 0; }
-  void residuals(std::span<const double> x, std::span<double> r) const override { Problem::residuals(x, r); }
-  void residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs, int threads) const override {
-    Problem::residuals_batch(xs, rs, threads);
-  }
-  std::optional<double> known_optimum() const override { return std::nullopt; }
-  std::optional<std::vector<double>> known_minimizer() const override { return std::nullopt; }
   std::vector<std::vector<double>> true_front(std::size_t) const override { return {}; }
-  double constraint_tolerance() const override { return 0.0; }
-
-  std::size_t constraint_count() const override { return inner_->constraint_count() + goals_.require.size(); }
-  std::vector<std::string> constraint_names() const override {
-    auto names = inner_->constraint_count() ? inner_->constraint_names() : std::vector<std::string>{};
-    for (const auto& r : goals_.require) names.push_back(r.text());
-    return names;
-  }
-  std::size_t objective_count() const override { return goals_.objectives.empty() ? 1 : goals_.objectives.size(); }
-  std::vector<std::string> objective_names() const override {
-    return goals_.objectives.empty() ? std::vector<std::string>{"f"} : goals_.objectives;
-  }
 
   double evaluate(std::span<const double> x) const override {
-    ConstraintBuffer c(constraint_count());
-    return evaluate_constrained(x, c.span());
-  }
-  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override {
     std::vector<double> f(objective_count());
-    evaluate_objectives(x, f, c);
+    ConstraintBuffer c(constraint_count());
+    evaluate_point(x, PointRequest{.f = f, .c = c.span()});
     return f[0];
   }
-  void evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const override {
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
+    if (!request.r.empty()) Problem::evaluate_point(x, PointRequest{.r = request.r});  // not offered: throws
     const std::size_t own = inner_->constraint_count();
+    ConstraintBuffer buffer(request.c.empty() ? constraint_count() : 0);
+    const std::span<double> c = request.c.empty() ? buffer.span() : request.c;
     if (own > 0) inner_->evaluate_constrained(x, c.first(own));  // the problem's own constraints (e.g. PID's Ms)
-    const PointReport rep = reporter_->report(x, std::numeric_limits<std::size_t>::max(), false);
-    std::vector<double> values;
-    for (const Metric& m : rep.metrics) values.push_back(m.value);
-    from_metrics(values, f, c);
+    std::vector<double> values(metric_count_);
+    inner_->evaluate_point(x, PointRequest{.metrics = values});
+    std::vector<double> f(request.f.empty() ? objective_count() : 0);
+    from_metrics(values, request.f.empty() ? std::span<double>(f) : request.f, c);
+    if (!request.metrics.empty()) with_margins(values, request.metrics);
   }
   // Batches: the metrics of all columns from the inner problem's batch path (PVTOL: the SIMD
-  // lanes), the same values as evaluate_objectives column by column. A problem with constraints
-  // of its own (PID's Ms) keeps the column-by-column default.
-  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
-                      std::span<unsigned char> done, const BatchControl& control) const override {
-    if (inner_->constraint_count() > 0) return Problem::evaluate_batch(X, f, violation, done, control);
-    Eigen::MatrixXd F(static_cast<long>(objective_count()), X.cols());
-    batch(X, F, violation, done, control);
-    for (long i = 0; i < X.cols(); ++i) f[i] = F(0, i);
-  }
-  void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
-                                 std::span<double> violation, std::span<unsigned char> done,
-                                 const BatchControl& control) const override {
-    if (inner_->constraint_count() > 0) return Problem::evaluate_objectives_batch(X, F, violation, done, control);
-    batch(X, F, violation, done, control);
+  // lanes), the same values as evaluate_point column by column. A problem with constraints of
+  // its own (PID's Ms) keeps the column-by-column default.
+  void evaluate_batch(const BatchRequest& request) const override {
+    if (inner_->constraint_count() > 0 || !request.r.empty()) return Problem::evaluate_batch(request);
+    const std::size_t n = request.size(), m = objective_count(), nc = constraint_count();
+    if (request.control.expired()) {  // nothing started before the deadline
+      std::fill_n(request.done.begin(), n, static_cast<unsigned char>(0));
+      return;
+    }
+    std::vector<double> values(n * metric_count_);
+    std::vector<unsigned char> done(n);
+    inner_->evaluate_batch(BatchRequest{.X = request.X, .metrics = values, .done = done,
+                                        .control = BatchControl{.threads = request.control.threads}});
+    ConstraintBuffer buffer(nc);
+    std::vector<double> f(m);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::span<const double> v(values.data() + i * metric_count_, metric_count_);
+      const std::span<double> c = request.c.empty() ? buffer.span() : request.c.subspan(i * nc, nc);
+      from_metrics(v, request.f.empty() ? std::span<double>(f) : request.f.subspan(i * m, m), c);
+      if (!request.violation.empty()) request.violation[i] = nc ? Problem::violation(c) : 0.0;
+      if (!request.metrics.empty()) with_margins(v, request.metrics.subspan(i * (metric_count_ + goals_.require.size()),
+                                                                           metric_count_ + goals_.require.size()));
+      request.done[i] = 1;
+    }
   }
 
   /// Given, or 1.1 x the worst value of each objective over the problem's reference points (the
@@ -241,7 +245,7 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
     PointReport rep = reporter_->report(x, every, with_series);
     for (std::size_t j = 0; j < goals_.require.size(); ++j) {
       const auto& r = goals_.require[j];
-      rep.metrics.push_back({"margin:" + r.text(), -r.constraint(rep.metrics[require_at_[j]].value),
+      rep.metrics.push_back({"margin:" + r.text(), margin(j, rep.metrics[require_at_[j]].value),
                              "requirement " + r.text() + ": margin (> 0 met; relative to the bound when it is > 0)"});
     }
     return rep;
@@ -249,7 +253,7 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
 
  private:
   /// Objectives (or the cost) and the requirements' constraints from the metric values.
-  void from_metrics(const std::vector<double>& values, std::span<double> f, std::span<double> c) const {
+  void from_metrics(std::span<const double> values, std::span<double> f, std::span<double> c) const {
     const std::size_t own = inner_->constraint_count();
     for (std::size_t j = 0; j < goals_.require.size(); ++j) c[own + j] = goals_.require[j].constraint(values[require_at_[j]]);
     if (goals_.objectives.empty()) {
@@ -261,29 +265,17 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
       f[k] = std::isnan(v) ? std::numeric_limits<double>::infinity() : v;
     }
   }
-  void batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F, std::span<double> violation,
-             std::span<unsigned char> done, const BatchControl& control) const {
-    const auto n = static_cast<std::size_t>(X.cols());
-    if (control.expired()) {  // nothing started before the deadline
-      std::fill(done.begin(), done.begin() + static_cast<long>(n), 0);
-      return;
-    }
-    std::vector<std::vector<double>> xs(n), values;
-    for (std::size_t i = 0; i < n; ++i) xs[i].assign(X.col(static_cast<long>(i)).data(), X.col(static_cast<long>(i)).data() + X.rows());
-    reporter_->metric_values_batch(xs, values, control.threads);
-    ConstraintBuffer c(constraint_count());
-    std::vector<double> f(objective_count());
-    for (std::size_t i = 0; i < n; ++i) {
-      from_metrics(values[i], f, c.span());
-      for (std::size_t k = 0; k < f.size(); ++k) F(static_cast<long>(k), static_cast<long>(i)) = f[k];
-      if (!violation.empty()) violation[i] = constraint_count() ? Problem::violation(c.span()) : 0.0;
-      done[i] = 1;
-    }
+  /// This problem's metric values: the inner's, then each requirement's margin (report()).
+  void with_margins(std::span<const double> values, std::span<double> out) const {
+    std::copy(values.begin(), values.end(), out.begin());
+    for (std::size_t j = 0; j < goals_.require.size(); ++j) out[values.size() + j] = margin(j, values[require_at_[j]]);
   }
+  double margin(std::size_t j, double value) const { return -goals_.require[j].constraint(value); }
 
   std::unique_ptr<Problem> inner_;
   MetricGoals goals_;
   const PointReporter* reporter_ = nullptr;
+  std::size_t metric_count_ = 0;  // the inner's metrics
   std::vector<std::size_t> require_at_, objective_at_;
   mutable std::once_flag reference_once_;
   mutable std::vector<double> reference_;

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#define GAINTUNE_PLUGIN_ABI_VERSION 5u  // 2: min_budget, memory_estimate, check_problem; 3: constraints (tell gets violations); 4: caps (exact capping); 5: AskTellOptimizer::tell_objectives and set_objectives (a vector tell for fronts)
+#define GAINTUNE_PLUGIN_ABI_VERSION 6u  // 2: min_budget, memory_estimate, check_problem; 3: constraints (tell gets violations); 4: caps (exact capping); 5: AskTellOptimizer::tell_objectives and set_objectives (a vector tell for fronts); 6: the narrow Problem interface (Capabilities, PointRequest, BatchRequest)
 
 extern "C" {
 struct gaintune_plugin_v1 {

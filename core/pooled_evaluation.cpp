@@ -85,7 +85,7 @@ void EvaluationGate::run_round(std::unique_lock<std::mutex>& lock) {
   {
     std::lock_guard<std::mutex> busy(compute_);
     try {
-      problem_->evaluate_batch(all, f, v, done, BatchControl{threads, std::nullopt, caps});
+      problem_->evaluate_batch(BatchRequest{.X = all, .f = f, .violation = v, .done = done, .control = {threads, std::nullopt, caps}});
     } catch (...) {
       whole_failed = true;
     }
@@ -95,8 +95,8 @@ void EvaluationGate::run_round(std::unique_lock<std::mutex>& lock) {
       for (Request* r : round) {
         try {
           std::vector<double> rv(constrained ? r->f.size() : 0);
-          problem_->evaluate_batch(*r->X, r->f, constrained ? std::span<double>(rv) : std::span<double>(), r->done,
-                                   BatchControl{1, std::nullopt, r->caps});
+          problem_->evaluate_batch(BatchRequest{.X = *r->X, .f = r->f, .violation = constrained ? std::span<double>(rv) : std::span<double>(),
+                                                .done = r->done, .control = {1, std::nullopt, r->caps}});
           if (!r->v.empty()) std::copy(rv.begin(), rv.end(), r->v.begin());
         } catch (...) {
           r->error = std::current_exception();
@@ -136,51 +136,30 @@ double PooledProblem::evaluate(std::span<const double> x) const {
   return f;
 }
 
-double PooledProblem::evaluate_capped(std::span<const double> x, double cap) const {
-  const Eigen::Map<const Eigen::MatrixXd> X(x.data(), static_cast<long>(x.size()), 1);
-  double f = 0.0;
-  unsigned char done = 0;
-  gate_.evaluate(X, std::span<double>(&f, 1), {}, std::span<unsigned char>(&done, 1), std::span<const double>(&cap, 1));
-  return f;
+bool PooledProblem::poolable(std::span<const double> c, std::span<const double> r, std::span<const double> metrics) const {
+  return objective_count() == 1 && c.empty() && r.empty() && metrics.empty();
 }
 
-void PooledProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f,
-                                   std::span<double> violation, std::span<unsigned char> done,
-                                   const BatchControl& control) const {
-  if (control.deadline) {  // a round has no deadline: evaluate alone
+void PooledProblem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
+  if (!poolable(request.c, request.r, request.metrics) || request.f.empty()) {
     std::lock_guard<std::mutex> busy(gate_.compute());
-    own_.evaluate_batch(X, f, violation, done, control);
+    own_.evaluate_point(x, request);
     return;
   }
-  gate_.evaluate(X, f, violation, done, control.caps);
+  const Eigen::Map<const Eigen::MatrixXd> X(x.data(), static_cast<long>(x.size()), 1);
+  unsigned char done = 0;
+  const bool capped = request.cap < std::numeric_limits<double>::infinity();
+  gate_.evaluate(X, request.f.first(1), {}, std::span<unsigned char>(&done, 1),
+                 capped ? std::span<const double>(&request.cap, 1) : std::span<const double>());
 }
 
-double PooledProblem::evaluate_constrained(std::span<const double> x, std::span<double> c) const {
-  std::lock_guard<std::mutex> busy(gate_.compute());
-  return own_.evaluate_constrained(x, c);
-}
-
-void PooledProblem::evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const {
-  std::lock_guard<std::mutex> busy(gate_.compute());
-  own_.evaluate_objectives(x, f, c);
-}
-
-void PooledProblem::evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
-                                              std::span<double> violation, std::span<unsigned char> done,
-                                              const BatchControl& control) const {
-  std::lock_guard<std::mutex> busy(gate_.compute());
-  own_.evaluate_objectives_batch(X, F, violation, done, control);
-}
-
-void PooledProblem::residuals(std::span<const double> x, std::span<double> r) const {
-  std::lock_guard<std::mutex> busy(gate_.compute());
-  own_.residuals(x, r);
-}
-
-void PooledProblem::residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
-                                    int threads) const {
-  std::lock_guard<std::mutex> busy(gate_.compute());
-  own_.residuals_batch(xs, rs, threads);
+void PooledProblem::evaluate_batch(const BatchRequest& request) const {
+  if (request.control.deadline || !poolable(request.c, request.r, request.metrics) || request.f.empty()) {
+    std::lock_guard<std::mutex> busy(gate_.compute());  // a round has no deadline: evaluate alone
+    own_.evaluate_batch(request);
+    return;
+  }
+  gate_.evaluate(request.X, request.f, request.violation, request.done, request.control.caps);
 }
 
 }  // namespace gaintune

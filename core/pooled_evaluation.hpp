@@ -89,25 +89,16 @@ class PooledProblem final : public ForwardingProblem {
   PooledProblem(const Problem& own, EvaluationGate& gate);
   ~PooledProblem() override;
 
-  // Evaluations go through the gate (with their caps: docs/optimizers.md, "Capping"); those a
-  // round cannot take (constrained points, fronts, residuals, batches with a deadline) are the
-  // run's own problem's, holding the group's compute mutex. Everything else is forwarded.
+  // Single-objective evaluations that want f only go through the gate (with their caps:
+  // docs/optimizers.md, "Capping"); those a round cannot take (constraint values, fronts,
+  // residuals, metrics, batches with a deadline) are the run's own problem's, holding the
+  // group's compute mutex. Everything else is forwarded.
   double evaluate(std::span<const double> x) const override;
-  double evaluate_capped(std::span<const double> x, double cap) const override;
-  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
-                      std::span<unsigned char> done, const BatchControl& control) const override;
-  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override;
-  void residuals(std::span<const double> x, std::span<double> r) const override;
-  void residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
-                       int threads) const override;
-  // Fronts are not pooled (every run of a gate shares the spec, so none of them waits for a
-  // round): they evaluate alone, holding the group's compute mutex.
-  void evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const override;
-  void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
-                                 std::span<double> violation, std::span<unsigned char> done,
-                                 const BatchControl& control) const override;
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
+  void evaluate_batch(const BatchRequest& request) const override;
 
  private:
+  bool poolable(std::span<const double> c, std::span<const double> r, std::span<const double> metrics) const;
   const Problem& own_;
   EvaluationGate& gate_;
 };

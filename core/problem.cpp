@@ -26,69 +26,73 @@ void Bounds::validate(const std::string& what) const {
   }
 }
 
-std::vector<std::string> Problem::variable_names() const {
+namespace {
+std::vector<std::string> numbered(const std::vector<std::string>& given, std::size_t n, const char* stem) {
+  if (!given.empty()) return given;
   std::vector<std::string> names;
-  for (std::size_t i = 0; i < dimension(); ++i) names.push_back("x" + std::to_string(i));
+  for (std::size_t i = 0; i < n; ++i) names.push_back(stem + std::to_string(i));
   return names;
 }
+}  // namespace
 
-void Problem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f,
-                             std::span<double> violation, std::span<unsigned char> done,
-                             const BatchControl& control) const {
-  const auto n = static_cast<long>(X.cols());
-  const auto d = static_cast<std::size_t>(X.rows());
-  const std::size_t nc = constraint_count();
-  std::fill(done.begin(), done.begin() + n, static_cast<unsigned char>(0));
-  parallel_for_by_index(n, control.threads, [&](long i) {
-    if (control.expired()) return;  // a time limit: the columns not yet started are skipped
-    const auto k = static_cast<std::size_t>(i);
-    const std::span<const double> x(X.col(i).data(), d);
-    if (nc == 0) {
-      f[k] = control.caps.empty() ? evaluate(x) : evaluate_capped(x, control.caps[k]);
-    } else {
-      ConstraintBuffer c(nc);
-      f[k] = evaluate_constrained(x, c.span());
-      violation[k] = this->violation(c.span());
-    }
-    done[k] = 1;
-  });
+PointRequest BatchRequest::point(std::size_t i, std::size_t m, std::size_t nc, std::size_t nr, std::size_t nm) const {
+  PointRequest p;
+  if (!f.empty()) p.f = f.subspan(i * m, m);
+  if (!c.empty()) p.c = c.subspan(i * nc, nc);
+  if (!r.empty()) p.r = r.subspan(i * nr, nr);
+  if (!metrics.empty()) p.metrics = metrics.subspan(i * nm, nm);
+  if (!control.caps.empty()) p.cap = control.caps[i];
+  return p;
 }
 
-void Problem::evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
-                                        std::span<double> violation, std::span<unsigned char> done,
-                                        const BatchControl& control) const {
-  const auto n = static_cast<long>(X.cols());
-  const auto d = static_cast<std::size_t>(X.rows());
-  const std::size_t nc = constraint_count(), m = objective_count();
-  std::fill(done.begin(), done.begin() + n, static_cast<unsigned char>(0));
-  parallel_for_by_index(n, control.threads, [&](long i) {
-    if (control.expired()) return;
-    const auto k = static_cast<std::size_t>(i);
-    ConstraintBuffer c(nc);
-    evaluate_objectives(std::span<const double>(X.col(i).data(), d), std::span<double>(F.col(i).data(), m), c.span());
-    if (nc > 0) violation[k] = this->violation(c.span());
-    done[k] = 1;
-  });
-}
+std::vector<std::string> Problem::variable_names() const { return numbered(capabilities_.variable_names, dimension(), "x"); }
 
 std::vector<std::string> Problem::objective_names() const {
-  if (objective_count() == 1) return {"f"};
-  std::vector<std::string> names;
-  for (std::size_t i = 0; i < objective_count(); ++i) names.push_back("f" + std::to_string(i));
-  return names;
-}
-
-void Problem::evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const {
-  f[0] = constraint_count() == 0 ? evaluate(x) : evaluate_constrained(x, c);
+  if (objective_count() == 1 && capabilities_.objective_names.empty()) return {"f"};
+  return numbered(capabilities_.objective_names, objective_count(), "f");
 }
 
 std::vector<std::string> Problem::constraint_names() const {
-  std::vector<std::string> names;
-  for (std::size_t i = 0; i < constraint_count(); ++i) names.push_back("c" + std::to_string(i));
-  return names;
+  return numbered(capabilities_.constraint_names, constraint_count(), "c");
 }
 
-double Problem::evaluate_constrained(std::span<const double> x, std::span<double>) const { return evaluate(x); }
+std::size_t Problem::metric_count() const {
+  const PointReporter* rep = reporter();
+  return rep ? rep->metric_names().size() : 0;
+}
+
+void Problem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
+  if (!request.r.empty()) throw std::logic_error("problem '" + name() + "' offers no residuals");
+  if ((!request.c.empty() && constraint_count() > 0) || objective_count() > 1)
+    throw std::logic_error("problem '" + name() + "' declares constraints or objectives but does not evaluate them (evaluate_point)");
+  if (!request.f.empty()) request.f[0] = evaluate(x);
+  if (!request.metrics.empty()) {
+    const PointReporter* rep = reporter();
+    if (!rep) throw std::logic_error("problem '" + name() + "' offers no metrics");
+    const PointReport report = rep->report(x, std::numeric_limits<std::size_t>::max(), false);
+    if (report.metrics.size() != request.metrics.size()) throw std::logic_error("problem '" + name() + "': metric count differs from metric_names()");
+    for (std::size_t k = 0; k < report.metrics.size(); ++k) request.metrics[k] = report.metrics[k].value;
+  }
+}
+
+void Problem::evaluate_batch(const BatchRequest& request) const {
+  const auto n = static_cast<long>(request.size());
+  const auto d = static_cast<std::size_t>(request.X.rows());
+  const std::size_t nc = constraint_count(), m = objective_count(), nr = residual_count();
+  const std::size_t nm = request.metrics.empty() ? 0 : request.metrics.size() / request.size();
+  const bool want_violation = !request.violation.empty() && nc > 0;
+  std::fill(request.done.begin(), request.done.begin() + n, static_cast<unsigned char>(0));
+  parallel_for_by_index(n, request.control.threads, [&](long i) {
+    if (request.control.expired()) return;  // a time limit: the columns not yet started are skipped
+    const auto k = static_cast<std::size_t>(i);
+    PointRequest p = request.point(k, m, nc, nr, nm);
+    ConstraintBuffer own(want_violation && p.c.empty() ? nc : 0);
+    if (want_violation && p.c.empty()) p.c = own.span();
+    evaluate_point(std::span<const double>(request.X.col(i).data(), d), p);
+    if (!request.violation.empty()) request.violation[k] = nc > 0 ? violation(p.c) : 0.0;
+    request.done[k] = 1;
+  });
+}
 
 double Problem::violation(std::span<const double> c) const {
   const double tol = constraint_tolerance();
@@ -100,14 +104,51 @@ double Problem::violation(std::span<const double> c) const {
   return std::min(v, std::numeric_limits<double>::max());
 }
 
-void Problem::residuals(std::span<const double>, std::span<double>) const {
-  throw std::logic_error("problem '" + name() + "' offers no residuals");
+double Problem::evaluate_capped(std::span<const double> x, double cap) const {
+  double f = 0.0;
+  evaluate_point(x, PointRequest{.f = std::span<double>(&f, 1), .cap = cap});
+  return f;
 }
 
-void Problem::residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
-                              int threads) const {
-  parallel_for_by_index(static_cast<long>(xs.size()), threads,
-                        [&](long i) { residuals(xs[static_cast<std::size_t>(i)], rs[static_cast<std::size_t>(i)]); });
+double Problem::evaluate_constrained(std::span<const double> x, std::span<double> c) const {
+  if (objective_count() == 1) {
+    if (constraint_count() == 0) return evaluate(x);
+    double f = 0.0;
+    evaluate_point(x, PointRequest{.f = std::span<double>(&f, 1), .c = c});
+    return f;
+  }
+  std::vector<double> f(objective_count());
+  evaluate_point(x, PointRequest{.f = f, .c = constraint_count() ? c : std::span<double>()});
+  return f[0];
+}
+
+void Problem::evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const {
+  if (objective_count() == 1 && constraint_count() == 0) {
+    f[0] = evaluate(x);
+    return;
+  }
+  evaluate_point(x, PointRequest{.f = f, .c = constraint_count() ? c : std::span<double>()});
+}
+
+void Problem::evaluate_costs(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
+                             std::span<unsigned char> done, const BatchControl& control) const {
+  const std::size_t m = objective_count(), n = static_cast<std::size_t>(X.cols());
+  if (f.size() < n || done.size() < n || (!violation.empty() && violation.size() < n))
+    throw std::logic_error("evaluate_costs: result span smaller than the batch");
+  if (m == 1) {
+    evaluate_batch(BatchRequest{.X = X, .f = f.first(n), .violation = violation.empty() ? violation : violation.first(n),
+                                .done = done.first(n), .control = control});
+    return;
+  }
+  std::vector<double> all(m * n);
+  evaluate_batch(BatchRequest{.X = X, .f = all, .violation = violation.empty() ? violation : violation.first(n),
+                              .done = done.first(n), .control = control});
+  for (std::size_t i = 0; i < n; ++i) f[i] = all[i * m];
+}
+
+void Problem::residuals(std::span<const double> x, std::span<double> r) const {
+  if (residual_count() == 0) throw std::logic_error("problem '" + name() + "' offers no residuals");
+  evaluate_point(x, PointRequest{.r = r});
 }
 
 }  // namespace gaintune

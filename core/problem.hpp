@@ -1,11 +1,20 @@
 #pragma once
-// The problem interface every optimizer sees (pagmo-style: a user problem needs little more
-// than bounds and `evaluate`; the rest are optional capabilities). `evaluate` must be
-// thread-safe: batches are evaluated in parallel by index.
+// The problem interface every optimizer sees (docs/problems.md, the public problem API). A user
+// problem needs only a name, bounds and `evaluate` (pagmo's minimum); everything else is
+// optional, with correct defaults:
+//   - what the problem is (objectives, constraints, residuals, capping, names, a known optimum)
+//     is declared once, in one Capabilities value its constructor sets (declare());
+//   - one point's full evaluation is one request (PointRequest: what is wanted, and a cap);
+//   - a batch is one request (BatchRequest: the points, what is wanted for each, per-point caps,
+//     threads and a deadline) through the one batch entry, evaluate_batch;
+//   - everything else (evaluate_constrained, residuals, ...) is a non-virtual convenience on
+//     these, so a wrapper (ForwardingProblem) overrides only what it changes.
+// Evaluations must be thread-safe: batches are evaluated in parallel by index.
 #include <Eigen/Core>
 #include <array>
 #include <chrono>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -28,14 +37,72 @@ struct Bounds {
   void validate(const std::string& what) const;
 };
 
-/// How a batch is evaluated: threads, and an optional deadline checked before each evaluation
-/// (a wall-clock limit must hold inside a batch of long evaluations too).
+/// What a problem offers beyond f(x), declared once (Problem::declare) and fixed for its life.
+/// The defaults describe pagmo's minimum: one objective, no constraints, nothing else.
+struct Capabilities {
+  /// Names of the decision variables (empty: x0, x1, ...).
+  std::vector<std::string> variable_names = {};
+  /// Objectives, all minimised (docs/multiobjective.md); > 1 needs reference_objectives().
+  std::size_t objectives = 1;
+  std::vector<std::string> objective_names = {};  // empty: "f" for one objective, f0, f1, ... else
+  /// Inequality constraints c(x) <= 0 (pagmo's nic); c_i <= constraint_tolerance is satisfied.
+  std::size_t constraints = 0;
+  std::vector<std::string> constraint_names = {};  // empty: c0, c1, ...
+  double constraint_tolerance = 0.0;
+  /// A residual vector r(x) of this size whose 1/2 |r|^2 is the cost or a monotone surrogate of
+  /// it (least-squares refinement); 0 = not offered.
+  std::size_t residuals = 0;
+  /// Exact capping (de Souza, Ritt & López-Ibáñez 2021; docs/optimizers.md, "Capping"): the
+  /// problem can stop an evaluation once its cost exceeds the request's cap. Unconstrained
+  /// single-objective problems only.
+  bool capping = false;
+  /// The known optimal value f* and a minimiser (benchmark functions).
+  std::optional<double> known_optimum = {};
+  std::optional<std::vector<double>> known_minimizer = {};
+  /// The memory the problem holds, in bytes (an estimate; the run's memory check adds it).
+  double memory_bytes = 0.0;
+};
+
+/// One point's evaluation: what is wanted (non-empty spans) and where it goes. A problem writes
+/// every span it is given and may compute more; an empty span is "not wanted".
+struct PointRequest {
+  /// The objectives (objectives entries). With a cap (capping problems), f[0] may be any value
+  /// v with cap < v <= f(x) once f(x) > cap; f(x) itself when f(x) <= cap.
+  std::span<double> f = {};
+  std::span<double> c = {};        // the constraint values (constraints entries)
+  std::span<double> r = {};        // the residuals (residuals entries)
+  std::span<double> metrics = {};  // the report's metric values (reporter()->metric_names())
+  double cap = std::numeric_limits<double>::infinity();
+};
+
+/// How a batch is evaluated: threads, an optional deadline checked before each evaluation (a
+/// wall-clock limit must hold inside a batch of long evaluations too) and per-point caps.
 struct BatchControl {
   int threads = 1;
-  std::optional<std::chrono::steady_clock::time_point> deadline;
-  /// Optional exact capping (Problem::evaluate_capped): caps[i] for column i, or empty.
+  std::optional<std::chrono::steady_clock::time_point> deadline = {};
+  /// Exact caps (PointRequest::cap) of the columns: caps[i] for column i, or empty (none).
   std::span<const double> caps = {};
   bool expired() const { return deadline && std::chrono::steady_clock::now() >= *deadline; }
+};
+
+/// A batch: the columns of X (dimension x n), and for each column what is wanted, as in
+/// PointRequest, column-major (column i's objectives at f[i*m .. i*m+m), m = objectives; its
+/// constraints at c[i*nc ..], residuals at r[i*nr ..], metrics at metrics[i*nm ..]). violation[i]
+/// gets the column's total violation (Problem::violation; 0 unconstrained); done[i] = 1 for
+/// every column evaluated, 0 for one skipped because the deadline passed.
+struct BatchRequest {
+  const Eigen::Ref<const Eigen::MatrixXd>& X;
+  std::span<double> f = {};
+  std::span<double> violation = {};
+  std::span<double> c = {};
+  std::span<double> r = {};
+  std::span<double> metrics = {};
+  std::span<unsigned char> done = {};
+  BatchControl control = {};
+  std::size_t size() const { return static_cast<std::size_t>(X.cols()); }
+  /// Column i's share of the request (the deadline and threads are the batch's).
+  PointRequest point(std::size_t i, std::size_t objectives, std::size_t constraints, std::size_t residuals,
+                     std::size_t metric_count) const;
 };
 
 /// The feasibility rules (Deb 2000) every algorithm and the evaluation context compare points
@@ -66,154 +133,106 @@ class ConstraintBuffer {
 class Problem {
  public:
   virtual ~Problem() = default;
+
+  // ---- the virtual functions (10): the minimum is name, bounds and evaluate ----
+
   /// Stable identifier, e.g. "pvtol:controller=hob,trajectory=spiral_eight".
   virtual std::string name() const = 0;
+  virtual const Bounds& bounds() const = 0;
+  /// The (first) objective at x. Thread-safe; finite for every x inside the bounds.
+  virtual double evaluate(std::span<const double> x) const = 0;
+  /// One point, everything the request wants. The default writes f[0] = evaluate(x) and the
+  /// metrics from reporter(); a problem that declares constraints, several objectives, residuals
+  /// or capping overrides it.
+  virtual void evaluate_point(std::span<const double> x, const PointRequest& request) const;
+  /// The one batch entry (BatchRequest). The default evaluates the columns in parallel with
+  /// OpenMP (dynamic schedule, control.threads threads) through evaluate_point. If evaluations
+  /// throw, the exception of the lowest column index is rethrown after the loop, so 1 and N
+  /// threads behave the same. A problem with a faster batch path (SIMD lanes) may override it,
+  /// but must keep "result i in slot i, independent of the batch" and these rules.
+  virtual void evaluate_batch(const BatchRequest& request) const;
+  /// Optional: a report of a point (metrics, time series, figures); nullptr = not offered.
+  virtual const PointReporter* reporter() const { return nullptr; }
+  /// Optional: named points every user would compare with (the paper's gains, tuning rules),
+  /// each inside the box.
+  virtual std::vector<NamedPoint> reference_points() const { return {}; }
+  /// The hypervolume's fixed reference point in objective space (objectives entries; required
+  /// when objectives > 1): every point of interest is below it in each objective.
+  virtual std::vector<double> reference_objectives() const { return {}; }
+  /// Optional: about n points of the true Pareto front (benchmarks with known fronts), for
+  /// IGD+ and the additive epsilon indicator; empty if unknown.
+  virtual std::vector<std::vector<double>> true_front(std::size_t /*n*/) const { return {}; }
+
+  // ---- declared once ----
+
+  const Capabilities& capabilities() const { return capabilities_; }
   /// The canonical spec string that rebuilds this problem through the registry: every
   /// parameter with its value ("pvtol:controller=hob,...,w_tv=0.0001"). Set by
   /// ProblemRegistry::make; name() for a problem built by hand.
   std::string spec() const { return spec_.empty() ? name() : spec_; }
   void set_spec(std::string spec) { spec_ = std::move(spec); }
-  virtual const Bounds& bounds() const = 0;
   std::size_t dimension() const { return bounds().size(); }
-  /// Names of the decision variables, in order (default x0, x1, ...).
-  virtual std::vector<std::string> variable_names() const;
-  /// Objective to minimise. Thread-safe; finite for every x inside the bounds.
-  virtual double evaluate(std::span<const double> x) const = 0;
-  /// Exact capping (de Souza, Ritt & López-Ibáñez 2021; docs/optimizers.md, "Capping"): f(x)
-  /// when f(x) <= cap; otherwise f(x) or any value v with cap < v <= f(x) — a problem whose
-  /// cost only grows while it is computed (a closed loop's J over simulated time) may stop as
-  /// soon as it exceeds cap. Unconstrained problems only. The default ignores the cap.
-  virtual double evaluate_capped(std::span<const double> x, double cap) const {
-    (void)cap;
-    return evaluate(x);
-  }
-  /// True when evaluate_capped can stop early (else capping saves nothing).
-  virtual bool supports_capping() const { return false; }
+  std::vector<std::string> variable_names() const;
+  std::size_t objective_count() const { return capabilities_.objectives; }
+  std::vector<std::string> objective_names() const;
+  std::size_t constraint_count() const { return capabilities_.constraints; }
+  std::vector<std::string> constraint_names() const;
+  double constraint_tolerance() const { return capabilities_.constraint_tolerance; }
+  std::size_t residual_count() const { return capabilities_.residuals; }
+  bool supports_capping() const { return capabilities_.capping; }
+  const std::optional<double>& known_optimum() const { return capabilities_.known_optimum; }
+  const std::optional<std::vector<double>>& known_minimizer() const { return capabilities_.known_minimizer; }
+  double memory_bytes() const { return capabilities_.memory_bytes; }
+  /// The number of metrics a request may want (reporter()'s metric names; 0 without a reporter).
+  std::size_t metric_count() const;
 
-  /// Batch evaluation: column i of X (dimension x n) -> f[i], done[i] = 1; a column skipped
-  /// because the deadline passed gets done[i] = 0. The default evaluates the columns in
-  /// parallel with OpenMP (dynamic schedule, control.threads threads). If evaluations throw,
-  /// the exception of the lowest column index is rethrown after the loop, so 1 and N threads
-  /// behave the same (an exception never crosses the OpenMP region). A problem with a faster
-  /// batch path may override it, but must keep "result i in slot i" and these rules.
-  /// For a constrained problem `violation` (same size as f) receives violation(c(x)) of each
-  /// column; for an unconstrained one it may be empty. With control.caps (unconstrained
-  /// problems), f[i] is evaluate_capped(column i, caps[i]); ignoring the caps is always allowed.
-  virtual void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f,
-                              std::span<double> violation, std::span<unsigned char> done,
-                              const BatchControl& control) const;
+  // ---- conveniences over evaluate_point / evaluate_batch ----
 
-  /// Optional: inequality constraints c(x) <= 0 (pagmo's `nic`). constraint_count() == 0 (the
-  /// default) means unconstrained. A constrained problem implements evaluate_constrained, which
-  /// returns f and writes c (constraint_count() entries); evaluate() returns the same f.
-  virtual std::size_t constraint_count() const { return 0; }
-  /// Names of the constraints, in order (default c0, c1, ...).
-  virtual std::vector<std::string> constraint_names() const;
-  virtual double evaluate_constrained(std::span<const double> x, std::span<double> c) const;
-  /// c_i <= tolerance counts as satisfied (default 0, pagmo's c_tol).
-  virtual double constraint_tolerance() const { return 0.0; }
   /// Total violation of constraint values c: the sum of the c_i above the tolerance (0 when
   /// feasible); a NaN constraint counts as the largest finite violation.
   double violation(std::span<const double> c) const;
+  /// f(x) with the exact cap (PointRequest::cap).
+  double evaluate_capped(std::span<const double> x, double cap) const;
+  /// The first objective, writing the constraint values c (constraint_count() entries).
+  double evaluate_constrained(std::span<const double> x, std::span<double> c) const;
+  /// Every objective (objective_count() entries of f) and the constraint values.
+  void evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const;
+  void residuals(std::span<const double> x, std::span<double> r) const;
+  /// The batch entry for the first objective of each column: f[i], violation[i] (may be empty
+  /// when unconstrained), done[i]; a multi-objective problem's other objectives are dropped.
+  void evaluate_costs(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
+                      std::span<unsigned char> done, const BatchControl& control = {}) const;
 
-  /// Optional: several objectives, all minimised (docs/multiobjective.md). With
-  /// objective_count() > 1, evaluate_objectives writes them (objective_count() entries of f)
-  /// and the constraint values (constraint_count() entries of c); evaluate() and
-  /// evaluate_constrained() return the first objective (what single-objective code sees; the
-  /// optimizers refuse such a problem unless they build fronts). The default (one objective)
-  /// writes evaluate_constrained's value.
-  virtual std::size_t objective_count() const { return 1; }
-  /// Names of the objectives, in order (default f0, f1, ...; "f" for one objective).
-  virtual std::vector<std::string> objective_names() const;
-  virtual void evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const;
-  /// The hypervolume's fixed reference point in objective space (objective_count() entries;
-  /// required when objective_count() > 1): every point of interest is below it in each
-  /// objective, and runs are compared by the volume they dominate up to it.
-  virtual std::vector<double> reference_objectives() const { return {}; }
-  /// Optional: about n points of the true Pareto front (benchmarks with known fronts), for
-  /// IGD+ and the additive epsilon indicator; empty if unknown.
-  virtual std::vector<std::vector<double>> true_front(std::size_t /*n*/) const { return {}; }
-  /// Batch of objective vectors: column i of X -> column i of F (objective_count() x n),
-  /// violation[i] (constrained problems; else may be empty), done[i] = 1; the rules of
-  /// evaluate_batch (parallel by index, lowest index's exception, deadline).
-  virtual void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
-                                         std::span<double> violation, std::span<unsigned char> done,
-                                         const BatchControl& control) const;
-
-  /// Optional: a residual vector r(x) whose 1/2 |r|^2 is the cost or a monotone surrogate of
-  /// it (for least-squares refinement). residual_count() == 0 means "not offered".
-  virtual std::size_t residual_count() const { return 0; }
-  virtual void residuals(std::span<const double> x, std::span<double> r) const;
-  /// The residual vectors of many points (rs[i] sized residual_count()), `threads` at most;
-  /// the same values as residuals() point by point. Default: residuals() in parallel by index
-  /// (the lowest index's exception is rethrown).
-  virtual void residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
-                               int threads) const;
-
-  /// Optional: a report of a point (metrics, time series, figures); nullptr = not offered.
-  /// Closed-loop problems return themselves.
-  virtual const PointReporter* reporter() const { return nullptr; }
-  /// Optional: named points every user would compare with (the paper's gains, tuning rules).
-  /// Each lies inside the box.
-  virtual std::vector<NamedPoint> reference_points() const { return {}; }
-
-  /// Optional: the memory this object holds, in bytes (an estimate; the run's memory check adds
-  /// it to the optimizer's).
-  virtual double memory_bytes() const { return 0.0; }
-
-  /// Optional: the known optimal value f* and a minimiser (benchmark functions).
-  virtual std::optional<double> known_optimum() const { return std::nullopt; }
-  virtual std::optional<std::vector<double>> known_minimizer() const { return std::nullopt; }
+ protected:
+  /// Sets what the problem offers (constructors; a wrapper adjusts the inner's).
+  void declare(Capabilities capabilities) { capabilities_ = std::move(capabilities); }
 
  private:
   std::string spec_;
+  Capabilities capabilities_;
 };
 
-/// A problem seen through a wrapper (a pool's gate, a decorator, a scalarisation): every
-/// virtual function forwards to `inner`, so a wrapper overrides only what it changes and cannot
-/// drop a capability by forgetting it (pagmo's rule; docs/problems.md). The spec is the inner's.
+/// A problem seen through a wrapper (a pool's gate, a decorator, a scalarisation): it declares
+/// the inner's capabilities and every virtual function forwards to `inner`, so a wrapper
+/// overrides only what it changes and cannot drop a capability by forgetting it (pagmo's rule;
+/// docs/problems.md). The spec is the inner's.
 class ForwardingProblem : public Problem {
  public:
-  explicit ForwardingProblem(const Problem& inner) : inner_(inner) { set_spec(inner.spec()); }
+  explicit ForwardingProblem(const Problem& inner) : inner_(inner) {
+    set_spec(inner.spec());
+    declare(inner.capabilities());
+  }
   const Problem& inner() const { return inner_; }
 
   std::string name() const override { return inner_.name(); }
   const Bounds& bounds() const override { return inner_.bounds(); }
-  std::vector<std::string> variable_names() const override { return inner_.variable_names(); }
   double evaluate(std::span<const double> x) const override { return inner_.evaluate(x); }
-  double evaluate_capped(std::span<const double> x, double cap) const override { return inner_.evaluate_capped(x, cap); }
-  bool supports_capping() const override { return inner_.supports_capping(); }
-  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
-                      std::span<unsigned char> done, const BatchControl& control) const override {
-    inner_.evaluate_batch(X, f, violation, done, control);
-  }
-  std::size_t constraint_count() const override { return inner_.constraint_count(); }
-  std::vector<std::string> constraint_names() const override { return inner_.constraint_names(); }
-  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override { return inner_.evaluate_constrained(x, c); }
-  double constraint_tolerance() const override { return inner_.constraint_tolerance(); }
-  std::size_t objective_count() const override { return inner_.objective_count(); }
-  std::vector<std::string> objective_names() const override { return inner_.objective_names(); }
-  void evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const override {
-    inner_.evaluate_objectives(x, f, c);
-  }
-  std::vector<double> reference_objectives() const override { return inner_.reference_objectives(); }
-  std::vector<std::vector<double>> true_front(std::size_t n) const override { return inner_.true_front(n); }
-  void evaluate_objectives_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, Eigen::Ref<Eigen::MatrixXd> F,
-                                 std::span<double> violation, std::span<unsigned char> done,
-                                 const BatchControl& control) const override {
-    inner_.evaluate_objectives_batch(X, F, violation, done, control);
-  }
-  std::size_t residual_count() const override { return inner_.residual_count(); }
-  void residuals(std::span<const double> x, std::span<double> r) const override { inner_.residuals(x, r); }
-  void residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
-                       int threads) const override {
-    inner_.residuals_batch(xs, rs, threads);
-  }
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override { inner_.evaluate_point(x, request); }
+  void evaluate_batch(const BatchRequest& request) const override { inner_.evaluate_batch(request); }
   const PointReporter* reporter() const override { return inner_.reporter(); }
   std::vector<NamedPoint> reference_points() const override { return inner_.reference_points(); }
-  double memory_bytes() const override { return inner_.memory_bytes(); }
-  std::optional<double> known_optimum() const override { return inner_.known_optimum(); }
-  std::optional<std::vector<double>> known_minimizer() const override { return inner_.known_minimizer(); }
+  std::vector<double> reference_objectives() const override { return inner_.reference_objectives(); }
+  std::vector<std::vector<double>> true_front(std::size_t n) const override { return inner_.true_front(n); }
 
  private:
   const Problem& inner_;

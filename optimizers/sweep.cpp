@@ -46,15 +46,13 @@ void SweepDriver::check_problem(const Problem& problem) const {
   // A's own checks on what its subproblems look like: the box, constraints, no residuals.
   class Probe final : public Problem {
    public:
-    Probe(const Problem& p, std::size_t constraints) : p_(p), nc_(constraints) {}
+    Probe(const Problem& p, std::size_t constraints) : p_(p) { declare(Capabilities{.constraints = constraints}); }
     std::string name() const override { return p_.name() + " (scalarised)"; }
     const Bounds& bounds() const override { return p_.bounds(); }
     double evaluate(std::span<const double>) const override { return 0.0; }
-    std::size_t constraint_count() const override { return nc_; }
 
    private:
     const Problem& p_;
-    std::size_t nc_;
   };
   base_->check_problem(Probe(problem, (problem.constraint_count() > 0 ? 1 : 0) + (opt_.method == "epsilon" ? 1 : 0)));
 }
@@ -68,34 +66,36 @@ class Scalarised final : public Problem {
       : ctx_(ctx), w_(std::move(weights)), eps_(eps),
         // The augmented Tchebycheff on objectives normalised from the utopia to the reference
         // point (rho = 1e-4 keeps weakly dominated points out).
-        tch_{std::move(utopia), ctx.problem().reference_objectives(), 1e-4, 0.0} {}
+        tch_{std::move(utopia), ctx.problem().reference_objectives(), 1e-4, 0.0} {
+    declare(Capabilities{.variable_names = ctx_.problem().variable_names(),
+                         .constraints = static_cast<std::size_t>((ctx_.constrained() ? 1 : 0) + (std::isnan(eps_) ? 0 : 1))});
+  }
   std::string name() const override { return ctx_.problem().name() + " (scalarised)"; }
   const Bounds& bounds() const override { return ctx_.bounds(); }
-  std::vector<std::string> variable_names() const override { return ctx_.problem().variable_names(); }
-  std::size_t constraint_count() const override {
-    return (ctx_.constrained() ? 1 : 0) + (std::isnan(eps_) ? 0 : 1);
-  }
   double evaluate(std::span<const double> x) const override {
     ConstraintBuffer c(constraint_count());
-    return evaluate_constrained(x, c.span());
+    double f = 0.0;
+    evaluate_point(x, PointRequest{.f = std::span<double>(&f, 1), .c = c.span()});
+    return f;
   }
-  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override {
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     const Eigen::Map<const Eigen::MatrixXd> X(x.data(), static_cast<long>(x.size()), 1);
     double f = 0.0;
     unsigned char done = 0;
-    batch(X, std::span<double>(&f, 1), c, 1, std::span<unsigned char>(&done, 1));
+    ConstraintBuffer c(constraint_count());
+    batch(X, std::span<double>(&f, 1), request.c.empty() ? c.span() : request.c, constraint_count(), std::span<unsigned char>(&done, 1));
     if (!done) throw BudgetExhausted();
-    return f;
+    if (!request.f.empty()) request.f[0] = f;
   }
   /// One batch of the run's context (which evaluates in parallel); never called concurrently
   /// (the sub-run's context calls it from the run's thread).
-  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
-                      std::span<unsigned char> done, const BatchControl&) const override {
-    const std::size_t nc = constraint_count();
-    std::vector<double> c(nc * static_cast<std::size_t>(X.cols()));
-    batch(X, f, c, nc, done);
-    for (long i = 0; i < X.cols(); ++i)
-      if (nc > 0) violation[static_cast<std::size_t>(i)] = this->violation(std::span<const double>(c).subspan(static_cast<std::size_t>(i) * nc, nc));
+  void evaluate_batch(const BatchRequest& request) const override {
+    const std::size_t nc = constraint_count(), n = request.size();
+    std::vector<double> c(request.c.empty() ? nc * n : 0), f(request.f.empty() ? n : 0);
+    const std::span<double> cs = request.c.empty() ? std::span<double>(c) : request.c;
+    batch(request.X, request.f.empty() ? std::span<double>(f) : request.f, cs, nc, request.done);
+    if (!request.violation.empty())
+      for (std::size_t i = 0; i < n; ++i) request.violation[i] = nc > 0 ? violation(cs.subspan(i * nc, nc)) : 0.0;
   }
 
  private:

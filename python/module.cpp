@@ -235,6 +235,7 @@ class PythonProblem final : public Problem {
       }
       if (names_.size() != d) throw InputError("python problem: variable_names: " + std::to_string(names_.size()) + " names for dimension " + std::to_string(d));
     }
+    declare(Capabilities{.variable_names = names_, .constraints = nic_});
   }
   ~PythonProblem() override {
     py::gil_scoped_acquire gil;
@@ -242,13 +243,18 @@ class PythonProblem final : public Problem {
   }
   std::string name() const override { return name_; }
   const Bounds& bounds() const override { return bounds_; }
-  std::vector<std::string> variable_names() const override { return names_.empty() ? Problem::variable_names() : names_; }
   double evaluate(std::span<const double> x) const override {
     ConstraintBuffer c(nic_);
-    return evaluate_constrained(x, c.span());
+    return fitness(x, c.span());
   }
-  std::size_t constraint_count() const override { return nic_; }
-  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override {
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
+    if (!request.r.empty() || !request.metrics.empty()) return Problem::evaluate_point(x, request);  // not offered: throws
+    ConstraintBuffer own(request.c.empty() ? nic_ : 0);
+    const double f = fitness(x, request.c.empty() ? own.span() : request.c);
+    if (!request.f.empty()) request.f[0] = f;
+  }
+  /// fitness(x): f, writing the constraint values c (nic entries).
+  double fitness(std::span<const double> x, std::span<double> c) const {
     py::gil_scoped_acquire gil;
     py::array_t<double> a(static_cast<py::ssize_t>(x.size()), x.data());
     const py::object r = obj_.attr("fitness")(a);
@@ -264,9 +270,9 @@ class PythonProblem final : public Problem {
     for (std::size_t k = 0; k < nic_; ++k) c[k] = v.data()[1 + k];  // NaN counts as the largest violation (Problem::violation)
     return checked(v.data()[0], 0);
   }
-  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
-                      std::span<unsigned char> done, const BatchControl& control) const override {
-    if (!has_batch_) return Problem::evaluate_batch(X, f, violation, done, control);
+  void evaluate_batch(const BatchRequest& request) const override {
+    if (!has_batch_ || !request.r.empty() || !request.metrics.empty() || request.f.empty()) return Problem::evaluate_batch(request);
+    const auto& X = request.X;
     py::gil_scoped_acquire gil;
     const py::array_t<double> block = rows_of(X);
     const Array out = array_arg(obj_.attr("batch_fitness")(block), name_ + ": batch_fitness");
@@ -275,15 +281,15 @@ class PythonProblem final : public Problem {
     if (!ok)
       throw InputError(name_ + ": batch_fitness returned shape " + shape_text(out) + " for " + std::to_string(X.cols()) + " points (expected (" +
                        std::to_string(X.cols()) + (nic_ ? ", " + std::to_string(1 + nic_) + ")" : std::string(",)")) + ")");
-    ConstraintBuffer c(nic_);
+    ConstraintBuffer buffer(nic_);
     for (long i = 0; i < X.cols(); ++i) {
+      const auto k = static_cast<std::size_t>(i);
       const double* row = out.data() + i * static_cast<long>(1 + nic_);
-      f[i] = checked(row[0], i);
-      if (nic_) {
-        for (std::size_t k = 0; k < nic_; ++k) c.span()[k] = row[1 + k];
-        violation[i] = Problem::violation(c.span());
-      }
-      done[i] = 1;
+      request.f[k] = checked(row[0], i);
+      const std::span<double> c = request.c.empty() ? buffer.span() : request.c.subspan(k * nic_, nic_);
+      for (std::size_t j = 0; j < nic_; ++j) c[j] = row[1 + j];
+      if (!request.violation.empty()) request.violation[k] = nic_ ? Problem::violation(c) : 0.0;
+      request.done[k] = 1;
     }
   }
 
@@ -789,7 +795,7 @@ PYBIND11_MODULE(_gaintune, m) {
         control.threads = threads;
         {
           py::gil_scoped_release release;
-          h.p->evaluate_batch(cols, f, v, done, control);
+          h.p->evaluate_costs(cols, f, v, done, control);
         }
         return array_of(f);
       }, py::arg("X"), py::arg("threads") = 1)
@@ -943,7 +949,7 @@ PYBIND11_MODULE(_gaintune, m) {
     py::gil_scoped_release release;
     for (int r = 0; r < repeats; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
-      h.p->evaluate_batch(cols, f, v, done, control);
+      h.p->evaluate_costs(cols, f, v, done, control);
       seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     return seconds;

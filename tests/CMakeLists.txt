@@ -86,7 +86,7 @@ add_test(NAME "plugin: missing entry point is refused"
   COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_missing_symbol.so': no symbol 'gaintune_plugin_entry'"
           $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_missing_symbol> optimizers)
 add_test(NAME "plugin: wrong ABI version is refused"
-  COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_version.so': plugin ABI version 99, this gaintune supports 5"
+  COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_version.so': plugin ABI version 99, this gaintune supports 6"
           $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_version> optimizers)
 add_test(NAME "plugin: duplicate name is refused"
   COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_duplicate.so': optimizer 'fa' is already registered \\(by builtin\\)"
@@ -160,6 +160,9 @@ add_test(NAME "paper reproduction: the document from miniature suites has every 
 add_test(NAME "docs: parameters.md equals the problems' own descriptions"
   COMMAND env GAINTUNE=$<TARGET_FILE:gaintune> bash ${PROJECT_SOURCE_DIR}/scripts/param-docs --check)
 set_tests_properties("docs: parameters.md equals the problems' own descriptions" PROPERTIES LABELS "fast")
+add_test(NAME "structure: the public problem interface stays narrow"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_structure.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties("structure: the public problem interface stays narrow" PROPERTIES LABELS "fast")
 
 # The Python package (python/; docs/python.md): pytest, one ctest entry per file, with the build's
 # package on PYTHONPATH and the CLI of the same build for the byte-identity tests.

@@ -64,7 +64,7 @@ std::size_t check_capped(const Problem& p, std::size_t n) {
     closed_loop::set_simd_path(path);
     std::vector<double> f(caps.size());
     std::vector<unsigned char> done(caps.size());
-    p.evaluate_batch(X, f, {}, done, BatchControl{2, std::nullopt, caps});
+    p.evaluate_costs(X, f, {}, done, BatchControl{2, std::nullopt, caps});
     for (std::size_t i = 0; i < f.size(); ++i) {
       INFO("path " << closed_loop::to_string(path) << " column " << i << " cap " << caps[i]);
       CHECK(done[i] == 1);
@@ -179,16 +179,17 @@ TEST_CASE("capping: pooled runs cap through the gate, bit for bit the runs alone
     std::mutex compute;
     // The gate's problem counts, through a thin view, the capped columns it is given.
     struct Counting final : Problem {
-      explicit Counting(std::shared_ptr<const Problem> p) : p_(std::move(p)) { set_spec(p_->spec()); }
+      explicit Counting(std::shared_ptr<const Problem> p) : p_(std::move(p)) {
+        set_spec(p_->spec());
+        declare(p_->capabilities());
+      }
       std::string name() const override { return p_->name(); }
       const Bounds& bounds() const override { return p_->bounds(); }
       double evaluate(std::span<const double> x) const override { return p_->evaluate(x); }
-      double evaluate_capped(std::span<const double> x, double cap) const override { return p_->evaluate_capped(x, cap); }
-      bool supports_capping() const override { return true; }
-      void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v, std::span<unsigned char> done,
-                          const BatchControl& control) const override {
-        for (double c : control.caps) capped += std::isfinite(c) ? 1 : 0;
-        p_->evaluate_batch(X, f, v, done, control);
+      void evaluate_point(std::span<const double> x, const PointRequest& request) const override { p_->evaluate_point(x, request); }
+      void evaluate_batch(const BatchRequest& request) const override {
+        for (double c : request.control.caps) capped += std::isfinite(c) ? 1 : 0;
+        p_->evaluate_batch(request);
       }
       std::shared_ptr<const Problem> p_;
       mutable std::atomic<std::size_t> capped{0};

@@ -19,11 +19,11 @@ class HalfLine final : public Problem {
  public:
   std::string name() const override { return "halfline"; }
   const Bounds& bounds() const override { return b_; }
+  HalfLine() { declare(Capabilities{.constraints = 1}); }
   double evaluate(std::span<const double> x) const override { return x[0]; }
-  std::size_t constraint_count() const override { return 1; }
-  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override {
-    c[0] = 0.5 - x[0];
-    return x[0];
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
+    if (!request.c.empty()) request.c[0] = 0.5 - x[0];
+    if (!request.f.empty()) request.f[0] = x[0];
   }
 
  private:

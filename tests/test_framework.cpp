@@ -372,13 +372,12 @@ class BatchSizes final : public Problem {
     if (x[0] == 13.0) throw std::runtime_error("evaluation failed at x0 = 13");
     return x[0] * x[0] + x[1] * x[1];
   }
-  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> v,
-                      std::span<unsigned char> done, const BatchControl& control) const override {
+  void evaluate_batch(const BatchRequest& request) const override {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      sizes_.push_back(static_cast<std::size_t>(X.cols()));
+      sizes_.push_back(request.size());
     }
-    Problem::evaluate_batch(X, f, v, done, control);
+    Problem::evaluate_batch(request);
   }
   std::vector<std::size_t> sizes() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -429,7 +428,7 @@ TEST_CASE("pooled evaluation: a round holds every member's points, results go ba
     X.row(0) << 1.0, 2.0, 3.0;
     std::vector<double> fa(3), fb(1);
     std::vector<unsigned char> da(3);
-    std::thread t([&] { a.evaluate_batch(X, fa, {}, da, BatchControl{}); });
+    std::thread t([&] { a.evaluate_costs(X, fa, {}, da, BatchControl{}); });
     const std::array<double, 2> y{5.0, 0.0};
     fb[0] = b.evaluate(y);
     t.join();
@@ -543,4 +542,72 @@ TEST_CASE("wrappers forward every capability they do not change (ForwardingProbl
   CHECK(goal->memory_bytes() == plain->memory_bytes());
   CHECK(goal->reference_points().size() == plain->reference_points().size());
   CHECK(goal->constraint_count() == 1);
+}
+
+TEST_CASE("a user problem needs only name, bounds and evaluate (pagmo's minimum)", "[core][problem]") {
+  class Minimal final : public Problem {
+   public:
+    std::string name() const override { return "minimal"; }
+    const Bounds& bounds() const override { return box_; }
+    double evaluate(std::span<const double> x) const override { return (x[0] - 1.0) * (x[0] - 1.0) + x[1] * x[1]; }
+
+   private:
+    Bounds box_{{-5.0, -5.0}, {5.0, 5.0}};
+  };
+  const Minimal p;
+  CHECK(p.variable_names() == std::vector<std::string>{"x0", "x1"});
+  CHECK(p.objective_names() == std::vector<std::string>{"f"});
+  CHECK(p.constraint_count() == 0);
+  CHECK(p.residual_count() == 0);
+  CHECK_FALSE(p.supports_capping());
+  CHECK(p.metric_count() == 0);
+  // The defaults: a capped evaluation is the full one, a batch is the points one by one, and a
+  // request for what the problem does not offer is refused, not answered wrongly.
+  const std::vector<double> x{2.0, 3.0};
+  CHECK(p.evaluate_capped(x, 0.5) == 10.0);
+  Eigen::MatrixXd X(2, 3);
+  X << 1, 2, 0, 0, 3, 1;
+  std::vector<double> f(3), v(3, -1.0);
+  std::vector<unsigned char> done(3);
+  p.evaluate_batch(BatchRequest{.X = X, .f = f, .violation = v, .done = done, .control = {.threads = 2}});
+  CHECK(f == std::vector<double>{0.0, 10.0, 2.0});
+  CHECK(v == std::vector<double>{0.0, 0.0, 0.0});
+  CHECK(done == std::vector<unsigned char>{1, 1, 1});
+  std::vector<double> r(2);
+  CHECK_THROWS_AS(p.evaluate_point(x, PointRequest{.r = r}), std::logic_error);
+  CHECK_THROWS_AS(p.evaluate_point(x, PointRequest{.metrics = r}), std::logic_error);
+  // Tuned like any registered problem.
+  const RunResult result = minimize(p, *OptimizerRegistry::global().make("cmaes"), Budget{2000, std::nullopt, std::nullopt}, RunOptions{});
+  CHECK(result.best_f < 1e-8);
+}
+
+TEST_CASE("a batch request wants any mix of objectives, constraints, residuals and metrics", "[core][problem]") {
+  // Each want of a column equals the point request's, on problems of every capability.
+  for (const std::string spec : {"pvtol:horizon=2,gains=paper", "pid", "binh_korn", "rosenbrock:dim=3", "g06",
+                                 "pvtol:horizon=2,gains=paper,require=rms_error<0.5"}) {
+    INFO(spec);
+    const auto p = ProblemRegistry::global().make(spec);
+    const std::size_t d = p->dimension(), m = p->objective_count(), nc = p->constraint_count(), nr = p->residual_count(),
+                      nm = p->metric_count();
+    Eigen::MatrixXd X(static_cast<long>(d), 3);
+    Rng rng(3);
+    for (long i = 0; i < 3; ++i)
+      for (std::size_t k = 0; k < d; ++k) X(static_cast<long>(k), i) = rng.uniform(p->bounds().lower[k], p->bounds().upper[k]);
+    std::vector<double> f(3 * m), c(3 * nc), r(3 * nr), metrics(3 * nm), v(3);
+    std::vector<unsigned char> done(3);
+    p->evaluate_batch(BatchRequest{.X = X, .f = f, .violation = v, .c = c, .r = r, .metrics = metrics, .done = done,
+                                   .control = {.threads = 2}});
+    for (long i = 0; i < 3; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      std::vector<double> pf(m), pc(nc), pr(nr), pm(nm);
+      p->evaluate_point(std::span<const double>(X.col(i).data(), d), PointRequest{.f = pf, .c = pc, .r = pr, .metrics = pm});
+      CHECK(done[k] == 1);
+      CHECK(std::equal(pf.begin(), pf.end(), f.begin() + static_cast<long>(k * m)));
+      CHECK(std::equal(pc.begin(), pc.end(), c.begin() + static_cast<long>(k * nc)));
+      CHECK(std::equal(pr.begin(), pr.end(), r.begin() + static_cast<long>(k * nr)));
+      CHECK(std::equal(pm.begin(), pm.end(), metrics.begin() + static_cast<long>(k * nm)));
+      CHECK(v[k] == (nc ? p->violation(pc) : 0.0));
+      CHECK(pf[0] == p->evaluate(std::span<const double>(X.col(i).data(), d)));
+    }
+  }
 }

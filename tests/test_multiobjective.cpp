@@ -432,8 +432,9 @@ TEST_CASE("goals: a batch of PVTOL objectives and requirements in the SIMD lanes
       std::vector<unsigned char> done(v.size());
       BatchControl control;
       control.threads = 2;
-      p->evaluate_objectives_batch(X, F, v, done, control);
-      p->evaluate_batch(X, fb, vb, done, control);
+      p->evaluate_batch(BatchRequest{.X = X, .f = std::span<double>(F.data(), static_cast<std::size_t>(F.size())), .violation = v,
+                                     .done = done, .control = control});
+      p->evaluate_costs(X, fb, vb, done, control);
       for (long i = 0; i < X.cols(); ++i) {
         const std::span<const double> x(X.col(i).data(), d);
         std::vector<double> f(m), c(nc);

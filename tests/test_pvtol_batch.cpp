@@ -261,15 +261,19 @@ TEST_CASE("residual batches in lanes equal simulate_residuals() bit for bit: 203
       }
     }
   }
-  // Through the problem: PvtolProblem::residuals_batch against residuals() on the simd path in use.
+  // Through the problem: a batch request for residuals against residuals() on the simd path in use.
   const auto p = ProblemRegistry::global().make("pvtol:controller=hob,horizon=4,gains=b1+b2+b3");
-  std::vector<std::vector<double>> xs{{9, 6.8, 7.3}, {0.5, 0.5, 0.5}, {20, 30, 30}, {12, 3, 25}};
-  std::vector<std::vector<double>> rs(xs.size(), std::vector<double>(p->residual_count()));
-  p->residuals_batch(xs, rs, 2);
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    std::vector<double> r(p->residual_count());
-    p->residuals(xs[i], r);
-    CHECK(r == rs[i]);
+  Eigen::MatrixXd X(3, 4);
+  X << 9, 0.5, 20, 12, 6.8, 0.5, 30, 3, 7.3, 0.5, 30, 25;
+  const std::size_t nr = p->residual_count();
+  std::vector<double> rs(4 * nr);
+  std::vector<unsigned char> done(4);
+  p->evaluate_batch(BatchRequest{.X = X, .r = rs, .done = done, .control = BatchControl{.threads = 2}});
+  for (long i = 0; i < 4; ++i) {
+    std::vector<double> r(nr);
+    p->residuals(std::span<const double>(X.col(i).data(), 3), r);
+    CHECK(done[static_cast<std::size_t>(i)] == 1);
+    CHECK(std::equal(r.begin(), r.end(), rs.begin() + i * static_cast<long>(nr)));
   }
 }
 
@@ -307,7 +311,7 @@ TEST_CASE("PvtolProblem::evaluate_batch: every path gives evaluate()'s values, n
     closed_loop::set_simd_path(path);
     std::vector<double> f(static_cast<std::size_t>(X.cols()));
     std::vector<unsigned char> done(f.size());
-    cost.evaluate_batch(X, f, {}, done, BatchControl{2, std::nullopt});
+    cost.evaluate_costs(X, f, {}, done, BatchControl{2, std::nullopt});
     INFO("path " << closed_loop::to_string(path));
     for (std::size_t j = 0; j < f.size(); ++j) {
       CHECK(done[j] == 1);
@@ -375,7 +379,7 @@ TEST_CASE("robust cost: the mean or CVaR of J over the sampled scenarios, batche
       closed_loop::set_simd_path(path);
       std::vector<double> f(4);
       std::vector<unsigned char> done(4);
-      cost.evaluate_batch(X, f, {}, done, BatchControl{2, std::nullopt});
+      cost.evaluate_costs(X, f, {}, done, BatchControl{2, std::nullopt});
       for (long c = 0; c < 4; ++c) {
         INFO("path " << closed_loop::to_string(path) << " column " << c);
         CHECK(done[static_cast<std::size_t>(c)] == 1);

@@ -14,13 +14,14 @@
 
 class ThreadRecorder final : public gaintune::Problem {
  public:
-  explicit ThreadRecorder(const gaintune::Problem& p) : p_(p) {}
+  explicit ThreadRecorder(const gaintune::Problem& p) : p_(p) {
+    declare(gaintune::Capabilities{.residuals = p.residual_count()});
+  }
   std::string name() const override { return p_.name(); }
   const gaintune::Bounds& bounds() const override { return p_.bounds(); }
-  std::size_t residual_count() const override { return p_.residual_count(); }
-  void residuals(std::span<const double> x, std::span<double> r) const override {
+  void evaluate_point(std::span<const double> x, const gaintune::PointRequest& request) const override {
     note_thread();
-    p_.residuals(x, r);
+    p_.evaluate_point(x, request);
   }
   double evaluate(std::span<const double> x) const override {
     note_thread();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "core/error.hpp"
 
@@ -183,6 +184,11 @@ BbobFunction::BbobFunction(int function, std::size_t dim, int instance)
         for (std::size_t k = 0; k < dim; ++k)
           M_[i][j] += R_[i][k] * std::pow(std::sqrt(10.0), static_cast<double>(k) / (n - 1.0)) * Q[k][j];
   }
+  Capabilities caps;
+  caps.known_optimum = fopt_;
+  caps.known_minimizer = xopt_;
+  caps.residuals = residual_size();
+  declare(std::move(caps));
 }
 
 std::string BbobFunction::name() const {
@@ -229,14 +235,19 @@ double BbobFunction::evaluate_unbounded(std::span<const double> xin) const {
   return 0.0;
 }
 
-std::size_t BbobFunction::residual_count() const {
+std::size_t BbobFunction::residual_size() const {
   // Least-squares forms exist for the sums of squares: f1 (z), f8/f9 (Rosenbrock terms).
   if (function_ == 1) return dim_;
   if (function_ == 8 || function_ == 9) return 2 * (dim_ - 1);
   return 0;
 }
 
-void BbobFunction::residuals(std::span<const double> x, std::span<double> r) const {
+void BbobFunction::evaluate_point(std::span<const double> x, const PointRequest& request) const {
+  if (!request.f.empty()) request.f[0] = evaluate(x);
+  if (!request.r.empty()) residual_vector(x, request.r);
+}
+
+void BbobFunction::residual_vector(std::span<const double> x, std::span<double> r) const {
   // 1/2 |r|^2 = (f - fopt) / 2: a monotone surrogate of f.
   std::vector<double> z(x.begin(), x.end());
   if (function_ == 1) {
@@ -248,7 +259,7 @@ void BbobFunction::residuals(std::span<const double> x, std::span<double> r) con
   else if (function_ == 9)
     z = affine(M_, z, 0.5);
   else
-    return Problem::residuals(x, r);
+    throw std::logic_error("problem '" + name() + "' offers no residuals");
   for (std::size_t i = 0; i + 1 < dim_; ++i) {
     r[2 * i] = 10.0 * (z[i] * z[i] - z[i + 1]);
     r[2 * i + 1] = 1.0 - z[i];

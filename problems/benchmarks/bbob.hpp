@@ -28,13 +28,13 @@ class BbobFunction final : public Problem {
   double evaluate(std::span<const double> x) const override;
   /// Also accepts points outside the domain (COCO's regression data does).
   double evaluate_unbounded(std::span<const double> x) const;
-  std::optional<double> known_optimum() const override { return fopt_; }
-  std::optional<std::vector<double>> known_minimizer() const override { return xopt_; }
-  std::size_t residual_count() const override;
-  void residuals(std::span<const double> x, std::span<double> r) const override;
+  /// f, and the residuals of the sums of squares (f1, f8, f9).
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
   int function() const { return function_; }
 
  private:
+  std::size_t residual_size() const;
+  void residual_vector(std::span<const double> x, std::span<double> r) const;
   int function_, instance_;
   std::size_t dim_;
   Bounds bounds_;

@@ -11,6 +11,11 @@ Cec2006Problem::Cec2006Problem(Cec2006 kind) : kind_(kind) {
     case Cec2006::g08: bounds_ = {{0.0, 0.0}, {10.0, 10.0}}; break;
     case Cec2006::g24: bounds_ = {{0.0, 0.0}, {3.0, 4.0}}; break;
   }
+  Capabilities caps;
+  caps.constraints = 2;
+  caps.known_optimum = optimum();
+  caps.known_minimizer = minimizer();
+  declare(std::move(caps));
 }
 
 std::string Cec2006Problem::name() const {
@@ -24,10 +29,17 @@ std::string Cec2006Problem::name() const {
 
 double Cec2006Problem::evaluate(std::span<const double> x) const {
   double c[2];
-  return evaluate_constrained(x, c);
+  return constrained_cost(x, c);
 }
 
-double Cec2006Problem::evaluate_constrained(std::span<const double> x, std::span<double> c) const {
+void Cec2006Problem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
+  double own[2];
+  const double f = constrained_cost(x, request.c.empty() ? std::span<double>(own) : request.c);
+  if (!request.f.empty()) request.f[0] = f;
+  if (!request.r.empty()) Problem::evaluate_point(x, PointRequest{.r = request.r});  // not offered: throws
+}
+
+double Cec2006Problem::constrained_cost(std::span<const double> x, std::span<double> c) const {
   const double x1 = x[0], x2 = x[1];
   switch (kind_) {
     case Cec2006::g06:
@@ -51,7 +63,7 @@ double Cec2006Problem::evaluate_constrained(std::span<const double> x, std::span
   return 0.0;
 }
 
-std::optional<double> Cec2006Problem::known_optimum() const {
+std::optional<double> Cec2006Problem::optimum() const {
   switch (kind_) {
     case Cec2006::g06: return -6961.81387558015;
     case Cec2006::g08: return -0.0958250414180359;
@@ -60,7 +72,7 @@ std::optional<double> Cec2006Problem::known_optimum() const {
   return std::nullopt;
 }
 
-std::optional<std::vector<double>> Cec2006Problem::known_minimizer() const {
+std::optional<std::vector<double>> Cec2006Problem::minimizer() const {
   switch (kind_) {
     case Cec2006::g06: return std::vector<double>{14.09500000000000064, 0.8429607892154795668};
     case Cec2006::g08: return std::vector<double>{1.22797135260752599, 4.24537336612274885};

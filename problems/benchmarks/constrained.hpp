@@ -17,12 +17,13 @@ class Cec2006Problem final : public Problem {
   std::string name() const override;
   const Bounds& bounds() const override { return bounds_; }
   double evaluate(std::span<const double> x) const override;
-  std::size_t constraint_count() const override { return 2; }
-  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override;
-  std::optional<double> known_optimum() const override;
-  std::optional<std::vector<double>> known_minimizer() const override;
+  /// f and the two constraints.
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
 
  private:
+  double constrained_cost(std::span<const double> x, std::span<double> c) const;
+  std::optional<double> optimum() const;
+  std::optional<std::vector<double>> minimizer() const;
   Cec2006 kind_;
   Bounds bounds_;
 };

@@ -51,22 +51,29 @@ MultiObjectiveProblem::MultiObjectiveProblem(MultiObjective kind, std::size_t di
   if (kind == MultiObjective::zdt4)
     for (std::size_t i = 1; i < n; ++i) bounds_.lower[i] = -5.0, bounds_.upper[i] = 5.0;
   if (kind == MultiObjective::binh_korn) bounds_ = {{0.0, 0.0}, {5.0, 3.0}};
+  Capabilities caps;
+  caps.objectives = m_;
+  caps.constraints = kind == MultiObjective::binh_korn ? 2 : 0;
+  declare(std::move(caps));
 }
 
 std::string MultiObjectiveProblem::name() const { return to_string(kind_); }
 
 double MultiObjectiveProblem::evaluate(std::span<const double> x) const {
   double c[2];
-  return evaluate_constrained(x, c);
-}
-
-double MultiObjectiveProblem::evaluate_constrained(std::span<const double> x, std::span<double> c) const {
   std::vector<double> f(m_);
-  evaluate_objectives(x, f, c);
+  objectives(x, f, c);
   return f[0];
 }
 
-void MultiObjectiveProblem::evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const {
+void MultiObjectiveProblem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
+  double c[2];
+  std::vector<double> f(request.f.empty() ? m_ : 0);
+  objectives(x, request.f.empty() ? std::span<double>(f) : request.f, request.c.empty() ? std::span<double>(c) : request.c);
+  if (!request.r.empty()) Problem::evaluate_point(x, PointRequest{.r = request.r});  // not offered: throws
+}
+
+void MultiObjectiveProblem::objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const {
   const std::size_t n = x.size();
   double tail = 0.0;  // ZDT: the sum over x_2..x_n
   for (std::size_t i = 1; i < n; ++i) tail += x[i];

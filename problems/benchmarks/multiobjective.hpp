@@ -26,14 +26,13 @@ class MultiObjectiveProblem final : public Problem {
   std::string name() const override;
   const Bounds& bounds() const override { return bounds_; }
   double evaluate(std::span<const double> x) const override;
-  std::size_t constraint_count() const override { return kind_ == MultiObjective::binh_korn ? 2 : 0; }
-  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override;
-  std::size_t objective_count() const override { return m_; }
-  void evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const override;
+  /// The objectives and (Binh-Korn) the two constraints.
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
   std::vector<double> reference_objectives() const override;
   std::vector<std::vector<double>> true_front(std::size_t n) const override;
 
  private:
+  void objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const;
   MultiObjective kind_;
   std::size_t m_;
   Bounds bounds_;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
@@ -35,6 +36,11 @@ TextbookFunction::TextbookFunction(Textbook kind, std::size_t dim, bool shift, s
     Rng rng(derive_seed(seed, 0, Stream::problem));
     for (auto& v : minimizer_) v = rng.uniform(-0.8 * half, 0.8 * half);
   }
+  Capabilities caps;
+  caps.known_optimum = 0.0;
+  caps.known_minimizer = minimizer_;
+  caps.residuals = residual_size();
+  declare(std::move(caps));
 }
 
 std::string TextbookFunction::name() const {
@@ -82,7 +88,7 @@ double TextbookFunction::evaluate(std::span<const double> x) const {
   return 0.0;
 }
 
-std::size_t TextbookFunction::residual_count() const {
+std::size_t TextbookFunction::residual_size() const {
   switch (kind_) {
     case Textbook::sphere:
     case Textbook::ellipsoid: return dim_;
@@ -91,7 +97,12 @@ std::size_t TextbookFunction::residual_count() const {
   }
 }
 
-void TextbookFunction::residuals(std::span<const double> x, std::span<double> r) const {
+void TextbookFunction::evaluate_point(std::span<const double> x, const PointRequest& request) const {
+  if (!request.f.empty()) request.f[0] = evaluate(x);
+  if (!request.r.empty()) residual_vector(x, request.r);
+}
+
+void TextbookFunction::residual_vector(std::span<const double> x, std::span<double> r) const {
   // 1/2 |r|^2 = f / 2.
   const double n = static_cast<double>(dim_);
   switch (kind_) {
@@ -108,7 +119,7 @@ void TextbookFunction::residuals(std::span<const double> x, std::span<double> r)
         r[2 * i + 1] = 1.0 - z(x, i);
       }
       return;
-    default: Problem::residuals(x, r);
+    default: throw std::logic_error("problem '" + name() + "' offers no residuals");
   }
 }
 

@@ -19,12 +19,12 @@ class TextbookFunction final : public Problem {
   std::string name() const override;
   const Bounds& bounds() const override { return bounds_; }
   double evaluate(std::span<const double> x) const override;
-  std::optional<double> known_optimum() const override { return 0.0; }
-  std::optional<std::vector<double>> known_minimizer() const override { return minimizer_; }
-  std::size_t residual_count() const override;
-  void residuals(std::span<const double> x, std::span<double> r) const override;
+  /// f, and the residuals of the sums of squares.
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
 
  private:
+  std::size_t residual_size() const;
+  void residual_vector(std::span<const double> x, std::span<double> r) const;
   double z(std::span<const double> x, std::size_t i) const { return x[i] - minimizer_[i] + home_; }
   Textbook kind_;
   std::size_t dim_;

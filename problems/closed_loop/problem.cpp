@@ -6,6 +6,9 @@ namespace gaintune::closed_loop {
 void ClosedLoopProblem::set_variables(DecisionVector variables) {
   variables_ = std::move(variables);
   bounds_ = {variables_.lower(), variables_.upper()};
+  Capabilities caps = capabilities();
+  caps.variable_names = variables_.names();
+  declare(std::move(caps));
 }
 
 }  // namespace gaintune::closed_loop

@@ -15,7 +15,6 @@ namespace gaintune::closed_loop {
 class ClosedLoopProblem : public Problem, public PointReporter {
  public:
   const Bounds& bounds() const override { return bounds_; }
-  std::vector<std::string> variable_names() const override { return variables_.names(); }
   const PointReporter* reporter() const override { return this; }
   const DecisionVector& variables() const { return variables_; }
 
@@ -24,6 +23,7 @@ class ClosedLoopProblem : public Problem, public PointReporter {
   virtual std::vector<double> default_point() const = 0;
 
  protected:
+  /// Sets the decision vector: the box and the variable names (Capabilities::variable_names).
   void set_variables(DecisionVector variables);
 
  private:

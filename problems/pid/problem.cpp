@@ -51,6 +51,10 @@ PidProblem::PidProblem(const PidSpec& spec) : spec_(spec), plant_(spec.plant) {
     hi.push_back(2.0 * std::max({zn_.kd, amigo_.kd, simc_.kd}));
   }
   set_variables(closed_loop::DecisionVector(names, lo, hi));
+  Capabilities caps = capabilities();
+  caps.constraints = 2;
+  caps.constraint_names = {"1 - ms_max/ms", "instability"};
+  declare(std::move(caps));
 }
 
 std::string PidProblem::name() const {
@@ -67,10 +71,18 @@ Controller PidProblem::controller(std::span<const double> x) const {
 
 double PidProblem::evaluate(std::span<const double> x) const {
   double c[2];
-  return evaluate_constrained(x, c);
+  return constrained_cost(x, c);
 }
 
-double PidProblem::evaluate_constrained(std::span<const double> x, std::span<double> c) const {
+void PidProblem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
+  double own[2];
+  const double f = constrained_cost(x, request.c.empty() ? std::span<double>(own) : request.c);
+  if (!request.f.empty()) request.f[0] = f;
+  if (!request.metrics.empty()) ClosedLoopProblem::evaluate_point(x, PointRequest{.metrics = request.metrics});
+  if (!request.r.empty()) ClosedLoopProblem::evaluate_point(x, PointRequest{.r = request.r});  // not offered: throws
+}
+
+double PidProblem::constrained_cost(std::span<const double> x, std::span<double> c) const {
   if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) {
     // a non-finite gain: infeasible, never NaN downstream
     c[0] = c[1] = closed_loop::kNonFinitePenalty;
@@ -140,7 +152,7 @@ PointReport PidProblem::report(std::span<const double> x, std::size_t every, boo
   const SampledLoop::Result sp = loop_->setpoint(k, with_series ? &sp_rec : nullptr);
   double c[2];
   const bool finite = std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
-  const double cost = finite ? cost_of(rob, &load, c) : evaluate_constrained(x, c);
+  const double cost = finite ? cost_of(rob, &load, c) : constrained_cost(x, c);
   rep.status = !rob.stable() ? "unstable" : (load.diverged ? "diverged" : (c[0] > 0.0 ? "ms above ms_max" : "ok"));
   rep.metrics = {
       {"cost", cost, "IAE of the unit load step (the cost; a finite penalty if unstable)"},

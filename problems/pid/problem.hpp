@@ -34,9 +34,8 @@ class PidProblem final : public closed_loop::ClosedLoopProblem {
   explicit PidProblem(const PidSpec& spec);
   std::string name() const override;
   double evaluate(std::span<const double> x) const override;
-  std::size_t constraint_count() const override { return 2; }
-  std::vector<std::string> constraint_names() const override { return {"1 - ms_max/ms", "instability"}; }
-  double evaluate_constrained(std::span<const double> x, std::span<double> c) const override;
+  /// The cost, the constraints (1 - ms_max/ms and instability) and the metrics.
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
   std::vector<double> default_point() const override;
   std::vector<NamedPoint> reference_points() const override;
   PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const override;
@@ -56,6 +55,7 @@ class PidProblem final : public closed_loop::ClosedLoopProblem {
   const Fotd& fotd() const { return tangent_; }
 
  private:
+  double constrained_cost(std::span<const double> x, std::span<double> c) const;  // c: 2 entries
   /// The cost and constraints from the frequency analysis and, for a stable loop, the load
   /// response (unused for an unstable one).
   double cost_of(const Robustness& rob, const SampledLoop::Result* load, std::span<double> c) const;

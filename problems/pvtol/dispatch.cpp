@@ -2,16 +2,37 @@
 // The PVTOL problem's batch path: the columns in lockstep SIMD lanes on the machine's path
 // (problems/closed_loop/simd.hpp), robust scenarios one lockstep batch each; the same values as
 // evaluate() column by column.
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/error.hpp"
 #include "problems/closed_loop/simd.hpp"
 #include "problems/pvtol/problem.hpp"
 
 namespace gaintune::pvtol {
 
-void PvtolProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f,
-                               std::span<double> violation, std::span<unsigned char> done,
-                               const BatchControl& control) const {
+void PvtolProblem::evaluate_batch(const BatchRequest& request) const {
+  if (closed_loop::simd_path() == closed_loop::SimdPath::scalar) return ClosedLoopProblem::evaluate_batch(request);
+  const std::size_t n = request.size();
+  if (static_cast<std::size_t>(request.X.rows()) != dimension())
+    throw InputError("gain vector: " + std::to_string(request.X.rows()) + " values given, " + std::to_string(dimension()) + " expected");
+  if (!request.violation.empty()) std::fill_n(request.violation.begin(), n, 0.0);
+  if (request.control.expired()) {  // nothing started before the deadline
+    std::fill_n(request.done.begin(), n, static_cast<unsigned char>(0));
+    return;
+  }
+  if (!request.f.empty()) cost_batch(request);  // done[i] as the lanes ran (a deadline may pass)
+  else std::fill_n(request.done.begin(), n, static_cast<unsigned char>(1));
+  if (!request.r.empty()) residual_batch(request);
+  if (!request.metrics.empty()) metric_batch(request);
+}
+
+void PvtolProblem::cost_batch(const BatchRequest& request) const {
   const closed_loop::SimdPath path = closed_loop::simd_path();
-  if (path == closed_loop::SimdPath::scalar) return ClosedLoopProblem::evaluate_batch(X, f, violation, done, control);
+  const auto& X = request.X;
+  const std::span<double> f = request.f;
+  const std::span<unsigned char> done = request.done;
+  const BatchControl& control = request.control;
   const auto n = static_cast<std::size_t>(X.cols());
   const auto d = static_cast<std::size_t>(X.rows());
   // The columns with finite gains go to the lanes; the others are infeasible at once.
@@ -44,7 +65,7 @@ void PvtolProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, st
   }
   // Robust: one lockstep batch per scenario (the candidates still open share it); a candidate
   // is done when every scenario ran, or — with caps — as soon as the scenarios so far prove its
-  // score above its cap (robust_lower_bound, as evaluate_capped). Structurally infeasible
+  // score above its cap (robust_lower_bound, as evaluate_point). Structurally infeasible
   // candidates keep their own tier, as in evaluate(): every scenario's answer (not simulated,
   // its own cost) is the same.
   std::vector<std::vector<double>> costs(gains.size());
@@ -86,29 +107,27 @@ void PvtolProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, st
   }
 }
 
-void PvtolProblem::metric_values_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& values,
-                                       int threads) const {
+void PvtolProblem::metric_batch(const BatchRequest& request) const {
   const closed_loop::SimdPath path = closed_loop::simd_path();
-  if (path == closed_loop::SimdPath::scalar) return PointReporter::metric_values_batch(xs, values, threads);
-  auto values_of = [&](const Metrics& nominal, const std::vector<Metrics>& cases) {  // report()'s metric values
-    std::vector<double> v;
-    for (const Metric& metric : report_metrics(nominal, cases)) v.push_back(metric.value);
-    return v;
+  const std::size_t n = request.size(), d = dimension(), nm = request.metrics.size() / n;
+  auto put = [&](std::size_t i, const Metrics& nominal, const std::vector<Metrics>& cases) {  // report()'s metric values
+    const std::vector<Metric> metrics = report_metrics(nominal, cases);
+    if (metrics.size() != nm) throw std::logic_error("PvtolProblem: a metric request of the wrong size");
+    for (std::size_t k = 0; k < nm; ++k) request.metrics[i * nm + k] = metrics[k].value;
   };
-  values.assign(xs.size(), {});
   std::vector<std::size_t> column;
   std::vector<Gains> gains;
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    variables().check_size(xs[i], "gain vector");
-    if (all_finite(xs[i])) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::span<const double> x(request.X.col(static_cast<long>(i)).data(), d);
+    if (all_finite(x)) {
       column.push_back(i);
-      gains.push_back(gains_at(xs[i]));
+      gains.push_back(gains_at(x));
     } else {
-      values[i] = values_of(nonfinite_metrics(), {});  // as report(): metrics(x) of a non-finite x
+      put(i, nonfinite_metrics(), {});  // as report(): metrics(x) of a non-finite x
     }
   }
   BatchControl control;
-  control.threads = threads;
+  control.threads = request.control.threads;
   auto run = [&](const Scenario& sc, const LoopSetup& setup) {  // bit for bit simulate()'s, point by point
     std::vector<Metrics> out(gains.size());
     std::vector<unsigned char> ran(gains.size());
@@ -124,20 +143,21 @@ void PvtolProblem::metric_values_batch(const std::vector<std::vector<double>>& x
     std::vector<Metrics> cases;  // none for an infeasible point (report() simulates none)
     if (!nominal[j].infeasible)
       for (const auto& c : per_case) cases.push_back(c[j]);
-    values[column[j]] = values_of(nominal[j], cases);
+    put(column[j], nominal[j], cases);
   }
 }
 
-void PvtolProblem::residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
-                                   int threads) const {
+void PvtolProblem::residual_batch(const BatchRequest& request) const {
+  const std::size_t n = request.size(), d = dimension(), nr = residual_count();
+  if (nr == 0) throw std::logic_error("problem '" + name() + "' offers no residuals with robust scenarios");
+  if (request.r.size() != n * nr) throw std::logic_error("PvtolProblem: a residual request of the wrong size");
   std::vector<Gains> gains;
   std::vector<std::span<double>> spans;
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    gains.push_back(gains_at(xs[i]));
-    if (rs[i].size() != residual_count()) throw std::logic_error("residuals_batch: a residual vector of the wrong size");
-    spans.emplace_back(rs[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    gains.push_back(gains_at(std::span<const double>(request.X.col(static_cast<long>(i)).data(), d)));
+    spans.push_back(request.r.subspan(i * nr, nr));
   }
-  simulate_residuals_batch(*scenario_, spec_.setup, gains, spans, threads, closed_loop::simd_path());
+  simulate_residuals_batch(*scenario_, spec_.setup, gains, spans, request.control.threads, closed_loop::simd_path());
 }
 
 }  // namespace gaintune::pvtol

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/parse.hpp"
@@ -45,6 +46,12 @@ PvtolProblem::PvtolProblem(PvtolSpec spec) : spec_(std::move(spec)) {
   spec_.scenario.disturbance_scale = spec_.setup.constants.disturbance_scale;
   scenario_ = std::make_shared<const Scenario>(spec_.scenario);
   robust_ = robust_cases(spec_);  // problems/pvtol/robust.cpp
+  Capabilities caps = capabilities();
+  caps.capping = true;
+  caps.residuals = robust_.empty() ? pvtol::residual_count(*scenario_) : 0;
+  // The signal grids of the nominal scenario and of every robust one.
+  caps.memory_bytes = static_cast<double>(1 + robust_.size()) * scenario_bytes(scenario_->horizon(), scenario_->dt());
+  declare(std::move(caps));
 }
 
 bool PvtolProblem::all_finite(std::span<const double> x) {
@@ -60,10 +67,21 @@ Metrics PvtolProblem::nonfinite_metrics() {  // a non-finite gain is infeasible,
 }
 
 double PvtolProblem::evaluate(std::span<const double> x) const {
-  return evaluate_capped(x, std::numeric_limits<double>::infinity());  // an infinite cap never stops a run
+  return cost(x, std::numeric_limits<double>::infinity());  // an infinite cap never stops a run
 }
 
-double PvtolProblem::evaluate_capped(std::span<const double> x, double cap) const {
+void PvtolProblem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
+  if (!request.f.empty()) request.f[0] = cost(x, request.cap);
+  if (!request.r.empty()) {
+    if (residual_count() == 0) throw std::logic_error("problem '" + name() + "' offers no residuals with robust scenarios");
+    LoopSetup setup = spec_.setup;
+    setup.gains = gains_at(x);
+    simulate_residuals(*scenario_, setup, request.r);
+  }
+  if (!request.metrics.empty()) ClosedLoopProblem::evaluate_point(x, PointRequest{.metrics = request.metrics});
+}
+
+double PvtolProblem::cost(std::span<const double> x, double cap) const {
   const Gains g = gains_at(x);
   // Infeasible points are not simulated and keep their own tier, as in the nominal cost.
   if (!all_finite(x)) return nonfinite_metrics().cost;
@@ -97,12 +115,6 @@ Metrics PvtolProblem::metrics(std::span<const double> x) const {
   setup.gains = gains_at(x);
   if (!all_finite(x)) return nonfinite_metrics();
   return simulate(*scenario_, setup);
-}
-
-void PvtolProblem::residuals(std::span<const double> x, std::span<double> r) const {
-  LoopSetup setup = spec_.setup;
-  setup.gains = gains_at(x);
-  simulate_residuals(*scenario_, setup, r);
 }
 
 std::vector<double> PvtolProblem::base_point() const {

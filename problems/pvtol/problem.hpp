@@ -53,34 +53,23 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   std::string name() const override;
   /// J at x: the nominal run's, or with robust scenarios their mean or CVaR.
   double evaluate(std::span<const double> x) const override;
-  /// Exact capping (docs/optimizers.md, "Capping"): the nominal run stops once its J exceeds
-  /// cap; robust scores stop after the scenario that proves the score exceeds it (the mean's
-  /// and the CVaR's values over the scenarios so far are lower bounds of the final ones).
-  double evaluate_capped(std::span<const double> x, double cap) const override;
-  bool supports_capping() const override { return true; }
-  /// The batch in lockstep SIMD lanes (simulate_batch on closed_loop::simd_path()); the same
-  /// values as evaluate() column by column.
-  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& X, std::span<double> f, std::span<double> violation,
-                      std::span<unsigned char> done, const BatchControl& control) const override;
-
-  /// Least-squares surrogate for Ceres refinement (see simulate_residuals); nominal scenario
-  /// only, so not offered when the cost is robust.
-  std::size_t residual_count() const override { return robust_.empty() ? pvtol::residual_count(*scenario_) : 0; }
-  void residuals(std::span<const double> x, std::span<double> r) const override;
-  /// The residual vectors of a batch in SIMD lanes (simulate_residuals_batch), bit for bit
-  /// residuals() point by point.
-  void residuals_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& rs,
-                       int threads) const override;
+  /// What a request wants: the cost with exact capping (docs/optimizers.md, "Capping": the
+  /// nominal run stops once its J exceeds the cap; robust scores stop after the scenario that
+  /// proves the score exceeds it — the mean's and the CVaR's values over the scenarios so far
+  /// are lower bounds of the final ones), the least-squares residuals for Ceres refinement
+  /// (simulate_residuals; nominal scenario only, so not offered when the cost is robust) and
+  /// report()'s metric values.
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
+  /// The batch in lockstep SIMD lanes on closed_loop::simd_path() (problems/pvtol/dispatch.cpp):
+  /// costs, residuals (simulate_residuals_batch) and metrics (the nominal run's and every robust
+  /// scenario's, each as one batch), bit for bit evaluate_point's column by column.
+  void evaluate_batch(const BatchRequest& request) const override;
 
   /// All metrics of the nominal run at x.
   Metrics metrics(std::span<const double> x) const;
   /// The robust score of the J values of the scenarios (mean or CVaR per the spec).
   double robust_score(std::vector<double> costs) const;
   std::size_t scenario_count() const { return robust_.size(); }
-  /// The signal grids of the nominal scenario and of every robust one.
-  double memory_bytes() const override {
-    return static_cast<double>(1 + robust_.size()) * scenario_bytes(scenario_->horizon(), scenario_->dt());
-  }
   /// The full gain set used at x (fixed gains plus the tuned ones).
   Gains gains_at(std::span<const double> x) const;
   /// The decision vector of the spec's base gains (Table 1 by default).
@@ -88,11 +77,6 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   std::vector<double> default_point() const override { return base_point(); }
   std::vector<NamedPoint> reference_points() const override;
   PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const override;
-  /// report()'s metric values of many points in the SIMD lanes: the nominal run's and, with a
-  /// robust cost, every scenario's, each as one batch (the scalar path: the default, one report
-  /// per point).
-  void metric_values_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& values,
-                           int threads) const override;
   std::vector<SeriesLayout> series_layout() const override;
   std::vector<std::string> metric_names() const override;
 
@@ -110,6 +94,10 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   std::vector<RobustCase> robust_;
   // problems/pvtol/robust.cpp
   static std::vector<RobustCase> robust_cases(const PvtolSpec& spec);  // InputError for a bad RobustSpec
+  double cost(std::span<const double> x, double cap) const;  // the request's f, capped
+  void cost_batch(const BatchRequest& request) const;          // the costs of the columns, in lanes
+  void metric_batch(const BatchRequest& request) const;        // their metrics, in lanes
+  void residual_batch(const BatchRequest& request) const;      // their residuals, in lanes
   double robust_cost(const Gains& g, double cap = std::numeric_limits<double>::infinity()) const;
   /// A lower bound of robust_score over all the scenarios from the costs of the first ones
   /// (the same sums in the same order: never above the final score in floating point).
