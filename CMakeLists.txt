@@ -48,6 +48,7 @@ find_package(MPI COMPONENTS CXX)  # optional: `mpirun -np K gaintune run SUITE` 
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Interpreter with matplotlib and numpy")
 
 add_subdirectory(core)
+add_subdirectory(util)
 add_subdirectory(resultstore)
 add_subdirectory(problems)
 add_subdirectory(optimizers)

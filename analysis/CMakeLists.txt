@@ -8,4 +8,4 @@ add_library(gaintune_analysis
   attainment.cpp
   document.cpp
 )
-target_link_libraries(gaintune_analysis PUBLIC gaintune_core nlohmann_json::nlohmann_json PRIVATE Boost::headers)
+target_link_libraries(gaintune_analysis PUBLIC gaintune_core gaintune_util nlohmann_json::nlohmann_json PRIVATE Boost::headers)

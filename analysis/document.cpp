@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 
 namespace gaintune::analysis {
 namespace {

@@ -11,7 +11,7 @@
 #include "analysis/json.hpp"
 #include "analysis/statistics.hpp"
 #include "analysis/summary.hpp"
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/goals.hpp"
 #include "core/parse.hpp"

@@ -1,17 +1,21 @@
 """Benchmarks of the Python binding (docs/performance.md, "The Python package"); prints JSON.
 
-    PYTHONPATH=build/release/python taskset -c 0 /usr/bin/python3 bench/bench_python.py batch
+    PYTHONPATH=build/release/python taskset -c 0 /usr/bin/python3 bench/bench_python.py batch  # uses build/release/bench/bench_batch
     PYTHONPATH=build/release/python taskset -c 0 /usr/bin/python3 bench/bench_python.py overhead
     PYTHONPATH=build/release/python /usr/bin/python3 bench/bench_python.py gil      # needs both cores
 
 batch: evaluate_batch on 64 PVTOL points from Python against the same C++ call without the
-binding, alternated, medians. overhead: microseconds per evaluation of a pure-Python sphere
+binding (bench/bench_batch.cpp; $GAINTUNE_BENCH_BATCH, else build/release/bench/bench_batch),
+alternated, medians. overhead: microseconds per evaluation of a pure-Python sphere
 through tune() against the built-in sphere. gil: two Python threads each evaluating PVTOL
 batches, against one thread doing both halves in turn.
 """
 import json
+import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import threading
 import time
 
@@ -30,6 +34,18 @@ def points(p, n, seed=1):
     return np.array([np.clip(t1 * rng.uniform(0.8, 1.2), lo, hi) for _ in range(n)])
 
 
+def cpp_batch_seconds(X):
+    """One timed C++ batch of the rows of X (bench/bench_batch.cpp), in its own process."""
+    exe = os.environ.get("GAINTUNE_BENCH_BATCH", os.path.join("build", "release", "bench", "bench_batch"))
+    with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as f:
+        np.savetxt(f, X, delimiter=",", fmt="%.17g")
+    try:
+        out = subprocess.run([exe, PVTOL, f.name, "1", "1"], check=True, capture_output=True, text=True).stdout
+    finally:
+        os.unlink(f.name)
+    return float(out.split()[0])
+
+
 def batch(rounds=7):
     p = gaintune.Problem(PVTOL)
     X = points(p, 64)
@@ -38,7 +54,7 @@ def batch(rounds=7):
         t0 = time.perf_counter()
         p.evaluate_batch(X)
         py_t.append(time.perf_counter() - t0)
-        cpp_t.append(gaintune._gaintune._time_cpp_batch(p, X, 1, 1)[0])
+        cpp_t.append(cpp_batch_seconds(X))
     py_m, cpp_m = statistics.median(py_t), statistics.median(cpp_t)
     return {"points": 64, "python_s": py_m, "cpp_s": cpp_m, "ratio": py_m / cpp_m, "rounds": rounds}
 

@@ -1,13 +1,13 @@
 # core: interfaces (problem, optimizer, evaluation context, registry, plugins, RNG streams,
-# options), Pareto utilities (the hypervolume is pagmo2's) and other utilities; depends on
+# options), Pareto utilities (the hypervolume is pagmo2's); depends on
 # nothing of ours. A shared library, so that run-time plugins use the same registry and
 # context as the program that loads them.
 add_library(gaintune_core SHARED
   parse.cpp
-  atomic_file.cpp
   problem.cpp
   point_report.cpp
   evaluation.cpp
+  interrupt.cpp
   pooled_evaluation.cpp
   optimizer.cpp
   options.cpp
@@ -19,4 +19,4 @@ add_library(gaintune_core SHARED
 )
 target_include_directories(gaintune_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(gaintune_core PUBLIC cxx_std_20)
-target_link_libraries(gaintune_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus OpenSSL::Crypto Pagmo::pagmo ${CMAKE_DL_LIBS})
+target_link_libraries(gaintune_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus Pagmo::pagmo ${CMAKE_DL_LIBS})

@@ -11,12 +11,6 @@
 
 namespace gaintune {
 
-namespace {
-std::atomic<bool> g_interrupt{false};
-}
-void request_interrupt(bool on) { g_interrupt.store(on); }
-bool interrupt_requested() { return g_interrupt.load(std::memory_order_relaxed); }
-
 std::string to_string(StopReason reason) {
   switch (reason) {
     case StopReason::none: return "none";

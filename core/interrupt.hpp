@@ -11,7 +11,7 @@ struct Interrupted : std::runtime_error {
   Interrupted() : std::runtime_error("interrupted") {}
 };
 
-// Defined in core/evaluation.cpp, not inline: a module built with hidden symbols (the Python
+// Defined in core/interrupt.cpp, not inline: a module built with hidden symbols (the Python
 // package) would otherwise get a flag of its own.
 void request_interrupt(bool on = true);
 bool interrupt_requested();

@@ -2,7 +2,6 @@
 
 #include <toml++/toml.h>
 
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
 namespace gaintune {
@@ -44,10 +43,6 @@ std::vector<KeyValue> options_from_toml(std::string_view text, const std::string
   std::vector<KeyValue> out;
   flatten(table, "", where, out);
   return out;
-}
-
-std::vector<KeyValue> options_from_toml_file(const std::string& path) {
-  return options_from_toml(read_text_file(path, "options file"), path);
 }
 
 }  // namespace gaintune

@@ -12,7 +12,5 @@ namespace gaintune {
 /// Parses TOML text; InputError "WHERE:LINE:COL: message" on a syntax error or on a value that
 /// is not a scalar (arrays are not options).
 std::vector<KeyValue> options_from_toml(std::string_view text, const std::string& where);
-/// Reads and parses a file (InputError naming the file if it cannot be read).
-std::vector<KeyValue> options_from_toml_file(const std::string& path);
 
 }  // namespace gaintune

@@ -40,6 +40,7 @@ target_link_libraries(gaintune_experiments PUBLIC
   "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_optimizers>"
   gaintune_analysis
   gaintune_results
+  gaintune_util
   CLI11::CLI11 nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Boost::headers)
 
 if(MPI_CXX_FOUND)

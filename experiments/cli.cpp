@@ -8,7 +8,7 @@
 #include <map>
 #include <set>
 
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/evaluation.hpp"
 #include "core/parse.hpp"

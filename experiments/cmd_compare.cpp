@@ -9,7 +9,7 @@
 
 #include "analysis/report.hpp"
 #include "analysis/statistics.hpp"
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "experiments/cli.hpp"
 

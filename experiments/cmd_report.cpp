@@ -14,7 +14,7 @@
 #include "analysis/document.hpp"
 #include "analysis/report.hpp"
 #include "analysis/table.hpp"
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/json_number.hpp"
 #include "core/parse.hpp"
@@ -169,7 +169,7 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
   if (!ioh.empty()) ensure_directory(std::filesystem::absolute(ioh), "--ioh");
   remove_stale_staging(report_dir);
   // The report is built in a private staging directory and installed file by file at the end
-  // (core/atomic_file.hpp, install_staged): the plot scripts never write into report_dir.
+  // (util/files.hpp, install_staged): the plot scripts never write into report_dir.
   const auto stage = make_staging_directory(report_dir, "--out");
   struct Cleanup {
     std::filesystem::path p;

@@ -5,7 +5,7 @@
 #include <ostream>
 
 #include "analysis/json.hpp"
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"

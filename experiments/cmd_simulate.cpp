@@ -9,7 +9,7 @@
 #include <ostream>
 
 #include "analysis/json.hpp"
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/goals.hpp"
 #include "core/parallel.hpp"

@@ -7,7 +7,7 @@
 #include <ostream>
 
 #include "core/parallel.hpp"
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/registry.hpp"
 #include "core/toml_options.hpp"
@@ -34,7 +34,7 @@ struct TuneArgs {
 int run_tune(const TuneArgs& a, std::ostream& out) {
   // Options from a TOML file first, then --opt: --opt overrides the file (a layer on top of it,
   // like a command line over a config file); a key twice within one of them is refused.
-  std::vector<KeyValue> opts = a.opt_file ? options_from_toml_file(*a.opt_file) : std::vector<KeyValue>{};
+  std::vector<KeyValue> opts = a.opt_file ? options_from_toml(read_text_file(*a.opt_file, "options file"), *a.opt_file) : std::vector<KeyValue>{};
   std::vector<KeyValue> flags;
   for (const auto& o : a.opts) flags.push_back(parse_key_value(o, "--opt"));
   check_unique_keys(flags, "--opt");

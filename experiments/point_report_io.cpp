@@ -12,7 +12,7 @@
 #include <csignal>
 
 #include "analysis/json.hpp"
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "experiments/cli.hpp"
 
 #ifndef GAINTUNE_SOURCE_DIR

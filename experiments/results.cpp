@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/parse.hpp"
 #include "experiments/study.hpp"

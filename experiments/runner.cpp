@@ -20,7 +20,7 @@
 #include <toml++/toml.h>
 
 #include "core/parallel.hpp"
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/build_info.hpp"
 #include "core/error.hpp"
 #include "core/registry.hpp"

@@ -5,7 +5,7 @@
 #include <set>
 
 #include "analysis/json.hpp"
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/parse.hpp"

@@ -8,7 +8,7 @@
 #include <set>
 #include <toml++/toml.h>
 
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/goals.hpp"
 #include "core/optimizer.hpp"

@@ -27,7 +27,7 @@
 
 #include "analysis/report.hpp"
 #include "analysis/statistics.hpp"
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
 #include "core/optimizer.hpp"
@@ -936,24 +936,6 @@ PYBIND11_MODULE(_gaintune, m) {
     }
     return text;
   }, py::arg("dir"), py::arg("study") = "", py::arg("traces") = false);
-
-  // For bench/bench_python.py: the C++ batch call alone (no conversion, no binding), timed per repeat,
-  // as the baseline of evaluate_batch's overhead in the same run.
-  m.def("_time_cpp_batch", [](const ProblemHandle& h, const Array& X, int threads, int repeats) {
-    const Eigen::MatrixXd cols = to_columns(X, "_time_cpp_batch: X", h.p->dimension());
-    const auto n = static_cast<std::size_t>(cols.cols());
-    std::vector<double> f(n), v(h.p->constraint_count() ? n : 0), seconds;
-    std::vector<unsigned char> done(n, 0);
-    BatchControl control;
-    control.threads = threads;
-    py::gil_scoped_release release;
-    for (int r = 0; r < repeats; ++r) {
-      const auto t0 = std::chrono::steady_clock::now();
-      h.p->evaluate_costs(cols, f, v, done, control);
-      seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    return seconds;
-  }, py::arg("problem"), py::arg("X"), py::arg("threads") = 1, py::arg("repeats") = 5);
 
   // Statistics (analysis/statistics.hpp): the report's tests on user samples.
   m.def("mann_whitney_u", [](const Array& x, const Array& y, const std::string& alternative) {

@@ -5,4 +5,4 @@ add_library(gaintune_results STATIC
   run_dir.cpp
   run_files.cpp
 )
-target_link_libraries(gaintune_results PUBLIC gaintune_core nlohmann_json::nlohmann_json)
+target_link_libraries(gaintune_results PUBLIC gaintune_core gaintune_util nlohmann_json::nlohmann_json)

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 
 namespace gaintune {

@@ -4,7 +4,7 @@
 #include <limits>
 #include <map>
 
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/json_number.hpp"
 #include "core/parse.hpp"

@@ -35,7 +35,7 @@ function(gaintune_add_test name)
   endif()
 endfunction()
 
-gaintune_add_test(test_core SOURCES test_core.cpp LIBS gaintune_core gaintune_analysis Eigen3::Eigen)
+gaintune_add_test(test_core SOURCES test_core.cpp LIBS gaintune_core gaintune_util gaintune_analysis Eigen3::Eigen)
 gaintune_add_test(test_pvtol_model SOURCES test_pvtol_model.cpp LIBS gaintune_problems)
 gaintune_add_test(test_pvtol_closed_loop SOURCES test_pvtol_closed_loop.cpp
   LIBS gaintune_problems OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

@@ -11,7 +11,7 @@
 
 #include "analysis/summary.hpp"
 #include "analysis/table.hpp"
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/fastmath.hpp"
 #include "core/parse.hpp"

@@ -190,8 +190,6 @@ TEST_CASE("options from TOML: scalars, dotted tables, errors naming the file and
   CHECK(error_of([] { options_from_toml("rate = [1, 2]", "bad.toml"); }) ==
         "bad.toml:1: key 'rate': expected a number, boolean or string");
   CHECK(error_of([] { options_from_toml("rate = \n", "bad.toml"); }).rfind("bad.toml:1:", 0) == 0);
-  CHECK(error_of([] { options_from_toml_file("/nonexistent/x.toml"); }) ==
-        "options file: '/nonexistent/x.toml': does not exist");
   Demo e;
   CHECK(error_of([&] { Demo::table().set_all(e, options_from_toml("rate = 3.0", "t.toml")); }) ==
         "optimizer demo: option 'rate': 3 not allowed (allowed: [0, 1])");

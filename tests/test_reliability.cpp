@@ -16,7 +16,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"
 #include "resultstore/run_dir.hpp"

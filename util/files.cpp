@@ -1,4 +1,4 @@
-#include "core/atomic_file.hpp"
+#include "util/files.hpp"
 
 #include <fcntl.h>
 #include <openssl/evp.h>
