@@ -92,7 +92,7 @@ def render_main(doc, block, prog, text_of):
     DOC]; text_of(args) makes the text, printed or written into DOC's marked block."""
     ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("suite")
-    ap.add_argument("--gaintune", default="build/release/experiments/gaintune")
+    ap.add_argument("--gaintune", default="build/release/cli/gaintune")
     ap.add_argument("--write", metavar="DOC")
     a = ap.parse_args()
     text = text_of(a)

@@ -17,7 +17,7 @@ DISTURBANCES = [0, 1, 2]
 MC_SCENARIOS = MC_SEED = None
 SUITES = {"paper": "suite-paper", "shifted": "suite-paper-shifted", "robust": "suite-paper-robust",
           "centre": "suite-centre-bias"}  # under --results
-G = "build/release/experiments/gaintune"
+G = "build/release/cli/gaintune"
 CONTROLLERS = {"hob-all": "HOB-DSMC", "hob-paper": "HOB-DSMC", "smc": "SMC", "ismc": "ISMC"}
 
 

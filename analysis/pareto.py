@@ -286,7 +286,7 @@ def requirements_section(a, fig_dir):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--gaintune", default="build/release/experiments/gaintune")
+    ap.add_argument("--gaintune", default="build/release/cli/gaintune")
     ap.add_argument("--pareto", default="results/suite-pareto")
     ap.add_argument("--zdt", default="results/suite-pareto-zdt")
     ap.add_argument("--req", default="results/suite-requirements")

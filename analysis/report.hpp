@@ -45,7 +45,7 @@ struct RunRecord {
 /// The record of a suite run from its result as the results module decoded it (the RunResult
 /// and the extra blocks of result.json: suite, closed_loop, f_minus_fopt). Which runs a report
 /// reads, and that each is the one its suite declares, is the caller's to decide
-/// (experiments/suite.hpp, check_declared_run). InputError naming DIR/result.json if it has no
+/// (suites/suite.hpp, check_declared_run). InputError naming DIR/result.json if it has no
 /// suite block.
 RunRecord run_record(const RunResult& result, const nlohmann::json& extra, const std::filesystem::path& dir);
 

@@ -14,7 +14,7 @@
 // At most one thread of a gate's group computes at a time: the round and every evaluation that
 // cannot be pooled (constrained points, residuals, batches with a deadline) hold the group's
 // compute mutex. A group of gates sharing one mutex is one core's worth of work (the runner's
-// cohorts, experiments/runner.cpp); a round may use more threads where cores are idle
+// cohorts, suites/runner.cpp); a round may use more threads where cores are idle
 // (set_round_threads).
 #include <condition_variable>
 #include <cstddef>

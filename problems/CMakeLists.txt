@@ -1,5 +1,5 @@
 # problems: the PVTOL closed loop and benchmark functions; depends on core only. Linked as a
-# whole archive (see experiments/) so that the self-registering catalog survives static linking.
+# whole archive (see suites/CMakeLists.txt) so that the self-registering catalog survives static linking.
 add_library(gaintune_problems STATIC
   closed_loop/time_grid.cpp
   closed_loop/parameters.cpp

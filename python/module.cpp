@@ -2,7 +2,7 @@
 // the same C++ objects the CLI uses — the registries, the evaluation context, the run driver,
 // the suite runner, the results module and the statistics. Nothing is implemented twice:
 // tune() with an output directory goes through the CLI's run driver, so its files are the CLI's
-// byte for byte; the results reader is experiments/results.hpp's.
+// byte for byte; the results reader is suites/results.hpp's.
 //
 // The GIL: every call that simulates or runs releases it; Python callbacks (problems and
 // algorithms defined in Python) take it back. Long calls run on a worker thread while the
@@ -36,11 +36,12 @@
 #include "core/plugin.hpp"
 #include "core/registry.hpp"
 #include "core/rng.hpp"
-#include "experiments/cli.hpp"
-#include "experiments/results.hpp"
-#include "experiments/run_io.hpp"
-#include "experiments/runner.hpp"
-#include "experiments/suite.hpp"
+#include "suites/report.hpp"
+#include "suites/run_driver.hpp"
+#include "suites/results.hpp"
+#include "suites/run_io.hpp"
+#include "suites/runner.hpp"
+#include "suites/suite.hpp"
 #include "problems/closed_loop/simd.hpp"
 
 namespace py = pybind11;
@@ -557,7 +558,7 @@ PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, co
     std::ostringstream text;
     const auto opt = optimizer.build();
     if (out) {
-      cli::RunRequest req;
+      suites::RunRequest req;
       req.problem = problem.p->spec();
       req.optimizer = optimizer.name;
       req.options = optimizer.options;
@@ -571,7 +572,7 @@ PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, co
       req.quiet = quiet;
       // A registry problem is rebuilt from its spec exactly as `gaintune tune` builds it.
       nlohmann::json extra;
-      res.r = cli::execute_run_result(req, text, problem.python ? problem.p.get() : nullptr, opt.get(), &extra);
+      res.r = suites::execute_run_result(req, text, problem.python ? problem.p.get() : nullptr, opt.get(), &extra);
       res.directory = std::filesystem::absolute(*out).string();
       res.result_json = results::result_json(res.r, extra).dump(1) + "\n";  // the bytes write_run wrote
       res.trace_csv = results::trace_csv(res.r);
@@ -580,12 +581,12 @@ PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, co
       ro.seed = seed;
       ro.run = run;
       ro.threads = resolve_threads(static_cast<std::uint64_t>(threads));
-      if (!quiet) ro.progress = cli::stderr_progress("tune " + opt->name());
+      if (!quiet) ro.progress = suites::stderr_progress("tune " + opt->name());
       res.r = minimize(*problem.p, *opt, Budget{budget, target, max_seconds}, ro);
       text << res.r.brief() << "\n";
     }
     if (!out) {  // the files the CLI would write
-      const nlohmann::json extra = cli::run_extra(*problem.p, res.r, text);
+      const nlohmann::json extra = suites::run_extra(*problem.p, res.r, text);
       res.result_json = results::result_json(res.r, extra).dump(1) + "\n";
       res.trace_csv = results::trace_csv(res.r);
     }
@@ -902,8 +903,8 @@ PYBIND11_MODULE(_gaintune, m) {
     const int pool = static_cast<int>(uint_arg(pool_given, "run_suite: pool", 1, 256));
     if (out) check_path_text(*out, "run_suite: out");
     return interruptible([&] {
-      const cli::Suite suite = cli::load_suite(path);
-      cli::RunnerOptions o;
+      const suites::Suite suite = suites::load_suite(path);
+      suites::RunnerOptions o;
       o.out = out.value_or("");
       o.threads = threads;
       o.pool = pool;
@@ -911,7 +912,7 @@ PYBIND11_MODULE(_gaintune, m) {
       o.quiet = quiet;
       o.command_line = "python: gaintune.run_suite(" + path + ")";
       std::ostringstream text;
-      const int status = cli::run_suite(suite, o, text);
+      const int status = suites::run_suite(suite, o, text);
       if (status != 0) throw std::runtime_error("run_suite: the runner exited with status " + std::to_string(status));
       return std::filesystem::absolute(o.out.empty() ? suite.output : o.out).string();
     });
@@ -920,7 +921,7 @@ PYBIND11_MODULE(_gaintune, m) {
   m.def("report", [](const std::string& dir, std::optional<std::string> out, bool quiet) {
     return interruptible([&] {
       std::ostringstream text;
-      cli::run_report(dir, out.value_or(""), "", quiet, text);
+      suites::run_report(dir, out.value_or(""), "", quiet, text);
       return text.str();
     });
   }, py::arg("dir"), py::arg("out") = py::none(), py::arg("quiet") = true);
@@ -930,9 +931,9 @@ PYBIND11_MODULE(_gaintune, m) {
       py::gil_scoped_release release;
       const auto abs = std::filesystem::absolute(dir);
       check_real_directory(abs, "results");
-      const cli::SuiteOutput output = cli::read_suite_output(abs, "results");
-      if (traces) text = rows_json(cli::trace_rows(output));
-      else text = rows_json(study.empty() ? cli::run_rows(output) : cli::study_rows(abs, output, study));
+      const suites::SuiteOutput output = suites::read_suite_output(abs, "results");
+      if (traces) text = rows_json(suites::trace_rows(output));
+      else text = rows_json(study.empty() ? suites::run_rows(output) : suites::study_rows(abs, output, study));
     }
     return text;
   }, py::arg("dir"), py::arg("study") = "", py::arg("traces") = false);

@@ -45,11 +45,11 @@ set_source_files_properties(test_pvtol_batch.cpp PROPERTIES COMPILE_OPTIONS -Wno
 if(NOT GAINTUNE_SANITIZE)  # ASan owns operator new; counting allocations needs our own
   gaintune_add_test(test_alloc SOURCES test_alloc.cpp alloc_counter.cpp LIBS gaintune_problems)
 endif()
-gaintune_add_test(test_cli SOURCES test_cli.cpp LIBS gaintune_experiments)
-gaintune_add_test(test_reliability SOURCES test_reliability.cpp LIBS gaintune_experiments)
+gaintune_add_test(test_cli SOURCES test_cli.cpp LIBS gaintune_cli)
+gaintune_add_test(test_reliability SOURCES test_reliability.cpp LIBS gaintune_cli)
 target_compile_definitions(test_reliability PRIVATE GAINTUNE_TEST_PLUGIN="$<TARGET_FILE:gaintune_plugin_de>")
 add_dependencies(test_reliability gaintune_plugin_de)
-gaintune_add_test(test_specs SOURCES test_specs.cpp LIBS gaintune_experiments)
+gaintune_add_test(test_specs SOURCES test_specs.cpp LIBS gaintune_cli)
 gaintune_add_test(test_statistics SOURCES test_statistics.cpp LIBS gaintune_analysis nlohmann_json::nlohmann_json)
 gaintune_add_test(test_benchmarks SOURCES test_benchmarks.cpp
   LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>" nlohmann_json::nlohmann_json)

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "experiments/cli.hpp"
+#include "cli/cli.hpp"
 
 namespace cli_test {
 

@@ -13,7 +13,7 @@
 
 #include "resultstore/run_dir.hpp"
 
-#include "experiments/cli.hpp"
+#include "cli/cli.hpp"
 #include "tests/cli_test_util.hpp"
 
 namespace {
@@ -745,7 +745,7 @@ TEST_CASE("suite files: every error names the file, the line and the key, before
   std::filesystem::remove_all(dir);
 }
 
-#include "experiments/suite.hpp"
+#include "suites/suite.hpp"
 
 TEST_CASE("suite expansion: problems x optimizers x budgets x seeds, an optimizer's problem list restricts it", "[cli][suite]") {
   const auto dir = temp_dir("gaintune_cli_expand");
@@ -758,10 +758,10 @@ TEST_CASE("suite expansion: problems x optimizers x budgets x seeds, an optimize
                            "[[optimizers]]\nname = \"ceres\"\nproblems = [\"sph\"]\n"
                            "[[optimizers]]\nname = \"nlopt:LN_BOBYQA\"\n";
   }
-  const auto suite = gaintune::cli::load_suite(file.string());
+  const auto suite = gaintune::suites::load_suite(file.string());
   CHECK(suite.name == "s");  // the file's stem
   CHECK(suite.optimizers[2].label == "nlopt-LN_BOBYQA");  // ':' is not allowed in a directory label
-  const auto runs = gaintune::cli::expand(suite);
+  const auto runs = gaintune::suites::expand(suite);
   CHECK(runs.size() == (2 + 1 + 2) * 2 * 3u);  // ceres only on sph
   CHECK(runs.front().dir == std::filesystem::path("runs/sph/random/b30/s4"));
   CHECK(runs.back().dir == std::filesystem::path("runs/ras/nlopt-LN_BOBYQA/b60/s2"));

@@ -1,0 +1,24 @@
+// `gaintune report DIR`: a suite's report from its result files alone (suites/report.hpp).
+#include <memory>
+#include <ostream>
+
+#include "cli/cli.hpp"
+#include "suites/report.hpp"
+
+namespace gaintune::cli {
+
+Action add_report(CLI::App& app) {
+  struct Args {
+    std::string dir, out, ioh;
+    bool quiet = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("report", "Statistics, tables and figures of a suite's results (report.html)");
+  cmd->add_option("dir", a->dir, "a suite's output directory (gaintune run ... --out DIR)")->required()->type_name("DIR");
+  cmd->add_option("--out", a->out, "report directory (default DIR/report)")->type_name("REPORT_DIR");
+  cmd->add_option("--ioh", a->ioh, "also export the traces in IOHprofiler format into this directory")->type_name("IOH_DIR");
+  cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
+  return [a](std::ostream& out, std::ostream&) { return run_report(a->dir, a->out, a->ioh, a->quiet, out); };
+}
+
+}  // namespace gaintune::cli

@@ -1,0 +1,43 @@
+#pragma once
+// The run driver: one optimisation run as `tune` and `rerun` perform it, and the Python
+// package's `tune` (so its files are the CLI's byte for byte).
+#include <nlohmann/json.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/optimizer.hpp"
+#include "core/parse.hpp"
+
+namespace gaintune::suites {
+
+/// One optimisation run: build, check, lock the output directory, run, report, write the unit.
+struct RunRequest {
+  std::string problem;    // spec as given (canonicalised by the registry)
+  std::string optimizer;  // registry name, e.g. "fofa+ceres"
+  std::vector<KeyValue> options;
+  std::uint64_t max_evals = 2500;
+  std::optional<double> target, max_seconds;
+  std::uint64_t seed = 1, run = 0;
+  int threads = 1;  // 0 = all cores
+  double max_memory_bytes = 0.0;
+  std::string out;
+  bool quiet = false;
+  std::string label = "tune";  // progress and manifest
+  std::string block_name;      // rerun of a suite's run or a study's cell: "suite" or "study",
+  nlohmann::json block;        // and its identity block, kept in result.json
+};
+/// Runs the request; 0 (errors are exceptions: InputError for bad input).
+int execute_run(const RunRequest& request, std::ostream& out);
+/// The same run and files, returning the result. With `problem` the run minimises that object
+/// (a problem defined in Python) instead of building request.problem; with `optimizer` that one.
+RunResult execute_run_result(const RunRequest& request, std::ostream& out, const Problem* problem = nullptr,
+                             Optimizer* optimizer = nullptr, nlohmann::json* extra_out = nullptr);
+/// InputError unless `out_dir` may receive a new run of tune or rerun: it must not hold a
+/// finished run (a COMPLETE marker), a suite's output, or lie inside a suite's runs/.
+void check_new_run_directory(const std::filesystem::path& out_dir);
+
+}  // namespace gaintune::suites

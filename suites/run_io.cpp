@@ -1,0 +1,66 @@
+#include "suites/run_io.hpp"
+
+#include <cstdio>
+#include <iostream>
+
+#include "analysis/table.hpp"
+#include "core/parse.hpp"
+#include "suites/point_report_io.hpp"
+#include "problems/closed_loop/simd.hpp"
+
+namespace gaintune::suites {
+
+nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostream& out) {
+  nlohmann::json extra = nlohmann::json::object();
+  if (problem.reporter() && !r.best_x.empty()) {
+    extra = closed_loop_extra(problem, r.best_x, out);
+  } else {
+    analysis::Table t({"variable", "best"}, {false, true});
+    const auto names = problem.variable_names();
+    for (std::size_t i = 0; i < r.best_x.size(); ++i) t.add_row({names[i], analysis::format_number(r.best_x[i], 10)});
+    out << t.text();
+    if (const auto fstar = problem.known_optimum()) {
+      out << "f - f* = " << analysis::format_number(r.best_f - *fstar, 6) << "\n";
+      extra["f_minus_fopt"] = r.best_f - *fstar;
+    }
+  }
+  return extra;
+}
+
+RunResult drive_run(const Problem& problem, std::unique_ptr<Problem> pooled, Optimizer& optimizer, const Budget& budget,
+                    const RunOptions& ro, const RunOrigin& origin, RunDirectory& unit, std::ostream& text,
+                    nlohmann::json* extra_out) {
+  unit.check_targets(kRunFiles);
+  const RunResult r = minimize(pooled ? *pooled : problem, optimizer, budget, ro);
+  pooled.reset();  // leave the gate now: a cohort's other runs must not wait for this one's files
+  text << r.brief() << "\n";
+  nlohmann::json extra = run_extra(problem, r, text);
+  if (!origin.block_name.empty()) extra[origin.block_name] = origin.block;
+  // The manifest names the run exactly as result.json does (canonical specs), plus what may
+  // differ between repetitions: threads, the SIMD path, the rank and the timings.
+  const nlohmann::json manifest = {{"format", "gaintune-manifest/1"},
+                                   {"command", origin.command},
+                                   {"problem", r.problem},
+                                   {"optimizer", r.optimizer_spec},
+                                   {"threads", ro.threads},
+                                   {"simd", closed_loop::to_string(closed_loop::simd_path())},
+                                   {"capping", default_capping()},
+                                   {"mpi_rank", origin.mpi_rank},
+                                   {"pooled", origin.pooled},
+                                   {"seconds", r.seconds},
+                                   {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
+  write_run(unit, r, extra, manifest);
+  if (extra_out) *extra_out = std::move(extra);
+  return r;
+}
+
+ProgressFn stderr_progress(const std::string& label) {
+  return [label](std::size_t done, std::size_t total, double best, double seconds) {
+    const double frac = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+    const double eta = frac > 0 ? seconds * (1.0 - frac) / frac : 0.0;
+    std::fprintf(stderr, "%s: %zu/%zu evaluations (%.0f%%), best %.10g, %.1f s elapsed, ETA %.0f s\n", label.c_str(),
+                 done, total, 100.0 * frac, best, seconds, eta);
+  };
+}
+
+}  // namespace gaintune::suites
