@@ -1,4 +1,4 @@
-# analysis: statistics and report formatting; depends on core only.
+# analysis: statistics, the report's numbers and its rendering (report_document); depends on core and util.
 add_library(gaintune_analysis
   table.cpp
   summary.cpp
@@ -7,5 +7,6 @@ add_library(gaintune_analysis
   report.cpp
   attainment.cpp
   document.cpp
+  report_document.cpp
 )
 target_link_libraries(gaintune_analysis PUBLIC gaintune_core gaintune_util nlohmann_json::nlohmann_json PRIVATE Boost::headers)

@@ -183,6 +183,226 @@ json decision_json(const Decision& d, const std::vector<const RunRecord*>& rs) {
 }
 }  // namespace
 
+namespace {
+
+using Fronts2 = std::map<std::string, std::vector<std::vector<Point2>>>;  // two-objective fronts by optimizer
+
+/// The targets on the quality of a problem's runs (given, COCO's precisions with a known
+/// optimum, else log-spaced or linear from the baseline to the best value found); writes
+/// target_baseline, targets and target_rule into `p`.
+std::vector<double> problem_targets(const RunRecord& first, const std::map<std::string, std::vector<const RunRecord*>>& opts,
+                                    const ReportConfig& cfg, json& p) {
+  // Targets on the quality.
+  std::vector<double> targets = cfg.target_values;
+  std::string rule = "values";
+  if (targets.empty()) {
+    if (first.fopt) {
+      targets = log_targets(1e2, 1e-8, cfg.target_count);
+      rule = "log-spaced precisions 1e2 .. 1e-8 (COCO)";
+    } else {
+      std::vector<double> starts;
+      double best = kInf;
+      for (const auto& [o, rs] : opts)
+        for (const auto* r : rs) {
+          if (!r->trace.trace.empty()) starts.push_back(quality(*r, r->trace.trace.front().best_f));
+          best = std::min(best, quality(*r, r->best_f));
+        }
+      // The value at the problem's baseline point when it has one (PVTOL: Table 1), else the
+      // median of the runs' first values.
+      const auto base = cfg.baseline ? cfg.baseline(first.problem_spec) : std::nullopt;
+      const double hi = base ? base->second : starts.empty() ? best : median(starts);
+      const std::string from = base ? "the value at the reference point '" + base->first + "' (" + format_exact(base->second) + ")"
+                                    : "the median first value";
+      p["target_baseline"] = base ? json{{"point", base->first}, {"value", json_number(base->second)}} : json(nullptr);
+      if (hi > best && best > 0.0) {
+        targets = log_targets(hi, best, cfg.target_count);
+        rule = "log-spaced from " + from + " to the best value found";
+      } else {
+        for (std::size_t i = 0; i < cfg.target_count; ++i)
+          targets.push_back(hi + (best - hi) * static_cast<double>(i) / static_cast<double>(cfg.target_count - 1));
+        rule = "linear from " + from + " to the best value found";
+      }
+    }
+  }
+  p["targets"] = num_array(targets);
+  p["target_rule"] = rule;
+  return targets;
+}
+
+/// One optimizer's entry of a problem: its final values (appended to `fin`, seeds to `sd`), the
+/// convergence band, ERT and ECDF, the best run, and for fronts the indicators, the median front
+/// and the decision point.
+json optimizer_json(const std::string& name, const std::vector<const RunRecord*>& rs, const std::vector<std::size_t>& grid,
+                    const std::vector<double>& targets, const RunRecord& first, const std::optional<Decision>& decision,
+                    const ReportConfig& cfg, std::size_t gi, std::size_t oi, std::vector<double>& fin, std::vector<std::uint64_t>& sd,
+                    Fronts2& fronts2) {
+  std::vector<RunTrace> traces;
+  for (const auto* r : rs) {
+    traces.push_back(quality_trace(*r));
+    fin.push_back(quality(*r, r->best_f));
+    sd.push_back(r->seed);
+  }
+  json o;
+  o["label"] = name;
+  o["optimizer"] = rs.front()->optimizer_spec;
+  o["runs"] = rs.size();
+  o["seeds"] = sd;
+  o["finals"] = num_array(fin);
+  const Summary s = summarize(fin);
+  const Interval ci = bootstrap_median_interval(fin, stream(cfg.seed, gi, oi, 0));
+  o["final"] = {{"median", json_number(s.median)}, {"q1", json_number(s.q1)}, {"q3", json_number(s.q3)}, {"iqr", json_number(s.q3 - s.q1)},
+                {"mean", json_number(s.mean)}, {"sd", json_number(s.stddev)}, {"best", json_number(s.min)}, {"worst", json_number(s.max)},
+                {"ci95_low", json_number(ci.low)}, {"ci95_high", json_number(ci.high)}};
+  const CurveBand band = convergence_band(traces, grid);
+  o["curve"] = {{"median", num_array(band.median)}, {"q1", num_array(band.q1)}, {"q3", num_array(band.q3)},
+                {"mean", num_array(band.mean)}, {"sd", num_array(band.sd)}};
+  json ert = json::array();
+  for (std::size_t ti = 0; ti < targets.size(); ++ti) {
+    const Ert e = expected_runtime(traces, targets[ti], stream(cfg.seed, gi, oi, ti + 1), 500);
+    ert.push_back({{"target", json_number(targets[ti])}, {"ert", json_number(e.ert)}, {"successes", e.successes}, {"runs", e.runs},
+                   {"low", json_number(e.low)}, {"high", json_number(e.high)}});
+  }
+  o["ert"] = ert;
+  o["ecdf"] = num_array(runtime_ecdf(traces, targets, grid));
+  o["feasible_runs"] = std::count_if(rs.begin(), rs.end(), [](const RunRecord* r) { return r->best_violation == 0.0; });
+  // The best run: its point (closed loops: its metrics next to the reference points').
+  const auto* best = *std::min_element(rs.begin(), rs.end(), [](const RunRecord* a, const RunRecord* b) {
+    return a->best_f < b->best_f || (a->best_f == b->best_f && a->seed < b->seed);
+  });
+  o["best_run"] = {{"seed", best->seed}, {"best_f", json_number(best->best_f)}, {"variables", best->variables},
+                   {"best_x", num_array(best->best_x)}, {"dir", best->dir.filename().string()}};
+  if (best->extra.contains("closed_loop")) o["best_run"]["closed_loop"] = best->extra.at("closed_loop");
+  if (first.objectives.size() == 2) {
+    fronts2[name] = two_objective_fronts(rs);
+    o["attainment"] = attainment_json(fronts2[name]);
+  }
+  if (!first.objectives.empty()) {
+    o["front"] = front_json(rs, stream(cfg.seed, gi, oi, 1u << 20));
+    // The run of median hypervolume (ties: the lower seed): its front for the figures
+    // (parallel coordinates for three or more objectives).
+    std::vector<const RunRecord*> by_hv(rs.begin(), rs.end());
+    std::sort(by_hv.begin(), by_hv.end(), [](const RunRecord* a, const RunRecord* b) {
+      return a->best_f < b->best_f || (a->best_f == b->best_f && a->seed < b->seed);
+    });
+    const RunRecord* med = by_hv[(by_hv.size() - 1) / 2];
+    json pts = json::array();
+    for (const auto& f : med->front) pts.push_back(num_array(f));
+    o["median_front"] = {{"seed", med->seed}, {"hypervolume", json_number(std::isfinite(med->best_f) ? -med->best_f : 0.0)}, {"points", pts}};
+    if (decision) o["decision"] = decision_json(*decision, rs);
+  }
+  return o;
+}
+
+/// Two-objective fronts: the differences of every pair's empirical attainment functions on a
+/// 41 x 41 grid over the box of all their points, cut at the hypervolume's reference point (the
+/// region the runs are compared in; docs/multiobjective.md).
+json attainment_differences_json(Fronts2& fronts2, const std::vector<std::string>& names, const RunRecord& first) {
+  Point2 lo{HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL};
+  for (const auto& [name, fr] : fronts2)
+    for (const auto& f : fr)
+      for (const auto& q : f)
+        for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
+  if (first.reference_objectives.size() == 2)
+    for (int k = 0; k < 2; ++k) hi[k] = std::min(hi[k], first.reference_objectives[static_cast<std::size_t>(k)]);
+  json diffs = json::array();
+  if (lo[0] < hi[0] && lo[1] < hi[1])
+    for (std::size_t i = 0; i < names.size(); ++i)
+      for (std::size_t j = i + 1; j < names.size(); ++j) {
+        const auto d = attainment_difference(fronts2[names[i]], fronts2[names[j]], lo, hi, 41);
+        json rows = json::array();
+        for (const auto& row : d.diff) rows.push_back(num_array(row));
+        diffs.push_back({{"a", names[i]}, {"b", names[j]}, {"x", num_array(d.x)}, {"y", num_array(d.y)}, {"diff", rows},
+                         {"a_better", json_number(d.a_better)}, {"b_better", json_number(d.b_better)}});
+      }
+  return diffs;
+}
+
+/// Pairwise comparisons of the final values, Holm-corrected within the problem.
+json pairwise_json(std::map<std::string, std::vector<double>>& finals, std::map<std::string, std::vector<std::uint64_t>>& seeds,
+                   const std::vector<std::string>& names, const ReportConfig& cfg) {
+  json pairs = json::array();
+  std::vector<double> raw;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    for (std::size_t j = i + 1; j < names.size(); ++j) {
+      const auto& a = finals[names[i]];
+      const auto& b = finals[names[j]];
+      json pr = compare_samples(a, b, cfg.paired && seeds[names[i]] == seeds[names[j]]);
+      pr["a"] = names[i];
+      pr["b"] = names[j];
+      raw.push_back(pr["p"].is_number() ? pr["p"].get<double>() : 1.0);
+      pairs.push_back(pr);
+    }
+  const auto adj = holm_adjust(raw);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    pairs[k]["p_holm"] = json_number(adj[k]);
+    pairs[k]["significant"] = adj[k] < cfg.alpha;
+  }
+  return pairs;
+}
+
+/// Win rates: the fraction of common seeds where the row's final value beats the column's (ties
+/// count one half), as Nevergrad's "fight" matrices.
+json win_rate_json(std::map<std::string, std::vector<double>>& finals, std::map<std::string, std::vector<std::uint64_t>>& seeds,
+                   const std::vector<std::string>& names) {
+  json win = json::array();
+  for (const auto& a : names) {
+    json row = json::array();
+    for (const auto& b : names) {
+      double w = 0.0;
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < seeds[a].size(); ++k) {
+        const auto it = std::find(seeds[b].begin(), seeds[b].end(), seeds[a][k]);
+        if (it == seeds[b].end()) continue;
+        const double fb = finals[b][static_cast<std::size_t>(it - seeds[b].begin())];
+        w += finals[a][k] < fb ? 1.0 : finals[a][k] == fb ? 0.5 : 0.0;
+        ++n;
+      }
+      row.push_back(n && a != b ? json_number(w / static_cast<double>(n)) : json(nullptr));
+    }
+    win.push_back(row);
+  }
+  return {{"optimizers", names}, {"matrix", win}};
+}
+
+/// Over problems: Friedman on the median final values, mean ranks, Nemenyi's CD; one problem
+/// with paired seeds: over the seeds as blocks.
+json ranking_json(std::vector<std::vector<double>> rank_table, std::vector<std::string> rank_blocks,
+                  const std::vector<std::vector<double>>& seed_table, const std::vector<std::uint64_t>& seed_blocks,
+                  const std::vector<std::string>& optimizer_order, std::size_t groups, const ReportConfig& cfg) {
+  json ranking{{"optimizers", optimizer_order}, {"blocks", rank_blocks}, {"block_kind", "problems"}};
+  if (rank_table.size() < 2 && !seed_table.empty()) {
+    // One problem with paired seeds: Friedman over the seeds as blocks (each seed a repeated
+    // measurement of every optimizer), Demšar's test for k algorithms on N data sets.
+    rank_table = seed_table;
+    rank_blocks.clear();
+    for (const auto sd : seed_blocks) rank_blocks.push_back("seed " + std::to_string(sd));
+    ranking["blocks"] = rank_blocks;
+    ranking["block_kind"] = "seeds";
+  }
+  const bool informative = std::any_of(rank_table.begin(), rank_table.end(), [](const std::vector<double>& row) {
+    return std::any_of(row.begin(), row.end(), [&](double v) { return v != row.front(); });
+  });
+  if (rank_table.size() >= 2 && optimizer_order.size() >= 2 && informative) {
+    const auto f = friedman(rank_table);
+    ranking["mean_ranks"] = num_array(f.mean_ranks);
+    ranking["friedman"] = {{"chi2", json_number(f.chi2)}, {"p", json_number(f.pvalue)}, {"iman_davenport_f", json_number(f.iman_davenport_f)},
+                           {"p_f", json_number(f.f_pvalue)}, {"df1", f.df1}, {"df2", f.df2}};
+    ranking["cd"] = json_number(nemenyi_cd(cfg.alpha, static_cast<int>(optimizer_order.size()), rank_table.size()));
+  } else if (rank_table.size() == 1) {
+    ranking["mean_ranks"] = num_array(rank_average(rank_table.front()));
+  }
+  if (!ranking.contains("friedman"))
+    ranking["friedman_absent"] = optimizer_order.size() < 2 ? "only one optimizer"
+                                 : rank_table.size() >= 2 && !informative
+                                     ? "every block ties all optimizers (no ranking information)"
+                                 : groups == 1
+                                     ? "one problem whose optimizers do not share the same seeds (unpaired), so there are no blocks"
+                                     : "fewer than two (problem, budget) blocks on which every optimizer ran";
+  return ranking;
+}
+
+}  // namespace
+
 json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg) {
   // Groups: (problem, budget) -> optimizer -> runs, in first-seen order.
   std::vector<std::pair<std::string, std::uint64_t>> groups;
@@ -224,40 +444,7 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
     p["quality"] = first.fopt ? "f - f*" : (first.objectives.empty() ? "f" : "-hypervolume");
     if (!first.objectives.empty()) p["objectives"] = first.objectives;
     if (!first.reference_objectives.empty()) p["reference_objectives"] = num_array(first.reference_objectives);
-    // Targets on the quality.
-    std::vector<double> targets = cfg.target_values;
-    std::string rule = "values";
-    if (targets.empty()) {
-      if (first.fopt) {
-        targets = log_targets(1e2, 1e-8, cfg.target_count);
-        rule = "log-spaced precisions 1e2 .. 1e-8 (COCO)";
-      } else {
-        std::vector<double> starts;
-        double best = kInf;
-        for (const auto& [o, rs] : opts)
-          for (const auto* r : rs) {
-            if (!r->trace.trace.empty()) starts.push_back(quality(*r, r->trace.trace.front().best_f));
-            best = std::min(best, quality(*r, r->best_f));
-          }
-        // The value at the problem's baseline point when it has one (PVTOL: Table 1), else the
-        // median of the runs' first values.
-        const auto base = cfg.baseline ? cfg.baseline(first.problem_spec) : std::nullopt;
-        const double hi = base ? base->second : starts.empty() ? best : median(starts);
-        const std::string from = base ? "the value at the reference point '" + base->first + "' (" + format_exact(base->second) + ")"
-                                      : "the median first value";
-        p["target_baseline"] = base ? json{{"point", base->first}, {"value", json_number(base->second)}} : json(nullptr);
-        if (hi > best && best > 0.0) {
-          targets = log_targets(hi, best, cfg.target_count);
-          rule = "log-spaced from " + from + " to the best value found";
-        } else {
-          for (std::size_t i = 0; i < cfg.target_count; ++i)
-            targets.push_back(hi + (best - hi) * static_cast<double>(i) / static_cast<double>(cfg.target_count - 1));
-          rule = "linear from " + from + " to the best value found";
-        }
-      }
-    }
-    p["targets"] = num_array(targets);
-    p["target_rule"] = rule;
+    const std::vector<double> targets = problem_targets(first, opts, cfg, p);
     p["constrained"] = first.constrained;
     const auto grid = log_grid(budget, 10);
     p["grid"] = grid;
@@ -272,131 +459,16 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
     }
     std::map<std::string, std::vector<double>> finals;
     std::map<std::string, std::vector<std::uint64_t>> seeds;
-    std::map<std::string, std::vector<std::vector<Point2>>> fronts2;  // two-objective fronts by optimizer
+    Fronts2 fronts2;
     for (std::size_t oi = 0; oi < names.size(); ++oi) {
       const auto& rs = opts[names[oi]];
-      std::vector<RunTrace> traces;
-      std::vector<double> fin;
-      std::vector<std::uint64_t> sd;
-      for (const auto* r : rs) {
-        traces.push_back(quality_trace(*r));
-        fin.push_back(quality(*r, r->best_f));
-        sd.push_back(r->seed);
-      }
-      finals[names[oi]] = fin;
-      seeds[names[oi]] = sd;
-      json o;
-      o["label"] = names[oi];
-      o["optimizer"] = rs.front()->optimizer_spec;
-      o["runs"] = rs.size();
-      o["seeds"] = sd;
-      o["finals"] = num_array(fin);
-      const Summary s = summarize(fin);
-      const Interval ci = bootstrap_median_interval(fin, stream(cfg.seed, gi, oi, 0));
-      o["final"] = {{"median", json_number(s.median)}, {"q1", json_number(s.q1)}, {"q3", json_number(s.q3)}, {"iqr", json_number(s.q3 - s.q1)},
-                    {"mean", json_number(s.mean)}, {"sd", json_number(s.stddev)}, {"best", json_number(s.min)}, {"worst", json_number(s.max)},
-                    {"ci95_low", json_number(ci.low)}, {"ci95_high", json_number(ci.high)}};
-      const CurveBand band = convergence_band(traces, grid);
-      o["curve"] = {{"median", num_array(band.median)}, {"q1", num_array(band.q1)}, {"q3", num_array(band.q3)},
-                    {"mean", num_array(band.mean)}, {"sd", num_array(band.sd)}};
-      json ert = json::array();
-      for (std::size_t ti = 0; ti < targets.size(); ++ti) {
-        const Ert e = expected_runtime(traces, targets[ti], stream(cfg.seed, gi, oi, ti + 1), 500);
-        ert.push_back({{"target", json_number(targets[ti])}, {"ert", json_number(e.ert)}, {"successes", e.successes}, {"runs", e.runs},
-                       {"low", json_number(e.low)}, {"high", json_number(e.high)}});
-      }
-      o["ert"] = ert;
-      o["ecdf"] = num_array(runtime_ecdf(traces, targets, grid));
-      o["feasible_runs"] = std::count_if(rs.begin(), rs.end(), [](const RunRecord* r) { return r->best_violation == 0.0; });
-      // The best run: its point (closed loops: its metrics next to the reference points').
-      const auto* best = *std::min_element(rs.begin(), rs.end(), [](const RunRecord* a, const RunRecord* b) {
-        return a->best_f < b->best_f || (a->best_f == b->best_f && a->seed < b->seed);
-      });
-      o["best_run"] = {{"seed", best->seed}, {"best_f", json_number(best->best_f)}, {"variables", best->variables},
-                       {"best_x", num_array(best->best_x)}, {"dir", best->dir.filename().string()}};
-      if (best->extra.contains("closed_loop")) o["best_run"]["closed_loop"] = best->extra.at("closed_loop");
-      if (first.objectives.size() == 2) {
-        fronts2[names[oi]] = two_objective_fronts(rs);
-        o["attainment"] = attainment_json(fronts2[names[oi]]);
-      }
-      if (!first.objectives.empty()) {
-        o["front"] = front_json(rs, stream(cfg.seed, gi, oi, 1u << 20));
-        // The run of median hypervolume (ties: the lower seed): its front for the figures
-        // (parallel coordinates for three or more objectives).
-        std::vector<const RunRecord*> by_hv(rs.begin(), rs.end());
-        std::sort(by_hv.begin(), by_hv.end(), [](const RunRecord* a, const RunRecord* b) {
-          return a->best_f < b->best_f || (a->best_f == b->best_f && a->seed < b->seed);
-        });
-        const RunRecord* med = by_hv[(by_hv.size() - 1) / 2];
-        json pts = json::array();
-        for (const auto& f : med->front) pts.push_back(num_array(f));
-        o["median_front"] = {{"seed", med->seed}, {"hypervolume", json_number(std::isfinite(med->best_f) ? -med->best_f : 0.0)}, {"points", pts}};
-        if (decision) o["decision"] = decision_json(*decision, rs);
-      }
-      p["optimizers"].push_back(o);
+      p["optimizers"].push_back(optimizer_json(names[oi], rs, grid, targets, first, decision, cfg, gi, oi, finals[names[oi]],
+                                               seeds[names[oi]], fronts2));
     }
-    // Two-objective fronts: the differences of every pair's empirical attainment functions on a
-    // 41 x 41 grid over the box of all their points, cut at the hypervolume's reference point
-    // (the region the runs are compared in; docs/multiobjective.md).
-    if (fronts2.size() == names.size() && names.size() >= 2) {
-      Point2 lo{HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL};
-      for (const auto& [name, fr] : fronts2)
-        for (const auto& f : fr)
-          for (const auto& q : f)
-            for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], q[k]), hi[k] = std::max(hi[k], q[k]);
-      if (first.reference_objectives.size() == 2)
-        for (int k = 0; k < 2; ++k) hi[k] = std::min(hi[k], first.reference_objectives[static_cast<std::size_t>(k)]);
-      json diffs = json::array();
-      if (lo[0] < hi[0] && lo[1] < hi[1])
-        for (std::size_t i = 0; i < names.size(); ++i)
-          for (std::size_t j = i + 1; j < names.size(); ++j) {
-            const auto d = attainment_difference(fronts2[names[i]], fronts2[names[j]], lo, hi, 41);
-            json rows = json::array();
-            for (const auto& row : d.diff) rows.push_back(num_array(row));
-            diffs.push_back({{"a", names[i]}, {"b", names[j]}, {"x", num_array(d.x)}, {"y", num_array(d.y)}, {"diff", rows},
-                             {"a_better", json_number(d.a_better)}, {"b_better", json_number(d.b_better)}});
-          }
-      p["attainment_differences"] = diffs;
-    }
-    // Pairwise comparisons of the final values, Holm-corrected within the problem.
-    json pairs = json::array();
-    std::vector<double> raw;
-    for (std::size_t i = 0; i < names.size(); ++i)
-      for (std::size_t j = i + 1; j < names.size(); ++j) {
-        const auto& a = finals[names[i]];
-        const auto& b = finals[names[j]];
-        json pr = compare_samples(a, b, cfg.paired && seeds[names[i]] == seeds[names[j]]);
-        pr["a"] = names[i];
-        pr["b"] = names[j];
-        raw.push_back(pr["p"].is_number() ? pr["p"].get<double>() : 1.0);
-        pairs.push_back(pr);
-      }
-    const auto adj = holm_adjust(raw);
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      pairs[k]["p_holm"] = json_number(adj[k]);
-      pairs[k]["significant"] = adj[k] < cfg.alpha;
-    }
-    p["pairwise"] = pairs;
-    // Win rates: the fraction of common seeds where the row's final value beats the column's
-    // (ties count one half), as Nevergrad's "fight" matrices.
-    json win = json::array();
-    for (const auto& a : names) {
-      json row = json::array();
-      for (const auto& b : names) {
-        double w = 0.0;
-        std::size_t n = 0;
-        for (std::size_t k = 0; k < seeds[a].size(); ++k) {
-          const auto it = std::find(seeds[b].begin(), seeds[b].end(), seeds[a][k]);
-          if (it == seeds[b].end()) continue;
-          const double fb = finals[b][static_cast<std::size_t>(it - seeds[b].begin())];
-          w += finals[a][k] < fb ? 1.0 : finals[a][k] == fb ? 0.5 : 0.0;
-          ++n;
-        }
-        row.push_back(n && a != b ? json_number(w / static_cast<double>(n)) : json(nullptr));
-      }
-      win.push_back(row);
-    }
-    p["win_rate"] = {{"optimizers", names}, {"matrix", win}};
+    if (fronts2.size() == names.size() && names.size() >= 2)
+      p["attainment_differences"] = attainment_differences_json(fronts2, names, first);
+    p["pairwise"] = pairwise_json(finals, seeds, names, cfg);
+    p["win_rate"] = win_rate_json(finals, seeds, names);
     if (groups.size() == 1) {  // a single problem: the seeds may serve as the blocks
       bool same_seeds = cfg.paired && names.size() >= 2;
       for (const auto& n : names) same_seeds = same_seeds && seeds[n] == seeds[names.front()];
@@ -417,37 +489,7 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
     }
     report["problems"].push_back(p);
   }
-  // Over problems: Friedman on the median final values, mean ranks, Nemenyi's CD.
-  json ranking{{"optimizers", optimizer_order}, {"blocks", rank_blocks}, {"block_kind", "problems"}};
-  if (rank_table.size() < 2 && !seed_table.empty()) {
-    // One problem with paired seeds: Friedman over the seeds as blocks (each seed a repeated
-    // measurement of every optimizer), Demšar's test for k algorithms on N data sets.
-    rank_table = seed_table;
-    rank_blocks.clear();
-    for (const auto sd : seed_blocks) rank_blocks.push_back("seed " + std::to_string(sd));
-    ranking["blocks"] = rank_blocks;
-    ranking["block_kind"] = "seeds";
-  }
-  const bool informative = std::any_of(rank_table.begin(), rank_table.end(), [](const std::vector<double>& row) {
-    return std::any_of(row.begin(), row.end(), [&](double v) { return v != row.front(); });
-  });
-  if (rank_table.size() >= 2 && optimizer_order.size() >= 2 && informative) {
-    const auto f = friedman(rank_table);
-    ranking["mean_ranks"] = num_array(f.mean_ranks);
-    ranking["friedman"] = {{"chi2", json_number(f.chi2)}, {"p", json_number(f.pvalue)}, {"iman_davenport_f", json_number(f.iman_davenport_f)},
-                           {"p_f", json_number(f.f_pvalue)}, {"df1", f.df1}, {"df2", f.df2}};
-    ranking["cd"] = json_number(nemenyi_cd(cfg.alpha, static_cast<int>(optimizer_order.size()), rank_table.size()));
-  } else if (rank_table.size() == 1) {
-    ranking["mean_ranks"] = num_array(rank_average(rank_table.front()));
-  }
-  if (!ranking.contains("friedman"))
-    ranking["friedman_absent"] = optimizer_order.size() < 2 ? "only one optimizer"
-                                 : rank_table.size() >= 2 && !informative
-                                     ? "every block ties all optimizers (no ranking information)"
-                                 : groups.size() == 1
-                                     ? "one problem whose optimizers do not share the same seeds (unpaired), so there are no blocks"
-                                     : "fewer than two (problem, budget) blocks on which every optimizer ran";
-  report["ranking"] = ranking;
+  report["ranking"] = ranking_json(rank_table, rank_blocks, seed_table, seed_blocks, optimizer_order, groups.size(), cfg);
   return report;
 }
 

@@ -1,6 +1,9 @@
 # cli: the `gaintune` command line — one thin file per command over the suite library.
 add_library(gaintune_cli
   cli.cpp
+  errors.cpp
+  flags.cpp
+  globals.cpp
   cmd_simulate.cpp
   cmd_list.cpp
   cmd_tune.cpp

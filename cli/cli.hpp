@@ -15,6 +15,7 @@
 #include "core/options.hpp"
 #include "core/parse.hpp"
 #include "suites/run_driver.hpp"
+#include "util/json_file.hpp"
 
 namespace gaintune::cli {
 
@@ -41,11 +42,29 @@ Action add_results(CLI::App& app);
 /// An option schema as JSON / as an indented table (the registries' listings, `list`).
 nlohmann::json schema_json(const std::vector<OptionSpec>& specs);
 void print_schema(std::ostream& out, const std::vector<OptionSpec>& specs);
-/// The JSON document in the file `path` (read_text_file names `flag` if it cannot be read);
-/// InputError "WHERE: not JSON (...)" if it does not parse.
-nlohmann::json read_json_file(const std::string& path, const std::string& flag, const std::string& where);
 /// "gaintune ARGS..." of the command being run (for manifests).
 const std::string& current_command_line();
+/// A message on one line, cut to `max` characters (an argument can be 100 KB).
+std::string one_line(std::string msg, std::size_t max = 300);
+/// The first word of `args` that is neither an option nor the value of a global option: the
+/// command the user meant ("" if there is none).
+std::string command_word(const std::vector<std::string>& args);
+/// Prints an input error's line on `err` (under MPI: once, from rank 0) and returns status 2.
+int bad_input(std::ostream& err, const std::string& line);
+/// The storage of current_command_line(), set by run().
+std::string& command_line_storage();
+
+/// The options every command takes: --plugin, --plugin-dir, --simd, --capping (cli/globals.cpp).
+struct GlobalOptions {
+  std::vector<std::string> plugins, plugin_dirs;
+  std::string simd, capping;
+  void add(CLI::App& app);
+  /// Checks and applies them (InputError for a bad value), then loads the plugins.
+  void apply() const;
+};
+/// The first flag of `app` or its command given an empty value ("" if none).
+std::string empty_value_flag(const CLI::App& app);
+
 // Numeric flags are parsed by us, not by CLI11: CLI11 wraps "-1" into 2^64 - 1 for an
 // unsigned target, clamps 2^64, says "not in range" for "abc" and prints range bounds as
 // 309-digit numbers. These give one message style ("--seed: '-1' is not an integer in [0, ...]").

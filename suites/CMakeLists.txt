@@ -4,6 +4,7 @@
 # package (python/) call it.
 add_library(gaintune_suites
   point_report_io.cpp
+  points.cpp
   run_io.cpp
   run_driver.cpp
   suite.cpp

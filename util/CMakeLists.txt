@@ -3,5 +3,6 @@
 # error vocabulary only (core/error.hpp); resultstore, analysis and the suite library use it.
 add_library(gaintune_util STATIC
   files.cpp
+  json_file.cpp
 )
-target_link_libraries(gaintune_util PUBLIC gaintune_core PRIVATE OpenSSL::Crypto)
+target_link_libraries(gaintune_util PUBLIC gaintune_core nlohmann_json::nlohmann_json PRIVATE OpenSSL::Crypto)
