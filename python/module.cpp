@@ -697,10 +697,8 @@ std::vector<double> sample(const Array& a, const std::string& what) {
   return to_vector(a, what, static_cast<std::size_t>(a.size()));
 }
 
-}  // namespace
-
-PYBIND11_MODULE(_gaintune, m) {
-  m.doc() = "gaintune's native module (use the package: import gaintune)";
+/// Errors as Python exceptions, the random streams.
+void bind_basics(py::module_& m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -742,6 +740,10 @@ PYBIND11_MODULE(_gaintune, m) {
         py::arg("master"), py::arg("run"), py::arg("stream"));
   m.attr("STREAM_OPTIMIZER") = static_cast<std::uint64_t>(Stream::optimizer);
 
+}
+
+/// gaintune.Problem: specs and Python problems.
+void bind_problem(py::module_& m) {
   py::class_<ProblemHandle>(m, "Problem")
       .def(py::init(&make_problem), py::arg("spec"))
       .def_property_readonly("spec", [](const ProblemHandle& h) { return h.p->spec(); })
@@ -812,6 +814,10 @@ PYBIND11_MODULE(_gaintune, m) {
         return report_dict(r);
       }, py::arg("x"), py::arg("every") = 1, py::arg("series") = true);
 
+}
+
+/// Optimizers, ask/tell, run results and tune.
+void bind_runs(py::module_& m) {
   py::class_<OptimizerHandle>(m, "Optimizer")
       .def(py::init(&make_optimizer), py::arg("spec"))
       .def_property_readonly("name", [](const OptimizerHandle& h) { return h.name; })
@@ -878,6 +884,10 @@ PYBIND11_MODULE(_gaintune, m) {
 
   m.def("register_algorithm", &register_algorithm, py::arg("name"), py::arg("cls"), py::arg("summary") = "",
         py::arg("options") = py::dict(), py::arg("constraints") = false);
+}
+
+/// The registries, plugins and process-wide switches.
+void bind_registry(py::module_& m) {
   m.def("load_plugin", [](const std::string& path) { return load_plugin(path); }, py::arg("path"));
   m.def("optimizers", [] {
     std::vector<std::pair<std::string, std::string>> out;
@@ -896,6 +906,10 @@ PYBIND11_MODULE(_gaintune, m) {
   m.def("simd", [] { return closed_loop::to_string(closed_loop::simd_path()); });
   m.def("set_capping", [](bool on) { set_default_capping(on); }, py::arg("on"));
 
+}
+
+/// Suites, reports and result rows (the suite library).
+void bind_suites(py::module_& m) {
   m.def("run_suite", [](const std::string& path, std::optional<std::string> out, bool resume, const py::object& threads_given,
                         const py::object& pool_given, bool quiet) {
     // The CLI's bounds (gaintune run --threads, --pool), before anything is made.
@@ -938,6 +952,10 @@ PYBIND11_MODULE(_gaintune, m) {
     return text;
   }, py::arg("dir"), py::arg("study") = "", py::arg("traces") = false);
 
+}
+
+/// The report's statistics on user samples.
+void bind_statistics(py::module_& m) {
   // Statistics (analysis/statistics.hpp): the report's tests on user samples.
   m.def("mann_whitney_u", [](const Array& x, const Array& y, const std::string& alternative) {
     const auto r = analysis::mann_whitney_u(sample(x, "x"), sample(y, "y"), parse_alternative(alternative));
@@ -990,4 +1008,16 @@ PYBIND11_MODULE(_gaintune, m) {
       throw InputError(std::string("friedman: ") + e.what());
     }
   }, py::arg("table"));
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_gaintune, m) {
+  m.doc() = "gaintune's native module (use the package: import gaintune)";
+  bind_basics(m);
+  bind_problem(m);
+  bind_runs(m);
+  bind_registry(m);
+  bind_suites(m);
+  bind_statistics(m);
 }

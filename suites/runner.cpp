@@ -138,6 +138,64 @@ StudyStage plan_studies(const std::filesystem::path& out_dir, const Suite& suite
   return stage;
 }
 
+/// Rank 0's claim of the suite's output directory: a new one, or (with --resume) the same
+/// suite's, every complete folder holding its declared run; suite.toml written for a new one.
+std::unique_ptr<RunDirectory> claim_output(const std::filesystem::path& out_dir, const Suite& suite, const RunnerOptions& options,
+                                           const std::string& hash) {
+  const auto stored = out_dir / "suite.toml";
+  std::error_code ec;
+  if (std::filesystem::exists(stored, ec)) {
+    if (!options.resume)
+      throw InputError("--out " + quote_path(out_dir.string()) +
+                       ": holds a suite already (continue it with --resume, or choose another --out)");
+    const std::string old = fnv1a_hex(read_text_file(stored.string(), "--resume"));
+    // A suite that declares the same runs may have gained or changed studies.
+    if (old != hash && runs_signature(load_suite(stored.string(), false)) != runs_signature(suite))
+      throw InputError("--resume: the suite changed since the runs in " + quote_path(out_dir.string()) +
+                       " were started (hash " + old + ", now " + hash + "); use another --out");
+  } else if (std::filesystem::is_directory(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec)) {
+    throw InputError("--out " + quote_path(out_dir.string()) + ": not empty and holds no suite (choose another --out)");
+  }
+  auto top = std::make_unique<RunDirectory>(out_dir, "--out");  // one runner (or one MPI job) per directory
+  // --resume trusts nothing it did not declare: every complete folder must hold its
+  // declared run (a copied, swapped or symlinked folder is refused, not skipped or redone).
+  if (options.resume) check_declared_runs(out_dir, suite, expand(suite));
+  // A resumed suite whose studies changed keeps its old suite.toml until its studies are
+  // planned (run_suite): a refused study leaves the finished suite as it was.
+  if (!std::filesystem::exists(stored, ec)) write_file_atomic(stored, suite.text, "--out");
+  return top;
+}
+
+/// What a suite did, for its manifest.
+struct SuiteCounts {
+  std::size_t runs, runs_resumed, cells, cells_resumed;
+  double seconds;
+  std::size_t evaluations;
+};
+
+nlohmann::json suite_manifest(const Suite& suite, const RunnerOptions& options, const std::string& hash, int threads, int rank_count,
+                              const SuiteCounts& counts, const std::string& started) {
+  return {{"format", "gaintune-suite-manifest/1"},
+                             {"suite", suite.name},
+                             {"suite_file", std::filesystem::absolute(suite.path).string()},
+                             {"suite_hash_fnv1a64", hash},
+                             {"git_revision", GAINTUNE_GIT_REVISION},
+                             {"versions", versions_json()},
+                             {"machine", machine_json()},
+                             {"command_line", options.command_line},
+                             {"threads", threads},
+                             {"pool", options.pool},
+                             {"mpi_ranks", rank_count},
+                             {"runs", counts.runs},
+                             {"runs_resumed", counts.runs_resumed},
+                             {"study_cells", counts.cells},
+                             {"study_cells_resumed", counts.cells_resumed},
+                             {"started_utc", started},
+                             {"finished_utc", utc_now()},
+                             {"seconds", counts.seconds},
+                             {"evaluations_on_rank0", counts.evaluations}};
+}
+
 }  // namespace
 
 int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& out) {
@@ -150,26 +208,7 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
   std::string refused;
   if (ranks.rank() == 0) {
     try {
-      std::error_code ec;
-      if (std::filesystem::exists(stored, ec)) {
-        if (!options.resume)
-          throw InputError("--out " + quote_path(out_dir.string()) +
-                           ": holds a suite already (continue it with --resume, or choose another --out)");
-        const std::string old = fnv1a_hex(read_text_file(stored.string(), "--resume"));
-        // A suite that declares the same runs may have gained or changed studies.
-        if (old != hash && runs_signature(load_suite(stored.string(), false)) != runs_signature(suite))
-          throw InputError("--resume: the suite changed since the runs in " + quote_path(out_dir.string()) +
-                           " were started (hash " + old + ", now " + hash + "); use another --out");
-      } else if (std::filesystem::is_directory(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec)) {
-        throw InputError("--out " + quote_path(out_dir.string()) + ": not empty and holds no suite (choose another --out)");
-      }
-      top = std::make_unique<RunDirectory>(out_dir, "--out");  // one runner (or one MPI job) per directory
-      // --resume trusts nothing it did not declare: every complete folder must hold its
-      // declared run (a copied, swapped or symlinked folder is refused, not skipped or redone).
-      if (options.resume) check_declared_runs(out_dir, suite, expand(suite));
-      // A resumed suite whose studies changed keeps its old suite.toml until its studies are
-      // planned (below): a refused study leaves the finished suite as it was.
-      if (!std::filesystem::exists(stored, ec)) write_file_atomic(stored, suite.text, "--out");
+      top = claim_output(out_dir, suite, options, hash);
     } catch (const InputError& e) {
       refused = e.what();
     }
@@ -282,25 +321,9 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
   if (incomplete)
     throw std::runtime_error(std::to_string(incomplete) + " study cells are not complete (a process failed?); run it again with --resume");
 
-  nlohmann::json manifest = {{"format", "gaintune-suite-manifest/1"},
-                             {"suite", suite.name},
-                             {"suite_file", std::filesystem::absolute(suite.path).string()},
-                             {"suite_hash_fnv1a64", hash},
-                             {"git_revision", GAINTUNE_GIT_REVISION},
-                             {"versions", versions_json()},
-                             {"machine", machine_json()},
-                             {"command_line", options.command_line},
-                             {"threads", threads},
-                             {"pool", options.pool},
-                             {"mpi_ranks", ranks.size()},
-                             {"runs", runs.size()},
-                             {"runs_resumed", runs.size() - runs_pending},
-                             {"study_cells", stage.cells.size()},
-                             {"study_cells_resumed", stage.cells.size() - cells_pending},
-                             {"started_utc", started},
-                             {"finished_utc", utc_now()},
-                             {"seconds", run_seconds + (stage.cells.empty() ? 0.0 : progress->seconds())},
-                             {"evaluations_on_rank0", run_evaluations}};
+  SuiteCounts counts{runs.size(), runs.size() - runs_pending, stage.cells.size(), stage.cells.size() - cells_pending,
+                     run_seconds + (stage.cells.empty() ? 0.0 : progress->seconds()), run_evaluations};
+  const nlohmann::json manifest = suite_manifest(suite, options, hash, threads, ranks.size(), counts, started);
   top->commit({{"suite.toml", suite.text}, {"manifest.json", manifest.dump(1) + "\n"}});
   out << "suite " << suite.name << ": " << runs.size() << " runs (" << runs.size() - runs_pending
       << " already complete)";

@@ -85,6 +85,82 @@ void check_series(const Reader& r, const toml::table& t, const std::string& at, 
   }
 }
 
+/// A study's vary table: each key with its values (literals, or {metric, of} read from runs),
+/// checked as a problem parameter or (simulate) a decision variable of every problem.
+std::vector<StudyKey> read_vary(const toml::node* v, const Reader& r, const std::string& at, const Suite& suite,
+                                const std::vector<const SuiteProblem*>& problems, bool tune, bool build) {
+  std::vector<StudyKey> vary;
+  const auto* vt = v->as_table();
+  if (!vt || vt->empty()) r.fail(v, at + "vary", "expected a table of key = [values]");
+  for (const auto& [k, values] : *vt) {
+    const std::string full = at + "vary." + std::string(k.str());
+    StudyKey key;
+    key.key = std::string(k.str());
+    const auto* arr = values.as_array();
+    if (!arr || arr->empty()) r.fail(&values, full, "expected a non-empty list of values");
+    for (std::size_t j = 0; j < arr->size(); ++j) {
+      const toml::node& e = *arr->get(j);
+      StudyValue value;
+      if (const auto* from = e.as_table()) {
+        r.only_keys(*from, full + ".", {"metric", "of"});
+        value.metric = r.string(*from, "metric", full + ".metric", true);
+        value.of = r.string(*from, "of", full + ".of", true);
+        const SuiteOptimizer* of = find_optimizer(suite, value.of);
+        if (!of) r.fail(from->get("of"), full + ".of", "unknown optimizer label " + quote_text(value.of));
+        for (const auto* p : problems) {
+          if (!of->runs_on(p->label))
+            r.fail(from->get("of"), full + ".of", "optimizer " + quote_text(value.of) + " has no run on problem " + quote_text(p->label));
+          if (!build) continue;
+          // The metric is read from the run's best point report: the problem must have it.
+          const auto built = ProblemRegistry::global().make(p->spec);
+          const std::vector<std::string> names = built->reporter() ? built->reporter()->metric_names() : std::vector<std::string>{};
+          if (std::find(names.begin(), names.end(), value.metric) == names.end())
+            r.fail(from->get("metric"), full + ".metric",
+                   "problem " + quote_text(p->label) + " has no metric " + quote_text(value.metric) +
+                       (names.empty() ? std::string(" (it has no point report)") : " (allowed: " + join(names) + ")"));
+        }
+      } else {
+        value.text = r.scalar(e, full);
+        // A value is spliced into a spec as key=value: a separator inside it would add keys.
+        if (value.text.find_first_of(",=") != std::string::npos)
+          r.fail(&e, full, quote_text(value.text) + " holds ',' or '=' (a value of one parameter; vary each key on its own)");
+      }
+      for (const auto& other : key.values)
+        if (other.describe() == value.describe()) r.fail(&e, full, "the value " + quote_text(value.describe()) + " is listed twice");
+      key.values.push_back(std::move(value));
+    }
+    // A problem parameter, or (simulate) a decision variable of every problem of the study.
+    for (const auto* p : problems) {
+      if (is_parameter(p->spec, key.key)) {
+        if (key.variable) r.fail(&values, full, "a decision variable of one problem and a parameter of " + quote_text(p->label));
+        if (build)
+          for (const auto& value : key.values)
+            if (!value.from_run()) try {
+                ProblemRegistry::global().make(with_parameters(p->spec, {{key.key, value.text}}));
+              } catch (const InputError& e) {
+                r.fail(&values, full, "on problem " + quote_text(p->label) + ": " + e.what());
+              }
+        continue;
+      }
+      if (tune) r.fail(&values, full, "not a parameter of problem " + quote_text(p->label) + " (a tune study varies problem parameters)");
+      key.variable = true;
+      if (!build) continue;
+      const auto names = ProblemRegistry::global().make(p->spec)->variable_names();
+      if (std::find(names.begin(), names.end(), key.key) == names.end())
+        r.fail(&values, full, "neither a parameter nor a decision variable of problem " + quote_text(p->label) +
+                                  " (variables: " + join(names) + ")");
+      for (const auto& value : key.values)
+        if (!value.from_run()) try {
+            parse_double(value.text, full);
+          } catch (const InputError&) {
+            r.fail(&values, full, quote_text(value.text) + " is not a number (a decision variable's value)");
+          }
+    }
+    vary.push_back(std::move(key));
+  }
+  return vary;
+}
+
 }  // namespace
 
 void load_studies(const toml::table& root, const Reader& r, Suite& suite, bool build) {
@@ -144,76 +220,7 @@ void load_studies(const toml::table& root, const Reader& r, Suite& suite, bool b
     std::vector<const SuiteProblem*> problems;
     for (const auto& p : suite.problems)
       if (s.on_problem(p.label)) problems.push_back(&p);
-    if (const auto* v = t.get("vary")) {
-      const auto* vt = v->as_table();
-      if (!vt || vt->empty()) r.fail(v, at + "vary", "expected a table of key = [values]");
-      for (const auto& [k, values] : *vt) {
-        const std::string full = at + "vary." + std::string(k.str());
-        StudyKey key;
-        key.key = std::string(k.str());
-        const auto* arr = values.as_array();
-        if (!arr || arr->empty()) r.fail(&values, full, "expected a non-empty list of values");
-        for (std::size_t j = 0; j < arr->size(); ++j) {
-          const toml::node& e = *arr->get(j);
-          StudyValue value;
-          if (const auto* from = e.as_table()) {
-            r.only_keys(*from, full + ".", {"metric", "of"});
-            value.metric = r.string(*from, "metric", full + ".metric", true);
-            value.of = r.string(*from, "of", full + ".of", true);
-            const SuiteOptimizer* of = find_optimizer(suite, value.of);
-            if (!of) r.fail(from->get("of"), full + ".of", "unknown optimizer label " + quote_text(value.of));
-            for (const auto* p : problems) {
-              if (!of->runs_on(p->label))
-                r.fail(from->get("of"), full + ".of", "optimizer " + quote_text(value.of) + " has no run on problem " + quote_text(p->label));
-              if (!build) continue;
-              // The metric is read from the run's best point report: the problem must have it.
-              const auto built = ProblemRegistry::global().make(p->spec);
-              const std::vector<std::string> names = built->reporter() ? built->reporter()->metric_names() : std::vector<std::string>{};
-              if (std::find(names.begin(), names.end(), value.metric) == names.end())
-                r.fail(from->get("metric"), full + ".metric",
-                       "problem " + quote_text(p->label) + " has no metric " + quote_text(value.metric) +
-                           (names.empty() ? std::string(" (it has no point report)") : " (allowed: " + join(names) + ")"));
-            }
-          } else {
-            value.text = r.scalar(e, full);
-            // A value is spliced into a spec as key=value: a separator inside it would add keys.
-            if (value.text.find_first_of(",=") != std::string::npos)
-              r.fail(&e, full, quote_text(value.text) + " holds ',' or '=' (a value of one parameter; vary each key on its own)");
-          }
-          for (const auto& other : key.values)
-            if (other.describe() == value.describe()) r.fail(&e, full, "the value " + quote_text(value.describe()) + " is listed twice");
-          key.values.push_back(std::move(value));
-        }
-        // A problem parameter, or (simulate) a decision variable of every problem of the study.
-        for (const auto* p : problems) {
-          if (is_parameter(p->spec, key.key)) {
-            if (key.variable) r.fail(&values, full, "a decision variable of one problem and a parameter of " + quote_text(p->label));
-            if (build)
-              for (const auto& value : key.values)
-                if (!value.from_run()) try {
-                    ProblemRegistry::global().make(with_parameters(p->spec, {{key.key, value.text}}));
-                  } catch (const InputError& e) {
-                    r.fail(&values, full, "on problem " + quote_text(p->label) + ": " + e.what());
-                  }
-            continue;
-          }
-          if (tune) r.fail(&values, full, "not a parameter of problem " + quote_text(p->label) + " (a tune study varies problem parameters)");
-          key.variable = true;
-          if (!build) continue;
-          const auto names = ProblemRegistry::global().make(p->spec)->variable_names();
-          if (std::find(names.begin(), names.end(), key.key) == names.end())
-            r.fail(&values, full, "neither a parameter nor a decision variable of problem " + quote_text(p->label) +
-                                      " (variables: " + join(names) + ")");
-          for (const auto& value : key.values)
-            if (!value.from_run()) try {
-                parse_double(value.text, full);
-              } catch (const InputError&) {
-                r.fail(&values, full, quote_text(value.text) + " is not a number (a decision variable's value)");
-              }
-        }
-        s.vary.push_back(std::move(key));
-      }
-    }
+    if (const auto* v = t.get("vary")) s.vary = read_vary(v, r, at, suite, problems, tune, build);
     if (build && !s.series.empty())
       for (const auto* p : problems) check_series(r, t, at, s, *p);
     std::uint64_t per_combination = 1;

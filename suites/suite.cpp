@@ -40,23 +40,10 @@ void check_label(const Reader& r, const toml::node* n, const std::string& key, c
 using suite_detail::check_label;
 using suite_detail::Reader;
 
-Suite load_suite(const std::string& path, bool build) {
-  Suite suite;
-  suite.path = path;
-  suite.text = read_text_file(path, "suite");
-  const Reader r(path);
-  toml::table root;
-  try {
-    root = toml::parse(suite.text, path);
-  } catch (const toml::parse_error& e) {
-    std::string msg(e.description());
-    std::replace(msg.begin(), msg.end(), '\n', ' ');
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": " + msg);
-  }
-  r.only_keys(root, "", {"name", "output", "budget", "budgets", "seeds", "paired", "targets", "problems", "optimizers", "studies"});
-  suite.name = r.string(root, "name", "name", false, std::filesystem::path(path).stem().string());
-  suite.output = r.string(root, "output", "output", false, "results/" + suite.name);
+namespace {
 
+/// The budgets (budget = N or budgets = [N, ...]), the seeds and the pairing.
+void read_budgets_and_seeds(const toml::table& root, const Reader& r, Suite& suite) {
   // Budgets: budget = N or budgets = [N, ...].
   if (root.get("budget") && root.get("budgets")) r.fail(root.get("budgets"), "budgets", "give budget or budgets, not both");
   if (const auto* b = root.get("budget")) {
@@ -79,7 +66,10 @@ Suite load_suite(const std::string& path, bool build) {
     if (!p->is_boolean()) r.fail(p, "paired", "expected true or false");
     suite.paired = p->as_boolean()->get();
   }
+}
 
+/// The targets table (values, or the log rule with a count).
+void read_targets(const toml::table& root, const Reader& r, Suite& suite) {
   // Targets.
   if (const auto* t = root.get("targets")) {
     const auto* tt = t->as_table();
@@ -103,7 +93,11 @@ Suite load_suite(const std::string& path, bool build) {
     if (const auto* c = tt->get("count")) suite.targets.count = r.positive(c, "targets.count", kMaxTargetCount, 2);
   }
   if (suite.targets.values.empty() && suite.targets.rule.empty()) suite.targets.rule = "log";
+}
 
+/// The [[optimizers]]: names, labels, options, plugins (relative to the suite file, loaded before
+/// anything is built) and problem lists.
+const toml::node* read_optimizers(const toml::table& root, const Reader& r, Suite& suite, const std::string& path, bool build) {
   // Optimizers first: their plugins must be loaded before anything is built.
   const auto* opts = root.get("optimizers");
   if (!opts || !opts->is_array_of_tables() || opts->as_array()->empty())
@@ -145,7 +139,13 @@ Suite load_suite(const std::string& path, bool build) {
     }
     suite.optimizers.push_back(std::move(o));
   }
+  return opts;
+}
 
+/// The [[problems]]: specs (built when `build`), labels and decision views, each checked with
+/// every optimizer that runs on it and every budget.
+void read_problems(const toml::table& root, const Reader& r, Suite& suite, bool build) {
+  std::set<std::string> labels;
   const auto* probs = root.get("problems");
   if (!probs || !probs->is_array_of_tables() || probs->as_array()->empty())
     r.fail(probs ? probs : &root, "problems", "expected one or more [[problems]] tables");
@@ -198,6 +198,31 @@ Suite load_suite(const std::string& path, bool build) {
     }
     suite.problems.push_back(std::move(p));
   }
+}
+
+}  // namespace
+
+Suite load_suite(const std::string& path, bool build) {
+  Suite suite;
+  suite.path = path;
+  suite.text = read_text_file(path, "suite");
+  const Reader r(path);
+  toml::table root;
+  try {
+    root = toml::parse(suite.text, path);
+  } catch (const toml::parse_error& e) {
+    std::string msg(e.description());
+    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": " + msg);
+  }
+  r.only_keys(root, "", {"name", "output", "budget", "budgets", "seeds", "paired", "targets", "problems", "optimizers", "studies"});
+  suite.name = r.string(root, "name", "name", false, std::filesystem::path(path).stem().string());
+  suite.output = r.string(root, "output", "output", false, "results/" + suite.name);
+
+  read_budgets_and_seeds(root, r, suite);
+  read_targets(root, r, suite);
+  const toml::node* opts = read_optimizers(root, r, suite, path, build);
+  read_problems(root, r, suite, build);
   // The run count, before anything expands or runs: a documented cap, so a typo such as
   // seeds = 100000 on a large grid is refused here, not after minutes and gigabytes.
   {

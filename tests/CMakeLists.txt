@@ -160,9 +160,9 @@ add_test(NAME "paper reproduction: the document from miniature suites has every 
 add_test(NAME "docs: parameters.md equals the problems' own descriptions"
   COMMAND env GAINTUNE=$<TARGET_FILE:gaintune> bash ${PROJECT_SOURCE_DIR}/scripts/param-docs --check)
 set_tests_properties("docs: parameters.md equals the problems' own descriptions" PROPERTIES LABELS "fast")
-add_test(NAME "structure: the public problem interface stays narrow"
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_structure.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties("structure: the public problem interface stays narrow" PROPERTIES LABELS "fast")
+add_test(NAME "structure: a narrow problem interface, short functions, thin CLI files"
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_structure.py ${PROJECT_SOURCE_DIR})
+set_tests_properties("structure: a narrow problem interface, short functions, thin CLI files" PROPERTIES LABELS "fast")
 
 # The Python package (python/; docs/python.md): pytest, one ctest entry per file, with the build's
 # package on PYTHONPATH and the CLI of the same build for the byte-identity tests.
