@@ -109,9 +109,10 @@ struct BatchRequest {
 /// by: with v the total violation (0 for a feasible point, see Problem::violation), a is better
 /// than b if it violates less, or equally and has the smaller f. So a feasible point beats an
 /// infeasible one, infeasible points are ordered by violation, feasible ones by f; on an
-/// unconstrained problem (v = 0 everywhere) this is f_a < f_b.
-inline bool feasibility_better(double fa, double va, double fb, double vb) {
-  return va < vb || (va == vb && fa < fb);
+/// unconstrained problem (v = 0 everywhere) this is f_a < f_b. With `ties_win`, an equal f
+/// counts as better too (MOEA/D's replacement of a subproblem's solution, g(child) <= g(x)).
+inline bool feasibility_better(double fa, double va, double fb, double vb, bool ties_win = false) {
+  return va < vb || (va == vb && (fa < fb || (ties_win && fa == fb)));
 }
 
 /// Scratch space for constraint values: on the stack up to 16 constraints, so a constrained

@@ -115,11 +115,8 @@ void Moead::replace(std::size_t i, long c, const Eigen::MatrixXd& FQ, std::span<
     if (replaced >= opt_.replacements) break;
     const auto jc = static_cast<long>(j);
     const double vj = vp_[j];
-    bool better;
-    if ((vc > 0.0) != (vj > 0.0)) better = vc == 0.0;
-    else if (vc > 0.0) better = vc < vj;
-    else better = tch(FQ.col(c), weights_[j]) <= tch(FP_.col(jc), weights_[j]);
-    if (!better) continue;
+    // The feasibility rules on the subproblem's Tchebycheff value, ties replacing (Zhang & Li).
+    if (!feasibility_better(tch(FQ.col(c), weights_[j]), vc, tch(FP_.col(jc), weights_[j]), vj, true)) continue;
     P_.col(jc) = Q_.col(c);
     FP_.col(jc) = FQ.col(c);
     vp_[j] = vc;
