@@ -35,7 +35,7 @@ struct Batch {
   // Residual runs (simulate_residuals_batch): candidate i's residual vector, and the
   // coefficients of simulate_residuals; empty: none.
   std::span<const std::span<double>> residuals;
-  double c_e = 0.0, c_u = 0.0;
+  detail::ResidualScale scale = {};
 };
 
 template <class T>
@@ -69,8 +69,8 @@ class LaneGroup {
 
   bool start(int lane, std::size_t i) {
     const Gains& g = b_.gains[i];
-    if (const double penalty = structural_penalty(g); penalty > 0.0) {
-      b_.out[i] = detail::infeasible_metrics(penalty);
+    if (auto infeasible = detail::structurally_infeasible(g)) {
+      b_.out[i] = *infeasible;
       if (!b_.residuals.empty()) closed_loop::fill_penalty_residuals(b_.residuals[i], 0, b_.out[i].cost);
       b_.done[i] = 1;
       return false;
@@ -171,12 +171,10 @@ class LaneGroup {
       // Samples 0..k of the step that diverged are written (k_ is past it), the rest is penalty.
       if (!b_.residuals.empty()) closed_loop::fill_penalty_residuals(b_.residuals[i], 3 * k_[lane], b_.out[i].cost);
     } else {  // the control at t_N, for the last sample only (§15), as simulate() does
-      detail::State x, dx;
+      detail::State x;
       for (int j = 0; j < kStateSize; ++j) x[j] = X()[j][lane];
-      const bool mode2 = mode2_.lane(lane);
       detail::StageOut o;
-      detail::rhs<K>(models_[lane], sc.at(n_), x, mode2 ? 2 : 1, dx, &o);
-      const double ep = acc.add(n_, sc.time(n_), x[kX], x[kY], sc.at(n_), o.u1, o.u2, mode2);
+      const double ep = detail::final_sample<K>(models_[lane], sc, x, mode2_.lane(lane), acc, o);
       if (!b_.residuals.empty()) write_residuals(lane, n_, ep, o.u1, o.u2);
       b_.out[i] = acc.finish(sc, b_.setup.weights, false, 0.0);
     }
@@ -188,10 +186,7 @@ class LaneGroup {
  private:
   /// Sample k of the lane's residual vector, as simulate_residuals writes it.
   void write_residuals(int lane, std::size_t k, double ep, double u1, double u2) {
-    const std::span<double> r = b_.residuals[candidate_[lane]];
-    r[3 * k] = b_.c_e * std::sqrt(b_.sc.time(k)) * ep;
-    r[3 * k + 1] = b_.c_u * (u1 - 1.0);
-    r[3 * k + 2] = b_.c_u * u2;
+    b_.scale.write(b_.residuals[candidate_[lane]], k, b_.sc.time(k), ep, u1, u2);
   }
   const Batch& b_;
   double h_;
@@ -218,11 +213,7 @@ void run_batch(const Batch& batch, const BatchControl& control, closed_loop::Sim
 }
 
 void run_batch(const Batch& batch, const BatchControl& control, closed_loop::SimdPath path) {
-  switch (batch.setup.controller) {
-    case ControllerKind::hob: return run_batch<ControllerKind::hob>(batch, control, path);
-    case ControllerKind::smc: return run_batch<ControllerKind::smc>(batch, control, path);
-    case ControllerKind::ismc: return run_batch<ControllerKind::ismc>(batch, control, path);
-  }
+  detail::with_controller(batch.setup.controller, [&]<ControllerKind K>() { run_batch<K>(batch, control, path); });
 }
 
 }  // namespace
@@ -265,10 +256,7 @@ void simulate_residuals_batch(const Scenario& sc, const LoopSetup& setup, std::s
   std::vector<unsigned char> done(n);
   BatchControl control;
   control.threads = threads;
-  const double dt = sc.dt(), tf = sc.horizon();
-  Batch batch{sc, setup, gains, out, done, {}, residuals};
-  batch.c_e = std::sqrt(setup.weights.w_e * dt) / tf, batch.c_u = std::sqrt(setup.weights.w_u * dt / tf);  // as simulate_residuals
-  run_batch(batch, control, path);
+  run_batch(Batch{sc, setup, gains, out, done, {}, residuals, detail::ResidualScale::of(sc, setup.weights)}, control, path);
 }
 
 }  // namespace gaintune::pvtol

@@ -11,6 +11,8 @@
 // Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <array>
 #include <cmath>
+#include <optional>
+#include <span>
 #include <numbers>
 
 #include "core/rk4.hpp"
@@ -102,6 +104,19 @@ struct StageOutOf {
 };
 using StageOut = StageOutOf<double>;
 
+/// The plant's accelerations, eq. (6), for thrust u1 and moment u2 at attitude (sn, cs) = (sin,
+/// cos) of theta, coupling tau and disturbance psi: the one copy of the plant equations (the
+/// closed loop's rhs and plant_derivative, §1).
+template <class T>
+struct PlantAcceleration {
+  T x, y;
+};
+template <class T>
+inline PlantAcceleration<T> plant_acceleration(const T& u1, const T& u2, const T& sn, const T& cs, double tau, const T& psi1,
+                                               const T& psi2) {
+  return {-u1 * sn + tau * u2 * cs + psi1, u1 * cs + tau * u2 * sn - 1.0 + psi2};
+}
+
 /// dX = f(t, X) for controller K; mode2 = HOB's second control (eq. 33) is on. sn, cs are
 /// sin and cos of X[kTH] (the caller computes them, so the first stage of a step reuses the
 /// switching test's). The control is re-evaluated at every RK4 stage (§11). `active`: the lanes
@@ -164,10 +179,11 @@ inline void rhs(const ModelT<T>& m, const SignalsOf<T>& r, const StateOf<T>& X, 
   if (m.u2_max < HUGE_VAL) u2 = closed_loop::clamp_of(u2, -m.u2_max, m.u2_max);
 
   // Plant, eq. (6).
+  const PlantAcceleration<T> a = plant_acceleration(u1, u2, sn, cs, m.tau, r.psi1, r.psi2);
   dX[kX] = X[kVX];
-  dX[kVX] = -u1 * sn + m.tau * u2 * cs + r.psi1;
+  dX[kVX] = a.x;
   dX[kY] = X[kVY];
-  dX[kVY] = u1 * cs + m.tau * u2 * sn - 1.0 + r.psi2;
+  dX[kVY] = a.y;
   dX[kTH] = th1;
   dX[kOM] = u2;
   // Observer, eq. (27) with the estimate z3 in place of the unknown psi (§6).
@@ -383,5 +399,52 @@ inline Metrics BasicMetricsAccumulator<T>::finish(const Scenario& sc, const Cost
 /// The metrics of a point that is not simulated: structurally infeasible (penalty > 0) or
 /// with a non-finite gain.
 Metrics infeasible_metrics(double penalty);
+
+// The pieces of one run that the scalar path (simulator.cpp) and the lane kernel (batch.cpp)
+// share, so that each is written once.
+
+/// The controller switch: f.template operator()<K>() for the setup's controller K.
+template <class F>
+decltype(auto) with_controller(ControllerKind kind, F&& f) {
+  switch (kind) {
+    case ControllerKind::hob: return f.template operator()<ControllerKind::hob>();
+    case ControllerKind::smc: return f.template operator()<ControllerKind::smc>();
+    case ControllerKind::ismc: break;
+  }
+  return f.template operator()<ControllerKind::ismc>();
+}
+
+/// The penalty check before a run: the metrics of a structurally infeasible gain set (§12, not
+/// simulated: worse than any diverged run, §15), or nothing for a gain set to simulate.
+inline std::optional<Metrics> structurally_infeasible(const Gains& g) {
+  const double penalty = structural_penalty(g);
+  if (penalty > 0.0) return infeasible_metrics(penalty);
+  return std::nullopt;
+}
+
+/// The least-squares residuals of a run (simulate_residuals): three per sample k,
+/// sqrt(w_e dt) / TF sqrt(t_k) e_p, sqrt(w_u dt / TF) (u1 - 1) and sqrt(w_u dt / TF) u2.
+struct ResidualScale {
+  double c_e = 0.0, c_u = 0.0;
+  static ResidualScale of(const Scenario& sc, const CostWeights& w) {
+    const double dt = sc.dt(), tf = sc.horizon();
+    return {std::sqrt(w.w_e * dt) / tf, std::sqrt(w.w_u * dt / tf)};
+  }
+  void write(std::span<double> r, std::size_t k, double t, double ep, double u1, double u2) const {
+    r[3 * k] = c_e * std::sqrt(t) * ep;
+    r[3 * k + 1] = c_u * (u1 - 1.0);
+    r[3 * k + 2] = c_u * u2;
+  }
+};
+
+/// The final sample at t_N: the control evaluated once more, for the last sample's metrics and
+/// log only (§15). Returns the accumulator's tracking error of the sample; `out` gets the control.
+template <ControllerKind K>
+double final_sample(const Model& m, const Scenario& sc, const State& X, bool mode2, MetricsAccumulator& acc, StageOut& out) {
+  const std::size_t n = sc.steps();
+  State dX;
+  rhs<K>(m, sc.at(n), X, mode2 ? 2 : 1, dX, &out);
+  return acc.add(n, sc.time(n), X[kX], X[kY], sc.at(n), out.u1, out.u2, mode2);
+}
 
 }  // namespace gaintune::pvtol::detail

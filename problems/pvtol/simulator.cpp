@@ -46,12 +46,10 @@ struct SeriesLog {
 
 struct ResidualLog {
   std::span<double> r;
-  double c_e, c_u;  // sqrt(w_e dt) / TF, sqrt(w_u dt / TF)
+  detail::ResidualScale scale;
   std::size_t filled = 0;
   void operator()(std::size_t k, double t, const State&, const Signals&, const StageOut& u, int, double ep) {
-    r[3 * k] = c_e * std::sqrt(t) * ep;
-    r[3 * k + 1] = c_u * (u.u1 - 1.0);
-    r[3 * k + 2] = c_u * u.u2;
+    scale.write(r, k, t, ep, u.u1, u.u2);
     filled = 3 * (k + 1);
   }
 };
@@ -80,24 +78,16 @@ template <ControllerKind K, class Log>
     if constexpr (K == ControllerKind::hob)  // mode logic after every accepted step (§9, §15)
       mode2 = detail::next_mode(m, mode2, detail::switching_error(m, X, sc.at(k + 1), sn, cs));
   }
-  // The control at t_N is evaluated once more, for logging only (§15).
-  State dX;
-  detail::rhs<K>(m, sc.at(n), X, mode2 ? 2 : 1, dX, &out);
-  log(n, sc.time(n), X, sc.at(n), out, mode2 ? 2 : 1, acc.add(n, sc.time(n), X[kX], X[kY], sc.at(n), out.u1, out.u2, mode2));
+  const double ep = detail::final_sample<K>(m, sc, X, mode2, acc, out);
+  log(n, sc.time(n), X, sc.at(n), out, mode2 ? 2 : 1, ep);
   return acc.finish(sc, setup.weights, false, 0.0);
 }
 
 template <class Log>
 Metrics dispatch(const Scenario& sc, const LoopSetup& setup, Log& log, double cap = std::numeric_limits<double>::infinity()) {
   sc.prepare();
-  const double penalty = structural_penalty(setup.gains);
-  if (penalty > 0.0) return detail::infeasible_metrics(penalty);  // not simulated: worse than any diverged run (§15)
-  switch (setup.controller) {
-    case ControllerKind::hob: return run<ControllerKind::hob>(sc, setup, log, cap);
-    case ControllerKind::smc: return run<ControllerKind::smc>(sc, setup, log, cap);
-    case ControllerKind::ismc: return run<ControllerKind::ismc>(sc, setup, log, cap);
-  }
-  return {};
+  if (auto infeasible = detail::structurally_infeasible(setup.gains)) return *infeasible;
+  return detail::with_controller(setup.controller, [&]<ControllerKind K>() { return run<K>(sc, setup, log, cap); });
 }
 
 }  // namespace
@@ -130,12 +120,7 @@ double structural_penalty(const Gains& g) {
 std::vector<double> initial_state(const Scenario& sc, const LoopSetup& setup) {
   sc.prepare();
   const Model m = detail::make_model(setup);
-  State X;
-  switch (setup.controller) {
-    case ControllerKind::hob: X = detail::initial<ControllerKind::hob>(sc, m); break;
-    case ControllerKind::smc: X = detail::initial<ControllerKind::smc>(sc, m); break;
-    case ControllerKind::ismc: X = detail::initial<ControllerKind::ismc>(sc, m); break;
-  }
+  const State X = detail::with_controller(setup.controller, [&]<ControllerKind K>() { return detail::initial<K>(sc, m); });
   return {X.begin(), X.end()};
 }
 
@@ -152,8 +137,7 @@ Metrics simulate(const Scenario& sc, const LoopSetup& setup, double cap) {
 std::size_t residual_count(const Scenario& sc) { return 3 * (sc.steps() + 1); }
 
 Metrics simulate_residuals(const Scenario& sc, const LoopSetup& setup, std::span<double> r) {
-  const double dt = sc.dt(), tf = sc.horizon();
-  ResidualLog log{r, std::sqrt(setup.weights.w_e * dt) / tf, std::sqrt(setup.weights.w_u * dt / tf)};
+  ResidualLog log{r, detail::ResidualScale::of(sc, setup.weights)};
   const Metrics m = dispatch(sc, setup, log);
   if (m.failed || m.infeasible) closed_loop::fill_penalty_residuals(r, log.filled, m.cost);
   return m;
@@ -170,7 +154,8 @@ Metrics simulate(const Scenario& sc, const LoopSetup& setup, TimeSeries& series,
 
 OpenLoopState plant_derivative(const OpenLoopState& s, double u1, double u2, double tau, double psi1, double psi2) {
   const double sn = std::sin(s.th), cs = std::cos(s.th);
-  return {s.vx, -u1 * sn + tau * u2 * cs + psi1, s.vy, u1 * cs + tau * u2 * sn - 1.0 + psi2, s.om, u2};
+  const detail::PlantAcceleration<double> a = detail::plant_acceleration(u1, u2, sn, cs, tau, psi1, psi2);
+  return {s.vx, a.x, s.vy, a.y, s.om, u2};
 }
 
 OpenLoopState open_loop_check(double tau, double horizon, double dt) {
