@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "gaintune_version.hpp"
 #include "core/parse.hpp"
 
 namespace gaintune::cli {
@@ -14,7 +15,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   CLI::App app{"gaintune: tune controller gains with metaheuristics (PVTOL HOB-DSMC and baselines)", "gaintune"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Show the help of every command");
-  app.set_version_flag("--version", "gaintune 0.1.0");
+  app.set_version_flag("--version", std::string("gaintune ") + GAINTUNE_VERSION);
   std::map<CLI::App*, Action> actions;
   auto add = [&](auto adder) {
     Action action = adder(app);  // the adder creates exactly one subcommand

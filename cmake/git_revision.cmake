@@ -1,7 +1,7 @@
 # Writes OUT, a header defining GAINTUNE_GIT_REVISION (the commit of the source tree SRC, with
 # "-dirty" when tracked files differ from it), at every build — and rewrites it only when the
 # text changes, so suite manifests name the revision the binary was built from, not the one
-# CMake was configured at. Run by the gaintune_git_revision target (experiments/CMakeLists.txt).
+# CMake was configured at. Run by the gaintune_git_revision target (suites/CMakeLists.txt).
 execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY "${SRC}" RESULT_VARIABLE rc
                 OUTPUT_VARIABLE rev OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT rc EQUAL 0 OR rev STREQUAL "")

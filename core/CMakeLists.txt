@@ -17,6 +17,8 @@ add_library(gaintune_core SHARED
   pareto.cpp
   goals.cpp
 )
-target_include_directories(gaintune_core PUBLIC ${PROJECT_SOURCE_DIR})
+# The generated version header (cmake/version.hpp.in): #include "gaintune_version.hpp".
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/gaintune_version.hpp @ONLY)
+target_include_directories(gaintune_core PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_compile_features(gaintune_core PUBLIC cxx_std_20)
 target_link_libraries(gaintune_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus Pagmo::pagmo ${CMAKE_DL_LIBS})

@@ -22,6 +22,7 @@
 #include "core/parallel.hpp"
 #include "util/files.hpp"
 #include "core/build_info.hpp"
+#include "gaintune_version.hpp"
 #include "core/error.hpp"
 #include "core/registry.hpp"
 #include "resultstore/run_dir.hpp"
@@ -65,6 +66,7 @@ nlohmann::json machine_json() {
 
 nlohmann::json versions_json() {
   nlohmann::json v;
+  v["gaintune"] = GAINTUNE_VERSION;
   v["compiler"] = __VERSION__;
   v["eigen"] = std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
                std::to_string(EIGEN_MINOR_VERSION);

@@ -160,6 +160,9 @@ add_test(NAME "paper reproduction: the document from miniature suites has every 
 add_test(NAME "docs: parameters.md equals the problems' own descriptions"
   COMMAND env GAINTUNE=$<TARGET_FILE:gaintune> bash ${PROJECT_SOURCE_DIR}/scripts/param-docs --check)
 set_tests_properties("docs: parameters.md equals the problems' own descriptions" PROPERTIES LABELS "fast")
+add_test(NAME "cli: --version prints the project's version (project() in CMakeLists.txt)" COMMAND $<TARGET_FILE:gaintune> --version)
+set_tests_properties("cli: --version prints the project's version (project() in CMakeLists.txt)" PROPERTIES LABELS "fast"
+  PASS_REGULAR_EXPRESSION "^gaintune ${PROJECT_VERSION}\n$")
 add_test(NAME "structure: a narrow problem interface, short functions, thin CLI files"
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_structure.py ${PROJECT_SOURCE_DIR})
 set_tests_properties("structure: a narrow problem interface, short functions, thin CLI files" PROPERTIES LABELS "fast")
