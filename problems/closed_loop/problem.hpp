@@ -3,7 +3,7 @@
 // whose parameters form the decision vector, a scenario on a fixed time grid and a cost. This
 // base class gives every such problem the Problem interface from one DecisionVector (names,
 // box), the report capability (PointReporter) and the named reference points; the problem
-// implements the simulation (evaluate / evaluate_constrained) and report().
+// implements the simulation (evaluate, and evaluate_point for what it declares) and report().
 #include <string>
 #include <vector>
 
