@@ -93,23 +93,18 @@ json front_json(const std::vector<const RunRecord*>& rs, std::uint64_t seed) {
 
 }  // namespace
 
-RunRecord run_record(const RunResult& res, const json& extra, const std::filesystem::path& d) {
-  const std::string file = (d / "result.json").string();
-  const json* s = extra.contains("suite") ? &extra.at("suite") : nullptr;
-  // The block's shape is the results module's to check (resultstore decode_result); here only
-  // whether the run is a suite's.
-  if (!s) throw InputError("report: " + quote_path(file) + ": not a suite run's result file (no suite block)");
+RunRecord run_record(const RunResult& res, const RunIdentity& id, const std::filesystem::path& d) {
   RunRecord r;
-  r.problem_label = s->at("problem").get<std::string>();
-  r.optimizer_label = s->at("optimizer").get<std::string>();
-  r.budget = s->at("budget").get<std::uint64_t>();
-  r.seed = s->at("seed").get<std::uint64_t>();
+  r.problem_label = id.problem_label;
+  r.optimizer_label = id.optimizer_label;
+  r.budget = id.budget;
+  r.seed = id.seed;
   r.problem_spec = res.problem;
   r.optimizer_spec = res.optimizer_spec;
   r.variables = res.variable_names;
   r.best_x = res.best_x;
   r.best_f = res.best_f;
-  if (extra.contains("f_minus_fopt") && extra.at("f_minus_fopt").is_number()) r.fopt = r.best_f - extra.at("f_minus_fopt").get<double>();
+  if (id.f_minus_fopt) r.fopt = r.best_f - *id.f_minus_fopt;
   // Constrained problems: a run (or trace entry) whose best point is infeasible has no
   // feasible value yet; the statistics see +inf, worse than every feasible value.
   r.constrained = res.constrained;
@@ -128,7 +123,7 @@ RunRecord run_record(const RunResult& res, const json& extra, const std::filesys
     r.igd_plus = res.igd_plus;
     r.epsilon = res.epsilon;
   }
-  if (extra.contains("closed_loop")) r.extra["closed_loop"] = extra.at("closed_loop");
+  if (id.closed_loop) r.extra["closed_loop"] = *id.closed_loop;
   r.dir = d;
   return r;
 }

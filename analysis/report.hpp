@@ -9,11 +9,11 @@
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
-
-#include "core/optimizer.hpp"
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "core/optimizer.hpp"
 
 #include "analysis/convergence.hpp"
 
@@ -42,12 +42,18 @@ struct RunRecord {
   std::filesystem::path dir;
 };
 
-/// The record of a suite run from its result as the results module decoded it (the RunResult
-/// and the extra blocks of result.json: suite, closed_loop, f_minus_fopt). Which runs a report
-/// reads, and that each is the one its suite declares, is the caller's to decide
-/// (suites/suite.hpp, check_declared_run). InputError naming DIR/result.json if it has no
-/// suite block.
-RunRecord run_record(const RunResult& result, const nlohmann::json& extra, const std::filesystem::path& dir);
+/// The record of a suite run from its result as the results module decoded it (the RunResult)
+/// and its identity. Which runs a report reads, and that each is the one its suite declares, is
+/// the caller's to decide (suites/suite.hpp, check_declared_run).
+/// What identifies a suite run besides its RunResult (the suite library maps the results
+/// module's decoded blocks onto it).
+struct RunIdentity {
+  std::string problem_label, optimizer_label;
+  std::uint64_t budget = 0, seed = 0;
+  std::optional<double> f_minus_fopt;      // benchmarks with a known optimum
+  const nlohmann::json* closed_loop = nullptr;  // the problem's point reports, or nullptr
+};
+RunRecord run_record(const RunResult& result, const RunIdentity& identity, const std::filesystem::path& dir);
 
 struct ReportConfig {
   std::string suite_name;

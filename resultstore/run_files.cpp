@@ -229,6 +229,12 @@ StoredResult decode_result(const nlohmann::json& j, const std::string& where) {
   }
   if (j.contains("objectives") || j.contains("archive")) decode_front(f, r);
   check_blocks(f);
+  if (j.contains("suite")) {
+    const auto& s = j.at("suite");
+    out.suite = StoredResult::SuiteIdentity{s.at("problem").get<std::string>(), s.at("optimizer").get<std::string>(),
+                                            s.at("budget").get<std::uint64_t>(), s.at("seed").get<std::uint64_t>()};
+  }
+  if (j.contains("f_minus_fopt") && j.at("f_minus_fopt").is_number()) out.f_minus_fopt = j.at("f_minus_fopt").get<double>();
   for (const auto& [k, v] : j.items())
     if (std::find(kSchemaKeys.begin(), kSchemaKeys.end(), k) == kSchemaKeys.end()) out.extra[k] = v;
   return out;

@@ -38,6 +38,23 @@ struct StoredResult {
   const nlohmann::json* block(const std::string& name) const {
     return extra.contains(name) ? &extra.at(name) : nullptr;
   }
+  /// A suite run's identity (its suite block): the problem's and optimizer's labels, the budget
+  /// and the seed; empty for a run of tune, rerun or a study.
+  struct SuiteIdentity {
+    std::string problem, optimizer;
+    std::uint64_t budget = 0, seed = 0;
+  };
+  std::optional<SuiteIdentity> suite;
+  /// f - f* of a problem whose optimum is known (benchmarks); empty otherwise.
+  std::optional<double> f_minus_fopt;
+  /// The closed-loop block — the best point's report and the reference points' (written for
+  /// problems with a point report, suites/point_report_io.hpp) — or nullptr; closed_loop_best()
+  /// is its best point's report ({status, metrics, parameters, variables}).
+  const nlohmann::json* closed_loop() const { return block("closed_loop"); }
+  const nlohmann::json* closed_loop_best() const {
+    const nlohmann::json* c = closed_loop();
+    return c && c->is_object() && c->contains("best") ? &c->at("best") : nullptr;
+  }
 };
 /// InputError naming `where` (e.g. "rerun: 'DIR/result.json'") and the key at fault when `j` is
 /// not a result document of this schema (a missing key, a value of the wrong type).
@@ -51,6 +68,8 @@ struct StoredRun {
   std::filesystem::path dir;
   nlohmann::json result, manifest;
   StoredResult decoded;  // result.json decoded (read_run; empty for a cell)
+  /// The run's wall-clock seconds as manifest.json records them, or nullptr.
+  const nlohmann::json* seconds() const { return manifest.contains("seconds") ? &manifest.at("seconds") : nullptr; }
 };
 /// InputError naming `what` and the entry when a run folder holds a symbolic link.
 void check_no_links(const std::filesystem::path& dir, const std::string& what);

@@ -52,7 +52,7 @@ DeclaredSuite read_declared(const std::filesystem::path& dir) {
     if (!p.pick.empty() || !p.least.empty()) cfg.decisions[p.label] = {p.pick, p.least};
   d.declared = output.declared.size();
   for (std::size_t i = 0; i < output.complete.size(); ++i)
-    d.runs.push_back(analysis::run_record(output.stored[i].decoded.run, output.stored[i].decoded.extra, dir / output.complete[i]->dir));
+    d.runs.push_back(suite_run_record(output.stored[i].decoded, dir / output.complete[i]->dir));
   if (d.runs.empty())
     throw InputError("report: " + quote_path(dir.string()) + ": none of the suite's " + std::to_string(d.declared) +
                      " runs is complete (run it, or continue it with --resume)");
@@ -110,6 +110,13 @@ analysis::PointsView decision_view(const json& problem, std::size_t index, const
 }
 
 }  // namespace
+
+analysis::RunRecord suite_run_record(const results::StoredResult& result, const std::filesystem::path& dir) {
+  if (!result.suite)
+    throw InputError("report: " + quote_path((dir / "result.json").string()) + ": not a suite run's result file (no suite block)");
+  const auto& s = *result.suite;
+  return analysis::run_record(result.run, {s.problem, s.optimizer, s.budget, s.seed, result.f_minus_fopt, result.closed_loop()}, dir);
+}
 
 int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,
                std::ostream& out) {

@@ -48,7 +48,8 @@ void point_fields(const json& report, ordered_json& row) {
 }
 
 /// The columns of one run from its decoded result.json and its manifest.json.
-void run_fields(const results::StoredResult& res, const json& man, std::uint64_t budget, std::uint64_t seed, ordered_json& row) {
+void run_fields(const results::StoredRun& stored, std::uint64_t budget, std::uint64_t seed, ordered_json& row) {
+  const results::StoredResult& res = stored.decoded;
   const RunResult& r = res.run;
   row["algorithm"] = r.algorithm;
   row["problem_spec"] = r.problem;
@@ -67,10 +68,10 @@ void run_fields(const results::StoredResult& res, const json& man, std::uint64_t
   }
   row["evaluations"] = r.evaluations;
   row["stop"] = to_string(r.stop);
-  row["seconds"] = man.contains("seconds") ? take(man.at("seconds")) : ordered_json(nullptr);
+  row["seconds"] = stored.seconds() ? take(*stored.seconds()) : ordered_json(nullptr);
   for (std::size_t k = 0; k < r.variable_names.size(); ++k) row["x." + r.variable_names[k]] = json_value(r.best_x[k]);
-  if (res.extra.contains("closed_loop") && res.extra.at("closed_loop").contains("best")) {
-    json best = res.extra.at("closed_loop").at("best");
+  if (const json* point = res.closed_loop_best()) {
+    json best = *point;
     best.erase("variables");  // best_x's, above
     point_fields(best, row);
   }
@@ -86,7 +87,7 @@ std::vector<ordered_json> run_rows(const SuiteOutput& output) {
     row["suite"] = output.suite.name;
     row["problem"] = r->problem->label;
     row["optimizer"] = r->optimizer->label;
-    run_fields(output.stored[i].decoded, output.stored[i].manifest, r->budget, r->seed, row);
+    run_fields(output.stored[i], r->budget, r->seed, row);
     rows.push_back(std::move(row));
   }
   return rows;
@@ -147,7 +148,7 @@ std::vector<ordered_json> study_rows(const std::filesystem::path& dir, const Sui
         row["status"] = "not_applicable";
         row["reason"] = res.reason;
       } else {
-        run_fields(res, stored.manifest, cell.study->budget, cell.seed, row);
+        run_fields(stored, cell.study->budget, cell.seed, row);
       }
       rows.push_back(std::move(row));
       continue;

@@ -326,8 +326,8 @@ ResolvedCell StudyInputs::resolve(const StudyCell& cell) const {
         return r.problem == cell.problem && r.optimizer->label == value.of;
       });
       const std::size_t i = static_cast<std::size_t>(it - runs_.begin());
-      const json& extra = results_.at(i).extra;
-      const json metrics = extra.contains("closed_loop") ? extra.at("closed_loop").at("best").value("metrics", json::object()) : json::object();
+      const json* best = results_.at(i).closed_loop_best();
+      const json metrics = best ? best->value("metrics", json::object()) : json::object();
       if (!metrics.contains(value.metric)) {
         std::vector<std::string> names;
         for (const auto& [m, v] : metrics.items()) names.push_back(m);

@@ -60,7 +60,7 @@ gaintune_add_test(test_optimizers SOURCES test_optimizers.cpp LIBS ${GAINTUNE_AL
 gaintune_add_test(test_constraints SOURCES test_constraints.cpp LIBS ${GAINTUNE_ALL_LIBS})
 gaintune_add_test(test_pid SOURCES test_pid.cpp LIBS ${GAINTUNE_ALL_LIBS})
 gaintune_add_test(test_capping SOURCES test_capping.cpp LIBS ${GAINTUNE_ALL_LIBS})
-gaintune_add_test(test_multiobjective SOURCES test_multiobjective.cpp LIBS ${GAINTUNE_ALL_LIBS} gaintune_results)
+gaintune_add_test(test_multiobjective SOURCES test_multiobjective.cpp LIBS gaintune_suites)
 target_compile_definitions(test_capping PRIVATE GAINTUNE_TEST_PLUGIN="$<TARGET_FILE:gaintune_plugin_de>")
 add_dependencies(test_capping gaintune_plugin_de)
 

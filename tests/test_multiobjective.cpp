@@ -15,6 +15,7 @@
 #include "analysis/attainment.hpp"
 #include "analysis/report.hpp"
 #include "resultstore/run_files.hpp"
+#include "suites/report.hpp"
 
 using namespace gaintune;
 
@@ -70,8 +71,7 @@ RunResult run(const std::string& problem, const std::string& optimizer, std::siz
 namespace {
 /// A suite run's record as the report reads it: result.json decoded by the results module.
 analysis::RunRecord run_record_of(const nlohmann::json& j) {
-  const auto d = results::decode_result(j, "test");
-  return analysis::run_record(d.run, d.extra, ".");
+  return suites::suite_run_record(results::decode_result(j, "test"), ".");
 }
 }  // namespace
 
