@@ -153,38 +153,36 @@ void test_tables(Document& doc, const json& p) {
 /// and the figures of the best point against the first reference point.
 void closed_loop_tables(Document& doc, const json& p, const Figures& figures, const fs::path& stage) {
   const std::string pl = p.at("label").get<std::string>();
-  if (p.at("optimizers").front().at("best_run").contains("closed_loop")) {
-    const auto& refs = p.at("optimizers").front().at("best_run").at("closed_loop").at("references");
-    auto g = report_table(pl + ": best point of each optimizer next to the reference points", {"variable"});
-    auto m = report_table(pl + ": closed-loop metrics of those points", {"metric"});
-    for (const auto& [name, r] : refs.items()) g.add_column(name), m.add_column(name);
-    for (const auto& o : p.at("optimizers")) g.add_column(o.at("label")), m.add_column(o.at("label"));
-    const auto& first = p.at("optimizers").front().at("best_run").at("closed_loop").at("best");
-    auto of = [](const json& o) -> const json& { return o.at("best_run").at("closed_loop").at("best"); };
-    for (const auto& [key, unused] : first.at("variables").items()) {
-      std::vector<std::string> row{key};
-      for (const auto& [name, r] : refs.items()) row.push_back(cell(r.at("variables").at(key), 5));
-      for (const auto& o : p.at("optimizers")) row.push_back(cell(of(o).at("variables").at(key), 5));
-      g.add_row(row);
-    }
-    {
-      std::vector<std::string> row{"status"};
-      for (const auto& [name, r] : refs.items()) row.push_back(r.at("status"));
-      for (const auto& o : p.at("optimizers")) row.push_back(of(o).at("status"));
-      m.add_row(row);
-    }
-    for (const auto& [key, unused] : first.at("metrics").items()) {
-      std::vector<std::string> row{key};
-      for (const auto& [name, r] : refs.items()) row.push_back(cell(r.at("metrics").at(key), 5));
-      for (const auto& o : p.at("optimizers")) row.push_back(cell(of(o).at("metrics").at(key), 5));
-      m.add_row(row);
-    }
-    doc.table(g);
-    doc.table(m);
-    for (const auto& [name, png] : figures)
-      doc.figure(png, pl + ": best point vs the first reference point (" + name + ")",
-                 std::filesystem::relative(png, stage));
+  const auto& refs = p.at("optimizers").front().at("best_run").at("closed_loop").at("references");
+  auto g = report_table(pl + ": best point of each optimizer next to the reference points", {"variable"});
+  auto m = report_table(pl + ": closed-loop metrics of those points", {"metric"});
+  for (const auto& [name, r] : refs.items()) g.add_column(name), m.add_column(name);
+  for (const auto& o : p.at("optimizers")) g.add_column(o.at("label")), m.add_column(o.at("label"));
+  const auto& first = p.at("optimizers").front().at("best_run").at("closed_loop").at("best");
+  auto of = [](const json& o) -> const json& { return o.at("best_run").at("closed_loop").at("best"); };
+  for (const auto& [key, unused] : first.at("variables").items()) {
+    std::vector<std::string> row{key};
+    for (const auto& [name, r] : refs.items()) row.push_back(cell(r.at("variables").at(key), 5));
+    for (const auto& o : p.at("optimizers")) row.push_back(cell(of(o).at("variables").at(key), 5));
+    g.add_row(row);
   }
+  {
+    std::vector<std::string> row{"status"};
+    for (const auto& [name, r] : refs.items()) row.push_back(r.at("status"));
+    for (const auto& o : p.at("optimizers")) row.push_back(of(o).at("status"));
+    m.add_row(row);
+  }
+  for (const auto& [key, unused] : first.at("metrics").items()) {
+    std::vector<std::string> row{key};
+    for (const auto& [name, r] : refs.items()) row.push_back(cell(r.at("metrics").at(key), 5));
+    for (const auto& o : p.at("optimizers")) row.push_back(cell(of(o).at("metrics").at(key), 5));
+    m.add_row(row);
+  }
+  doc.table(g);
+  doc.table(m);
+  for (const auto& [name, png] : figures)
+    doc.figure(png, pl + ": best point vs the first reference point (" + name + ")",
+               std::filesystem::relative(png, stage));
 }
 
 /// The decision view: per optimizer, the front point meeting the picks with the least of the

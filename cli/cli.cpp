@@ -35,8 +35,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   GlobalOptions globals;
   globals.add(app);
 
-  command_line_storage() = "gaintune";
-  for (const auto& a : args) command_line_storage() += " " + a;
+  set_current_command_line(args);
   std::vector<std::string> names;
   for (const auto* sub : app.get_subcommands({})) names.push_back(sub->get_name());
   const std::string allowed = " (allowed: " + join(names) + "; see 'gaintune --help')";

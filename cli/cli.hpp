@@ -51,8 +51,8 @@ std::string one_line(std::string msg, std::size_t max = 300);
 std::string command_word(const std::vector<std::string>& args);
 /// Prints an input error's line on `err` (under MPI: once, from rank 0) and returns status 2.
 int bad_input(std::ostream& err, const std::string& line);
-/// The storage of current_command_line(), set by run().
-std::string& command_line_storage();
+/// Sets current_command_line() to "gaintune ARGS..." (run() does, before parsing).
+void set_current_command_line(const std::vector<std::string>& args);
 
 /// The options every command takes: --plugin, --plugin-dir, --simd, --capping (cli/globals.cpp).
 struct GlobalOptions {

@@ -57,9 +57,16 @@ int bad_input(std::ostream& err, const std::string& line) {
   return kExitBadInput;
 }
 
+namespace {
 std::string& command_line_storage() {
   static std::string s;
   return s;
+}
+}  // namespace
+
+void set_current_command_line(const std::vector<std::string>& args) {
+  command_line_storage() = "gaintune";
+  for (const auto& a : args) command_line_storage() += " " + a;
 }
 
 const std::string& current_command_line() { return command_line_storage(); }

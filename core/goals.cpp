@@ -162,7 +162,7 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
     return f[0];
   }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
-    if (!request.r.empty()) Problem::evaluate_point(x, PointRequest{.r = request.r});  // not offered: throws
+    refuse_unoffered(request);
     const std::size_t own = inner_->constraint_count();
     ConstraintBuffer buffer(request.c.empty() ? constraint_count() : 0);
     const std::span<double> c = request.c.empty() ? buffer.span() : request.c;

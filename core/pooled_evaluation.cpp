@@ -85,7 +85,7 @@ void EvaluationGate::run_round(std::unique_lock<std::mutex>& lock) {
   {
     std::lock_guard<std::mutex> busy(compute_);
     try {
-      problem_->evaluate_batch(BatchRequest{.X = all, .f = f, .violation = v, .done = done, .control = {threads, std::nullopt, caps}});
+      problem_->evaluate_costs(all, f, v, done, {threads, std::nullopt, caps});
     } catch (...) {
       whole_failed = true;
     }
@@ -95,8 +95,8 @@ void EvaluationGate::run_round(std::unique_lock<std::mutex>& lock) {
       for (Request* r : round) {
         try {
           std::vector<double> rv(constrained ? r->f.size() : 0);
-          problem_->evaluate_batch(BatchRequest{.X = *r->X, .f = r->f, .violation = constrained ? std::span<double>(rv) : std::span<double>(),
-                                                .done = r->done, .control = {1, std::nullopt, r->caps}});
+          problem_->evaluate_costs(*r->X, r->f, constrained ? std::span<double>(rv) : std::span<double>(), r->done,
+                                   {1, std::nullopt, r->caps});
           if (!r->v.empty()) std::copy(rv.begin(), rv.end(), r->v.begin());
         } catch (...) {
           r->error = std::current_exception();
@@ -129,19 +129,22 @@ PooledProblem::PooledProblem(const Problem& own, EvaluationGate& gate) : Forward
 PooledProblem::~PooledProblem() { gate_.leave(); }
 
 double PooledProblem::evaluate(std::span<const double> x) const {
-  const Eigen::Map<const Eigen::MatrixXd> X(x.data(), static_cast<long>(x.size()), 1);
+  if (objective_count() > 1) {  // fronts are not pooled: the first objective, from the run's own problem
+    std::lock_guard<std::mutex> busy(gate_.compute());
+    return own_.evaluate(x);
+  }
   double f = 0.0;
-  unsigned char done = 0;
-  gate_.evaluate(X, std::span<double>(&f, 1), {}, std::span<unsigned char>(&done, 1));
+  evaluate_point(x, PointRequest{.f = std::span<double>(&f, 1)});
   return f;
 }
 
-bool PooledProblem::poolable(std::span<const double> c, std::span<const double> r, std::span<const double> metrics) const {
-  return objective_count() == 1 && c.empty() && r.empty() && metrics.empty();
+bool PooledProblem::poolable(std::span<const double> f, std::span<const double> c, std::span<const double> r,
+                             std::span<const double> metrics) const {
+  return objective_count() == 1 && !f.empty() && c.empty() && r.empty() && metrics.empty();
 }
 
 void PooledProblem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
-  if (!poolable(request.c, request.r, request.metrics) || request.f.empty()) {
+  if (!poolable(request.f, request.c, request.r, request.metrics)) {
     std::lock_guard<std::mutex> busy(gate_.compute());
     own_.evaluate_point(x, request);
     return;
@@ -154,7 +157,7 @@ void PooledProblem::evaluate_point(std::span<const double> x, const PointRequest
 }
 
 void PooledProblem::evaluate_batch(const BatchRequest& request) const {
-  if (request.control.deadline || !poolable(request.c, request.r, request.metrics) || request.f.empty()) {
+  if (request.control.deadline || !poolable(request.f, request.c, request.r, request.metrics)) {
     std::lock_guard<std::mutex> busy(gate_.compute());  // a round has no deadline: evaluate alone
     own_.evaluate_batch(request);
     return;

@@ -98,7 +98,9 @@ class PooledProblem final : public ForwardingProblem {
   void evaluate_batch(const BatchRequest& request) const override;
 
  private:
-  bool poolable(std::span<const double> c, std::span<const double> r, std::span<const double> metrics) const;
+  /// A request a round can take: the one objective wanted, nothing else.
+  bool poolable(std::span<const double> f, std::span<const double> c, std::span<const double> r,
+                std::span<const double> metrics) const;
   const Problem& own_;
   EvaluationGate& gate_;
 };

@@ -66,13 +66,20 @@ void Problem::evaluate_point(std::span<const double> x, const PointRequest& requ
   if ((!request.c.empty() && constraint_count() > 0) || objective_count() > 1)
     throw std::logic_error("problem '" + name() + "' declares constraints or objectives but does not evaluate them (evaluate_point)");
   if (!request.f.empty()) request.f[0] = evaluate(x);
-  if (!request.metrics.empty()) {
-    const PointReporter* rep = reporter();
-    if (!rep) throw std::logic_error("problem '" + name() + "' offers no metrics");
-    const PointReport report = rep->report(x, std::numeric_limits<std::size_t>::max(), false);
-    if (report.metrics.size() != request.metrics.size()) throw std::logic_error("problem '" + name() + "': metric count differs from metric_names()");
-    for (std::size_t k = 0; k < report.metrics.size(); ++k) request.metrics[k] = report.metrics[k].value;
-  }
+  if (!request.metrics.empty()) metrics_from_report(x, request.metrics);
+}
+
+void Problem::refuse_unoffered(const PointRequest& request) const {
+  if (!request.r.empty() && residual_count() == 0) throw std::logic_error("problem '" + name() + "' offers no residuals");
+  if (!request.metrics.empty() && !reporter()) throw std::logic_error("problem '" + name() + "' offers no metrics");
+}
+
+void Problem::metrics_from_report(std::span<const double> x, std::span<double> metrics) const {
+  const PointReporter* rep = reporter();
+  if (!rep) throw std::logic_error("problem '" + name() + "' offers no metrics");
+  const PointReport report = rep->report(x, std::numeric_limits<std::size_t>::max(), false);
+  if (report.metrics.size() != metrics.size()) throw std::logic_error("problem '" + name() + "': metric count differs from metric_names()");
+  for (std::size_t k = 0; k < report.metrics.size(); ++k) metrics[k] = report.metrics[k].value;
 }
 
 void Problem::evaluate_batch(const BatchRequest& request) const {

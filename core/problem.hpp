@@ -207,6 +207,12 @@ class Problem {
  protected:
   /// Sets what the problem offers (constructors; a wrapper adjusts the inner's).
   void declare(Capabilities capabilities) { capabilities_ = std::move(capabilities); }
+  /// For evaluate_point overrides: std::logic_error if the request wants residuals the problem
+  /// does not declare, or metrics without a reporter (a caller's bug, never answered wrongly).
+  void refuse_unoffered(const PointRequest& request) const;
+  /// The metric values of x from reporter()'s report (the default's metrics; closed loops call it
+  /// for a request's metrics).
+  void metrics_from_report(std::span<const double> x, std::span<double> metrics) const;
 
  private:
   std::string spec_;

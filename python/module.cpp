@@ -249,7 +249,7 @@ class PythonProblem final : public Problem {
     return fitness(x, c.span());
   }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
-    if (!request.r.empty() || !request.metrics.empty()) return Problem::evaluate_point(x, request);  // not offered: throws
+    refuse_unoffered(request);
     ConstraintBuffer own(request.c.empty() ? nic_ : 0);
     const double f = fitness(x, request.c.empty() ? own.span() : request.c);
     if (!request.f.empty()) request.f[0] = f;

@@ -33,10 +33,10 @@ double Cec2006Problem::evaluate(std::span<const double> x) const {
 }
 
 void Cec2006Problem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
+  refuse_unoffered(request);
   double own[2];
   const double f = constrained_cost(x, request.c.empty() ? std::span<double>(own) : request.c);
   if (!request.f.empty()) request.f[0] = f;
-  if (!request.r.empty()) Problem::evaluate_point(x, PointRequest{.r = request.r});  // not offered: throws
 }
 
 double Cec2006Problem::constrained_cost(std::span<const double> x, std::span<double> c) const {

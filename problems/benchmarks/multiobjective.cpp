@@ -67,10 +67,10 @@ double MultiObjectiveProblem::evaluate(std::span<const double> x) const {
 }
 
 void MultiObjectiveProblem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
+  refuse_unoffered(request);
   double c[2];
   std::vector<double> f(request.f.empty() ? m_ : 0);
   objectives(x, request.f.empty() ? std::span<double>(f) : request.f, request.c.empty() ? std::span<double>(c) : request.c);
-  if (!request.r.empty()) Problem::evaluate_point(x, PointRequest{.r = request.r});  // not offered: throws
 }
 
 void MultiObjectiveProblem::objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const {

@@ -75,11 +75,11 @@ double PidProblem::evaluate(std::span<const double> x) const {
 }
 
 void PidProblem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
+  refuse_unoffered(request);
   double own[2];
   const double f = constrained_cost(x, request.c.empty() ? std::span<double>(own) : request.c);
   if (!request.f.empty()) request.f[0] = f;
-  if (!request.metrics.empty()) ClosedLoopProblem::evaluate_point(x, PointRequest{.metrics = request.metrics});
-  if (!request.r.empty()) ClosedLoopProblem::evaluate_point(x, PointRequest{.r = request.r});  // not offered: throws
+  if (!request.metrics.empty()) metrics_from_report(x, request.metrics);
 }
 
 double PidProblem::constrained_cost(std::span<const double> x, std::span<double> c) const {

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <numbers>
 
 #include "core/rk4.hpp"
@@ -409,9 +410,9 @@ decltype(auto) with_controller(ControllerKind kind, F&& f) {
   switch (kind) {
     case ControllerKind::hob: return f.template operator()<ControllerKind::hob>();
     case ControllerKind::smc: return f.template operator()<ControllerKind::smc>();
-    case ControllerKind::ismc: break;
+    case ControllerKind::ismc: return f.template operator()<ControllerKind::ismc>();
   }
-  return f.template operator()<ControllerKind::ismc>();
+  throw std::logic_error("pvtol: an unknown controller kind");
 }
 
 /// The penalty check before a run: the metrics of a structurally infeasible gain set (§12, not

@@ -78,7 +78,7 @@ void PvtolProblem::evaluate_point(std::span<const double> x, const PointRequest&
     setup.gains = gains_at(x);
     simulate_residuals(*scenario_, setup, request.r);
   }
-  if (!request.metrics.empty()) ClosedLoopProblem::evaluate_point(x, PointRequest{.metrics = request.metrics});
+  if (!request.metrics.empty()) metrics_from_report(x, request.metrics);
 }
 
 double PvtolProblem::cost(std::span<const double> x, double cap) const {
