@@ -41,12 +41,8 @@ int run_rerun(const RerunArgs& given, std::ostream& out) {
   req.target = r.target;
   req.max_seconds = r.max_seconds;
   // A suite's run or a study's tune cell: the identity block is part of the result repeated.
-  for (const char* name : {"suite", "study"})
-    if (const nlohmann::json* block = res.block(name)) {
-      req.block_name = name;
-      req.block = *block;
-      break;
-    }
+  req.suite = res.extras.suite;
+  req.study = res.extras.study;
   req.threads = static_cast<int>(a.threads);
   req.out = a.out;
   req.quiet = a.quiet;

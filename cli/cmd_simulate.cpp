@@ -81,7 +81,7 @@ int run_simulate(const SimulateArgs& a, std::ostream& out) {
   if (!a.figures.empty()) figures = draw_figures(std::filesystem::absolute(a.figures), {"point"}, {&rep}, "--figures");
 
   if (a.json) {
-    nlohmann::json j = report_json(*problem, x, rep);
+    nlohmann::json j = results::point_record_json(point_record(*problem, x, rep));
     j["problem"] = problem->spec();
     out << j.dump() << "\n";
     return 0;

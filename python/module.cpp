@@ -571,7 +571,7 @@ PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, co
       req.out = *out;
       req.quiet = quiet;
       // A registry problem is rebuilt from its spec exactly as `gaintune tune` builds it.
-      nlohmann::json extra;
+      results::RunExtras extra;
       res.r = suites::execute_run_result(req, text, problem.python ? problem.p.get() : nullptr, opt.get(), &extra);
       res.directory = std::filesystem::absolute(*out).string();
       res.result_json = results::result_json(res.r, extra).dump(1) + "\n";  // the bytes write_run wrote
@@ -586,7 +586,7 @@ PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, co
       text << res.r.brief() << "\n";
     }
     if (!out) {  // the files the CLI would write
-      const nlohmann::json extra = suites::run_extra(*problem.p, res.r, text);
+      const results::RunExtras extra = suites::run_extra(*problem.p, res.r, text);
       res.result_json = results::result_json(res.r, extra).dump(1) + "\n";
       res.trace_csv = results::trace_csv(res.r);
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 #include "util/files.hpp"
 #include "core/error.hpp"
@@ -11,7 +12,56 @@
 
 namespace gaintune::results {
 
-nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra) {
+nlohmann::json point_record_json(const PointRecord& p) {
+  auto by_name = [](const std::vector<std::pair<std::string, double>>& values) {
+    nlohmann::json o = nlohmann::json::object();
+    for (const auto& [name, v] : values) o[name] = json_number(v);
+    return o;
+  };
+  return {{"status", p.status}, {"variables", by_name(p.variables)}, {"parameters", by_name(p.parameters)},
+          {"metrics", by_name(p.metrics)}};
+}
+
+nlohmann::json suite_json(const SuiteIdentity& s) {
+  return {{"problem", s.problem}, {"optimizer", s.optimizer}, {"budget", s.budget}, {"seed", s.seed}};
+}
+
+nlohmann::json manifest_json(const RunManifest& m) {
+  return {{"format", "gaintune-manifest/1"},
+          {"command", m.command},
+          {"problem", m.problem},
+          {"optimizer", m.optimizer},
+          {"threads", m.threads},
+          {"simd", m.simd},
+          {"capping", m.capping},
+          {"mpi_rank", m.mpi_rank},
+          {"pooled", m.pooled},
+          {"seconds", m.seconds},
+          {"evaluations_per_second", m.seconds > 0 ? m.evaluations / m.seconds : 0.0}};
+}
+
+namespace {
+nlohmann::json extras_json(const RunExtras& e) {
+  nlohmann::json j = nlohmann::json::object();
+  if (e.f_minus_fopt) j["f_minus_fopt"] = json_number(*e.f_minus_fopt);
+  if (e.closed_loop) {
+    nlohmann::json c = {{"best", point_record_json(e.closed_loop->best)}, {"references", nlohmann::json::object()}};
+    for (const auto& ref : e.closed_loop->references) {
+      nlohmann::json p = point_record_json(ref.point);
+      p["description"] = ref.description;
+      c["references"][ref.name] = std::move(p);
+    }
+    j["closed_loop"] = std::move(c);
+  }
+  if (e.suite && !e.study.is_null()) throw std::logic_error("result_json: a run with a suite and a study origin");
+  if (e.suite) j["suite"] = suite_json(*e.suite);
+  if (!e.study.is_null()) j["study"] = e.study;
+  return j;
+}
+}  // namespace
+
+nlohmann::json result_json(const RunResult& r, const RunExtras& extras) {
+  const nlohmann::json extra = extras_json(extras);
   nlohmann::json j;
   j["format"] = "gaintune-run/1";
   j["algorithm"] = r.algorithm;
@@ -52,8 +102,7 @@ nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra) {
     }
     j["archive"] = std::move(archive);
   }
-  if (extra.is_object())
-    for (const auto& [k, v] : extra.items()) j[k] = v;
+  for (const auto& [k, v] : extra.items()) j[k] = v;
   return j;
 }
 
@@ -181,6 +230,47 @@ void check_blocks(const Fields& f) {
     f.bad("study", "is not a tune cell's study block");
 }
 
+/// A point record at `key` (point_record_json's inverse; null reads as NaN).
+PointRecord decode_point(const nlohmann::json& p, const Fields& f, const std::string& key) {
+  if (!p.is_object() || !p.contains("status") || !p.at("status").is_string())
+    f.bad(key, "is not a point report {status, variables, parameters, metrics}");
+  PointRecord out;
+  out.status = p.at("status").get<std::string>();
+  const std::pair<const char*, std::vector<std::pair<std::string, double>>*> lists[] = {
+      {"variables", &out.variables}, {"parameters", &out.parameters}, {"metrics", &out.metrics}};
+  for (const auto& [name, list] : lists) {
+    const std::string at = key + "." + name;
+    if (!p.contains(name) || !p.at(name).is_object()) f.bad(at, "is not an object of numbers by name");
+    for (const auto& [k, v] : p.at(name).items())
+      list->emplace_back(k, Fields::number(v, std::numeric_limits<double>::quiet_NaN(), f, at));
+  }
+  return out;
+}
+
+/// The typed blocks beyond the run (check_blocks has checked the origin's).
+void decode_extras(const Fields& f, RunExtras& e) {
+  const nlohmann::json& j = f.j;
+  if (j.contains("suite")) {
+    const auto& s = j.at("suite");
+    e.suite = SuiteIdentity{s.at("problem").get<std::string>(), s.at("optimizer").get<std::string>(),
+                            s.at("budget").get<std::uint64_t>(), s.at("seed").get<std::uint64_t>()};
+  }
+  if (j.contains("study")) e.study = j.at("study");
+  if (j.contains("f_minus_fopt"))
+    e.f_minus_fopt = Fields::number(j.at("f_minus_fopt"), std::numeric_limits<double>::quiet_NaN(), f, "f_minus_fopt");
+  if (!j.contains("closed_loop")) return;
+  const auto& c = j.at("closed_loop");
+  if (!c.is_object() || !c.contains("best") || !c.contains("references") || !c.at("references").is_object())
+    f.bad("closed_loop", "is not a closed-loop block {best, references}");
+  ClosedLoopRecord rec{decode_point(c.at("best"), f, "closed_loop.best"), {}};
+  for (const auto& [name, p] : c.at("references").items()) {
+    const std::string at = "closed_loop.references." + name;
+    if (!p.is_object() || !p.contains("description") || !p.at("description").is_string()) f.bad(at, "has no description");
+    rec.references.push_back({name, p.at("description").get<std::string>(), decode_point(p, f, at)});
+  }
+  e.closed_loop = std::move(rec);
+}
+
 }  // namespace
 
 StoredResult decode_result(const nlohmann::json& j, const std::string& where) {
@@ -229,12 +319,7 @@ StoredResult decode_result(const nlohmann::json& j, const std::string& where) {
   }
   if (j.contains("objectives") || j.contains("archive")) decode_front(f, r);
   check_blocks(f);
-  if (j.contains("suite")) {
-    const auto& s = j.at("suite");
-    out.suite = StoredResult::SuiteIdentity{s.at("problem").get<std::string>(), s.at("optimizer").get<std::string>(),
-                                            s.at("budget").get<std::uint64_t>(), s.at("seed").get<std::uint64_t>()};
-  }
-  if (j.contains("f_minus_fopt") && j.at("f_minus_fopt").is_number()) out.f_minus_fopt = j.at("f_minus_fopt").get<double>();
+  decode_extras(f, out.extras);
   for (const auto& [k, v] : j.items())
     if (std::find(kSchemaKeys.begin(), kSchemaKeys.end(), k) == kSchemaKeys.end()) out.extra[k] = v;
   return out;
@@ -242,6 +327,12 @@ StoredResult decode_result(const nlohmann::json& j, const std::string& where) {
 
 nlohmann::json not_applicable_json(const nlohmann::json& identity, const std::string& reason) {
   return {{"format", "gaintune-run/1"}, {"study", identity}, {"status", "not_applicable"}, {"reason", reason}};
+}
+
+void write_not_applicable(RunDirectory& dir, const nlohmann::json& identity, const std::string& reason) {
+  dir.check_targets({"result.json", "manifest.json"});
+  const nlohmann::json manifest = {{"format", "gaintune-manifest/1"}, {"command", "run"}, {"seconds", 0.0}};
+  dir.commit({{"result.json", not_applicable_json(identity, reason).dump(1) + "\n"}, {"manifest.json", manifest.dump(1) + "\n"}});
 }
 
 std::string trace_csv(const RunResult& r) {
@@ -255,10 +346,10 @@ std::string trace_csv(const RunResult& r) {
   return out;
 }
 
-void write_run(RunDirectory& dir, const RunResult& r, const nlohmann::json& extra, const nlohmann::json& manifest) {
-  dir.commit({{kRunFiles[0], result_json(r, extra).dump(1) + "\n"},
+void write_run(RunDirectory& dir, const RunResult& r, const RunExtras& extras, const RunManifest& manifest) {
+  dir.commit({{kRunFiles[0], result_json(r, extras).dump(1) + "\n"},
               {kRunFiles[1], trace_csv(r)},
-              {kRunFiles[2], manifest.dump(1) + "\n"}});
+              {kRunFiles[2], manifest_json(manifest).dump(1) + "\n"}});
 }
 
 namespace {

@@ -4,7 +4,9 @@
 // manifest.json (timings, threads, the SIMD path), committed as one unit with a COMPLETE marker
 // (resultstore/run_dir.hpp). The results module is the only code that writes or reads them.
 #include <filesystem>
+#include <cstdint>
 #include <optional>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -14,23 +16,71 @@
 
 namespace gaintune::results {
 
-/// The result as JSON (format "gaintune-run/1"); `extra` is merged in (e.g. closed-loop metrics).
-nlohmann::json result_json(const RunResult& r, const nlohmann::json& extra = {});
+/// A suite run's identity (result.json's suite block): the problem's and optimizer's labels,
+/// the budget and the seed.
+struct SuiteIdentity {
+  std::string problem, optimizer;
+  std::uint64_t budget = 0, seed = 0;
+  bool operator==(const SuiteIdentity&) const = default;
+};
+/// The suite block as result.json writes it.
+nlohmann::json suite_json(const SuiteIdentity& s);
+/// A point's report as result.json stores it (the closed_loop block's points; a study cell's
+/// rows): its status and its variables, parameters and metrics by name, in the problem's order.
+struct PointRecord {
+  std::string status;
+  std::vector<std::pair<std::string, double>> variables, parameters, metrics;
+};
+/// A point record as JSON (a non-finite value as null, docs/experiments.md "Numbers in files").
+nlohmann::json point_record_json(const PointRecord& p);
+/// The closed_loop block of a problem with a point report: the best point and the reference points.
+struct ClosedLoopRecord {
+  struct Reference {
+    std::string name, description;
+    PointRecord point;
+  };
+  PointRecord best;
+  std::vector<Reference> references;
+};
+/// What result.json holds beyond the run: the problem's blocks (f - f* of a benchmark, the
+/// closed_loop block) and the origin's identity (a suite's run, or a study's tune cell, whose
+/// identity block suites/study.cpp builds and result.json keeps as given); at most one origin.
+struct RunExtras {
+  std::optional<double> f_minus_fopt;
+  std::optional<ClosedLoopRecord> closed_loop;
+  std::optional<SuiteIdentity> suite;
+  nlohmann::json study;  // null: not a study's cell
+};
+/// The run's manifest.json (format gaintune-manifest/1): the run named as result.json names it
+/// (canonical specs) and what may differ between repetitions — threads, the SIMD path, capping,
+/// the MPI rank, pooling and the timings.
+struct RunManifest {
+  std::string command, problem, optimizer, simd;
+  int threads = 1;
+  bool capping = false;
+  int mpi_rank = 0;
+  bool pooled = false;  // its evaluations went through a cohort's gate: its seconds are shared
+  double seconds = 0.0, evaluations = 0.0;
+};
+nlohmann::json manifest_json(const RunManifest& m);
+
+/// The result as JSON (format "gaintune-run/1") with its extras.
+nlohmann::json result_json(const RunResult& r, const RunExtras& extras = {});
 std::string trace_csv(const RunResult& r);
 /// The files of one run, in the order they are written.
 inline const std::vector<std::string> kRunFiles = {"result.json", "trace.csv", "manifest.json"};
 /// Writes result.json, trace.csv and manifest.json into `dir` as one unit.
-void write_run(RunDirectory& dir, const RunResult& r, const nlohmann::json& extra, const nlohmann::json& manifest);
+void write_run(RunDirectory& dir, const RunResult& r, const RunExtras& extras, const RunManifest& manifest);
 
-
-
-/// A run's result.json decoded (format gaintune-run/1; docs/experiments.md): `run` is the
-/// RunResult result_json wrote — its exact inverse: result_json(run, extra) is the same document
-/// — and `extra` holds the problem's and the origin's blocks (closed_loop, f_minus_fopt, suite or
-/// study). A study's tune cell that did not apply (not_applicable_json) holds its block and the
+/// A run's result.json decoded (format gaintune-run/1; docs/experiments.md): `run` and `extras`
+/// are what result_json wrote — its exact inverse: result_json(run, extras) is the same document
+/// (a null, a non-finite value, reads as NaN in a point record) — and `extra` holds the same
+/// blocks as JSON (closed_loop, f_minus_fopt, suite or study; and any key an earlier version
+/// added). A study's tune cell that did not apply (not_applicable_json) holds its block and the
 /// reason only. The one decoder of result files: every reader goes through it.
 struct StoredResult {
   RunResult run;
+  RunExtras extras;
   nlohmann::json extra = nlohmann::json::object();
   bool not_applicable = false;
   std::string reason;
@@ -38,15 +88,8 @@ struct StoredResult {
   const nlohmann::json* block(const std::string& name) const {
     return extra.contains(name) ? &extra.at(name) : nullptr;
   }
-  /// A suite run's identity (its suite block): the problem's and optimizer's labels, the budget
-  /// and the seed; empty for a run of tune, rerun or a study.
-  struct SuiteIdentity {
-    std::string problem, optimizer;
-    std::uint64_t budget = 0, seed = 0;
-  };
-  std::optional<SuiteIdentity> suite;
-  /// f - f* of a problem whose optimum is known (benchmarks); empty otherwise.
-  std::optional<double> f_minus_fopt;
+  /// A study's tune cell's identity block, or nullptr.
+  const nlohmann::json* study() const { return block("study"); }
   /// The closed-loop block — the best point's report and the reference points' (written for
   /// problems with a point report, suites/point_report_io.hpp) — or nullptr; closed_loop_best()
   /// is its best point's report ({status, metrics, parameters, variables}).
@@ -62,6 +105,8 @@ StoredResult decode_result(const nlohmann::json& j, const std::string& where);
 /// The result.json of a study's tune cell whose spec its problem refuses: its identity block and
 /// why (docs/experiments.md, "Studies").
 nlohmann::json not_applicable_json(const nlohmann::json& identity, const std::string& reason);
+/// Writes that cell's result.json and a manifest (command "run", no time) into `dir` as one unit.
+void write_not_applicable(RunDirectory& dir, const nlohmann::json& identity, const std::string& reason);
 
 /// A complete run as its readers see it: result.json and manifest.json, each parsed once.
 struct StoredRun {

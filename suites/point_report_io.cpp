@@ -62,19 +62,14 @@ void run_python(const std::vector<std::string>& args) {
                              ")");
 }
 
-json report_json(const Problem& problem, std::span<const double> x, const PointReport& rep) {
-  json j;
-  j["status"] = rep.status;
-  json vars = json::object();
+results::PointRecord point_record(const Problem& problem, std::span<const double> x, const PointReport& rep) {
+  results::PointRecord p;
+  p.status = rep.status;
   const auto names = problem.variable_names();
-  for (std::size_t i = 0; i < x.size() && i < names.size(); ++i) vars[names[i]] = json_number(x[i]);
-  j["variables"] = vars;
-  json params = json::object(), metrics = json::object();
-  for (const auto& p : rep.parameters) params[p.name] = json_number(p.value);
-  for (const auto& m : rep.metrics) metrics[m.name] = json_number(m.value);
-  j["parameters"] = params;
-  j["metrics"] = metrics;
-  return j;
+  for (std::size_t i = 0; i < x.size() && i < names.size(); ++i) p.variables.emplace_back(names[i], x[i]);
+  for (const auto& q : rep.parameters) p.parameters.emplace_back(q.name, q.value);
+  for (const auto& m : rep.metrics) p.metrics.emplace_back(m.name, m.value);
+  return p;
 }
 
 nlohmann::json series_json(const TimeSeries& s, const std::vector<std::string>& channels) {
@@ -131,7 +126,7 @@ analysis::Table variables_table(const Problem& problem, const std::vector<std::s
   return t;
 }
 
-json closed_loop_extra(const Problem& problem, std::span<const double> best, std::ostream& out) {
+results::ClosedLoopRecord closed_loop_record(const Problem& problem, std::span<const double> best, std::ostream& out) {
   const PointReporter& reporter = *problem.reporter();
   const auto refs = problem.reference_points();
   std::vector<PointReport> reports{reporter.report(best, 1, false)};
@@ -145,14 +140,10 @@ json closed_loop_extra(const Problem& problem, std::span<const double> best, std
   std::vector<const PointReport*> ptrs;
   for (const auto& r : reports) ptrs.push_back(&r);
   out << variables_table(problem, labels, points).text() << "\n" << metrics_table(labels, ptrs).text();
-  json j;
-  j["best"] = report_json(problem, best, reports[0]);
-  j["references"] = json::object();
-  for (std::size_t i = 0; i < refs.size(); ++i) {
-    j["references"][refs[i].name] = report_json(problem, refs[i].x, reports[i + 1]);
-    j["references"][refs[i].name]["description"] = refs[i].description;
-  }
-  return {{"closed_loop", j}};
+  results::ClosedLoopRecord c{point_record(problem, best, reports[0]), {}};
+  for (std::size_t i = 0; i < refs.size(); ++i)
+    c.references.push_back({refs[i].name, refs[i].description, point_record(problem, refs[i].x, reports[i + 1])});
+  return c;
 }
 
 std::vector<std::pair<std::string, std::filesystem::path>> draw_figures(const std::filesystem::path& dir,

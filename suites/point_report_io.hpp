@@ -9,6 +9,7 @@
 #include "analysis/table.hpp"
 #include "core/point_report.hpp"
 #include "core/problem.hpp"
+#include "resultstore/run_files.hpp"
 
 namespace gaintune::suites {
 
@@ -18,9 +19,8 @@ std::string analysis_dir();
 /// std::runtime_error naming the script and its exit status if it fails.
 void run_python(const std::vector<std::string>& args);
 
-/// {"status", "variables": {name: value}, "parameters": {...}, "metrics": {...}} (non-finite
-/// values as null). `x` is the decision vector the report is of.
-nlohmann::json report_json(const Problem& problem, std::span<const double> x, const PointReport& rep);
+/// The report of the point `x` as result.json stores it (results::point_record_json writes it).
+results::PointRecord point_record(const Problem& problem, std::span<const double> x, const PointReport& rep);
 /// A series as {"channels": [...], "rows": [[...], ...]} (non-finite values as null), with only
 /// `channels` (in that order) when not empty; a name that is not a channel: std::out_of_range.
 nlohmann::json series_json(const TimeSeries& s, const std::vector<std::string>& channels = {});
@@ -31,8 +31,8 @@ analysis::Table variables_table(const Problem& problem, const std::vector<std::s
                                 const std::vector<std::vector<double>>& points);
 
 /// For a problem with a reporter: the best point next to every reference point — tables on
-/// `out` and {"closed_loop": {"best": ..., "references": {name: ...}}} for result.json.
-nlohmann::json closed_loop_extra(const Problem& problem, std::span<const double> best, std::ostream& out);
+/// `out` and result.json's closed_loop block.
+results::ClosedLoopRecord closed_loop_record(const Problem& problem, std::span<const double> best, std::ostream& out);
 
 /// Writes each labelled report's series as DIR/<label>.<series>.csv and draws the figures of the
 /// first report (overlaying every label) with analysis/plot_series.py into DIR. Returns the

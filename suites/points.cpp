@@ -111,7 +111,7 @@ void report_points(const Problem& problem, const PointReporter& reporter, const 
     parallel_for_by_index(static_cast<long>(count), threads, [&](long i) {
       const auto& x = points[start + static_cast<std::size_t>(i)];
       const PointReport rep = reporter.report(x, every, with_series);
-      nlohmann::json j = report_json(problem, x, rep);
+      nlohmann::json j = results::point_record_json(point_record(problem, x, rep));
       j["problem"] = problem.spec();
       if (with_series) {
         const TimeSeries* s = rep.find_series(series);

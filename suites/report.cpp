@@ -112,10 +112,12 @@ analysis::PointsView decision_view(const json& problem, std::size_t index, const
 }  // namespace
 
 analysis::RunRecord suite_run_record(const results::StoredResult& result, const std::filesystem::path& dir) {
-  if (!result.suite)
+  if (!result.extras.suite)
     throw InputError("report: " + quote_path((dir / "result.json").string()) + ": not a suite run's result file (no suite block)");
-  const auto& s = *result.suite;
-  return analysis::run_record(result.run, {s.problem, s.optimizer, s.budget, s.seed, result.f_minus_fopt, result.closed_loop()}, dir);
+  const auto& s = *result.extras.suite;
+  std::optional<double> f_minus_fopt = result.extras.f_minus_fopt;  // null (a run with no finite f): none
+  if (f_minus_fopt && std::isnan(*f_minus_fopt)) f_minus_fopt.reset();
+  return analysis::run_record(result.run, {s.problem, s.optimizer, s.budget, s.seed, f_minus_fopt, result.closed_loop()}, dir);
 }
 
 int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,

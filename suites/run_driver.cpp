@@ -32,7 +32,7 @@ void check_new_run_directory(const std::filesystem::path& out_dir) {
 }
 
 RunResult execute_run_result(const RunRequest& req, std::ostream& out, const Problem* given_problem,
-                             Optimizer* given_optimizer, nlohmann::json* extra_out) {
+                             Optimizer* given_optimizer, results::RunExtras* extra_out) {
   const double max_memory = req.max_memory_bytes > 0.0 ? req.max_memory_bytes : kDefaultMaxMemoryBytes;
   std::unique_ptr<Problem> built_problem;
   std::unique_ptr<Optimizer> built_optimizer;
@@ -55,8 +55,8 @@ RunResult execute_run_result(const RunRequest& req, std::ostream& out, const Pro
   if (!req.quiet) ro.progress = stderr_progress(req.label + " " + optimizer.name());
   RunOrigin origin;
   origin.command = req.label;
-  origin.block_name = req.block_name;  // a suite's run or a study's cell, repeated byte for byte
-  origin.block = req.block;
+  origin.suite = req.suite;  // a suite's run or a study's cell, repeated byte for byte
+  origin.study = req.study;
   RunResult r = drive_run(problem, nullptr, optimizer, budget, ro, origin, unit, out, extra_out);
   out << "results: " << (out_dir / "result.json").string() << ", " << (out_dir / "trace.csv").string() << "\n";
   return r;

@@ -11,6 +11,7 @@
 
 #include "core/optimizer.hpp"
 #include "core/parse.hpp"
+#include "resultstore/run_files.hpp"
 
 namespace gaintune::suites {
 
@@ -27,15 +28,16 @@ struct RunRequest {
   std::string out;
   bool quiet = false;
   std::string label = "tune";  // progress and manifest
-  std::string block_name;      // rerun of a suite's run or a study's cell: "suite" or "study",
-  nlohmann::json block;        // and its identity block, kept in result.json
+  // A rerun of a suite's run or of a study's tune cell: its identity, kept in result.json.
+  std::optional<results::SuiteIdentity> suite;
+  nlohmann::json study;  // null: not a study's cell
 };
 /// Runs the request; 0 (errors are exceptions: InputError for bad input).
 int execute_run(const RunRequest& request, std::ostream& out);
 /// The same run and files, returning the result. With `problem` the run minimises that object
 /// (a problem defined in Python) instead of building request.problem; with `optimizer` that one.
 RunResult execute_run_result(const RunRequest& request, std::ostream& out, const Problem* problem = nullptr,
-                             Optimizer* optimizer = nullptr, nlohmann::json* extra_out = nullptr);
+                             Optimizer* optimizer = nullptr, results::RunExtras* extra_out = nullptr);
 /// InputError unless `out_dir` may receive a new run of tune or rerun: it must not hold a
 /// finished run (a COMPLETE marker), a suite's output, or lie inside a suite's runs/.
 void check_new_run_directory(const std::filesystem::path& out_dir);

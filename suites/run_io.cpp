@@ -10,10 +10,10 @@
 
 namespace gaintune::suites {
 
-nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostream& out) {
-  nlohmann::json extra = nlohmann::json::object();
+results::RunExtras run_extra(const Problem& problem, const RunResult& r, std::ostream& out) {
+  results::RunExtras extra;
   if (problem.reporter() && !r.best_x.empty()) {
-    extra = closed_loop_extra(problem, r.best_x, out);
+    extra.closed_loop = closed_loop_record(problem, r.best_x, out);
   } else {
     analysis::Table t({"variable", "best"}, {false, true});
     const auto names = problem.variable_names();
@@ -21,7 +21,7 @@ nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostrea
     out << t.text();
     if (const auto fstar = problem.known_optimum()) {
       out << "f - f* = " << analysis::format_number(r.best_f - *fstar, 6) << "\n";
-      extra["f_minus_fopt"] = r.best_f - *fstar;
+      extra.f_minus_fopt = r.best_f - *fstar;
     }
   }
   return extra;
@@ -29,26 +29,17 @@ nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostrea
 
 RunResult drive_run(const Problem& problem, std::unique_ptr<Problem> pooled, Optimizer& optimizer, const Budget& budget,
                     const RunOptions& ro, const RunOrigin& origin, RunDirectory& unit, std::ostream& text,
-                    nlohmann::json* extra_out) {
+                    results::RunExtras* extra_out) {
   unit.check_targets(kRunFiles);
   const RunResult r = minimize(pooled ? *pooled : problem, optimizer, budget, ro);
   pooled.reset();  // leave the gate now: a cohort's other runs must not wait for this one's files
   text << r.brief() << "\n";
-  nlohmann::json extra = run_extra(problem, r, text);
-  if (!origin.block_name.empty()) extra[origin.block_name] = origin.block;
-  // The manifest names the run exactly as result.json does (canonical specs), plus what may
-  // differ between repetitions: threads, the SIMD path, the rank and the timings.
-  const nlohmann::json manifest = {{"format", "gaintune-manifest/1"},
-                                   {"command", origin.command},
-                                   {"problem", r.problem},
-                                   {"optimizer", r.optimizer_spec},
-                                   {"threads", ro.threads},
-                                   {"simd", closed_loop::to_string(closed_loop::simd_path())},
-                                   {"capping", default_capping()},
-                                   {"mpi_rank", origin.mpi_rank},
-                                   {"pooled", origin.pooled},
-                                   {"seconds", r.seconds},
-                                   {"evaluations_per_second", r.seconds > 0 ? r.evaluations / r.seconds : 0.0}};
+  results::RunExtras extra = run_extra(problem, r, text);
+  extra.suite = origin.suite;
+  extra.study = origin.study;
+  const results::RunManifest manifest{origin.command, r.problem, r.optimizer_spec, std::string(closed_loop::to_string(closed_loop::simd_path())),
+                                      ro.threads, default_capping(), origin.mpi_rank, origin.pooled,
+                                      r.seconds, static_cast<double>(r.evaluations)};
   write_run(unit, r, extra, manifest);
   if (extra_out) *extra_out = std::move(extra);
   return r;

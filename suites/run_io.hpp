@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "analysis/json.hpp"
@@ -20,19 +21,19 @@ using results::trace_csv;
 using results::write_run;
 
 /// What result.json and the manifest say about where a run comes from: the command, the
-/// identity block of a suite's run ("suite": problem, optimizer, budget, seed) or of a study's
-/// cell ("study": ...; docs/experiments.md), the MPI rank and whether it was pooled.
+/// identity of a suite's run or of a study's tune cell (docs/experiments.md; at most one), the
+/// MPI rank and whether it was pooled.
 struct RunOrigin {
   std::string command = "tune";
-  std::string block_name;  // "suite", "study" or empty
-  nlohmann::json block;
+  std::optional<results::SuiteIdentity> suite;
+  nlohmann::json study;  // a study cell's identity block (suites/study.cpp), or null
   int mpi_rank = 0;
   bool pooled = false;  // its evaluations went through a cohort's gate: its seconds are shared
 };
 
 /// What result.json holds beyond the run itself (a problem with a point report: the best point
 /// and the reference points with every metric; a benchmark: f - f*), and the same as text.
-nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostream& out);
+results::RunExtras run_extra(const Problem& problem, const RunResult& r, std::ostream& out);
 
 /// The one run driver, used by tune, rerun, the runner's runs and its tune cells: minimises
 /// `problem` with `optimizer` (through `pooled`, a cohort's proxy of it, when given; released
@@ -42,7 +43,7 @@ nlohmann::json run_extra(const Problem& problem, const RunResult& r, std::ostrea
 /// `text`.
 RunResult drive_run(const Problem& problem, std::unique_ptr<Problem> pooled, Optimizer& optimizer, const Budget& budget,
                     const RunOptions& ro, const RunOrigin& origin, RunDirectory& unit, std::ostream& text,
-                    nlohmann::json* extra_out = nullptr);  // receives what result.json holds beyond the run
+                    results::RunExtras* extra_out = nullptr);  // receives what result.json holds beyond the run
 
 /// Progress on stderr: evaluations done / budget, best f, ETA (the context calls it at most once a second).
 ProgressFn stderr_progress(const std::string& label);

@@ -85,8 +85,9 @@ struct RunPlan {
   std::string spec;
   const SuiteOptimizer* optimizer;
   std::uint64_t budget, run, seed;  // `run`: the run index of the streams (with the seed)
-  std::string block;                // "suite" or "study": the identity block result.json records
-  nlohmann::json identity;
+  // The identity result.json records: a suite's run's, or a study's tune cell's block.
+  std::optional<results::SuiteIdentity> suite;
+  nlohmann::json study;
 };
 
 /// One run, written as a unit into its (claimed) directory; with a cohort, its evaluations are
@@ -104,7 +105,7 @@ void execute(const RunPlan& plan, RunDirectory& unit, int threads, int rank, Sui
     progress.evaluated(evals - std::min(evals, reported));
     reported = std::max(reported, evals);
   };
-  RunOrigin origin{"run", plan.block, plan.identity, rank, cohort != nullptr};
+  RunOrigin origin{"run", plan.suite, plan.study, rank, cohort != nullptr};
   std::ostringstream ignored;
   const RunResult r = drive_run(*problem, cohort ? cohort->pooled(*problem) : nullptr, *optimizer,
                                 Budget{plan.budget, std::nullopt, std::nullopt}, ro, origin, unit, ignored);
@@ -115,10 +116,7 @@ void execute(const RunPlan& plan, RunDirectory& unit, int threads, int rank, Sui
 /// ms_max's range): result.json records why, and no run.
 void write_not_applicable(const ResolvedCell& cell, const std::string& reason, RunDirectory& unit, SuiteProgress& progress,
                           std::uint64_t budget) {
-  unit.check_targets({"result.json", "manifest.json"});
-  const nlohmann::json result = results::not_applicable_json(cell.identity, reason);
-  const nlohmann::json manifest = {{"format", "gaintune-manifest/1"}, {"command", "run"}, {"seconds", 0.0}};
-  unit.commit({{"result.json", result.dump(1) + "\n"}, {"manifest.json", manifest.dump(1) + "\n"}});
+  results::write_not_applicable(unit, cell.identity, reason);
   progress.finished(budget, 0, 0);
 }
 
@@ -228,9 +226,8 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
   const auto runs = expand(suite);
   std::vector<RunPlan> plans;
   for (const auto& r : runs) {
-    const nlohmann::json block = {{"problem", r.problem->label}, {"optimizer", r.optimizer->label}, {"budget", r.budget},
-                                  {"seed", r.seed}};
-    plans.push_back({r.problem->spec, r.optimizer, r.budget, r.budget_index, r.seed, "suite", block});
+    const results::SuiteIdentity suite{r.problem->label, r.optimizer->label, r.budget, r.seed};
+    plans.push_back({r.problem->spec, r.optimizer, r.budget, r.budget_index, r.seed, suite, nullptr});
   }
   std::uint64_t budget = 0;
   std::vector<Unit> units;
@@ -292,7 +289,7 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
                                 }});
       continue;
     }
-    plans.push_back({rc.spec, c.optimizer, c.study->budget, 0, c.seed, "study", rc.identity});
+    plans.push_back({rc.spec, c.optimizer, c.study->budget, 0, c.seed, std::nullopt, rc.identity});
     const std::size_t k = plans.size() - 1;
     tune_units.push_back({out_dir / c.dir, c.study->budget, rc.applicable,
                           [&, k, &rc = rc](RunDirectory& unit, int th, Cohort* cohort) {

@@ -389,7 +389,7 @@ DeclaredRun check_declared_cell(const std::filesystem::path& out_dir, const Stud
   const std::string file = tune ? "result.json" : results::kCellFile;
   const std::string where = "study cell folder " + quote_path(at.string());
   results::StoredRun files = tune ? results::read_run(at, "study cell") : results::read_cell(at, "study cell");
-  const json* block = tune ? files.decoded.block("study")
+  const json* block = tune ? files.decoded.study()
                            : (files.result.is_object() && files.result.contains("study") ? &files.result.at("study") : nullptr);
   const json found = block ? *block : json(nullptr);
   if (found != resolved.identity)
@@ -449,7 +449,7 @@ void execute_simulate_cell(const ResolvedCell& cell, RunDirectory& unit, int thr
       json row = labels[k];
       if (const PointReporter* rep = problem->reporter()) {
         const PointReport pr = rep->report(xs[k], every, !series.empty());
-        const json report = report_json(*problem, xs[k], pr);
+        const json report = results::point_record_json(point_record(*problem, xs[k], pr));
         for (const auto& [key, v] : report.items()) row[key] = v;
         if (!series.empty()) {  // checked at load; a point whose report lacks it (infeasible) has none
           const TimeSeries* ts = pr.find_series(series);

@@ -305,13 +305,12 @@ DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const Suite
   if (!real_folder_chain(out_dir, run.dir, "run folder") || !is_complete_run(at)) return DeclaredRun::absent;
   const std::string where = "run folder " + quote_path(at.string());
   results::StoredRun files = results::read_run(at, "run folder");
-  const auto declared = nlohmann::json{{"problem", run.problem->label}, {"optimizer", run.optimizer->label},
-                                       {"budget", run.budget}, {"seed", run.seed}};
-  const nlohmann::json* block = files.decoded.block("suite");
-  const nlohmann::json found = block ? *block : nlohmann::json(nullptr);
+  const results::SuiteIdentity declared{run.problem->label, run.optimizer->label, run.budget, run.seed};
+  const std::optional<results::SuiteIdentity>& found = files.decoded.extras.suite;
   if (found != declared)
-    throw InputError(where + ": holds the run " + (found.is_null() ? std::string("of no suite") : found.dump()) +
-                     ", not the one the suite declares there " + declared.dump() + " (a copied or moved folder? remove it)");
+    throw InputError(where + ": holds the run " + (found ? results::suite_json(*found).dump() : std::string("of no suite")) +
+                     ", not the one the suite declares there " + results::suite_json(declared).dump() +
+                     " (a copied or moved folder? remove it)");
   // The recorded spec in today's canonical form (a spec recorded by an earlier version may
   // list parameters the canonical form now leaves out).
   std::string recorded;

@@ -1,5 +1,5 @@
-// Lockstep SIMD batches (closed_loop/lanes.hpp, lockstep.hpp, pvtol/batch.cpp): every lane
-// operation and every path gives the bits of the one-at-a-time simulation.
+// Lockstep SIMD batches (closed_loop/lanes.hpp, lockstep.hpp, pvtol/kernel.cpp): every lane
+// operation and every path gives the bits of the one-at-a-time simulation (the kernel at width 1).
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <bit>

@@ -398,7 +398,7 @@ TEST_CASE("result files: the decoder is the writer's inverse, byte for byte, and
     REQUIRE(r.status == 0);
     const std::string text = read(out / "result.json");
     const auto stored = results::read_run(out, "test");
-    CHECK(results::result_json(stored.decoded.run, stored.decoded.extra).dump(1) + "\n" == text);
+    CHECK(results::result_json(stored.decoded.run, stored.decoded.extras).dump(1) + "\n" == text);
     CHECK(results::trace_csv(stored.decoded.run) == read(out / "trace.csv"));
   }
   // Each key of the schema, broken, is named.

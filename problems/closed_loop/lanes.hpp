@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "core/fastmath.hpp"
 #include "problems/closed_loop/vecmath.hpp"
@@ -131,6 +132,12 @@ struct LaneTraits<Lanes<W>> {
 };
 template <class T>
 using MaskOf = typename LaneTraits<T>::Mask;
+/// The number type of W lanes: double for one (the one-loop instance of a lane kernel), else Lanes<W>.
+template <int W>
+using LaneNumber = std::conditional_t<W == 1, double, Lanes<W>>;
+/// A mask of T with every lane `on` (or none).
+template <class T>
+inline MaskOf<T> uniform_mask(bool on) { return T(on ? 1.0 : 0.0) > 0.0; }
 
 /// Lane i of a value (double: the value itself).
 inline double lane(double x, int) { return x; }

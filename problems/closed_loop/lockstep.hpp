@@ -9,6 +9,8 @@
 // CPU has them. Every lane computes the bits of the one-at-a-time (scalar) simulation, so a
 // candidate's result depends neither on the path, nor on its lane, group or thread.
 //
+// The scalar path is the same kernel at width 1 (number type double, LaneNumber<1>): a problem's
+// one-at-a-time simulation and its lanes run one time loop.
 // A lane kernel K has `static constexpr int width` and
 //   bool start(int lane, std::size_t i)  candidate i into a free lane; false if it needed no
 //                                        simulation (its result is written already)
@@ -110,14 +112,17 @@ void run_groups(std::size_t n, const BatchControl& control, const Factory& facto
 }
 }  // namespace detail
 
-/// Runs candidates 0..n-1 through lane kernels of `path` (not scalar: that is the problem's own
-/// one-at-a-time loop), one group per thread (control.threads). `factory` is a lambda
+/// Runs candidates 0..n-1 through lane kernels of `path` (scalar: width 1, one candidate at a
+/// time per thread), one group per thread (control.threads). `factory` is a lambda
 /// `[&]<int W>() { return Kernel<W>(...); }` building one thread's kernel, which writes its
 /// results (slot i for candidate i, with its done flag).
 template <class Factory>
 void lockstep_batch(SimdPath path, std::size_t n, const BatchControl& control, const Factory& factory) {
   if (n == 0) return;
   switch (path) {
+    case SimdPath::scalar:
+      detail::run_groups<1>(n, control, factory, [](auto& kernel, LaneQueue& q) { run_lane_group_sse2(kernel, q); });
+      return;
     case SimdPath::sse2:
       detail::run_groups<2>(n, control, factory, [](auto& kernel, LaneQueue& q) { run_lane_group_sse2(kernel, q); });
       return;
@@ -127,9 +132,8 @@ void lockstep_batch(SimdPath path, std::size_t n, const BatchControl& control, c
     case SimdPath::avx512:
       detail::run_groups<8>(n, control, factory, [](auto& kernel, LaneQueue& q) { run_lane_group_avx512(kernel, q); });
       return;
-    case SimdPath::scalar: break;
   }
-  throw std::logic_error("lockstep_batch: the scalar path is the problem's own loop");
+  throw std::logic_error("lockstep_batch: an unknown SIMD path");
 }
 
 }  // namespace gaintune::closed_loop

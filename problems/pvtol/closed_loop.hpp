@@ -5,8 +5,9 @@
 // template parameter. The formulas follow the spec's operation order (§15) so that an
 // independent implementation agrees to ~1e-9.
 //
-// The loop is written once for a number type T: double (one closed loop, simulate()) or
-// closed_loop::Lanes<W> (W closed loops with their own gains in lockstep, simulate_batch()).
+// The loop is written once for a number type T: double (one closed loop: the kernel at width 1,
+// simulate()) or closed_loop::Lanes<W> (W closed loops with their own gains in lockstep,
+// simulate_batch()); the time loop around it is the lane kernel of kernel.cpp.
 // Branches of the control law are selects between computed values, so both give the same bits.
 // Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <array>
@@ -401,8 +402,7 @@ inline Metrics BasicMetricsAccumulator<T>::finish(const Scenario& sc, const Cost
 /// with a non-finite gain.
 Metrics infeasible_metrics(double penalty);
 
-// The pieces of one run that the scalar path (simulator.cpp) and the lane kernel (batch.cpp)
-// share, so that each is written once.
+// The pieces of one run around the time loop (the lane kernel, kernel.cpp, at every width).
 
 /// The controller switch: f.template operator()<K>() for the setup's controller K.
 template <class F>

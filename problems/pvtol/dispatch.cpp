@@ -1,6 +1,7 @@
 // Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 // The PVTOL problem's batch path: the columns in lockstep SIMD lanes on the machine's path
-// (problems/closed_loop/simd.hpp), robust scenarios one lockstep batch each; the same values as
+// (problems/closed_loop/simd.hpp; scalar: the kernel at width 1), robust scenarios one lockstep
+// batch each (robust_costs, which a point's robust cost runs too); the same values as
 // evaluate() column by column.
 #include <algorithm>
 #include <stdexcept>
@@ -12,7 +13,6 @@
 namespace gaintune::pvtol {
 
 void PvtolProblem::evaluate_batch(const BatchRequest& request) const {
-  if (closed_loop::simd_path() == closed_loop::SimdPath::scalar) return ClosedLoopProblem::evaluate_batch(request);
   const std::size_t n = request.size();
   if (static_cast<std::size_t>(request.X.rows()) != dimension())
     throw InputError("gain vector: " + std::to_string(request.X.rows()) + " values given, " + std::to_string(dimension()) + " expected");
@@ -51,27 +51,33 @@ void PvtolProblem::cost_batch(const BatchRequest& request) const {
       done[i] = 1;
     }
   }
-  std::vector<Metrics> out(gains.size());
+  std::vector<double> score(gains.size());
   std::vector<unsigned char> ran(gains.size());
-  BatchControl lanes = control;
-  lanes.caps = caps;
   if (robust_.empty()) {
+    std::vector<Metrics> out(gains.size());
+    BatchControl lanes = control;
+    lanes.caps = caps;
     simulate_batch(*scenario_, spec_.setup, gains, out, ran, lanes, path);
-    for (std::size_t j = 0; j < gains.size(); ++j) {
-      done[column[j]] = ran[j];
-      if (ran[j]) f[column[j]] = out[j].cost;
-    }
-    return;
+    for (std::size_t j = 0; j < gains.size(); ++j) score[j] = out[j].cost;
+  } else {
+    robust_costs(gains, caps, control, path, score, ran);
   }
-  // Robust: one lockstep batch per scenario (the candidates still open share it); a candidate
-  // is done when every scenario ran, or — with caps — as soon as the scenarios so far prove its
-  // score above its cap (robust_lower_bound, as evaluate_point). Structurally infeasible
-  // candidates keep their own tier, as in evaluate(): every scenario's answer (not simulated,
-  // its own cost) is the same.
+  for (std::size_t j = 0; j < gains.size(); ++j) {
+    done[column[j]] = ran[j];
+    if (ran[j]) f[column[j]] = score[j];
+  }
+}
+
+void PvtolProblem::robust_costs(std::span<const Gains> gains, std::span<const double> caps, const BatchControl& control,
+                                closed_loop::SimdPath path, std::span<double> f, std::span<unsigned char> done) const {
+  // One lockstep batch per scenario (the candidates still open share it); a candidate is done
+  // when every scenario ran, or — with caps — as soon as the scenarios so far prove its score
+  // above its cap (robust_lower_bound). Structurally infeasible candidates keep their own tier:
+  // every scenario's answer (not simulated, its own cost) is the same.
   std::vector<std::vector<double>> costs(gains.size());
   std::vector<unsigned char> all(gains.size(), 1);
   std::vector<std::size_t> open(gains.size());  // indices into gains
-  for (std::size_t j = 0; j < open.size(); ++j) open[j] = j, done[column[j]] = 0;
+  for (std::size_t j = 0; j < open.size(); ++j) open[j] = j, done[j] = 0;
   BatchControl scenario_control = control;
   scenario_control.caps = {};  // the caps bound the score, not one scenario's J
   for (std::size_t s = 0; s < robust_.size() && !open.empty(); ++s) {
@@ -86,19 +92,19 @@ void PvtolProblem::cost_batch(const BatchRequest& request) const {
       all[c] = all[c] && r[j];
       if (!r[j]) continue;
       if (o[j].infeasible) {
-        f[column[c]] = o[j].cost;
-        done[column[c]] = all[c];
+        f[c] = o[j].cost;
+        done[c] = all[c];
         continue;
       }
       costs[c].push_back(o[j].cost);
       if (costs[c].size() == robust_.size()) {
-        f[column[c]] = robust_score(std::move(costs[c]));
-        done[column[c]] = all[c];
+        f[c] = robust_score(std::move(costs[c]));
+        done[c] = all[c];
       } else if (const double cap = caps.empty() ? HUGE_VAL : caps[c],
                  bound = cap < HUGE_VAL ? robust_lower_bound(costs[c]) : -HUGE_VAL;
                  bound > cap) {
-        f[column[c]] = bound;
-        done[column[c]] = all[c];
+        f[c] = bound;
+        done[c] = all[c];
       } else {
         still.push_back(c);
       }

@@ -90,8 +90,13 @@ double PvtolProblem::cost(std::span<const double> x, double cap) const {
     setup.gains = g;
     return simulate(*scenario_, setup, cap).cost;
   }
-  if (const double penalty = structural_penalty(g); penalty > 0.0) return closed_loop::infeasible_cost(penalty);
-  return robust_cost(g, cap);
+  // The robust batch (robust_costs) of this one point, at width 1.
+  double f = 0.0;
+  unsigned char done = 0;
+  const double caps[] = {cap};
+  robust_costs(std::span(&g, 1), cap < HUGE_VAL ? std::span<const double>(caps) : std::span<const double>(), BatchControl{},
+               closed_loop::SimdPath::scalar, std::span(&f, 1), std::span(&done, 1));
+  return f;
 }
 
 std::string PvtolProblem::name() const {

@@ -98,7 +98,10 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   void cost_batch(const BatchRequest& request) const;          // the costs of the columns, in lanes
   void metric_batch(const BatchRequest& request) const;        // their metrics, in lanes
   void residual_batch(const BatchRequest& request) const;      // their residuals, in lanes
-  double robust_cost(const Gains& g, double cap = std::numeric_limits<double>::infinity()) const;
+  /// The robust score of each gain set (f[j], done[j] as its scenarios ran), capped at caps[j]
+  /// when given: one lockstep batch per scenario, for a batch and for one point alike.
+  void robust_costs(std::span<const Gains> gains, std::span<const double> caps, const BatchControl& control,
+                    closed_loop::SimdPath path, std::span<double> f, std::span<unsigned char> done) const;
   /// A lower bound of robust_score over all the scenarios from the costs of the first ones
   /// (the same sums in the same order: never above the final score in floating point).
   double robust_lower_bound(std::vector<double> costs) const;

@@ -60,18 +60,6 @@ double PvtolProblem::robust_lower_bound(std::vector<double> costs) const {
   return sum / static_cast<double>(k);
 }
 
-double PvtolProblem::robust_cost(const Gains& g, double cap) const {
-  std::vector<double> costs;
-  for (const RobustCase& c : robust_) {
-    LoopSetup setup = c.setup;
-    setup.gains = g;
-    costs.push_back(simulate(*c.scenario, setup).cost);
-    if (costs.size() < robust_.size() && cap < HUGE_VAL)  // exact capping between scenarios
-      if (const double bound = robust_lower_bound(costs); bound > cap) return bound;
-  }
-  return robust_score(std::move(costs));
-}
-
 namespace {
 /// The nearest-rank p-quantile of v (sorted in place); inf for an empty v.
 double quantile(std::vector<double>& v, double p) {

@@ -1,17 +1,21 @@
-// Lockstep batch of PVTOL closed loops: the lane kernel of the closed-loop layer's lockstep
-// runner (problems/closed_loop/lockstep.hpp) around the templated loop of closed_loop.hpp.
-// Each lane is one candidate with its own gains, state, mode, time index and metrics; the
-// lanes step together, a lane whose run ended (diverged or at the horizon) is refilled with
-// the next waiting candidate. A lane's result is bit for bit simulate()'s: the same templated
-// code, lane-wise IEEE arithmetic, SLEEF's vector functions (the scalar bits: vecmath.hpp), the same
-// scalar final sample.
+// The one time loop of the PVTOL closed loop: the lane kernel of the closed-loop layer's
+// lockstep runner (problems/closed_loop/lockstep.hpp) around the templated loop of
+// closed_loop.hpp. Each lane is one candidate with its own gains, state, mode, time index and
+// metrics; the lanes step together, a lane whose run ended (diverged, capped or at the horizon)
+// is refilled with the next waiting candidate. At width 1 (number type double) the kernel is the
+// scalar path: simulate(), its capped, residual and logged forms and the scalar batches all run
+// it, so there is one loop, one residual writer, one capping test and one penalty check. A
+// lane's result is bit for bit the 1-lane run's: the same templated code, lane-wise IEEE
+// arithmetic, SLEEF's vector functions (the scalar bits: vecmath.hpp), the same final sample.
 // This file is compiled with -Wno-psabi: GCC notes that the lane helpers' vector arguments
 // would be passed differently on AVX targets, but they are all inlined (flatten) into one
 // function per target and never called across targets.
 // Section numbers §n: the PVTOL control specification, docs/design/pvtol-control.md.
 #include <algorithm>
+#include <array>
+#include <limits>
+#include <stdexcept>
 
-#include "core/parallel.hpp"
 #include "problems/closed_loop/lockstep.hpp"
 #include "problems/closed_loop/series.hpp"
 #include "problems/pvtol/closed_loop.hpp"
@@ -19,11 +23,33 @@
 namespace gaintune::pvtol {
 namespace {
 
+using closed_loop::lane;
 using closed_loop::LaneBits;
-using closed_loop::Lanes;
+using closed_loop::LaneNumber;
 using closed_loop::set_lane;
 using detail::MetricsAccumulator;
 using detail::Model;
+using detail::State;
+using detail::StageOut;
+
+/// The channels of the logged time series (the columns of `simulate --out`).
+constexpr std::array<const char*, 33> kChannels{
+    "t",   "x",   "vx",  "y",   "vy",  "th",  "om",  "z1x",  "z2x",  "z3x", "z1y",
+    "z2y", "z3y", "thc", "thc1", "thc2", "I1", "I2", "xd",  "xd1",  "xd2",  "yd",
+    "yd1", "yd2", "psi1", "psi2", "u1", "u2", "s1",  "s2",  "th_d", "ep",  "mode"};
+
+/// Sample k of a logged run (one loop), when the recorder wants it.
+void log_sample(closed_loop::SeriesRecorder& rec, std::size_t k, double t, const State& X, const Signals& r,
+                const StageOut& u, bool mode2, double ep) {
+  if (!rec.wants(k)) return;
+  std::array<double, kChannels.size()> row;
+  row[0] = t;
+  for (int i = 0; i < kStateSize; ++i) row[1 + i] = X[i];
+  const double rest[] = {r.xd, r.xd1, r.xd2, r.yd, r.yd1, r.yd2, r.psi1, r.psi2,
+                         u.u1, u.u2, u.s1, u.s2, u.th_d, ep, mode2 ? 2.0 : 1.0};
+  std::copy(std::begin(rest), std::end(rest), row.begin() + 1 + kStateSize);
+  rec.series.add_row(row);
+}
 
 struct Batch {
   const Scenario& sc;
@@ -36,6 +62,8 @@ struct Batch {
   // coefficients of simulate_residuals; empty: none.
   std::span<const std::span<double>> residuals;
   detail::ResidualScale scale = {};
+  // A logged run (one candidate, width 1): its time series; null: none.
+  closed_loop::SeriesRecorder* series = nullptr;
 };
 
 template <class T>
@@ -54,7 +82,7 @@ template <ControllerKind K, int W>
 class LaneGroup {
  public:
   static constexpr int width = W;
-  using T = Lanes<W>;
+  using T = LaneNumber<W>;
 
   explicit LaneGroup(const Batch& batch)
       : b_(batch), h_(batch.sc.dt()), n_(batch.sc.steps()), envelope_(batch.sc.spec().sim.envelope),
@@ -78,13 +106,13 @@ class LaneGroup {
     LoopSetup setup = b_.setup;
     setup.gains = g;
     models_[lane] = detail::make_model(setup);
-    detail::zip_gain_fields(m_, models_[lane], [lane](T& lanes, double v) { lanes.set(lane, v); });
+    detail::zip_gain_fields(m_, models_[lane], [lane](T& lanes, double v) { set_lane(lanes, lane, v); });
     const detail::State X0 = detail::initial<K>(b_.sc, models_[lane]);
-    for (int j = 0; j < kStateSize; ++j) X()[j].set(lane, X0[j]);
+    for (int j = 0; j < kStateSize; ++j) set_lane(X()[j], lane, X0[j]);
     double sn, cs;
     closed_loop::vecmath::sincos(X0[kTH], sn, cs);
-    sn_.set(lane, sn), cs_.set(lane, cs);
-    mode2_.set(lane, false);
+    set_lane(sn_, lane, sn), set_lane(cs_, lane, cs);
+    set_lane(mode2_, lane, false);
     k_[lane] = 0;
     candidate_[lane] = i;
     cap_[lane] = b_.caps.empty() ? std::numeric_limits<double>::infinity() : b_.caps[i];
@@ -104,34 +132,41 @@ class LaneGroup {
       if (first) k0 = k_[l], first = 0;
       aligned = aligned && k_[l] == k0;
     }
-    SignalsOf<T> r0, rm, r1;
+    // The signals at t, t + h/2 and t + h: gathered per lane, broadcast, or (width 1) the grid's own.
+    SignalsOf<T> g0, gm, g1;
+    const SignalsOf<T>*r0 = &g0, *rm = &gm, *r1 = &g1;
     T t;  // each lane's time, and where its sample lies (the metrics' window)
     closed_loop::SamplePosition<T> pos;
     if (aligned) {
-      r0 = broadcast<T>(sc.at(k0)), rm = broadcast<T>(sc.mid(k0)), r1 = broadcast<T>(sc.end(k0));
+      if constexpr (W == 1)
+        r0 = &sc.at(k0), rm = &sc.mid(k0), r1 = &sc.end(k0);
+      else
+        g0 = broadcast<T>(sc.at(k0)), gm = broadcast<T>(sc.mid(k0)), g1 = broadcast<T>(sc.end(k0));
       t = sc.time(k0);
       const closed_loop::SamplePosition<double> p = closed_loop::sample_position(k0, window_start_);
-      constexpr LaneBits all = (1u << W) - 1;
-      pos = {closed_loop::mask_of_bits<W>(p.has_prev ? all : 0), closed_loop::mask_of_bits<W>(p.in_window ? all : 0),
-             closed_loop::mask_of_bits<W>(p.pair_in_window ? all : 0)};
+      pos = {closed_loop::uniform_mask<T>(p.has_prev), closed_loop::uniform_mask<T>(p.in_window),
+             closed_loop::uniform_mask<T>(p.pair_in_window)};
     } else {
       for (int l = 0; l < W; ++l) {
-        set_lane_signals(r0, l, sc.at(k_[l]));
-        set_lane_signals(rm, l, sc.mid(k_[l]));
-        set_lane_signals(r1, l, sc.end(k_[l]));
-        t.set(l, sc.time(k_[l]));
+        set_lane_signals(g0, l, sc.at(k_[l]));
+        set_lane_signals(gm, l, sc.mid(k_[l]));
+        set_lane_signals(g1, l, sc.end(k_[l]));
+        set_lane(t, l, sc.time(k_[l]));
         const closed_loop::SamplePosition<double> p = closed_loop::sample_position(k_[l], window_start_);
-        pos.has_prev.set(l, p.has_prev), pos.in_window.set(l, p.in_window), pos.pair_in_window.set(l, p.pair_in_window);
+        set_lane(pos.has_prev, l, p.has_prev), set_lane(pos.in_window, l, p.in_window);
+        set_lane(pos.pair_in_window, l, p.pair_in_window);
       }
     }
     detail::StateOf<T>& Xn = X_[cur_ ^ 1];  // the next state, written in place of the one before
     detail::StageOutOf<T> out;
-    detail::rk4_step<K>(m_, r0, rm, r1, h_, mode2_, sn_, cs_, busy, X(), Xn, &out);
+    detail::rk4_step<K>(m_, *r0, *rm, *r1, h_, mode2_, sn_, cs_, busy, X(), Xn, &out);
     // The metrics of every lane at once (idle lanes add to accumulators that start() resets).
-    const T ep = acc_.add(pos, t, X()[kX], X()[kY], r0.xd, r0.yd, out.u1, out.u2, mode2_);
+    const T ep = acc_.add(pos, t, X()[kX], X()[kY], r0->xd, r0->yd, out.u1, out.u2, mode2_);
     if (!b_.residuals.empty())
       for (int l = 0; l < W; ++l)
-        if (busy >> l & 1u) write_residuals(l, k_[l], ep[l], out.u1[l], out.u2[l]);
+        if (busy >> l & 1u) write_residuals(l, k_[l], lane(ep, l), lane(out.u1, l), lane(out.u2, l));
+    if constexpr (W == 1)
+      if (b_.series) log_sample(*b_.series, k0, t, X(), *r0, out, mode2_, ep);
     // The capping test every 64 samples of a lane (an aligned group: all lanes at once, or none).
     if (capping_ && (!aligned || (k0 & 63) == 63))
       for (int l = 0; l < W; ++l) {
@@ -144,12 +179,15 @@ class LaneGroup {
     cur_ ^= 1;  // the accepted step: Xn is the state now
     closed_loop::lane_sincos(X()[kTH], sn_, cs_, busy & ~diverged);
     if constexpr (K == ControllerKind::hob) {  // mode logic after every accepted step (§9, §15)
-      SignalsOf<T> rn;
-      if (aligned)
-        rn = broadcast<T>(sc.at(k0 + 1));
+      SignalsOf<T> gn;
+      const SignalsOf<T>* rn = &gn;
+      if (!aligned)
+        for (int l = 0; l < W; ++l) set_lane_signals(gn, l, sc.at(busy >> l & 1u ? k_[l] + 1 : 0));
+      else if constexpr (W == 1)
+        rn = &sc.at(k0 + 1);
       else
-        for (int l = 0; l < W; ++l) set_lane_signals(rn, l, sc.at(busy >> l & 1u ? k_[l] + 1 : 0));
-      mode2_ = detail::next_mode(m_, mode2_, detail::switching_error(m_, X(), rn, sn_, cs_));
+        gn = broadcast<T>(sc.at(k0 + 1));
+      mode2_ = detail::next_mode(m_, mode2_, detail::switching_error(m_, X(), *rn, sn_, cs_));
     }
     LaneBits ended = diverged | (capped_ & busy);
     for (int l = 0; l < W; ++l) k_[l] += busy >> l & 1u;  // branch-free: the compiler vectorises it
@@ -171,15 +209,17 @@ class LaneGroup {
       // Samples 0..k of the step that diverged are written (k_ is past it), the rest is penalty.
       if (!b_.residuals.empty()) closed_loop::fill_penalty_residuals(b_.residuals[i], 3 * k_[lane], b_.out[i].cost);
     } else {  // the control at t_N, for the last sample only (§15), as simulate() does
-      detail::State x;
-      for (int j = 0; j < kStateSize; ++j) x[j] = X()[j][lane];
-      detail::StageOut o;
-      const double ep = detail::final_sample<K>(models_[lane], sc, x, mode2_.lane(lane), acc, o);
+      State x;
+      for (int j = 0; j < kStateSize; ++j) x[j] = closed_loop::lane(X()[j], lane);
+      StageOut o;
+      const bool mode2 = closed_loop::lane(mode2_, lane);
+      const double ep = detail::final_sample<K>(models_[lane], sc, x, mode2, acc, o);
       if (!b_.residuals.empty()) write_residuals(lane, n_, ep, o.u1, o.u2);
+      if (b_.series) log_sample(*b_.series, n_, sc.time(n_), x, sc.at(n_), o, mode2, ep);
       b_.out[i] = acc.finish(sc, b_.setup.weights, false, 0.0);
     }
     b_.done[i] = 1;
-    for (int j = 0; j < kStateSize; ++j) X()[j].set(lane, 0.0);  // a quiet idle lane (no inf, NaN or subnormals)
+    for (int j = 0; j < kStateSize; ++j) set_lane(X()[j], lane, 0.0);  // a quiet idle lane (no inf, NaN or subnormals)
     k_[lane] = 0;
   }
 
@@ -198,7 +238,7 @@ class LaneGroup {
   int cur_ = 0;
   detail::StateOf<T>& X() { return X_[cur_]; }
   T sn_, cs_;  // sin, cos of X()[kTH] (busy lanes)
-  closed_loop::LaneMask<W> mode2_;
+  closed_loop::MaskOf<T> mode2_;
   std::array<std::size_t, W> k_{}, candidate_{};
   std::array<double, W> cap_{};
   LaneBits failed_ = 0, capped_ = 0;
@@ -216,7 +256,43 @@ void run_batch(const Batch& batch, const BatchControl& control, closed_loop::Sim
   detail::with_controller(batch.setup.controller, [&]<ControllerKind K>() { run_batch<K>(batch, control, path); });
 }
 
+/// One closed loop: the kernel at width 1, capped at `cap`, writing residuals into `r` (when
+/// not empty) and logging into `series` (when not null).
+Metrics simulate_one(const Scenario& sc, const LoopSetup& setup, double cap, std::span<double> r,
+                     closed_loop::SeriesRecorder* series) {
+  sc.prepare();
+  Metrics m;
+  unsigned char done = 0;
+  const double caps[] = {cap};
+  const std::span<double> residuals[] = {r};
+  Batch batch{sc, setup, std::span(&setup.gains, 1), std::span(&m, 1), std::span(&done, 1), {}, {}, {}, series};
+  if (cap < std::numeric_limits<double>::infinity()) batch.caps = caps;
+  if (!r.empty()) batch.residuals = residuals, batch.scale = detail::ResidualScale::of(sc, setup.weights);
+  run_batch(batch, BatchControl{}, closed_loop::SimdPath::scalar);
+  return m;
+}
+
 }  // namespace
+
+Metrics simulate(const Scenario& sc, const LoopSetup& setup) {
+  return simulate_one(sc, setup, std::numeric_limits<double>::infinity(), {}, nullptr);
+}
+
+Metrics simulate(const Scenario& sc, const LoopSetup& setup, double cap) { return simulate_one(sc, setup, cap, {}, nullptr); }
+
+Metrics simulate_residuals(const Scenario& sc, const LoopSetup& setup, std::span<double> r) {
+  if (r.size() != residual_count(sc)) throw std::logic_error("simulate_residuals: a residual vector of the wrong size");
+  return simulate_one(sc, setup, std::numeric_limits<double>::infinity(), r, nullptr);
+}
+
+std::vector<std::string> series_channels() { return {kChannels.begin(), kChannels.end()}; }
+
+Metrics simulate(const Scenario& sc, const LoopSetup& setup, TimeSeries& series, std::size_t every) {
+  closed_loop::SeriesRecorder rec(series_channels(), every, sc.steps());
+  const Metrics m = simulate_one(sc, setup, std::numeric_limits<double>::infinity(), {}, &rec);
+  series = std::move(rec.series);
+  return m;
+}
 
 void simulate_batch(const Scenario& sc, const LoopSetup& setup, std::span<const Gains> gains, std::span<Metrics> out,
                     std::span<unsigned char> done, const BatchControl& control, closed_loop::SimdPath path) {
@@ -224,17 +300,6 @@ void simulate_batch(const Scenario& sc, const LoopSetup& setup, std::span<const 
   if (out.size() < n || done.size() < n) throw std::logic_error("simulate_batch: result span smaller than the batch");
   sc.prepare();
   std::fill(done.begin(), done.begin() + static_cast<long>(n), static_cast<unsigned char>(0));
-  if (path == closed_loop::SimdPath::scalar) {
-    parallel_for_by_index(static_cast<long>(n), control.threads, [&](long i) {
-      if (control.expired()) return;
-      const auto k = static_cast<std::size_t>(i);
-      LoopSetup s = setup;
-      s.gains = gains[k];
-      out[k] = control.caps.empty() ? simulate(sc, s) : simulate(sc, s, control.caps[k]);
-      done[k] = 1;
-    });
-    return;
-  }
   run_batch(Batch{sc, setup, gains, out, done, control.caps, {}}, control, path);
 }
 
@@ -243,15 +308,6 @@ void simulate_residuals_batch(const Scenario& sc, const LoopSetup& setup, std::s
   const std::size_t n = gains.size();
   if (residuals.size() < n) throw std::logic_error("simulate_residuals_batch: fewer residual vectors than gain sets");
   sc.prepare();
-  if (path == closed_loop::SimdPath::scalar) {
-    parallel_for_by_index(static_cast<long>(n), threads, [&](long i) {
-      const auto k = static_cast<std::size_t>(i);
-      LoopSetup s = setup;
-      s.gains = gains[k];
-      simulate_residuals(sc, s, residuals[k]);
-    });
-    return;
-  }
   std::vector<Metrics> out(n);  // the kernel writes them; the residuals are the result
   std::vector<unsigned char> done(n);
   BatchControl control;
