@@ -11,6 +11,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Installed binaries keep the build's external library directories (MPI's) in their run path,
+# next to $ORIGIN-relative ones (cmake/install.cmake).
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -67,3 +70,7 @@ endif()
 if(GAINTUNE_BUILD_BENCH AND NOT GAINTUNE_SANITIZE)
   add_subdirectory(bench)
 endif()
+
+# cmake --install: the CLI, the libraries, the public headers, the CMake package, the plugins,
+# the plot scripts and the Python package, relocatable into any prefix (docs/extending.md).
+include(cmake/install.cmake)

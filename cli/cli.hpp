@@ -14,6 +14,7 @@
 #include "core/optimizer.hpp"
 #include "core/options.hpp"
 #include "core/parse.hpp"
+#include "suites/plugins.hpp"
 #include "suites/run_driver.hpp"
 #include "util/json_file.hpp"
 

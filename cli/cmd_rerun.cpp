@@ -41,8 +41,10 @@ int run_rerun(const RerunArgs& given, std::ostream& out) {
   req.target = r.target;
   req.max_seconds = r.max_seconds;
   // A suite's run or a study's tune cell: the identity block is part of the result repeated.
+  ensure_plugins(res.extras.plugins, where);  // the problem and optimizer may come from plugins
   req.suite = res.extras.suite;
   req.study = res.extras.study;
+  req.plugins = res.extras.plugins;
   req.threads = static_cast<int>(a.threads);
   req.out = a.out;
   req.quiet = a.quiet;

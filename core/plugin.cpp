@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "core/parse.hpp"
@@ -25,8 +26,9 @@ namespace {
 
 /// Plugins already loaded, by (registry, canonical path): loading the same file again (say
 /// through GAINTUNE_PLUGIN_PATH and --plugin) is a no-op that returns the same names.
-std::map<std::pair<const OptimizerRegistry*, std::string>, std::vector<std::string>>& loaded() {
-  static std::map<std::pair<const OptimizerRegistry*, std::string>, std::vector<std::string>> m;
+using LoadKey = std::tuple<const OptimizerRegistry*, const ProblemRegistry*, std::string>;
+std::map<LoadKey, std::vector<std::string>>& loaded() {
+  static std::map<LoadKey, std::vector<std::string>> m;
   return m;
 }
 
@@ -80,8 +82,9 @@ void check_shared_object(const std::string& file, const std::string& where) {
 
 }  // namespace
 
-std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry* registry) {
-  OptimizerRegistry& target = registry ? *registry : OptimizerRegistry::global();
+std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry* optimizers, ProblemRegistry* problems) {
+  OptimizerRegistry& target = optimizers ? *optimizers : OptimizerRegistry::global();
+  ProblemRegistry& problem_target = problems ? *problems : ProblemRegistry::global();
   const std::string where = "plugin " + quote_path(path);
   std::error_code ec;
   if (path.empty()) throw InputError(where + ": no such file");
@@ -94,7 +97,7 @@ std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry*
   // library path (LD_LIBRARY_PATH, the cache) and load some other file.
   const std::string file = std::filesystem::canonical(path, ec).string();
   if (ec) throw InputError(where + ": " + ec.message());
-  const auto key = std::make_pair(static_cast<const OptimizerRegistry*>(&target), file);
+  const LoadKey key{&target, &problem_target, file};
   if (const auto it = loaded().find(key); it != loaded().end()) return it->second;
   check_shared_object(file, where);
   void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -119,13 +122,31 @@ std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry*
   std::vector<std::string> added;
   {
     OptimizerRegistry staging;
+    ProblemRegistry problem_staging;
     try {
-      if (info->register_optimizers) info->register_optimizers(&staging);
+      try {
+        if (info->register_optimizers) info->register_optimizers(&staging);
+        if (info->register_problems) info->register_problems(&problem_staging);
+      } catch (const InputError& e) {
+        throw InputError(where + ": " + e.what());
+      } catch (const std::exception& e) {
+        throw InputError(where + ": its registration failed: " + e.what());
+      }
       for (const auto* e : staging.entries()) added.push_back(e->name);
+      for (const auto* e : problem_staging.entries()) added.push_back(e->name);
+      // Both checked before either is merged: a refused plugin adds nothing.
+      for (const auto* e : staging.entries())
+        if (const auto* mine = target.find(e->name))
+          throw InputError(where + ": optimizer '" + e->name + "' is already registered (by " + mine->origin + ")");
+      for (const auto* e : problem_staging.entries())
+        if (const auto* mine = problem_target.find(e->name))
+          throw InputError(where + ": problem '" + e->name + "' is already registered (by " + mine->origin + ")");
       target.merge(staging, file);
+      problem_target.merge(problem_staging, file);
     } catch (const InputError&) {
-      // `staging` holds functions from the library: destroy it before unloading.
+      // The staging registries hold functions from the library: destroy them before unloading.
       staging = OptimizerRegistry{};
+      problem_staging = ProblemRegistry{};
       ::dlclose(handle);
       throw;
     }
@@ -135,7 +156,7 @@ std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry*
   return added;
 }
 
-std::vector<std::string> load_plugin_dir(const std::string& dir, OptimizerRegistry* registry) {
+std::vector<std::string> load_plugin_dir(const std::string& dir, OptimizerRegistry* optimizers, ProblemRegistry* problems) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) throw InputError("plugin directory " + quote_path(dir) + ": not a directory");
   std::vector<std::string> files;
@@ -144,7 +165,7 @@ std::vector<std::string> load_plugin_dir(const std::string& dir, OptimizerRegist
   std::sort(files.begin(), files.end());
   std::vector<std::string> added;
   for (const auto& f : files) {
-    const auto names = load_plugin(f, registry);
+    const auto names = load_plugin(f, optimizers, problems);
     added.insert(added.end(), names.begin(), names.end());
   }
   return added;

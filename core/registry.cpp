@@ -101,6 +101,14 @@ std::unique_ptr<Optimizer> OptimizerRegistry::make_spec(const std::string& spec)
   return make(name, options);
 }
 
+std::string OptimizerRegistry::origin_of(const std::string& spec) const {
+  std::string name = split_spec(spec).first;
+  for (const auto& c : composites_)  // "base+suffix": the base's origin
+    if (name.size() > c.suffix.size() && name.ends_with(c.suffix)) name.resize(name.size() - c.suffix.size());
+  const auto* e = find(name);
+  return e ? e->origin : std::string();
+}
+
 void OptimizerRegistry::merge(OptimizerRegistry& other, const std::string& origin) {
   for (const auto& [name, e] : other.entries_) {
     if (const auto* mine = find(name))
@@ -126,7 +134,9 @@ bool is_goal_key(const std::string& key) { return std::find(kGoalKeys.begin(), k
 }  // namespace
 
 void ProblemRegistry::add(ProblemEntry entry) {
-  if (entries_.count(entry.name)) throw InputError("problem '" + entry.name + "' is already registered");
+  if (const auto it = entries_.find(entry.name); it != entries_.end())
+    throw InputError("problem '" + entry.name + "' is already registered (by " + it->second.origin + "); registered again by " +
+                     entry.origin);
   if (entry.metric_goals) {
     entry.params.push_back({"require", OptionType::text, "", 0, 0, {},
                             "hard requirements on metrics, METRIC<BOUND or METRIC>BOUND joined by + (docs/multiobjective.md)"});
@@ -140,6 +150,22 @@ void ProblemRegistry::add(ProblemEntry entry) {
 }
 
 const ProblemEntry* ProblemRegistry::find(const std::string& name) const { return find_in(entries_, name); }
+
+void ProblemRegistry::merge(ProblemRegistry& other, const std::string& origin) {
+  for (const auto& [name, e] : other.entries_)
+    if (const auto* mine = find(name))
+      throw InputError("plugin '" + origin + "': problem '" + name + "' is already registered (by " + mine->origin + ")");
+  for (auto& [name, e] : other.entries_) {
+    e.origin = origin;
+    entries_.emplace(name, std::move(e));
+  }
+  other.entries_.clear();
+}
+
+std::string ProblemRegistry::origin_of(const std::string& spec) const {
+  const auto* e = find(spec.substr(0, spec.find(':')));
+  return e ? e->origin : std::string();
+}
 
 std::vector<const ProblemEntry*> ProblemRegistry::entries() const { return values_of(entries_); }
 

@@ -56,6 +56,9 @@ class OptimizerRegistry {
   static std::pair<std::string, std::vector<KeyValue>> split_spec(const std::string& spec);
   /// Moves every entry of `other` into this registry (duplicates: InputError, nothing moved).
   void merge(OptimizerRegistry& other, const std::string& origin);
+  /// The origin ("builtin" or a plugin's path) of the optimizer a spec names (a composite:
+  /// its base's); "" if none.
+  std::string origin_of(const std::string& spec) const;
 
  private:
   std::map<std::string, OptimizerEntry> entries_;
@@ -80,6 +83,7 @@ struct ProblemEntry {
   /// True for problems whose report has metrics (closed loops): the registry adds the
   /// parameters require, objectives and reference (core/goals.hpp) and wraps what make builds.
   bool metric_goals = false;
+  std::string origin = "builtin";  // or the plugin's path
 };
 
 class ProblemRegistry {
@@ -96,6 +100,11 @@ class ProblemRegistry {
   /// form (reals shortest round-trip, booleans true/false): two specs that build the same
   /// problem have the same canonical string. InputError as make().
   std::string canonical(const std::string& spec) const;
+  /// Moves every entry of `other` into this registry (duplicates: InputError naming both
+  /// origins, nothing moved).
+  void merge(ProblemRegistry& other, const std::string& origin);
+  /// The origin ("builtin" or a plugin's path) of the family a spec names; "" if none.
+  std::string origin_of(const std::string& spec) const;
 
  private:
   std::map<std::string, ProblemEntry> entries_;

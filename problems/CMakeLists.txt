@@ -1,6 +1,9 @@
-# problems: the PVTOL closed loop and benchmark functions; depends on core only. Linked as a
-# whole archive (see suites/CMakeLists.txt) so that the self-registering catalog survives static linking.
-add_library(gaintune_problems STATIC
+# problems: the closed-loop layer (closed_loop/: lanes, lockstep batches, metrics, the problem
+# adapter — public headers, installed), the PVTOL and PID closed loops and the benchmark
+# functions; depends on core only. A shared library: loading it registers the built-in problems
+# (no whole-archive linking), and a problem plugin that links it (gaintune::problems) shares the
+# copy the program loaded, so nothing registers twice.
+add_library(gaintune_problems SHARED
   closed_loop/time_grid.cpp
   closed_loop/parameters.cpp
   closed_loop/problem.cpp
@@ -27,7 +30,15 @@ add_library(gaintune_problems STATIC
   pid/problem.cpp
   catalog.cpp
 )
-target_link_libraries(gaintune_problems PUBLIC gaintune_core Eigen3::Eigen Boost::headers PkgConfig::SLEEF)
+target_link_libraries(gaintune_problems PUBLIC gaintune_core Eigen3::Eigen PkgConfig::SLEEF PRIVATE Boost::headers)
+# The lanes give the scalar bits only without FMA contraction: so for every user of the layer.
+target_compile_options(gaintune_problems INTERFACE -ffp-contract=off)
+set_target_properties(gaintune_problems PROPERTIES EXPORT_NAME problems)
+# Calls inside the library bind to its own functions (no PLT hop in the closed loop).
+target_link_options(gaintune_problems PRIVATE -Wl,-Bsymbolic-functions)
+# A program that only reaches the built-in problems through the registry still needs the library
+# loaded: no --as-needed for its users (the linker would drop a library nothing calls directly).
+target_link_options(gaintune_problems INTERFACE "LINKER:--no-as-needed")
 # SLEEF's 4- and 8-lane functions are declared for AVX / AVX-512 builds only: their wrappers
 # are compiled for those instruction sets, alone in their files (closed_loop/vecmath.hpp).
 set_source_files_properties(closed_loop/vecmath_avx.cpp PROPERTIES COMPILE_OPTIONS -mavx)

@@ -20,13 +20,9 @@ foreach(f ${GAINTUNE_PY_SOURCES})
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/${f} ${CMAKE_CURRENT_BINARY_DIR}/${f})
 endforeach()
 
-# cmake --install puts the package into the interpreter's site directory.
-execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
-                OUTPUT_VARIABLE GAINTUNE_PY_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
-set(GAINTUNE_PY_SITE ${GAINTUNE_PY_SITE} CACHE INTERNAL "the interpreter's site directory (tests/CMakeLists.txt)")
-# The core is a shared library (plugins link against its registry): it goes beside the module,
-# which finds it through $ORIGIN.
-set_target_properties(_gaintune PROPERTIES INSTALL_RPATH "$ORIGIN")
-install(TARGETS _gaintune LIBRARY DESTINATION ${GAINTUNE_PY_SITE}/gaintune)
-install(TARGETS gaintune_core LIBRARY DESTINATION ${GAINTUNE_PY_SITE}/gaintune)
-install(FILES ${GAINTUNE_PY_SOURCES} DESTINATION ${GAINTUNE_PY_SITE}/gaintune)
+# Installed as PREFIX/lib/python3/dist-packages/gaintune (Debian's layout; PYTHONPATH names
+# that directory for another prefix), finding the libraries in PREFIX/lib.
+include(GNUInstallDirs)
+set_target_properties(_gaintune PROPERTIES INSTALL_RPATH "$ORIGIN/../../..")
+install(TARGETS _gaintune LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/gaintune)
+install(FILES ${GAINTUNE_PY_SOURCES} DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/gaintune)

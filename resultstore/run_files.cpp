@@ -26,8 +26,16 @@ nlohmann::json suite_json(const SuiteIdentity& s) {
   return {{"problem", s.problem}, {"optimizer", s.optimizer}, {"budget", s.budget}, {"seed", s.seed}};
 }
 
+namespace {
+nlohmann::json plugins_json(const std::vector<PluginRecord>& plugins) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : plugins) a.push_back({{"file", p.file}, {"sha256", p.sha256}, {"provides", p.provides}});
+  return a;
+}
+}  // namespace
+
 nlohmann::json manifest_json(const RunManifest& m) {
-  return {{"format", "gaintune-manifest/1"},
+  nlohmann::json j = {{"format", "gaintune-manifest/1"},
           {"command", m.command},
           {"problem", m.problem},
           {"optimizer", m.optimizer},
@@ -38,11 +46,14 @@ nlohmann::json manifest_json(const RunManifest& m) {
           {"pooled", m.pooled},
           {"seconds", m.seconds},
           {"evaluations_per_second", m.seconds > 0 ? m.evaluations / m.seconds : 0.0}};
+  if (!m.plugins.empty()) j["plugins"] = plugins_json(m.plugins);
+  return j;
 }
 
 namespace {
 nlohmann::json extras_json(const RunExtras& e) {
   nlohmann::json j = nlohmann::json::object();
+  if (!e.plugins.empty()) j["plugins"] = plugins_json(e.plugins);
   if (e.f_minus_fopt) j["f_minus_fopt"] = json_number(*e.f_minus_fopt);
   if (e.closed_loop) {
     nlohmann::json c = {{"best", point_record_json(e.closed_loop->best)}, {"references", nlohmann::json::object()}};
@@ -256,6 +267,18 @@ void decode_extras(const Fields& f, RunExtras& e) {
                             s.at("budget").get<std::uint64_t>(), s.at("seed").get<std::uint64_t>()};
   }
   if (j.contains("study")) e.study = j.at("study");
+  if (j.contains("plugins")) {
+    const auto& a = j.at("plugins");
+    if (!a.is_array()) f.bad("plugins", "is not a list of {file, sha256, provides}");
+    for (const auto& p : a) {
+      if (!p.is_object() || p.size() != 3 || !p.contains("file") || !p.at("file").is_string() || !p.contains("sha256") ||
+          !p.at("sha256").is_string() || !p.contains("provides") || !p.at("provides").is_array() ||
+          !std::all_of(p.at("provides").begin(), p.at("provides").end(), [](const nlohmann::json& v) { return v.is_string(); }))
+        f.bad("plugins", "holds an entry that is not {file, sha256, provides}");
+      e.plugins.push_back({p.at("file").get<std::string>(), p.at("sha256").get<std::string>(),
+                           p.at("provides").get<std::vector<std::string>>()});
+    }
+  }
   if (j.contains("f_minus_fopt"))
     e.f_minus_fopt = Fields::number(j.at("f_minus_fopt"), std::numeric_limits<double>::quiet_NaN(), f, "f_minus_fopt");
   if (!j.contains("closed_loop")) return;

@@ -4,6 +4,7 @@
 // manifest.json (timings, threads, the SIMD path), committed as one unit with a COMPLETE marker
 // (resultstore/run_dir.hpp). The results module is the only code that writes or reads them.
 #include <filesystem>
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <utility>
@@ -42,10 +43,21 @@ struct ClosedLoopRecord {
   PointRecord best;
   std::vector<Reference> references;
 };
-/// What result.json holds beyond the run: the problem's blocks (f - f* of a benchmark, the
+/// A plugin a run's problem or optimizer came from: its file (absolute), the SHA-256 of it and
+/// what the run took from it ("problem:NAME", "optimizer:NAME").
+struct PluginRecord {
+  std::string file, sha256;
+  std::vector<std::string> provides;
+  bool operator==(const PluginRecord&) const = default;
+  bool provides_problem() const {
+    return std::any_of(provides.begin(), provides.end(), [](const std::string& p) { return p.starts_with("problem:"); });
+  }
+};
+/// What result.json holds beyond the run: the plugins it used (none for built-ins), the problem's blocks (f - f* of a benchmark, the
 /// closed_loop block) and the origin's identity (a suite's run, or a study's tune cell, whose
 /// identity block suites/study.cpp builds and result.json keeps as given); at most one origin.
 struct RunExtras {
+  std::vector<PluginRecord> plugins;
   std::optional<double> f_minus_fopt;
   std::optional<ClosedLoopRecord> closed_loop;
   std::optional<SuiteIdentity> suite;
@@ -61,6 +73,7 @@ struct RunManifest {
   int mpi_rank = 0;
   bool pooled = false;  // its evaluations went through a cohort's gate: its seconds are shared
   double seconds = 0.0, evaluations = 0.0;
+  std::vector<PluginRecord> plugins;  // as result.json's
 };
 nlohmann::json manifest_json(const RunManifest& m);
 

@@ -6,6 +6,7 @@ add_library(gaintune_suites
   point_report_io.cpp
   points.cpp
   run_io.cpp
+  plugins.cpp
   run_driver.cpp
   suite.cpp
   study.cpp
@@ -32,8 +33,8 @@ set_source_files_properties(point_report_io.cpp PROPERTIES COMPILE_DEFINITIONS
 # The self-registering libraries are linked whole: their registrars are never referenced.
 target_link_libraries(gaintune_suites PUBLIC
   gaintune_core
-  "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>"
-  "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_optimizers>"
+  gaintune_problems
+  gaintune_optimizers
   gaintune_analysis
   gaintune_results
   gaintune_util

@@ -1,10 +1,12 @@
 #include "suites/point_report_io.hpp"
 
 #include <cstdlib>
+#include <filesystem>
 #include <ostream>
 #include <stdexcept>
 #include <fcntl.h>
 #include <sys/prctl.h>
+#include <dlfcn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,7 +32,20 @@ using analysis::json_number;
 
 std::string analysis_dir() {
   const char* env = std::getenv("GAINTUNE_ANALYSIS_DIR");
-  return env && *env ? env : std::string(GAINTUNE_SOURCE_DIR) + "/analysis";
+  if (env && *env) return env;
+  // An installed gaintune (cmake --install, any prefix): PREFIX/share/gaintune/analysis, found
+  // from the file this code is in (bin/gaintune, or the Python module under lib/): relocatable.
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<const void*>(&analysis_dir), &info) && info.dli_fname) {
+    std::error_code ec;
+    std::filesystem::path dir = std::filesystem::canonical(info.dli_fname, ec).parent_path();
+    for (int up = 0; !ec && up < 5 && !dir.empty(); ++up, dir = dir.parent_path()) {
+      const auto candidate = dir / "share" / "gaintune" / "analysis";
+      if (std::filesystem::is_regular_file(candidate / "plot_report.py", ec)) return candidate.string();
+      if (dir == dir.root_path()) break;
+    }
+  }
+  return std::string(GAINTUNE_SOURCE_DIR) + "/analysis";
 }
 
 void run_python(const std::vector<std::string>& args) {

@@ -57,6 +57,7 @@ RunResult execute_run_result(const RunRequest& req, std::ostream& out, const Pro
   origin.command = req.label;
   origin.suite = req.suite;  // a suite's run or a study's cell, repeated byte for byte
   origin.study = req.study;
+  origin.recorded_plugins = req.plugins;
   RunResult r = drive_run(problem, nullptr, optimizer, budget, ro, origin, unit, out, extra_out);
   out << "results: " << (out_dir / "result.json").string() << ", " << (out_dir / "trace.csv").string() << "\n";
   return r;

@@ -31,6 +31,7 @@ struct RunRequest {
   // A rerun of a suite's run or of a study's tune cell: its identity, kept in result.json.
   std::optional<results::SuiteIdentity> suite;
   nlohmann::json study;  // null: not a study's cell
+  std::vector<results::PluginRecord> plugins;  // the plugins it recorded (RunOrigin::recorded_plugins)
 };
 /// Runs the request; 0 (errors are exceptions: InputError for bad input).
 int execute_run(const RunRequest& request, std::ostream& out);

@@ -29,6 +29,9 @@ struct RunOrigin {
   nlohmann::json study;  // a study cell's identity block (suites/study.cpp), or null
   int mpi_rank = 0;
   bool pooled = false;  // its evaluations went through a cohort's gate: its seconds are shared
+  // A rerun: the plugins as the run recorded them; one loaded from elsewhere with the same
+  // checksum is recorded as the original was, so the rerun's result.json is the same bytes.
+  std::vector<results::PluginRecord> recorded_plugins;
 };
 
 /// What result.json holds beyond the run itself (a problem with a point report: the best point

@@ -105,7 +105,7 @@ void execute(const RunPlan& plan, RunDirectory& unit, int threads, int rank, Sui
     progress.evaluated(evals - std::min(evals, reported));
     reported = std::max(reported, evals);
   };
-  RunOrigin origin{"run", plan.suite, plan.study, rank, cohort != nullptr};
+  RunOrigin origin{"run", plan.suite, plan.study, rank, cohort != nullptr, {}};
   std::ostringstream ignored;
   const RunResult r = drive_run(*problem, cohort ? cohort->pooled(*problem) : nullptr, *optimizer,
                                 Budget{plan.budget, std::nullopt, std::nullopt}, ro, origin, unit, ignored);

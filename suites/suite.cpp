@@ -95,6 +95,41 @@ void read_targets(const toml::table& root, const Reader& r, Suite& suite) {
   if (suite.targets.values.empty() && suite.targets.rule.empty()) suite.targets.rule = "log";
 }
 
+/// Loads the plugin `text` of the suite at `path` (a relative path: from the working directory
+/// if it exists there, else from the suite file's folder); returns its absolute path. A missing
+/// or refused plugin fails at `key`.
+std::string load_suite_plugin(const Reader& r, const toml::node* node, const std::string& key, const std::string& text,
+                              const std::string& path) {
+  std::error_code ec;
+  std::filesystem::path p(text);
+  if (p.is_relative() && !std::filesystem::exists(p, ec)) p = std::filesystem::path(path).parent_path() / p;
+  if (!std::filesystem::exists(p, ec)) r.fail(node, key, "no such file " + quote_text(text));
+  const std::string file = std::filesystem::absolute(p).string();
+  try {
+    load_plugin(file);
+  } catch (const InputError& e) {
+    r.fail(node, key, e.what());
+  }
+  return file;
+}
+
+/// The suite's plugins = [...] (problems and optimizers), loaded before anything is read that
+/// may name them. Without `build` (a report, the copy in a suite's output) a plugin that is not
+/// found is skipped: one already loaded (--plugin) may define its problems, and a problem spec
+/// that stays unknown is refused by name.
+void read_plugins(const toml::table& root, const Reader& r, const std::string& path, bool build, Suite& suite) {
+  const std::vector<std::string> files = r.strings(root, "plugins", "plugins", "plugin files");
+  if (files.empty()) return;
+  const auto* list = root.get("plugins")->as_array();
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::error_code ec;
+    const std::filesystem::path p(files[i]);
+    const bool found = std::filesystem::exists(p, ec) || (p.is_relative() && std::filesystem::exists(std::filesystem::path(path).parent_path() / p, ec));
+    if (build || found) load_suite_plugin(r, list->get(i), "plugins[" + std::to_string(i) + "]", files[i], path);
+    else suite.plugins_not_found.push_back(files[i]);
+  }
+}
+
 /// The [[optimizers]]: names, labels, options, plugins (relative to the suite file, loaded before
 /// anything is built) and problem lists.
 const toml::node* read_optimizers(const toml::table& root, const Reader& r, Suite& suite, const std::string& path, bool build) {
@@ -114,19 +149,7 @@ const toml::node* read_optimizers(const toml::table& root, const Reader& r, Suit
     if (!labels.insert(o.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(o.label));
     o.problems = r.strings(t, "problems", at + "problems", "problem labels");
     o.plugin = r.string(t, "plugin", at + "plugin", false);
-    if (!o.plugin.empty() && build) {
-      std::error_code ec;
-      // Relative plugin paths are relative to the suite file.
-      std::filesystem::path p(o.plugin);
-      if (p.is_relative() && !std::filesystem::exists(p, ec)) p = std::filesystem::path(path).parent_path() / p;
-      if (!std::filesystem::exists(p, ec)) r.fail(t.get("plugin"), at + "plugin", "no such file " + quote_text(o.plugin));
-      o.plugin = std::filesystem::absolute(p).string();
-      try {
-        load_plugin(o.plugin);
-      } catch (const InputError& e) {
-        r.fail(t.get("plugin"), at + "plugin", e.what());
-      }
-    }
+    if (!o.plugin.empty() && build) o.plugin = load_suite_plugin(r, t.get("plugin"), at + "plugin", o.plugin, path);
     if (const auto* on = t.get("options")) {
       const auto* ot = on->as_table();
       if (!ot) r.fail(on, at + "options", "expected a table of option = value");
@@ -163,7 +186,10 @@ void read_problems(const toml::table& root, const Reader& r, Suite& suite, bool 
       if (build) built = ProblemRegistry::global().make(p.spec);
       else ProblemRegistry::global().canonical(p.spec);  // the name and keys at least
     } catch (const InputError& e) {
-      r.fail(t.get("spec"), at + "spec", e.what());
+      std::string hint;  // a problem of a plugin the suite names but that is not here
+      if (!suite.plugins_not_found.empty() && !ProblemRegistry::global().find(p.spec.substr(0, p.spec.find(':'))))
+        hint = " (the suite's plugins " + join(suite.plugins_not_found) + " are not found from here: give them with --plugin)";
+      r.fail(t.get("spec"), at + "spec", e.what() + hint);
     }
     p.label = r.string(t, "label", at + "label", false, default_label(p.spec.substr(0, p.spec.find(':'))));
     check_label(r, t.get("label") ? t.get("label") : &t, at + "label", p.label);
@@ -215,12 +241,13 @@ Suite load_suite(const std::string& path, bool build) {
     std::replace(msg.begin(), msg.end(), '\n', ' ');
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": " + msg);
   }
-  r.only_keys(root, "", {"name", "output", "budget", "budgets", "seeds", "paired", "targets", "problems", "optimizers", "studies"});
+  r.only_keys(root, "", {"name", "output", "budget", "budgets", "seeds", "paired", "targets", "plugins", "problems", "optimizers", "studies"});
   suite.name = r.string(root, "name", "name", false, std::filesystem::path(path).stem().string());
   suite.output = r.string(root, "output", "output", false, "results/" + suite.name);
 
   read_budgets_and_seeds(root, r, suite);
   read_targets(root, r, suite);
+  read_plugins(root, r, path, build, suite);
   const toml::node* opts = read_optimizers(root, r, suite, path, build);
   read_problems(root, r, suite, build);
   // The run count, before anything expands or runs: a documented cap, so a typo such as

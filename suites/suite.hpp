@@ -117,6 +117,7 @@ struct Suite {
   bool paired = true;  // every optimizer sees the same seeds: paired tests are allowed
   SuiteTargets targets;
   std::vector<SuiteStudy> studies;  // after the runs, in file order
+  std::vector<std::string> plugins_not_found;  // without `build`: the suite's plugins not found here
 };
 
 /// Everything that declares the suite's runs (problems with their canonical specs, optimizers,

@@ -52,9 +52,8 @@ add_dependencies(test_reliability gaintune_plugin_de)
 gaintune_add_test(test_specs SOURCES test_specs.cpp LIBS gaintune_cli)
 gaintune_add_test(test_statistics SOURCES test_statistics.cpp LIBS gaintune_analysis nlohmann_json::nlohmann_json)
 gaintune_add_test(test_benchmarks SOURCES test_benchmarks.cpp
-  LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>" nlohmann_json::nlohmann_json)
-set(GAINTUNE_ALL_LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_problems>"
-  "$<LINK_LIBRARY:WHOLE_ARCHIVE,gaintune_optimizers>" gaintune_analysis)
+  LIBS gaintune_problems nlohmann_json::nlohmann_json)
+set(GAINTUNE_ALL_LIBS gaintune_problems gaintune_optimizers gaintune_analysis)
 gaintune_add_test(test_framework SOURCES test_framework.cpp LIBS ${GAINTUNE_ALL_LIBS})
 gaintune_add_test(test_optimizers SOURCES test_optimizers.cpp LIBS ${GAINTUNE_ALL_LIBS})
 gaintune_add_test(test_constraints SOURCES test_constraints.cpp LIBS ${GAINTUNE_ALL_LIBS})
@@ -65,7 +64,7 @@ target_compile_definitions(test_capping PRIVATE GAINTUNE_TEST_PLUGIN="$<TARGET_F
 add_dependencies(test_capping gaintune_plugin_de)
 
 # Plugins: the example plugin runs through the real binary; three broken ones are refused.
-foreach(bad MISSING_SYMBOL VERSION DUPLICATE)
+foreach(bad MISSING_SYMBOL VERSION DUPLICATE PROBLEM_DUPLICATE)
   string(TOLOWER ${bad} lower)
   add_library(bad_plugin_${lower} MODULE plugins/bad_plugins.cpp)
   target_compile_definitions(bad_plugin_${lower} PRIVATE BAD_${bad})
@@ -86,11 +85,17 @@ add_test(NAME "plugin: missing entry point is refused"
   COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_missing_symbol.so': no symbol 'gaintune_plugin_entry'"
           $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_missing_symbol> optimizers)
 add_test(NAME "plugin: wrong ABI version is refused"
-  COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_version.so': plugin ABI version 99, this gaintune supports 6"
+  COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_version.so': plugin ABI version 99, this gaintune supports 7"
           $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_version> optimizers)
 add_test(NAME "plugin: duplicate name is refused"
   COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_duplicate.so': optimizer 'fa' is already registered \\(by builtin\\)"
           $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_duplicate> optimizers)
+add_test(NAME "plugin: a problem name already taken is refused"
+  COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_problem_duplicate.so': problem 'pvtol' is already registered \\(by builtin\\)"
+          $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_problem_duplicate> problems)
+add_test(NAME "plugin: a suite naming a missing or refused plugin is refused at load, nothing written"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/suite_plugins.sh $<TARGET_FILE:gaintune> $<TARGET_FILE:bad_plugin_problem_duplicate>
+          ${CMAKE_BINARY_DIR}/test_out/suite_plugins)
 add_test(NAME "plugin: a file that is not a library is refused"
   COMMAND ${expect} 2 "^gaintune: error: plugin '.*cli_expect.sh': not a shared object for this machine \\(no ELF header\\)" $<TARGET_FILE:gaintune> --plugin ${expect} optimizers)
 add_test(NAME "plugin: a bare name loads the file in the working directory, never one on the library path"
@@ -184,10 +189,13 @@ if(TARGET _gaintune)
   add_test(NAME "python: examples/tuning.ipynb executes"
            COMMAND ${Python3_EXECUTABLE} -m nbconvert --to notebook --execute --ExecutePreprocessor.timeout=600
                    --output-dir ${CMAKE_BINARY_DIR}/test_out/notebook ${PROJECT_SOURCE_DIR}/examples/tuning.ipynb)
-  add_test(NAME "python: cmake --install gives an importable package"
-           COMMAND sh -c "rm -rf \"$0\" && DESTDIR=\"$0\" ${CMAKE_COMMAND} --install \"$1\" >/dev/null && cd / && PYTHONPATH=\"$0${GAINTUNE_PY_SITE}\" ${Python3_EXECUTABLE} -c 'import gaintune, sys; assert gaintune.__file__.startswith(sys.argv[1]), gaintune.__file__; print(gaintune.Problem(\"sphere:dim=2\").evaluate([0, 0]))' \"$0\""
-                   ${CMAKE_BINARY_DIR}/test_out/install ${CMAKE_BINARY_DIR})
-  set_tests_properties("python: cmake --install gives an importable package" PROPERTIES LABELS "python")
+  # The installed package (cmake/install.cmake) end to end: a moved prefix, the version, the
+  # public headers, examples/quadrotor built and tested out of tree against it, Python from it.
+  add_test(NAME "install: a moved prefix builds and runs examples/quadrotor (find_package), Python imports from it"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_package.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/test_out/install)
+  set_tests_properties("install: a moved prefix builds and runs examples/quadrotor (find_package), Python imports from it"
+                       PROPERTIES LABELS "slow" TIMEOUT 900)
   set_tests_properties("python: examples/tuning.ipynb executes" PROPERTIES LABELS "python" ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYDEVD_DISABLE_FILE_VALIDATION=1")
 endif()

@@ -99,6 +99,6 @@ void register_de(void* registry) {
 
 extern "C" const gaintune_plugin_v1* gaintune_plugin_entry(void) {
   static const gaintune_plugin_v1 info{GAINTUNE_PLUGIN_ABI_VERSION, "de", "differential evolution (example plugin)",
-                                       &register_de};
+                                       &register_de, nullptr};
   return &info;
 }

@@ -1,0 +1,52 @@
+#!/bin/bash
+# The installed package, end to end (docs/extending.md):
+#   install_package.sh BUILD_DIR SOURCE_DIR OUT_DIR
+# cmake --install into a fresh prefix, then move the prefix (relocatable: nothing may point back
+# at the build tree or the first prefix); the CLI's --version and gaintuneConfigVersion.cmake
+# agree; only the public headers are installed; examples/quadrotor is configured, built and
+# tested out of tree against the moved prefix (find_package(gaintune)); the Python package
+# imports from the prefix and loads the plugin.
+set -euo pipefail
+build=$1 src=$2 out=$3
+rm -rf "$out" && mkdir -p "$out"
+cmake --install "$build" --prefix "$out/first" > "$out/install.log"
+mv "$out/first" "$out/prefix"
+prefix=$out/prefix
+
+v_cli=$("$prefix/bin/gaintune" --version | awk '{print $NF}')
+v_pkg=$(sed -n 's/^set(PACKAGE_VERSION "\(.*\)")$/\1/p' "$prefix/lib/cmake/gaintune/gaintuneConfigVersion.cmake")
+[ -n "$v_cli" ] && [ "$v_cli" = "$v_pkg" ] || { echo "FAIL: gaintune --version says '$v_cli', the package '$v_pkg'"; exit 1; }
+
+for h in core/problem.hpp core/plugin.hpp core/registry.hpp problems/closed_loop/lockstep.hpp problems/closed_loop/problem.hpp gaintune_version.hpp; do
+  [ -f "$prefix/include/gaintune/$h" ] || { echo "FAIL: include/gaintune/$h is not installed"; exit 1; }
+done
+extra=$(cd "$prefix/include/gaintune" && find . -name '*.hpp' | grep -v -E '^\./(core|problems/closed_loop)/|^\./gaintune_version\.hpp$' || true)
+[ -z "$extra" ] || { echo "FAIL: headers outside the public API installed: $extra"; exit 1; }
+if grep -rl "$build" "$prefix/lib/cmake" > /dev/null; then echo "FAIL: the package names the build tree"; exit 1; fi
+for f in "$prefix/bin/gaintune" "$prefix"/lib/libgaintune_*.so "$prefix/lib/gaintune/plugins/de.so"; do
+  if readelf -d "$f" | grep -E 'R(UN)?PATH' | grep -q -e "$build" -e "$out/first"; then echo "FAIL: $f's run path names the build tree"; exit 1; fi
+done
+
+# The CLI from the prefix alone: a run with the installed optimizer plugin.
+"$prefix/bin/gaintune" --plugin "$prefix/lib/gaintune/plugins/de.so" tune --problem sphere:dim=3 --optimizer de --budget 300 \
+  --out "$out/de" --quiet > /dev/null
+
+# The out-of-tree example against the moved prefix.
+cmake -S "$src/examples/quadrotor" -B "$out/quadrotor" -DCMAKE_PREFIX_PATH="$prefix" > "$out/quadrotor-configure.log"
+cmake --build "$out/quadrotor" -j2 > "$out/quadrotor-build.log" 2>&1 || { cat "$out/quadrotor-build.log"; exit 1; }
+if grep -q "warning" "$out/quadrotor-build.log"; then cat "$out/quadrotor-build.log"; echo "FAIL: the example builds with warnings"; exit 1; fi
+ctest --test-dir "$out/quadrotor" --output-on-failure
+
+# Python from the prefix: the package, the problem plugin, a requirement on its metrics.
+cd /
+PYTHONPATH="$prefix/lib/python3/dist-packages" /usr/bin/python3 - "$prefix" "$out/quadrotor/quadrotor.so" <<'PY'
+import sys
+import gaintune
+assert gaintune.__file__.startswith(sys.argv[1]), gaintune.__file__
+assert "quadrotor" in gaintune.load_plugin(sys.argv[2])
+p = gaintune.Problem("quadrotor:horizon=2,require=rotor_max<40")
+x = p.reference_points["lee2010"]
+assert p.constraint_count == 1 and "rotor_max" in p.metric_names
+print("python: quadrotor from the prefix,", p.name, "f(lee2010) =", p.evaluate(x), "c =", list(p.constraints(x)))
+PY
+echo "installed package: all checks passed"
