@@ -196,13 +196,7 @@ class Kernel {
   }
 
   cl::LaneBits step(cl::LaneBits busy) {
-    bool aligned = true;
-    std::size_t k0 = 0;
-    for (int l = 0, first = 1; l < W; ++l) {
-      if (!(busy >> l & 1u)) continue;
-      if (first) k0 = k_[l], first = 0;
-      aligned = aligned && k_[l] == k0;
-    }
+    const auto [aligned, k0] = cl::common_index(k_, busy);  // all lanes at one time?
     ReferenceOf<T> r0, rm, r1;
     T t;
     cl::SamplePosition<T> pos;

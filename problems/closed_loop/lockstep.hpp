@@ -19,6 +19,7 @@
 //   void finish(int lane)                writes the result of the run that ended in `lane`
 // Kernels do not throw (their inputs are checked before the batch).
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <exception>
@@ -31,6 +32,25 @@
 #include "problems/closed_loop/simd.hpp"
 
 namespace gaintune::closed_loop {
+
+/// Whether all busy lanes are at one time index (a group that started together and has not
+/// been refilled: one load of the signals for all), and that index (0 for no busy lane).
+/// `k[l]` is lane l's index. (No early exit: the loop stays branch-free for the compiler.)
+struct CommonIndex {
+  bool aligned;
+  std::size_t k;
+};
+template <std::size_t W>
+inline CommonIndex common_index(const std::array<std::size_t, W>& k, LaneBits busy) {
+  bool aligned = true;
+  std::size_t k0 = 0;
+  for (std::size_t l = 0, first = 1; l < W; ++l) {
+    if (!(busy >> l & 1u)) continue;
+    if (first) k0 = k[l], first = 0;
+    aligned = aligned && k[l] == k0;
+  }
+  return {aligned, k0};
+}
 
 /// The candidates of one batch, handed out in index order to whichever lane frees first; none
 /// once the batch's deadline has passed (a run already started always completes).

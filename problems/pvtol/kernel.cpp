@@ -125,13 +125,7 @@ class LaneGroup {
     const Scenario& sc = b_.sc;
     // Each lane at its own time (idle lanes at k = 0); when all busy lanes are at the same
     // time (a group that started together and has not been refilled), one load for all.
-    bool aligned = true;
-    std::size_t k0 = 0;
-    for (int l = 0, first = 1; l < W; ++l) {
-      if (!(busy >> l & 1u)) continue;
-      if (first) k0 = k_[l], first = 0;
-      aligned = aligned && k_[l] == k0;
-    }
+    const auto [aligned, k0] = closed_loop::common_index(k_, busy);
     // The signals at t, t + h/2 and t + h: gathered per lane, broadcast, or (width 1) the grid's own.
     SignalsOf<T> g0, gm, g1;
     const SignalsOf<T>*r0 = &g0, *rm = &gm, *r1 = &g1;
