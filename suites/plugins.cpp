@@ -66,4 +66,11 @@ void ensure_plugins(const std::vector<results::PluginRecord>& plugins, const std
   }
 }
 
+void ensure_problem_plugins(const std::vector<results::PluginRecord>& plugins, const std::string& where) {
+  std::vector<results::PluginRecord> needed;
+  for (const auto& p : plugins)
+    if (p.provides_problem()) needed.push_back(p);
+  ensure_plugins(needed, where);
+}
+
 }  // namespace gaintune::suites

@@ -17,5 +17,8 @@ std::vector<results::PluginRecord> run_plugins(const std::string& problem_spec, 
 /// checksum still matches. InputError naming `where`, the file and both checksums when it is
 /// missing or has changed.
 void ensure_plugins(const std::vector<results::PluginRecord>& plugins, const std::string& where);
+/// ensure_plugins for the records a run's problem came from only (report, simulate --front
+/// build the problem again; they do not need an optimizer's plugin).
+void ensure_problem_plugins(const std::vector<results::PluginRecord>& plugins, const std::string& where);
 
 }  // namespace gaintune::suites

@@ -21,8 +21,7 @@ namespace gaintune::suites {
 FrontPick pick_from_front(const std::string& front_dir, const std::string& pick, const std::string& least) {
   const std::string what = "--front " + quote_path(front_dir);
   const results::StoredRun run = results::read_run(front_dir, "--front");
-  for (const auto& p : run.decoded.extras.plugins)  // its problem may come from a plugin
-    if (p.provides_problem()) ensure_plugins({p}, what);
+  ensure_problem_plugins(run.decoded.extras.plugins, what);  // its problem may come from a plugin
   const RunResult& stored = run.decoded.run;
   if (run.decoded.not_applicable || stored.objective_names.empty())
     throw InputError(what + ": not a front (its problem has one objective; see docs/multiobjective.md)");

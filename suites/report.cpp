@@ -116,10 +116,7 @@ analysis::RunRecord suite_run_record(const results::StoredResult& result, const 
   if (!result.extras.suite)
     throw InputError("report: " + quote_path((dir / "result.json").string()) + ": not a suite run's result file (no suite block)");
   // A problem from a plugin is built again for the closed-loop figures; an optimizer is not.
-  std::vector<results::PluginRecord> needed;
-  for (const auto& p : result.extras.plugins)
-    if (p.provides_problem()) needed.push_back(p);
-  ensure_plugins(needed, "report: " + quote_path((dir / "result.json").string()));
+  ensure_problem_plugins(result.extras.plugins, "report: " + quote_path((dir / "result.json").string()));
   const auto& s = *result.extras.suite;
   std::optional<double> f_minus_fopt = result.extras.f_minus_fopt;  // null (a run with no finite f): none
   if (f_minus_fopt && std::isnan(*f_minus_fopt)) f_minus_fopt.reset();

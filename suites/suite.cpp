@@ -95,16 +95,21 @@ void read_targets(const toml::table& root, const Reader& r, Suite& suite) {
   if (suite.targets.values.empty() && suite.targets.rule.empty()) suite.targets.rule = "log";
 }
 
-/// Loads the plugin `text` of the suite at `path` (a relative path: from the working directory
-/// if it exists there, else from the suite file's folder); returns its absolute path. A missing
-/// or refused plugin fails at `key`.
-std::string load_suite_plugin(const Reader& r, const toml::node* node, const std::string& key, const std::string& text,
-                              const std::string& path) {
+/// Where the plugin `text` of the suite at `path` is (a relative path: from the working directory
+/// if it exists there, else from the suite file's folder), absolute; empty when it is in neither.
+std::string suite_plugin_file(const std::string& text, const std::string& path) {
   std::error_code ec;
   std::filesystem::path p(text);
   if (p.is_relative() && !std::filesystem::exists(p, ec)) p = std::filesystem::path(path).parent_path() / p;
-  if (!std::filesystem::exists(p, ec)) r.fail(node, key, "no such file " + quote_text(text));
-  const std::string file = std::filesystem::absolute(p).string();
+  return std::filesystem::exists(p, ec) ? std::filesystem::absolute(p).string() : std::string();
+}
+
+/// Loads the plugin `text` of the suite at `path` (suite_plugin_file); returns its absolute path.
+/// A missing or refused plugin fails at `key`.
+std::string load_suite_plugin(const Reader& r, const toml::node* node, const std::string& key, const std::string& text,
+                              const std::string& path) {
+  const std::string file = suite_plugin_file(text, path);
+  if (file.empty()) r.fail(node, key, "no such file " + quote_text(text));
   try {
     load_plugin(file);
   } catch (const InputError& e) {
@@ -122,11 +127,10 @@ void read_plugins(const toml::table& root, const Reader& r, const std::string& p
   if (files.empty()) return;
   const auto* list = root.get("plugins")->as_array();
   for (std::size_t i = 0; i < files.size(); ++i) {
-    std::error_code ec;
-    const std::filesystem::path p(files[i]);
-    const bool found = std::filesystem::exists(p, ec) || (p.is_relative() && std::filesystem::exists(std::filesystem::path(path).parent_path() / p, ec));
-    if (build || found) load_suite_plugin(r, list->get(i), "plugins[" + std::to_string(i) + "]", files[i], path);
-    else suite.plugins_not_found.push_back(files[i]);
+    if (build || !suite_plugin_file(files[i], path).empty())
+      load_suite_plugin(r, list->get(i), "plugins[" + std::to_string(i) + "]", files[i], path);
+    else
+      suite.plugins_not_found.push_back(files[i]);
   }
 }
 
