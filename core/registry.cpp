@@ -162,8 +162,15 @@ void ProblemRegistry::merge(ProblemRegistry& other, const std::string& origin) {
   other.entries_.clear();
 }
 
+ProblemSpecParts split_problem_spec(const std::string& spec) {
+  const std::size_t skip = spec.starts_with(kPythonProblemPrefix) ? std::string(kPythonProblemPrefix).size() : 0;
+  const auto colon = spec.find(':', skip);
+  if (colon == std::string::npos) return {spec, "", false};
+  return {spec.substr(0, colon), spec.substr(colon + 1), true};
+}
+
 std::string ProblemRegistry::origin_of(const std::string& spec) const {
-  const auto* e = find(spec.substr(0, spec.find(':')));
+  const auto* e = find(split_problem_spec(spec).family);
   return e ? e->origin : std::string();
 }
 
@@ -204,17 +211,19 @@ std::map<std::string, std::string> resolved_values(const ProblemEntry& e, const 
 }
 
 ParsedSpec parse_problem_spec(const std::map<std::string, ProblemEntry>& entries, const std::string& spec) {
-  const auto colon = spec.find(':');
-  const std::string name = spec.substr(0, colon);
+  const auto parts = split_problem_spec(spec);
+  const std::string& name = parts.family;
   const auto it = entries.find(name);
+  if (it == entries.end() && name.starts_with(kPythonProblemPrefix))
+    throw InputError("problem " + quote_text(name) + " is defined in Python: register it with gaintune.register_problem and run it from Python "
+                     "(gaintune.tune, gaintune.run_suite; docs/python.md), not from the command line");
   if (it == entries.end()) {
     std::vector<std::string> names;
     for (const auto& [n, entry] : entries) names.push_back(n);
     throw InputError("problem: unknown " + quote_text(name) + " (allowed: " + join(names) + "; see 'gaintune problems')");
   }
   const ProblemEntry* e = &it->second;
-  const auto params = colon == std::string::npos ? std::vector<KeyValue>{}
-                                                 : parse_key_value_list(spec.substr(colon + 1), "problem " + name);
+  const auto params = !parts.has_params ? std::vector<KeyValue>{} : parse_key_value_list(parts.params, "problem " + name);
   check_unique_keys(params, "problem " + name);
   for (const auto& kv : params) {
     if (std::none_of(e->params.begin(), e->params.end(), [&](const auto& p) { return p.name == kv.key; })) {
@@ -301,14 +310,14 @@ std::string ProblemRegistry::canonical(const std::string& spec) const { return c
 std::string spec_difference(const std::string& here, const std::string& there) {
   if (here == there) return "";
   auto pieces = [](const std::string& spec) {
-    const auto colon = spec.find(':');
+    const auto parts = split_problem_spec(spec);
     std::vector<std::pair<std::string, std::string>> kvs;
-    if (colon != std::string::npos)
-      for (const auto& item : split(spec.substr(colon + 1), ',')) {
+    if (parts.has_params)
+      for (const auto& item : split(parts.params, ',')) {
         const auto eq = item.find('=');
         kvs.emplace_back(item.substr(0, eq), eq == std::string::npos ? "" : item.substr(eq + 1));
       }
-    return std::make_pair(spec.substr(0, colon), kvs);
+    return std::make_pair(parts.family, kvs);
   };
   const auto [name_a, a] = pieces(here);
   const auto [name_b, b] = pieces(there);

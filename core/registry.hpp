@@ -110,6 +110,19 @@ class ProblemRegistry {
   std::map<std::string, ProblemEntry> entries_;
 };
 
+/// The family a problem spec names and the text of its parameters ("" when none): the spec is
+/// "FAMILY[:key=value,...]", where FAMILY is a registered name ("pvtol") or, for a problem
+/// defined in Python and registered by gaintune.register_problem, "python:NAME" (docs/python.md).
+/// `has_params` is set when a ':' follows the family.
+struct ProblemSpecParts {
+  std::string family;
+  std::string params;
+  bool has_params = false;
+};
+ProblemSpecParts split_problem_spec(const std::string& spec);
+/// The prefix of the families of problems defined in Python ("python:").
+inline constexpr const char* kPythonProblemPrefix = "python:";
+
 /// Where two problem specs differ, for a message: "parameter 'require' is 'a<1' here, 'a<2'
 /// there" (the first key, in the order of `here`, whose value differs or is missing), or the
 /// names when they differ; "" when they are equal.

@@ -7,7 +7,7 @@ find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 
 # NO_EXTRAS: no LTO (its serial-compilation notes would be the build's only warnings); hidden symbols as usual.
-pybind11_add_module(_gaintune MODULE NO_EXTRAS module.cpp)
+pybind11_add_module(_gaintune MODULE NO_EXTRAS module.cpp problem.cpp)
 set_target_properties(_gaintune PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(_gaintune PRIVATE gaintune_suites)
 set_target_properties(_gaintune PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/gaintune)

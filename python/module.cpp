@@ -43,13 +43,14 @@
 #include "suites/runner.hpp"
 #include "suites/suite.hpp"
 #include "problems/closed_loop/simd.hpp"
+#include "python/convert.hpp"
+#include "python/problem.hpp"
 
 namespace py = pybind11;
 using namespace gaintune;
+using namespace gaintune::python;
 
 namespace {
-
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 // ---------------------------------------------------------------------------------------------
 // Interruptible work: the C++ call runs on a worker thread; this thread keeps the GIL released
@@ -94,84 +95,6 @@ auto interruptible(F&& work) -> decltype(work()) {
   if (error) std::rethrow_exception(error);
   return std::move(*result);
 }
-
-/// A Python value as its repr, for a message (cut at 80 characters).
-std::string repr_text(const py::handle& v) {
-  std::string r = py::str(py::repr(v)).cast<std::string>();
-  for (auto& c : r)
-    if (static_cast<unsigned char>(c) < 0x20) c = '?';
-  return r.size() > 80 ? r.substr(0, 80) + "..." : r;
-}
-
-/// An integer argument checked as the CLI checks its flag (parse_uint_in's one-line text): a
-/// Python int, a NumPy integer or an integral float; anything else is a ValueError naming it.
-std::uint64_t uint_arg(const py::handle& v, const std::string& what, std::uint64_t lo, std::uint64_t hi) {
-  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-  if (!py::isinstance<py::bool_>(v) && PyIndex_Check(v.ptr()))
-    return parse_uint_in(py::str(py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()))).cast<std::string>(), what, lo, hi);
-  if (py::isinstance<py::float_>(v)) {
-    const double d = v.cast<double>();
-    if (std::isfinite(d) && d == std::floor(d)) return parse_uint_in(py::str(py::int_(py::reinterpret_borrow<py::object>(v))).cast<std::string>(), what, lo, hi);
-  }
-  throw InputError(what + ": " + repr_text(v) + " is not an integer in " + range);
-}
-
-/// The thread count as the CLI bounds it (0 = all cores), resolved.
-int threads_arg(const py::handle& v, const std::string& what) {
-  return resolve_threads(uint_arg(v, what, 0, kMaxThreads));
-}
-
-/// Numbers as a float array: a ragged list, None or strings are a ValueError naming `what`.
-Array array_arg(const py::handle& v, const std::string& what) {
-  Array a = Array::ensure(v);
-  if (!a) {
-    PyErr_Clear();
-    throw InputError(what + ": expected numbers (an array, or a list of equal-length lists of numbers), got " +
-                     quote_text(py::str(py::type::of(v).attr("__name__")).cast<std::string>()));
-  }
-  return a;
-}
-
-std::vector<double> to_vector(const Array& a, const std::string& what, std::size_t n) {
-  if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n)
-    throw InputError(what + ": expected a vector of " + std::to_string(n) + " numbers, got shape " +
-                     (a.ndim() == 1 ? "(" + std::to_string(a.shape(0)) + ",)" : std::to_string(a.ndim()) + "-D"));
-  std::vector<double> v(a.data(), a.data() + n);
-  for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(v[i])) throw InputError(what + ": entry " + std::to_string(i) + " is " + format_exact(v[i]) + " (finite numbers only)");
-  return v;
-}
-
-/// Columns of the (n x d) row-major block as a d x n matrix (one point per column).
-Eigen::MatrixXd to_columns(const Array& a, const std::string& what, std::size_t d) {
-  if (a.ndim() != 2 || static_cast<std::size_t>(a.shape(1)) != d)
-    throw InputError(what + ": expected an (N x " + std::to_string(d) + ") array, one point per row, got " +
-                     (a.ndim() == 2 ? "(" + std::to_string(a.shape(0)) + " x " + std::to_string(a.shape(1)) + ")"
-                                    : std::to_string(a.ndim()) + "-D"));
-  const auto n = a.shape(0);
-  Eigen::MatrixXd X(static_cast<long>(d), n);
-  auto r = a.unchecked<2>();
-  for (py::ssize_t i = 0; i < n; ++i)
-    for (std::size_t k = 0; k < d; ++k) {
-      const double v = r(i, static_cast<py::ssize_t>(k));
-      if (!std::isfinite(v))
-        throw InputError(what + ": row " + std::to_string(i) + ", column " + std::to_string(k) + " is " + format_exact(v) +
-                         " (finite numbers only)");
-      X(static_cast<long>(k), i) = v;
-    }
-  return X;
-}
-
-py::array_t<double> rows_of(const Eigen::MatrixXd& X) {  // d x n columns -> (n x d) array
-  py::array_t<double> out({static_cast<py::ssize_t>(X.cols()), static_cast<py::ssize_t>(X.rows())});
-  auto w = out.mutable_unchecked<2>();
-  for (long i = 0; i < X.cols(); ++i)
-    for (long k = 0; k < X.rows(); ++k) w(i, k) = X(k, i);
-  return out;
-}
-
-py::array_t<double> array_of(const std::vector<double>& v) { return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data()); }
-
 // ---------------------------------------------------------------------------------------------
 // The random streams, for Python algorithms: the run's own generator while it runs (borrowed,
 // invalid afterwards), or one made from a seed.
@@ -189,129 +112,6 @@ class PyRng {
   std::shared_ptr<Rng> owned_;
   Rng* rng_;
   std::shared_ptr<bool> alive_;
-};
-
-// ---------------------------------------------------------------------------------------------
-// A problem defined in Python: bounds (an attribute or get_bounds()), fitness(x) -> float, and
-// optionally batch_fitness(X) on an (N x d) block, name / get_name(), variable_names.
-class PythonProblem final : public Problem {
- public:
-  explicit PythonProblem(py::object obj) : obj_(std::move(obj)) {
-    py::object b = py::hasattr(obj_, "get_bounds") ? obj_.attr("get_bounds")() : py::getattr(obj_, "bounds", py::none());
-    if (b.is_none()) throw InputError("python problem: no 'bounds' attribute or get_bounds() method (a pair: lower, upper)");
-    if (py::isinstance<py::function>(b) || py::hasattr(b, "__func__")) b = b();
-    if (!py::isinstance<py::sequence>(b) || py::isinstance<py::str>(b))
-      throw InputError("python problem: bounds: " + repr_text(b) + " is not a pair (lower, upper)");
-    py::sequence pair = py::reinterpret_borrow<py::sequence>(b);
-    if (py::len(pair) != 2) throw InputError("python problem: bounds must be a pair (lower, upper)");
-    const Array lo = array_arg(pair[0], "python problem: bounds: lower"), hi = array_arg(pair[1], "python problem: bounds: upper");
-    if (lo.ndim() != 1) throw InputError("python problem: bounds: lower must be a vector");
-    const auto d = static_cast<std::size_t>(lo.shape(0));
-    if (d == 0) throw InputError("python problem: bounds: the dimension must be at least 1");
-    bounds_.lower = to_vector(lo, "python problem: bounds: lower", d);
-    bounds_.upper = to_vector(hi, "python problem: bounds: upper", d);
-    bounds_.validate("python problem: bounds");
-    if (!py::hasattr(obj_, "fitness")) throw InputError("python problem: no fitness(x) method");
-    has_batch_ = py::hasattr(obj_, "batch_fitness");
-    // Inequality constraints c(x) <= 0, pygmo style: get_nic() (or an attribute nic) > 0 makes
-    // fitness return [f, c_1, ..., c_nic].
-    if (py::hasattr(obj_, "get_nic")) nic_ = uint_arg(obj_.attr("get_nic")(), "python problem: get_nic()", 0, kMaxConstraints);
-    else if (py::hasattr(obj_, "nic")) nic_ = uint_arg(obj_.attr("nic"), "python problem: nic", 0, kMaxConstraints);
-    if (py::hasattr(obj_, "get_name")) name_ = py::cast<std::string>(obj_.attr("get_name")());
-    else if (py::hasattr(obj_, "name")) name_ = py::str(obj_.attr("name"));
-    else name_ = py::str(obj_.get_type().attr("__name__"));
-    // The name is the run's problem spec ("python:NAME"): no spec separators or control bytes.
-    if (name_.empty() || std::any_of(name_.begin(), name_.end(), [](char c) {
-          return c == ',' || c == '=' || c == ':' || static_cast<unsigned char>(c) < 0x20;
-        }))
-      throw InputError("python problem: name " + quote_text(name_) + " may not be empty or hold ',', '=', ':' or control characters");
-    name_ = "python:" + name_;
-    if (py::hasattr(obj_, "variable_names")) {
-      py::object v = obj_.attr("variable_names");
-      if (py::hasattr(v, "__call__") && !py::isinstance<py::sequence>(v)) v = v();
-      try {
-        names_ = py::cast<std::vector<std::string>>(v);
-      } catch (const py::cast_error&) {
-        throw InputError("python problem: variable_names: " + repr_text(v) + " is not a list of strings");
-      }
-      if (names_.size() != d) throw InputError("python problem: variable_names: " + std::to_string(names_.size()) + " names for dimension " + std::to_string(d));
-    }
-    declare(Capabilities{.variable_names = names_, .constraints = nic_});
-  }
-  ~PythonProblem() override {
-    py::gil_scoped_acquire gil;
-    obj_ = py::object();
-  }
-  std::string name() const override { return name_; }
-  const Bounds& bounds() const override { return bounds_; }
-  double evaluate(std::span<const double> x) const override {
-    ConstraintBuffer c(nic_);
-    return fitness(x, c.span());
-  }
-  void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
-    refuse_unoffered(request);
-    ConstraintBuffer own(request.c.empty() ? nic_ : 0);
-    const double f = fitness(x, request.c.empty() ? own.span() : request.c);
-    if (!request.f.empty()) request.f[0] = f;
-  }
-  /// fitness(x): f, writing the constraint values c (nic entries).
-  double fitness(std::span<const double> x, std::span<double> c) const {
-    py::gil_scoped_acquire gil;
-    py::array_t<double> a(static_cast<py::ssize_t>(x.size()), x.data());
-    const py::object r = obj_.attr("fitness")(a);
-    if (nic_ == 0 && !py::isinstance<py::bool_>(r) && (py::isinstance<py::float_>(r) || py::isinstance<py::int_>(r)))
-      return checked(py::cast<double>(r), 0);
-    if (r.is_none() || py::isinstance<py::str>(r) || py::isinstance<py::bytes>(r))
-      throw InputError(name_ + ": fitness returned " + repr_text(r) + " (expected " +
-                       (nic_ ? "[f, c_1, ..., c_" + std::to_string(nic_) + "]" : std::string("a float")) + ")");
-    const Array v = array_arg(r, name_ + ": fitness");
-    if (static_cast<std::size_t>(v.size()) != 1 + nic_)
-      throw InputError(name_ + ": fitness returned " + std::to_string(v.size()) + " values (expected " +
-                       (nic_ ? "[f, c_1, ..., c_" + std::to_string(nic_) + "]" : std::string("one number")) + ")");
-    for (std::size_t k = 0; k < nic_; ++k) c[k] = v.data()[1 + k];  // NaN counts as the largest violation (Problem::violation)
-    return checked(v.data()[0], 0);
-  }
-  void evaluate_batch(const BatchRequest& request) const override {
-    if (!has_batch_ || !request.r.empty() || !request.metrics.empty() || request.f.empty()) return Problem::evaluate_batch(request);
-    const auto& X = request.X;
-    py::gil_scoped_acquire gil;
-    const py::array_t<double> block = rows_of(X);
-    const Array out = array_arg(obj_.attr("batch_fitness")(block), name_ + ": batch_fitness");
-    const bool ok = nic_ == 0 ? (out.ndim() == 1 && out.shape(0) == X.cols())
-                              : (out.ndim() == 2 && out.shape(0) == X.cols() && static_cast<std::size_t>(out.shape(1)) == 1 + nic_);
-    if (!ok)
-      throw InputError(name_ + ": batch_fitness returned shape " + shape_text(out) + " for " + std::to_string(X.cols()) + " points (expected (" +
-                       std::to_string(X.cols()) + (nic_ ? ", " + std::to_string(1 + nic_) + ")" : std::string(",)")) + ")");
-    ConstraintBuffer buffer(nic_);
-    for (long i = 0; i < X.cols(); ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const double* row = out.data() + i * static_cast<long>(1 + nic_);
-      request.f[k] = checked(row[0], i);
-      const std::span<double> c = request.c.empty() ? buffer.span() : request.c.subspan(k * nic_, nic_);
-      for (std::size_t j = 0; j < nic_; ++j) c[j] = row[1 + j];
-      if (!request.violation.empty()) request.violation[k] = nic_ ? Problem::violation(c) : 0.0;
-      request.done[k] = 1;
-    }
-  }
-
- private:
-  static std::string shape_text(const Array& a) {
-    std::string s = "(";
-    for (py::ssize_t k = 0; k < a.ndim(); ++k) s += (k ? ", " : "") + std::to_string(a.shape(k));
-    return s + (a.ndim() == 1 ? ",)" : ")");
-  }
-  double checked(double v, long index) const {
-    if (!std::isfinite(v))
-      throw InputError(name_ + ": fitness returned " + format_exact(v) + " (point " + std::to_string(index) +
-                       "); return a finite penalty instead");
-    return v;
-  }
-  py::object obj_;
-  Bounds bounds_;
-  bool has_batch_ = false;
-  std::size_t nic_ = 0;
-  std::string name_;
-  std::vector<std::string> names_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -391,38 +191,6 @@ class PythonAlgorithm final : public AskTellOptimizer {
   std::shared_ptr<bool> alive_;
 };
 
-/// An option value's canonical text and its Python value, by the default's type.
-py::object parse_option(const std::string& owner, const std::string& key, const std::string& text, const py::object& def,
-                        std::string& canonical) {
-  const std::string where = owner + ": option '" + key + "'";
-  if (py::isinstance<py::bool_>(def)) {
-    if (text != "true" && text != "false") throw InputError(where + ": " + quote_text(text) + " not allowed (allowed: true, false)");
-    canonical = text;
-    return py::bool_(text == "true");
-  }
-  if (py::isinstance<py::int_>(def)) {
-    const double v = parse_double(text, where);
-    if (v != std::floor(v) || std::fabs(v) > 9007199254740992.0) throw InputError(where + ": " + quote_text(text) + " is not an integer");
-    canonical = std::to_string(static_cast<long long>(v));
-    return py::int_(static_cast<long long>(v));
-  }
-  if (py::isinstance<py::float_>(def)) {
-    const double v = parse_double(text, where);
-    canonical = format_exact(v);
-    return py::float_(v);
-  }
-  if (text.find_first_of(",=") != std::string::npos)
-    throw InputError(where + ": " + quote_text(text) + " may not hold ',' or '=' (it is written into the run's optimizer spec)");
-  canonical = text;
-  return py::str(text);
-}
-
-std::string option_text(const py::object& v) {
-  if (py::isinstance<py::bool_>(v)) return py::cast<bool>(v) ? "true" : "false";
-  if (py::isinstance<py::int_>(v)) return std::to_string(py::cast<long long>(v));
-  if (py::isinstance<py::float_>(v)) return format_exact(py::cast<double>(v));
-  return py::str(v);
-}
 
 void register_algorithm(const std::string& name, py::object cls, const std::string& summary, py::dict defaults, bool constraints) {
   if (name.empty() || name.find_first_of(":,=+ ") != std::string::npos)
@@ -494,7 +262,7 @@ ProblemHandle make_problem(py::object spec_or_object) {
     const std::string spec = py::cast<std::string>(spec_or_object);
     return {std::shared_ptr<Problem>(ProblemRegistry::global().make(spec)), false};
   }
-  return {std::make_shared<PythonProblem>(spec_or_object), true};
+  return {std::shared_ptr<Problem>(make_python_problem(spec_or_object)), true};
 }
 
 struct OptimizerHandle {
@@ -604,7 +372,7 @@ class Stepper {
   }
   /// AskTell(problem, optimizer, budget, seed=1, run=0, **options): keywords past these are
   /// the optimizer's options (as Optimizer(spec, **options)); an unknown one is refused by it.
-  static std::unique_ptr<Stepper> make(const ProblemHandle& problem, const py::object& optimizer, const py::object& budget,
+  static std::unique_ptr<Stepper> make(const py::object& problem, const py::object& optimizer, const py::object& budget,
                                        const py::object& seed, const py::object& run, const py::kwargs& options);
 
  private:
@@ -665,8 +433,10 @@ class Stepper {
   Eigen::MatrixXd last_;
 };
 
-std::unique_ptr<Stepper> Stepper::make(const ProblemHandle& problem, const py::object& optimizer, const py::object& budget,
+std::unique_ptr<Stepper> Stepper::make(const py::object& problem_given, const py::object& optimizer, const py::object& budget,
                                        const py::object& seed, const py::object& run, const py::kwargs& options) {
+  // A gaintune.Problem, a spec string or an object defining a problem, as tune() takes them.
+  const ProblemHandle problem = py::isinstance<ProblemHandle>(problem_given) ? problem_given.cast<ProblemHandle>() : make_problem(problem_given);
   OptimizerHandle h = py::isinstance<OptimizerHandle>(optimizer) ? optimizer.cast<OptimizerHandle>()
                                                                   : make_optimizer(py::str(optimizer).cast<std::string>(), py::kwargs());
   if (!py::isinstance<py::str>(optimizer) && !py::isinstance<OptimizerHandle>(optimizer))
@@ -882,6 +652,8 @@ void bind_runs(py::module_& m) {
         py::arg("out") = py::none(), py::arg("run") = 0, py::arg("target") = py::none(), py::arg("max_seconds") = py::none(),
         py::arg("quiet") = false);
 
+  m.def("register_problem", &gaintune::python::register_problem, py::arg("name"), py::arg("factory"), py::arg("summary") = "",
+        py::arg("params") = py::dict());
   m.def("register_algorithm", &register_algorithm, py::arg("name"), py::arg("cls"), py::arg("summary") = "",
         py::arg("options") = py::dict(), py::arg("constraints") = false);
 }

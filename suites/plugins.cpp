@@ -41,7 +41,7 @@ std::vector<results::PluginRecord> run_plugins(const std::string& problem_spec, 
   std::map<std::string, std::vector<std::string>> provides;  // file -> what the run takes from it
   const std::string problem = ProblemRegistry::global().origin_of(problem_spec);
   const std::string optimizer = OptimizerRegistry::global().origin_of(optimizer_spec);
-  if (is_plugin_file(problem)) provides[problem].push_back("problem:" + problem_spec.substr(0, problem_spec.find(':')));
+  if (is_plugin_file(problem)) provides[problem].push_back("problem:" + split_problem_spec(problem_spec).family);
   if (is_plugin_file(optimizer))
     provides[optimizer].push_back("optimizer:" + OptimizerRegistry::split_spec(optimizer_spec).first);
   std::vector<results::PluginRecord> out;

@@ -5,6 +5,7 @@
 #include "util/files.hpp"
 #include "core/error.hpp"
 #include "core/parse.hpp"
+#include "core/registry.hpp"
 #include "suites/study.hpp"
 
 namespace gaintune::suites {
@@ -29,9 +30,9 @@ ordered_json value_cell(const std::string& text) {
 
 /// "name:k=v,..." -> {prefix + k: v} (the parameters of a canonical spec; values as text).
 void spec_fields(const std::string& spec, const std::string& prefix, ordered_json& row) {
-  const auto colon = spec.rfind(':');
-  if (colon == std::string::npos || spec.find('=', colon) == std::string::npos) return;
-  for (const auto& kv : split(spec.substr(colon + 1), ',')) {
+  const auto parts = split_problem_spec(spec);
+  if (!parts.has_params || parts.params.find('=') == std::string::npos) return;
+  for (const auto& kv : split(parts.params, ',')) {
     const auto eq = kv.find('=');
     if (eq != std::string::npos) row[prefix + kv.substr(0, eq)] = kv.substr(eq + 1);
   }

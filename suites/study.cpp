@@ -24,10 +24,10 @@ using nlohmann::json;
 /// The canonical spec with `set` replacing (or adding) parameters: InputError as the registry's.
 std::string with_parameters(const std::string& spec, const std::vector<KeyValue>& set) {
   const std::string canonical = ProblemRegistry::global().canonical(spec);
-  const auto colon = canonical.find(':');
+  const auto parts = split_problem_spec(canonical);
   std::vector<KeyValue> kvs;
-  if (colon != std::string::npos)
-    for (const auto& item : split(canonical.substr(colon + 1), ',')) {
+  if (parts.has_params)
+    for (const auto& item : split(parts.params, ',')) {
       const auto eq = item.find('=');
       kvs.push_back({item.substr(0, eq), eq == std::string::npos ? std::string() : item.substr(eq + 1)});
     }
@@ -36,13 +36,13 @@ std::string with_parameters(const std::string& spec, const std::vector<KeyValue>
     if (it != kvs.end()) it->value = s.value;
     else kvs.push_back(s);
   }
-  std::string out = canonical.substr(0, colon);
+  std::string out = parts.family;
   for (std::size_t i = 0; i < kvs.size(); ++i) out += (i ? "," : ":") + kvs[i].key + "=" + kvs[i].value;
   return ProblemRegistry::global().canonical(out);
 }
 
 bool is_parameter(const std::string& spec, const std::string& key) {
-  const auto* entry = ProblemRegistry::global().find(spec.substr(0, spec.find(':')));
+  const auto* entry = ProblemRegistry::global().find(split_problem_spec(spec).family);
   return entry && std::any_of(entry->params.begin(), entry->params.end(), [&](const OptionSpec& o) { return o.name == key; });
 }
 

@@ -191,11 +191,11 @@ void read_problems(const toml::table& root, const Reader& r, Suite& suite, bool 
       else ProblemRegistry::global().canonical(p.spec);  // the name and keys at least
     } catch (const InputError& e) {
       std::string hint;  // a problem of a plugin the suite names but that is not here
-      if (!suite.plugins_not_found.empty() && !ProblemRegistry::global().find(p.spec.substr(0, p.spec.find(':'))))
+      if (!suite.plugins_not_found.empty() && !ProblemRegistry::global().find(split_problem_spec(p.spec).family))
         hint = " (the suite's plugins " + join(suite.plugins_not_found) + " are not found from here: give them with --plugin)";
       r.fail(t.get("spec"), at + "spec", e.what() + hint);
     }
-    p.label = r.string(t, "label", at + "label", false, default_label(p.spec.substr(0, p.spec.find(':'))));
+    p.label = r.string(t, "label", at + "label", false, default_label(split_problem_spec(p.spec).family));
     check_label(r, t.get("label") ? t.get("label") : &t, at + "label", p.label);
     if (!labels.insert(p.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(p.label));
     // The report's decision view (docs/multiobjective.md): a front problem's point that meets

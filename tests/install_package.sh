@@ -49,4 +49,26 @@ x = p.reference_points["lee2010"]
 assert p.constraint_count == 1 and "rotor_max" in p.metric_names
 print("python: quadrotor from the prefix,", p.name, "f(lee2010) =", p.evaluate(x), "c =", list(p.constraints(x)))
 PY
+
+# The Python tutorial (docs/extending.md, "A closed loop in Python"): its command, against the
+# prefix; every CMA-ES and PSO run meets both requirements; the CLI refuses the suite.
+PYTHONPATH="$prefix/lib/python3/dist-packages" /usr/bin/python3 "$src/examples/python_loop/run.py" "$out/python_loop" \
+  > "$out/python_loop.log" 2>&1 || { cat "$out/python_loop.log"; exit 1; }
+[ -f "$out/python_loop/report/report.html" ] || { echo "FAIL: the Python tutorial wrote no report"; exit 1; }
+PYTHONPATH="$prefix/lib/python3/dist-packages" /usr/bin/python3 - "$src/examples/python_loop" "$out/python_loop" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[1])
+import gaintune
+from motor import MotorPosition
+gaintune.register_problem("motor", MotorPosition)
+assert gaintune.Problem("python:motor:v_max=12").spec == "python:motor:horizon=3,dt=0.005,v_max=12,band=0.02"
+rows = gaintune.results(sys.argv[2])
+tuned = rows[rows["optimizer"].isin(["CMA-ES", "PSO"])]
+assert len(tuned) == 6 and (tuned["best_violation"] == 0.0).all(), tuned
+print("python tutorial: CMA-ES and PSO met the requirements on %d runs, median IAE %.4g" % (len(tuned), tuned["best_f"].median()))
+PY
+if "$prefix/bin/gaintune" run "$src/examples/python_loop/suite.toml" --out "$out/python_loop_cli" 2> "$out/cli.err"; then
+  echo "FAIL: the CLI ran a suite of a Python problem"; exit 1
+fi
+grep -q "is defined in Python" "$out/cli.err" && [ ! -e "$out/python_loop_cli" ] || { cat "$out/cli.err"; echo "FAIL: the CLI's refusal"; exit 1; }
 echo "installed package: all checks passed"

@@ -20,7 +20,7 @@ from . import _gaintune
 from ._gaintune import (AskTell, Rng, Optimizer, a12_magnitude, canonical_problem, derive_seed,
                         load_plugin, set_capping, set_simd, simd, STREAM_OPTIMIZER)
 
-__all__ = ["Problem", "Optimizer", "AskTell", "Rng", "Result", "tune", "register_algorithm",
+__all__ = ["Problem", "Optimizer", "AskTell", "Rng", "Result", "tune", "register_algorithm", "register_problem",
            "run_suite", "report", "results", "traces", "study", "compare", "optimizers", "problems",
            "mann_whitney_u", "wilcoxon", "a12", "a12_magnitude", "holm", "friedman",
            "bootstrap_median_interval", "derive_seed", "load_plugin", "set_capping", "set_simd",
@@ -28,9 +28,15 @@ __all__ = ["Problem", "Optimizer", "AskTell", "Rng", "Result", "tune", "register
 
 
 class Problem(_gaintune.Problem):
-    """A problem by spec (``Problem("pid:process=fotd")``) or a problem defined in Python: an
-    object with ``bounds`` (a pair lower, upper; or ``get_bounds()``) and ``fitness(x)`` -> float,
-    optionally ``batch_fitness(X)`` on an (N x d) block, ``name`` and ``variable_names``."""
+    """A problem by spec (``Problem("pid:process=fotd")``, ``Problem("python:NAME:...")`` for one
+    registered by ``register_problem``) or a problem defined in Python: an object with
+    ``bounds`` (a pair lower, upper; or ``get_bounds()``) and ``fitness(x)`` -> float (pygmo's
+    interface: with ``get_nobj()`` objectives and ``get_nic()`` constraints c(x) <= 0 it returns
+    ``[f_1, ..., f_nobj, c_1, ..., c_nic]``), optionally ``metrics(x)`` -> dict of finite
+    floats, ``batch_fitness(X)`` and ``batch_metrics(X)`` on an (N x d) block,
+    ``reference_points`` (dict name -> x), ``reference_objectives`` (required with several
+    objectives), ``name``, ``variable_names``, ``objective_names``, ``metric_names``
+    (docs/python.md)."""
 
     def report_frames(self, x, every=1):
         """The point report of x with its time series as pandas DataFrames (one per series)."""
@@ -99,11 +105,26 @@ def register_algorithm(name, cls, summary="", options=None, constraints=False):
     (optional). Options default to the keyword defaults of ``cls.__init__`` (bool, int, float
     or str); spec strings ("name:key=value") set them."""
     if options is None:
-        options = {}
-        for p in inspect.signature(cls).parameters.values():
-            if p.default is not inspect.Parameter.empty and isinstance(p.default, (bool, int, float, str)):
-                options[p.name] = p.default
+        options = _defaults(cls)
     _gaintune.register_algorithm(name, cls, summary, dict(options), bool(constraints))
+
+
+def _defaults(factory):
+    return {p.name: p.default for p in inspect.signature(factory).parameters.values()
+            if p.default is not inspect.Parameter.empty and isinstance(p.default, (bool, int, float, str))}
+
+
+def register_problem(name, factory, summary="", params=None):
+    """Registers a problem defined in Python as the spec family ``python:NAME``: usable by
+    ``Problem``, ``tune``, ``AskTell`` and suites run from this process (``run_suite``) like a
+    built-in, with ``require=``, ``objectives=`` and ``reference=`` on its metrics
+    (``python:NAME:gain=2,require=overshoot<5``). ``factory(**params)`` builds the object (see
+    ``Problem``); the parameters default to the keyword defaults of ``factory``'s signature
+    (bool, int, float or str), and spec strings set them. The command line refuses
+    ``python:`` specs: run those suites from Python."""
+    if params is None:
+        params = _defaults(factory)
+    _gaintune.register_problem(name, factory, summary, dict(params))
 
 
 def run_suite(path, out=None, resume=True, threads=0, pool=16, quiet=False):

@@ -154,10 +154,10 @@ def test_fitness_of_the_wrong_type_or_not_finite(value, text, tmp_path):
 
 
 @pytest.mark.parametrize("nic, text", [
-    (None, "python problem: nic: None is not an integer in [0, 100000]"),
-    ("x", "python problem: nic: 'x' is not an integer in [0, 100000]"),
-    (10**12, "python problem: nic: 1000000000000 outside [0, 100000]"),
-    (-1, "python problem: nic: '-1' is not an integer in [0, 100000]"),
+    (None, "python:Fitness: nic: None is not an integer in [0, 100000]"),
+    ("x", "python:Fitness: nic: 'x' is not an integer in [0, 100000]"),
+    (10**12, "python:Fitness: nic: 1000000000000 outside [0, 100000]"),
+    (-1, "python:Fitness: nic: '-1' is not an integer in [0, 100000]"),
 ])
 def test_nic_of_the_wrong_type_or_size(nic, text):
     with pytest.raises(ValueError) as e:
@@ -205,7 +205,7 @@ def test_more_of_the_same_kind_found_by_probing():
     for p, text in [
         (problem(bounds=("ab", "cd")), "python problem: bounds: lower: expected numbers"),
         (problem(bounds=5), "python problem: bounds: 5 is not a pair (lower, upper)"),
-        (problem(bounds=([0], [1]), variable_names=5), "python problem: variable_names: 5 is not a list of strings"),
+        (problem(bounds=([0], [1]), variable_names=5), "python:P: variable_names: 5 is not a list of strings"),
         (problem(bounds=([0], [1]), name="a,b=c"), "python problem: name 'a,b=c' may not be empty or hold ','"),
     ]:
         with pytest.raises(ValueError) as e:
