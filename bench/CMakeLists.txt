@@ -8,3 +8,12 @@ target_link_libraries(bench_pid PRIVATE gaintune_problems benchmark::benchmark)
 # bench/bench_python.py's C++ baseline: the same batch without the binding.
 add_executable(bench_batch bench_batch.cpp)
 target_link_libraries(bench_batch PRIVATE gaintune_problems OpenMP::OpenMP_CXX)
+# A plugin's kernel against the same source compiled into the tree (examples/quadrotor/quadrotor.cpp
+# with the tree's flags; the plugin is loaded from GAINTUNE_BENCH_PLUGIN). The example includes
+# <gaintune/...> as an installed project does: an include directory whose gaintune/ is the source tree.
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/include)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/include/gaintune SYMBOLIC)
+add_executable(bench_plugin_kernel bench_plugin_kernel.cpp ${PROJECT_SOURCE_DIR}/examples/quadrotor/quadrotor.cpp)
+target_include_directories(bench_plugin_kernel PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_compile_options(bench_plugin_kernel PRIVATE -Wno-psabi)
+target_link_libraries(bench_plugin_kernel PRIVATE gaintune_problems benchmark::benchmark)
