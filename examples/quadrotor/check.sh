@@ -3,7 +3,8 @@
 #   check.sh GAINTUNE PLUGIN OUT
 # 1. the paper's gains track case 1 (every metric finite, the error small), and without the
 #    commanded attitude's rates the loop diverges;
-# 2. tuning is bit-identical on the scalar path and in SIMD lanes, for 1 and 2 threads;
+# 2. tuning is bit-identical on the scalar path and in SIMD lanes, for 1 and 2 threads; robust
+#    scenarios (robust=) give the worst case over five plants, in lanes as on the scalar path;
 # 3. requirements on the plugin's metrics work (require=settling_time<..+rotor_max<..);
 # 4. rerun repeats a run byte for byte (the plugin is recorded in result.json, with its sha256);
 #    a run whose plugin changed is refused with one line;
@@ -44,6 +45,25 @@ best=$(field "$out/tune-auto-1/result.json" 'd["best_f"]')
 ref=$(field "$out/tune-auto-1/result.json" 'd["closed_loop"]["references"]["lee2010"]["metrics"]["cost"]')
 $py -c "import sys; b, r = float(sys.argv[1]), float(sys.argv[2]); assert b < r, (b, r); print('cmaes: J %.5g < lee2010 %.5g' % (b, r))" "$best" "$ref"
 test "$(field "$out/tune-auto-1/result.json" 'len(d["plugins"][0]["sha256"])')" = 64
+
+# 2b. robust scenarios: the metrics are the worst case over the five plants, in lanes as on the scalar path
+for simd in scalar auto; do
+  GAINTUNE_SIMD=$simd g tune --problem quadrotor:horizon=3,robust=0.3 --optimizer cmaes --budget 64 --seed 2 \
+    --out "$out/robust-$simd" --quiet > /dev/null
+done
+cmp "$out/robust-scalar/result.json" "$out/robust-auto/result.json" || { echo "FAIL: robust: lanes differ from scalar"; exit 1; }
+for spec in horizon=3 horizon=3,robust=0.3 horizon=3,mass_error=0.3,inertia_error=0.3; do
+  g simulate --problem "quadrotor:$spec" --json > "$out/sim-$spec.json"
+done
+$py - "$out/sim-horizon=3.json" "$out/sim-horizon=3,robust=0.3.json" "$out/sim-horizon=3,mass_error=0.3,inertia_error=0.3.json" <<'PY'
+import json, sys
+nominal, robust, corner = (json.load(open(f))["metrics"] for f in sys.argv[1:])
+for k in ("cost", "rms_error", "settling_time", "rotor_max", "peak_moment"):
+    assert robust[k] >= max(nominal[k], corner[k]), (k, nominal[k], corner[k], robust[k])
+assert robust["rotor_min"] <= min(nominal["rotor_min"], corner["rotor_min"])
+assert robust["rms_error"] > nominal["rms_error"]  # the corners do differ
+print("robust: rms_error %.3g m over 5 plants (nominal %.3g, heavy corner %.3g)" % (robust["rms_error"], nominal["rms_error"], corner["rms_error"]))
+PY
 
 # 3. requirements on the plugin's metrics
 g tune --problem 'quadrotor:horizon=4,w_e=0,w_u=1,require=settling_time<3+rotor_max<1400' --optimizer pso --budget 200 \

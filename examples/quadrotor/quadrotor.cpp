@@ -42,6 +42,7 @@ struct Spec {
   double horizon = 10.0, dt = 1e-3;
   double w_e = 1.0, w_u = 0.0;       // J = w_e ITAE / TF^2 + w_u (effort about hover) / TF
   double mass_error = 0.0, inertia_error = 0.0;  // the plant's m and J = the model's (1 + error)
+  double robust = 0.0;  // > 0: also the plants m (1 +- robust) x J (1 +- robust); the worst case counts
   double band = 0.05;                // settling band of |ex|, m
   bool command_rates = true;         // false: Wc = Wc' = 0 (the loop diverges; a check)
 };
@@ -70,6 +71,21 @@ struct Result {
   double peak_thrust = 0.0, peak_moment = 0.0, rotor_max = 0.0, rotor_min = 0.0;
   double cost = 0.0;
 };
+
+/// The worst case of two scenarios' results, metric by metric (the larger; the smaller for
+/// rotor_min): a robust design is judged by the plant it does worst on.
+Result worst_of(const Result& a, const Result& b) {
+  Result r = a;
+  r.diverged = a.diverged || b.diverged, r.infeasible = a.infeasible || b.infeasible;
+  r.t_fail = std::max(a.t_fail, b.t_fail);
+  auto hi = [](double& x, double y) { x = std::max(x, y); };
+  for (auto [x, y] : {std::pair{&r.position, &b.position}, std::pair{&r.attitude, &b.attitude}})
+    hi(x->rms_window, y->rms_window), hi(x->max_window, y->max_window), hi(x->settling_time, y->settling_time), hi(x->itae, y->itae);
+  hi(r.effort_thrust, b.effort_thrust), hi(r.effort_moment, b.effort_moment), hi(r.effort_dev, b.effort_dev);
+  hi(r.peak_thrust, b.peak_thrust), hi(r.peak_moment, b.peak_moment), hi(r.rotor_max, b.rotor_max), hi(r.cost, b.cost);
+  r.rotor_min = std::min(a.rotor_min, b.rotor_min);
+  return r;
+}
 
 /// The metrics of one loop, sample by sample (T: one loop or lanes).
 template <class T>
@@ -317,12 +333,21 @@ class QuadrotorProblem final : public cl::ClosedLoopProblem {
       grid_.end.push_back(case1(grid_.time.time(k + 1)));
     }
     grid_.end.push_back(grid_.at[n]), grid_.mid.push_back(grid_.at[n]);  // never read (k < n)
-    plant_ = model_;
-    plant_.m = model_.m * (1.0 + spec.mass_error);
-    for (double& j : plant_.J) j *= 1.0 + spec.inertia_error;
+    // The plants: the nominal one (the model's m and J x (1 + error)), and with robust > 0 the
+    // four corners m (1 +- robust) x J (1 +- robust) about it.
+    auto plant = [&](double dm, double dj) {
+      Params p = model_;
+      p.m = model_.m * (1.0 + spec.mass_error) * (1.0 + dm);
+      for (double& j : p.J) j *= (1.0 + spec.inertia_error) * (1.0 + dj);
+      return p;
+    };
+    plants_.push_back(plant(0.0, 0.0));
+    if (spec.robust > 0.0)
+      for (double dm : {-spec.robust, spec.robust})
+        for (double dj : {-spec.robust, spec.robust}) plants_.push_back(plant(dm, dj));
     set_variables(cl::DecisionVector({"kx", "kv", "kR", "kW"}, {1.0, 1.0, 0.1, 0.05}, {400.0, 150.0, 60.0, 20.0}));
     gaintune::Capabilities caps = capabilities();
-    caps.memory_bytes = 3.0 * static_cast<double>(n + 1) * sizeof(Reference);
+    caps.memory_bytes = 3.0 * static_cast<double>(n + 1) * sizeof(Reference);  // one grid for every plant
     declare(std::move(caps));
   }
 
@@ -343,10 +368,17 @@ class QuadrotorProblem final : public cl::ClosedLoopProblem {
     std::vector<Gains<double>> gains(n);
     for (std::size_t i = 0; i < n; ++i)
       gains[i] = gains_at({request.X.col(static_cast<long>(i)).data(), static_cast<std::size_t>(request.X.rows())});
-    std::vector<Result> out(n);
+    std::vector<Result> out(n), scenario(n);
     std::vector<unsigned char> done(n, 0);
-    const Batch b{spec_, model_, plant_, grid_, gains, out, done, nullptr};
-    run(b, request.control, cl::simd_path());
+    for (std::size_t s = 0; s < plants_.size(); ++s) {  // each plant over the whole batch, in lanes
+      std::vector<unsigned char> ran(n, 0);
+      const Batch b{spec_, model_, plants_[s], grid_, gains, s == 0 ? std::span<Result>(out) : std::span<Result>(scenario), ran, nullptr};
+      run(b, request.control, cl::simd_path());
+      for (std::size_t i = 0; i < n; ++i) {
+        if (s > 0 && done[i] && ran[i]) out[i] = worst_of(out[i], scenario[i]);
+        done[i] = s == 0 ? ran[i] : static_cast<unsigned char>(done[i] && ran[i]);
+      }
+    }
     for (std::size_t i = 0; i < n; ++i) {
       if (!request.done.empty()) request.done[i] = done[i];
       if (!request.violation.empty()) request.violation[i] = 0.0;
@@ -379,7 +411,8 @@ class QuadrotorProblem final : public cl::ClosedLoopProblem {
     const Gains<double> g = gains_at(x);
     rep.parameters = {{"kx", g.kx, "position gain, N/m"},       {"kv", g.kv, "velocity gain, N s/m"},
                       {"kR", g.kR, "attitude gain, N m"},       {"kW", g.kW, "angular-rate gain, N m s"},
-                      {"m", model_.m, "the controller's mass, kg"}, {"plant_m", plant_.m, "the plant's mass, kg"}};
+                      {"m", model_.m, "the controller's mass, kg"}, {"plant_m", plants_[0].m, "the plant's mass, kg"},
+                      {"scenarios", static_cast<double>(plants_.size()), "plants the metrics are the worst case over (the series: the first)"}};
     if (with_series && !r.infeasible) {
       rep.series_names = {"run"};
       rep.series.push_back(std::move(rec.series));
@@ -395,21 +428,26 @@ class QuadrotorProblem final : public cl::ClosedLoopProblem {
     variables().check_size(x, "gain vector");
     return {x[0], x[1], x[2], x[3]};
   }
-  /// One loop: the kernel at width 1.
+  /// One loop: the kernel at width 1, on each plant (the series: the nominal plant's).
   Result simulate(std::span<const double> x, cl::SeriesRecorder* series = nullptr) const {
     const Gains<double> g[] = {gains_at(x)};
-    Result out[1];
-    unsigned char done[1] = {0};
-    const Batch b{spec_, model_, plant_, grid_, g, out, done, series};
-    run(b, gaintune::BatchControl{}, cl::SimdPath::scalar);
-    return out[0];
+    Result worst;
+    for (std::size_t s = 0; s < plants_.size(); ++s) {
+      Result out[1];
+      unsigned char done[1] = {0};
+      const Batch b{spec_, model_, plants_[s], grid_, g, out, done, s == 0 ? series : nullptr};
+      run(b, gaintune::BatchControl{}, cl::SimdPath::scalar);
+      worst = s == 0 ? out[0] : worst_of(worst, out[0]);
+    }
+    return worst;
   }
   static void metric_values(const Result& r, std::span<double> values) {
     if (values.size() != std::size(kMetrics)) throw std::logic_error("quadrotor: a metric request of the wrong size");
     for (std::size_t k = 0; k < values.size(); ++k) values[k] = kMetrics[k].value(r);
   }
   Spec spec_;
-  Params model_, plant_;
+  Params model_;
+  std::vector<Params> plants_;
   Grid grid_;
 };
 
@@ -421,6 +459,8 @@ const gaintune::OptionTable<Spec>& table() {
                             .real("w_u", &Spec::w_u, 0.0, 1e12, "weight of the effort about hover / TF in J")
                             .real("mass_error", &Spec::mass_error, -0.5, 1.0, "the plant's mass is m (1 + mass_error)")
                             .real("inertia_error", &Spec::inertia_error, -0.5, 1.0, "the plant's inertia is J (1 + inertia_error)")
+                            .real("robust", &Spec::robust, 0.0, 0.5,
+                                  "0: one plant; > 0: also m (1 +- robust) x J (1 +- robust), metrics the worst case over the 5")
                             .real("band", &Spec::band, 1e-6, 10.0, "settling band of |x - xd|, m")
                             .boolean("command_rates", &Spec::command_rates,
                                      "use the commanded attitude's rates Wc, Wc' (false: zero, the loop diverges)");
