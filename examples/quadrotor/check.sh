@@ -5,6 +5,7 @@
 #    commanded attitude's rates the loop diverges;
 # 2. tuning is bit-identical on the scalar path and in SIMD lanes, for 1 and 2 threads; robust
 #    scenarios (robust=) give the worst case over five plants, in lanes as on the scalar path;
+#    the residuals let Ceres refine the paper's gains (reference+ceres);
 # 3. requirements on the plugin's metrics work (require=settling_time<..+rotor_max<..);
 # 4. rerun repeats a run byte for byte (the plugin is recorded in result.json, with its sha256);
 #    a run whose plugin changed is refused with one line;
@@ -64,6 +65,20 @@ assert robust["rotor_min"] <= min(nominal["rotor_min"], corner["rotor_min"])
 assert robust["rms_error"] > nominal["rms_error"]  # the corners do differ
 print("robust: rms_error %.3g m over 5 plants (nominal %.3g, heavy corner %.3g)" % (robust["rms_error"], nominal["rms_error"], corner["rms_error"]))
 PY
+
+# 2c. residuals for Ceres: refining the paper's gains lowers the cost; robust (a worst case) offers none
+g tune --problem quadrotor:horizon=2 --optimizer reference+ceres --budget 200 --seed 1 --out "$out/ceres" --quiet > /dev/null
+$py - "$out/ceres/result.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+ref = d["closed_loop"]["references"]["lee2010"]["metrics"]["cost"]
+assert int(d["notes"]["ceres_iterations"]) > 0 and d["best_f"] < 0.5 * ref, (d["best_f"], ref, d["notes"])
+print("ceres: J %.4g from lee2010's %.4g in %s iterations" % (d["best_f"], ref, d["notes"]["ceres_iterations"]))
+PY
+set +e
+msg=$(g tune --problem quadrotor:horizon=2,robust=0.1 --optimizer reference+ceres --budget 50 --out "$out/ceres-robust" --quiet 2>&1); rc=$?
+set -e
+test $rc = 2 && echo "$msg" | grep -q "offers no residual vector" && test ! -e "$out/ceres-robust" || { echo "FAIL: robust + ceres: $rc $msg"; exit 1; }
 
 # 3. requirements on the plugin's metrics
 g tune --problem 'quadrotor:horizon=4,w_e=0,w_u=1,require=settling_time<3+rotor_max<1400' --optimizer pso --budget 200 \

@@ -150,7 +150,21 @@ struct Batch {
   std::span<Result> out;
   std::span<unsigned char> done;
   cl::SeriesRecorder* series = nullptr;
+  /// One candidate's residual vector (width 1), 5 per sample: sqrt(2 w_e dt t |ex|) / TF and
+  /// sqrt(2 w_u dt / TF) (f - m g, M1, M2, M3): 1/2 |r|^2 = w_e ITAE / TF^2 + w_u effort / TF,
+  /// the sum J compresses (a monotone surrogate of J: residuals for Ceres).
+  std::span<double> residuals = {};
 };
+
+inline constexpr std::size_t kResidualsPerSample = 5;
+
+void residual_sample(std::span<double> r, std::size_t k, double t, const Control<double>& c, const Params& p, const Spec& s,
+                     double dt) {
+  const double tf = s.horizon, ku = std::sqrt(2.0 * s.w_u * dt / tf);
+  double* out = r.data() + kResidualsPerSample * k;
+  out[0] = std::sqrt(2.0 * s.w_e * dt * t * norm(c.ex)) / tf;
+  out[1] = ku * (c.f - p.m * p.g), out[2] = ku * c.M[0], out[3] = ku * c.M[1], out[4] = ku * c.M[2];
+}
 
 const std::vector<std::string>& channels() {
   static const std::vector<std::string> c{"t",  "x",  "y",  "z",  "xd", "yd", "zd", "ex", "eR",
@@ -198,6 +212,7 @@ class Kernel {
       r.position.rms_window = r.position.settling_time = r.attitude.rms_window = inf;
       r.effort_thrust = r.effort_moment = r.peak_thrust = r.peak_moment = r.rotor_max = inf;
       r.rotor_min = -inf;
+      if (!b_.residuals.empty()) cl::fill_penalty_residuals(b_.residuals, 0, r.cost);
       b_.out[i] = r, b_.done[i] = 1;
       return false;
     }
@@ -242,8 +257,10 @@ class Kernel {
         },
         Xn);
     acc_.add(pos, t, first, b_.model);
-    if constexpr (W == 1)
+    if constexpr (W == 1) {
       if (b_.series) log_sample(*b_.series, k0, t, X_, b_.grid.at[k0], first, b_.model);
+      if (!b_.residuals.empty()) residual_sample(b_.residuals, k0, t, first, b_.model, b_.spec, h_);
+    }
     // Diverged against the reference at t + h (where the state now is).
     const cl::LaneBits div = cl::bits(diverged(Xn, r1)) & busy;
     orthonormalise(Xn);
@@ -261,6 +278,7 @@ class Kernel {
     const double dt = h_;
     if (failed_ >> lane & 1u) {
       b_.out[i] = acc.finish(b_.spec, dt, true, b_.grid.time.time(k_[lane]));
+      if (!b_.residuals.empty()) cl::fill_penalty_residuals(b_.residuals, kResidualsPerSample * k_[lane], b_.out[i].cost);
     } else {  // the sample at t_N: the control evaluated once more, for the metrics and the log
       State<double> x;
       for (std::size_t j = 0; j < kStateSize; ++j) x[j] = cl::lane(X_[j], lane);
@@ -269,6 +287,7 @@ class Kernel {
       const Control<double> c = control_of(b_.model, g, broadcast<double>(r), x, b_.spec.command_rates);
       acc.add(cl::sample_position(n_, b_.grid.time.second_half_start()), b_.grid.time.time(n_), c, b_.model);
       if (b_.series) log_sample(*b_.series, n_, b_.grid.time.time(n_), x, r, c, b_.model);
+      if (!b_.residuals.empty()) residual_sample(b_.residuals, n_, b_.grid.time.time(n_), c, b_.model, b_.spec, dt);
       b_.out[i] = acc.finish(b_.spec, dt, false, 0.0);
     }
     b_.done[i] = 1;
@@ -348,6 +367,9 @@ class QuadrotorProblem final : public cl::ClosedLoopProblem {
     set_variables(cl::DecisionVector({"kx", "kv", "kR", "kW"}, {1.0, 1.0, 0.1, 0.05}, {400.0, 150.0, 60.0, 20.0}));
     gaintune::Capabilities caps = capabilities();
     caps.memory_bytes = 3.0 * static_cast<double>(n + 1) * sizeof(Reference);  // one grid for every plant
+    // Residuals for least-squares refinement (+ceres): the one plant's cost is a sum of squares;
+    // the worst case over several plants is not, so robust > 0 offers none.
+    caps.residuals = plants_.size() == 1 ? kResidualsPerSample * (n + 1) : 0;
     declare(std::move(caps));
   }
 
@@ -357,13 +379,14 @@ class QuadrotorProblem final : public cl::ClosedLoopProblem {
 
   void evaluate_point(std::span<const double> x, const gaintune::PointRequest& request) const override {
     refuse_unoffered(request);
-    const Result r = simulate(x);
+    const Result r = simulate(x, nullptr, request.r);
     if (!request.f.empty()) request.f[0] = r.cost;
     if (!request.metrics.empty()) metric_values(r, request.metrics);
   }
 
   /// The columns in SIMD lanes (the machine's path), every want from the same runs.
   void evaluate_batch(const gaintune::BatchRequest& request) const override {
+    if (!request.r.empty()) return Problem::evaluate_batch(request);  // residuals: point by point (width 1)
     const std::size_t n = request.size(), nm = request.metrics.size() / std::max<std::size_t>(n, 1);
     std::vector<Gains<double>> gains(n);
     for (std::size_t i = 0; i < n; ++i)
@@ -372,7 +395,7 @@ class QuadrotorProblem final : public cl::ClosedLoopProblem {
     std::vector<unsigned char> done(n, 0);
     for (std::size_t s = 0; s < plants_.size(); ++s) {  // each plant over the whole batch, in lanes
       std::vector<unsigned char> ran(n, 0);
-      const Batch b{spec_, model_, plants_[s], grid_, gains, s == 0 ? std::span<Result>(out) : std::span<Result>(scenario), ran, nullptr};
+      const Batch b{spec_, model_, plants_[s], grid_, gains, s == 0 ? std::span<Result>(out) : std::span<Result>(scenario), ran};
       run(b, request.control, cl::simd_path());
       for (std::size_t i = 0; i < n; ++i) {
         if (s > 0 && done[i] && ran[i]) out[i] = worst_of(out[i], scenario[i]);
@@ -428,14 +451,14 @@ class QuadrotorProblem final : public cl::ClosedLoopProblem {
     variables().check_size(x, "gain vector");
     return {x[0], x[1], x[2], x[3]};
   }
-  /// One loop: the kernel at width 1, on each plant (the series: the nominal plant's).
-  Result simulate(std::span<const double> x, cl::SeriesRecorder* series = nullptr) const {
+  /// One loop: the kernel at width 1, on each plant (the series and residuals: the nominal plant's).
+  Result simulate(std::span<const double> x, cl::SeriesRecorder* series = nullptr, std::span<double> residuals = {}) const {
     const Gains<double> g[] = {gains_at(x)};
     Result worst;
     for (std::size_t s = 0; s < plants_.size(); ++s) {
       Result out[1];
       unsigned char done[1] = {0};
-      const Batch b{spec_, model_, plants_[s], grid_, g, out, done, s == 0 ? series : nullptr};
+      const Batch b{spec_, model_, plants_[s], grid_, g, out, done, s == 0 ? series : nullptr, s == 0 ? residuals : std::span<double>()};
       run(b, gaintune::BatchControl{}, cl::SimdPath::scalar);
       worst = s == 0 ? out[0] : worst_of(worst, out[0]);
     }
