@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/options.hpp"
 #include "core/parallel.hpp"
 #include "core/parse.hpp"
 
@@ -130,6 +131,29 @@ inline std::string option_text(const py::object& v) {
   if (py::isinstance<py::int_>(v)) return std::to_string(py::cast<long long>(v));
   if (py::isinstance<py::float_>(v)) return format_exact(py::cast<double>(v));
   return py::str(v);
+}
+
+/// The schema entry of an option (or problem parameter) `key` of an entry defined in Python,
+/// typed by its default `def` (bool, int, float; anything else is text). `what` names it in
+/// errors ("register_algorithm: option"): the key and the default are written into the run's
+/// spec, so they may not hold its separators.
+inline OptionSpec python_option_spec(const std::string& what, const std::string& key, const py::object& def, const std::string& help) {
+  if (key.empty() || key.find_first_of(":,=+ ") != std::string::npos)
+    throw InputError(what + " name " + quote_text(key) + " may not be empty or hold ':', ',', '=', '+' or spaces");
+  if (option_text(def).find_first_of(",=:") != std::string::npos)
+    throw InputError(what + " " + quote_text(key) + ": default " + quote_text(option_text(def)) +
+                     " may not hold ',', ':' or '=' (it is written into the run's spec)");
+  OptionSpec s;
+  s.name = key;
+  s.type = py::isinstance<py::bool_>(def) ? OptionType::boolean
+           : py::isinstance<py::int_>(def) ? OptionType::integer
+           : py::isinstance<py::float_>(def) ? OptionType::real
+                                             : OptionType::text;
+  if (s.type == OptionType::integer) s.lower = -9007199254740992.0, s.upper = 9007199254740992.0;
+  if (s.type == OptionType::real) s.lower = -std::numeric_limits<double>::max(), s.upper = std::numeric_limits<double>::max();
+  s.default_value = option_text(def);
+  s.help = help;
+  return s;
 }
 
 }  // namespace gaintune::python

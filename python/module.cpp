@@ -205,24 +205,8 @@ void register_algorithm(const std::string& name, py::object cls, const std::stri
   for (auto item : defaults) {
     const std::string key = py::str(item.first);
     py::object def = py::reinterpret_borrow<py::object>(item.second);
-    // Options are written into the run's optimizer spec ("name:key=value,..."): no separators.
-    if (key.empty() || key.find_first_of(":,=+ ") != std::string::npos)
-      throw InputError("register_algorithm: option name " + quote_text(key) + " may not be empty or hold ':', ',', '=', '+' or spaces");
-    if (option_text(def).find_first_of(",=") != std::string::npos)
-      throw InputError("register_algorithm: option " + quote_text(key) + ": default " + quote_text(option_text(def)) +
-                       " may not hold ',' or '=' (it is written into the run's optimizer spec)");
+    e.options.push_back(python_option_spec("register_algorithm: option", key, def, "Python option"));
     klass->defaults.emplace_back(key, def);
-    OptionSpec s;
-    s.name = key;
-    s.type = py::isinstance<py::bool_>(def) ? OptionType::boolean
-             : py::isinstance<py::int_>(def) ? OptionType::integer
-             : py::isinstance<py::float_>(def) ? OptionType::real
-                                               : OptionType::text;
-    if (s.type == OptionType::integer) s.lower = -9007199254740992.0, s.upper = 9007199254740992.0;
-    if (s.type == OptionType::real) s.lower = -std::numeric_limits<double>::max(), s.upper = std::numeric_limits<double>::max();
-    s.default_value = option_text(def);
-    s.help = "Python option";
-    e.options.push_back(s);
   }
   e.make = [klass](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Optimizer> {
     py::gil_scoped_acquire gil;

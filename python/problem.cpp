@@ -385,25 +385,10 @@ void register_problem(const std::string& name, py::object factory, const std::st
   for (auto item : params) {
     const std::string key = py::str(item.first);
     py::object def = py::reinterpret_borrow<py::object>(item.second);
-    if (key.empty() || key.find_first_of(":,=+ ") != std::string::npos)
-      throw InputError("register_problem: parameter name " + quote_text(key) + " may not be empty or hold ':', ',', '=', '+' or spaces");
     if (key == "require" || key == "objectives" || key == "reference")
       throw InputError("register_problem: parameter name " + quote_text(key) + " is reserved (require, objectives, reference: docs/multiobjective.md)");
-    if (option_text(def).find_first_of(",=:") != std::string::npos)
-      throw InputError("register_problem: parameter " + quote_text(key) + ": default " + quote_text(option_text(def)) +
-                       " may not hold ',', ':' or '=' (it is written into the run's problem spec)");
+    e.params.push_back(python_option_spec("register_problem: parameter", key, def, "Python parameter"));
     klass->defaults.emplace_back(key, def);
-    OptionSpec s;
-    s.name = key;
-    s.type = py::isinstance<py::bool_>(def) ? OptionType::boolean
-             : py::isinstance<py::int_>(def) ? OptionType::integer
-             : py::isinstance<py::float_>(def) ? OptionType::real
-                                               : OptionType::text;
-    if (s.type == OptionType::integer) s.lower = -9007199254740992.0, s.upper = 9007199254740992.0;
-    if (s.type == OptionType::real) s.lower = -std::numeric_limits<double>::max(), s.upper = std::numeric_limits<double>::max();
-    s.default_value = option_text(def);
-    s.help = "Python parameter";
-    e.params.push_back(s);
   }
   e.make = [klass](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Problem> {
     py::gil_scoped_acquire gil;

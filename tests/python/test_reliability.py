@@ -223,7 +223,7 @@ def test_more_of_the_same_kind_found_by_probing():
             pass
     with pytest.raises(ValueError) as e:
         gaintune.register_algorithm("with_comma", WithComma)
-    assert one_line(e).startswith("register_algorithm: option 'mode': default 'a,b' may not hold ',' or '='")
+    assert one_line(e).startswith("register_algorithm: option 'mode': default 'a,b' may not hold ',', ':' or '='")
     gaintune.register_algorithm("with_comma_ok", WithComma, options={"mode": "a"})
     with pytest.raises(ValueError, match="may not hold ',' or '='"):
         gaintune.tune("sphere:dim=2", gaintune.Optimizer("with_comma_ok", mode="x=1"), budget=2, quiet=True)
