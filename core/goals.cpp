@@ -13,6 +13,10 @@ namespace gaintune {
 std::string Requirement::text() const { return metric + (at_most ? "<" : ">") + format_exact(bound); }
 
 double Requirement::constraint(double value) const {
+  // An infinite metric on the side the bound allows meets it (a gain margin without a phase
+  // crossover is +inf, and gm>2 holds): -1, as a value twice the bound; on the other side,
+  // and NaN, it is the largest violation.
+  if (std::isinf(value) && (value > 0.0) != at_most) return -1.0;
   if (!std::isfinite(value)) return std::numeric_limits<double>::infinity();
   if (bound > 0.0) return at_most ? value / bound - 1.0 : 1.0 - value / bound;
   return at_most ? value - bound : bound - value;  // no relative scale at or below 0

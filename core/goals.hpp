@@ -23,7 +23,8 @@ struct Requirement {
   double bound = 0.0;
   /// "rms_error<0.0033" (the spec's text, bound in shortest round-trip form).
   std::string text() const;
-  /// The normalised constraint value (<= 0 when met); +inf for a non-finite metric.
+  /// The normalised constraint value (<= 0 when met); for an infinite metric -1 when it is on
+  /// the bound's side (+inf and "at least", -inf and "at most"), else +inf; +inf for NaN.
   double constraint(double value) const;
 };
 

@@ -28,6 +28,8 @@ add_library(gaintune_problems SHARED
   pid/loop.cpp
   pid/rules.cpp
   pid/problem.cpp
+  lti/model.cpp
+  lti/problem.cpp
   catalog.cpp
 )
 target_link_libraries(gaintune_problems PUBLIC gaintune_core Eigen3::Eigen PkgConfig::SLEEF PRIVATE Boost::headers)

@@ -26,13 +26,18 @@ cplx Controller::response(double w) const {
   return c;
 }
 
-FrequencyAnalysis::FrequencyAnalysis(const Plant& plant, double w_lo, double w_hi, std::size_t points) : plant_(&plant) {
+FrequencyAnalysis::FrequencyAnalysis(const Plant& plant, double w_lo, double w_hi, std::size_t points)
+    : FrequencyAnalysis([&plant](double w) { return plant.response(w); }, w_lo, w_hi, points, 0, plant.gain(), 0) {}
+
+FrequencyAnalysis::FrequencyAnalysis(std::function<cplx(double)> plant, double w_lo, double w_hi, std::size_t points, int integrators,
+                                     double static_gain, int unstable_poles)
+    : plant_(std::move(plant)), integrators_(integrators), unstable_(unstable_poles), static_gain_(static_gain) {
   w_.resize(points);
   p_.resize(points);
   const double r = std::log(w_hi / w_lo) / static_cast<double>(points - 1);
   for (std::size_t i = 0; i < points; ++i) {
     w_[i] = w_lo * std::exp(r * static_cast<double>(i));
-    p_[i] = plant.response(w_[i]);
+    p_[i] = plant_(w_[i]);
   }
 }
 
@@ -43,13 +48,45 @@ constexpr int kMaxDepth = 12;
 
 double turn(cplx a, cplx b) { return std::abs(std::arg(b / a)); }
 
+/// The largest value of a curve sampled in increasing w, with its neighbours, refined by
+/// Brent's method on log w between them.
+struct Peak {
+  double max = -1.0, w = 0.0, w_before = 0.0, w_after = 0.0;
+  bool want_after = false;
+  void add(double wk, double v, bool first, double w_prev) {
+    if (want_after) w_after = wk, want_after = false;
+    if (v > max) max = v, w = wk, w_before = first ? wk : w_prev, want_after = true;
+  }
+  template <class F>
+  void refine(F&& value) {
+    if (want_after) w_after = w;  // the peak is the last point
+    if (!(w_after > w_before)) return;
+    std::uintmax_t iters = 60;
+    const auto [lw, v] = boost::math::tools::brent_find_minima([&](double x) { return -value(std::exp(x)); }, std::log(w_before),
+                                                               std::log(w_after), 40, iters);
+    if (-v > max) max = -v, w = std::exp(lw);
+  }
+};
+
+/// The root of g in [wa, wb] (g(wa), g(wb) of opposite signs) by bisection on log w.
+template <class G>
+double bisect(G&& g, double wa, double wb) {
+  double la = std::log(wa), lb = std::log(wb);
+  const bool neg_a = g(wa) < 0.0;
+  for (int i = 0; i < 100 && lb - la > 1e-15 * std::max(1.0, std::abs(la)); ++i) {
+    const double lm = 0.5 * (la + lb);
+    ((g(std::exp(lm)) < 0.0) == neg_a ? la : lb) = lm;
+  }
+  return std::exp(0.5 * (la + lb));
+}
+
 }  // namespace
 
 template <class Emit>
 void FrequencyAnalysis::walk(const Controller& c, Emit&& emit) const {
   // Points in increasing w; emit(w, L) for each, the first included. Between two grid points
   // the interval is bisected (geometric midpoint) while the curve turns too fast.
-  auto loop_at = [&](double w) { return plant_->response(w) * c.response(w); };
+  auto loop_at = [&](double w) { return plant_(w) * c.response(w); };
   auto refine = [&](auto&& self, double wa, cplx la, double wb, cplx lb, int depth) -> void {
     const bool fast = turn(1.0 + la, 1.0 + lb) > kTurn ||
                       (std::max(std::abs(la), std::abs(lb)) > 0.1 && turn(la, lb) > kTurn);
@@ -71,11 +108,17 @@ void FrequencyAnalysis::walk(const Controller& c, Emit&& emit) const {
   }
 }
 
-Robustness FrequencyAnalysis::analyse(const Controller& c) const {
+Robustness FrequencyAnalysis::analyse(const Controller& c, Margins* margins) const {
   Robustness r;
-  double winding = 0.0, max_s = -1.0, w_max = 0.0, w_before = 0.0, w_after = 0.0, w_prev = 0.0;
-  bool want_after = false, first = true;
+  double winding = 0.0, w_prev = 0.0;
+  bool first = true;
   cplx f_first, f_prev, l_last;
+  Peak s_peak, t_peak, cs_peak;
+  auto loop_at = [&](double w) { return plant_(w) * c.response(w); };
+  // The loop's integrators and its low-frequency gain (C(0) = kp without integral action).
+  const int integrators = integrators_ + (c.ki > 0.0 ? 1 : 0);
+  const double t0 = integrators > 0 ? 1.0 : static_gain_ * c.kp / (1.0 + static_gain_ * c.kp);
+  double pm = std::numeric_limits<double>::infinity(), wc = 0.0, dm = pm, gm = pm, w_gm = 0.0, bandwidth = pm;
   walk(c, [&](double w, cplx l) {
     const cplx f = 1.0 + l;
     const bool is_first = first;
@@ -89,35 +132,59 @@ Robustness FrequencyAnalysis::analyse(const Controller& c) const {
         const double s = lp.imag() / (lp.imag() - l.imag());
         const double re = lp.real() + s * (l.real() - lp.real());
         if (re < r.crossing) r.crossing = re;
+        if (margins && re < 0.0) {  // a phase crossover: the gain margin read there
+          const double wx = bisect([&](double v) { return loop_at(v).imag(); }, w_prev, w);
+          const double g = -1.0 / loop_at(wx).real();
+          if (g > 0.0 && std::abs(std::log(g)) < std::abs(std::log(gm))) gm = g, w_gm = wx;
+        }
       }
+      if (margins && (std::abs(lp) < 1.0) != (std::abs(l) < 1.0)) {  // a gain crossover
+        const double wx = bisect([&](double v) { return std::abs(loop_at(v)) - 1.0; }, w_prev, w);
+        double phase = 180.0 + std::arg(loop_at(wx)) * 180.0 / std::numbers::pi;
+        if (phase > 180.0) phase -= 360.0;
+        if (phase < pm) pm = phase, wc = wx;
+        dm = std::min(dm, std::max(0.0, phase) * std::numbers::pi / 180.0 / wx);
+      }
+      if (margins && !std::isfinite(bandwidth) && std::abs(lp / (1.0 + lp)) >= t0 / std::sqrt(2.0) &&
+          std::abs(l / f) < t0 / std::sqrt(2.0))
+        bandwidth = bisect([&](double v) { const cplx lv = loop_at(v); return std::abs(lv / (1.0 + lv)) - t0 / std::sqrt(2.0); },
+                           w_prev, w);
     }
-    if (want_after) w_after = w, want_after = false;
-    const double s = 1.0 / std::abs(f);
-    if (s > max_s) max_s = s, w_max = w, w_before = is_first ? w : w_prev, want_after = true;
+    s_peak.add(w, 1.0 / std::abs(f), is_first, w_prev);
+    if (margins) {
+      t_peak.add(w, std::abs(l / f), is_first, w_prev);
+      cs_peak.add(w, std::abs(c.response(w) / f), is_first, w_prev);
+    }
     f_prev = f;
     l_last = l;
     w_prev = w;
   });
-  if (want_after) w_after = w_max;  // the peak is the last point
-  // Brent on log w between the peak's neighbours.
-  double ms = max_s, wp = w_max;
-  if (w_after > w_before) {
-    auto neg_s = [&](double lw) { return -1.0 / std::abs(1.0 + plant_->response(std::exp(lw)) * c.response(std::exp(lw))); };
-    std::uintmax_t iters = 60;
-    const auto [lw, v] = boost::math::tools::brent_find_minima(neg_s, std::log(w_before), std::log(w_after), 40, iters);
-    if (-v > ms) ms = -v, wp = std::exp(lw);
+  s_peak.refine([&](double w) { return 1.0 / std::abs(1.0 + loop_at(w)); });
+  r.ms = s_peak.max;
+  r.w_peak = s_peak.w;
+  if (margins) {
+    t_peak.refine([&](double w) { const cplx l = loop_at(w); return std::abs(l / (1.0 + l)); });
+    cs_peak.refine([&](double w) { return std::abs(c.response(w) / (1.0 + loop_at(w))); });
+    // A strictly proper plant: S -> 1 as w -> inf, so |C S| tends to |C(inf)| = kp + kd / Tf
+    // (kp for PI), often its supremum (the grid's top is finite).
+    const double tf = c.filter_time();
+    cs_peak.max = std::max(cs_peak.max, std::abs(c.kp + (c.kd > 0.0 && std::isfinite(tf) && tf > 0.0 ? c.kd / tf : 0.0)));
+    *margins = Margins{t_peak.max, t_peak.w, cs_peak.max, gm, w_gm, pm, wc, dm, bandwidth};
   }
-  r.ms = ms;
-  r.w_peak = wp;
-  // Nyquist: with an integrator (ki > 0) 1 + L starts at arg -pi/2 at 0+, else at 0; it ends
-  // at 1 (arg 0) for w -> inf. Stable iff the unwrapped change from 0+ to inf is pi/2 (resp. 0);
-  // each closed-loop RHP pole takes pi off it.
-  const bool integrator = c.ki > 0.0;
-  const double start = integrator ? -std::numbers::pi / 2 : 0.0;
+  // Nyquist: near w = 0+ 1 + L follows the integrators, arg = arg(K0) - m pi/2 (K0 the gain of
+  // s^m L at 0; without integrators 1 + L(0) itself); it ends at 1 (arg 0) for w -> inf. Each
+  // closed-loop RHP pole takes pi off the unwrapped change between them, each open-loop one adds pi.
+  const double k0 = static_gain_ * (c.ki > 0.0 ? c.ki : c.kp);
+  const double start = integrators > 0 ? (k0 < 0.0 ? std::numbers::pi : 0.0) - integrators * std::numbers::pi / 2
+                                       : std::arg(cplx(1.0 + k0, 0.0));
   const double delta = std::arg(f_first * std::polar(1.0, -start)) + winding + std::arg(1.0 / f_prev);
-  const double z = ((integrator ? std::numbers::pi : 0.0) - 2.0 * delta) / (2.0 * std::numbers::pi);
-  r.rhp_poles = static_cast<int>(std::lround(z));
+  const double z = (integrators * std::numbers::pi - 2.0 * delta) / (2.0 * std::numbers::pi);
+  r.rhp_poles = unstable_ + static_cast<int>(std::lround(z));
   r.resolved = std::abs(l_last) < 0.5 && std::isfinite(delta);
+  if (c.kp == 0.0 && c.ki == 0.0) {  // no controller (kd alone acts through kp, docs/pid.md): the open loop
+    r.rhp_poles = unstable_;
+    r.resolved = integrators_ == 0;
+  }
   return r;
 }
 
@@ -128,12 +195,25 @@ std::vector<std::pair<double, cplx>> FrequencyAnalysis::curve(const Controller& 
 }
 
 SampledLoop::SampledLoop(const Plant& plant, const closed_loop::TimeGrid& grid) : grid_(&grid) {
-  delay_ = grid.whole_steps(plant.delay(), "problem pid: L (the delay) with dt");
-  if (delay_ > kMaxDelaySteps)
-    throw InputError("problem pid: the delay is " + std::to_string(delay_) + " steps of dt, at most " +
+  const std::size_t delay = grid.whole_steps(plant.delay(), "problem pid: L (the delay) with dt");
+  if (delay > kMaxDelaySteps)
+    throw InputError("problem pid: the delay is " + std::to_string(delay) + " steps of dt, at most " +
                      std::to_string(kMaxDelaySteps) + " allowed (raise dt)");
-  const DiscretePlant d = discretise(plant, grid.dt(), delay_);
+  set_plant(discretise(plant, grid.dt(), delay), "problem pid");
+}
+
+SampledLoop::SampledLoop(const DiscretePlant& plant, const closed_loop::TimeGrid& grid, const std::string& what) : grid_(&grid) {
+  set_plant(plant, what);
+}
+
+void SampledLoop::set_plant(const DiscretePlant& d, const std::string& what) {
+  delay_ = d.delay_steps;
+  if (delay_ > kMaxDelaySteps)
+    throw InputError(what + ": the delay is " + std::to_string(delay_) + " steps of dt, at most " + std::to_string(kMaxDelaySteps) +
+                     " allowed (raise dt)");
   n_ = static_cast<std::size_t>(d.Phi.rows());
+  if (n_ > kMaxStates)
+    throw InputError(what + ": a plant of order " + std::to_string(n_) + "; at most " + std::to_string(kMaxStates) + " states");
   for (std::size_t i = 0; i < n_; ++i) {
     for (std::size_t j = 0; j < n_; ++j) phi_[i * kMaxStates + j] = d.Phi(static_cast<long>(i), static_cast<long>(j));
     gamma_[i] = d.Gamma[static_cast<long>(i)];
@@ -143,13 +223,13 @@ SampledLoop::SampledLoop(const Plant& plant, const closed_loop::TimeGrid& grid) 
   if (delay_ == 0 && d_ != 0.0) throw std::logic_error("pid: a delay-free plant with direct feedthrough (an algebraic loop)");
 }
 
-SampledLoop::Result SampledLoop::run(const Controller& c, double r, double dist, closed_loop::SeriesRecorder* rec) const {
+SampledLoop::Result SampledLoop::run(const Controller& c, double r, double dist, closed_loop::SeriesRecorder* rec, double target, double band) const {
   const closed_loop::TimeGrid& g = *grid_;
   const double h = g.dt();
   const std::size_t steps = g.steps();
   closed_loop::ErrorAccumulator err(g.second_half_start(), 0.02);
   closed_loop::InputAccumulator<1> inp(g.second_half_start(), {0.0});
-  closed_loop::StepAccumulator step(r == 0.0 ? 1.0 : r);
+  closed_loop::StepAccumulator step(r == 0.0 ? 1.0 : target, band);
   // Controller discretisation: I(k+1) = I(k) + ki h e(k); D(k) = ad D(k-1) - bd (y(k) - y(k-1)).
   const double tf = c.filter_time();
   const double ad = c.kd > 0.0 ? (std::isfinite(tf) ? tf / (tf + h) : 1.0) : 0.0;

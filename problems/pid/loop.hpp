@@ -5,6 +5,8 @@
 #include <array>
 #include <complex>
 #include <cstddef>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "problems/closed_loop/metrics.hpp"
@@ -37,6 +39,18 @@ struct Robustness {
   bool stable() const { return resolved && rhp_poles == 0; }
 };
 
+/// The loop's margins and peaks (docs/lti.md), from the same refined curve as Robustness.
+/// Without a crossover the margin is infinite (pm, dm, gm: +inf; wc, w_gm: 0); bandwidth is
+/// +inf when |T| stays above |T(0)| / sqrt 2 on the grid.
+struct Margins {
+  double mt = 0.0, w_mt = 0.0;  // max_w |T(jw)|, T = L / (1 + L)
+  double cs_peak = 0.0;         // max_w |C S| (noise to the control input)
+  double gm = 0.0, w_gm = 0.0;  // gain margin (a ratio) at the phase crossover it is read at
+  double pm = 0.0, wc = 0.0;    // phase margin (degrees) at the gain crossover wc
+  double dm = 0.0;              // delay margin pm / wc (seconds), the least over the crossovers
+  double bandwidth = 0.0;       // first w with |T| < |T(0)| / sqrt 2
+};
+
 /// The frequency grid of a plant, P(j w) precomputed on it: log-spaced w_lo..w_hi. analyse()
 /// refines the grid where the Nyquist curve turns fast (intervals whose arg(1 + L) or, near the
 /// critical point, arg L change by more than pi/8 are bisected, up to 2^12 times), counts the
@@ -45,7 +59,14 @@ struct Robustness {
 class FrequencyAnalysis {
  public:
   FrequencyAnalysis(const Plant& plant, double w_lo, double w_hi, std::size_t points);
-  Robustness analyse(const Controller& c) const;
+  /// Any plant by its frequency response, with its integrators (poles at 0 less zeros at 0),
+  /// the sign of its static gain (of s^m P(s) at 0) and its open-loop unstable poles: the
+  /// Nyquist count is Z = P + m/2 - (change of arg(1 + L) from 0+ to inf) / pi, m the loop's
+  /// integrators (the plant's and the controller's).
+  FrequencyAnalysis(std::function<std::complex<double>(double)> plant, double w_lo, double w_hi, std::size_t points,
+                    int integrators, double static_gain, int unstable_poles);
+  /// Ms and stability; with `margins`, also the margins and peaks, from the same curve.
+  Robustness analyse(const Controller& c, Margins* margins = nullptr) const;
   /// The refined curve: (w, L(jw)) in order (for the report's Nyquist plot).
   std::vector<std::pair<double, std::complex<double>>> curve(const Controller& c) const;
   std::size_t points() const { return w_.size(); }
@@ -53,7 +74,9 @@ class FrequencyAnalysis {
  private:
   template <class Emit>
   void walk(const Controller& c, Emit&& emit) const;
-  const Plant* plant_;
+  std::function<std::complex<double>(double)> plant_;
+  int integrators_ = 0, unstable_ = 0;
+  double static_gain_ = 1.0;
   std::vector<double> w_;
   std::vector<std::complex<double>> p_;
 };
@@ -65,6 +88,9 @@ class SampledLoop {
   static constexpr std::size_t kMaxStates = 8;
   static constexpr std::size_t kMaxDelaySteps = 8192;
   SampledLoop(const Plant& plant, const closed_loop::TimeGrid& grid);
+  /// Any discretised plant (at most kMaxStates states, kMaxDelaySteps of delay; strictly
+  /// proper without a delay). `what` names the problem in errors.
+  SampledLoop(const DiscretePlant& plant, const closed_loop::TimeGrid& grid, const std::string& what);
 
   struct Result {
     closed_loop::ErrorMetrics error;   // of e = r - y
@@ -76,12 +102,17 @@ class SampledLoop {
   /// Response to a unit step load disturbance at the process input (r = 0) or to a unit
   /// set-point step (no load). Allocation-free without a recorder (channels t, r, d, y, u).
   Result load(const Controller& c, closed_loop::SeriesRecorder* rec = nullptr) const { return run(c, 0.0, 1.0, rec); }
-  Result setpoint(const Controller& c, closed_loop::SeriesRecorder* rec = nullptr) const { return run(c, 1.0, 0.0, rec); }
+  /// The step metrics are relative to `target`, the response's final value (1 with integral
+  /// action; T(0) without), settled within `band` of it.
+  Result setpoint(const Controller& c, closed_loop::SeriesRecorder* rec = nullptr, double target = 1.0, double band = 0.02) const {
+    return run(c, 1.0, 0.0, rec, target, band);
+  }
   static std::vector<std::string> channels() { return {"t", "r", "d", "y", "u", "e"}; }
   std::size_t delay_steps() const { return delay_; }
 
  private:
-  Result run(const Controller& c, double r, double d, closed_loop::SeriesRecorder* rec) const;
+  Result run(const Controller& c, double r, double d, closed_loop::SeriesRecorder* rec, double target = 1.0, double band = 0.02) const;
+  void set_plant(const DiscretePlant& d, const std::string& what);
   const closed_loop::TimeGrid* grid_;
   std::size_t n_ = 0, delay_ = 0;
   std::array<double, kMaxStates * kMaxStates> phi_{};

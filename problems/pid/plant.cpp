@@ -89,8 +89,16 @@ void Plant::state_space(Eigen::MatrixXd& A, Eigen::VectorXd& B, Eigen::RowVector
 DiscretePlant discretise(const Plant& plant, double h, std::size_t delay_steps) {
   Eigen::MatrixXd A;
   Eigen::VectorXd B;
+  Eigen::RowVectorXd C;
+  double D = 0.0;
+  plant.state_space(A, B, C, D);
+  return discretise(A, B, C, D, h, delay_steps);
+}
+
+DiscretePlant discretise(const Eigen::MatrixXd& A, const Eigen::VectorXd& B, const Eigen::RowVectorXd& C, double D, double h,
+                         std::size_t delay_steps) {
   DiscretePlant d;
-  plant.state_space(A, B, d.C, d.D);
+  d.C = C, d.D = D;
   const auto n = A.rows();
   // exp([[A, B], [0, 0]] h) = [[Phi, Gamma], [0, 1]]: the exact ZOH pair (Van Loan).
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 1, n + 1);

@@ -80,5 +80,9 @@ struct DiscretePlant {
   std::size_t delay_steps = 0;
 };
 DiscretePlant discretise(const Plant& plant, double h, std::size_t delay_steps);
+/// The same for any single-input single-output state space x' = A x + B u, y = C x + D u
+/// (the linear loops of docs/lti.md).
+DiscretePlant discretise(const Eigen::MatrixXd& A, const Eigen::VectorXd& B, const Eigen::RowVectorXd& C, double D, double h,
+                         std::size_t delay_steps);
 
 }  // namespace gaintune::pid

@@ -1,0 +1,171 @@
+#include "problems/lti/model.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/parse.hpp"
+
+namespace gaintune::lti {
+
+Polynomial parse_polynomial(const std::string& text, const std::string& what) {
+  if (text.empty()) throw InputError(what + ": empty (coefficients, highest power first, joined by '+': 1+4+6+4+1)");
+  // Joined by '+'; a '-' inside an item starts the next (negative) coefficient: "1+1-2" is
+  // s^2 + s - 2, as "1+1+-2" is.
+  std::vector<std::string> items;
+  for (const std::string& part : split_list(text)) {
+    std::size_t start = 0;
+    for (std::size_t i = 1; i < part.size(); ++i)
+      if (part[i] == '-' && part[i - 1] != 'e' && part[i - 1] != 'E' && part[i - 1] != '-' && part[i - 1] != '+') {
+        items.push_back(part.substr(start, i - start));
+        start = i;
+      }
+    items.push_back(part.substr(start));
+  }
+  Polynomial p;
+  for (const std::string& item : items) {
+    const double v = parse_double(item, what);
+    if (!std::isfinite(v)) throw InputError(what + ": " + quote_text(item) + " is not a finite number");
+    p.push_back(v);
+  }
+  if (p.front() == 0.0)
+    throw InputError(what + ": the leading coefficient is 0 (give the coefficients from the highest power with a non-zero one first)");
+  return p;
+}
+
+Polynomial multiply(const Polynomial& a, const Polynomial& b) {
+  Polynomial out(a.size() + b.size() - 1, 0.0);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < b.size(); ++j) out[i + j] += a[i] * b[j];
+  return out;
+}
+
+Polynomial add(const Polynomial& a, const Polynomial& b) {
+  const std::size_t n = std::max(a.size(), b.size());
+  Polynomial out(n, 0.0);
+  for (std::size_t i = 0; i < a.size(); ++i) out[n - a.size() + i] += a[i];
+  for (std::size_t i = 0; i < b.size(); ++i) out[n - b.size() + i] += b[i];
+  std::size_t lead = 0;  // a cancelled leading term is not a root at infinity
+  while (lead + 1 < out.size() && out[lead] == 0.0) ++lead;
+  return Polynomial(out.begin() + static_cast<long>(lead), out.end());
+}
+
+cplx evaluate(const Polynomial& p, cplx s) {
+  cplx v = 0.0;
+  for (double c : p) v = v * s + c;
+  return v;
+}
+
+std::vector<cplx> roots(const Polynomial& p) {
+  std::size_t zeros = 0;  // trailing zero coefficients: exact roots at 0
+  while (zeros + 1 < p.size() && p[p.size() - 1 - zeros] == 0.0) ++zeros;
+  std::vector<cplx> out(zeros, cplx(0.0, 0.0));
+  const std::size_t n = p.size() - 1 - zeros;  // degree of the rest
+  if (n == 0) return out;
+  Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(static_cast<long>(n), static_cast<long>(n));
+  for (std::size_t j = 0; j < n; ++j) companion(0, static_cast<long>(j)) = -p[j + 1] / p[0];
+  for (std::size_t i = 1; i < n; ++i) companion(static_cast<long>(i), static_cast<long>(i - 1)) = 1.0;
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(companion, false);
+  for (long i = 0; i < es.eigenvalues().size(); ++i) out.push_back(es.eigenvalues()[i]);
+  return out;
+}
+
+std::string to_text(const Polynomial& p) {
+  std::string out;
+  const std::size_t n = p.size() - 1;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double c = p[i];
+    if (c == 0.0) continue;
+    const std::size_t power = n - i;
+    const double mag = std::abs(c);
+    out += out.empty() ? (c < 0 ? "-" : "") : (c < 0 ? " - " : " + ");
+    if (mag != 1.0 || power == 0) out += format_exact(mag) + (power ? " " : "");
+    if (power == 1) out += "s";
+    if (power > 1) out += "s^" + std::to_string(power);
+  }
+  return out.empty() ? "0" : out;
+}
+
+cplx TransferFunction::response(double w) const {
+  const cplx s(0.0, w);
+  return evaluate(num, s) / evaluate(den, s) * std::polar(1.0, -w * delay);
+}
+
+int TransferFunction::integrators() const {
+  auto trailing = [](const Polynomial& p) {
+    int z = 0;
+    while (static_cast<std::size_t>(z) + 1 < p.size() && p[p.size() - 1 - static_cast<std::size_t>(z)] == 0.0) ++z;
+    return z;
+  };
+  return trailing(den) - trailing(num);
+}
+
+double TransferFunction::static_gain() const {
+  // The lowest non-zero coefficients of num and den (s^m P(s) at 0, or 0 for zeros at 0).
+  const int m = integrators();
+  auto lowest = [](const Polynomial& p) {
+    for (std::size_t i = p.size(); i-- > 0;)
+      if (p[i] != 0.0) return p[i];
+    return 0.0;
+  };
+  return m < 0 ? 0.0 : lowest(num) / lowest(den);
+}
+
+int TransferFunction::unstable_poles() const {
+  int n = 0;
+  for (const cplx& p : poles()) n += p.real() > 0.0;
+  return n;
+}
+
+std::string TransferFunction::description() const {
+  std::string s = "(" + to_text(num) + ") / (" + to_text(den) + ")";
+  if (delay > 0.0) s += " e^(-" + format_exact(delay) + " s)";
+  return s;
+}
+
+TransferFunction make_transfer_function(const std::string& num, const std::string& den, double delay, const std::string& what) {
+  TransferFunction tf;
+  tf.num = parse_polynomial(num, what + ": num");
+  tf.den = parse_polynomial(den, what + ": den");
+  if (tf.num.size() >= tf.den.size())
+    throw InputError(what + ": num has degree " + std::to_string(tf.num.size() - 1) + ", den " + std::to_string(tf.den.size() - 1) +
+                     ": the plant must be strictly proper (deg num < deg den; direct feedthrough is not supported)");
+  if (!(delay >= 0.0) || !std::isfinite(delay)) throw InputError(what + ": delay: " + format_exact(delay) + " must be a finite number >= 0");
+  tf.delay = delay;
+  return tf;
+}
+
+StateSpace realise(const TransferFunction& tf) {
+  // den = a0 s^n + a1 s^(n-1) + ... + an; num padded to n coefficients b1 s^(n-1) + ... + bn.
+  const std::size_t n = tf.den.size() - 1;
+  const double a0 = tf.den[0];
+  StateSpace ss;
+  ss.A = Eigen::MatrixXd::Zero(static_cast<long>(n), static_cast<long>(n));
+  ss.B = Eigen::VectorXd::Zero(static_cast<long>(n));
+  ss.C = Eigen::RowVectorXd::Zero(static_cast<long>(n));
+  for (std::size_t j = 0; j < n; ++j) ss.A(0, static_cast<long>(j)) = -tf.den[j + 1] / a0;
+  for (std::size_t i = 1; i < n; ++i) ss.A(static_cast<long>(i), static_cast<long>(i - 1)) = 1.0;
+  ss.B[0] = 1.0;
+  const std::size_t pad = n - tf.num.size();
+  for (std::size_t j = 0; j < tf.num.size(); ++j) ss.C[static_cast<long>(pad + j)] = tf.num[j] / a0;
+  return ss;
+}
+
+std::pair<Polynomial, Polynomial> pade(double delay, int order) {
+  if (delay == 0.0 || order == 0) return {{1.0}, {1.0}};
+  // Q(x) = sum_k c_k x^k, c_k = (2n - k)! n! / ((2n)! k! (n - k)!); e^(-sL) ~ Q(-sL) / Q(sL).
+  const int n = order;
+  std::vector<double> c(static_cast<std::size_t>(n + 1));
+  c[0] = 1.0;
+  for (int k = 1; k <= n; ++k) c[static_cast<std::size_t>(k)] = c[static_cast<std::size_t>(k - 1)] * (n - k + 1) / (static_cast<double>(k) * (2 * n - k + 1));
+  Polynomial num(static_cast<std::size_t>(n + 1)), den(static_cast<std::size_t>(n + 1));
+  for (int k = 0; k <= n; ++k) {  // highest power first: index n - k holds s^k
+    const double ck = c[static_cast<std::size_t>(k)] * std::pow(delay, k);
+    den[static_cast<std::size_t>(n - k)] = ck;
+    num[static_cast<std::size_t>(n - k)] = (k % 2 ? -ck : ck);
+  }
+  return {num, den};
+}
+
+}  // namespace gaintune::lti

@@ -1,0 +1,61 @@
+#pragma once
+// A linear plant given as data (docs/lti.md): a transfer function num(s) / den(s) e^(-s L),
+// coefficients highest power first, checked when parsed; its frequency response, poles, a
+// state-space realisation for the exact zero-order-hold simulation, and polynomial arithmetic
+// for the closed-loop characteristic polynomial.
+#include <complex>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace gaintune::lti {
+
+using Polynomial = std::vector<double>;  // highest power first
+using cplx = std::complex<double>;
+
+/// The spec's list "1+4+6+4+1" (or "-1+1") as a polynomial: InputError naming `what` for an
+/// empty list, a value that is not a finite number, or a leading zero coefficient.
+Polynomial parse_polynomial(const std::string& text, const std::string& what);
+Polynomial multiply(const Polynomial& a, const Polynomial& b);
+Polynomial add(const Polynomial& a, const Polynomial& b);
+cplx evaluate(const Polynomial& p, cplx s);
+/// The roots (the companion matrix's eigenvalues); zeros at s = 0 are exact (trailing zeros).
+std::vector<cplx> roots(const Polynomial& p);
+/// "(s + 1)"-free text of a polynomial in s, e.g. "s^4 + 4 s^3 + 6 s^2 + 4 s + 1".
+std::string to_text(const Polynomial& p);
+
+/// A strictly proper transfer function with an input delay.
+struct TransferFunction {
+  Polynomial num, den;
+  double delay = 0.0;
+  /// P(j w), the delay exact.
+  cplx response(double w) const;
+  /// P(0) without its integrators: the gain of s^m P(s) at 0 (m = integrators()).
+  double static_gain() const;
+  /// Poles at s = 0 less zeros at s = 0 (the integrators), counted exactly.
+  int integrators() const;
+  /// Poles with a positive real part (open-loop unstable poles).
+  int unstable_poles() const;
+  std::vector<cplx> poles() const { return roots(den); }
+  std::string description() const;
+};
+
+/// InputError naming `what` and the key: an improper or biproper function (deg num >= deg
+/// den: a plant with direct feedthrough is not supported yet), a leading zero coefficient, a
+/// non-finite value, a negative or non-finite delay.
+TransferFunction make_transfer_function(const std::string& num, const std::string& den, double delay, const std::string& what);
+
+/// The controllable canonical realisation x' = A x + B u, y = C x (D = 0) of num / den.
+struct StateSpace {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd B;
+  Eigen::RowVectorXd C;
+  double D = 0.0;
+};
+StateSpace realise(const TransferFunction& tf);
+
+/// The Padé approximant of e^(-s L) of the given order: (numerator, denominator).
+std::pair<Polynomial, Polynomial> pade(double delay, int order);
+
+}  // namespace gaintune::lti

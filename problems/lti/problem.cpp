@@ -1,0 +1,371 @@
+// The linear-loop problem `lti:` (docs/lti.md): a plant given as data under a tunable PI/PID
+// block of the PID problem's form, scored on the exact continuous loop (margins, peaks,
+// closed-loop poles) and the exact zero-order-hold sampled loop (set-point and load steps).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "core/options.hpp"
+#include "core/parse.hpp"
+#include "core/registry.hpp"
+#include "problems/closed_loop/penalty.hpp"
+#include "problems/closed_loop/problem.hpp"
+#include "problems/closed_loop/time_grid.hpp"
+#include "problems/lti/model.hpp"
+#include "problems/pid/loop.hpp"
+#include "problems/pid/plant.hpp"
+
+namespace gaintune::lti {
+namespace {
+
+using closed_loop::TimeGrid;
+using pid::Controller;
+
+/// The value of an unstable loop's peaks and responses (docs/lti.md, "Unstable loops").
+inline constexpr double kUnstableMetric = 1e6;
+
+struct LtiSpec {
+  std::string num = "1", den = "1+4+6+4+1";
+  double delay = 0.0;
+  std::string controller = "pid";
+  double N = 10.0, b = 1.0;
+  double dt = 0.0, horizon = 0.0;
+  std::string cost = "iae_load";
+  double settle_band = 0.02;
+  int frequencies = 400, pade = 6;
+  double kp_max = 0.0, ki_max = 0.0, kd_max = 0.0;
+
+  static const OptionTable<LtiSpec>& table() {
+    static const auto t =
+        OptionTable<LtiSpec>("problem lti")
+            .text("num", &LtiSpec::num, "plant numerator, coefficients highest power first joined by + (1, or -1+1 for 1 - s)")
+            .text("den", &LtiSpec::den, "plant denominator, highest power first (1+4+6+4+1 = (s+1)^4); deg num < deg den")
+            .real("delay", &LtiSpec::delay, 0.0, 1e4, "input delay L, s (a whole number of steps dt)")
+            .choice("controller", &LtiSpec::controller, {"pi", "pid"},
+                    "PI (kp, ki) or PID (kp, ki, kd): u = kp (b r - y) + ki int(r - y) - kd s/(1 + s Tf) y, Tf = kd/(kp N)")
+            .real("N", &LtiSpec::N, 1.0, 1000.0, "derivative filter Tf = kd / (kp N)")
+            .real("b", &LtiSpec::b, 0.0, 1.0, "set-point weight")
+            .real("dt", &LtiSpec::dt, 0.0, 1e4, "sampling step, s (0 = auto: horizon / 2000, the delay whole steps)")
+            .real("horizon", &LtiSpec::horizon, 0.0, 1e7, "simulated time, s (0 = auto: 20 Theta, docs/lti.md)")
+            .choice("cost", &LtiSpec::cost, {"iae_load", "iae_setpoint", "itae_setpoint"},
+                    "the objective: IAE of a unit load step at the plant input, or IAE / ITAE of a unit set-point step")
+            .real("settle_band", &LtiSpec::settle_band, 1e-6, 0.5, "settling band, fraction of the final value")
+            .integer("frequencies", &LtiSpec::frequencies, 50, 100000, "points of the log frequency grid")
+            .integer("pade", &LtiSpec::pade, 1, 10, "Pade order of the delay in the closed-loop poles")
+            .real("kp_max", &LtiSpec::kp_max, 0.0, 1e12, "upper bound of kp (0 = auto: 3 x Ziegler-Nichols)")
+            .real("ki_max", &LtiSpec::ki_max, 0.0, 1e12, "upper bound of ki (0 = auto)")
+            .real("kd_max", &LtiSpec::kd_max, 0.0, 1e12, "upper bound of kd (0 = auto)");
+    return t;
+  }
+};
+
+/// The ultimate point of a stable plant: the first phase crossover of P (arg P = -180 deg),
+/// Ku = 1 / |P(j wu)|, Tu = 2 pi / wu; none when the phase never reaches -180 deg on the grid.
+struct Ultimate {
+  bool found = false;
+  double ku = 0.0, tu = 0.0;
+};
+
+Ultimate ultimate_point(const TransferFunction& tf, double w_lo, double w_hi) {
+  const int n = 4000;
+  double w_prev = w_lo;
+  cplx p_prev = tf.response(w_lo);
+  for (int i = 1; i <= n; ++i) {
+    const double w = w_lo * std::pow(w_hi / w_lo, static_cast<double>(i) / n);
+    const cplx p = tf.response(w);
+    if ((p_prev.imag() < 0.0) != (p.imag() < 0.0) && p.real() + p_prev.real() < 0.0) {
+      double la = std::log(w_prev), lb = std::log(w);
+      const bool neg_a = p_prev.imag() < 0.0;
+      for (int k = 0; k < 100; ++k) {
+        const double lm = 0.5 * (la + lb);
+        ((tf.response(std::exp(lm)).imag() < 0.0) == neg_a ? la : lb) = lm;
+      }
+      const double wu = std::exp(0.5 * (la + lb));
+      return {true, 1.0 / std::abs(tf.response(wu)), 2.0 * std::numbers::pi / wu};
+    }
+    w_prev = w, p_prev = p;
+  }
+  return {};
+}
+
+class LtiProblem final : public closed_loop::ClosedLoopProblem {
+ public:
+  explicit LtiProblem(const LtiSpec& spec) : spec_(spec), tf_(make_transfer_function(spec.num, spec.den, spec.delay, "problem lti")) {
+    if (tf_.den.size() - 1 > pid::SampledLoop::kMaxStates)
+      throw InputError("problem lti: den: a plant of order " + std::to_string(tf_.den.size() - 1) + "; at most " +
+                       std::to_string(pid::SampledLoop::kMaxStates));
+    integrators_ = tf_.integrators();
+    if (integrators_ < 0) throw InputError("problem lti: num: a zero at s = 0 (the loop could not remove a steady error); not supported");
+    unstable_ = tf_.unstable_poles();
+    theta_ = time_scale();
+    make_grid();
+    const StateSpace ss = realise(tf_);
+    loop_ = std::make_unique<pid::SampledLoop>(
+        pid::discretise(ss.A, ss.B, ss.C, ss.D, grid_.dt(), grid_.whole_steps(tf_.delay, "problem lti: delay with dt")), grid_,
+        "problem lti");
+    freq_ = std::make_unique<pid::FrequencyAnalysis>([this](double w) { return tf_.response(w); }, 1e-3 / theta_, 1e3 / theta_,
+                                                     static_cast<std::size_t>(spec.frequencies), integrators_, tf_.static_gain(),
+                                                     unstable_);
+    make_box();
+  }
+
+  std::string name() const override { return "lti:controller=" + spec_.controller; }
+  double evaluate(std::span<const double> x) const override { return score(x, nullptr); }
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
+    refuse_unoffered(request);
+    if (request.metrics.empty()) {
+      if (!request.f.empty()) request.f[0] = evaluate(x);
+      return;
+    }
+    std::vector<double> values;
+    const double f = score(x, &values);
+    if (!request.f.empty()) request.f[0] = f;
+    std::copy(values.begin(), values.end(), request.metrics.begin());
+  }
+  std::vector<double> default_point() const override {
+    const auto refs = reference_points();
+    if (!refs.empty()) return refs.front().x;
+    std::vector<double> mid;
+    for (std::size_t k = 0; k < dimension(); ++k) mid.push_back(0.5 * (bounds().lower[k] + bounds().upper[k]));
+    return mid;
+  }
+  std::vector<NamedPoint> reference_points() const override {
+    if (!ultimate_.found || unstable_ > 0) return {};
+    // Ziegler & Nichols (1942), the frequency-response rule: PI kp = 0.45 Ku, Ti = Tu / 1.2;
+    // PID kp = 0.6 Ku, Ti = Tu / 2, Td = Tu / 8.
+    const double ku = ultimate_.ku, tu = ultimate_.tu;
+    std::vector<double> x = pid_ ? std::vector<double>{0.6 * ku, 1.2 * ku / tu, 0.075 * ku * tu}
+                                 : std::vector<double>{0.45 * ku, 0.54 * ku / tu};
+    if (!bounds().contains(x)) return {};
+    return {{"zn", "Ziegler-Nichols frequency-response rule from the ultimate point (Ku, Tu)", x}};
+  }
+  std::vector<SeriesLayout> series_layout() const override {
+    return {{"setpoint", pid::SampledLoop::channels()}, {"load", pid::SampledLoop::channels()}};
+  }
+  std::vector<std::string> metric_names() const override {
+    std::vector<std::string> names;
+    for (const auto& m : metric_help()) names.push_back(m.first);
+    return names;
+  }
+  PointReport report(std::span<const double> x, std::size_t every, bool with_series) const override {
+    closed_loop::SeriesRecorder sp_rec(pid::SampledLoop::channels(), every, grid_.steps());
+    closed_loop::SeriesRecorder load_rec(pid::SampledLoop::channels(), every, grid_.steps());
+    std::vector<double> values;
+    std::string status;
+    score(x, &values, &status, with_series ? &sp_rec : nullptr, with_series ? &load_rec : nullptr);
+    PointReport rep;
+    rep.status = status;
+    const auto help = metric_help();
+    for (std::size_t k = 0; k < values.size(); ++k) rep.metrics.push_back({help[k].first, values[k], help[k].second});
+    const Controller c = controller(x);
+    rep.parameters = {{"kp", c.kp, "proportional gain"},
+                      {"ki", c.ki, "integral gain"},
+                      {"kd", c.kd, "derivative gain, filter Tf = kd / (kp N)"},
+                      {"Tf", c.filter_time(), "derivative filter time"},
+                      {"b", c.b, "set-point weight"},
+                      {"integrators", static_cast<double>(integrators_), "the plant's integrators (poles at s = 0)"},
+                      {"unstable_poles", static_cast<double>(unstable_), "the plant's poles in the right half plane"},
+                      {"theta", theta_, "the time scale Theta of the grid (docs/lti.md)"}};
+    if (with_series && status != "unstable") {
+      rep.series_names = {"setpoint", "load"};
+      rep.series.push_back(std::move(sp_rec.series));
+      rep.series.push_back(std::move(load_rec.series));
+      rep.figures = {{"setpoint", "unit set-point step", "setpoint", {{"t", "r"}, {"t", "y"}, {"t", "u"}}, "t", "", false},
+                     {"load", "unit load step at the plant input", "load", {{"t", "y"}, {"t", "u"}}, "t", "", false}};
+    }
+    return rep;
+  }
+
+ private:
+  static const std::vector<std::pair<std::string, std::string>>& metric_help() {
+    static const std::vector<std::pair<std::string, std::string>> m = {
+        {"cost", "the objective (cost=...; a finite penalty when the loop is unstable, docs/lti.md)"},
+        {"ms", "max |S(jw)|, S = 1 / (1 + L)"},
+        {"mt", "max |T(jw)|, T = L / (1 + L)"},
+        {"gm", "gain margin, a ratio (no phase crossover: +inf, written as null)"},
+        {"gm_db", "gain margin, dB"},
+        {"pm", "phase margin, degrees (no gain crossover: +inf)"},
+        {"dm", "delay margin pm / wc, s (the least over the gain crossovers)"},
+        {"wc", "gain crossover frequency, rad/s (0 without one)"},
+        {"bandwidth", "closed-loop bandwidth: first w with |T| < |T(0)| / sqrt 2, rad/s"},
+        {"cs_peak", "max |C S|: noise to the control input"},
+        {"rhp_poles", "closed-loop poles in the right half plane (Nyquist, the delay exact)"},
+        {"spectral_abscissa", "largest real part of the closed-loop poles (the delay by a Pade approximant), 1/s"},
+        {"damping_min", "least damping ratio -Re p / |p| of the closed-loop poles"},
+        {"overshoot", "set-point overshoot, % of the final value"},
+        {"rise_time", "set-point 10-90 % rise time, s"},
+        {"settling_time", "last t outside settle_band of the final value, set-point step, s"},
+        {"iae_setpoint", "sum |r - y| dt, unit set-point step"},
+        {"itae_setpoint", "sum t |r - y| dt, unit set-point step"},
+        {"peak_u", "max |u|, set-point step"},
+        {"iae_load", "sum |y| dt, unit load step at the plant input"},
+        {"peak_load", "max |y|, load step"},
+    };
+    return m;
+  }
+
+  /// Theta: the slowest pole's time constant (1 s for a plant of integrators only) plus the
+  /// delay; the grid and the frequency range are in units of it.
+  double time_scale() const {
+    double slowest = 0.0;
+    for (const cplx& p : tf_.poles())
+      if (std::abs(p) > 0.0) slowest = std::max(slowest, 1.0 / std::abs(p));
+    return (slowest > 0.0 ? slowest : 1.0) + tf_.delay;
+  }
+  void make_grid() {
+    double horizon = spec_.horizon, dt = spec_.dt;
+    if (horizon == 0.0) horizon = 20.0 * theta_;
+    if (dt == 0.0) {
+      dt = horizon / 2000.0;
+      if (tf_.delay > 0.0) dt = tf_.delay / std::ceil(tf_.delay / dt);
+    }
+    if (spec_.horizon == 0.0) horizon = std::round(horizon / dt) * dt;
+    grid_ = TimeGrid(dt, horizon, 1e4, 1e7, 2000000, "problem lti: dt", "problem lti: horizon");
+  }
+  void make_box() {
+    pid_ = spec_.controller == "pid";
+    ultimate_ = unstable_ == 0 && integrators_ == 0 ? ultimate_point(tf_, 1e-3 / theta_, 1e3 / theta_) : Ultimate{};
+    const bool auto_box = spec_.kp_max == 0.0 || spec_.ki_max == 0.0 || (pid_ && spec_.kd_max == 0.0);
+    if (auto_box && !ultimate_.found)
+      throw InputError("problem lti: the plant " + tf_.description() + " has no ultimate point (" +
+                       (unstable_ ? "it is unstable" : integrators_ ? "it integrates" : "its phase never reaches -180 degrees") +
+                       "): give the bounds kp_max, ki_max" + (pid_ ? ", kd_max" : "") + " (docs/lti.md)");
+    const double ku = ultimate_.ku, tu = ultimate_.tu;
+    std::vector<std::string> names{"kp", "ki"};
+    std::vector<double> lo{0.0, 0.0};
+    std::vector<double> hi{spec_.kp_max > 0.0 ? spec_.kp_max : 3.0 * 0.6 * ku, spec_.ki_max > 0.0 ? spec_.ki_max : 3.0 * 1.2 * ku / tu};
+    if (pid_) names.push_back("kd"), lo.push_back(0.0), hi.push_back(spec_.kd_max > 0.0 ? spec_.kd_max : 3.0 * 0.075 * ku * tu);
+    set_variables(closed_loop::DecisionVector(names, lo, hi));
+  }
+  Controller controller(std::span<const double> x) const {
+    variables().check_size(x, "gain vector");
+    Controller c;
+    c.kp = x[0], c.ki = x[1], c.kd = pid_ ? x[2] : 0.0;
+    c.N = spec_.N, c.b = spec_.b;
+    return c;
+  }
+  /// The closed-loop characteristic polynomial den_P den_C Q(sL) + num_P num_C Q(-sL) (Q the
+  /// Pade polynomial of the delay) and its poles' spectral abscissa and least damping.
+  std::pair<double, double> closed_loop_poles(const Controller& c) const {
+    Polynomial num_c, den_c;
+    const double tf = c.filter_time();
+    const bool d = c.kd > 0.0 && std::isfinite(tf) && tf > 0.0;
+    if (c.ki > 0.0 && d) num_c = {c.kd + c.kp * tf, c.kp + c.ki * tf, c.ki}, den_c = {tf, 1.0, 0.0};
+    else if (c.ki > 0.0) num_c = {c.kp, c.ki}, den_c = {1.0, 0.0};
+    else if (d) num_c = {c.kp * tf + c.kd, c.kp}, den_c = {tf, 1.0};
+    else num_c = {c.kp}, den_c = {1.0};
+    const auto [qn, qd] = pade(tf_.delay, spec_.pade);
+    const Polynomial chr = add(multiply(multiply(tf_.den, den_c), qd), multiply(multiply(tf_.num, num_c), qn));
+    double abscissa = -std::numeric_limits<double>::infinity(), damping = 1.0;
+    for (const cplx& p : roots(chr)) {
+      abscissa = std::max(abscissa, p.real());
+      damping = std::min(damping, std::abs(p) > 0.0 ? -p.real() / std::abs(p) : 0.0);
+    }
+    return {abscissa, damping};
+  }
+  /// The cost and (with `values`) every metric of x; the sampled responses are simulated only
+  /// for a stable loop (unstable: their metrics are +inf).
+  double score(std::span<const double> x, std::vector<double>* values, std::string* status = nullptr,
+               closed_loop::SeriesRecorder* sp_rec = nullptr, closed_loop::SeriesRecorder* load_rec = nullptr) const {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) {
+      if (values) values->assign(metric_help().size(), inf);
+      if (status) *status = "infeasible";
+      return closed_loop::infeasible_cost(closed_loop::kNonFinitePenalty);
+    }
+    const Controller c = controller(x);
+    pid::Margins m;
+    const pid::Robustness rob = freq_->analyse(c, values ? &m : nullptr);
+    const auto [abscissa, damping] = values ? closed_loop_poles(c) : std::pair<double, double>{0.0, 0.0};
+    double cost = 0.0;
+    pid::SampledLoop::Result sp, load;
+    bool simulated = false;
+    if (!rob.stable()) {
+      // Less unstable is cheaper: 1e6 + 1e4 s/(1 + s), s = the spectral abscissa x Theta (> 0).
+      const double sa = std::max(0.0, (values ? abscissa : closed_loop_poles(c).first) * theta_);
+      cost = closed_loop::kFailureBase + closed_loop::kFailureSpan * sa / (1.0 + sa);
+    } else {
+      simulated = true;
+      const double target = integrators_ > 0 || c.ki > 0.0 ? 1.0 : tf_.static_gain() * c.kp / (1.0 + tf_.static_gain() * c.kp);
+      if (values || spec_.cost != "iae_load") sp = loop_->setpoint(c, sp_rec, target, spec_.settle_band);
+      if (values || spec_.cost == "iae_load") load = loop_->load(c, load_rec);
+      const pid::SampledLoop::Result& run = spec_.cost == "iae_load" ? load : sp;
+      if (run.diverged || (values && (sp.diverged || load.diverged)))
+        cost = closed_loop::failure_cost(std::min(sp.diverged ? sp.t_fail : inf, load.diverged ? load.t_fail : inf), grid_.horizon());
+      else
+        cost = closed_loop::compress_cost(spec_.cost == "iae_load" ? load.error.iae : spec_.cost == "iae_setpoint" ? sp.error.iae : sp.error.itae);
+    }
+    if (status) *status = !rob.stable() ? "unstable" : (sp.diverged || load.diverged ? "diverged" : "ok");
+    if (values && !rob.stable()) {
+      // An unstable loop's margins, peaks and responses mean nothing: the documented penalty
+      // values (docs/lti.md, "Unstable loops"), the same for every unstable loop and worse than
+      // any stable loop's, so a requirement on them ranks unstable loops by their cost (the
+      // spectral abscissa) and below every stable one.
+      const double p = kUnstableMetric;
+      *values = {cost, p, p, 0.0, -p, -180.0, 0.0, 0.0, 0.0, p, static_cast<double>(rob.rhp_poles), abscissa, damping,
+                 p, p, p, p, p, p, p, p};
+    } else if (values) {
+      const bool ok = simulated && !sp.diverged && !load.diverged;
+      auto step = [&](double v) { return ok ? v : inf; };
+      *values = {cost,
+                 rob.ms,
+                 m.mt,
+                 m.gm,
+                 20.0 * std::log10(m.gm),
+                 m.pm,
+                 m.dm,
+                 m.wc,
+                 m.bandwidth,
+                 m.cs_peak,
+                 static_cast<double>(rob.rhp_poles),
+                 abscissa,
+                 damping,
+                 step(100.0 * sp.step.overshoot),
+                 step(sp.step.rise_time),
+                 step(sp.step.settling_time),
+                 step(sp.error.iae),
+                 step(sp.error.itae),
+                 step(sp.input.peak[0]),
+                 step(load.error.iae),
+                 step(load.error.max)};
+    }
+    return cost;
+  }
+
+  LtiSpec spec_;
+  TransferFunction tf_;
+  int integrators_ = 0, unstable_ = 0;
+  double theta_ = 1.0;
+  bool pid_ = true;
+  TimeGrid grid_;
+  std::unique_ptr<pid::SampledLoop> loop_;
+  std::unique_ptr<pid::FrequencyAnalysis> freq_;
+  Ultimate ultimate_;
+};
+
+std::unique_ptr<Problem> make_lti(const std::vector<KeyValue>& kvs) {
+  LtiSpec s;
+  LtiSpec::table().set_all(s, kvs);
+  return std::make_unique<LtiProblem>(s);
+}
+
+std::string lti_applies_to(const std::string& param, const std::map<std::string, std::string>& v) {
+  if ((param == "N" || param == "kd_max") && v.at("controller") != "pid") return "controller=pid";
+  return "";
+}
+
+ProblemEntry lti_entry() {
+  ProblemEntry e{"lti", "a linear plant from data (a transfer function) under a tunable PI/PID: margins, peaks, steps (docs/lti.md)",
+                 LtiSpec::table().schema(), make_lti};
+  e.applies_to = lti_applies_to;
+  e.metric_goals = true;  // require=, objectives=, reference= on the metrics
+  return e;
+}
+const ProblemRegistrar lti_registrar{lti_entry()};
+
+}  // namespace
+}  // namespace gaintune::lti

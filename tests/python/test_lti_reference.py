@@ -1,0 +1,271 @@
+# The linear-loop problem lti: against an independent computation (issue 31 item 5; docs/lti.md):
+# numpy/scipy evaluate the same loops from their definitions — the frequency response on a dense
+# grid with the delay exact, the margins and peaks by root finding and bounded minimisation, the
+# closed-loop poles from the characteristic polynomial with scipy's own Pade approximant, and the
+# sampled responses with scipy's zero-order hold of scipy's own realisation (tf2ss) under the
+# documented discrete PID law — and compare with `gaintune simulate --points`.
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy import optimize, signal
+from scipy.interpolate import pade as scipy_pade
+
+# (spec, points): plants of every kind the issue names — a delay, a right-half-plane zero, an
+# integrating plant, a lightly damped plant, an unstable plant — and points of the box.
+LOOPS = [
+    ("lti:num=1,den=1+4+6+4+1,controller=pid,dt=0.01,horizon=30", [(2.4, 0.76, 1.9), (1.0, 0.4, 0.5)]),
+    ("lti:num=1,den=10+1,delay=1,controller=pi,dt=0.01,horizon=60", [(3.0, 0.4), (6.0, 0.9)]),
+    ("lti:num=-1+1,den=1+3+3+1,controller=pi,dt=0.01,horizon=40", [(0.5, 0.3), (0.2, 0.2)]),
+    ("lti:num=1,den=1+1+0,controller=pid,dt=0.01,horizon=40,kp_max=10,ki_max=5,kd_max=5", [(1.0, 0.1, 0.5), (3.0, 0.5, 1.0)]),
+    ("lti:num=1,den=1+0.2+1,controller=pid,dt=0.005,horizon=40,kp_max=10,ki_max=10,kd_max=10", [(0.5, 0.5, 1.0), (2.0, 1.0, 2.0)]),
+    ("lti:num=1,den=1+1-2,controller=pid,dt=0.005,horizon=20,kp_max=20,ki_max=20,kd_max=10", [(5.0, 2.0, 1.0), (8.0, 4.0, 2.0)]),
+    ("lti:num=1,den=1+2+1,delay=0.5,controller=pid,dt=0.005,horizon=30", [(1.2, 0.6, 0.4)]),
+    ("lti:num=1+2,den=1+3+3+1,controller=pi,dt=0.01,horizon=30,kp_max=10,ki_max=10", [(1.0, 1.0), (3.0, 2.0)]),
+    ("lti:num=1,den=0.015625+0.234375+0.984375+1.875+1,controller=pid,dt=0.01,horizon=30", [(3.0, 2.0, 0.5)]),
+    ("lti:num=1,den=1+0,delay=0.2,controller=pi,dt=0.002,horizon=20,kp_max=10,ki_max=10", [(2.0, 0.5), (4.0, 1.0)]),
+    ("lti:num=1,den=1+8+28+56+70+56+28+8+1,controller=pi,dt=0.02,horizon=100", [(0.5, 0.1)]),
+]
+
+
+def params(spec):
+    kv = dict(item.split("=", 1) for item in spec.split(":", 1)[1].split(","))
+    num = [float(v) for v in kv["num"].replace("-", "+-").split("+") if v]
+    den = [float(v) for v in kv["den"].replace("-", "+-").split("+") if v]
+    return kv, np.array(num), np.array(den), float(kv.get("delay", 0.0))
+
+
+def controller(x, kv):
+    kp, ki = x[0], x[1]
+    kd = x[2] if kv["controller"] == "pid" else 0.0
+    N = float(kv.get("N", 10.0))
+    tf = kd / (kp * N) if kd > 0 and kp > 0 else 0.0
+    return kp, ki, (kd if kp > 0 else 0.0), tf
+
+
+def loop_functions(spec, x):
+    kv, num, den, delay = params(spec)
+    kp, ki, kd, tf = controller(x, kv)
+
+    def C(w):
+        s = 1j * w
+        return kp + ki / s + (kd * s / (1 + s * tf) if kd > 0 else 0.0)
+
+    def P(w):
+        s = 1j * w
+        return np.polyval(num, s) / np.polyval(den, s) * np.exp(-1j * w * delay)
+    return P, C, kv, num, den, delay, (kp, ki, kd, tf)
+
+
+def frequency_reference(spec, x):
+    P, C, kv, num, den, delay, (kp, ki, kd, tf) = loop_functions(spec, x)
+    L = lambda w: P(w) * C(w)
+    w = np.logspace(-5, 4, 400001)
+    l = L(w)
+    S, T = 1 / (1 + l), l / (1 + l)
+
+    def peak(f):
+        i = int(np.argmax(f(w)))
+        r = optimize.minimize_scalar(lambda lw: -f(np.exp(lw)), bounds=(math.log(w[max(i - 1, 0)]), math.log(w[min(i + 1, len(w) - 1)])),
+                                     method="bounded", options={"xatol": 1e-12})
+        return max(-r.fun, f(w[i]))
+    out = {"ms": peak(lambda v: np.abs(1 / (1 + L(v)))), "mt": peak(lambda v: np.abs(L(v) / (1 + L(v)))),
+           "cs_peak": peak(lambda v: np.abs(C(v) / (1 + L(v))))}
+    mag = np.abs(l) - 1
+    pms, dms = [], []
+    for i in np.nonzero(np.sign(mag[:-1]) != np.sign(mag[1:]))[0]:
+        wc = optimize.brentq(lambda v: abs(L(v)) - 1, w[i], w[i + 1], xtol=1e-14, rtol=1e-14)
+        pm = 180 + math.degrees(np.angle(L(wc)))
+        pm = pm - 360 if pm > 180 else pm
+        pms.append((pm, wc))
+        dms.append(max(0.0, math.radians(pm)) / wc)
+    out["pm"], out["wc"] = min(pms) if pms else (math.inf, 0.0)
+    out["dm"] = min(dms) if dms else math.inf
+    gms = []
+    im = l.imag
+    for i in np.nonzero(np.sign(im[:-1]) != np.sign(im[1:]))[0]:
+        if l.real[i] + l.real[i + 1] < 0:
+            wx = optimize.brentq(lambda v: L(v).imag, w[i], w[i + 1], xtol=1e-14, rtol=1e-14)
+            g = -1 / L(wx).real
+            if g > 0:
+                gms.append(g)
+    out["gm"] = min(gms, key=lambda g: abs(math.log(g))) if gms else math.inf
+    # bandwidth: first w with |T| < |T(0)| / sqrt 2 (T(0) = 1 with an integrator in the loop)
+    integrating = ki > 0 or den[-1] == 0
+    t0 = 1.0 if integrating else abs(np.polyval(num, 0) / np.polyval(den, 0) * kp / (1 + np.polyval(num, 0) / np.polyval(den, 0) * kp))
+    below = np.nonzero(np.abs(T) < t0 / math.sqrt(2))[0]
+    lo = 1e-3 / 1.0
+    below = below[w[below] > 1e-3 * 0.01]
+    if len(below):
+        i = below[0]
+        out["bandwidth"] = optimize.brentq(lambda v: abs(L(v) / (1 + L(v))) - t0 / math.sqrt(2), w[i - 1], w[i], xtol=1e-14)
+    return out
+
+
+def poles_reference(spec, x):
+    P, C, kv, num, den, delay, (kp, ki, kd, tf) = loop_functions(spec, x)
+    if ki > 0 and kd > 0:
+        num_c, den_c = [kd + kp * tf, kp + ki * tf, ki], [tf, 1, 0]
+    elif ki > 0:
+        num_c, den_c = [kp, ki], [1, 0]
+    elif kd > 0:
+        num_c, den_c = [kp * tf + kd, kp], [tf, 1]
+    else:
+        num_c, den_c = [kp], [1]
+    order = int(kv.get("pade", 6))
+    if delay > 0:  # scipy's Pade of e^(-x) from its Taylor series, x = s L
+        p, q = scipy_pade([(-1) ** k / math.factorial(k) for k in range(2 * order + 1)], order)
+        qn = [c * delay ** k for k, c in zip(range(order, -1, -1), p.coeffs)]
+        qd = [c * delay ** k for k, c in zip(range(order, -1, -1), q.coeffs)]
+    else:
+        qn, qd = [1.0], [1.0]
+    chr_ = np.polyadd(np.polymul(np.polymul(den, den_c), qd), np.polymul(np.polymul(num, num_c), qn))
+    r = np.roots(chr_)
+    return {"spectral_abscissa": r.real.max(), "damping_min": min(-p.real / abs(p) if abs(p) > 0 else 0.0 for p in r)}
+
+
+def sampled_reference(spec, x):
+    """The documented discrete law on scipy's ZOH of scipy's realisation."""
+    P, C, kv, num, den, delay, (kp, ki, kd, tf) = loop_functions(spec, x)
+    dt, horizon = float(kv["dt"]), float(kv["horizon"])
+    b = float(kv.get("b", 1.0))
+    A, B, Cm, D = signal.tf2ss(num, den)
+    Ad, Bd, Cd, Dd, _ = signal.cont2discrete((A, B, Cm, D), dt, method="zoh")
+    n, d = int(round(horizon / dt)), int(round(delay / dt))
+    ad = tf / (tf + dt) if kd > 0 else 0.0
+    bd = kd / (tf + dt) if kd > 0 else 0.0
+
+    def run(r, load):
+        xs = np.zeros(A.shape[0])
+        line = [0.0] * d
+        integral = deriv = y_prev = 0.0
+        ys, us = [], []
+        for k in range(n + 1):
+            y = float(Cd @ xs)
+            if k > 0:
+                deriv = ad * deriv - bd * (y - y_prev)
+            e = r - y
+            u = kp * (b * r - y) + integral + deriv
+            integral += ki * dt * e
+            y_prev = y
+            ys.append(y)
+            us.append(u)
+            v = u + load
+            if d:
+                line.append(v)
+                v = line.pop(0)
+            xs = Ad @ xs + Bd[:, 0] * v
+        return np.array(ys), np.array(us)
+    t = np.arange(n + 1) * dt
+    y, u = run(1.0, 0.0)
+    yl, _ = run(0.0, 1.0)
+    integrating = ki > 0 or den[-1] == 0
+    g0 = num[-1] / den[-1] if den[-1] != 0 else math.inf
+    final = 1.0 if integrating else g0 * kp / (1 + g0 * kp)
+    t10 = t[np.argmax(y / final >= 0.1)]
+    t90 = t[np.argmax(y / final >= 0.9)]
+    outside = np.nonzero(np.abs(y - final) > 0.02 * abs(final))[0]
+    return {"iae_setpoint": np.abs(1 - y).sum() * dt, "itae_setpoint": (t * np.abs(1 - y)).sum() * dt,
+            "overshoot": 100 * max(0.0, (y - final).max() / abs(final)), "rise_time": t90 - t10,
+            "settling_time": t[outside[-1]] if len(outside) else 0.0, "peak_u": np.abs(u).max(),
+            "iae_load": np.abs(yl).sum() * dt, "peak_load": np.abs(yl).max()}
+
+
+def gaintune_points(cli, tmp_path, spec, points):
+    names = ["kp", "ki", "kd"][:len(points[0])]
+    f = tmp_path / "points.json"
+    f.write_text(json.dumps([dict(zip(names, p)) for p in points]))
+    out = cli("simulate", "--problem", spec, "--points", str(f)).stdout
+    return [json.loads(line) for line in out.splitlines() if line.strip()]
+
+
+@pytest.mark.parametrize("spec,points", LOOPS, ids=[s.split(":", 1)[1][:40] for s, _ in LOOPS])
+def test_lti_metrics_match_an_independent_computation(spec, points, cli, tmp_path):
+    for x, got in zip(points, gaintune_points(cli, tmp_path, spec, points)):
+        m = got["metrics"]
+        assert got["status"] == "ok", (spec, x, got["status"])
+        assert m["rhp_poles"] == 0
+        ref = frequency_reference(spec, x)
+        for key in ("ms", "mt", "cs_peak", "pm", "wc", "dm", "gm", "bandwidth"):
+            if key not in ref:
+                continue
+            want, have = ref[key], m[key]
+            if want == math.inf:
+                assert have is None, (spec, x, key, have)  # +inf is written as null (docs/lti.md)
+            else:
+                assert have == pytest.approx(want, rel=5e-3, abs=1e-9), (spec, x, key)
+        for key, want in poles_reference(spec, x).items():
+            assert m[key] == pytest.approx(want, rel=1e-6, abs=1e-9), (spec, x, key)
+        for key, want in sampled_reference(spec, x).items():
+            assert m[key] == pytest.approx(want, rel=1e-7, abs=1e-9), (spec, x, key)
+
+
+def test_the_sampled_step_is_the_continuous_one_to_the_discretisation(cli, tmp_path):
+    # 1/(s+1)^4 under a PI at dt = 0.01: the sampled loop's set-point IAE within 1 % of the
+    # continuous closed loop's (scipy.signal.step of P C / (1 + P C)): the discrete integral and
+    # the zero-order hold are O(dt).
+    spec = "lti:num=1,den=1+4+6+4+1,controller=pi,dt=0.01,horizon=40"
+    x = (0.8, 0.35)
+    got = gaintune_points(cli, tmp_path, spec, [x])[0]["metrics"]
+    num_l = np.polymul([1.0], [x[0], x[1]])
+    den_l = np.polymul([1, 4, 6, 4, 1], [1, 0])
+    t = np.linspace(0, 40, 40001)
+    _, y = signal.step((num_l, np.polyadd(den_l, num_l)), T=t)
+    iae = np.trapz(np.abs(1 - y), t)
+    assert got["iae_setpoint"] == pytest.approx(iae, rel=1e-2)
+
+
+def test_unstable_loops_are_found_and_penalised(cli, tmp_path):
+    # 1/(s+1)^4 with kp beyond the ultimate gain 4: unstable, by Nyquist and by the poles.
+    got = gaintune_points(cli, tmp_path, "lti:controller=pi,kp_max=20,ki_max=5", [(6.0, 0.5)])[0]
+    m = got["metrics"]
+    assert got["status"] == "unstable" and m["rhp_poles"] == 2 and m["spectral_abscissa"] > 0
+    assert 1e6 <= m["cost"] < 1.01e6
+    assert m["ms"] == m["iae_setpoint"] == 1e6 and m["pm"] == -180 and m["gm"] == 0  # the documented penalty values
+    # The unstable plant 1/((s-1)(s+2)) under too small a gain: its open-loop pole stays.
+    got = gaintune_points(cli, tmp_path, "lti:den=1+1-2,controller=pi,kp_max=20,ki_max=20", [(1.0, 0.5)])[0]
+    assert got["status"] == "unstable" and got["metrics"]["rhp_poles"] >= 1
+
+
+@pytest.mark.parametrize("spec,message", [
+    ("lti:num=1+2+3,den=1+1", "problem lti: num has degree 2, den 1: the plant must be strictly proper"),
+    ("lti:num=1+1,den=1+1", "num has degree 1, den 1: the plant must be strictly proper (deg num < deg den; direct feedthrough is not supported)"),
+    ("lti:num=0+1,den=1+1", "problem lti: num: the leading coefficient is 0"),
+    ("lti:num=1,den=1+nan", "problem lti: den: 'nan' is not a finite number"),
+    ("lti:num=1,den=1+x", "problem lti: den: 'x' is not a finite number"),
+    ("lti:num=1,den=", "problem lti: den: empty"),
+    ("lti:num=1+0,den=1+1+1", "problem lti: num: a zero at s = 0"),
+    ("lti:num=1,den=1+1,controller=pi", "has no ultimate point (its phase never reaches -180 degrees): give the bounds kp_max, ki_max"),
+    ("lti:num=1,den=1-1,controller=pi", "has no ultimate point (it is unstable)"),
+    ("lti:num=1,den=1+0,delay=0.15,dt=0.1,horizon=10,controller=pi,kp_max=1,ki_max=1", "problem lti: delay with dt"),
+    ("lti:num=1,den=1+1,controller=pi,N=5,kp_max=1,ki_max=1", "parameter 'N' does not apply here (it applies to controller=pid)"),
+    ("lti:num=1,den=1+1+1+1+1+1+1+1+1+1,kp_max=1,ki_max=1,kd_max=1", "problem lti: den: a plant of order 9; at most 8"),
+])
+def test_bad_lti_specs_are_one_line_errors(spec, message, cli, tmp_path):
+    p = cli("tune", "--problem", spec, "--optimizer", "cmaes", "--budget", "10", "--out", str(tmp_path / "r"), check=False)
+    assert p.returncode == 2 and message in p.stderr and p.stderr.count("\n") == 1, p.stderr
+    assert not (tmp_path / "r").exists()
+
+
+def test_requirements_on_margins_tune_like_pidtune(cli, tmp_path):
+    # pidtune-like: the least load IAE with pm > 60 and ms < 1.4 on 1/(s+1)^4; the margins hold
+    # at the optimum, which is better than the Ziegler-Nichols point's IAE yet more robust.
+    spec = "lti:controller=pid,require=pm>60+ms<1.4"
+    cli("tune", "--problem", spec, "--optimizer", "cmaes", "--budget", "1500", "--seed", "1", "--out", str(tmp_path / "r"))
+    d = json.loads((tmp_path / "r" / "result.json").read_text())
+    assert d["best_violation"] == 0.0
+    best = d["closed_loop"]["best"]["metrics"]
+    zn = d["closed_loop"]["references"]["zn"]["metrics"]
+    assert best["pm"] > 60 and best["ms"] < 1.4 and zn["ms"] > 1.4
+    # The gain margin of 1/(s+1)^4 under PID is finite; with gm> on a loop without a phase
+    # crossover (+inf) the requirement holds.
+    x = dict(zip(["kp", "ki", "kd"], d["best_x"]))
+    f = tmp_path / "p.json"
+    f.write_text(json.dumps([x]))
+    got = json.loads(cli("simulate", "--problem", spec, "--points", str(f)).stdout)
+    assert got["metrics"]["cost"] == d["best_f"]
+    first = cli("tune", "--problem", "lti:num=1,den=1+1,controller=pi,kp_max=10,ki_max=10,require=gm>3", "--optimizer", "cmaes",
+                "--budget", "200", "--out", str(tmp_path / "g"))
+    g = json.loads((tmp_path / "g" / "result.json").read_text())
+    assert g["best_violation"] == 0.0 and g["closed_loop"]["best"]["metrics"]["gm"] is None
