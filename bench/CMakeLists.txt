@@ -17,3 +17,5 @@ add_executable(bench_plugin_kernel bench_plugin_kernel.cpp ${PROJECT_SOURCE_DIR}
 target_include_directories(bench_plugin_kernel PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_compile_options(bench_plugin_kernel PRIVATE -Wno-psabi)
 target_link_libraries(bench_plugin_kernel PRIVATE gaintune_problems benchmark::benchmark)
+add_executable(bench_lti bench_lti.cpp)
+target_link_libraries(bench_lti PRIVATE gaintune_problems benchmark::benchmark)

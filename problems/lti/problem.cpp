@@ -144,7 +144,10 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     return {{"zn", "Ziegler-Nichols frequency-response rule from the ultimate point (Ku, Tu)", x}};
   }
   std::vector<SeriesLayout> series_layout() const override {
-    return {{"setpoint", pid::SampledLoop::channels()}, {"load", pid::SampledLoop::channels()}};
+    return {{"setpoint", pid::SampledLoop::channels()},
+            {"load", pid::SampledLoop::channels()},
+            {"frequency", {"w", "mag_L_db", "zero_db", "phase_L_deg", "minus_180", "abs_S", "abs_T"}},
+            {"nyquist", {"re_L", "im_L", "re_ms", "im_ms"}}};
   }
   std::vector<std::string> metric_names() const override {
     std::vector<std::string> names;
@@ -171,16 +174,61 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
                       {"unstable_poles", static_cast<double>(unstable_), "the plant's poles in the right half plane"},
                       {"theta", theta_, "the time scale Theta of the grid (docs/lti.md)"}};
     if (with_series && status != "unstable") {
-      rep.series_names = {"setpoint", "load"};
+      for (const auto& l : series_layout()) rep.series_names.push_back(l.name);
       rep.series.push_back(std::move(sp_rec.series));
       rep.series.push_back(std::move(load_rec.series));
-      rep.figures = {{"setpoint", "unit set-point step", "setpoint", {{"t", "r"}, {"t", "y"}, {"t", "u"}}, "t", "", false},
-                     {"load", "unit load step at the plant input", "load", {{"t", "y"}, {"t", "u"}}, "t", "", false}};
+      add_frequency_series(c, values, rep);
     }
     return rep;
   }
 
  private:
+  /// The refined curve as Bode data (|L| in dB with the 0 dB line, the unwrapped phase with the
+  /// -180 deg line, |S|, |T|) and the Nyquist curve where |L| <= 3 with the Ms circle (centre -1,
+  /// radius 1/Ms: the curve touches it at the peak of |S|); the figures' titles give the margins.
+  void add_frequency_series(const Controller& c, const std::vector<double>& v, PointReport& rep) const {
+    const auto layout = series_layout();
+    TimeSeries freq(layout[2].channels), nyq(layout[3].channels);
+    double phase = 0.0;
+    cplx prev{};
+    bool first = true;
+    std::vector<cplx> near;
+    for (const auto& [w, l] : freq_->curve(c)) {
+      // Unwrapped: the rational part's phase step by step, then the delay's -w L exactly.
+      const cplx rational = l * std::polar(1.0, w * tf_.delay);
+      phase = first ? std::arg(rational) : phase + std::arg(rational / prev);
+      first = false, prev = rational;
+      const cplx sens = 1.0 / (1.0 + l);
+      const double deg = (phase - w * tf_.delay) * 180.0 / std::numbers::pi;
+      const double row[] = {w, 20.0 * std::log10(std::abs(l)), 0.0, deg, -180.0, std::abs(sens), std::abs(l * sens)};
+      // The Bode plot ends where the loop no longer matters: |L| < 0.01 and the phase (a delay
+      // turns it without bound) past -900 deg.
+      if (deg >= -900.0 || std::abs(l) >= 0.01) freq.add_row(row);
+      if (std::abs(l) <= 3.0) near.push_back(l);
+    }
+    const double radius = 1.0 / v[1];
+    for (std::size_t i = 0; i < near.size(); ++i) {
+      const double a = near.size() > 1 ? 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(near.size() - 1) : 0.0;
+      const double row[] = {near[i].real(), near[i].imag(), -1.0 + radius * std::cos(a), radius * std::sin(a)};
+      nyq.add_row(row);
+    }
+    rep.series.push_back(std::move(freq));
+    rep.series.push_back(std::move(nyq));
+    auto num = [](double x) { return std::isfinite(x) ? format_exact(std::round(x * 1000.0) / 1000.0) : std::string("inf"); };
+    rep.figures = {
+        {"setpoint", "unit set-point step", "setpoint", {{"t", "r"}, {"t", "y"}, {"t", "u"}}, "t", "", false},
+        {"load", "unit load step at the plant input", "load", {{"t", "y"}, {"t", "u"}}, "t", "", false},
+        {"bode_magnitude", "|L(jw)| in dB: gm " + num(v[4]) + " dB, crossover " + num(v[7]) + " rad/s",
+         "frequency", {{"w", "mag_L_db"}, {"w", "zero_db"}}, "w [rad/s]", "dB", false, true},
+        {"bode_phase", "arg L(jw): pm " + num(v[5]) + " deg at " + num(v[7]) + " rad/s, delay margin " + num(v[6]) + " s",
+         "frequency", {{"w", "phase_L_deg"}, {"w", "minus_180"}}, "w [rad/s]", "deg", false, true},
+        {"sensitivity", "|S(jw)| (Ms = " + num(v[1]) + ") and |T(jw)| (Mt = " + num(v[2]) + ")", "frequency",
+         {{"w", "abs_S"}, {"w", "abs_T"}}, "w [rad/s]", "", false, true},
+        {"nyquist", "Nyquist curve L(jw) where |L| <= 3, and the Ms circle", "nyquist", {{"re_L", "im_L"}, {"re_ms", "im_ms"}}, "Re L",
+         "Im L", true},
+    };
+  }
+
   static const std::vector<std::pair<std::string, std::string>>& metric_help() {
     static const std::vector<std::pair<std::string, std::string>> m = {
         {"cost", "the objective (cost=...; a finite penalty when the loop is unstable, docs/lti.md)"},

@@ -1,6 +1,7 @@
 #include "problems/pid/loop.hpp"
 
 #include <boost/math/tools/minima.hpp>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -224,6 +225,23 @@ void SampledLoop::set_plant(const DiscretePlant& d, const std::string& what) {
 }
 
 SampledLoop::Result SampledLoop::run(const Controller& c, double r, double dist, closed_loop::SeriesRecorder* rec, double target, double band) const {
+  // The state count as a constant of the loop (unrolled products; the same operations in the
+  // same order as a runtime count).
+  switch (n_) {
+    case 1: return run_states<1>(c, r, dist, rec, target, band);
+    case 2: return run_states<2>(c, r, dist, rec, target, band);
+    case 3: return run_states<3>(c, r, dist, rec, target, band);
+    case 4: return run_states<4>(c, r, dist, rec, target, band);
+    case 5: return run_states<5>(c, r, dist, rec, target, band);
+    case 6: return run_states<6>(c, r, dist, rec, target, band);
+    case 7: return run_states<7>(c, r, dist, rec, target, band);
+    default: return run_states<8>(c, r, dist, rec, target, band);
+  }
+}
+
+template <std::size_t N>
+SampledLoop::Result SampledLoop::run_states(const Controller& c, double r, double dist, closed_loop::SeriesRecorder* rec, double target,
+                                            double band) const {
   const closed_loop::TimeGrid& g = *grid_;
   const double h = g.dt();
   const std::size_t steps = g.steps();
@@ -235,7 +253,8 @@ SampledLoop::Result SampledLoop::run(const Controller& c, double r, double dist,
   const double ad = c.kd > 0.0 ? (std::isfinite(tf) ? tf / (tf + h) : 1.0) : 0.0;
   const double bd = c.kd > 0.0 && std::isfinite(tf) ? c.kd / (tf + h) : 0.0;
   std::array<double, kMaxStates> x{}, xn{};
-  std::array<double, kMaxDelaySteps + 1> line{};  // v(k - delay) .. v(k - 1): the delay line
+  std::array<double, kMaxDelaySteps + 1> line;  // v(k - delay) .. v(k - 1): the delay line (its first delay_ entries)
+  std::fill_n(line.begin(), delay_, 0.0);
   std::size_t head = 0;
   double integral = 0.0, deriv = 0.0, y_prev = 0.0;
   Result res;
@@ -243,7 +262,7 @@ SampledLoop::Result SampledLoop::run(const Controller& c, double r, double dist,
     const double t = g.time(k);
     const double v_old = delay_ ? line[head] : 0.0;  // the plant input delay_ samples ago
     double y = d_ * v_old;
-    for (std::size_t i = 0; i < n_; ++i) y += c_[i] * x[i];
+    for (std::size_t i = 0; i < N; ++i) y += c_[i] * x[i];
     if (!(std::abs(y) <= 1e6)) {  // divergence (or NaN): the finite penalty of the layer
       res.diverged = true;
       res.t_fail = t;
@@ -268,12 +287,12 @@ SampledLoop::Result SampledLoop::run(const Controller& c, double r, double dist,
       line[head] = v;
       head = head + 1 == delay_ ? 0 : head + 1;
     }
-    for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t i = 0; i < N; ++i) {
       double s = gamma_[i] * v_now;
-      for (std::size_t j = 0; j < n_; ++j) s += phi_[i * kMaxStates + j] * x[j];
+      for (std::size_t j = 0; j < N; ++j) s += phi_[i * kMaxStates + j] * x[j];
       xn[i] = s;
     }
-    x = xn;
+    std::copy_n(xn.begin(), N, x.begin());  // the N states only (a whole-array copy is a memcpy call per step)
   }
   res.error = err.finish(h, res.diverged);
   res.input = inp.finish(h);

@@ -112,6 +112,8 @@ class SampledLoop {
 
  private:
   Result run(const Controller& c, double r, double d, closed_loop::SeriesRecorder* rec, double target = 1.0, double band = 0.02) const;
+  template <std::size_t N>
+  Result run_states(const Controller& c, double r, double d, closed_loop::SeriesRecorder* rec, double target, double band) const;
   void set_plant(const DiscretePlant& d, const std::string& what);
   const closed_loop::TimeGrid* grid_;
   std::size_t n_ = 0, delay_ = 0;

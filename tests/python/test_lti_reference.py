@@ -269,3 +269,13 @@ def test_requirements_on_margins_tune_like_pidtune(cli, tmp_path):
                 "--budget", "200", "--out", str(tmp_path / "g"))
     g = json.loads((tmp_path / "g" / "result.json").read_text())
     assert g["best_violation"] == 0.0 and g["closed_loop"]["best"]["metrics"]["gm"] is None
+
+
+def test_figures_bode_nyquist_and_steps(cli, tmp_path):
+    d = tmp_path / "fig"
+    cli("simulate", "--problem", "lti:num=1,den=1+4+6+4+1,delay=0.5", "--figures", str(d))
+    for name in ("setpoint", "load", "bode_magnitude", "bode_phase", "sensitivity", "nyquist"):
+        assert (d / f"{name}.png").stat().st_size > 10000, name
+    figures = json.loads((d / "figures.json").read_text())["figures"]
+    titles = {f["name"]: f["title"] for f in figures}
+    assert "gm 5.846 dB" in titles["bode_magnitude"] and "pm 51.652 deg" in titles["bode_phase"]
