@@ -3,6 +3,7 @@
 // closed-loop poles) and the exact zero-order-hold sampled loop (set-point and load steps).
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <memory>
@@ -38,6 +39,7 @@ struct LtiSpec {
   double settle_band = 0.02;
   int frequencies = 400, pade = 6;
   double kp_max = 0.0, ki_max = 0.0, kd_max = 0.0;
+  double u_max = 0.0, rate_max = 0.0, tt = -1.0;
 
   static const OptionTable<LtiSpec>& table() {
     static const auto t =
@@ -58,7 +60,11 @@ struct LtiSpec {
             .integer("pade", &LtiSpec::pade, 1, 10, "Pade order of the delay in the closed-loop poles")
             .real("kp_max", &LtiSpec::kp_max, 0.0, 1e12, "upper bound of kp (0 = auto: 3 x Ziegler-Nichols)")
             .real("ki_max", &LtiSpec::ki_max, 0.0, 1e12, "upper bound of ki (0 = auto)")
-            .real("kd_max", &LtiSpec::kd_max, 0.0, 1e12, "upper bound of kd (0 = auto)");
+            .real("kd_max", &LtiSpec::kd_max, 0.0, 1e12, "upper bound of kd (0 = auto)")
+            .real("u_max", &LtiSpec::u_max, 0.0, 1e12, "actuator saturation |u| <= u_max in the steps (0 = none)")
+            .real("rate_max", &LtiSpec::rate_max, 0.0, 1e12, "actuator rate limit |du/dt| <= rate_max in the steps (0 = none)")
+            .real("tt", &LtiSpec::tt, -1.0, 1e6,
+                  "back-calculation anti-windup time (-1 = auto: sqrt(Ti Td) for PID, Ti for PI, with a limit; 0 = none)");
     return t;
   }
 };
@@ -170,6 +176,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
                       {"kd", c.kd, "derivative gain, filter Tf = kd / (kp N)"},
                       {"Tf", c.filter_time(), "derivative filter time"},
                       {"b", c.b, "set-point weight"},
+                      {"tt", c.tt, "back-calculation tracking time (0: none)"},
                       {"integrators", static_cast<double>(integrators_), "the plant's integrators (poles at s = 0)"},
                       {"unstable_poles", static_cast<double>(unstable_), "the plant's poles in the right half plane"},
                       {"theta", theta_, "the time scale Theta of the grid (docs/lti.md)"}};
@@ -294,6 +301,15 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     Controller c;
     c.kp = x[0], c.ki = x[1], c.kd = pid_ ? x[2] : 0.0;
     c.N = spec_.N, c.b = spec_.b;
+    if (spec_.u_max > 0.0) c.u_max = spec_.u_max;
+    if (spec_.rate_max > 0.0) c.rate_max = spec_.rate_max;
+    // Astrom & Hagglund's rule for the tracking time: sqrt(Ti Td) with derivative action, Ti without.
+    if (c.limited() && spec_.tt < 0.0 && c.ki > 0.0) {
+      const double ti = c.kp > 0.0 ? c.kp / c.ki : 1.0 / c.ki, td = c.kp > 0.0 ? c.kd / c.kp : 0.0;
+      c.tt = td > 0.0 ? std::sqrt(ti * td) : ti;
+    } else if (spec_.tt > 0.0) {
+      c.tt = spec_.tt;
+    }
     return c;
   }
   /// The closed-loop characteristic polynomial den_P den_C Q(sL) + num_P num_C Q(-sL) (Q the
@@ -403,6 +419,12 @@ std::unique_ptr<Problem> make_lti(const std::vector<KeyValue>& kvs) {
 
 std::string lti_applies_to(const std::string& param, const std::map<std::string, std::string>& v) {
   if ((param == "N" || param == "kd_max") && v.at("controller") != "pid") return "controller=pid";
+  auto zero = [](const std::string& t) {
+    char* end = nullptr;
+    const double d = std::strtod(t.c_str(), &end);
+    return end != t.c_str() && *end == '\0' && d == 0.0;
+  };
+  if (param == "tt" && zero(v.at("u_max")) && zero(v.at("rate_max"))) return "u_max > 0 or rate_max > 0";
   return "";
 }
 

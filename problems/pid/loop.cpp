@@ -256,7 +256,8 @@ SampledLoop::Result SampledLoop::run_states(const Controller& c, double r, doubl
   std::array<double, kMaxDelaySteps + 1> line;  // v(k - delay) .. v(k - 1): the delay line (its first delay_ entries)
   std::fill_n(line.begin(), delay_, 0.0);
   std::size_t head = 0;
-  double integral = 0.0, deriv = 0.0, y_prev = 0.0;
+  double integral = 0.0, deriv = 0.0, y_prev = 0.0, u_prev = 0.0;
+  const bool limited = c.limited();
   Result res;
   for (std::size_t k = 0; k <= steps; ++k) {
     const double t = g.time(k);
@@ -270,8 +271,16 @@ SampledLoop::Result SampledLoop::run_states(const Controller& c, double r, doubl
     }
     if (k > 0) deriv = ad * deriv - bd * (y - y_prev);
     const double e = r - y;
-    const double u = c.kp * (c.b * r - y) + integral + deriv;
-    integral += c.ki * h * e;
+    double u = c.kp * (c.b * r - y) + integral + deriv;
+    if (limited) {  // the actuator: rate limit, saturation, and the back-calculation of I
+      const double v = u;
+      u = std::clamp(u, u_prev - c.rate_max * h, u_prev + c.rate_max * h);
+      u = std::clamp(u, -c.u_max, c.u_max);
+      integral += c.ki * h * e + (c.tt > 0.0 ? h / c.tt * (u - v) : 0.0);
+      u_prev = u;
+    } else {
+      integral += c.ki * h * e;
+    }
     y_prev = y;
     err.add(k, t, std::abs(e));
     inp.add(k, {u});

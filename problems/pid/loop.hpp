@@ -3,6 +3,7 @@
 // filter and set-point weighting), its frequency response, the robustness analysis (Ms and
 // closed-loop stability by the Nyquist criterion) and the sampled closed-loop simulation.
 #include <array>
+#include <cmath>
 #include <complex>
 #include <cstddef>
 #include <functional>
@@ -22,6 +23,11 @@ struct Controller {
   double kp = 0.0, ki = 0.0, kd = 0.0;
   double N = 10.0;  // derivative filter
   double b = 1.0;   // set-point weight
+  /// The actuator, in the sampled loop only (the frequency analysis is of the linear loop):
+  /// |u| <= u_max, |u(k) - u(k-1)| <= rate_max h (from u = 0 at rest), and back-calculation
+  /// anti-windup I += (h / tt) (u - v) with v the controller's unlimited output (tt = 0: none).
+  double u_max = HUGE_VAL, rate_max = HUGE_VAL, tt = 0.0;
+  bool limited() const { return u_max < HUGE_VAL || rate_max < HUGE_VAL; }
   double filter_time() const;  // Tf (0 without derivative action, +inf for kp = 0)
   /// C(j w) of the feedback path (b does not enter the loop).
   std::complex<double> response(double w) const;

@@ -26,6 +26,9 @@ LOOPS = [
     ("lti:num=1,den=0.015625+0.234375+0.984375+1.875+1,controller=pid,dt=0.01,horizon=30", [(3.0, 2.0, 0.5)]),
     ("lti:num=1,den=1+0,delay=0.2,controller=pi,dt=0.002,horizon=20,kp_max=10,ki_max=10", [(2.0, 0.5), (4.0, 1.0)]),
     ("lti:num=1,den=1+8+28+56+70+56+28+8+1,controller=pi,dt=0.02,horizon=100", [(0.5, 0.1)]),
+    # the actuator: saturation with the automatic tracking time, and a rate limit with a given one
+    ("lti:num=1,den=1+2+1,controller=pi,kp_max=10,ki_max=10,dt=0.01,horizon=30,u_max=1.2", [(2.0, 1.0), (4.0, 2.0)]),
+    ("lti:num=1,den=1+4+6+4+1,controller=pid,dt=0.01,horizon=40,u_max=2,rate_max=3,tt=1.5", [(2.4, 0.76, 1.9)]),
 ]
 
 
@@ -135,11 +138,19 @@ def sampled_reference(spec, x):
     n, d = int(round(horizon / dt)), int(round(delay / dt))
     ad = tf / (tf + dt) if kd > 0 else 0.0
     bd = kd / (tf + dt) if kd > 0 else 0.0
+    u_max = float(kv.get("u_max", 0)) or math.inf
+    rate = float(kv.get("rate_max", 0)) or math.inf
+    limited = u_max < math.inf or rate < math.inf
+    tt = float(kv.get("tt", -1))
+    if limited and tt < 0 and ki > 0:  # Astrom & Hagglund: sqrt(Ti Td), or Ti without derivative action
+        ti, td = kp / ki, (kd / kp if kp > 0 else 0.0)
+        tt = math.sqrt(ti * td) if td > 0 else ti
+    tt = max(tt, 0.0)
 
     def run(r, load):
         xs = np.zeros(A.shape[0])
         line = [0.0] * d
-        integral = deriv = y_prev = 0.0
+        integral = deriv = y_prev = u_prev = 0.0
         ys, us = [], []
         for k in range(n + 1):
             y = float(Cd @ xs)
@@ -147,7 +158,14 @@ def sampled_reference(spec, x):
                 deriv = ad * deriv - bd * (y - y_prev)
             e = r - y
             u = kp * (b * r - y) + integral + deriv
-            integral += ki * dt * e
+            if limited:
+                v0 = u
+                u = min(max(u, u_prev - rate * dt), u_prev + rate * dt)
+                u = min(max(u, -u_max), u_max)
+                integral += ki * dt * e + (dt / tt * (u - v0) if tt > 0 else 0.0)
+                u_prev = u
+            else:
+                integral += ki * dt * e
             y_prev = y
             ys.append(y)
             us.append(u)
@@ -279,3 +297,14 @@ def test_figures_bode_nyquist_and_steps(cli, tmp_path):
     figures = json.loads((d / "figures.json").read_text())["figures"]
     titles = {f["name"]: f["title"] for f in figures}
     assert "gm 5.846 dB" in titles["bode_magnitude"] and "pm 51.652 deg" in titles["bode_phase"]
+
+
+def test_back_calculation_removes_the_windup(cli, tmp_path):
+    # A PI on 1/(s+1)^2 saturated at 1.2: without anti-windup (tt=0) the integrator winds up and
+    # the step overshoots 14 %; back-calculation (tt = Ti, the default) removes it and settles sooner.
+    base = "lti:num=1,den=1+2+1,controller=pi,kp_max=10,ki_max=10,dt=0.01,horizon=30"
+    x = [(2.0, 1.0)]
+    free, wound, aw = (gaintune_points(cli, tmp_path, base + extra, x)[0]["metrics"] for extra in ("", ",u_max=1.2,tt=0", ",u_max=1.2"))
+    assert free["peak_u"] > 2.0 and wound["peak_u"] == aw["peak_u"] == 1.2
+    assert wound["overshoot"] > 10.0 and aw["overshoot"] < 1.0 and aw["settling_time"] < wound["settling_time"]
+    assert free["ms"] == wound["ms"] == aw["ms"]  # the frequency metrics are the linear loop's
