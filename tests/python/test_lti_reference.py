@@ -308,3 +308,24 @@ def test_back_calculation_removes_the_windup(cli, tmp_path):
     assert free["peak_u"] > 2.0 and wound["peak_u"] == aw["peak_u"] == 1.2
     assert wound["overshoot"] > 10.0 and aw["overshoot"] < 1.0 and aw["settling_time"] < wound["settling_time"]
     assert free["ms"] == wound["ms"] == aw["ms"]  # the frequency metrics are the linear loop's
+
+
+def test_the_shipped_lti_suite_runs_and_meets_its_requirements(cli, tmp_path):
+    # experiments/lti.toml (docs/lti.md) at 2 seeds: CMA-ES meets every requirement on its three
+    # problems, and beats the infeasible Ziegler-Nichols point; the front has a hypervolume.
+    import os
+    src = os.path.join(os.path.dirname(__file__), "..", "..", "experiments", "lti.toml")
+    suite = tmp_path / "lti.toml"
+    suite.write_text(open(src).read().replace("seeds = 5", "seeds = 2"))
+    cli("run", str(suite), "--out", str(tmp_path / "out"), "--quiet")
+    rows = json.loads(cli("results", str(tmp_path / "out"), "--format", "json").stdout)["rows"]
+    assert len(rows) == (2 + 3 + 3 + 1) * 2
+    for r in rows:
+        if r["optimizer"] == "CMA-ES":
+            assert r["best_violation"] == 0.0, r["problem"]
+        if r["optimizer"] == "ZN":
+            assert r["best_violation"] > 0.0, r["problem"]  # ZN is too aggressive for these requirements
+        if r["optimizer"] == "NSGA-II":
+            assert r["hypervolume"] > 0.0 and r["front_size"] >= 5
+    cli("report", str(tmp_path / "out"), "--quiet")
+    assert (tmp_path / "out" / "report" / "report.html").stat().st_size > 10000
