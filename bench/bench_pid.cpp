@@ -37,6 +37,21 @@ void BM_PidLoadSimulation(benchmark::State& state) {
 }
 BENCHMARK(BM_PidLoadSimulation)->Unit(benchmark::kMicrosecond);
 
+// Both responses one after the other, and in one time loop (SampledLoop::setpoint_and_load).
+void BM_PidTwoResponses(benchmark::State& state) {
+  const PidProblem& p = problem();
+  const Controller c = p.controller(p.default_point());
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      benchmark::DoNotOptimize(p.loop().setpoint(c).error.iae);
+      benchmark::DoNotOptimize(p.loop().load(c).error.iae);
+    } else {
+      benchmark::DoNotOptimize(p.loop().setpoint_and_load(c, nullptr, nullptr).first.error.iae);
+    }
+  }
+}
+BENCHMARK(BM_PidTwoResponses)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <numbers>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "core/options.hpp"
@@ -355,8 +356,9 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     } else {
       simulated = true;
       const double target = integrators_ > 0 || c.ki > 0.0 ? 1.0 : tf_.static_gain() * c.kp / (1.0 + tf_.static_gain() * c.kp);
-      if (values || spec_.cost != "iae_load") sp = loop_->setpoint(c, sp_rec, target, spec_.settle_band);
-      if (values || spec_.cost == "iae_load") load = loop_->load(c, load_rec);
+      if (values) std::tie(sp, load) = loop_->setpoint_and_load(c, sp_rec, load_rec, target, spec_.settle_band);
+      else if (spec_.cost != "iae_load") sp = loop_->setpoint(c, sp_rec, target, spec_.settle_band);
+      else load = loop_->load(c, load_rec);
       const pid::SampledLoop::Result& run = spec_.cost == "iae_load" ? load : sp;
       if (run.diverged || (values && (sp.diverged || load.diverged)))
         cost = closed_loop::failure_cost(std::min(sp.diverged ? sp.t_fail : inf, load.diverged ? load.t_fail : inf), grid_.horizon());

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "core/error.hpp"
@@ -225,88 +226,121 @@ void SampledLoop::set_plant(const DiscretePlant& d, const std::string& what) {
 }
 
 SampledLoop::Result SampledLoop::run(const Controller& c, double r, double dist, closed_loop::SeriesRecorder* rec, double target, double band) const {
+  std::array<Result, 1> out;
+  dispatch<1>(c, {Input{r, dist, target, rec}}, out, band);
+  return out[0];
+}
+
+std::pair<SampledLoop::Result, SampledLoop::Result> SampledLoop::setpoint_and_load(const Controller& c, closed_loop::SeriesRecorder* sp_rec,
+                                                                                  closed_loop::SeriesRecorder* load_rec, double target,
+                                                                                  double band) const {
+  std::array<Result, 2> out;
+  dispatch<2>(c, {Input{1.0, 0.0, target, sp_rec}, Input{0.0, 1.0, 1.0, load_rec}}, out, band);
+  return {out[0], out[1]};
+}
+
+template <std::size_t M>
+void SampledLoop::dispatch(const Controller& c, const std::array<Input, M>& in, std::array<Result, M>& out, double band) const {
   // The state count as a constant of the loop (unrolled products; the same operations in the
   // same order as a runtime count).
   switch (n_) {
-    case 1: return run_states<1>(c, r, dist, rec, target, band);
-    case 2: return run_states<2>(c, r, dist, rec, target, band);
-    case 3: return run_states<3>(c, r, dist, rec, target, band);
-    case 4: return run_states<4>(c, r, dist, rec, target, band);
-    case 5: return run_states<5>(c, r, dist, rec, target, band);
-    case 6: return run_states<6>(c, r, dist, rec, target, band);
-    case 7: return run_states<7>(c, r, dist, rec, target, band);
-    default: return run_states<8>(c, r, dist, rec, target, band);
+    case 1: return run_states<1, M>(c, in, out, band);
+    case 2: return run_states<2, M>(c, in, out, band);
+    case 3: return run_states<3, M>(c, in, out, band);
+    case 4: return run_states<4, M>(c, in, out, band);
+    case 5: return run_states<5, M>(c, in, out, band);
+    case 6: return run_states<6, M>(c, in, out, band);
+    case 7: return run_states<7, M>(c, in, out, band);
+    default: return run_states<8, M>(c, in, out, band);
   }
 }
 
-template <std::size_t N>
-SampledLoop::Result SampledLoop::run_states(const Controller& c, double r, double dist, closed_loop::SeriesRecorder* rec, double target,
-                                            double band) const {
+template <std::size_t N, std::size_t M>
+void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in, std::array<Result, M>& out, double band) const {
+  // M responses of the same loop in one time loop: each chain's arithmetic is the one-response
+  // loop's, operation for operation; the chains are independent, so the processor overlaps them.
   const closed_loop::TimeGrid& g = *grid_;
   const double h = g.dt();
   const std::size_t steps = g.steps();
-  closed_loop::ErrorAccumulator err(g.second_half_start(), 0.02);
-  closed_loop::InputAccumulator<1> inp(g.second_half_start(), {0.0});
-  closed_loop::StepAccumulator step(r == 0.0 ? 1.0 : target, band);
   // Controller discretisation: I(k+1) = I(k) + ki h e(k); D(k) = ad D(k-1) - bd (y(k) - y(k-1)).
   const double tf = c.filter_time();
   const double ad = c.kd > 0.0 ? (std::isfinite(tf) ? tf / (tf + h) : 1.0) : 0.0;
   const double bd = c.kd > 0.0 && std::isfinite(tf) ? c.kd / (tf + h) : 0.0;
-  std::array<double, kMaxStates> x{}, xn{};
-  std::array<double, kMaxDelaySteps + 1> line;  // v(k - delay) .. v(k - 1): the delay line (its first delay_ entries)
-  std::fill_n(line.begin(), delay_, 0.0);
-  std::size_t head = 0;
-  double integral = 0.0, deriv = 0.0, y_prev = 0.0, u_prev = 0.0;
   const bool limited = c.limited();
-  Result res;
-  for (std::size_t k = 0; k <= steps; ++k) {
-    const double t = g.time(k);
-    const double v_old = delay_ ? line[head] : 0.0;  // the plant input delay_ samples ago
-    double y = d_ * v_old;
-    for (std::size_t i = 0; i < N; ++i) y += c_[i] * x[i];
-    if (!(std::abs(y) <= 1e6)) {  // divergence (or NaN): the finite penalty of the layer
-      res.diverged = true;
-      res.t_fail = t;
-      break;
-    }
-    if (k > 0) deriv = ad * deriv - bd * (y - y_prev);
-    const double e = r - y;
-    double u = c.kp * (c.b * r - y) + integral + deriv;
-    if (limited) {  // the actuator: rate limit, saturation, and the back-calculation of I
-      const double v = u;
-      u = std::clamp(u, u_prev - c.rate_max * h, u_prev + c.rate_max * h);
-      u = std::clamp(u, -c.u_max, c.u_max);
-      integral += c.ki * h * e + (c.tt > 0.0 ? h / c.tt * (u - v) : 0.0);
-      u_prev = u;
-    } else {
-      integral += c.ki * h * e;
-    }
-    y_prev = y;
-    err.add(k, t, std::abs(e));
-    inp.add(k, {u});
-    step.add(t, y);
-    if (rec && rec->wants(k)) {
-      const double row[] = {t, r, dist, y, u, e};
-      rec->series.add_row(row);
-    }
-    const double v = u + dist;  // the load enters at the process input
-    double v_now = v;
-    if (delay_) {
-      v_now = line[head];
-      line[head] = v;
-      head = head + 1 == delay_ ? 0 : head + 1;
-    }
-    for (std::size_t i = 0; i < N; ++i) {
-      double s = gamma_[i] * v_now;
-      for (std::size_t j = 0; j < N; ++j) s += phi_[i * kMaxStates + j] * x[j];
-      xn[i] = s;
-    }
-    std::copy_n(xn.begin(), N, x.begin());  // the N states only (a whole-array copy is a memcpy call per step)
+  struct Chain {
+    Chain(closed_loop::ErrorAccumulator e, closed_loop::InputAccumulator<1> i, closed_loop::StepAccumulator s) : err(e), inp(i), step(s) {}
+    closed_loop::ErrorAccumulator err;
+    closed_loop::InputAccumulator<1> inp;
+    closed_loop::StepAccumulator step;
+    std::array<double, kMaxStates> x{}, xn{};
+    std::array<double, kMaxDelaySteps + 1> line;  // v(k - delay) .. v(k - 1): the delay line (its first delay_ entries)
+    double integral = 0.0, deriv = 0.0, y_prev = 0.0, u_prev = 0.0;
+    bool alive = true;
+  };
+  std::array<std::optional<Chain>, M> chains;
+  for (std::size_t m = 0; m < M; ++m) {
+    chains[m].emplace(closed_loop::ErrorAccumulator(g.second_half_start(), 0.02), closed_loop::InputAccumulator<1>(g.second_half_start(), {0.0}),
+                      closed_loop::StepAccumulator(in[m].r == 0.0 ? 1.0 : in[m].target, band));
+    std::fill_n(chains[m]->line.begin(), delay_, 0.0);
+    out[m] = Result{};
   }
-  res.error = err.finish(h, res.diverged);
-  res.input = inp.finish(h);
-  res.step = step.finish(h, res.diverged);
-  return res;
+  std::size_t head = 0, alive = M;
+  for (std::size_t k = 0; k <= steps && alive > 0; ++k) {
+    const double t = g.time(k);
+    for (std::size_t m = 0; m < M; ++m) {
+      Chain& ch = *chains[m];
+      if (!ch.alive) continue;
+      const double r = in[m].r, dist = in[m].dist;
+      const double v_old = delay_ ? ch.line[head] : 0.0;  // the plant input delay_ samples ago
+      double y = d_ * v_old;
+      for (std::size_t i = 0; i < N; ++i) y += c_[i] * ch.x[i];
+      if (!(std::abs(y) <= 1e6)) {  // divergence (or NaN): the finite penalty of the layer
+        out[m].diverged = true;
+        out[m].t_fail = t;
+        ch.alive = false;
+        --alive;
+        continue;
+      }
+      if (k > 0) ch.deriv = ad * ch.deriv - bd * (y - ch.y_prev);
+      const double e = r - y;
+      double u = c.kp * (c.b * r - y) + ch.integral + ch.deriv;
+      if (limited) {  // the actuator: rate limit, saturation, and the back-calculation of I
+        const double v = u;
+        u = std::clamp(u, ch.u_prev - c.rate_max * h, ch.u_prev + c.rate_max * h);
+        u = std::clamp(u, -c.u_max, c.u_max);
+        ch.integral += c.ki * h * e + (c.tt > 0.0 ? h / c.tt * (u - v) : 0.0);
+        ch.u_prev = u;
+      } else {
+        ch.integral += c.ki * h * e;
+      }
+      ch.y_prev = y;
+      ch.err.add(k, t, std::abs(e));
+      ch.inp.add(k, {u});
+      ch.step.add(t, y);
+      if (in[m].rec && in[m].rec->wants(k)) {
+        const double row[] = {t, r, dist, y, u, e};
+        in[m].rec->series.add_row(row);
+      }
+      const double v = u + dist;  // the load enters at the process input
+      double v_now = v;
+      if (delay_) {
+        v_now = ch.line[head];
+        ch.line[head] = v;
+      }
+      for (std::size_t i = 0; i < N; ++i) {
+        double s = gamma_[i] * v_now;
+        for (std::size_t j = 0; j < N; ++j) s += phi_[i * kMaxStates + j] * ch.x[j];
+        ch.xn[i] = s;
+      }
+      std::copy_n(ch.xn.begin(), N, ch.x.begin());  // the N states only (a whole-array copy is a memcpy call per step)
+    }
+    if (delay_) head = head + 1 == delay_ ? 0 : head + 1;
+  }
+  for (std::size_t m = 0; m < M; ++m) {
+    out[m].error = chains[m]->err.finish(h, out[m].diverged);
+    out[m].input = chains[m]->inp.finish(h);
+    out[m].step = chains[m]->step.finish(h, out[m].diverged);
+  }
 }
 
 }  // namespace gaintune::pid

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "problems/closed_loop/metrics.hpp"
@@ -113,13 +114,23 @@ class SampledLoop {
   Result setpoint(const Controller& c, closed_loop::SeriesRecorder* rec = nullptr, double target = 1.0, double band = 0.02) const {
     return run(c, 1.0, 0.0, rec, target, band);
   }
+  /// Both responses in one time loop (the same results as setpoint() and load(); about twice
+  /// the speed of the two: the two chains overlap).
+  std::pair<Result, Result> setpoint_and_load(const Controller& c, closed_loop::SeriesRecorder* sp_rec, closed_loop::SeriesRecorder* load_rec,
+                                              double target = 1.0, double band = 0.02) const;
   static std::vector<std::string> channels() { return {"t", "r", "d", "y", "u", "e"}; }
   std::size_t delay_steps() const { return delay_; }
 
  private:
   Result run(const Controller& c, double r, double d, closed_loop::SeriesRecorder* rec, double target = 1.0, double band = 0.02) const;
-  template <std::size_t N>
-  Result run_states(const Controller& c, double r, double d, closed_loop::SeriesRecorder* rec, double target, double band) const;
+  struct Input {
+    double r, dist, target;
+    closed_loop::SeriesRecorder* rec;
+  };
+  template <std::size_t M>
+  void dispatch(const Controller& c, const std::array<Input, M>& in, std::array<Result, M>& out, double band) const;
+  template <std::size_t N, std::size_t M>
+  void run_states(const Controller& c, const std::array<Input, M>& in, std::array<Result, M>& out, double band) const;
   void set_plant(const DiscretePlant& d, const std::string& what);
   const closed_loop::TimeGrid* grid_;
   std::size_t n_ = 0, delay_ = 0;

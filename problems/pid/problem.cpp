@@ -148,8 +148,7 @@ PointReport PidProblem::report(std::span<const double> x, std::size_t every, boo
   closed_loop::SeriesRecorder sp_rec(SampledLoop::channels(), every, grid_.steps());
   // The report simulates even an unstable loop (to show it); the cost comes from the same
   // analysis and simulation as evaluate_constrained's.
-  const SampledLoop::Result load = loop_->load(k, with_series ? &load_rec : nullptr);
-  const SampledLoop::Result sp = loop_->setpoint(k, with_series ? &sp_rec : nullptr);
+  const auto [sp, load] = loop_->setpoint_and_load(k, with_series ? &sp_rec : nullptr, with_series ? &load_rec : nullptr);
   double c[2];
   const bool finite = std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
   const double cost = finite ? cost_of(rob, &load, c) : constrained_cost(x, c);
