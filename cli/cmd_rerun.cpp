@@ -10,6 +10,7 @@
 #include "core/registry.hpp"
 #include "cli/cli.hpp"
 #include "resultstore/run_files.hpp"
+#include "suites/inputs.hpp"
 
 namespace gaintune::cli {
 namespace {
@@ -42,6 +43,7 @@ int run_rerun(const RerunArgs& given, std::ostream& out) {
   req.max_seconds = r.max_seconds;
   // A suite's run or a study's tune cell: the identity block is part of the result repeated.
   ensure_plugins(res.extras.plugins, where);  // the problem and optimizer may come from plugins
+  ensure_inputs(res.extras.inputs, where);    // and the problem may read files
   req.suite = res.extras.suite;
   req.study = res.extras.study;
   req.plugins = res.extras.plugins;

@@ -11,6 +11,7 @@ std::string OptionSpec::type_name() const {
     case OptionType::boolean: return "bool";
     case OptionType::choice: return "choice";
     case OptionType::text: return "text";
+    case OptionType::path: return "path";
   }
   return "?";
 }
@@ -23,6 +24,7 @@ std::string OptionSpec::allowed() const {
     case OptionType::boolean: return "true | false";
     case OptionType::choice: return join(choices, " | ");
     case OptionType::text: return "text";
+    case OptionType::path: return "a file path";
   }
   return "";
 }

@@ -18,7 +18,8 @@
 
 namespace gaintune {
 
-enum class OptionType { real, integer, boolean, choice, text };
+/// `path`: a file the problem reads (canonical specs hold it absolute; runs record its SHA-256).
+enum class OptionType { real, integer, boolean, choice, text, path };
 
 /// One option as the registry lists it.
 struct OptionSpec {
@@ -103,6 +104,14 @@ class OptionTable {
   /// Free text, checked by the owner (e.g. a list of names).
   OptionTable& text(const std::string& name, std::string T::*m, const std::string& help) {
     OptionSpec s{name, OptionType::text, "", 0, 0, {}, help};
+    add(s, [=](T& t, const std::string& v) { t.*m = v; }, [=](const T& t) { return t.*m; }, [](const T&) {});
+    return *this;
+  }
+
+  /// A file the owner reads ("" = none): the spec's canonical form holds it as an absolute path,
+  /// a run records its checksum (docs/experiments.md, "Input files").
+  OptionTable& path(const std::string& name, std::string T::*m, const std::string& help) {
+    OptionSpec s{name, OptionType::path, "", 0, 0, {}, help};
     add(s, [=](T& t, const std::string& v) { t.*m = v; }, [=](const T& t) { return t.*m; }, [](const T&) {});
     return *this;
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "core/error.hpp"
 #include "core/goals.hpp"
@@ -198,6 +199,7 @@ std::string canonical_value(const OptionSpec& s, const std::string& v, const std
     case OptionType::boolean: return parse_bool(v, where) ? "true" : "false";
     case OptionType::choice:
     case OptionType::text: return v;
+    case OptionType::path: return v.empty() ? v : std::filesystem::absolute(v).lexically_normal().string();
   }
   return v;
 }
@@ -306,6 +308,32 @@ std::unique_ptr<Problem> ProblemRegistry::make(const std::string& spec, double m
 }
 
 std::string ProblemRegistry::canonical(const std::string& spec) const { return canonical_of(parse_problem_spec(entries_, spec)); }
+
+std::vector<std::string> ProblemRegistry::input_files(const std::string& spec) const {
+  const auto parsed = parse_problem_spec(entries_, spec);
+  std::vector<std::string> files;
+  for (const auto& p : parsed.entry->params) {
+    if (p.type != OptionType::path) continue;
+    for (const auto& kv : parsed.params)
+      if (kv.key == p.name && !kv.value.empty()) files.push_back(canonical_value(p, kv.value, "problem " + parsed.name));
+  }
+  return files;
+}
+
+std::string ProblemRegistry::with_paths_from(const std::string& spec, const std::string& base_dir) const {
+  const auto parsed = parse_problem_spec(entries_, spec);
+  std::string out = parsed.name;
+  bool first = true;
+  for (const auto& kv : parsed.params) {
+    std::string value = kv.value;
+    const auto it = std::find_if(parsed.entry->params.begin(), parsed.entry->params.end(), [&](const auto& p) { return p.name == kv.key; });
+    if (it != parsed.entry->params.end() && it->type == OptionType::path && !value.empty() && std::filesystem::path(value).is_relative())
+      value = (std::filesystem::path(base_dir) / value).lexically_normal().string();
+    out += (first ? ":" : ",") + kv.key + "=" + value;
+    first = false;
+  }
+  return out;
+}
 
 std::string spec_difference(const std::string& here, const std::string& there) {
   if (here == there) return "";

@@ -103,6 +103,11 @@ class ProblemRegistry {
   /// Moves every entry of `other` into this registry (duplicates: InputError naming both
   /// origins, nothing moved).
   void merge(ProblemRegistry& other, const std::string& origin);
+  /// The files a spec names (its `path` parameters that are set), absolute, in schema order.
+  std::vector<std::string> input_files(const std::string& spec) const;
+  /// The spec with its relative `path` parameters taken relative to `base_dir` (a suite file's
+  /// folder) instead of the working directory; other text unchanged.
+  std::string with_paths_from(const std::string& spec, const std::string& base_dir) const;
   /// The origin ("builtin" or a plugin's path) of the family a spec names; "" if none.
   std::string origin_of(const std::string& spec) const;
 

@@ -29,10 +29,11 @@ add_library(gaintune_problems SHARED
   pid/rules.cpp
   pid/problem.cpp
   lti/model.cpp
+  lti/plant_file.cpp
   lti/problem.cpp
   catalog.cpp
 )
-target_link_libraries(gaintune_problems PUBLIC gaintune_core Eigen3::Eigen PkgConfig::SLEEF PRIVATE Boost::headers)
+target_link_libraries(gaintune_problems PUBLIC gaintune_core Eigen3::Eigen PkgConfig::SLEEF PRIVATE Boost::headers tomlplusplus::tomlplusplus)
 # The lanes give the scalar bits only without FMA contraction: so for every user of the layer.
 target_compile_options(gaintune_problems INTERFACE -ffp-contract=off)
 set_target_properties(gaintune_problems PROPERTIES EXPORT_NAME problems)

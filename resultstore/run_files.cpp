@@ -27,6 +27,11 @@ nlohmann::json suite_json(const SuiteIdentity& s) {
 }
 
 namespace {
+nlohmann::json inputs_json(const std::vector<InputRecord>& inputs) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& p : inputs) a.push_back({{"file", p.file}, {"sha256", p.sha256}});
+  return a;
+}
 nlohmann::json plugins_json(const std::vector<PluginRecord>& plugins) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& p : plugins) a.push_back({{"file", p.file}, {"sha256", p.sha256}, {"provides", p.provides}});
@@ -47,6 +52,7 @@ nlohmann::json manifest_json(const RunManifest& m) {
           {"seconds", m.seconds},
           {"evaluations_per_second", m.seconds > 0 ? m.evaluations / m.seconds : 0.0}};
   if (!m.plugins.empty()) j["plugins"] = plugins_json(m.plugins);
+  if (!m.inputs.empty()) j["inputs"] = inputs_json(m.inputs);
   return j;
 }
 
@@ -54,6 +60,7 @@ namespace {
 nlohmann::json extras_json(const RunExtras& e) {
   nlohmann::json j = nlohmann::json::object();
   if (!e.plugins.empty()) j["plugins"] = plugins_json(e.plugins);
+  if (!e.inputs.empty()) j["inputs"] = inputs_json(e.inputs);
   if (e.f_minus_fopt) j["f_minus_fopt"] = json_number(*e.f_minus_fopt);
   if (e.closed_loop) {
     nlohmann::json c = {{"best", point_record_json(e.closed_loop->best)}, {"references", nlohmann::json::object()}};
@@ -277,6 +284,16 @@ void decode_extras(const Fields& f, RunExtras& e) {
         f.bad("plugins", "holds an entry that is not {file, sha256, provides}");
       e.plugins.push_back({p.at("file").get<std::string>(), p.at("sha256").get<std::string>(),
                            p.at("provides").get<std::vector<std::string>>()});
+    }
+  }
+  if (j.contains("inputs")) {
+    const auto& a = j.at("inputs");
+    if (!a.is_array()) f.bad("inputs", "is not a list of {file, sha256}");
+    for (const auto& p : a) {
+      if (!p.is_object() || p.size() != 2 || !p.contains("file") || !p.at("file").is_string() || !p.contains("sha256") ||
+          !p.at("sha256").is_string())
+        f.bad("inputs", "holds an entry that is not {file, sha256}");
+      e.inputs.push_back({p.at("file").get<std::string>(), p.at("sha256").get<std::string>()});
     }
   }
   if (j.contains("f_minus_fopt"))

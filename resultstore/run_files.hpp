@@ -53,11 +53,18 @@ struct PluginRecord {
     return std::any_of(provides.begin(), provides.end(), [](const std::string& p) { return p.starts_with("problem:"); });
   }
 };
+/// A file the run's problem read (a `path` parameter of its spec: a plant file, an FMU): the
+/// absolute path and the SHA-256 of its bytes when the run began.
+struct InputRecord {
+  std::string file, sha256;
+  bool operator==(const InputRecord&) const = default;
+};
 /// What result.json holds beyond the run: the plugins it used (none for built-ins), the problem's blocks (f - f* of a benchmark, the
 /// closed_loop block) and the origin's identity (a suite's run, or a study's tune cell, whose
 /// identity block suites/study.cpp builds and result.json keeps as given); at most one origin.
 struct RunExtras {
   std::vector<PluginRecord> plugins;
+  std::vector<InputRecord> inputs;  // none unless the problem reads files
   std::optional<double> f_minus_fopt;
   std::optional<ClosedLoopRecord> closed_loop;
   std::optional<SuiteIdentity> suite;
@@ -74,6 +81,7 @@ struct RunManifest {
   bool pooled = false;  // its evaluations went through a cohort's gate: its seconds are shared
   double seconds = 0.0, evaluations = 0.0;
   std::vector<PluginRecord> plugins;  // as result.json's
+  std::vector<InputRecord> inputs;    // as result.json's
 };
 nlohmann::json manifest_json(const RunManifest& m);
 

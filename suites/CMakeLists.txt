@@ -7,6 +7,7 @@ add_library(gaintune_suites
   points.cpp
   run_io.cpp
   plugins.cpp
+  inputs.cpp
   run_driver.cpp
   suite.cpp
   study.cpp

@@ -1,5 +1,6 @@
 // Points of a problem chosen by the user: a reference point with assignments, a JSON file of
 // points, a front run's archive point (suites/points.hpp).
+#include "suites/inputs.hpp"
 #include "suites/plugins.hpp"
 #include "suites/points.hpp"
 
@@ -22,6 +23,7 @@ FrontPick pick_from_front(const std::string& front_dir, const std::string& pick,
   const std::string what = "--front " + quote_path(front_dir);
   const results::StoredRun run = results::read_run(front_dir, "--front");
   ensure_problem_plugins(run.decoded.extras.plugins, what);  // its problem may come from a plugin
+  ensure_inputs(run.decoded.extras.inputs, what);
   const RunResult& stored = run.decoded.run;
   if (run.decoded.not_applicable || stored.objective_names.empty())
     throw InputError(what + ": not a front (its problem has one objective; see docs/multiobjective.md)");

@@ -21,6 +21,7 @@
 #include "core/registry.hpp"
 #include "suites/report.hpp"
 #include "suites/suite.hpp"
+#include "suites/inputs.hpp"
 #include "suites/plugins.hpp"
 #include "suites/point_report_io.hpp"
 
@@ -117,6 +118,7 @@ analysis::RunRecord suite_run_record(const results::StoredResult& result, const 
     throw InputError("report: " + quote_path((dir / "result.json").string()) + ": not a suite run's result file (no suite block)");
   // A problem from a plugin is built again for the closed-loop figures; an optimizer is not.
   ensure_problem_plugins(result.extras.plugins, "report: " + quote_path((dir / "result.json").string()));
+  ensure_inputs(result.extras.inputs, "report: " + quote_path((dir / "result.json").string()));
   const auto& s = *result.extras.suite;
   std::optional<double> f_minus_fopt = result.extras.f_minus_fopt;  // null (a run with no finite f): none
   if (f_minus_fopt && std::isnan(*f_minus_fopt)) f_minus_fopt.reset();

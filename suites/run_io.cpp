@@ -5,6 +5,7 @@
 
 #include "analysis/table.hpp"
 #include "core/parse.hpp"
+#include "suites/inputs.hpp"
 #include "suites/plugins.hpp"
 #include "suites/point_report_io.hpp"
 #include "problems/closed_loop/simd.hpp"
@@ -39,12 +40,13 @@ RunResult drive_run(const Problem& problem, std::unique_ptr<Problem> pooled, Opt
   extra.suite = origin.suite;
   extra.study = origin.study;
   extra.plugins = run_plugins(r.problem, r.optimizer_spec);
+  extra.inputs = run_inputs(r.problem);
   for (auto& p : extra.plugins)
     for (const auto& was : origin.recorded_plugins)
       if (was.sha256 == p.sha256 && was.provides == p.provides) p = was;
   const results::RunManifest manifest{origin.command, r.problem, r.optimizer_spec, std::string(closed_loop::to_string(closed_loop::simd_path())),
                                       ro.threads, default_capping(), origin.mpi_rank, origin.pooled,
-                                      r.seconds, static_cast<double>(r.evaluations), extra.plugins};
+                                      r.seconds, static_cast<double>(r.evaluations), extra.plugins, extra.inputs};
   write_run(unit, r, extra, manifest);
   if (extra_out) *extra_out = std::move(extra);
   return r;

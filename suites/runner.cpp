@@ -150,7 +150,7 @@ std::unique_ptr<RunDirectory> claim_output(const std::filesystem::path& out_dir,
                        ": holds a suite already (continue it with --resume, or choose another --out)");
     const std::string old = fnv1a_hex(read_text_file(stored.string(), "--resume"));
     // A suite that declares the same runs may have gained or changed studies.
-    if (old != hash && runs_signature(load_suite(stored.string(), false)) != runs_signature(suite))
+    if (old != hash && runs_signature(load_suite(stored.string(), false, stored_suite_origin(out_dir))) != runs_signature(suite))
       throw InputError("--resume: the suite changed since the runs in " + quote_path(out_dir.string()) +
                        " were started (hash " + old + ", now " + hash + "); use another --out");
   } else if (std::filesystem::is_directory(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec)) {

@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "util/files.hpp"
+#include "util/json_file.hpp"
 #include "core/error.hpp"
 #include "core/goals.hpp"
 #include "core/optimizer.hpp"
@@ -171,7 +172,7 @@ const toml::node* read_optimizers(const toml::table& root, const Reader& r, Suit
 
 /// The [[problems]]: specs (built when `build`), labels and decision views, each checked with
 /// every optimizer that runs on it and every budget.
-void read_problems(const toml::table& root, const Reader& r, Suite& suite, bool build) {
+void read_problems(const toml::table& root, const Reader& r, Suite& suite, const std::string& files_from, bool build) {
   std::set<std::string> labels;
   const auto* probs = root.get("problems");
   if (!probs || !probs->is_array_of_tables() || probs->as_array()->empty())
@@ -187,6 +188,9 @@ void read_problems(const toml::table& root, const Reader& r, Suite& suite, bool 
     p.least = r.string(t, "least", at + "least", false, "");
     std::unique_ptr<Problem> built;
     try {
+      // A file a spec names (a plant, an FMU) is relative to the suite file (docs/experiments.md).
+      if (ProblemRegistry::global().find(split_problem_spec(p.spec).family))
+        p.spec = ProblemRegistry::global().with_paths_from(p.spec, files_from);
       if (build) built = ProblemRegistry::global().make(p.spec);
       else ProblemRegistry::global().canonical(p.spec);  // the name and keys at least
     } catch (const InputError& e) {
@@ -232,7 +236,7 @@ void read_problems(const toml::table& root, const Reader& r, Suite& suite, bool 
 
 }  // namespace
 
-Suite load_suite(const std::string& path, bool build) {
+Suite load_suite(const std::string& path, bool build, const std::string& files_from) {
   Suite suite;
   suite.path = path;
   suite.text = read_text_file(path, "suite");
@@ -253,7 +257,7 @@ Suite load_suite(const std::string& path, bool build) {
   read_targets(root, r, suite);
   read_plugins(root, r, path, build, suite);
   const toml::node* opts = read_optimizers(root, r, suite, path, build);
-  read_problems(root, r, suite, build);
+  read_problems(root, r, suite, files_from.empty() ? std::filesystem::absolute(path).parent_path().string() : files_from, build);
   // The run count, before anything expands or runs: a documented cap, so a typo such as
   // seeds = 100000 on a large grid is refused here, not after minutes and gigabytes.
   {
@@ -357,6 +361,15 @@ DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const Suite
   return DeclaredRun::complete;
 }
 
+std::string stored_suite_origin(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const auto manifest = dir / "manifest.json";
+  if (!std::filesystem::is_regular_file(manifest, ec)) return "";
+  const nlohmann::json m = read_json_file(manifest.string(), "suite", "manifest.json");
+  if (!m.is_object() || !m.contains("suite_file") || !m.at("suite_file").is_string()) return "";
+  return std::filesystem::path(m.at("suite_file").get<std::string>()).parent_path().string();
+}
+
 SuiteOutput read_suite_output(const std::filesystem::path& dir, const std::string& what) {
   const auto file = dir / "suite.toml";
   std::error_code ec;
@@ -364,7 +377,7 @@ SuiteOutput read_suite_output(const std::filesystem::path& dir, const std::strin
     throw InputError(what + ": " + quote_path(dir.string()) + ": no suite.toml (not a suite's output directory?)");
   SuiteOutput out;
   out.dir = dir;
-  out.suite = load_suite(file.string(), false);
+  out.suite = load_suite(file.string(), false, stored_suite_origin(dir));
   out.declared = expand(out.suite);
   std::vector<results::StoredRun> stored;
   const auto states = check_declared_runs(dir, out.suite, out.declared, &stored);

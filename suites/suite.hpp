@@ -130,7 +130,13 @@ std::string runs_signature(const Suite& suite);
 /// built once, so an unknown name or option fails here, not in the middle of a suite; without
 /// it only the declarations are read and checked (what `report` needs: it may run on a machine
 /// without the suite's plugins).
-Suite load_suite(const std::string& path, bool build = true);
+/// `files_from`: the folder a spec's relative input files (plant files, FMUs) are taken from;
+/// "" = the suite file's own (a suite's stored copy passes the original's: its manifest's
+/// suite_file).
+Suite load_suite(const std::string& path, bool build = true, const std::string& files_from = "");
+/// The folder of the suite file a suite's output directory was run from (its manifest's
+/// suite_file), "" when not recorded.
+std::string stored_suite_origin(const std::filesystem::path& dir);
 
 /// One run of a suite.
 struct SuiteRun {

@@ -46,6 +46,12 @@ struct TransferFunction {
 /// non-finite value, a negative or non-finite delay.
 TransferFunction make_transfer_function(const std::string& num, const std::string& den, double delay, const std::string& what);
 
+/// A plant from a TOML file (docs/lti.md, "Plant files"): `num`/`den`, or `zeros`/`poles`/`gain`
+/// ([re, im] pairs, a complex one standing for its conjugate pair), or a SISO state space
+/// `A`/`B`/`C` (`D` = 0), each with an optional `delay`. InputError "FILE:LINE: key 'K': ..."
+/// for anything else (unknown keys, mixed forms, mismatched dimensions, MIMO, non-finite values).
+TransferFunction read_plant_file(const std::string& path, const std::string& what);
+
 /// The controllable canonical realisation x' = A x + B u, y = C x (D = 0) of num / den.
 struct StateSpace {
   Eigen::MatrixXd A;

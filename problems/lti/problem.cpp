@@ -31,6 +31,7 @@ using pid::Controller;
 inline constexpr double kUnstableMetric = 1e6;
 
 struct LtiSpec {
+  std::string plant;
   std::string num = "1", den = "1+4+6+4+1";
   double delay = 0.0;
   std::string controller = "pid";
@@ -45,6 +46,7 @@ struct LtiSpec {
   static const OptionTable<LtiSpec>& table() {
     static const auto t =
         OptionTable<LtiSpec>("problem lti")
+            .path("plant", &LtiSpec::plant, "a plant file (TOML: num/den, zeros/poles/gain or A/B/C, and delay; docs/lti.md) instead of num, den, delay")
             .text("num", &LtiSpec::num, "plant numerator, coefficients highest power first joined by + (1, or -1+1 for 1 - s)")
             .text("den", &LtiSpec::den, "plant denominator, highest power first (1+4+6+4+1 = (s+1)^4); deg num < deg den")
             .real("delay", &LtiSpec::delay, 0.0, 1e4, "input delay L, s (a whole number of steps dt)")
@@ -101,7 +103,9 @@ Ultimate ultimate_point(const TransferFunction& tf, double w_lo, double w_hi) {
 
 class LtiProblem final : public closed_loop::ClosedLoopProblem {
  public:
-  explicit LtiProblem(const LtiSpec& spec) : spec_(spec), tf_(make_transfer_function(spec.num, spec.den, spec.delay, "problem lti")) {
+  explicit LtiProblem(const LtiSpec& spec)
+      : spec_(spec),
+        tf_(spec.plant.empty() ? make_transfer_function(spec.num, spec.den, spec.delay, "problem lti") : read_plant_file(spec.plant, "problem lti")) {
     if (tf_.den.size() - 1 > pid::SampledLoop::kMaxStates)
       throw InputError("problem lti: den: a plant of order " + std::to_string(tf_.den.size() - 1) + "; at most " +
                        std::to_string(pid::SampledLoop::kMaxStates));
@@ -420,6 +424,7 @@ std::unique_ptr<Problem> make_lti(const std::vector<KeyValue>& kvs) {
 }
 
 std::string lti_applies_to(const std::string& param, const std::map<std::string, std::string>& v) {
+  if ((param == "num" || param == "den" || param == "delay") && !v.at("plant").empty()) return "a plant given inline, without plant=";
   if ((param == "N" || param == "kd_max") && v.at("controller") != "pid") return "controller=pid";
   auto zero = [](const std::string& t) {
     char* end = nullptr;

@@ -9,7 +9,7 @@ import pytest
 @pytest.fixture(scope="session")
 def cli():
     """Runs the gaintune binary of the same build; returns the CompletedProcess."""
-    binary = os.environ["GAINTUNE"]
+    binary = os.path.abspath(os.environ["GAINTUNE"])
 
     def run(*args, check=True):
         p = subprocess.run([binary, *args], capture_output=True, text=True)

@@ -329,3 +329,90 @@ def test_the_shipped_lti_suite_runs_and_meets_its_requirements(cli, tmp_path):
             assert r["hypervolume"] > 0.0 and r["front_size"] >= 5
     cli("report", str(tmp_path / "out"), "--quiet")
     assert (tmp_path / "out" / "report" / "report.html").stat().st_size > 10000
+
+
+DATA = __import__("pathlib").Path(__file__).resolve().parent.parent / "data" / "lti"
+
+
+def test_plant_files_tf_zpk_and_state_space(cli, tmp_path):
+    x = [(2.4, 0.76, 1.9)]
+    inline = gaintune_points(cli, tmp_path, "lti:num=1,den=1+4+6+4+1", x)[0]
+    for f in ("lag4_tf.toml", "lag4_zpk.toml"):
+        got = gaintune_points(cli, tmp_path, f"lti:plant={DATA / f}", x)[0]
+        assert got["metrics"] == inline["metrics"], f
+        assert got["problem"].startswith(f"lti:plant={DATA / f},controller=pid")  # absolute, num/den left out
+    # The state space of the DC motor against its transfer function 2 / (s (s^2 + 12 s + 20.02)).
+    motor = "kp_max=500,ki_max=200,kd_max=100"
+    a = gaintune_points(cli, tmp_path, f"lti:plant={DATA / 'motor_ss.toml'},{motor}", [(60.0, 1.0, 15.0)])[0]["metrics"]
+    b = gaintune_points(cli, tmp_path, f"lti:num=2,den=1+12+20.02+0,{motor}", [(60.0, 1.0, 15.0)])[0]["metrics"]
+    for k, v in b.items():
+        assert a[k] == pytest.approx(v, rel=1e-9, abs=1e-12), k
+    # A complex pole pair and a delay from a file, against numpy's evaluation of the same plant.
+    spec = f"lti:plant={DATA / 'resonant_zpk_delay.toml'},controller=pi,kp_max=1,ki_max=1,dt=0.01,horizon=40"
+    m = gaintune_points(cli, tmp_path, spec, [(0.05, 0.3)])[0]["metrics"]
+    den = np.poly([-0.1 + 4.99899990j, -0.1 - 4.99899990j, -1.0]).real
+    ref = frequency_reference("lti:num=24.9901,den=" + "+".join(repr(float(c)) for c in den) + ",delay=0.1,controller=pi", (0.05, 0.3))
+    assert m["ms"] == pytest.approx(ref["ms"], rel=1e-6) and m["pm"] == pytest.approx(ref["pm"], rel=1e-6)
+
+
+def test_a_run_records_its_plant_file_and_rerun_checks_it(cli, tmp_path):
+    plant = tmp_path / "plant.toml"
+    plant.write_text((DATA / "lag4_tf.toml").read_text())
+    run = tmp_path / "run"
+    cli("tune", "--problem", f"lti:plant={plant},controller=pi", "--optimizer", "cmaes", "--budget", "60", "--out", str(run), "--quiet")
+    d = json.loads((run / "result.json").read_text())
+    import hashlib
+    assert d["inputs"] == [{"file": str(plant), "sha256": hashlib.sha256(plant.read_bytes()).hexdigest()}]
+    assert json.loads((run / "manifest.json").read_text())["inputs"] == d["inputs"]
+    cli("rerun", str(run), "--out", str(tmp_path / "again"), "--quiet")
+    assert (tmp_path / "again" / "result.json").read_bytes() == (run / "result.json").read_bytes()
+    plant.write_text(plant.read_text().replace("[1, 4, 6, 4, 1]", "[1, 4, 6, 4, 2]"))
+    p = cli("rerun", str(run), "--out", str(tmp_path / "changed"), "--quiet", check=False)
+    assert p.returncode == 2 and "has changed since the run" in p.stderr and p.stderr.count("\n") == 1
+    assert not (tmp_path / "changed").exists()
+    plant.unlink()
+    p = cli("rerun", str(run), "--out", str(tmp_path / "gone"), "--quiet", check=False)
+    assert p.returncode == 2 and "does not exist any more" in p.stderr
+    # Built-in problems' runs are unchanged: no inputs key.
+    cli("tune", "--problem", "lti:controller=pi", "--optimizer", "cmaes", "--budget", "20", "--out", str(tmp_path / "inline"), "--quiet")
+    assert "inputs" not in json.loads((tmp_path / "inline" / "result.json").read_text())
+
+
+def test_a_suite_takes_plant_files_relative_to_itself(cli, tmp_path, monkeypatch):
+    (tmp_path / "plants").mkdir()
+    (tmp_path / "plants" / "lag4.toml").write_text((DATA / "lag4_tf.toml").read_text())
+    (tmp_path / "suite.toml").write_text('name = "plants"\nbudget = 30\nseeds = 1\n'
+                                        '[[problems]]\nlabel = "lag4"\nspec = "lti:plant=plants/lag4.toml,controller=pi"\n'
+                                        '[[optimizers]]\nname = "cmaes"\n')
+    monkeypatch.chdir("/")
+    cli("run", str(tmp_path / "suite.toml"), "--out", str(tmp_path / "out"), "--quiet")
+    rows = json.loads(cli("results", str(tmp_path / "out"), "--format", "json").stdout)["rows"]
+    assert rows[0]["problem_spec"].startswith(f"lti:plant={tmp_path / 'plants' / 'lag4.toml'},")
+
+
+@pytest.mark.parametrize("text,message", [
+    ("num = [1]\nden = [1, 1]\nbogus = 1\n", ":3: key 'bogus': unknown (allowed: num, den | zeros, poles, gain | A, B, C, D; and delay, description)"),
+    ("num = [1]\npoles = [[-1, 0]]\n", ": give exactly one form: num and den | zeros, poles and gain | A, B, C (and D); found num, poles"),
+    ("num = [1]\n", ": key 'den': missing"),
+    ("num = [1, 2]\nden = [1, 1]\n", "num has degree 1, den 1: the plant must be strictly proper"),
+    ("num = [1]\nden = [0, 1, 1]\n", "den: the leading coefficient is 0"),
+    ("num = [1]\nden = [1, nan]\n", ":2: key 'den[1]': expected a finite number"),
+    ("num = [1]\nden = [1, 'x']\n", ":2: key 'den[1]': expected a number"),
+    ("A = [[0, 1], [0, 0]]\nB = [[0], [1], [2]]\nC = [[1, 0]]\n", ":2: key 'B': 3 rows for 2 states"),
+    ("A = [[0, 1], [0]]\nB = [[0], [1]]\nC = [[1, 0]]\n", ":1: key 'A': rows of different lengths"),
+    ("A = [[0, 1], [0, 0]]\nB = [[0, 1], [1, 0]]\nC = [[1, 0]]\n", "key 'B': a 1 x 2 (MIMO) plant; one input and one output are supported"),
+    ("A = [[-1]]\nB = [[1]]\nC = [[1]]\nD = [[1]]\n", ":4: key 'D': direct feedthrough (D != 0) is not supported"),
+    ("zeros = []\npoles = [[-1]]\ngain = 1\n", ":2: key 'poles[0]': expected [re, im]"),
+    ("num = [1\n", ":1: "),
+    ("num = [1]\nden = [1, 1]\ndelay = -1\n", ":3: key 'delay': must be >= 0"),
+])
+def test_bad_plant_files_are_one_line_errors(text, message, cli, tmp_path):
+    f = tmp_path / "bad.toml"
+    f.write_text(text)
+    p = cli("tune", "--problem", f"lti:plant={f},controller=pi,kp_max=1,ki_max=1", "--optimizer", "cmaes", "--budget", "10",
+            "--out", str(tmp_path / "r"), check=False)
+    assert p.returncode == 2 and message in p.stderr and p.stderr.count("\n") == 1, p.stderr
+    assert not (tmp_path / "r").exists()
+    p = cli("tune", "--problem", f"lti:plant={tmp_path / 'none.toml'}", "--optimizer", "cmaes", "--budget", "10", "--out", str(tmp_path / "r"),
+            check=False)
+    assert p.returncode == 2 and "is not a regular file" in p.stderr
