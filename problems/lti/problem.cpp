@@ -50,8 +50,9 @@ struct LtiSpec {
             .text("num", &LtiSpec::num, "plant numerator, coefficients highest power first joined by + (1, or -1+1 for 1 - s)")
             .text("den", &LtiSpec::den, "plant denominator, highest power first (1+4+6+4+1 = (s+1)^4); deg num < deg den")
             .real("delay", &LtiSpec::delay, 0.0, 1e4, "input delay L, s (a whole number of steps dt)")
-            .choice("controller", &LtiSpec::controller, {"pi", "pid"},
-                    "PI (kp, ki) or PID (kp, ki, kd): u = kp (b r - y) + ki int(r - y) - kd s/(1 + s Tf) y, Tf = kd/(kp N)")
+            .choice("controller", &LtiSpec::controller, {"pi", "pid", "pid2"},
+                    "PI (kp, ki), PID (kp, ki, kd): u = kp (b r - y) + ki int(r - y) + kd s/(1 + s Tf) (c r - y), Tf = kd/(kp N), c = 0; "
+                    "pid2: also the set-point weights b, c tuned in [0, 1]")
             .real("N", &LtiSpec::N, 1.0, 1000.0, "derivative filter Tf = kd / (kp N)")
             .real("b", &LtiSpec::b, 0.0, 1.0, "set-point weight")
             .real("dt", &LtiSpec::dt, 0.0, 1e4, "sampling step, s (0 = auto: horizon / 2000, the delay whole steps)")
@@ -151,6 +152,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     const double ku = ultimate_.ku, tu = ultimate_.tu;
     std::vector<double> x = pid_ ? std::vector<double>{0.6 * ku, 1.2 * ku / tu, 0.075 * ku * tu}
                                  : std::vector<double>{0.45 * ku, 0.54 * ku / tu};
+    if (two_dof_) x.insert(x.end(), {1.0, 0.0});  // the rule's set-point weights: b = 1, c = 0
     if (!bounds().contains(x)) return {};
     return {{"zn", "Ziegler-Nichols frequency-response rule from the ultimate point (Ku, Tu)", x}};
   }
@@ -180,7 +182,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
                       {"ki", c.ki, "integral gain"},
                       {"kd", c.kd, "derivative gain, filter Tf = kd / (kp N)"},
                       {"Tf", c.filter_time(), "derivative filter time"},
-                      {"b", c.b, "set-point weight"},
+                      {"b", c.b, "set-point weight of the proportional part"},
+                      {"c", c.c, "set-point weight of the derivative part"},
                       {"tt", c.tt, "back-calculation tracking time (0: none)"},
                       {"integrators", static_cast<double>(integrators_), "the plant's integrators (poles at s = 0)"},
                       {"unstable_poles", static_cast<double>(unstable_), "the plant's poles in the right half plane"},
@@ -287,7 +290,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     grid_ = TimeGrid(dt, horizon, 1e4, 1e7, 2000000, "problem lti: dt", "problem lti: horizon");
   }
   void make_box() {
-    pid_ = spec_.controller == "pid";
+    pid_ = spec_.controller != "pi";
+    two_dof_ = spec_.controller == "pid2";
     ultimate_ = unstable_ == 0 && integrators_ == 0 ? ultimate_point(tf_, 1e-3 / theta_, 1e3 / theta_) : Ultimate{};
     const bool auto_box = spec_.kp_max == 0.0 || spec_.ki_max == 0.0 || (pid_ && spec_.kd_max == 0.0);
     if (auto_box && !ultimate_.found)
@@ -299,13 +303,14 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     std::vector<double> lo{0.0, 0.0};
     std::vector<double> hi{spec_.kp_max > 0.0 ? spec_.kp_max : 3.0 * 0.6 * ku, spec_.ki_max > 0.0 ? spec_.ki_max : 3.0 * 1.2 * ku / tu};
     if (pid_) names.push_back("kd"), lo.push_back(0.0), hi.push_back(spec_.kd_max > 0.0 ? spec_.kd_max : 3.0 * 0.075 * ku * tu);
+    if (two_dof_) names.insert(names.end(), {"b", "c"}), lo.insert(lo.end(), {0.0, 0.0}), hi.insert(hi.end(), {1.0, 1.0});
     set_variables(closed_loop::DecisionVector(names, lo, hi));
   }
   Controller controller(std::span<const double> x) const {
     variables().check_size(x, "gain vector");
     Controller c;
     c.kp = x[0], c.ki = x[1], c.kd = pid_ ? x[2] : 0.0;
-    c.N = spec_.N, c.b = spec_.b;
+    c.N = spec_.N, c.b = two_dof_ ? x[3] : spec_.b, c.c = two_dof_ ? x[4] : 0.0;
     if (spec_.u_max > 0.0) c.u_max = spec_.u_max;
     if (spec_.rate_max > 0.0) c.rate_max = spec_.rate_max;
     // Astrom & Hagglund's rule for the tracking time: sqrt(Ti Td) with derivative action, Ti without.
@@ -410,7 +415,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
   TransferFunction tf_;
   int integrators_ = 0, unstable_ = 0;
   double theta_ = 1.0;
-  bool pid_ = true;
+  bool pid_ = true, two_dof_ = false;
   TimeGrid grid_;
   std::unique_ptr<pid::SampledLoop> loop_;
   std::unique_ptr<pid::FrequencyAnalysis> freq_;
@@ -425,7 +430,8 @@ std::unique_ptr<Problem> make_lti(const std::vector<KeyValue>& kvs) {
 
 std::string lti_applies_to(const std::string& param, const std::map<std::string, std::string>& v) {
   if ((param == "num" || param == "den" || param == "delay") && !v.at("plant").empty()) return "a plant given inline, without plant=";
-  if ((param == "N" || param == "kd_max") && v.at("controller") != "pid") return "controller=pid";
+  if ((param == "N" || param == "kd_max") && v.at("controller") == "pi") return "controller=pid, pid2";
+  if (param == "b" && v.at("controller") == "pid2") return "controller=pi, pid (pid2 tunes b)";
   auto zero = [](const std::string& t) {
     char* end = nullptr;
     const double d = std::strtod(t.c_str(), &end);

@@ -302,6 +302,7 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
         continue;
       }
       if (k > 0) ch.deriv = ad * ch.deriv - bd * (y - ch.y_prev);
+      else if (c.c != 0.0) ch.deriv = bd * (c.c * r - y);  // c r - y steps from 0 at t = 0: the derivative's kick
       const double e = r - y;
       double u = c.kp * (c.b * r - y) + ch.integral + ch.deriv;
       if (limited) {  // the actuator: rate limit, saturation, and the back-calculation of I

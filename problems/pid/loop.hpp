@@ -23,7 +23,8 @@ namespace gaintune::pid {
 struct Controller {
   double kp = 0.0, ki = 0.0, kd = 0.0;
   double N = 10.0;  // derivative filter
-  double b = 1.0;   // set-point weight
+  double b = 1.0;   // set-point weight of the proportional part
+  double c = 0.0;   // set-point weight of the derivative part: D acts on c r - y (0: on the measurement)
   /// The actuator, in the sampled loop only (the frequency analysis is of the linear loop):
   /// |u| <= u_max, |u(k) - u(k-1)| <= rate_max h (from u = 0 at rest), and back-calculation
   /// anti-windup I += (h / tt) (u - v) with v the controller's unlimited output (tt = 0: none).

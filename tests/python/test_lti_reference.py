@@ -29,6 +29,8 @@ LOOPS = [
     # the actuator: saturation with the automatic tracking time, and a rate limit with a given one
     ("lti:num=1,den=1+2+1,controller=pi,kp_max=10,ki_max=10,dt=0.01,horizon=30,u_max=1.2", [(2.0, 1.0), (4.0, 2.0)]),
     ("lti:num=1,den=1+4+6+4+1,controller=pid,dt=0.01,horizon=40,u_max=2,rate_max=3,tt=1.5", [(2.4, 0.76, 1.9)]),
+    # two degrees of freedom: set-point weights b (proportional) and c (derivative) tuned
+    ("lti:num=1,den=1+4+6+4+1,controller=pid2,dt=0.01,horizon=40", [(2.4, 0.76, 1.9, 0.5, 0.3), (1.2, 0.5, 1.3, 1.0, 1.0)]),
 ]
 
 
@@ -41,7 +43,7 @@ def params(spec):
 
 def controller(x, kv):
     kp, ki = x[0], x[1]
-    kd = x[2] if kv["controller"] == "pid" else 0.0
+    kd = x[2] if kv["controller"] in ("pid", "pid2") else 0.0
     N = float(kv.get("N", 10.0))
     tf = kd / (kp * N) if kd > 0 and kp > 0 else 0.0
     return kp, ki, (kd if kp > 0 else 0.0), tf
@@ -133,6 +135,9 @@ def sampled_reference(spec, x):
     P, C, kv, num, den, delay, (kp, ki, kd, tf) = loop_functions(spec, x)
     dt, horizon = float(kv["dt"]), float(kv["horizon"])
     b = float(kv.get("b", 1.0))
+    c = 0.0
+    if kv["controller"] == "pid2":
+        b, c = x[3], x[4]
     A, B, Cm, D = signal.tf2ss(num, den)
     Ad, Bd, Cd, Dd, _ = signal.cont2discrete((A, B, Cm, D), dt, method="zoh")
     n, d = int(round(horizon / dt)), int(round(delay / dt))
@@ -156,6 +161,8 @@ def sampled_reference(spec, x):
             y = float(Cd @ xs)
             if k > 0:
                 deriv = ad * deriv - bd * (y - y_prev)
+            elif c != 0:  # D acts on c r - y, which steps at t = 0 (from rest)
+                deriv = bd * (c * r - y)
             e = r - y
             u = kp * (b * r - y) + integral + deriv
             if limited:
@@ -191,7 +198,7 @@ def sampled_reference(spec, x):
 
 
 def gaintune_points(cli, tmp_path, spec, points):
-    names = ["kp", "ki", "kd"][:len(points[0])]
+    names = ["kp", "ki", "kd", "b", "c"][:len(points[0])]
     f = tmp_path / "points.json"
     f.write_text(json.dumps([dict(zip(names, p)) for p in points]))
     out = cli("simulate", "--problem", spec, "--points", str(f)).stdout
@@ -257,7 +264,7 @@ def test_unstable_loops_are_found_and_penalised(cli, tmp_path):
     ("lti:num=1,den=1+1,controller=pi", "has no ultimate point (its phase never reaches -180 degrees): give the bounds kp_max, ki_max"),
     ("lti:num=1,den=1-1,controller=pi", "has no ultimate point (it is unstable)"),
     ("lti:num=1,den=1+0,delay=0.15,dt=0.1,horizon=10,controller=pi,kp_max=1,ki_max=1", "problem lti: delay with dt"),
-    ("lti:num=1,den=1+1,controller=pi,N=5,kp_max=1,ki_max=1", "parameter 'N' does not apply here (it applies to controller=pid)"),
+    ("lti:num=1,den=1+1,controller=pi,N=5,kp_max=1,ki_max=1", "parameter 'N' does not apply here (it applies to controller=pid, pid2)"),
     ("lti:num=1,den=1+1+1+1+1+1+1+1+1+1,kp_max=1,ki_max=1,kd_max=1", "problem lti: den: a plant of order 9; at most 8"),
 ])
 def test_bad_lti_specs_are_one_line_errors(spec, message, cli, tmp_path):
@@ -416,3 +423,18 @@ def test_bad_plant_files_are_one_line_errors(text, message, cli, tmp_path):
     p = cli("tune", "--problem", f"lti:plant={tmp_path / 'none.toml'}", "--optimizer", "cmaes", "--budget", "10", "--out", str(tmp_path / "r"),
             check=False)
     assert p.returncode == 2 and "is not a regular file" in p.stderr
+
+
+def test_pid2_tunes_the_set_point_weights(cli, tmp_path):
+    # The least set-point IAE at Ms <= 1.4 on 1/(s+1)^4: the weights b and c of pid2 only shape
+    # the set-point response (Ms is the feedback path's), so pid2 does at least as well as pid.
+    best = {}
+    for ctl in ("pid", "pid2"):
+        out = tmp_path / ctl
+        cli("tune", "--problem", f"lti:controller={ctl},cost=iae_setpoint,require=ms<1.4", "--optimizer", "cmaes", "--budget", "1500",
+            "--seed", "2", "--out", str(out), "--quiet")
+        d = json.loads((out / "result.json").read_text())
+        assert d["best_violation"] == 0.0
+        best[ctl] = d
+    assert best["pid2"]["best_f"] < best["pid"]["best_f"]
+    assert best["pid2"]["variables"] == ["kp", "ki", "kd", "b", "c"]
