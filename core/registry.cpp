@@ -269,6 +269,7 @@ std::string canonical_of(const ParsedSpec& parsed) {
     std::string value = p.default_value;
     for (const auto& kv : parsed.params)
       if (kv.key == p.name) value = kv.value;
+    if (p.type == OptionType::path && value.empty()) continue;  // no file: left out
     out += (first ? ":" : ",") + p.name + "=" + canonical_value(p, value, "problem " + parsed.name + ": option '" + p.name + "'");
     first = false;
   }

@@ -50,9 +50,10 @@ struct LtiSpec {
             .text("num", &LtiSpec::num, "plant numerator, coefficients highest power first joined by + (1, or -1+1 for 1 - s)")
             .text("den", &LtiSpec::den, "plant denominator, highest power first (1+4+6+4+1 = (s+1)^4); deg num < deg den")
             .real("delay", &LtiSpec::delay, 0.0, 1e4, "input delay L, s (a whole number of steps dt)")
-            .choice("controller", &LtiSpec::controller, {"pi", "pid", "pid2"},
+            .choice("controller", &LtiSpec::controller, {"pi", "pid", "pid2", "leadlag", "tf2"},
                     "PI (kp, ki), PID (kp, ki, kd): u = kp (b r - y) + ki int(r - y) + kd s/(1 + s Tf) (c r - y), Tf = kd/(kp N), c = 0; "
-                    "pid2: also the set-point weights b, c tuned in [0, 1]")
+                    "pid2: also b, c tuned in [0, 1]; leadlag: u = k (1 + s T1)/(1 + s T2) (r - y); tf2: u = (b2 s^2 + b1 s + b0)/(s^2 + a1 s + a0) (r - y), "
+                    "coefficients in units of Theta (docs/lti.md)")
             .real("N", &LtiSpec::N, 1.0, 1000.0, "derivative filter Tf = kd / (kp N)")
             .real("b", &LtiSpec::b, 0.0, 1.0, "set-point weight")
             .real("dt", &LtiSpec::dt, 0.0, 1e4, "sampling step, s (0 = auto: horizon / 2000, the delay whole steps)")
@@ -146,7 +147,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     return mid;
   }
   std::vector<NamedPoint> reference_points() const override {
-    if (!ultimate_.found || unstable_ > 0) return {};
+    if (!ultimate_.found || unstable_ > 0 || general_) return {};
     // Ziegler & Nichols (1942), the frequency-response rule: PI kp = 0.45 Ku, Ti = Tu / 1.2;
     // PID kp = 0.6 Ku, Ti = Tu / 2, Td = Tu / 8.
     const double ku = ultimate_.ku, tu = ultimate_.tu;
@@ -290,9 +291,11 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     grid_ = TimeGrid(dt, horizon, 1e4, 1e7, 2000000, "problem lti: dt", "problem lti: horizon");
   }
   void make_box() {
-    pid_ = spec_.controller != "pi";
+    pid_ = spec_.controller == "pid" || spec_.controller == "pid2";
     two_dof_ = spec_.controller == "pid2";
+    general_ = spec_.controller == "leadlag" || spec_.controller == "tf2";
     ultimate_ = unstable_ == 0 && integrators_ == 0 ? ultimate_point(tf_, 1e-3 / theta_, 1e3 / theta_) : Ultimate{};
+    if (general_) return make_general_box();
     const bool auto_box = spec_.kp_max == 0.0 || spec_.ki_max == 0.0 || (pid_ && spec_.kd_max == 0.0);
     if (auto_box && !ultimate_.found)
       throw InputError("problem lti: the plant " + tf_.description() + " has no ultimate point (" +
@@ -306,9 +309,33 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     if (two_dof_) names.insert(names.end(), {"b", "c"}), lo.insert(lo.end(), {0.0, 0.0}), hi.insert(hi.end(), {1.0, 1.0});
     set_variables(closed_loop::DecisionVector(names, lo, hi));
   }
+  /// leadlag (k, T1, T2): k in [0, kp_max], T1 in [0, 10 Theta], T2 in [Theta / 100, 10 Theta].
+  /// tf2 (b2, b1, b0, a1, a0) in units of Theta, C = (b2 (s Theta)^2 + b1 s Theta + b0) /
+  /// ((s Theta)^2 + a1 s Theta + a0): b's in [-kp_max, kp_max], a1 in [0.01, 20], a0 in [0, 100]
+  /// (the controller's poles in the open left half plane or at 0: an integrator).
+  void make_general_box() {
+    if (spec_.kp_max == 0.0 && !ultimate_.found)
+      throw InputError("problem lti: the plant " + tf_.description() + " has no ultimate point: give the bound kp_max (docs/lti.md)");
+    const double k = spec_.kp_max > 0.0 ? spec_.kp_max : 3.0 * 0.6 * ultimate_.ku;
+    if (spec_.controller == "leadlag")
+      set_variables(closed_loop::DecisionVector({"k", "T1", "T2"}, {0.0, 0.0, theta_ / 100.0}, {k, 10.0 * theta_, 10.0 * theta_}));
+    else
+      set_variables(closed_loop::DecisionVector({"b2", "b1", "b0", "a1", "a0"}, {-k, -k, -k, 0.01, 0.0}, {k, k, k, 20.0, 100.0}));
+  }
   Controller controller(std::span<const double> x) const {
     variables().check_size(x, "gain vector");
     Controller c;
+    if (general_) {
+      if (spec_.controller == "leadlag") {
+        c.set_transfer_function({x[0] * x[1], x[0]}, {x[2], 1.0}, grid_.dt());
+      } else {
+        const double t = theta_;
+        c.set_transfer_function({x[0] * t * t, x[1] * t, x[2]}, {t * t, x[3] * t, x[4]}, grid_.dt());
+      }
+      if (spec_.u_max > 0.0) c.u_max = spec_.u_max;
+      if (spec_.rate_max > 0.0) c.rate_max = spec_.rate_max;
+      return c;
+    }
     c.kp = x[0], c.ki = x[1], c.kd = pid_ ? x[2] : 0.0;
     c.N = spec_.N, c.b = two_dof_ ? x[3] : spec_.b, c.c = two_dof_ ? x[4] : 0.0;
     if (spec_.u_max > 0.0) c.u_max = spec_.u_max;
@@ -328,7 +355,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     Polynomial num_c, den_c;
     const double tf = c.filter_time();
     const bool d = c.kd > 0.0 && std::isfinite(tf) && tf > 0.0;
-    if (c.ki > 0.0 && d) num_c = {c.kd + c.kp * tf, c.kp + c.ki * tf, c.ki}, den_c = {tf, 1.0, 0.0};
+    if (c.general()) num_c = c.num, den_c = c.den;
+    else if (c.ki > 0.0 && d) num_c = {c.kd + c.kp * tf, c.kp + c.ki * tf, c.ki}, den_c = {tf, 1.0, 0.0};
     else if (c.ki > 0.0) num_c = {c.kp, c.ki}, den_c = {1.0, 0.0};
     else if (d) num_c = {c.kp * tf + c.kd, c.kp}, den_c = {tf, 1.0};
     else num_c = {c.kp}, den_c = {1.0};
@@ -364,7 +392,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
       cost = closed_loop::kFailureBase + closed_loop::kFailureSpan * sa / (1.0 + sa);
     } else {
       simulated = true;
-      const double target = integrators_ > 0 || c.ki > 0.0 ? 1.0 : tf_.static_gain() * c.kp / (1.0 + tf_.static_gain() * c.kp);
+      const double lf = c.low_frequency_gain();
+      const double target = integrators_ > 0 || c.integrators() > 0 ? 1.0 : tf_.static_gain() * lf / (1.0 + tf_.static_gain() * lf);
       if (values) std::tie(sp, load) = loop_->setpoint_and_load(c, sp_rec, load_rec, target, spec_.settle_band);
       else if (spec_.cost != "iae_load") sp = loop_->setpoint(c, sp_rec, target, spec_.settle_band);
       else load = loop_->load(c, load_rec);
@@ -415,7 +444,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
   TransferFunction tf_;
   int integrators_ = 0, unstable_ = 0;
   double theta_ = 1.0;
-  bool pid_ = true, two_dof_ = false;
+  bool pid_ = true, two_dof_ = false, general_ = false;
   TimeGrid grid_;
   std::unique_ptr<pid::SampledLoop> loop_;
   std::unique_ptr<pid::FrequencyAnalysis> freq_;
@@ -432,6 +461,10 @@ std::string lti_applies_to(const std::string& param, const std::map<std::string,
   if ((param == "num" || param == "den" || param == "delay") && !v.at("plant").empty()) return "a plant given inline, without plant=";
   if ((param == "N" || param == "kd_max") && v.at("controller") == "pi") return "controller=pid, pid2";
   if (param == "b" && v.at("controller") == "pid2") return "controller=pi, pid (pid2 tunes b)";
+  const std::string& ctl = v.at("controller");
+  const bool general = ctl == "leadlag" || ctl == "tf2";
+  if ((param == "ki_max" || param == "b" || param == "tt") && general) return "controller=pi, pid, pid2";
+  if ((param == "N" || param == "kd_max") && general) return "controller=pid, pid2";
   auto zero = [](const std::string& t) {
     char* end = nullptr;
     const double d = std::strtod(t.c_str(), &end);

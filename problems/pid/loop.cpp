@@ -22,10 +22,70 @@ double Controller::filter_time() const {
 }
 
 cplx Controller::response(double w) const {
+  if (general()) {
+    const cplx s(0.0, w);
+    cplx n = 0.0, d = 0.0;
+    for (double v : num) n = n * s + v;
+    for (double v : den) d = d * s + v;
+    return n / d;
+  }
   cplx c(kp, -ki / w);  // kp + ki / (j w)
   const double tf = filter_time();
   if (kd > 0.0 && std::isfinite(tf)) c += cplx(0.0, kd * w) / cplx(1.0, w * tf);
   return c;
+}
+
+int Controller::integrators() const {
+  if (!general()) return ki > 0.0 ? 1 : 0;
+  int m = 0;
+  while (static_cast<std::size_t>(m) + 1 < den.size() && den[den.size() - 1 - static_cast<std::size_t>(m)] == 0.0) ++m;
+  return m;
+}
+
+double Controller::low_frequency_gain() const {
+  if (!general()) return ki > 0.0 ? ki : kp;
+  const std::size_t m = static_cast<std::size_t>(integrators());
+  return num.back() / den[den.size() - 1 - m];
+}
+
+double Controller::high_frequency_gain() const {
+  if (!general()) {
+    const double tf = filter_time();
+    return std::abs(kp + (kd > 0.0 && std::isfinite(tf) && tf > 0.0 ? kd / tf : 0.0));
+  }
+  return num.size() == den.size() ? std::abs(num[0] / den[0]) : 0.0;
+}
+
+bool Controller::is_zero() const {
+  if (!general()) return kp == 0.0 && ki == 0.0;
+  return std::all_of(num.begin(), num.end(), [](double v) { return v == 0.0; });
+}
+
+void Controller::set_transfer_function(std::vector<double> n, std::vector<double> d, double h) {
+  if (d.empty() || d[0] == 0.0 || n.size() > d.size() || d.size() > 3)
+    throw std::logic_error("pid::Controller: a transfer function must be proper, of order <= 2, with den[0] != 0");
+  num = std::move(n), den = std::move(d);
+  // Controllable canonical form of num / den (monic), then the exact hold of e (Van Loan).
+  const std::size_t q = den.size() - 1;
+  std::vector<double> b(q + 1, 0.0);
+  for (std::size_t i = 0; i < num.size(); ++i) b[q + 1 - num.size() + i] = num[i] / den[0];
+  sampled = Sampled{};
+  sampled.states = q;
+  sampled.d = b[0];
+  if (q == 0) return;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(static_cast<long>(q), static_cast<long>(q));
+  Eigen::VectorXd B = Eigen::VectorXd::Zero(static_cast<long>(q));
+  Eigen::RowVectorXd Cm(static_cast<long>(q));
+  for (std::size_t j = 0; j < q; ++j) A(0, static_cast<long>(j)) = -den[j + 1] / den[0];
+  if (q == 2) A(1, 0) = 1.0;
+  B[0] = 1.0;
+  for (std::size_t j = 0; j < q; ++j) Cm[static_cast<long>(j)] = b[j + 1] - b[0] * den[j + 1] / den[0];  // strictly proper part
+  const DiscretePlant dz = discretise(A, B, Cm, b[0], h, 0);
+  for (std::size_t i = 0; i < q; ++i) {
+    for (std::size_t j = 0; j < q; ++j) sampled.phi[i * 2 + j] = dz.Phi(static_cast<long>(i), static_cast<long>(j));
+    sampled.gamma[i] = dz.Gamma[static_cast<long>(i)];
+    sampled.c[i] = Cm[static_cast<long>(i)];
+  }
 }
 
 FrequencyAnalysis::FrequencyAnalysis(const Plant& plant, double w_lo, double w_hi, std::size_t points)
@@ -118,8 +178,9 @@ Robustness FrequencyAnalysis::analyse(const Controller& c, Margins* margins) con
   Peak s_peak, t_peak, cs_peak;
   auto loop_at = [&](double w) { return plant_(w) * c.response(w); };
   // The loop's integrators and its low-frequency gain (C(0) = kp without integral action).
-  const int integrators = integrators_ + (c.ki > 0.0 ? 1 : 0);
-  const double t0 = integrators > 0 ? 1.0 : static_gain_ * c.kp / (1.0 + static_gain_ * c.kp);
+  const int integrators = integrators_ + c.integrators();
+  const double lf = c.low_frequency_gain();
+  const double t0 = integrators > 0 ? 1.0 : static_gain_ * lf / (1.0 + static_gain_ * lf);
   double pm = std::numeric_limits<double>::infinity(), wc = 0.0, dm = pm, gm = pm, w_gm = 0.0, bandwidth = pm;
   walk(c, [&](double w, cplx l) {
     const cplx f = 1.0 + l;
@@ -169,21 +230,20 @@ Robustness FrequencyAnalysis::analyse(const Controller& c, Margins* margins) con
     cs_peak.refine([&](double w) { return std::abs(c.response(w) / (1.0 + loop_at(w))); });
     // A strictly proper plant: S -> 1 as w -> inf, so |C S| tends to |C(inf)| = kp + kd / Tf
     // (kp for PI), often its supremum (the grid's top is finite).
-    const double tf = c.filter_time();
-    cs_peak.max = std::max(cs_peak.max, std::abs(c.kp + (c.kd > 0.0 && std::isfinite(tf) && tf > 0.0 ? c.kd / tf : 0.0)));
+    cs_peak.max = std::max(cs_peak.max, c.high_frequency_gain());
     *margins = Margins{t_peak.max, t_peak.w, cs_peak.max, gm, w_gm, pm, wc, dm, bandwidth};
   }
   // Nyquist: near w = 0+ 1 + L follows the integrators, arg = arg(K0) - m pi/2 (K0 the gain of
   // s^m L at 0; without integrators 1 + L(0) itself); it ends at 1 (arg 0) for w -> inf. Each
   // closed-loop RHP pole takes pi off the unwrapped change between them, each open-loop one adds pi.
-  const double k0 = static_gain_ * (c.ki > 0.0 ? c.ki : c.kp);
+  const double k0 = static_gain_ * lf;
   const double start = integrators > 0 ? (k0 < 0.0 ? std::numbers::pi : 0.0) - integrators * std::numbers::pi / 2
                                        : std::arg(cplx(1.0 + k0, 0.0));
   const double delta = std::arg(f_first * std::polar(1.0, -start)) + winding + std::arg(1.0 / f_prev);
   const double z = (integrators * std::numbers::pi - 2.0 * delta) / (2.0 * std::numbers::pi);
   r.rhp_poles = unstable_ + static_cast<int>(std::lround(z));
   r.resolved = std::abs(l_last) < 0.5 && std::isfinite(delta);
-  if (c.kp == 0.0 && c.ki == 0.0) {  // no controller (kd alone acts through kp, docs/pid.md): the open loop
+  if (c.is_zero()) {  // no controller (kd alone acts through kp, docs/pid.md): the open loop
     r.rhp_poles = unstable_;
     r.resolved = integrators_ == 0;
   }
@@ -266,7 +326,7 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
   const double tf = c.filter_time();
   const double ad = c.kd > 0.0 ? (std::isfinite(tf) ? tf / (tf + h) : 1.0) : 0.0;
   const double bd = c.kd > 0.0 && std::isfinite(tf) ? c.kd / (tf + h) : 0.0;
-  const bool limited = c.limited();
+  const bool limited = c.limited(), general = c.general();
   struct Chain {
     Chain(closed_loop::ErrorAccumulator e, closed_loop::InputAccumulator<1> i, closed_loop::StepAccumulator s) : err(e), inp(i), step(s) {}
     closed_loop::ErrorAccumulator err;
@@ -275,6 +335,7 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
     std::array<double, kMaxStates> x{}, xn{};
     std::array<double, kMaxDelaySteps + 1> line;  // v(k - delay) .. v(k - 1): the delay line (its first delay_ entries)
     double integral = 0.0, deriv = 0.0, y_prev = 0.0, u_prev = 0.0;
+    std::array<double, 2> xc{};  // a general controller's state
     bool alive = true;
   };
   std::array<std::optional<Chain>, M> chains;
@@ -301,18 +362,35 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
         --alive;
         continue;
       }
-      if (k > 0) ch.deriv = ad * ch.deriv - bd * (y - ch.y_prev);
-      else if (c.c != 0.0) ch.deriv = bd * (c.c * r - y);  // c r - y steps from 0 at t = 0: the derivative's kick
       const double e = r - y;
-      double u = c.kp * (c.b * r - y) + ch.integral + ch.deriv;
-      if (limited) {  // the actuator: rate limit, saturation, and the back-calculation of I
-        const double v = u;
-        u = std::clamp(u, ch.u_prev - c.rate_max * h, ch.u_prev + c.rate_max * h);
-        u = std::clamp(u, -c.u_max, c.u_max);
-        ch.integral += c.ki * h * e + (c.tt > 0.0 ? h / c.tt * (u - v) : 0.0);
-        ch.u_prev = u;
-      } else {
-        ch.integral += c.ki * h * e;
+      double u;
+      if (general) {  // u = C(s) e: its sampled state space, e held over the step
+        const auto& z = c.sampled;
+        u = z.d * e;
+        for (std::size_t i = 0; i < z.states; ++i) u += z.c[i] * ch.xc[i];
+        std::array<double, 2> next{};
+        for (std::size_t i = 0; i < z.states; ++i) {
+          next[i] = z.gamma[i] * e;
+          for (std::size_t j = 0; j < z.states; ++j) next[i] += z.phi[i * 2 + j] * ch.xc[j];
+        }
+        ch.xc = next;
+        if (limited) {  // the actuator (no integrator to correct)
+          u = std::clamp(std::clamp(u, ch.u_prev - c.rate_max * h, ch.u_prev + c.rate_max * h), -c.u_max, c.u_max);
+          ch.u_prev = u;
+        }
+      } else {  // the PID form
+        if (k > 0) ch.deriv = ad * ch.deriv - bd * (y - ch.y_prev);
+        else if (c.c != 0.0) ch.deriv = bd * (c.c * r - y);  // c r - y steps from 0 at t = 0: the derivative's kick
+        u = c.kp * (c.b * r - y) + ch.integral + ch.deriv;
+        if (limited) {  // the actuator: rate limit, saturation, and the back-calculation of I
+          const double v = u;
+          u = std::clamp(u, ch.u_prev - c.rate_max * h, ch.u_prev + c.rate_max * h);
+          u = std::clamp(u, -c.u_max, c.u_max);
+          ch.integral += c.ki * h * e + (c.tt > 0.0 ? h / c.tt * (u - v) : 0.0);
+          ch.u_prev = u;
+        } else {
+          ch.integral += c.ki * h * e;
+        }
       }
       ch.y_prev = y;
       ch.err.add(k, t, std::abs(e));

@@ -33,6 +33,25 @@ struct Controller {
   double filter_time() const;  // Tf (0 without derivative action, +inf for kp = 0)
   /// C(j w) of the feedback path (b does not enter the loop).
   std::complex<double> response(double w) const;
+
+  /// A one-degree-of-freedom controller u = C(s) (r - y) given as a proper transfer function
+  /// num / den (highest power first; docs/lti.md: leadlag, tf2) instead of the PID form; its
+  /// state space sampled by a zero-order hold of e (set by set_transfer_function).
+  std::vector<double> num = {}, den = {};
+  struct Sampled {
+    std::array<double, 4> phi{}, gamma{}, c{};  // at most 2 states: phi row-major 2 x 2
+    double d = 0.0;
+    std::size_t states = 0;
+  } sampled = {};
+  bool general() const { return !den.empty(); }
+  /// num / den checked (proper, den's leading coefficient non-zero, at most second order) and
+  /// sampled with step h.
+  void set_transfer_function(std::vector<double> n, std::vector<double> d, double h);
+  /// Integrators of C (poles at 0), the gain of s^m C at 0, |C(inf)|, and C = 0.
+  int integrators() const;
+  double low_frequency_gain() const;
+  double high_frequency_gain() const;
+  bool is_zero() const;
 };
 
 /// Ms and stability of the continuous loop L = P C.

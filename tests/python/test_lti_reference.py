@@ -31,7 +31,28 @@ LOOPS = [
     ("lti:num=1,den=1+4+6+4+1,controller=pid,dt=0.01,horizon=40,u_max=2,rate_max=3,tt=1.5", [(2.4, 0.76, 1.9)]),
     # two degrees of freedom: set-point weights b (proportional) and c (derivative) tuned
     ("lti:num=1,den=1+4+6+4+1,controller=pid2,dt=0.01,horizon=40", [(2.4, 0.76, 1.9, 0.5, 0.3), (1.2, 0.5, 1.3, 1.0, 1.0)]),
+    # transfer-function blocks: a lead-lag and a second-order controller (with an integrator: a0 = 0)
+    ("lti:num=1,den=1+4+6+4+1,controller=leadlag,dt=0.01,horizon=60", [(3.0, 2.0, 10.0), (1.0, 0.5, 0.1)]),
+    ("lti:num=1,den=1+2+1,delay=0.3,controller=tf2,dt=0.01,horizon=30", [(0.2, 1.0, 0.4, 2.0, 0.0), (0.0, 0.5, 0.8, 1.5, 0.3)]),
 ]
+
+
+def theta_of(num, den, delay):
+    r = np.roots(den)
+    slow = max((1 / abs(p) for p in r if abs(p) > 0), default=1.0)
+    return slow + delay
+
+
+def general_controller(x, kv, num, den, delay):
+    """(num_c, den_c) of leadlag and tf2, or None for the PID form."""
+    if kv["controller"] == "leadlag":
+        k, t1, t2 = x
+        return [k * t1, k], [t2, 1.0]
+    if kv["controller"] == "tf2":
+        t = theta_of(num, den, delay)
+        b2, b1, b0, a1, a0 = x
+        return list(np.trim_zeros([b2 * t * t, b1 * t, b0], "f")) or [0.0], [t * t, a1 * t, a0]
+    return None
 
 
 def params(spec):
@@ -51,10 +72,13 @@ def controller(x, kv):
 
 def loop_functions(spec, x):
     kv, num, den, delay = params(spec)
-    kp, ki, kd, tf = controller(x, kv)
+    general = general_controller(x, kv, num, den, delay)
+    kp, ki, kd, tf = controller(x, kv) if general is None else (0.0, 0.0, 0.0, 0.0)
 
     def C(w):
         s = 1j * w
+        if general is not None:
+            return np.polyval(general[0], s) / np.polyval(general[1], s)
         return kp + ki / s + (kd * s / (1 + s * tf) if kd > 0 else 0.0)
 
     def P(w):
@@ -97,8 +121,11 @@ def frequency_reference(spec, x):
                 gms.append(g)
     out["gm"] = min(gms, key=lambda g: abs(math.log(g))) if gms else math.inf
     # bandwidth: first w with |T| < |T(0)| / sqrt 2 (T(0) = 1 with an integrator in the loop)
-    integrating = ki > 0 or den[-1] == 0
-    t0 = 1.0 if integrating else abs(np.polyval(num, 0) / np.polyval(den, 0) * kp / (1 + np.polyval(num, 0) / np.polyval(den, 0) * kp))
+    general = general_controller(x, kv, num, den, delay)
+    c0 = kp if general is None else (general[0][-1] / general[1][-1] if general[1][-1] != 0 else math.inf)
+    integrating = ki > 0 or den[-1] == 0 or c0 == math.inf
+    g0 = np.polyval(num, 0) / np.polyval(den, 0) if den[-1] != 0 else math.inf
+    t0 = 1.0 if integrating else abs(g0 * c0 / (1 + g0 * c0))
     below = np.nonzero(np.abs(T) < t0 / math.sqrt(2))[0]
     lo = 1e-3 / 1.0
     below = below[w[below] > 1e-3 * 0.01]
@@ -110,7 +137,10 @@ def frequency_reference(spec, x):
 
 def poles_reference(spec, x):
     P, C, kv, num, den, delay, (kp, ki, kd, tf) = loop_functions(spec, x)
-    if ki > 0 and kd > 0:
+    general = general_controller(x, kv, num, den, delay)
+    if general is not None:
+        num_c, den_c = general
+    elif ki > 0 and kd > 0:
         num_c, den_c = [kd + kp * tf, kp + ki * tf, ki], [tf, 1, 0]
     elif ki > 0:
         num_c, den_c = [kp, ki], [1, 0]
@@ -140,6 +170,10 @@ def sampled_reference(spec, x):
         b, c = x[3], x[4]
     A, B, Cm, D = signal.tf2ss(num, den)
     Ad, Bd, Cd, Dd, _ = signal.cont2discrete((A, B, Cm, D), dt, method="zoh")
+    general = general_controller(x, kv, num, den, delay)
+    if general is not None:  # the block's own realisation by scipy, held over each step
+        Ac, Bc, Cc, Dc = signal.tf2ss(*general)
+        Acd, Bcd, Ccd, Dcd, _ = signal.cont2discrete((Ac, Bc, Cc, Dc), dt, method="zoh")
     n, d = int(round(horizon / dt)), int(round(delay / dt))
     ad = tf / (tf + dt) if kd > 0 else 0.0
     bd = kd / (tf + dt) if kd > 0 else 0.0
@@ -156,9 +190,23 @@ def sampled_reference(spec, x):
         xs = np.zeros(A.shape[0])
         line = [0.0] * d
         integral = deriv = y_prev = u_prev = 0.0
+        xc = np.zeros(Acd.shape[0]) if general is not None else None
         ys, us = [], []
         for k in range(n + 1):
             y = float(Cd @ xs)
+            if general is not None:
+                e = r - y
+                u = float(Ccd @ xc + Dcd[0, 0] * e) if xc.size else float(Dcd[0, 0] * e)
+                if xc.size:
+                    xc = Acd @ xc + Bcd[:, 0] * e
+                ys.append(y)
+                us.append(u)
+                v = u + load
+                if d:
+                    line.append(v)
+                    v = line.pop(0)
+                xs = Ad @ xs + Bd[:, 0] * v
+                continue
             if k > 0:
                 deriv = ad * deriv - bd * (y - y_prev)
             elif c != 0:  # D acts on c r - y, which steps at t = 0 (from rest)
@@ -185,9 +233,10 @@ def sampled_reference(spec, x):
     t = np.arange(n + 1) * dt
     y, u = run(1.0, 0.0)
     yl, _ = run(0.0, 1.0)
-    integrating = ki > 0 or den[-1] == 0
+    c0 = kp if general is None else (general[0][-1] / general[1][-1] if general[1][-1] != 0 else math.inf)
+    integrating = ki > 0 or den[-1] == 0 or c0 == math.inf
     g0 = num[-1] / den[-1] if den[-1] != 0 else math.inf
-    final = 1.0 if integrating else g0 * kp / (1 + g0 * kp)
+    final = 1.0 if integrating else g0 * c0 / (1 + g0 * c0)
     t10 = t[np.argmax(y / final >= 0.1)]
     t90 = t[np.argmax(y / final >= 0.9)]
     outside = np.nonzero(np.abs(y - final) > 0.02 * abs(final))[0]
@@ -198,7 +247,8 @@ def sampled_reference(spec, x):
 
 
 def gaintune_points(cli, tmp_path, spec, points):
-    names = ["kp", "ki", "kd", "b", "c"][:len(points[0])]
+    kind = spec.split("controller=")[1].split(",")[0] if "controller=" in spec else "pid"
+    names = {"leadlag": ["k", "T1", "T2"], "tf2": ["b2", "b1", "b0", "a1", "a0"]}.get(kind, ["kp", "ki", "kd", "b", "c"])[:len(points[0])]
     f = tmp_path / "points.json"
     f.write_text(json.dumps([dict(zip(names, p)) for p in points]))
     out = cli("simulate", "--problem", spec, "--points", str(f)).stdout
