@@ -194,33 +194,25 @@ def sampled_reference(spec, x):
         ys, us = [], []
         for k in range(n + 1):
             y = float(Cd @ xs)
-            if general is not None:
-                e = r - y
+            e = r - y
+            if general is not None:  # the block's sampled state space
                 u = float(Ccd @ xc + Dcd[0, 0] * e) if xc.size else float(Dcd[0, 0] * e)
                 if xc.size:
                     xc = Acd @ xc + Bcd[:, 0] * e
-                ys.append(y)
-                us.append(u)
-                v = u + load
-                if d:
-                    line.append(v)
-                    v = line.pop(0)
-                xs = Ad @ xs + Bd[:, 0] * v
-                continue
-            if k > 0:
-                deriv = ad * deriv - bd * (y - y_prev)
-            elif c != 0:  # D acts on c r - y, which steps at t = 0 (from rest)
-                deriv = bd * (c * r - y)
-            e = r - y
-            u = kp * (b * r - y) + integral + deriv
-            if limited:
-                v0 = u
-                u = min(max(u, u_prev - rate * dt), u_prev + rate * dt)
-                u = min(max(u, -u_max), u_max)
-                integral += ki * dt * e + (dt / tt * (u - v0) if tt > 0 else 0.0)
-                u_prev = u
-            else:
-                integral += ki * dt * e
+            else:  # the PID form
+                if k > 0:
+                    deriv = ad * deriv - bd * (y - y_prev)
+                elif c != 0:  # D acts on c r - y, which steps at t = 0 (from rest)
+                    deriv = bd * (c * r - y)
+                u = kp * (b * r - y) + integral + deriv
+                if limited:
+                    v0 = u
+                    u = min(max(u, u_prev - rate * dt), u_prev + rate * dt)
+                    u = min(max(u, -u_max), u_max)
+                    integral += ki * dt * e + (dt / tt * (u - v0) if tt > 0 else 0.0)
+                    u_prev = u
+                else:
+                    integral += ki * dt * e
             y_prev = y
             ys.append(y)
             us.append(u)
