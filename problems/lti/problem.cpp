@@ -31,7 +31,9 @@ using pid::Controller;
 inline constexpr double kUnstableMetric = 1e6;
 
 struct LtiSpec {
-  std::string plant;
+  std::string plant, family = "none";
+  double T = 1.0, L = 1.0, alpha = 0.5;
+  int n = 4;
   std::string num = "1", den = "1+4+6+4+1";
   double delay = 0.0;
   std::string controller = "pid";
@@ -47,6 +49,13 @@ struct LtiSpec {
     static const auto t =
         OptionTable<LtiSpec>("problem lti")
             .path("plant", &LtiSpec::plant, "a plant file (TOML: num/den, zeros/poles/gain or A/B/C, and delay; docs/lti.md) instead of num, den, delay")
+            .choice("family", &LtiSpec::family, {"none", "fotd", "sotd", "lag", "fourpole", "rhpzero"},
+                    "a plant of the PID problem's Astrom-Hagglund batch instead of num/den (docs/pid.md): fotd, sotd (T, L), lag (n), "
+                    "fourpole, rhpzero (alpha)")
+            .real("T", &LtiSpec::T, 1e-3, 1e4, "family fotd, sotd: lag time constant")
+            .real("L", &LtiSpec::L, 0.0, 1e3, "family fotd, sotd: delay")
+            .integer("n", &LtiSpec::n, 1, 8, "family lag: order of 1/(1+s)^n")
+            .real("alpha", &LtiSpec::alpha, 0.0, 10.0, "family fourpole: ratio (0, 1]; rhpzero: zero time constant (0, 10]")
             .text("num", &LtiSpec::num, "plant numerator, coefficients highest power first joined by + (1, or -1+1 for 1 - s)")
             .text("den", &LtiSpec::den, "plant denominator, highest power first (1+4+6+4+1 = (s+1)^4); deg num < deg den")
             .real("delay", &LtiSpec::delay, 0.0, 1e4, "input delay L, s (a whole number of steps dt)")
@@ -103,11 +112,29 @@ Ultimate ultimate_point(const TransferFunction& tf, double w_lo, double w_hi) {
   return {};
 }
 
+/// A plant of the Astrom-Hagglund batch (the PID problem's families, problems/pid/plant.hpp) as
+/// a transfer function: (1 + z s) e^(-sL) / prod (1 + tau_i s).
+TransferFunction batch_plant(const LtiSpec& s) {
+  const std::vector<std::string> families{"fotd", "sotd", "lag", "fourpole", "rhpzero"};
+  pid::PlantSpec ps;
+  ps.family = static_cast<pid::Family>(std::find(families.begin(), families.end(), s.family) - families.begin());
+  ps.T = s.T, ps.L = s.L, ps.n = s.n, ps.alpha = s.alpha;
+  const pid::Plant plant(ps);
+  TransferFunction tf;
+  tf.den = {1.0};
+  for (double tau : plant.lags()) tf.den = multiply(tf.den, {tau, 1.0});
+  tf.num = plant.zero() != 0.0 ? Polynomial{plant.zero(), 1.0} : Polynomial{1.0};
+  tf.delay = plant.delay();
+  return tf;
+}
+
 class LtiProblem final : public closed_loop::ClosedLoopProblem {
  public:
   explicit LtiProblem(const LtiSpec& spec)
       : spec_(spec),
-        tf_(spec.plant.empty() ? make_transfer_function(spec.num, spec.den, spec.delay, "problem lti") : read_plant_file(spec.plant, "problem lti")) {
+        tf_(!spec.plant.empty() ? read_plant_file(spec.plant, "problem lti")
+            : spec.family != "none" ? batch_plant(spec)
+                                    : make_transfer_function(spec.num, spec.den, spec.delay, "problem lti")) {
     if (tf_.den.size() - 1 > pid::SampledLoop::kMaxStates)
       throw InputError("problem lti: den: a plant of order " + std::to_string(tf_.den.size() - 1) + "; at most " +
                        std::to_string(pid::SampledLoop::kMaxStates));
@@ -458,7 +485,13 @@ std::unique_ptr<Problem> make_lti(const std::vector<KeyValue>& kvs) {
 }
 
 std::string lti_applies_to(const std::string& param, const std::map<std::string, std::string>& v) {
-  if ((param == "num" || param == "den" || param == "delay") && !v.at("plant").empty()) return "a plant given inline, without plant=";
+  const bool batch = v.at("family") != "none";
+  if ((param == "num" || param == "den" || param == "delay") && (!v.at("plant").empty() || batch)) return "a plant given inline, without plant= or family=";
+  if (param == "family" && !v.at("plant").empty()) return "a plant without plant=";
+  const std::string& fam = v.at("family");
+  if ((param == "T" || param == "L") && fam != "fotd" && fam != "sotd") return "family=fotd, sotd";
+  if (param == "n" && fam != "lag") return "family=lag";
+  if (param == "alpha" && fam != "fourpole" && fam != "rhpzero") return "family=fourpole, rhpzero";
   if ((param == "N" || param == "kd_max") && v.at("controller") == "pi") return "controller=pid, pid2";
   if (param == "b" && v.at("controller") == "pid2") return "controller=pi, pid (pid2 tunes b)";
   const std::string& ctl = v.at("controller");

@@ -480,3 +480,18 @@ def test_pid2_tunes_the_set_point_weights(cli, tmp_path):
         best[ctl] = d
     assert best["pid2"]["best_f"] < best["pid"]["best_f"]
     assert best["pid2"]["variables"] == ["kp", "ki", "kd", "b", "c"]
+
+
+BATCH = [("fotd", "T=1,L=1", "T=1,L=1"), ("sotd", "T=2,L=1", "T=2,L=1"), ("lag", "n=3", "n=3"), ("lag", "n=8", "n=8"),
+         ("fourpole", "alpha=0.5", "alpha=0.5"), ("rhpzero", "alpha=0.5", "alpha=0.5")]
+
+
+@pytest.mark.parametrize("family,lti_params,pid_params", BATCH, ids=[f"{f}-{p}" for f, p, _ in BATCH])
+def test_the_pid_batch_as_named_lti_plants(family, lti_params, pid_params, cli, tmp_path):
+    # One loop, one Ms: the PID problem's plant at its AMIGO point, and the same plant as an lti
+    # family, give the same Ms (the PID problem's grid differs: to 1e-9) and the same poles.
+    pid = json.loads(cli("simulate", "--problem", f"pid:plant={family},{pid_params},controller=pid", "--reference", "amigo", "--json").stdout)
+    x = pid["variables"]
+    got = gaintune_points(cli, tmp_path, f"lti:family={family},{lti_params},controller=pid", [(x["kp"], x["ki"], x["kd"])])[0]
+    assert got["metrics"]["ms"] == pytest.approx(pid["metrics"]["ms"], rel=1e-9)
+    assert got["metrics"]["rhp_poles"] == pid["metrics"]["rhp_poles"] == 0
