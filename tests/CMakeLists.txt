@@ -58,6 +58,7 @@ gaintune_add_test(test_framework SOURCES test_framework.cpp LIBS ${GAINTUNE_ALL_
 gaintune_add_test(test_optimizers SOURCES test_optimizers.cpp LIBS ${GAINTUNE_ALL_LIBS})
 gaintune_add_test(test_constraints SOURCES test_constraints.cpp LIBS ${GAINTUNE_ALL_LIBS})
 gaintune_add_test(test_pid SOURCES test_pid.cpp LIBS ${GAINTUNE_ALL_LIBS})
+gaintune_add_test(test_lti SOURCES test_lti.cpp LIBS ${GAINTUNE_ALL_LIBS})
 gaintune_add_test(test_capping SOURCES test_capping.cpp LIBS ${GAINTUNE_ALL_LIBS})
 gaintune_add_test(test_multiobjective SOURCES test_multiobjective.cpp LIBS gaintune_suites)
 target_compile_definitions(test_capping PRIVATE GAINTUNE_TEST_PLUGIN="$<TARGET_FILE:gaintune_plugin_de>")

@@ -231,6 +231,8 @@ Robustness FrequencyAnalysis::analyse(const Controller& c, Margins* margins) con
     // A strictly proper plant: S -> 1 as w -> inf, so |C S| tends to |C(inf)| = kp + kd / Tf
     // (kp for PI), often its supremum (the grid's top is finite).
     cs_peak.max = std::max(cs_peak.max, c.high_frequency_gain());
+    // And |T| at w = 0 (the grid's first point is near it), often the supremum of a loop without an integrator.
+    if (std::abs(t0) > t_peak.max) t_peak.max = std::abs(t0), t_peak.w = 0.0;
     *margins = Margins{t_peak.max, t_peak.w, cs_peak.max, gm, w_gm, pm, wc, dm, bandwidth};
   }
   // Nyquist: near w = 0+ 1 + L follows the integrators, arg = arg(K0) - m pi/2 (K0 the gain of
