@@ -81,3 +81,29 @@ TEST_CASE("lti: every block and the actuator evaluate to finite costs and sane m
   }
   CHECK_THROWS_AS(ProblemRegistry::global().make("lti:num=1+1,den=1+1"), InputError);
 }
+
+TEST_CASE("lti: state feedback of a double integrator has its closed-form poles, margins and step") {
+  // u = kr r - (4 x1 + 2 x2) on x'' = u: s^2 + 2 s + 4 (wn = 2, zeta = 0.5), kr = 4 for a unit
+  // static gain; broken at the input L = (2 s + 4) / s^2: Ms = 2/sqrt 3 at w^2 = 8, pm at
+  // w^2 = 2 + sqrt 20; the step overshoots exp(-pi zeta / sqrt(1 - zeta^2)) (16.3 %).
+  const std::string dir = GAINTUNE_TEST_DATA_DIR "/lti/";
+  const auto m = metrics("lti:plant=" + dir + "double_integrator_ss.toml,controller=sf,kp_max=10,dt=0.001,horizon=15", {4.0, 2.0});
+  CHECK(m.at("spectral_abscissa") == Approx(-1.0).epsilon(1e-12));
+  CHECK(m.at("damping_min") == Approx(0.5).epsilon(1e-12));
+  CHECK(m.at("ms") == Approx(2.0 / std::sqrt(3.0)).epsilon(1e-9));
+  const double wc = std::sqrt(2.0 + std::sqrt(20.0));
+  CHECK(m.at("wc") == Approx(wc).epsilon(1e-12));
+  CHECK(m.at("pm") == Approx(std::atan2(2.0 * wc, 4.0) * 180.0 / std::numbers::pi).epsilon(1e-12));
+  CHECK(std::isinf(m.at("gm")));
+  CHECK(m.at("overshoot") == Approx(100.0 * std::exp(-std::numbers::pi * 0.5 / std::sqrt(0.75))).epsilon(2e-3));  // dt = 1 ms
+  CHECK(m.at("rhp_poles") == 0.0);
+  // With the integrator: the loop has three poles; an unstable choice is found unstable.
+  const auto unstable = metrics("lti:plant=" + dir + "double_integrator_ss.toml,controller=sf,integrator=true,kp_max=10,ki_max=50", {1.0, 0.1, 40.0});
+  CHECK(unstable.at("spectral_abscissa") > 0.0);
+  CHECK(unstable.at("rhp_poles") >= 1.0);
+  CHECK(unstable.at("cost") >= 1e6);
+  CHECK_THROWS_WITH(ProblemRegistry::global().make("lti:controller=sf,kp_max=1"),
+                    Catch::Contains("controller=sf feeds back the plant's state: it needs a state-space plant"));
+  CHECK_THROWS_WITH(ProblemRegistry::global().make("lti:plant=" + dir + "double_integrator_ss.toml,controller=sf"),
+                    Catch::Contains("give the bound kp_max of the state gains"));
+}

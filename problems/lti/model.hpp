@@ -50,7 +50,10 @@ TransferFunction make_transfer_function(const std::string& num, const std::strin
 /// ([re, im] pairs, a complex one standing for its conjugate pair), or a SISO state space
 /// `A`/`B`/`C` (`D` = 0), each with an optional `delay`. InputError "FILE:LINE: key 'K': ..."
 /// for anything else (unknown keys, mixed forms, mismatched dimensions, MIMO, non-finite values).
-TransferFunction read_plant_file(const std::string& path, const std::string& what);
+/// With `state_space`: the file's own A, B, C when it gives a state space (left empty otherwise),
+/// for blocks that feed back the state (sf).
+struct StateSpace;
+TransferFunction read_plant_file(const std::string& path, const std::string& what, StateSpace* state_space = nullptr);
 
 /// The controllable canonical realisation x' = A x + B u, y = C x (D = 0) of num / den.
 struct StateSpace {

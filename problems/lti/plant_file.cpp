@@ -81,7 +81,7 @@ Polynomial characteristic(const Eigen::MatrixXd& M) {
 
 }  // namespace
 
-TransferFunction read_plant_file(const std::string& path, const std::string& what) {
+TransferFunction read_plant_file(const std::string& path, const std::string& what, StateSpace* state_space) {
   Reader r{quote_path(path)};
   std::error_code ec;
   if (path.empty() || !std::filesystem::is_regular_file(path, ec))
@@ -156,6 +156,7 @@ TransferFunction read_plant_file(const std::string& path, const std::string& wha
     while (lead + 1 < num.size() && std::abs(num[lead]) <= 1e-12 * scale) ++lead;
     num.erase(num.begin(), num.begin() + static_cast<long>(lead));
     if (scale == 0.0) r.fail(root.get("C"), "C", "the plant's transfer function is 0 (C (sI - A)^-1 B = 0)");
+    if (state_space) *state_space = StateSpace{A, B.col(0), C.row(0), 0.0};
     return make_transfer_function(to_text(num), to_text(den), delay, where);
   }
   throw InputError(r.file + ": give exactly one form: num and den | zeros, poles and gain | A, B, C (and D); found " +

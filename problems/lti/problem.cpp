@@ -10,6 +10,9 @@
 #include <numbers>
 #include <tuple>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
 #include "core/error.hpp"
 #include "core/options.hpp"
 #include "core/parse.hpp"
@@ -44,6 +47,7 @@ struct LtiSpec {
   int frequencies = 400, pade = 6;
   double kp_max = 0.0, ki_max = 0.0, kd_max = 0.0;
   double u_max = 0.0, rate_max = 0.0, tt = -1.0;
+  bool integrator = false;
 
   static const OptionTable<LtiSpec>& table() {
     static const auto t =
@@ -59,10 +63,11 @@ struct LtiSpec {
             .text("num", &LtiSpec::num, "plant numerator, coefficients highest power first joined by + (1, or -1+1 for 1 - s)")
             .text("den", &LtiSpec::den, "plant denominator, highest power first (1+4+6+4+1 = (s+1)^4); deg num < deg den")
             .real("delay", &LtiSpec::delay, 0.0, 1e4, "input delay L, s (a whole number of steps dt)")
-            .choice("controller", &LtiSpec::controller, {"pi", "pid", "pid2", "leadlag", "tf2"},
+            .choice("controller", &LtiSpec::controller, {"pi", "pid", "pid2", "leadlag", "tf2", "sf"},
                     "PI (kp, ki), PID (kp, ki, kd): u = kp (b r - y) + ki int(r - y) + kd s/(1 + s Tf) (c r - y), Tf = kd/(kp N), c = 0; "
                     "pid2: also b, c tuned in [0, 1]; leadlag: u = k (1 + s T1)/(1 + s T2) (r - y); tf2: u = (b2 s^2 + b1 s + b0)/(s^2 + a1 s + a0) (r - y), "
-                    "coefficients in units of Theta (docs/lti.md)")
+                    "coefficients in units of Theta; sf: u = kr r - K x (+ ki int(r - y)), a state-space plant's state fed back (docs/lti.md)")
+            .boolean("integrator", &LtiSpec::integrator, "sf: an integrator of r - y (gain ki) instead of the static pre-gain kr")
             .real("N", &LtiSpec::N, 1.0, 1000.0, "derivative filter Tf = kd / (kp N)")
             .real("b", &LtiSpec::b, 0.0, 1.0, "set-point weight")
             .real("dt", &LtiSpec::dt, 0.0, 1e4, "sampling step, s (0 = auto: horizon / 2000, the delay whole steps)")
@@ -132,7 +137,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
  public:
   explicit LtiProblem(const LtiSpec& spec)
       : spec_(spec),
-        tf_(!spec.plant.empty() ? read_plant_file(spec.plant, "problem lti")
+        tf_(!spec.plant.empty() ? read_plant_file(spec.plant, "problem lti", &file_ss_)
             : spec.family != "none" ? batch_plant(spec)
                                     : make_transfer_function(spec.num, spec.den, spec.delay, "problem lti")) {
     if (tf_.den.size() - 1 > pid::SampledLoop::kMaxStates)
@@ -143,7 +148,12 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     unstable_ = tf_.unstable_poles();
     theta_ = time_scale();
     make_grid();
-    const StateSpace ss = realise(tf_);
+    sf_ = spec.controller == "sf";
+    if (sf_ && file_ss_.A.size() == 0)
+      throw InputError("problem lti: controller=sf feeds back the plant's state: it needs a state-space plant (plant=FILE.toml with A, B, C); "
+                       "this plant is " + std::string(spec.plant.empty() ? "a transfer function" : "not a state space"));
+    if (sf_ && tf_.delay > 0.0) throw InputError("problem lti: controller=sf with a delay is not supported (give delay = 0)");
+    const StateSpace ss = sf_ ? file_ss_ : realise(tf_);
     loop_ = std::make_unique<pid::SampledLoop>(
         pid::discretise(ss.A, ss.B, ss.C, ss.D, grid_.dt(), grid_.whole_steps(tf_.delay, "problem lti: delay with dt")), grid_,
         "problem lti");
@@ -236,7 +246,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     cplx prev{};
     bool first = true;
     std::vector<cplx> near;
-    for (const auto& [w, l] : freq_->curve(c)) {
+    const auto own = sf_ ? feedback_analysis(c) : nullptr;
+    for (const auto& [w, l] : (own ? *own : *freq_).curve(sf_ ? unit_controller() : c)) {
       // Unwrapped: the rational part's phase step by step, then the delay's -w L exactly.
       const cplx rational = l * std::polar(1.0, w * tf_.delay);
       phase = first ? std::arg(rational) : phase + std::arg(rational / prev);
@@ -323,6 +334,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     general_ = spec_.controller == "leadlag" || spec_.controller == "tf2";
     ultimate_ = unstable_ == 0 && integrators_ == 0 ? ultimate_point(tf_, 1e-3 / theta_, 1e3 / theta_) : Ultimate{};
     if (general_) return make_general_box();
+    if (sf_) return make_feedback_box();
     const bool auto_box = spec_.kp_max == 0.0 || spec_.ki_max == 0.0 || (pid_ && spec_.kd_max == 0.0);
     if (auto_box && !ultimate_.found)
       throw InputError("problem lti: the plant " + tf_.description() + " has no ultimate point (" +
@@ -349,9 +361,75 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     else
       set_variables(closed_loop::DecisionVector({"b2", "b1", "b0", "a1", "a0"}, {-k, -k, -k, 0.01, 0.0}, {k, k, k, 20.0, 100.0}));
   }
+  /// sf: the state gains K in [-kp_max, kp_max], and with integrator=true ki in [0, ki_max];
+  /// without, kr makes the closed loop's static gain 1.
+  void make_feedback_box() {
+    if (spec_.kp_max == 0.0 || (spec_.integrator && spec_.ki_max == 0.0))
+      throw InputError(std::string("problem lti: controller=sf: give the bound kp_max of the state gains") +
+                       (spec_.integrator ? " and ki_max of the integrator" : "") + " (docs/lti.md)");
+    const auto n = static_cast<std::size_t>(file_ss_.A.rows());
+    std::vector<std::string> names;
+    for (std::size_t i = 0; i < n; ++i) names.push_back("k" + std::to_string(i + 1));
+    std::vector<double> lo(n, -spec_.kp_max), hi(n, spec_.kp_max);
+    if (spec_.integrator) names.push_back("ki"), lo.push_back(0.0), hi.push_back(spec_.ki_max);
+    set_variables(closed_loop::DecisionVector(names, lo, hi));
+  }
+  /// The closed-loop state matrix of state feedback: A - B K, augmented by the integrator's
+  /// state z' = r - y (u gets + ki z).
+  Eigen::MatrixXd feedback_matrix(const Controller& c) const {
+    const auto& A = file_ss_.A;
+    const long n = A.rows();
+    Eigen::RowVectorXd K(n);
+    for (long i = 0; i < n; ++i) K[i] = c.state_gain[static_cast<std::size_t>(i)];
+    if (!spec_.integrator) return A - file_ss_.B * K;
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 1, n + 1);
+    M.topLeftCorner(n, n) = A - file_ss_.B * K;
+    M.topRightCorner(n, 1) = file_ss_.B * c.ki;
+    M.bottomLeftCorner(1, n) = -file_ss_.C;
+    return M;
+  }
+  /// The loop broken at the plant input: L = K (sI - A)^-1 B (+ ki/s C (sI - A)^-1 B), as the
+  /// "plant" of a frequency analysis under a unit controller, with the open loop's integrators
+  /// (A's poles at 0, and the integrator's) and unstable poles.
+  std::unique_ptr<pid::FrequencyAnalysis> feedback_analysis(const Controller& c) const {
+    const auto& A = file_ss_.A;
+    const long n = A.rows();
+    Eigen::RowVectorXcd K(n);
+    for (long i = 0; i < n; ++i) K[i] = c.state_gain[static_cast<std::size_t>(i)];
+    const Eigen::MatrixXcd Ac = A.cast<cplx>();
+    const Eigen::VectorXcd Bc = file_ss_.B.cast<cplx>();
+    const Eigen::RowVectorXcd Cc = file_ss_.C.cast<cplx>();
+    const double ki = spec_.integrator ? c.ki : 0.0;
+    auto L = [=](double w) {
+      const Eigen::VectorXcd v = (cplx(0.0, w) * Eigen::MatrixXcd::Identity(n, n) - Ac).partialPivLu().solve(Bc);
+      return cplx((K * v)(0)) + ki / cplx(0.0, w) * cplx((Cc * v)(0));
+    };
+    int zeros = 0;  // A's poles at 0 (exact: charpoly's trailing zeros)
+    while (static_cast<std::size_t>(zeros) + 1 < tf_.den.size() && tf_.den[tf_.den.size() - 1 - static_cast<std::size_t>(zeros)] == 0.0) ++zeros;
+    const int m = zeros + (ki > 0.0 ? 1 : 0);
+    const double w0 = 1e-6 / theta_;
+    const double g0 = (std::pow(cplx(0.0, w0), m) * L(w0)).real();
+    return std::make_unique<pid::FrequencyAnalysis>(L, 1e-3 / theta_, 1e3 / theta_, static_cast<std::size_t>(spec_.frequencies), m,
+                                                    g0, unstable_);
+  }
   Controller controller(std::span<const double> x) const {
     variables().check_size(x, "gain vector");
     Controller c;
+    if (sf_) {
+      const auto n = static_cast<std::size_t>(file_ss_.A.rows());
+      c.state_gain.assign(x.begin(), x.begin() + static_cast<long>(n));
+      c.ki = spec_.integrator ? x[n] : 0.0;
+      if (!spec_.integrator) {  // kr for a unit static gain: y(inf) = -kr C (A - B K)^-1 B
+        const Eigen::MatrixXd M = feedback_matrix(c);
+        const Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+        const double g = lu.isInvertible() ? -(file_ss_.C * lu.solve(file_ss_.B))(0) : 0.0;
+        c.kr = g != 0.0 && std::isfinite(g) ? 1.0 / g : 0.0;
+      }
+      if (spec_.u_max > 0.0) c.u_max = spec_.u_max;
+      if (spec_.rate_max > 0.0) c.rate_max = spec_.rate_max;
+      if (spec_.tt > 0.0) c.tt = spec_.tt;
+      return c;
+    }
     if (general_) {
       if (spec_.controller == "leadlag") {
         c.set_transfer_function({x[0] * x[1], x[0]}, {x[2], 1.0}, grid_.dt());
@@ -382,6 +460,16 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     Polynomial num_c, den_c;
     const double tf = c.filter_time();
     const bool d = c.kd > 0.0 && std::isfinite(tf) && tf > 0.0;
+    if (c.state_feedback()) {
+      double abscissa = -std::numeric_limits<double>::infinity(), damping = 1.0;
+      const Eigen::EigenSolver<Eigen::MatrixXd> es(feedback_matrix(c), false);
+      for (long i = 0; i < es.eigenvalues().size(); ++i) {
+        const cplx p = es.eigenvalues()[i];
+        abscissa = std::max(abscissa, p.real());
+        damping = std::min(damping, std::abs(p) > 0.0 ? -p.real() / std::abs(p) : 0.0);
+      }
+      return {abscissa, damping};
+    }
     if (c.general()) num_c = c.num, den_c = c.den;
     else if (c.ki > 0.0 && d) num_c = {c.kd + c.kp * tf, c.kp + c.ki * tf, c.ki}, den_c = {tf, 1.0, 0.0};
     else if (c.ki > 0.0) num_c = {c.kp, c.ki}, den_c = {1.0, 0.0};
@@ -408,7 +496,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     }
     const Controller c = controller(x);
     pid::Margins m;
-    const pid::Robustness rob = freq_->analyse(c, values ? &m : nullptr);
+    const auto own = sf_ ? feedback_analysis(c) : nullptr;  // sf: the loop at the plant input depends on K
+    const pid::Robustness rob = (own ? *own : *freq_).analyse(sf_ ? unit_controller() : c, values ? &m : nullptr);
     const auto [abscissa, damping] = values ? closed_loop_poles(c) : std::pair<double, double>{0.0, 0.0};
     double cost = 0.0;
     pid::SampledLoop::Result sp, load;
@@ -420,7 +509,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     } else {
       simulated = true;
       const double lf = c.low_frequency_gain();
-      const double target = integrators_ > 0 || c.integrators() > 0 ? 1.0 : tf_.static_gain() * lf / (1.0 + tf_.static_gain() * lf);
+      // The final value: 1 with an integrator in the loop, or under state feedback (kr or ki makes it so).
+      const double target = sf_ || integrators_ > 0 || c.integrators() > 0 ? 1.0 : tf_.static_gain() * lf / (1.0 + tf_.static_gain() * lf);
       if (values) std::tie(sp, load) = loop_->setpoint_and_load(c, sp_rec, load_rec, target, spec_.settle_band);
       else if (spec_.cost != "iae_load") sp = loop_->setpoint(c, sp_rec, target, spec_.settle_band);
       else load = loop_->load(c, load_rec);
@@ -468,10 +558,16 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
   }
 
   LtiSpec spec_;
+  StateSpace file_ss_;  // a state-space plant file's own A, B, C (sf feeds back its state); before tf_, which fills it
   TransferFunction tf_;
   int integrators_ = 0, unstable_ = 0;
   double theta_ = 1.0;
-  bool pid_ = true, two_dof_ = false, general_ = false;
+  bool pid_ = true, two_dof_ = false, general_ = false, sf_ = false;
+  static Controller unit_controller() {
+    Controller u;
+    u.kp = 1.0;
+    return u;
+  }
   TimeGrid grid_;
   std::unique_ptr<pid::SampledLoop> loop_;
   std::unique_ptr<pid::FrequencyAnalysis> freq_;
@@ -495,6 +591,8 @@ std::string lti_applies_to(const std::string& param, const std::map<std::string,
   if ((param == "N" || param == "kd_max") && v.at("controller") == "pi") return "controller=pid, pid2";
   if (param == "b" && v.at("controller") == "pid2") return "controller=pi, pid (pid2 tunes b)";
   const std::string& ctl = v.at("controller");
+  if (param == "integrator" && ctl != "sf") return "controller=sf";
+  if ((param == "N" || param == "kd_max" || param == "b") && ctl == "sf") return "controller=pid, pid2";
   const bool general = ctl == "leadlag" || ctl == "tf2";
   if ((param == "ki_max" || param == "b" || param == "tt") && general) return "controller=pi, pid, pid2";
   if ((param == "N" || param == "kd_max") && general) return "controller=pid, pid2";

@@ -328,7 +328,7 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
   const double tf = c.filter_time();
   const double ad = c.kd > 0.0 ? (std::isfinite(tf) ? tf / (tf + h) : 1.0) : 0.0;
   const double bd = c.kd > 0.0 && std::isfinite(tf) ? c.kd / (tf + h) : 0.0;
-  const bool limited = c.limited(), general = c.general();
+  const bool limited = c.limited(), general = c.general(), feedback = c.state_feedback();
   struct Chain {
     Chain(closed_loop::ErrorAccumulator e, closed_loop::InputAccumulator<1> i, closed_loop::StepAccumulator s) : err(e), inp(i), step(s) {}
     closed_loop::ErrorAccumulator err;
@@ -366,7 +366,18 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
       }
       const double e = r - y;
       double u;
-      if (general) {  // u = C(s) e: its sampled state space, e held over the step
+      if (feedback) {  // u = kr r - K x + I, I += ki h e
+        u = c.kr * r + ch.integral;
+        for (std::size_t i = 0; i < N && i < c.state_gain.size(); ++i) u -= c.state_gain[i] * ch.x[i];
+        if (limited) {
+          const double v = u;
+          u = std::clamp(std::clamp(u, ch.u_prev - c.rate_max * h, ch.u_prev + c.rate_max * h), -c.u_max, c.u_max);
+          ch.integral += c.ki * h * e + (c.tt > 0.0 ? h / c.tt * (u - v) : 0.0);
+          ch.u_prev = u;
+        } else {
+          ch.integral += c.ki * h * e;
+        }
+      } else if (general) {  // u = C(s) e: its sampled state space, e held over the step
         const auto& z = c.sampled;
         u = z.d * e;
         for (std::size_t i = 0; i < z.states; ++i) u += z.c[i] * ch.xc[i];

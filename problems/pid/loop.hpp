@@ -44,6 +44,11 @@ struct Controller {
     std::size_t states = 0;
   } sampled = {};
   bool general() const { return !den.empty(); }
+  /// State feedback (docs/lti.md, sf): u = kr r - K x (+ ki int(r - y)), x the sampled plant's
+  /// own state; the frequency analysis of such a loop is the caller's (broken at the input).
+  std::vector<double> state_gain = {};
+  double kr = 0.0;
+  bool state_feedback() const { return !state_gain.empty(); }
   /// num / den checked (proper, den's leading coefficient non-zero, at most second order) and
   /// sampled with step h.
   void set_transfer_function(std::vector<double> n, std::vector<double> d, double h);

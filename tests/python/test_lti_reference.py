@@ -240,7 +240,8 @@ def sampled_reference(spec, x):
 
 def gaintune_points(cli, tmp_path, spec, points):
     kind = spec.split("controller=")[1].split(",")[0] if "controller=" in spec else "pid"
-    names = {"leadlag": ["k", "T1", "T2"], "tf2": ["b2", "b1", "b0", "a1", "a0"]}.get(kind, ["kp", "ki", "kd", "b", "c"])[:len(points[0])]
+    names = {"leadlag": ["k", "T1", "T2"], "tf2": ["b2", "b1", "b0", "a1", "a0"],
+             "sf": ["k1", "k2", "k3", "k4", "k5", "k6", "k7", "k8"]}.get(kind, ["kp", "ki", "kd", "b", "c"])[:len(points[0])]
     f = tmp_path / "points.json"
     f.write_text(json.dumps([dict(zip(names, p)) for p in points]))
     out = cli("simulate", "--problem", spec, "--points", str(f)).stdout
@@ -365,10 +366,11 @@ def test_the_shipped_lti_suite_runs_and_meets_its_requirements(cli, tmp_path):
     import os
     src = os.path.join(os.path.dirname(__file__), "..", "..", "experiments", "lti.toml")
     suite = tmp_path / "lti.toml"
-    suite.write_text(open(src).read().replace("seeds = 5", "seeds = 2"))
+    plants = os.path.abspath(os.path.join(os.path.dirname(src), "..", "tests", "data", "lti"))
+    suite.write_text(open(src).read().replace("seeds = 5", "seeds = 2").replace("../tests/data/lti", plants))
     cli("run", str(suite), "--out", str(tmp_path / "out"), "--quiet")
     rows = json.loads(cli("results", str(tmp_path / "out"), "--format", "json").stdout)["rows"]
-    assert len(rows) == (2 + 3 + 3 + 1) * 2
+    assert len(rows) == (2 + 4 + 4 + 1) * 2
     for r in rows:
         if r["optimizer"] == "CMA-ES":
             assert r["best_violation"] == 0.0, r["problem"]
@@ -495,3 +497,22 @@ def test_the_pid_batch_as_named_lti_plants(family, lti_params, pid_params, cli, 
     got = gaintune_points(cli, tmp_path, f"lti:family={family},{lti_params},controller=pid", [(x["kp"], x["ki"], x["kd"])])[0]
     assert got["metrics"]["ms"] == pytest.approx(pid["metrics"]["ms"], rel=1e-9)
     assert got["metrics"]["rhp_poles"] == pid["metrics"]["rhp_poles"] == 0
+
+
+def test_state_feedback_stabilises_the_inverted_pendulum(cli, tmp_path):
+    # The cart-pendulum (open-loop unstable: a pole at +5.6) under u = kr r - K x: CMA-ES finds
+    # stable gains meeting damping >= 0.5 and settling within 4 s for the least set-point IAE;
+    # the CTMS LQR gains are stable too (its gain margin is a gain-reduction margin, < 1).
+    plant = DATA / "pendulum_ss.toml"
+    lqr = gaintune_points(cli, tmp_path, f"lti:plant={plant},controller=sf,kp_max=50,dt=0.001,horizon=10",
+                          [(-1.0, -1.6567, 18.6854, 3.4594)])[0]
+    assert lqr["status"] == "ok" and lqr["metrics"]["rhp_poles"] == 0 and lqr["metrics"]["gm"] < 1
+    spec = f"lti:plant={plant},controller=sf,kp_max=50,dt=0.002,horizon=10,cost=iae_setpoint,require=damping_min>0.5+settling_time<4"
+    cli("tune", "--problem", spec, "--optimizer", "cmaes", "--budget", "2000", "--seed", "1", "--out", str(tmp_path / "r"), "--quiet")
+    d = json.loads((tmp_path / "r" / "result.json").read_text())
+    m = d["closed_loop"]["best"]["metrics"]
+    assert d["best_violation"] == 0.0 and m["rhp_poles"] == 0 and m["spectral_abscissa"] < 0
+    assert m["damping_min"] > 0.5 and m["settling_time"] < 4 and d["variables"] == ["k1", "k2", "k3", "k4"]
+    p = cli("tune", "--problem", "lti:controller=sf,kp_max=1", "--optimizer", "cmaes", "--budget", "5", "--out", str(tmp_path / "x"),
+            check=False)
+    assert p.returncode == 2 and "needs a state-space plant" in p.stderr
