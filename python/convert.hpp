@@ -10,7 +10,9 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
@@ -154,6 +156,33 @@ inline OptionSpec python_option_spec(const std::string& what, const std::string&
   s.default_value = option_text(def);
   s.help = help;
   return s;
+}
+
+/// The keyword defaults of a class or factory defined in Python, in signature order.
+using PythonDefaults = std::vector<std::pair<std::string, py::object>>;
+
+/// The keyword arguments of one build: the defaults with the spec's values parsed over them
+/// (parse_option, by each default's type), and their canonical texts into `canonical` when given.
+/// InputError naming `owner`, the key and the allowed ones for a key without a default.
+inline py::dict python_kwargs(const PythonDefaults& defaults, const std::vector<KeyValue>& kvs, const std::string& owner,
+                              std::map<std::string, std::string>* canonical = nullptr) {
+  py::dict kwargs;
+  for (const auto& [k, def] : defaults) {
+    kwargs[py::str(k)] = def;
+    if (canonical) (*canonical)[k] = option_text(def);
+  }
+  for (const auto& kv : kvs) {
+    const auto it = std::find_if(defaults.begin(), defaults.end(), [&](const auto& d) { return d.first == kv.key; });
+    if (it == defaults.end()) {
+      std::vector<std::string> allowed;
+      for (const auto& d : defaults) allowed.push_back(d.first);
+      throw InputError(owner + ": unknown option " + quote_text(kv.key) + " (allowed: " + (allowed.empty() ? std::string("none") : join(allowed)) + ")");
+    }
+    std::string text;
+    kwargs[py::str(kv.key)] = parse_option(owner, kv.key, kv.value, it->second, text);
+    if (canonical) (*canonical)[kv.key] = text;
+  }
+  return kwargs;
 }
 
 }  // namespace gaintune::python

@@ -119,7 +119,7 @@ class PyRng {
 struct PythonAlgorithmClass {
   std::string name;
   py::object cls;  // never released: the registry lives until the process ends
-  std::vector<std::pair<std::string, py::object>> defaults;
+  PythonDefaults defaults;
   bool constraints = false;
 };
 
@@ -210,23 +210,8 @@ void register_algorithm(const std::string& name, py::object cls, const std::stri
   }
   e.make = [klass](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Optimizer> {
     py::gil_scoped_acquire gil;
-    py::dict kwargs;
     std::map<std::string, std::string> canonical;
-    for (const auto& [k, def] : klass->defaults) {
-      kwargs[py::str(k)] = def;
-      canonical[k] = option_text(def);
-    }
-    std::vector<std::string> allowed;
-    for (const auto& d : klass->defaults) allowed.push_back(d.first);
-    for (const auto& kv : kvs) {
-      auto it = std::find_if(klass->defaults.begin(), klass->defaults.end(), [&](const auto& d) { return d.first == kv.key; });
-      if (it == klass->defaults.end())
-        throw InputError("optimizer " + klass->name + ": unknown option " + quote_text(kv.key) + " (allowed: " +
-                         (allowed.empty() ? std::string("none") : join(allowed)) + ")");
-      std::string text;
-      kwargs[py::str(kv.key)] = parse_option("optimizer " + klass->name, kv.key, kv.value, it->second, text);
-      canonical[kv.key] = text;
-    }
+    const py::dict kwargs = python_kwargs(klass->defaults, kvs, "optimizer " + klass->name, &canonical);
     py::object obj = klass->cls(**kwargs);
     return std::make_unique<PythonAlgorithm>(klass, std::move(obj), std::move(canonical));
   };

@@ -363,7 +363,7 @@ void PythonProblem::evaluate_batch(const BatchRequest& request) const {
 struct PythonProblemClass {
   std::string family;
   py::object factory;
-  std::vector<std::pair<std::string, py::object>> defaults;
+  PythonDefaults defaults;
 };
 
 }  // namespace
@@ -392,13 +392,7 @@ void register_problem(const std::string& name, py::object factory, const std::st
   }
   e.make = [klass](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Problem> {
     py::gil_scoped_acquire gil;
-    py::dict kwargs;
-    for (const auto& [k, def] : klass->defaults) kwargs[py::str(k)] = def;
-    for (const auto& kv : kvs) {  // the registry has refused unknown keys
-      const auto it = std::find_if(klass->defaults.begin(), klass->defaults.end(), [&](const auto& d) { return d.first == kv.key; });
-      std::string text;
-      kwargs[py::str(kv.key)] = parse_option("problem " + klass->family, kv.key, kv.value, it->second, text);
-    }
+    const py::dict kwargs = python_kwargs(klass->defaults, kvs, "problem " + klass->family);  // the registry refused unknown keys
     return make_python_problem(klass->factory(**kwargs), klass->family);
   };
   ProblemRegistry::global().add(std::move(e));
