@@ -29,9 +29,13 @@ Polynomial parse_polynomial(const std::string& text, const std::string& what) {
     if (!std::isfinite(v)) throw InputError(what + ": " + quote_text(item) + " is not a finite number");
     p.push_back(v);
   }
-  if (p.front() == 0.0)
-    throw InputError(what + ": the leading coefficient is 0 (give the coefficients from the highest power with a non-zero one first)");
+  check_leading(p, what);
   return p;
+}
+
+void check_leading(const Polynomial& p, const std::string& what) {
+  if (p.empty() || p.front() == 0.0)
+    throw InputError(what + ": the leading coefficient is 0 (give the coefficients from the highest power with a non-zero one first)");
 }
 
 Polynomial multiply(const Polynomial& a, const Polynomial& b) {
@@ -125,9 +129,15 @@ std::string TransferFunction::description() const {
 }
 
 TransferFunction make_transfer_function(const std::string& num, const std::string& den, double delay, const std::string& what) {
+  return make_transfer_function(parse_polynomial(num, what + ": num"), parse_polynomial(den, what + ": den"), delay, what);
+}
+
+TransferFunction make_transfer_function(Polynomial num, Polynomial den, double delay, const std::string& what) {
+  check_leading(num, what + ": num");
+  check_leading(den, what + ": den");
   TransferFunction tf;
-  tf.num = parse_polynomial(num, what + ": num");
-  tf.den = parse_polynomial(den, what + ": den");
+  tf.num = std::move(num);
+  tf.den = std::move(den);
   if (tf.num.size() >= tf.den.size())
     throw InputError(what + ": num has degree " + std::to_string(tf.num.size() - 1) + ", den " + std::to_string(tf.den.size() - 1) +
                      ": the plant must be strictly proper (deg num < deg den; direct feedthrough is not supported)");

@@ -17,6 +17,8 @@ using cplx = std::complex<double>;
 /// The spec's list "1+4+6+4+1" (or "-1+1") as a polynomial: InputError naming `what` for an
 /// empty list, a value that is not a finite number, or a leading zero coefficient.
 Polynomial parse_polynomial(const std::string& text, const std::string& what);
+/// InputError naming `what` for an empty polynomial or a leading zero coefficient.
+void check_leading(const Polynomial& p, const std::string& what);
 Polynomial multiply(const Polynomial& a, const Polynomial& b);
 Polynomial add(const Polynomial& a, const Polynomial& b);
 cplx evaluate(const Polynomial& p, cplx s);
@@ -45,6 +47,8 @@ struct TransferFunction {
 /// den: a plant with direct feedthrough is not supported yet), a leading zero coefficient, a
 /// non-finite value, a negative or non-finite delay.
 TransferFunction make_transfer_function(const std::string& num, const std::string& den, double delay, const std::string& what);
+/// The same from coefficients (finite numbers; a plant file's).
+TransferFunction make_transfer_function(Polynomial num, Polynomial den, double delay, const std::string& what);
 
 /// A plant from a TOML file (docs/lti.md, "Plant files"): `num`/`den`, or `zeros`/`poles`/`gain`
 /// ([re, im] pairs, a complex one standing for its conjugate pair), or a SISO state space

@@ -111,16 +111,11 @@ TransferFunction read_plant_file(const std::string& path, const std::string& wha
   };
   const double delay = root.get("delay") ? r.number(root.get("delay"), "delay") : 0.0;
   if (delay < 0.0) r.fail(root.get("delay"), "delay", "must be >= 0");
-  auto to_text = [](const Polynomial& p) {
-    std::string s;
-    for (std::size_t i = 0; i < p.size(); ++i) s += (i ? "+" : "") + format_exact(p[i]);
-    return s;
-  };
   const std::string where = what + ": plant " + r.file;
   if (is_form(tf)) {
     for (const char* k : {"num", "den"})
       if (!root.get(k)) r.fail(nullptr, k, "missing (a transfer function has num and den)");
-    return make_transfer_function(to_text(r.numbers(root.get("num"), "num")), to_text(r.numbers(root.get("den"), "den")), delay, where);
+    return make_transfer_function(r.numbers(root.get("num"), "num"), r.numbers(root.get("den"), "den"), delay, where);
   }
   if (is_form(zpk)) {
     for (const char* k : {"zeros", "poles", "gain"})
@@ -129,7 +124,7 @@ TransferFunction read_plant_file(const std::string& path, const std::string& wha
     if (k == 0.0) r.fail(root.get("gain"), "gain", "must not be 0");
     Polynomial num = r.roots_polynomial(root.get("zeros"), "zeros");
     for (double& c : num) c *= k;
-    return make_transfer_function(to_text(num), to_text(r.roots_polynomial(root.get("poles"), "poles")), delay, where);
+    return make_transfer_function(num, r.roots_polynomial(root.get("poles"), "poles"), delay, where);
   }
   if (is_form(ss)) {
     for (const char* k : {"A", "B", "C"})
@@ -157,7 +152,7 @@ TransferFunction read_plant_file(const std::string& path, const std::string& wha
     num.erase(num.begin(), num.begin() + static_cast<long>(lead));
     if (scale == 0.0) r.fail(root.get("C"), "C", "the plant's transfer function is 0 (C (sI - A)^-1 B = 0)");
     if (state_space) *state_space = StateSpace{A, B.col(0), C.row(0), 0.0};
-    return make_transfer_function(to_text(num), to_text(den), delay, where);
+    return make_transfer_function(num, den, delay, where);
   }
   throw InputError(r.file + ": give exactly one form: num and den | zeros, poles and gain | A, B, C (and D); found " +
                    (given.empty() ? std::string("none") : join(std::vector<std::string>(given.begin(), given.end()))));
