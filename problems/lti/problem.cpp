@@ -103,13 +103,7 @@ Ultimate ultimate_point(const TransferFunction& tf, double w_lo, double w_hi) {
     const double w = w_lo * std::pow(w_hi / w_lo, static_cast<double>(i) / n);
     const cplx p = tf.response(w);
     if ((p_prev.imag() < 0.0) != (p.imag() < 0.0) && p.real() + p_prev.real() < 0.0) {
-      double la = std::log(w_prev), lb = std::log(w);
-      const bool neg_a = p_prev.imag() < 0.0;
-      for (int k = 0; k < 100; ++k) {
-        const double lm = 0.5 * (la + lb);
-        ((tf.response(std::exp(lm)).imag() < 0.0) == neg_a ? la : lb) = lm;
-      }
-      const double wu = std::exp(0.5 * (la + lb));
+      const double wu = pid::bisect_log([&](double v) { return tf.response(v).imag(); }, w_prev, w);
       return {true, 1.0 / std::abs(tf.response(wu)), 2.0 * std::numbers::pi / wu};
     }
     w_prev = w, p_prev = p;

@@ -130,18 +130,6 @@ struct Peak {
   }
 };
 
-/// The root of g in [wa, wb] (g(wa), g(wb) of opposite signs) by bisection on log w.
-template <class G>
-double bisect(G&& g, double wa, double wb) {
-  double la = std::log(wa), lb = std::log(wb);
-  const bool neg_a = g(wa) < 0.0;
-  for (int i = 0; i < 100 && lb - la > 1e-15 * std::max(1.0, std::abs(la)); ++i) {
-    const double lm = 0.5 * (la + lb);
-    ((g(std::exp(lm)) < 0.0) == neg_a ? la : lb) = lm;
-  }
-  return std::exp(0.5 * (la + lb));
-}
-
 }  // namespace
 
 template <class Emit>
@@ -196,13 +184,13 @@ Robustness FrequencyAnalysis::analyse(const Controller& c, Margins* margins) con
         const double re = lp.real() + s * (l.real() - lp.real());
         if (re < r.crossing) r.crossing = re;
         if (margins && re < 0.0) {  // a phase crossover: the gain margin read there
-          const double wx = bisect([&](double v) { return loop_at(v).imag(); }, w_prev, w);
+          const double wx = bisect_log([&](double v) { return loop_at(v).imag(); }, w_prev, w);
           const double g = -1.0 / loop_at(wx).real();
           if (g > 0.0 && std::abs(std::log(g)) < std::abs(std::log(gm))) gm = g, w_gm = wx;
         }
       }
       if (margins && (std::abs(lp) < 1.0) != (std::abs(l) < 1.0)) {  // a gain crossover
-        const double wx = bisect([&](double v) { return std::abs(loop_at(v)) - 1.0; }, w_prev, w);
+        const double wx = bisect_log([&](double v) { return std::abs(loop_at(v)) - 1.0; }, w_prev, w);
         double phase = 180.0 + std::arg(loop_at(wx)) * 180.0 / std::numbers::pi;
         if (phase > 180.0) phase -= 360.0;
         if (phase < pm) pm = phase, wc = wx;
@@ -210,7 +198,7 @@ Robustness FrequencyAnalysis::analyse(const Controller& c, Margins* margins) con
       }
       if (margins && !std::isfinite(bandwidth) && std::abs(lp / (1.0 + lp)) >= t0 / std::sqrt(2.0) &&
           std::abs(l / f) < t0 / std::sqrt(2.0))
-        bandwidth = bisect([&](double v) { const cplx lv = loop_at(v); return std::abs(lv / (1.0 + lv)) - t0 / std::sqrt(2.0); },
+        bandwidth = bisect_log([&](double v) { const cplx lv = loop_at(v); return std::abs(lv / (1.0 + lv)) - t0 / std::sqrt(2.0); },
                            w_prev, w);
     }
     s_peak.add(w, 1.0 / std::abs(f), is_first, w_prev);

@@ -2,6 +2,7 @@
 // The PID loop of the benchmark problem: the controller (parallel form with a derivative
 // filter and set-point weighting), its frequency response, the robustness analysis (Ms and
 // closed-loop stability by the Nyquist criterion) and the sampled closed-loop simulation.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -70,6 +71,19 @@ struct Robustness {
                          // gain factor that would make the loop marginally stable there
   bool stable() const { return resolved && rhp_poles == 0; }
 };
+
+/// The root of g in [wa, wb] (g(wa), g(wb) of opposite signs) by bisection on log w: a
+/// crossover frequency of a loop (docs/lti.md).
+template <class G>
+double bisect_log(G&& g, double wa, double wb) {
+  double la = std::log(wa), lb = std::log(wb);
+  const bool neg_a = g(wa) < 0.0;
+  for (int i = 0; i < 100 && lb - la > 1e-15 * std::max(1.0, std::abs(la)); ++i) {
+    const double lm = 0.5 * (la + lb);
+    ((g(std::exp(lm)) < 0.0) == neg_a ? la : lb) = lm;
+  }
+  return std::exp(0.5 * (la + lb));
+}
 
 /// The loop's margins and peaks (docs/lti.md), from the same refined curve as Robustness.
 /// Without a crossover the margin is infinite (pm, dm, gm: +inf; wc, w_gm: 0); bandwidth is
