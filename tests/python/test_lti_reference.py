@@ -516,3 +516,11 @@ def test_state_feedback_stabilises_the_inverted_pendulum(cli, tmp_path):
     p = cli("tune", "--problem", "lti:controller=sf,kp_max=1", "--optimizer", "cmaes", "--budget", "5", "--out", str(tmp_path / "x"),
             check=False)
     assert p.returncode == 2 and "needs a state-space plant" in p.stderr
+
+
+def test_lti_runs_are_identical_for_1_and_2_threads(cli, tmp_path):
+    spec = f"lti:plant={DATA / 'pendulum_ss.toml'},controller=sf,kp_max=50,dt=0.002,horizon=10,cost=iae_setpoint,require=damping_min>0.5"
+    for th in ("1", "2"):
+        cli("tune", "--problem", spec, "--optimizer", "pso", "--budget", "300", "--seed", "4", "--threads", th, "--out", str(tmp_path / th), "--quiet")
+    assert (tmp_path / "1" / "result.json").read_bytes() == (tmp_path / "2" / "result.json").read_bytes()
+    assert (tmp_path / "1" / "trace.csv").read_bytes() == (tmp_path / "2" / "trace.csv").read_bytes()
