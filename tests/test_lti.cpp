@@ -4,7 +4,11 @@
 // of every metric is tests/python/test_lti_reference.py (scipy).
 #include <catch2/catch.hpp>
 
+#include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -13,6 +17,7 @@
 
 #include "core/error.hpp"
 #include "core/registry.hpp"
+#include "problems/closed_loop/simd.hpp"
 #include "problems/lti/model.hpp"
 
 using namespace gaintune;
@@ -106,4 +111,89 @@ TEST_CASE("lti: state feedback of a double integrator has its closed-form poles,
                     Catch::Contains("controller=sf feeds back the plant's state: it needs a state-space plant"));
   CHECK_THROWS_WITH(ProblemRegistry::global().make("lti:plant=" + dir + "double_integrator_ss.toml,controller=sf"),
                     Catch::Contains("give the bound kp_max of the state gains"));
+}
+
+namespace {
+
+/// evaluate_point column by column, then evaluate_batch on every SIMD path and 1 and 3
+/// threads: the same bits (f alone, and f with every metric).
+std::size_t check_batch_is_points(const std::string& spec, std::size_t columns) {
+  INFO(spec);
+  const auto p = ProblemRegistry::global().make(spec);
+  const std::size_t d = p->dimension(), nm = p->metric_count();
+  Eigen::MatrixXd X(static_cast<long>(d), static_cast<long>(columns));
+  std::uint64_t z = 0x9e3779b97f4a7c15ull;  // a fixed sequence of points in the box (splitmix64)
+  for (long j = 0; j < X.cols(); ++j)
+    for (long i = 0; i < X.rows(); ++i) {
+      z += 0x9e3779b97f4a7c15ull;
+      std::uint64_t v = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+      v = (v ^ (v >> 27)) * 0x94d049bb133111ebull;
+      const double u = static_cast<double>((v ^ (v >> 31)) >> 11) * 0x1.0p-53;
+      const auto k = static_cast<std::size_t>(i);
+      X(i, j) = p->bounds().lower[k] + u * (p->bounds().upper[k] - p->bounds().lower[k]);
+    }
+  X(0, 0) = std::numeric_limits<double>::quiet_NaN();  // a non-finite column
+  std::vector<double> f_ref(columns), m_ref(columns * nm);
+  for (std::size_t j = 0; j < columns; ++j) {
+    const std::span<const double> x(X.col(static_cast<long>(j)).data(), d);
+    p->evaluate_point(x, PointRequest{.f = std::span<double>(&f_ref[j], 1)});
+    double f = 0.0;
+    p->evaluate_point(x, PointRequest{.f = std::span<double>(&f, 1), .metrics = std::span<double>(m_ref).subspan(j * nm, nm)});
+    REQUIRE(std::memcmp(&f, &f_ref[j], sizeof f) == 0);
+  }
+  std::size_t diverged = 0;  // stable linear loops that run away (saturation): a lane ends early
+  for (std::size_t j = 1; j < columns; ++j)
+    diverged += p->reporter()->report(std::span<const double>(X.col(static_cast<long>(j)).data(), d), 1000000, false).status == "diverged";
+  for (const closed_loop::SimdPath path : closed_loop::available_simd_paths()) {
+    closed_loop::set_simd_path(path);
+    for (const int threads : {1, 3}) {
+      INFO(std::string(closed_loop::to_string(path)) << ", " << threads << " threads");
+      std::vector<double> f(columns), m(columns * nm), f2(columns);
+      std::vector<unsigned char> done(columns);
+      p->evaluate_batch(BatchRequest{.X = X, .f = f, .done = done, .control = BatchControl{.threads = threads}});
+      CHECK(std::all_of(done.begin(), done.end(), [](unsigned char v) { return v == 1; }));
+      CHECK(std::memcmp(f.data(), f_ref.data(), columns * sizeof(double)) == 0);
+      p->evaluate_batch(BatchRequest{.X = X, .f = f2, .metrics = m, .done = done, .control = BatchControl{.threads = threads}});
+      CHECK(std::memcmp(f2.data(), f_ref.data(), columns * sizeof(double)) == 0);
+      CHECK(std::memcmp(m.data(), m_ref.data(), m.size() * sizeof(double)) == 0);
+    }
+  }
+  closed_loop::set_simd_path(std::nullopt);
+  return diverged;
+}
+
+}  // namespace
+
+TEST_CASE("lti and pid: a batch in SIMD lanes has the bits of one point at a time, every block and path") {
+  const std::string dir = GAINTUNE_TEST_DATA_DIR "/lti/";
+  // Unstable, diverging (saturated, sampled) and stable points among the columns; a delay (per-lane
+  // delay lines), the actuator, every controller form.
+  for (const std::string& spec : std::vector<std::string>{"lti:controller=pi", "lti:controller=pid,delay=0.7,u_max=0.8,rate_max=2",
+                                 "lti:controller=pid2,cost=itae_setpoint", "lti:controller=leadlag,cost=iae_setpoint",
+                                 "lti:controller=tf2,delay=0.2,u_max=2", "lti:den=1+1-2,controller=pid,kp_max=20,ki_max=20,kd_max=10",
+                                 "lti:plant=" + dir + "pendulum_ss.toml,controller=sf,integrator=true,kp_max=60,ki_max=60,u_max=20"})
+    check_batch_is_points(spec, 21);
+  // An unstable plant with a saturating actuator: loops stable for small signals run away, and
+  // their lanes take the next columns at other time indices.
+  CHECK(check_batch_is_points("lti:den=1+1-2,controller=pid,kp_max=20,ki_max=20,kd_max=10,u_max=1.5,tt=0", 40) > 3);
+  // The PID problem: cost and constraints (metrics go one point at a time).
+  const auto p = ProblemRegistry::global().make("pid:plant=fotd,L=0.5");
+  Eigen::MatrixXd X(3, 9);
+  for (long j = 0; j < 9; ++j)
+    for (long i = 0; i < 3; ++i) X(i, j) = p->bounds().upper[static_cast<std::size_t>(i)] * (0.1 + 0.11 * static_cast<double>((j * 3 + i) % 9));
+  std::vector<double> f_ref(9), c_ref(18);
+  for (long j = 0; j < 9; ++j)
+    p->evaluate_point(std::span<const double>(X.col(j).data(), 3),
+                      PointRequest{.f = std::span<double>(&f_ref[static_cast<std::size_t>(j)], 1),
+                                   .c = std::span<double>(c_ref).subspan(static_cast<std::size_t>(j) * 2, 2)});
+  CHECK(std::count_if(f_ref.begin(), f_ref.end(), [](double v) { return v >= 1e6; }) > 0);  // unstable columns among them
+  for (const closed_loop::SimdPath path : closed_loop::available_simd_paths()) {
+    closed_loop::set_simd_path(path);
+    std::vector<double> f(9), c(18), v(9);
+    std::vector<unsigned char> done(9);
+    p->evaluate_batch(BatchRequest{.X = X, .f = f, .violation = v, .c = c, .done = done, .control = BatchControl{.threads = 2}});
+    CHECK(std::memcmp(f.data(), f_ref.data(), sizeof(double) * 9) == 0);
+    CHECK(std::memcmp(c.data(), c_ref.data(), sizeof(double) * 18) == 0);
+  }
+  closed_loop::set_simd_path(std::nullopt);
 }

@@ -183,18 +183,21 @@ struct StepMetrics {
   double iae = 0.0;            // sum |y - r| dt
 };
 
-class StepAccumulator {
+/// Written once for one loop and for lanes, as the accumulators above (target and band per
+/// lane: lane(i) / set_lane(i, a) move a lane's state).
+template <class T>
+class BasicStepAccumulator {
  public:
-  StepAccumulator(double target, double band = 0.02) : r_(target), band_(band) {}
-  void add(double t, double y) {
-    const double e = std::abs(y - r_);
-    iae_ += e;
-    peak_ = std::max(peak_, (y - r_) / std::abs(r_));
-    if (t10_ < 0 && y / r_ >= 0.1) t10_ = t;
-    if (t90_ < 0 && y / r_ >= 0.9) t90_ = t;
-    if (e > band_ * std::abs(r_)) last_out_ = t;
+  BasicStepAccumulator(const T& target, double band = 0.02) : r_(target), band_(band) {}
+  void add(const T& t, const T& y) {
+    const T e = abs_of(y - r_);
+    iae_ = iae_ + e;
+    peak_ = max_of(peak_, (y - r_) / abs_of(r_));
+    t10_ = select(t10_ < 0.0 && y / r_ >= 0.1, t, t10_);
+    t90_ = select(t90_ < 0.0 && y / r_ >= 0.9, t, t90_);
+    last_out_ = select(e > band_ * abs_of(r_), t, last_out_);
   }
-  StepMetrics finish(double dt, bool failed) const {
+  StepMetrics finish(double dt, bool failed) const requires std::is_same_v<T, double> {
     constexpr double inf = std::numeric_limits<double>::infinity();
     StepMetrics m;
     m.overshoot = std::max(0.0, peak_);
@@ -203,10 +206,27 @@ class StepAccumulator {
     m.iae = iae_ * dt;
     return m;
   }
+  BasicStepAccumulator<double> lane(int i) const {
+    BasicStepAccumulator<double> a(closed_loop::lane(r_, i), band_);
+    zip(a, *this, [i](double& x, const T& v) { x = closed_loop::lane(v, i); });
+    return a;
+  }
+  void set_lane(int i, const BasicStepAccumulator<double>& a) {
+    closed_loop::set_lane(r_, i, a.r_);
+    zip(*this, a, [i](T& x, double v) { closed_loop::set_lane(x, i, v); });
+  }
 
  private:
-  double r_, band_;
-  double iae_ = 0, peak_ = -std::numeric_limits<double>::infinity(), t10_ = -1, t90_ = -1, last_out_ = 0;
+  template <class>
+  friend class BasicStepAccumulator;
+  template <class A, class B, class F>
+  static void zip(A& a, B& b, F&& f) {
+    f(a.iae_, b.iae_), f(a.peak_, b.peak_), f(a.t10_, b.t10_), f(a.t90_, b.t90_), f(a.last_out_, b.last_out_);
+  }
+  T r_;
+  double band_;
+  T iae_ = 0.0, peak_ = -std::numeric_limits<double>::infinity(), t10_ = -1.0, t90_ = -1.0, last_out_ = 0.0;
 };
+using StepAccumulator = BasicStepAccumulator<double>;
 
 }  // namespace gaintune::closed_loop

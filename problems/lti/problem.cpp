@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <tuple>
 
 #include <Eigen/Eigenvalues>
@@ -17,7 +18,9 @@
 #include "core/options.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"
+#include "core/parallel.hpp"
 #include "problems/closed_loop/penalty.hpp"
+#include "problems/closed_loop/simd.hpp"
 #include "problems/closed_loop/problem.hpp"
 #include "problems/closed_loop/time_grid.hpp"
 #include "problems/lti/model.hpp"
@@ -478,39 +481,51 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     }
     return {abscissa, damping};
   }
-  /// The cost and (with `values`) every metric of x; the sampled responses are simulated only
-  /// for a stable loop (unstable: their metrics are +inf).
-  double score(std::span<const double> x, std::vector<double>* values, std::string* status = nullptr,
-               closed_loop::SeriesRecorder* sp_rec = nullptr, closed_loop::SeriesRecorder* load_rec = nullptr) const {
-    constexpr double inf = std::numeric_limits<double>::infinity();
-    if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) {
-      if (values) values->assign(metric_help().size(), inf);
-      if (status) *status = "infeasible";
-      return closed_loop::infeasible_cost(closed_loop::kNonFinitePenalty);
-    }
-    const Controller c = controller(x);
+  /// What the frequency domain says of a point, before its responses are simulated.
+  struct Analysis {
+    Controller c;
+    pid::Robustness rob;
     pid::Margins m;
-    const auto own = sf_ ? feedback_analysis(c) : nullptr;  // sf: the loop at the plant input depends on K
-    const pid::Robustness rob = (own ? *own : *freq_).analyse(sf_ ? unit_controller() : c, values ? &m : nullptr);
-    const auto [abscissa, damping] = values ? closed_loop_poles(c) : std::pair<double, double>{0.0, 0.0};
+    double abscissa = 0.0, damping = 0.0;  // with metrics only
+    double target = 1.0;                   // the set-point response's final value
+  };
+  /// The responses a point needs: both with metrics, else the cost's.
+  struct Needs {
+    bool setpoint = false, load = false;
+  };
+  Needs needs(bool metrics) const { return {metrics || spec_.cost != "iae_load", metrics || spec_.cost == "iae_load"}; }
+  Analysis analyse(std::span<const double> x, bool metrics) const {
+    Analysis a;
+    a.c = controller(x);
+    const auto own = sf_ ? feedback_analysis(a.c) : nullptr;  // sf: the loop at the plant input depends on K
+    a.rob = (own ? *own : *freq_).analyse(sf_ ? unit_controller() : a.c, metrics ? &a.m : nullptr);
+    if (metrics) std::tie(a.abscissa, a.damping) = closed_loop_poles(a.c);
+    const double lf = a.c.low_frequency_gain();
+    // The final value: 1 with an integrator in the loop, or under state feedback (kr or ki makes it so).
+    a.target = sf_ || integrators_ > 0 || a.c.integrators() > 0 ? 1.0 : tf_.static_gain() * lf / (1.0 + tf_.static_gain() * lf);
+    return a;
+  }
+  /// The cost and (with `values`) every metric from the analysis and the responses it needed
+  /// (none for an unstable loop: its metrics are the documented penalties).
+  double finish(const Analysis& a, const pid::SampledLoop::Result* sp_run, const pid::SampledLoop::Result* load_run,
+                std::vector<double>* values, std::string* status) const {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const pid::Robustness& rob = a.rob;
+    const pid::Margins& m = a.m;
+    const pid::SampledLoop::Result none{};
+    const pid::SampledLoop::Result& sp = sp_run ? *sp_run : none;
+    const pid::SampledLoop::Result& load = load_run ? *load_run : none;
     double cost = 0.0;
-    pid::SampledLoop::Result sp, load;
-    bool simulated = false;
     if (!rob.stable()) {
       // Less unstable is cheaper: 1e6 + 1e4 s/(1 + s), s = the spectral abscissa x Theta (> 0).
-      const double sa = std::max(0.0, (values ? abscissa : closed_loop_poles(c).first) * theta_);
+      const double sa = std::max(0.0, (values ? a.abscissa : closed_loop_poles(a.c).first) * theta_);
       cost = closed_loop::kFailureBase + closed_loop::kFailureSpan * sa / (1.0 + sa);
     } else {
-      simulated = true;
-      const double lf = c.low_frequency_gain();
-      // The final value: 1 with an integrator in the loop, or under state feedback (kr or ki makes it so).
-      const double target = sf_ || integrators_ > 0 || c.integrators() > 0 ? 1.0 : tf_.static_gain() * lf / (1.0 + tf_.static_gain() * lf);
-      if (values) std::tie(sp, load) = loop_->setpoint_and_load(c, sp_rec, load_rec, target, spec_.settle_band);
-      else if (spec_.cost != "iae_load") sp = loop_->setpoint(c, sp_rec, target, spec_.settle_band);
-      else load = loop_->load(c, load_rec);
+      // The cost's own response only: the same cost whether or not the metrics (and so the
+      // other response) are wanted.
       const pid::SampledLoop::Result& run = spec_.cost == "iae_load" ? load : sp;
-      if (run.diverged || (values && (sp.diverged || load.diverged)))
-        cost = closed_loop::failure_cost(std::min(sp.diverged ? sp.t_fail : inf, load.diverged ? load.t_fail : inf), grid_.horizon());
+      if (run.diverged)
+        cost = closed_loop::failure_cost(run.t_fail, grid_.horizon());
       else
         cost = closed_loop::compress_cost(spec_.cost == "iae_load" ? load.error.iae : spec_.cost == "iae_setpoint" ? sp.error.iae : sp.error.itae);
     }
@@ -521,10 +536,10 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
       // any stable loop's, so a requirement on them ranks unstable loops by their cost (the
       // spectral abscissa) and below every stable one.
       const double p = kUnstableMetric;
-      *values = {cost, p, p, 0.0, -p, -180.0, 0.0, 0.0, 0.0, p, static_cast<double>(rob.rhp_poles), abscissa, damping,
+      *values = {cost, p, p, 0.0, -p, -180.0, 0.0, 0.0, 0.0, p, static_cast<double>(rob.rhp_poles), a.abscissa, a.damping,
                  p, p, p, p, p, p, p, p};
     } else if (values) {
-      const bool ok = simulated && !sp.diverged && !load.diverged;
+      const bool ok = !sp.diverged && !load.diverged;
       auto step = [&](double v) { return ok ? v : inf; };
       *values = {cost,
                  rob.ms,
@@ -537,8 +552,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
                  m.bandwidth,
                  m.cs_peak,
                  static_cast<double>(rob.rhp_poles),
-                 abscissa,
-                 damping,
+                 a.abscissa,
+                 a.damping,
                  step(100.0 * sp.step.overshoot),
                  step(sp.step.rise_time),
                  step(sp.step.settling_time),
@@ -550,7 +565,79 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     }
     return cost;
   }
+  /// A non-finite gain: infeasible, every metric +inf.
+  double nonfinite(std::vector<double>* values, std::string* status) const {
+    if (values) values->assign(metric_help().size(), std::numeric_limits<double>::infinity());
+    if (status) *status = "infeasible";
+    return closed_loop::infeasible_cost(closed_loop::kNonFinitePenalty);
+  }
+  /// The cost and (with `values`) every metric of x; the sampled responses are simulated only
+  /// for a stable loop.
+  double score(std::span<const double> x, std::vector<double>* values, std::string* status = nullptr,
+               closed_loop::SeriesRecorder* sp_rec = nullptr, closed_loop::SeriesRecorder* load_rec = nullptr) const {
+    if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) return nonfinite(values, status);
+    const Analysis a = analyse(x, values != nullptr);
+    if (!a.rob.stable()) return finish(a, nullptr, nullptr, values, status);
+    const Needs want = needs(values != nullptr);
+    pid::SampledLoop::Result sp, load;
+    if (want.setpoint && want.load) std::tie(sp, load) = loop_->setpoint_and_load(a.c, sp_rec, load_rec, a.target, spec_.settle_band);
+    else if (want.setpoint) sp = loop_->setpoint(a.c, sp_rec, a.target, spec_.settle_band);
+    else load = loop_->load(a.c, load_rec);
+    return finish(a, want.setpoint ? &sp : nullptr, want.load ? &load : nullptr, values, status);
+  }
 
+ public:
+  /// The batch: every column's frequency analysis (in parallel), the stable loops' responses in
+  /// SIMD lanes (pid::SampledLoop::run_batch), then the costs and metrics: the values of
+  /// evaluate_point column by column, bit for bit.
+  void evaluate_batch(const BatchRequest& request) const override {
+    const std::size_t n = request.size();
+    if (static_cast<std::size_t>(request.X.rows()) != dimension())
+      throw InputError("gain vector: " + std::to_string(request.X.rows()) + " values given, " + std::to_string(dimension()) + " expected");
+    if (!request.c.empty() || !request.r.empty()) return Problem::evaluate_batch(request);  // refused there, one point at a time
+    const std::size_t nm = request.metrics.empty() ? 0 : request.metrics.size() / n;
+    const bool metrics = nm > 0;
+    std::fill_n(request.done.begin(), n, static_cast<unsigned char>(0));
+    if (!request.violation.empty()) std::fill_n(request.violation.begin(), n, 0.0);
+    auto column = [&](std::size_t i) { return std::span<const double>(request.X.col(static_cast<long>(i)).data(), dimension()); };
+    std::vector<std::optional<Analysis>> analysed(n);
+    std::vector<unsigned char> started(n, 0);
+    parallel_for_by_index(static_cast<long>(n), request.control.threads, [&](long li) {
+      const auto i = static_cast<std::size_t>(li);
+      if (request.control.expired()) return;
+      started[i] = 1;
+      const auto x = column(i);
+      if (std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) analysed[i].emplace(analyse(x, metrics));
+    });
+    // The stable loops' responses: job j of column i (set-point first).
+    const Needs want = needs(metrics);
+    std::vector<pid::SampledLoop::Job> jobs;
+    std::vector<std::array<long, 2>> job_of(n, {-1, -1});
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!analysed[i] || !analysed[i]->rob.stable()) continue;
+      const Analysis& a = *analysed[i];
+      if (want.setpoint) job_of[i][0] = static_cast<long>(jobs.size()), jobs.push_back({&a.c, 1.0, 0.0, a.target});
+      if (want.load) job_of[i][1] = static_cast<long>(jobs.size()), jobs.push_back({&a.c, 0.0, 1.0, 1.0});
+    }
+    std::vector<pid::SampledLoop::Result> runs(jobs.size());
+    std::vector<unsigned char> ran(jobs.size());
+    loop_->run_batch(jobs, runs, ran, request.control, closed_loop::simd_path(), spec_.settle_band);
+    parallel_for_by_index(static_cast<long>(n), request.control.threads, [&](long li) {
+      const auto i = static_cast<std::size_t>(li);
+      if (!started[i]) return;
+      const auto [js, jl] = job_of[i];
+      if ((js >= 0 && !ran[static_cast<std::size_t>(js)]) || (jl >= 0 && !ran[static_cast<std::size_t>(jl)])) return;  // the deadline
+      std::vector<double> values;
+      const double f = analysed[i] ? finish(*analysed[i], js >= 0 ? &runs[static_cast<std::size_t>(js)] : nullptr,
+                                            jl >= 0 ? &runs[static_cast<std::size_t>(jl)] : nullptr, metrics ? &values : nullptr, nullptr)
+                                   : nonfinite(metrics ? &values : nullptr, nullptr);
+      if (!request.f.empty()) request.f[i] = f;
+      if (metrics) std::copy(values.begin(), values.end(), request.metrics.begin() + static_cast<long>(i * nm));
+      request.done[i] = 1;
+    });
+  }
+
+ private:
   LtiSpec spec_;
   StateSpace file_ss_;  // a state-space plant file's own A, B, C (sf feeds back its state); before tf_, which fills it
   TransferFunction tf_;

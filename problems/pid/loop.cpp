@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "problems/closed_loop/time_grid.hpp"
+#include "problems/pid/loop_step.hpp"
 
 namespace gaintune::pid {
 
@@ -259,20 +260,20 @@ SampledLoop::SampledLoop(const DiscretePlant& plant, const closed_loop::TimeGrid
 }
 
 void SampledLoop::set_plant(const DiscretePlant& d, const std::string& what) {
-  delay_ = d.delay_steps;
-  if (delay_ > kMaxDelaySteps)
-    throw InputError(what + ": the delay is " + std::to_string(delay_) + " steps of dt, at most " + std::to_string(kMaxDelaySteps) +
+  p_.delay = d.delay_steps;
+  if (p_.delay > kMaxDelaySteps)
+    throw InputError(what + ": the delay is " + std::to_string(p_.delay) + " steps of dt, at most " + std::to_string(kMaxDelaySteps) +
                      " allowed (raise dt)");
-  n_ = static_cast<std::size_t>(d.Phi.rows());
-  if (n_ > kMaxStates)
-    throw InputError(what + ": a plant of order " + std::to_string(n_) + "; at most " + std::to_string(kMaxStates) + " states");
-  for (std::size_t i = 0; i < n_; ++i) {
-    for (std::size_t j = 0; j < n_; ++j) phi_[i * kMaxStates + j] = d.Phi(static_cast<long>(i), static_cast<long>(j));
-    gamma_[i] = d.Gamma[static_cast<long>(i)];
-    c_[i] = d.C[static_cast<long>(i)];
+  p_.n = static_cast<std::size_t>(d.Phi.rows());
+  if (p_.n > kMaxStates)
+    throw InputError(what + ": a plant of order " + std::to_string(p_.n) + "; at most " + std::to_string(kMaxStates) + " states");
+  for (std::size_t i = 0; i < p_.n; ++i) {
+    for (std::size_t j = 0; j < p_.n; ++j) p_.phi[i * kMaxStates + j] = d.Phi(static_cast<long>(i), static_cast<long>(j));
+    p_.gamma[i] = d.Gamma[static_cast<long>(i)];
+    p_.c[i] = d.C[static_cast<long>(i)];
   }
-  d_ = d.D;
-  if (delay_ == 0 && d_ != 0.0) throw std::logic_error("pid: a delay-free plant with direct feedthrough (an algebraic loop)");
+  p_.d = d.D;
+  if (p_.delay == 0 && p_.d != 0.0) throw std::logic_error("pid: a delay-free plant with direct feedthrough (an algebraic loop)");
 }
 
 SampledLoop::Result SampledLoop::run(const Controller& c, double r, double dist, closed_loop::SeriesRecorder* rec, double target, double band) const {
@@ -293,7 +294,7 @@ template <std::size_t M>
 void SampledLoop::dispatch(const Controller& c, const std::array<Input, M>& in, std::array<Result, M>& out, double band) const {
   // The state count as a constant of the loop (unrolled products; the same operations in the
   // same order as a runtime count).
-  switch (n_) {
+  switch (p_.n) {
     case 1: return run_states<1, M>(c, in, out, band);
     case 2: return run_states<2, M>(c, in, out, band);
     case 3: return run_states<3, M>(c, in, out, band);
@@ -307,44 +308,37 @@ void SampledLoop::dispatch(const Controller& c, const std::array<Input, M>& in, 
 
 template <std::size_t N, std::size_t M>
 void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in, std::array<Result, M>& out, double band) const {
-  // M responses of the same loop in one time loop: each chain's arithmetic is the one-response
-  // loop's, operation for operation; the chains are independent, so the processor overlaps them.
+  // M responses of the same loop in one time loop: each chain runs loop_step.hpp's functions,
+  // as the lane kernel does (loop_batch.cpp); the chains are independent, so the processor
+  // overlaps them.
   const closed_loop::TimeGrid& g = *grid_;
   const double h = g.dt();
-  const std::size_t steps = g.steps();
-  // Controller discretisation: I(k+1) = I(k) + ki h e(k); D(k) = ad D(k-1) - bd (y(k) - y(k-1)).
-  const double tf = c.filter_time();
-  const double ad = c.kd > 0.0 ? (std::isfinite(tf) ? tf / (tf + h) : 1.0) : 0.0;
-  const double bd = c.kd > 0.0 && std::isfinite(tf) ? c.kd / (tf + h) : 0.0;
-  const bool limited = c.limited(), general = c.general(), feedback = c.state_feedback();
+  const std::size_t steps = g.steps(), delay = p_.delay;
+  const detail::LoopShape shape = detail::shape_of(c);
+  detail::LoopGains<double> gains;
+  detail::set_gains(gains, 0, c, h);
   struct Chain {
-    Chain(closed_loop::ErrorAccumulator e, closed_loop::InputAccumulator<1> i, closed_loop::StepAccumulator s) : err(e), inp(i), step(s) {}
-    closed_loop::ErrorAccumulator err;
-    closed_loop::InputAccumulator<1> inp;
-    closed_loop::StepAccumulator step;
-    std::array<double, kMaxStates> x{}, xn{};
-    std::array<double, kMaxDelaySteps + 1> line;  // v(k - delay) .. v(k - 1): the delay line (its first delay_ entries)
-    double integral = 0.0, deriv = 0.0, y_prev = 0.0, u_prev = 0.0;
-    std::array<double, 2> xc{};  // a general controller's state
+    explicit Chain(const detail::LoopAccumulators<double>& a) : acc(a) {}
+    detail::LoopState<double> s;
+    detail::LoopAccumulators<double> acc;
+    std::array<double, kMaxDelaySteps + 1> line;  // v(k - delay) .. v(k - 1): the delay line (its first `delay` entries)
     bool alive = true;
   };
-  std::array<std::optional<Chain>, M> chains;
+  std::array<std::optional<Chain>, M> chains;  // (the delay lines are not cleared beyond their `delay` entries)
   for (std::size_t m = 0; m < M; ++m) {
-    chains[m].emplace(closed_loop::ErrorAccumulator(g.second_half_start(), 0.02), closed_loop::InputAccumulator<1>(g.second_half_start(), {0.0}),
-                      closed_loop::StepAccumulator(in[m].r == 0.0 ? 1.0 : in[m].target, band));
-    std::fill_n(chains[m]->line.begin(), delay_, 0.0);
+    chains[m].emplace(detail::fresh_accumulators(g.second_half_start(), in[m].r, in[m].target, band));
+    std::fill_n(chains[m]->line.begin(), delay, 0.0);
     out[m] = Result{};
   }
   std::size_t head = 0, alive = M;
   for (std::size_t k = 0; k <= steps && alive > 0; ++k) {
     const double t = g.time(k);
+    const closed_loop::SamplePosition<double> pos = closed_loop::sample_position(k, g.second_half_start());
     for (std::size_t m = 0; m < M; ++m) {
       Chain& ch = *chains[m];
       if (!ch.alive) continue;
       const double r = in[m].r, dist = in[m].dist;
-      const double v_old = delay_ ? ch.line[head] : 0.0;  // the plant input delay_ samples ago
-      double y = d_ * v_old;
-      for (std::size_t i = 0; i < N; ++i) y += c_[i] * ch.x[i];
+      const double y = detail::plant_output<double, N>(p_, ch.s, delay ? ch.line[head] : 0.0);
       if (!(std::abs(y) <= 1e6)) {  // divergence (or NaN): the finite penalty of the layer
         out[m].diverged = true;
         out[m].t_fail = t;
@@ -353,73 +347,24 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
         continue;
       }
       const double e = r - y;
-      double u;
-      if (feedback) {  // u = kr r - K x + I, I += ki h e
-        u = c.kr * r + ch.integral;
-        for (std::size_t i = 0; i < N && i < c.state_gain.size(); ++i) u -= c.state_gain[i] * ch.x[i];
-        if (limited) {
-          const double v = u;
-          u = std::clamp(std::clamp(u, ch.u_prev - c.rate_max * h, ch.u_prev + c.rate_max * h), -c.u_max, c.u_max);
-          ch.integral += c.ki * h * e + (c.tt > 0.0 ? h / c.tt * (u - v) : 0.0);
-          ch.u_prev = u;
-        } else {
-          ch.integral += c.ki * h * e;
-        }
-      } else if (general) {  // u = C(s) e: its sampled state space, e held over the step
-        const auto& z = c.sampled;
-        u = z.d * e;
-        for (std::size_t i = 0; i < z.states; ++i) u += z.c[i] * ch.xc[i];
-        std::array<double, 2> next{};
-        for (std::size_t i = 0; i < z.states; ++i) {
-          next[i] = z.gamma[i] * e;
-          for (std::size_t j = 0; j < z.states; ++j) next[i] += z.phi[i * 2 + j] * ch.xc[j];
-        }
-        ch.xc = next;
-        if (limited) {  // the actuator (no integrator to correct)
-          u = std::clamp(std::clamp(u, ch.u_prev - c.rate_max * h, ch.u_prev + c.rate_max * h), -c.u_max, c.u_max);
-          ch.u_prev = u;
-        }
-      } else {  // the PID form
-        if (k > 0) ch.deriv = ad * ch.deriv - bd * (y - ch.y_prev);
-        else if (c.c != 0.0) ch.deriv = bd * (c.c * r - y);  // c r - y steps from 0 at t = 0: the derivative's kick
-        u = c.kp * (c.b * r - y) + ch.integral + ch.deriv;
-        if (limited) {  // the actuator: rate limit, saturation, and the back-calculation of I
-          const double v = u;
-          u = std::clamp(u, ch.u_prev - c.rate_max * h, ch.u_prev + c.rate_max * h);
-          u = std::clamp(u, -c.u_max, c.u_max);
-          ch.integral += c.ki * h * e + (c.tt > 0.0 ? h / c.tt * (u - v) : 0.0);
-          ch.u_prev = u;
-        } else {
-          ch.integral += c.ki * h * e;
-        }
-      }
-      ch.y_prev = y;
-      ch.err.add(k, t, std::abs(e));
-      ch.inp.add(k, {u});
-      ch.step.add(t, y);
+      const double u = detail::control<double, N>(shape, gains, ch.s, r, y, e, k == 0, h);
+      ch.acc.err.add(pos, t, std::abs(e));
+      ch.acc.inp.add(pos, {u});
+      ch.acc.step.add(t, y);
       if (in[m].rec && in[m].rec->wants(k)) {
         const double row[] = {t, r, dist, y, u, e};
         in[m].rec->series.add_row(row);
       }
-      const double v = u + dist;  // the load enters at the process input
-      double v_now = v;
-      if (delay_) {
-        v_now = ch.line[head];
-        ch.line[head] = v;
-      }
-      for (std::size_t i = 0; i < N; ++i) {
-        double s = gamma_[i] * v_now;
-        for (std::size_t j = 0; j < N; ++j) s += phi_[i * kMaxStates + j] * ch.x[j];
-        ch.xn[i] = s;
-      }
-      std::copy_n(ch.xn.begin(), N, ch.x.begin());  // the N states only (a whole-array copy is a memcpy call per step)
+      double v = u + dist;  // the load enters at the process input
+      if (delay) std::swap(v, ch.line[head]);
+      detail::plant_advance<double, N>(p_, ch.s, v);
     }
-    if (delay_) head = head + 1 == delay_ ? 0 : head + 1;
+    if (delay) head = head + 1 == delay ? 0 : head + 1;
   }
   for (std::size_t m = 0; m < M; ++m) {
-    out[m].error = chains[m]->err.finish(h, out[m].diverged);
-    out[m].input = chains[m]->inp.finish(h);
-    out[m].step = chains[m]->step.finish(h, out[m].diverged);
+    out[m].error = chains[m]->acc.err.finish(h, out[m].diverged);
+    out[m].input = chains[m]->acc.inp.finish(h);
+    out[m].step = chains[m]->acc.step.finish(h, out[m].diverged);
   }
 }
 

@@ -8,11 +8,14 @@
 #include <complex>
 #include <cstddef>
 #include <functional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "core/problem.hpp"
 #include "problems/closed_loop/metrics.hpp"
+#include "problems/closed_loop/simd.hpp"
 #include "problems/closed_loop/series.hpp"
 #include "problems/closed_loop/time_grid.hpp"
 #include "problems/pid/plant.hpp"
@@ -127,11 +130,22 @@ class FrequencyAnalysis {
   std::vector<std::complex<double>> p_;
 };
 
+namespace detail {
+/// The sampled plant: x(k+1) = Phi x(k) + Gamma v(k - delay), y = C x + D v(k - delay).
+struct SampledPlant {
+  static constexpr std::size_t kMaxStates = 8;
+  std::size_t n = 0, delay = 0;
+  std::array<double, kMaxStates * kMaxStates> phi{};
+  std::array<double, kMaxStates> gamma{}, c{};
+  double d = 0.0;
+};
+}  // namespace detail
+
 /// The sampled loop: exact ZOH plant with the delay as a sample shift, the controller
 /// discretised as in Åström & Hägglund (forward integral, backward-difference filter).
 class SampledLoop {
  public:
-  static constexpr std::size_t kMaxStates = 8;
+  static constexpr std::size_t kMaxStates = detail::SampledPlant::kMaxStates;
   static constexpr std::size_t kMaxDelaySteps = 8192;
   SampledLoop(const Plant& plant, const closed_loop::TimeGrid& grid);
   /// Any discretised plant (at most kMaxStates states, kMaxDelaySteps of delay; strictly
@@ -158,7 +172,19 @@ class SampledLoop {
   std::pair<Result, Result> setpoint_and_load(const Controller& c, closed_loop::SeriesRecorder* sp_rec, closed_loop::SeriesRecorder* load_rec,
                                               double target = 1.0, double band = 0.02) const;
   static std::vector<std::string> channels() { return {"t", "r", "d", "y", "u", "e"}; }
-  std::size_t delay_steps() const { return delay_; }
+  std::size_t delay_steps() const { return p_.delay; }
+
+  /// One response of a batch: a controller (all of a batch's with the same form: law, actuator
+  /// limits), set-point and load steps, and the target of the step metrics.
+  struct Job {
+    const Controller* controller;
+    double r = 1.0, dist = 0.0, target = 1.0;
+  };
+  /// The responses of `jobs` in SIMD lanes on `path` (scalar: one at a time), one group per
+  /// thread of `control` (its deadline: jobs not started get done = 0): out[i] has the bits of
+  /// setpoint() / load() for job i. Recorders are the scalar functions' only.
+  void run_batch(std::span<const Job> jobs, std::span<Result> out, std::span<unsigned char> done, const BatchControl& control,
+                 closed_loop::SimdPath path, double band = 0.02) const;
 
  private:
   Result run(const Controller& c, double r, double d, closed_loop::SeriesRecorder* rec, double target = 1.0, double band = 0.02) const;
@@ -172,10 +198,7 @@ class SampledLoop {
   void run_states(const Controller& c, const std::array<Input, M>& in, std::array<Result, M>& out, double band) const;
   void set_plant(const DiscretePlant& d, const std::string& what);
   const closed_loop::TimeGrid* grid_;
-  std::size_t n_ = 0, delay_ = 0;
-  std::array<double, kMaxStates * kMaxStates> phi_{};
-  std::array<double, kMaxStates> gamma_{}, c_{};
-  double d_ = 0.0;
+  detail::SampledPlant p_;
 };
 
 }  // namespace gaintune::pid

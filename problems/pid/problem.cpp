@@ -7,7 +7,9 @@
 #include "core/error.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"
+#include "core/parallel.hpp"
 #include "problems/closed_loop/penalty.hpp"
+#include "problems/closed_loop/simd.hpp"
 
 namespace gaintune::pid {
 
@@ -80,6 +82,57 @@ void PidProblem::evaluate_point(std::span<const double> x, const PointRequest& r
   const double f = constrained_cost(x, request.c.empty() ? std::span<double>(own) : request.c);
   if (!request.f.empty()) request.f[0] = f;
   if (!request.metrics.empty()) metrics_from_report(x, request.metrics);
+}
+
+void PidProblem::evaluate_batch(const BatchRequest& request) const {
+  // The frequency analysis of every column (in parallel), the stable loops' load responses in
+  // SIMD lanes (SampledLoop::run_batch), then the costs and constraints: evaluate_point's values
+  // column by column, bit for bit. Metrics come from the report, one point at a time.
+  const std::size_t n = request.size();
+  if (static_cast<std::size_t>(request.X.rows()) != dimension())
+    throw InputError("gain vector: " + std::to_string(request.X.rows()) + " values given, " + std::to_string(dimension()) + " expected");
+  if (!request.metrics.empty() || !request.r.empty()) return Problem::evaluate_batch(request);
+  std::fill_n(request.done.begin(), n, static_cast<unsigned char>(0));
+  struct Point {
+    Controller k;
+    Robustness rob;
+    bool finite = false, started = false;
+    long job = -1;
+  };
+  std::vector<Point> pts(n);
+  parallel_for_by_index(static_cast<long>(n), request.control.threads, [&](long li) {
+    const auto i = static_cast<std::size_t>(li);
+    if (request.control.expired()) return;
+    const std::span<const double> x(request.X.col(li).data(), dimension());
+    Point& p = pts[i];
+    p.started = true;
+    p.finite = std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
+    if (!p.finite) return;
+    p.k = controller(x);
+    p.rob = freq_->analyse(p.k);
+  });
+  std::vector<SampledLoop::Job> jobs;
+  for (Point& p : pts)
+    if (p.finite && p.rob.stable()) p.job = static_cast<long>(jobs.size()), jobs.push_back({&p.k, 0.0, 1.0, 1.0});
+  std::vector<SampledLoop::Result> runs(jobs.size());
+  std::vector<unsigned char> ran(jobs.size());
+  loop_->run_batch(jobs, runs, ran, request.control, closed_loop::simd_path());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point& p = pts[i];
+    if (!p.started || (p.job >= 0 && !ran[static_cast<std::size_t>(p.job)])) continue;  // the deadline
+    double own[2];
+    const std::span<double> c = request.c.empty() ? std::span<double>(own) : request.c.subspan(2 * i, 2);
+    double f;
+    if (!p.finite) {
+      c[0] = c[1] = closed_loop::kNonFinitePenalty;
+      f = closed_loop::infeasible_cost(closed_loop::kNonFinitePenalty);
+    } else {
+      f = cost_of(p.rob, p.job >= 0 ? &runs[static_cast<std::size_t>(p.job)] : nullptr, c);
+    }
+    if (!request.f.empty()) request.f[i] = f;
+    if (!request.violation.empty()) request.violation[i] = violation(c);
+    request.done[i] = 1;
+  }
 }
 
 double PidProblem::constrained_cost(std::span<const double> x, std::span<double> c) const {
