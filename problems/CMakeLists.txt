@@ -32,6 +32,7 @@ add_library(gaintune_problems SHARED
   lti/model.cpp
   lti/plant_file.cpp
   lti/problem.cpp
+  lti/mimo.cpp
   catalog.cpp
 )
 target_link_libraries(gaintune_problems PUBLIC gaintune_core Eigen3::Eigen PkgConfig::SLEEF PRIVATE Boost::headers tomlplusplus::tomlplusplus)

@@ -197,3 +197,38 @@ TEST_CASE("lti and pid: a batch in SIMD lanes has the bits of one point at a tim
   }
   closed_loop::set_simd_path(std::nullopt);
 }
+
+TEST_CASE("lti: a 2 x 2 plant of two uncoupled lags is two single loops") {
+  // 1/(s+1) from u1 to y1, 2/(s+2) from u2 to y2: every 2 x 2 metric is the worse (or the sum) of
+  // the two single loops' (S, T, K S diagonal: their singular values are the channels' |S|, |T|,
+  // |C S|; the loop broken at input i with the other closed is channel i's own loop).
+  const std::string dir = GAINTUNE_TEST_DATA_DIR "/lti/";
+  const std::string grid = ",dt=0.005,horizon=20,kp_max=10,ki_max=10,kd_max=10";
+  const auto m = metrics("lti:plant=" + dir + "two_lags_diagonal_ss.toml,controller=pid" + grid, {2.0, 1.5, 0.3, 1.0, 2.0, 0.2});
+  const auto a = metrics("lti:num=1,den=1+1,controller=pid" + grid, {2.0, 1.5, 0.3});
+  const auto b = metrics("lti:num=2,den=1+2,controller=pid" + grid, {1.0, 2.0, 0.2});
+  for (const char* k : {"ms", "mt", "cs_peak", "spectral_abscissa", "overshoot", "rise_time", "settling_time", "peak_u", "peak_load"}) {
+    INFO(k);
+    CHECK(m.at(k) == Approx(std::max(a.at(k), b.at(k))).epsilon(1e-6));
+  }
+  for (const char* k : {"pm", "dm", "damping_min"}) {
+    INFO(k);
+    CHECK(m.at(k) == Approx(std::min(a.at(k), b.at(k))).epsilon(1e-6));
+  }
+  for (const char* k : {"iae_setpoint", "itae_setpoint", "iae_load"}) {
+    INFO(k);
+    CHECK(m.at(k) == Approx(a.at(k) + b.at(k)).epsilon(1e-12));
+  }
+  CHECK(m.at("cost") == Approx(a.at("iae_load") + b.at("iae_load")).epsilon(1e-12));
+  CHECK(m.at("interaction") == 0.0);
+  CHECK(m.at("rhp_poles") == 0.0);
+  CHECK(std::isinf(m.at("gm")));
+  // The blocks a 2 x 2 loop cannot take, and settings only a 2 x 2 plant can: one line each.
+  for (const std::string& bad : {std::string("controller=sf"), std::string("controller=pid2"), std::string("controller=leadlag"),
+                                 std::string("mimo=full,controller=pid"), std::string("mimo=full,controller=pi")}) {
+    INFO(bad);
+    CHECK_THROWS_AS(ProblemRegistry::global().make("lti:plant=" + dir + "two_lags_diagonal_ss.toml," + bad), InputError);
+  }
+  CHECK_THROWS_AS(ProblemRegistry::global().make("lti:plant=" + dir + "lag4_tf.toml,mimo=full"), InputError);
+  CHECK_THROWS_AS(ProblemRegistry::global().make("lti:num=1,den=1+1,mimo=decoupled"), InputError);
+}

@@ -3,9 +3,11 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "core/error.hpp"
 #include "core/parse.hpp"
+#include "problems/pid/loop.hpp"
 
 namespace gaintune::lti {
 
@@ -160,6 +162,22 @@ StateSpace realise(const TransferFunction& tf) {
   const std::size_t pad = n - tf.num.size();
   for (std::size_t j = 0; j < tf.num.size(); ++j) ss.C[static_cast<long>(pad + j)] = tf.num[j] / a0;
   return ss;
+}
+
+Ultimate ultimate_point(const std::function<cplx(double)>& response, double w_lo, double w_hi) {
+  const int n = 4000;
+  double w_prev = w_lo;
+  cplx p_prev = response(w_lo);
+  for (int i = 1; i <= n; ++i) {
+    const double w = w_lo * std::pow(w_hi / w_lo, static_cast<double>(i) / n);
+    const cplx p = response(w);
+    if ((p_prev.imag() < 0.0) != (p.imag() < 0.0) && p.real() + p_prev.real() < 0.0) {
+      const double wu = pid::bisect_log([&](double v) { return response(v).imag(); }, w_prev, w);
+      return {true, 1.0 / std::abs(response(wu)), 2.0 * std::numbers::pi / wu};
+    }
+    w_prev = w, p_prev = p;
+  }
+  return {};
 }
 
 std::pair<Polynomial, Polynomial> pade(double delay, int order) {

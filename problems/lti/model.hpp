@@ -4,6 +4,7 @@
 // state-space realisation for the exact zero-order-hold simulation, and polynomial arithmetic
 // for the closed-loop characteristic polynomial.
 #include <complex>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,28 @@ TransferFunction make_transfer_function(const std::string& num, const std::strin
 /// The same from coefficients (finite numbers; a plant file's).
 TransferFunction make_transfer_function(Polynomial num, Polynomial den, double delay, const std::string& what);
 
+/// A two-input two-output state space x' = A x + B u, y = C x (D = 0), u delayed by `delay`
+/// (both inputs): a MIMO plant file's (docs/lti.md, "Two-by-two plants").
+struct MimoStateSpace {
+  Eigen::MatrixXd A, B, C;  // n x n, n x 2, 2 x n
+  double delay = 0.0;
+  std::string description;
+};
+
+/// What a plant file holds: a single-loop plant (tf, and its own state space when the file gives
+/// one) or a 2 x 2 state space (mimo set, tf empty).
+struct PlantFile {
+  TransferFunction tf;
+  Eigen::MatrixXd A;  // a SISO state-space file's own A, B, C (empty otherwise)
+  Eigen::VectorXd B;
+  Eigen::RowVectorXd C;
+  bool is_mimo = false;
+  MimoStateSpace mimo;
+};
+/// The plant file at `path`: InputError "FILE:LINE: key 'K': ..." as read_plant_file, which it
+/// is, but accepting a 2 x 2 state space too.
+PlantFile load_plant_file(const std::string& path, const std::string& what);
+
 /// A plant from a TOML file (docs/lti.md, "Plant files"): `num`/`den`, or `zeros`/`poles`/`gain`
 /// ([re, im] pairs, a complex one standing for its conjugate pair), or a SISO state space
 /// `A`/`B`/`C` (`D` = 0), each with an optional `delay`. InputError "FILE:LINE: key 'K': ..."
@@ -67,6 +90,15 @@ struct StateSpace {
   double D = 0.0;
 };
 StateSpace realise(const TransferFunction& tf);
+
+/// The ultimate point of a stable plant P(jw) (given by its frequency response): the first phase
+/// crossover (arg P = -180 deg) on a log grid w_lo..w_hi, Ku = 1 / |P(j wu)|, Tu = 2 pi / wu;
+/// none when the phase never reaches -180 deg there.
+struct Ultimate {
+  bool found = false;
+  double ku = 0.0, tu = 0.0;
+};
+Ultimate ultimate_point(const std::function<cplx(double)>& response, double w_lo, double w_hi);
 
 /// The Padé approximant of e^(-s L) of the given order: (numerator, denominator).
 std::pair<Polynomial, Polynomial> pade(double delay, int order);

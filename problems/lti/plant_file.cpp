@@ -81,7 +81,7 @@ Polynomial characteristic(const Eigen::MatrixXd& M) {
 
 }  // namespace
 
-TransferFunction read_plant_file(const std::string& path, const std::string& what, StateSpace* state_space) {
+PlantFile load_plant_file(const std::string& path, const std::string& what) {
   Reader r{quote_path(path)};
   std::error_code ec;
   if (path.empty() || !std::filesystem::is_regular_file(path, ec))
@@ -115,7 +115,9 @@ TransferFunction read_plant_file(const std::string& path, const std::string& wha
   if (is_form(tf)) {
     for (const char* k : {"num", "den"})
       if (!root.get(k)) r.fail(nullptr, k, "missing (a transfer function has num and den)");
-    return make_transfer_function(r.numbers(root.get("num"), "num"), r.numbers(root.get("den"), "den"), delay, where);
+    PlantFile out;
+    out.tf = make_transfer_function(r.numbers(root.get("num"), "num"), r.numbers(root.get("den"), "den"), delay, where);
+    return out;
   }
   if (is_form(zpk)) {
     for (const char* k : {"zeros", "poles", "gain"})
@@ -124,7 +126,9 @@ TransferFunction read_plant_file(const std::string& path, const std::string& wha
     if (k == 0.0) r.fail(root.get("gain"), "gain", "must not be 0");
     Polynomial num = r.roots_polynomial(root.get("zeros"), "zeros");
     for (double& c : num) c *= k;
-    return make_transfer_function(num, r.roots_polynomial(root.get("poles"), "poles"), delay, where);
+    PlantFile out;
+    out.tf = make_transfer_function(num, r.roots_polynomial(root.get("poles"), "poles"), delay, where);
+    return out;
   }
   if (is_form(ss)) {
     for (const char* k : {"A", "B", "C"})
@@ -134,13 +138,27 @@ TransferFunction read_plant_file(const std::string& path, const std::string& wha
     if (A.cols() != n) r.fail(root.get("A"), "A", "must be square (" + std::to_string(n) + " x " + std::to_string(A.cols()) + ")");
     if (B.rows() != n) r.fail(root.get("B"), "B", std::to_string(B.rows()) + " rows for " + std::to_string(n) + " states");
     if (C.cols() != n) r.fail(root.get("C"), "C", std::to_string(C.cols()) + " columns for " + std::to_string(n) + " states");
-    if (B.cols() != 1 || C.rows() != 1)
+    const bool mimo = B.cols() == 2 && C.rows() == 2;
+    if (!mimo && (B.cols() != 1 || C.rows() != 1))
       r.fail(B.cols() != 1 ? root.get("B") : root.get("C"), B.cols() != 1 ? "B" : "C",
-             "a " + std::to_string(C.rows()) + " x " + std::to_string(B.cols()) + " (MIMO) plant; one input and one output are supported");
+             "a " + std::to_string(C.rows()) + " x " + std::to_string(B.cols()) +
+                 " plant; one input and one output, or two and two (a 2 x 2 MIMO plant), are supported");
+    if (n > 8) r.fail(root.get("A"), "A", std::to_string(n) + " states; at most 8");
     if (root.get("D")) {
       const Eigen::MatrixXd D = r.matrix(root.get("D"), "D");
-      if (D.rows() != 1 || D.cols() != 1) r.fail(root.get("D"), "D", "must be 1 x 1 for one input and one output");
-      if (D(0, 0) != 0.0) r.fail(root.get("D"), "D", "direct feedthrough (D != 0) is not supported: the plant must be strictly proper");
+      if (D.rows() != C.rows() || D.cols() != B.cols())
+        r.fail(root.get("D"), "D", "must be " + std::to_string(C.rows()) + " x " + std::to_string(B.cols()) + " (outputs x inputs)");
+      if (D.cwiseAbs().maxCoeff() != 0.0)
+        r.fail(root.get("D"), "D", "direct feedthrough (D != 0) is not supported: the plant must be strictly proper");
+    }
+    if (mimo) {
+      PlantFile out;
+      out.is_mimo = true;
+      out.mimo = MimoStateSpace{A, B, C, delay, root.get("description") && root.get("description")->is_string()
+                                                    ? std::string(*root.get("description")->value<std::string>())
+                                                    : std::string()};
+      if (!std::isfinite(delay)) r.fail(root.get("delay"), "delay", "must be finite");
+      return out;
     }
     // SISO: C adj(sI - A) B = det(sI - A + B C) - det(sI - A) (the matrix determinant lemma).
     const Polynomial den = characteristic(A), both = characteristic(A - B * C);
@@ -151,11 +169,21 @@ TransferFunction read_plant_file(const std::string& path, const std::string& wha
     while (lead + 1 < num.size() && std::abs(num[lead]) <= 1e-12 * scale) ++lead;
     num.erase(num.begin(), num.begin() + static_cast<long>(lead));
     if (scale == 0.0) r.fail(root.get("C"), "C", "the plant's transfer function is 0 (C (sI - A)^-1 B = 0)");
-    if (state_space) *state_space = StateSpace{A, B.col(0), C.row(0), 0.0};
-    return make_transfer_function(num, den, delay, where);
+    PlantFile out;
+    out.tf = make_transfer_function(num, den, delay, where);
+    out.A = A, out.B = B.col(0), out.C = C.row(0);
+    return out;
   }
   throw InputError(r.file + ": give exactly one form: num and den | zeros, poles and gain | A, B, C (and D); found " +
                    (given.empty() ? std::string("none") : join(std::vector<std::string>(given.begin(), given.end()))));
+}
+
+TransferFunction read_plant_file(const std::string& path, const std::string& what, StateSpace* state_space) {
+  PlantFile f = load_plant_file(path, what);
+  if (f.is_mimo)
+    throw InputError(what + ": plant " + quote_path(path) + " is a 2 x 2 plant; this use takes one input and one output");
+  if (state_space) *state_space = f.A.size() ? StateSpace{f.A, f.B, f.C, 0.0} : StateSpace{};
+  return f.tf;
 }
 
 }  // namespace gaintune::lti

@@ -24,6 +24,8 @@
 #include "problems/closed_loop/problem.hpp"
 #include "problems/closed_loop/time_grid.hpp"
 #include "problems/lti/model.hpp"
+#include "problems/lti/mimo.hpp"
+#include "problems/lti/spec.hpp"
 #include "problems/pid/loop.hpp"
 #include "problems/pid/plant.hpp"
 
@@ -35,84 +37,6 @@ using pid::Controller;
 
 /// The value of an unstable loop's peaks and responses (docs/lti.md, "Unstable loops").
 inline constexpr double kUnstableMetric = 1e6;
-
-struct LtiSpec {
-  std::string plant, family = "none";
-  double T = 1.0, L = 1.0, alpha = 0.5;
-  int n = 4;
-  std::string num = "1", den = "1+4+6+4+1";
-  double delay = 0.0;
-  std::string controller = "pid";
-  double N = 10.0, b = 1.0;
-  double dt = 0.0, horizon = 0.0;
-  std::string cost = "iae_load";
-  double settle_band = 0.02;
-  int frequencies = 400, pade = 6;
-  double kp_max = 0.0, ki_max = 0.0, kd_max = 0.0;
-  double u_max = 0.0, rate_max = 0.0, tt = -1.0;
-  bool integrator = false;
-
-  static const OptionTable<LtiSpec>& table() {
-    static const auto t =
-        OptionTable<LtiSpec>("problem lti")
-            .path("plant", &LtiSpec::plant, "a plant file (TOML: num/den, zeros/poles/gain or A/B/C, and delay; docs/lti.md) instead of num, den, delay")
-            .choice("family", &LtiSpec::family, {"none", "fotd", "sotd", "lag", "fourpole", "rhpzero"},
-                    "a plant of the PID problem's Astrom-Hagglund batch instead of num/den (docs/pid.md): fotd, sotd (T, L), lag (n), "
-                    "fourpole, rhpzero (alpha)")
-            .real("T", &LtiSpec::T, 1e-3, 1e4, "family fotd, sotd: lag time constant")
-            .real("L", &LtiSpec::L, 0.0, 1e3, "family fotd, sotd: delay")
-            .integer("n", &LtiSpec::n, 1, 8, "family lag: order of 1/(1+s)^n")
-            .real("alpha", &LtiSpec::alpha, 0.0, 10.0, "family fourpole: ratio (0, 1]; rhpzero: zero time constant (0, 10]")
-            .text("num", &LtiSpec::num, "plant numerator, coefficients highest power first joined by + (1, or -1+1 for 1 - s)")
-            .text("den", &LtiSpec::den, "plant denominator, highest power first (1+4+6+4+1 = (s+1)^4); deg num < deg den")
-            .real("delay", &LtiSpec::delay, 0.0, 1e4, "input delay L, s (a whole number of steps dt)")
-            .choice("controller", &LtiSpec::controller, {"pi", "pid", "pid2", "leadlag", "tf2", "sf"},
-                    "PI (kp, ki), PID (kp, ki, kd): u = kp (b r - y) + ki int(r - y) + kd s/(1 + s Tf) (c r - y), Tf = kd/(kp N), c = 0; "
-                    "pid2: also b, c tuned in [0, 1]; leadlag: u = k (1 + s T1)/(1 + s T2) (r - y); tf2: u = (b2 s^2 + b1 s + b0)/(s^2 + a1 s + a0) (r - y), "
-                    "coefficients in units of Theta; sf: u = kr r - K x (+ ki int(r - y)), a state-space plant's state fed back (docs/lti.md)")
-            .boolean("integrator", &LtiSpec::integrator, "sf: an integrator of r - y (gain ki) instead of the static pre-gain kr")
-            .real("N", &LtiSpec::N, 1.0, 1000.0, "derivative filter Tf = kd / (kp N)")
-            .real("b", &LtiSpec::b, 0.0, 1.0, "set-point weight")
-            .real("dt", &LtiSpec::dt, 0.0, 1e4, "sampling step, s (0 = auto: horizon / 2000, the delay whole steps)")
-            .real("horizon", &LtiSpec::horizon, 0.0, 1e7, "simulated time, s (0 = auto: 20 Theta, docs/lti.md)")
-            .choice("cost", &LtiSpec::cost, {"iae_load", "iae_setpoint", "itae_setpoint"},
-                    "the objective: IAE of a unit load step at the plant input, or IAE / ITAE of a unit set-point step")
-            .real("settle_band", &LtiSpec::settle_band, 1e-6, 0.5, "settling band, fraction of the final value")
-            .integer("frequencies", &LtiSpec::frequencies, 50, 100000, "points of the log frequency grid")
-            .integer("pade", &LtiSpec::pade, 1, 10, "Pade order of the delay in the closed-loop poles")
-            .real("kp_max", &LtiSpec::kp_max, 0.0, 1e12, "upper bound of kp (0 = auto: 3 x Ziegler-Nichols)")
-            .real("ki_max", &LtiSpec::ki_max, 0.0, 1e12, "upper bound of ki (0 = auto)")
-            .real("kd_max", &LtiSpec::kd_max, 0.0, 1e12, "upper bound of kd (0 = auto)")
-            .real("u_max", &LtiSpec::u_max, 0.0, 1e12, "actuator saturation |u| <= u_max in the steps (0 = none)")
-            .real("rate_max", &LtiSpec::rate_max, 0.0, 1e12, "actuator rate limit |du/dt| <= rate_max in the steps (0 = none)")
-            .real("tt", &LtiSpec::tt, -1.0, 1e6,
-                  "back-calculation anti-windup time (-1 = auto: sqrt(Ti Td) for PID, Ti for PI, with a limit; 0 = none)");
-    return t;
-  }
-};
-
-/// The ultimate point of a stable plant: the first phase crossover of P (arg P = -180 deg),
-/// Ku = 1 / |P(j wu)|, Tu = 2 pi / wu; none when the phase never reaches -180 deg on the grid.
-struct Ultimate {
-  bool found = false;
-  double ku = 0.0, tu = 0.0;
-};
-
-Ultimate ultimate_point(const TransferFunction& tf, double w_lo, double w_hi) {
-  const int n = 4000;
-  double w_prev = w_lo;
-  cplx p_prev = tf.response(w_lo);
-  for (int i = 1; i <= n; ++i) {
-    const double w = w_lo * std::pow(w_hi / w_lo, static_cast<double>(i) / n);
-    const cplx p = tf.response(w);
-    if ((p_prev.imag() < 0.0) != (p.imag() < 0.0) && p.real() + p_prev.real() < 0.0) {
-      const double wu = pid::bisect_log([&](double v) { return tf.response(v).imag(); }, w_prev, w);
-      return {true, 1.0 / std::abs(tf.response(wu)), 2.0 * std::numbers::pi / wu};
-    }
-    w_prev = w, p_prev = p;
-  }
-  return {};
-}
 
 /// A plant of the Astrom-Hagglund batch (the PID problem's families, problems/pid/plant.hpp) as
 /// a transfer function: (1 + z s) e^(-sL) / prod (1 + tau_i s).
@@ -132,9 +56,11 @@ TransferFunction batch_plant(const LtiSpec& s) {
 
 class LtiProblem final : public closed_loop::ClosedLoopProblem {
  public:
-  explicit LtiProblem(const LtiSpec& spec)
+  /// `file`: the plant file (plant=) already read, or nullptr.
+  LtiProblem(const LtiSpec& spec, const PlantFile* file)
       : spec_(spec),
-        tf_(!spec.plant.empty() ? read_plant_file(spec.plant, "problem lti", &file_ss_)
+        file_ss_(file && file->A.size() ? StateSpace{file->A, file->B, file->C, 0.0} : StateSpace{}),
+        tf_(file ? file->tf
             : spec.family != "none" ? batch_plant(spec)
                                     : make_transfer_function(spec.num, spec.den, spec.delay, "problem lti")) {
     if (tf_.den.size() - 1 > pid::SampledLoop::kMaxStates)
@@ -329,7 +255,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     pid_ = spec_.controller == "pid" || spec_.controller == "pid2";
     two_dof_ = spec_.controller == "pid2";
     general_ = spec_.controller == "leadlag" || spec_.controller == "tf2";
-    ultimate_ = unstable_ == 0 && integrators_ == 0 ? ultimate_point(tf_, 1e-3 / theta_, 1e3 / theta_) : Ultimate{};
+    ultimate_ = unstable_ == 0 && integrators_ == 0 ? ultimate_point([this](double w) { return tf_.response(w); }, 1e-3 / theta_, 1e3 / theta_) : Ultimate{};
     if (general_) return make_general_box();
     if (sf_) return make_feedback_box();
     const bool auto_box = spec_.kp_max == 0.0 || spec_.ki_max == 0.0 || (pid_ && spec_.kd_max == 0.0);
@@ -542,7 +468,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
       const bool ok = !sp.diverged && !load.diverged;
       auto step = [&](double v) { return ok ? v : inf; };
       *values = {cost,
-                 rob.ms,
+                 std::max(rob.ms, 1.0),  // |S| -> 1 as w -> inf (a strictly proper plant): the supremum is at least 1
                  m.mt,
                  m.gm,
                  20.0 * std::log10(m.gm),
@@ -639,7 +565,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
 
  private:
   LtiSpec spec_;
-  StateSpace file_ss_;  // a state-space plant file's own A, B, C (sf feeds back its state); before tf_, which fills it
+  StateSpace file_ss_;  // a state-space plant file's own A, B, C (sf feeds back its state)
   TransferFunction tf_;
   int integrators_ = 0, unstable_ = 0;
   double theta_ = 1.0;
@@ -658,13 +584,24 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
 std::unique_ptr<Problem> make_lti(const std::vector<KeyValue>& kvs) {
   LtiSpec s;
   LtiSpec::table().set_all(s, kvs);
-  return std::make_unique<LtiProblem>(s);
+  if (!s.plant.empty()) {
+    const PlantFile file = load_plant_file(s.plant, "problem lti");
+    if (file.is_mimo) return make_mimo(s, file.mimo);
+    if (s.mimo != "diagonal")
+      throw InputError("problem lti: mimo=" + s.mimo + " needs a 2 x 2 plant (a plant file with B n x 2 and C 2 x n); " + quote_path(s.plant) +
+                       " has one input and one output");
+    return std::make_unique<LtiProblem>(s, &file);
+  }
+  if (s.mimo != "diagonal")
+    throw InputError("problem lti: mimo=" + s.mimo + " needs a 2 x 2 plant (plant=FILE.toml with B n x 2 and C 2 x n; docs/lti.md)");
+  return std::make_unique<LtiProblem>(s, nullptr);
 }
 
 std::string lti_applies_to(const std::string& param, const std::map<std::string, std::string>& v) {
   const bool batch = v.at("family") != "none";
   if ((param == "num" || param == "den" || param == "delay") && (!v.at("plant").empty() || batch)) return "a plant given inline, without plant= or family=";
   if (param == "family" && !v.at("plant").empty()) return "a plant without plant=";
+  if (param == "mimo" && v.at("plant").empty()) return "plant=FILE.toml with a 2 x 2 plant";
   const std::string& fam = v.at("family");
   if ((param == "T" || param == "L") && fam != "fotd" && fam != "sotd") return "family=fotd, sotd";
   if (param == "n" && fam != "lag") return "family=lag";

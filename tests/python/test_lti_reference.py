@@ -361,7 +361,7 @@ def test_back_calculation_removes_the_windup(cli, tmp_path):
 
 
 def test_the_shipped_lti_suite_runs_and_meets_its_requirements(cli, tmp_path):
-    # experiments/lti.toml (docs/lti.md) at 2 seeds: CMA-ES meets every requirement on its three
+    # experiments/lti.toml (docs/lti.md) at 2 seeds: CMA-ES meets every requirement on its seven
     # problems, and beats the infeasible Ziegler-Nichols point; the front has a hypervolume.
     import os
     src = os.path.join(os.path.dirname(__file__), "..", "..", "experiments", "lti.toml")
@@ -370,7 +370,7 @@ def test_the_shipped_lti_suite_runs_and_meets_its_requirements(cli, tmp_path):
     suite.write_text(open(src).read().replace("seeds = 5", "seeds = 2").replace("../tests/data/lti", plants))
     cli("run", str(suite), "--out", str(tmp_path / "out"), "--quiet")
     rows = json.loads(cli("results", str(tmp_path / "out"), "--format", "json").stdout)["rows"]
-    assert len(rows) == (2 + 4 + 4 + 1) * 2
+    assert len(rows) == (2 + 7 + 7 + 1) * 2
     for r in rows:
         if r["optimizer"] == "CMA-ES":
             assert r["best_violation"] == 0.0, r["problem"]
@@ -391,7 +391,7 @@ def test_plant_files_tf_zpk_and_state_space(cli, tmp_path):
     for f in ("lag4_tf.toml", "lag4_zpk.toml"):
         got = gaintune_points(cli, tmp_path, f"lti:plant={DATA / f}", x)[0]
         assert got["metrics"] == inline["metrics"], f
-        assert got["problem"].startswith(f"lti:plant={DATA / f},controller=pid")  # absolute, num/den left out
+        assert got["problem"].startswith(f"lti:plant={DATA / f},mimo=diagonal,controller=pid")  # absolute, num/den left out
     # The state space of the DC motor against its transfer function 2 / (s (s^2 + 12 s + 20.02)).
     motor = "kp_max=500,ki_max=200,kd_max=100"
     a = gaintune_points(cli, tmp_path, f"lti:plant={DATA / 'motor_ss.toml'},{motor}", [(60.0, 1.0, 15.0)])[0]["metrics"]
@@ -451,7 +451,7 @@ def test_a_suite_takes_plant_files_relative_to_itself(cli, tmp_path, monkeypatch
     ("num = [1]\nden = [1, 'x']\n", ":2: key 'den[1]': expected a number"),
     ("A = [[0, 1], [0, 0]]\nB = [[0], [1], [2]]\nC = [[1, 0]]\n", ":2: key 'B': 3 rows for 2 states"),
     ("A = [[0, 1], [0]]\nB = [[0], [1]]\nC = [[1, 0]]\n", ":1: key 'A': rows of different lengths"),
-    ("A = [[0, 1], [0, 0]]\nB = [[0, 1], [1, 0]]\nC = [[1, 0]]\n", "key 'B': a 1 x 2 (MIMO) plant; one input and one output are supported"),
+    ("A = [[0, 1], [0, 0]]\nB = [[0, 1], [1, 0]]\nC = [[1, 0]]\n", "key 'B': a 1 x 2 plant; one input and one output, or two and two (a 2 x 2 MIMO plant), are supported"),
     ("A = [[-1]]\nB = [[1]]\nC = [[1]]\nD = [[1]]\n", ":4: key 'D': direct feedthrough (D != 0) is not supported"),
     ("zeros = []\npoles = [[-1]]\ngain = 1\n", ":2: key 'poles[0]': expected [re, im]"),
     ("num = [1\n", ":1: "),
