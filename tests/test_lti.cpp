@@ -84,7 +84,7 @@ TEST_CASE("lti: every block and the actuator evaluate to finite costs and sane m
     CHECK(m.at("rhp_poles") == 0.0);
     CHECK(m.at("ms") >= 1.0 - 1e-3);
   }
-  CHECK_THROWS_AS(ProblemRegistry::global().make("lti:num=1+1,den=1+1"), InputError);
+  CHECK_THROWS_AS(ProblemRegistry::global().make("lti:num=1+1+1,den=1+1"), InputError);  // improper
 }
 
 TEST_CASE("lti: state feedback of a double integrator has its closed-form poles, margins and step") {
@@ -171,6 +171,7 @@ TEST_CASE("lti and pid: a batch in SIMD lanes has the bits of one point at a tim
   for (const std::string& spec : std::vector<std::string>{"lti:controller=pi", "lti:controller=pid,delay=0.7,u_max=0.8,rate_max=2",
                                  "lti:controller=pid2,cost=itae_setpoint", "lti:controller=leadlag,cost=iae_setpoint",
                                  "lti:controller=tf2,delay=0.2,u_max=2", "lti:den=1+1-2,controller=pid,kp_max=20,ki_max=20,kd_max=10",
+                                 "lti:num=1+2,den=1+1,controller=pid,kp_max=5,ki_max=5,kd_max=1,u_max=0.8,rate_max=5",  // feedthrough
                                  "lti:plant=" + dir + "pendulum_ss.toml,controller=sf,integrator=true,kp_max=60,ki_max=60,u_max=20"})
     check_batch_is_points(spec, 21);
   // An unstable plant with a saturating actuator: loops stable for small signals run away, and

@@ -140,10 +140,14 @@ TransferFunction make_transfer_function(Polynomial num, Polynomial den, double d
   TransferFunction tf;
   tf.num = std::move(num);
   tf.den = std::move(den);
-  if (tf.num.size() >= tf.den.size())
+  if (tf.num.size() > tf.den.size())
     throw InputError(what + ": num has degree " + std::to_string(tf.num.size() - 1) + ", den " + std::to_string(tf.den.size() - 1) +
-                     ": the plant must be strictly proper (deg num < deg den; direct feedthrough is not supported)");
+                     ": the plant is improper (deg num > deg den); it must be proper");
+  if (tf.den.size() == 1) throw InputError(what + ": den: a static gain (deg den = 0) has no dynamics to control");
   if (!(delay >= 0.0) || !std::isfinite(delay)) throw InputError(what + ": delay: " + format_exact(delay) + " must be a finite number >= 0");
+  if (tf.num.size() == tf.den.size() && delay > 0.0)
+    throw InputError(what + ": delay: a biproper plant (deg num = deg den, direct feedthrough) with a delay is not supported "
+                     "(its Nyquist curve turns without end at high frequency); give delay = 0 or a strictly proper plant");
   tf.delay = delay;
   return tf;
 }
@@ -159,8 +163,14 @@ StateSpace realise(const TransferFunction& tf) {
   for (std::size_t j = 0; j < n; ++j) ss.A(0, static_cast<long>(j)) = -tf.den[j + 1] / a0;
   for (std::size_t i = 1; i < n; ++i) ss.A(static_cast<long>(i), static_cast<long>(i - 1)) = 1.0;
   ss.B[0] = 1.0;
-  const std::size_t pad = n - tf.num.size();
-  for (std::size_t j = 0; j < tf.num.size(); ++j) ss.C[static_cast<long>(pad + j)] = tf.num[j] / a0;
+  // The strictly proper part num / a0 - D den / a0 (D = num[0] / den[0] when biproper).
+  ss.D = tf.feedthrough();
+  Polynomial rest(n, 0.0);
+  const std::size_t pad = n + 1 - tf.num.size();
+  for (std::size_t j = 0; j < tf.num.size(); ++j)
+    if (pad + j >= 1) rest[pad + j - 1] += tf.num[j] / a0;
+  for (std::size_t j = 1; j <= n; ++j) rest[j - 1] -= ss.D * tf.den[j] / a0;
+  for (std::size_t j = 0; j < n; ++j) ss.C[static_cast<long>(j)] = rest[j];
   return ss;
 }
 

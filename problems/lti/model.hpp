@@ -28,7 +28,7 @@ std::vector<cplx> roots(const Polynomial& p);
 /// "(s + 1)"-free text of a polynomial in s, e.g. "s^4 + 4 s^3 + 6 s^2 + 4 s + 1".
 std::string to_text(const Polynomial& p);
 
-/// A strictly proper transfer function with an input delay.
+/// A proper transfer function (deg num <= deg den) with an input delay.
 struct TransferFunction {
   Polynomial num, den;
   double delay = 0.0;
@@ -41,12 +41,14 @@ struct TransferFunction {
   /// Poles with a positive real part (open-loop unstable poles).
   int unstable_poles() const;
   std::vector<cplx> poles() const { return roots(den); }
+  /// P(inf): the direct feedthrough of a biproper plant (deg num = deg den), 0 when strictly proper.
+  double feedthrough() const { return num.size() == den.size() ? num[0] / den[0] : 0.0; }
   std::string description() const;
 };
 
-/// InputError naming `what` and the key: an improper or biproper function (deg num >= deg
-/// den: a plant with direct feedthrough is not supported yet), a leading zero coefficient, a
-/// non-finite value, a negative or non-finite delay.
+/// InputError naming `what` and the key: an improper function (deg num > deg den), a static gain
+/// (deg den = 0), a biproper one (deg num = deg den: direct feedthrough) with a delay, a leading
+/// zero coefficient, a non-finite value, a negative or non-finite delay.
 TransferFunction make_transfer_function(const std::string& num, const std::string& den, double delay, const std::string& what);
 /// The same from coefficients (finite numbers; a plant file's).
 TransferFunction make_transfer_function(Polynomial num, Polynomial den, double delay, const std::string& what);
@@ -66,6 +68,7 @@ struct PlantFile {
   Eigen::MatrixXd A;  // a SISO state-space file's own A, B, C (empty otherwise)
   Eigen::VectorXd B;
   Eigen::RowVectorXd C;
+  double D = 0.0;
   bool is_mimo = false;
   MimoStateSpace mimo;
 };
@@ -82,7 +85,8 @@ PlantFile load_plant_file(const std::string& path, const std::string& what);
 struct StateSpace;
 TransferFunction read_plant_file(const std::string& path, const std::string& what, StateSpace* state_space = nullptr);
 
-/// The controllable canonical realisation x' = A x + B u, y = C x (D = 0) of num / den.
+/// The controllable canonical realisation x' = A x + B u, y = C x + D u of num / den (D the
+/// feedthrough of a biproper function, else 0).
 struct StateSpace {
   Eigen::MatrixXd A;
   Eigen::VectorXd B;

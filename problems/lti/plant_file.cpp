@@ -144,12 +144,14 @@ PlantFile load_plant_file(const std::string& path, const std::string& what) {
              "a " + std::to_string(C.rows()) + " x " + std::to_string(B.cols()) +
                  " plant; one input and one output, or two and two (a 2 x 2 MIMO plant), are supported");
     if (n > 8) r.fail(root.get("A"), "A", std::to_string(n) + " states; at most 8");
+    double feedthrough = 0.0;  // SISO: D, the biproper part
     if (root.get("D")) {
       const Eigen::MatrixXd D = r.matrix(root.get("D"), "D");
       if (D.rows() != C.rows() || D.cols() != B.cols())
         r.fail(root.get("D"), "D", "must be " + std::to_string(C.rows()) + " x " + std::to_string(B.cols()) + " (outputs x inputs)");
-      if (D.cwiseAbs().maxCoeff() != 0.0)
-        r.fail(root.get("D"), "D", "direct feedthrough (D != 0) is not supported: the plant must be strictly proper");
+      if (mimo && D.cwiseAbs().maxCoeff() != 0.0)
+        r.fail(root.get("D"), "D", "direct feedthrough (D != 0) of a 2 x 2 plant is not supported: it must be strictly proper");
+      feedthrough = D(0, 0);
     }
     if (mimo) {
       PlantFile out;
@@ -168,10 +170,15 @@ PlantFile load_plant_file(const std::string& path, const std::string& what) {
     std::size_t lead = 0;  // cancelled leading terms (rounding leaves them at ~1e-16 of the rest)
     while (lead + 1 < num.size() && std::abs(num[lead]) <= 1e-12 * scale) ++lead;
     num.erase(num.begin(), num.begin() + static_cast<long>(lead));
-    if (scale == 0.0) r.fail(root.get("C"), "C", "the plant's transfer function is 0 (C (sI - A)^-1 B = 0)");
+    if (scale == 0.0 && feedthrough == 0.0) r.fail(root.get("C"), "C", "the plant's transfer function is 0 (C (sI - A)^-1 B = 0)");
+    if (feedthrough != 0.0) {  // + D: num + D den
+      Polynomial full(den.size(), 0.0);
+      for (std::size_t i = 0; i < den.size(); ++i) full[i] = feedthrough * den[i];
+      num = add(num, full);
+    }
     PlantFile out;
     out.tf = make_transfer_function(num, den, delay, where);
-    out.A = A, out.B = B.col(0), out.C = C.row(0);
+    out.A = A, out.B = B.col(0), out.C = C.row(0), out.D = feedthrough;
     return out;
   }
   throw InputError(r.file + ": give exactly one form: num and den | zeros, poles and gain | A, B, C (and D); found " +
@@ -182,7 +189,7 @@ TransferFunction read_plant_file(const std::string& path, const std::string& wha
   PlantFile f = load_plant_file(path, what);
   if (f.is_mimo)
     throw InputError(what + ": plant " + quote_path(path) + " is a 2 x 2 plant; this use takes one input and one output");
-  if (state_space) *state_space = f.A.size() ? StateSpace{f.A, f.B, f.C, 0.0} : StateSpace{};
+  if (state_space) *state_space = f.A.size() ? StateSpace{f.A, f.B, f.C, f.D} : StateSpace{};
   return f.tf;
 }
 

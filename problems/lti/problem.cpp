@@ -59,7 +59,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
   /// `file`: the plant file (plant=) already read, or nullptr.
   LtiProblem(const LtiSpec& spec, const PlantFile* file)
       : spec_(spec),
-        file_ss_(file && file->A.size() ? StateSpace{file->A, file->B, file->C, 0.0} : StateSpace{}),
+        file_ss_(file && file->A.size() ? StateSpace{file->A, file->B, file->C, file->D} : StateSpace{}),
         tf_(file ? file->tf
             : spec.family != "none" ? batch_plant(spec)
                                     : make_transfer_function(spec.num, spec.den, spec.delay, "problem lti")) {
@@ -76,13 +76,15 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
       throw InputError("problem lti: controller=sf feeds back the plant's state: it needs a state-space plant (plant=FILE.toml with A, B, C); "
                        "this plant is " + std::string(spec.plant.empty() ? "a transfer function" : "not a state space"));
     if (sf_ && tf_.delay > 0.0) throw InputError("problem lti: controller=sf with a delay is not supported (give delay = 0)");
+    if (sf_ && tf_.feedthrough() != 0.0)
+      throw InputError("problem lti: controller=sf on a plant with direct feedthrough (D != 0) is not supported (give D = 0)");
     const StateSpace ss = sf_ ? file_ss_ : realise(tf_);
     loop_ = std::make_unique<pid::SampledLoop>(
         pid::discretise(ss.A, ss.B, ss.C, ss.D, grid_.dt(), grid_.whole_steps(tf_.delay, "problem lti: delay with dt")), grid_,
         "problem lti");
     freq_ = std::make_unique<pid::FrequencyAnalysis>([this](double w) { return tf_.response(w); }, 1e-3 / theta_, 1e3 / theta_,
                                                      static_cast<std::size_t>(spec.frequencies), integrators_, tf_.static_gain(),
-                                                     unstable_);
+                                                     unstable_, tf_.feedthrough());
     make_box();
   }
 
@@ -468,7 +470,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
       const bool ok = !sp.diverged && !load.diverged;
       auto step = [&](double v) { return ok ? v : inf; };
       *values = {cost,
-                 std::max(rob.ms, 1.0),  // |S| -> 1 as w -> inf (a strictly proper plant): the supremum is at least 1
+                 std::max(rob.ms, 1.0 / std::abs(1.0 + tf_.feedthrough() * a.c.high_frequency_value())),  // |S(inf)| bounds the supremum
                  m.mt,
                  m.gm,
                  20.0 * std::log10(m.gm),

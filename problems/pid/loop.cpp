@@ -57,6 +57,14 @@ double Controller::high_frequency_gain() const {
   return num.size() == den.size() ? std::abs(num[0] / den[0]) : 0.0;
 }
 
+double Controller::high_frequency_value() const {
+  if (!general()) {
+    const double tf = filter_time();
+    return kp + (kd > 0.0 && std::isfinite(tf) && tf > 0.0 ? kd / tf : 0.0);
+  }
+  return num.size() == den.size() ? num[0] / den[0] : 0.0;
+}
+
 bool Controller::is_zero() const {
   if (!general()) return kp == 0.0 && ki == 0.0;
   return std::all_of(num.begin(), num.end(), [](double v) { return v == 0.0; });
@@ -93,8 +101,8 @@ FrequencyAnalysis::FrequencyAnalysis(const Plant& plant, double w_lo, double w_h
     : FrequencyAnalysis([&plant](double w) { return plant.response(w); }, w_lo, w_hi, points, 0, plant.gain(), 0) {}
 
 FrequencyAnalysis::FrequencyAnalysis(std::function<cplx(double)> plant, double w_lo, double w_hi, std::size_t points, int integrators,
-                                     double static_gain, int unstable_poles)
-    : plant_(std::move(plant)), integrators_(integrators), unstable_(unstable_poles), static_gain_(static_gain) {
+                                     double static_gain, int unstable_poles, double feedthrough)
+    : plant_(std::move(plant)), integrators_(integrators), unstable_(unstable_poles), static_gain_(static_gain), feedthrough_(feedthrough) {
   w_.resize(points);
   p_.resize(points);
   const double r = std::log(w_hi / w_lo) / static_cast<double>(points - 1);
@@ -217,9 +225,12 @@ Robustness FrequencyAnalysis::analyse(const Controller& c, Margins* margins) con
   if (margins) {
     t_peak.refine([&](double w) { const cplx l = loop_at(w); return std::abs(l / (1.0 + l)); });
     cs_peak.refine([&](double w) { return std::abs(c.response(w) / (1.0 + loop_at(w))); });
-    // A strictly proper plant: S -> 1 as w -> inf, so |C S| tends to |C(inf)| = kp + kd / Tf
-    // (kp for PI), often its supremum (the grid's top is finite).
-    cs_peak.max = std::max(cs_peak.max, c.high_frequency_gain());
+    // At w -> inf S -> 1 / (1 + L(inf)) (1 for a strictly proper plant), so |C S| tends to
+    // |C(inf)| / |1 + L(inf)|, C(inf) = kp + kd / Tf (kp for PI): often its supremum (the grid's
+    // top is finite); |T| tends to |L(inf) / (1 + L(inf))| (0 when strictly proper).
+    const double l_inf = feedthrough_ != 0.0 ? feedthrough_ * c.high_frequency_value() : 0.0;
+    cs_peak.max = std::max(cs_peak.max, c.high_frequency_gain() / std::abs(1.0 + l_inf));
+    if (std::abs(l_inf / (1.0 + l_inf)) > t_peak.max) t_peak.max = std::abs(l_inf / (1.0 + l_inf)), t_peak.w = HUGE_VAL;
     // And |T| at w = 0 (the grid's first point is near it), often the supremum of a loop without an integrator.
     if (std::abs(t0) > t_peak.max) t_peak.max = std::abs(t0), t_peak.w = 0.0;
     *margins = Margins{t_peak.max, t_peak.w, cs_peak.max, gm, w_gm, pm, wc, dm, bandwidth};
@@ -233,7 +244,10 @@ Robustness FrequencyAnalysis::analyse(const Controller& c, Margins* margins) con
   const double delta = std::arg(f_first * std::polar(1.0, -start)) + winding + std::arg(1.0 / f_prev);
   const double z = (integrators * std::numbers::pi - 2.0 * delta) / (2.0 * std::numbers::pi);
   r.rhp_poles = unstable_ + static_cast<int>(std::lround(z));
-  r.resolved = std::abs(l_last) < 0.5 && std::isfinite(delta);
+  // The curve reached its end L(inf) (0 for a strictly proper plant) on the grid, and the loop is
+  // well posed (1 + L(inf) > 0, the end the count assumes: arg(1 + L) -> 0).
+  const double l_end = feedthrough_ != 0.0 ? feedthrough_ * c.high_frequency_value() : 0.0;
+  r.resolved = std::abs(l_last - l_end) < 0.5 && 1.0 + l_end > 0.0 && std::isfinite(delta);
   if (c.is_zero()) {  // no controller (kd alone acts through kp, docs/pid.md): the open loop
     r.rhp_poles = unstable_;
     r.resolved = integrators_ == 0;
@@ -272,8 +286,7 @@ void SampledLoop::set_plant(const DiscretePlant& d, const std::string& what) {
     p_.gamma[i] = d.Gamma[static_cast<long>(i)];
     p_.c[i] = d.C[static_cast<long>(i)];
   }
-  p_.d = d.D;
-  if (p_.delay == 0 && p_.d != 0.0) throw std::logic_error("pid: a delay-free plant with direct feedthrough (an algebraic loop)");
+  p_.d = d.D;  // with no delay and D != 0, each step solves the algebraic loop (loop_step.hpp)
 }
 
 SampledLoop::Result SampledLoop::run(const Controller& c, double r, double dist, closed_loop::SeriesRecorder* rec, double target, double band) const {
@@ -314,6 +327,7 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
   const closed_loop::TimeGrid& g = *grid_;
   const double h = g.dt();
   const std::size_t steps = g.steps(), delay = p_.delay;
+  const bool through = delay == 0 && p_.d != 0.0;  // direct feedthrough: an algebraic loop per step
   const detail::LoopShape shape = detail::shape_of(c);
   detail::LoopGains<double> gains;
   detail::set_gains(gains, 0, c, h);
@@ -338,7 +352,9 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
       Chain& ch = *chains[m];
       if (!ch.alive) continue;
       const double r = in[m].r, dist = in[m].dist;
-      const double y = detail::plant_output<double, N>(p_, ch.s, delay ? ch.line[head] : 0.0);
+      const double y = through ? detail::feedthrough_output<double, N>(shape, gains, ch.s, p_.d, r, detail::plant_output<double, N>(p_, ch.s, dist),
+                                                                       k == 0, h)
+                               : detail::plant_output<double, N>(p_, ch.s, delay ? ch.line[head] : 0.0);
       if (!(std::abs(y) <= 1e6)) {  // divergence (or NaN): the finite penalty of the layer
         out[m].diverged = true;
         out[m].t_fail = t;

@@ -60,6 +60,8 @@ struct Controller {
   int integrators() const;
   double low_frequency_gain() const;
   double high_frequency_gain() const;
+  /// C(inf) with its sign (kp + kd / Tf for the PID form; num[0] / den[0] of a biproper block).
+  double high_frequency_value() const;
   bool is_zero() const;
 };
 
@@ -112,8 +114,11 @@ class FrequencyAnalysis {
   /// the sign of its static gain (of s^m P(s) at 0) and its open-loop unstable poles: the
   /// Nyquist count is Z = P + m/2 - (change of arg(1 + L) from 0+ to inf) / pi, m the loop's
   /// integrators (the plant's and the controller's).
+  /// `feedthrough` is P(inf) (a biproper plant's; 0 when strictly proper): the curve ends at
+  /// L(inf) = P(inf) C(inf) instead of 0, the peaks' suprema include their limits there, and a
+  /// loop with 1 + L(inf) <= 0 is not well posed (unresolved: treated as unstable).
   FrequencyAnalysis(std::function<std::complex<double>(double)> plant, double w_lo, double w_hi, std::size_t points,
-                    int integrators, double static_gain, int unstable_poles);
+                    int integrators, double static_gain, int unstable_poles, double feedthrough = 0.0);
   /// Ms and stability; with `margins`, also the margins and peaks, from the same curve.
   Robustness analyse(const Controller& c, Margins* margins = nullptr) const;
   /// The refined curve: (w, L(jw)) in order (for the report's Nyquist plot).
@@ -125,7 +130,7 @@ class FrequencyAnalysis {
   void walk(const Controller& c, Emit&& emit) const;
   std::function<std::complex<double>(double)> plant_;
   int integrators_ = 0, unstable_ = 0;
-  double static_gain_ = 1.0;
+  double static_gain_ = 1.0, feedthrough_ = 0.0;
   std::vector<double> w_;
   std::vector<std::complex<double>> p_;
 };
@@ -148,8 +153,8 @@ class SampledLoop {
   static constexpr std::size_t kMaxStates = detail::SampledPlant::kMaxStates;
   static constexpr std::size_t kMaxDelaySteps = 8192;
   SampledLoop(const Plant& plant, const closed_loop::TimeGrid& grid);
-  /// Any discretised plant (at most kMaxStates states, kMaxDelaySteps of delay; strictly
-  /// proper without a delay). `what` names the problem in errors.
+  /// Any discretised plant (at most kMaxStates states, kMaxDelaySteps of delay; with direct
+  /// feedthrough and no delay, each step solves the algebraic loop). `what` names the problem in errors.
   SampledLoop(const DiscretePlant& plant, const closed_loop::TimeGrid& grid, const std::string& what);
 
   struct Result {

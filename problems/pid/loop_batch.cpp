@@ -74,7 +74,9 @@ class LoopKernel {
     T v_old = 0.0;
     if (delay)
       for (int l = 0; l < W; ++l) set_lane(v_old, l, line_[static_cast<std::size_t>(l) * delay + head_[l]]);
-    const T y = detail::plant_output<T, N>(p_, s_, v_old);
+    const T y = delay == 0 && p_.d != 0.0
+                    ? detail::feedthrough_output<T, N>(shape_, gains_, s_, p_.d, r_, detail::plant_output<T, N>(p_, s_, dist_), first, h)
+                    : detail::plant_output<T, N>(p_, s_, v_old);
     // Divergence (or NaN) ends a lane's run before this sample enters its metrics, as in the
     // scalar loop: its results are taken now.
     LaneBits ended = busy & ~closed_loop::bits(closed_loop::abs_of(y) <= 1e6);

@@ -136,6 +136,40 @@ inline T control(const LoopShape& shape, const LoopGains<T>& g, LoopState<T>& s,
   return u;
 }
 
+/// y(k) of a plant with direct feedthrough and no delay: y = y0 + D u(k) with y0 = C x + D d (the
+/// load) and u(k) the law's output, which depends on y(k): an algebraic loop. The law is affine
+/// in y before the actuator, u = a + b y, so y = (y0 + D a) / (1 - D b) (1 - D b > 0 for a loop
+/// the frequency analysis found well posed); when the actuator clamps that u, u is the bound and
+/// y = y0 + D u (the unique fixed point: u(y) - u is decreasing in u). control() then computes u
+/// from this y.
+template <class T, std::size_t N>
+inline T feedthrough_output(const LoopShape& shape, const LoopGains<T>& g, const LoopState<T>& s, double d, const T& r, const T& y0,
+                            const MaskOf<T>& first, double h) {
+  using closed_loop::clamp_of;
+  using closed_loop::select;
+  T a, b;
+  if (shape.law == Law::feedback) {
+    a = g.kr * r + s.integral;
+    for (std::size_t i = 0; i < N && i < shape.state_gains; ++i) a = a - g.K[i] * s.x[i];
+    b = 0.0;
+  } else if (shape.law == Law::general) {
+    a = g.zd * r;
+    for (std::size_t i = 0; i < shape.controller_states; ++i) a = a + g.zc[i] * s.xc[i];
+    b = -g.zd;
+  } else {  // the derivative's part at y = 0 and its slope (control(): the kick at k = 0, then the filter)
+    const auto kick = g.cw < 0.0 || g.cw > 0.0;
+    const T d0 = select(first, select(kick, g.bd * g.cw * r, s.deriv), g.ad * s.deriv + g.bd * s.y_prev);
+    const T db = select(first, select(kick, g.bd, T(0.0)), g.bd);
+    a = g.kp * g.b * r + s.integral + d0;
+    b = -(g.kp + db);
+  }
+  const T y = (y0 + d * a) / (1.0 - d * b);
+  if (!shape.limited) return y;
+  const T u = a + b * y;
+  const T lim = clamp_of(clamp_of(u, s.u_prev - g.rate_max * h, s.u_prev + g.rate_max * h), -g.u_max, g.u_max);
+  return select(lim < u || lim > u, y0 + d * lim, y);
+}
+
 /// The metrics of one response as it runs.
 template <class T>
 struct LoopAccumulators {

@@ -31,6 +31,13 @@ LOOPS = [
     ("lti:num=1,den=1+4+6+4+1,controller=pid,dt=0.01,horizon=40,u_max=2,rate_max=3,tt=1.5", [(2.4, 0.76, 1.9)]),
     # two degrees of freedom: set-point weights b (proportional) and c (derivative) tuned
     ("lti:num=1,den=1+4+6+4+1,controller=pid2,dt=0.01,horizon=40", [(2.4, 0.76, 1.9, 0.5, 0.3), (1.2, 0.5, 1.3, 1.0, 1.0)]),
+    # biproper plants (direct feedthrough: the sampled loop solves the algebraic loop each step):
+    # (s + 2)/(s + 1), a right-half-plane zero (1 - s)/(s + 2), a second-order one under PID, and
+    # one with a saturated actuator
+    ("lti:num=1+2,den=1+1,controller=pi,dt=0.01,horizon=20,kp_max=5,ki_max=5", [(1.0, 1.0), (3.0, 0.5)]),
+    ("lti:num=-1+1,den=1+2,controller=pi,dt=0.01,horizon=30,kp_max=5,ki_max=5", [(0.3, 0.5), (0.5, 0.8)]),
+    ("lti:num=1+3+1,den=1+2+1,controller=pid,dt=0.01,horizon=20,kp_max=5,ki_max=5,kd_max=2", [(0.5, 1.0, 0.2)]),
+    ("lti:num=1+2,den=1+1,controller=pi,dt=0.01,horizon=20,kp_max=5,ki_max=5,u_max=0.6", [(1.0, 1.0)]),
     # transfer-function blocks: a lead-lag and a second-order controller (with an integrator: a0 = 0)
     ("lti:num=1,den=1+4+6+4+1,controller=leadlag,dt=0.01,horizon=60", [(3.0, 2.0, 10.0), (1.0, 0.5, 0.1)]),
     ("lti:num=1,den=1+2+1,delay=0.3,controller=tf2,dt=0.01,horizon=30", [(0.2, 1.0, 0.4, 2.0, 0.0), (0.0, 0.5, 0.8, 1.5, 0.3)]),
@@ -193,7 +200,20 @@ def sampled_reference(spec, x):
         xc = np.zeros(Acd.shape[0]) if general is not None else None
         ys, us = [], []
         for k in range(n + 1):
-            y = float(Cd @ xs)
+            y = float(Cd @ xs) + Dd[0, 0] * load  # the load enters at the plant input
+            if Dd[0, 0] != 0:  # direct feedthrough: y = y0 + D u(y), solved as an equation
+                y0 = y
+
+                def u_of(yv):  # the law's output for the output yv (no state changes)
+                    ev = r - yv
+                    if general is not None:
+                        return float(Ccd @ xc + Dcd[0, 0] * ev) if xc.size else float(Dcd[0, 0] * ev)
+                    dv = ad * deriv - bd * (yv - y_prev) if k > 0 else (bd * (c * r - yv) if c != 0 else deriv)
+                    uv = kp * (b * r - yv) + integral + dv
+                    if limited:
+                        uv = min(max(min(max(uv, u_prev - rate * dt), u_prev + rate * dt), -u_max), u_max)
+                    return uv
+                y = optimize.brentq(lambda yv: yv - y0 - Dd[0, 0] * u_of(yv), -1e6, 1e6, xtol=1e-15, rtol=1e-15)
             e = r - y
             if general is not None:  # the block's sampled state space
                 u = float(Ccd @ xc + Dcd[0, 0] * e) if xc.size else float(Dcd[0, 0] * e)
@@ -297,8 +317,9 @@ def test_unstable_loops_are_found_and_penalised(cli, tmp_path):
 
 
 @pytest.mark.parametrize("spec,message", [
-    ("lti:num=1+2+3,den=1+1", "problem lti: num has degree 2, den 1: the plant must be strictly proper"),
-    ("lti:num=1+1,den=1+1", "num has degree 1, den 1: the plant must be strictly proper (deg num < deg den; direct feedthrough is not supported)"),
+    ("lti:num=1+2+3,den=1+1", "problem lti: num has degree 2, den 1: the plant is improper (deg num > deg den); it must be proper"),
+    ("lti:num=1+1,den=1+1,delay=0.5", "problem lti: delay: a biproper plant (deg num = deg den, direct feedthrough) with a delay is not supported"),
+    ("lti:num=2,den=1", "problem lti: den: a static gain (deg den = 0) has no dynamics to control"),
     ("lti:num=0+1,den=1+1", "problem lti: num: the leading coefficient is 0"),
     ("lti:num=1,den=1+nan", "problem lti: den: 'nan' is not a finite number"),
     ("lti:num=1,den=1+x", "problem lti: den: 'x' is not a finite number"),
@@ -398,6 +419,14 @@ def test_plant_files_tf_zpk_and_state_space(cli, tmp_path):
     b = gaintune_points(cli, tmp_path, f"lti:num=2,den=1+12+20.02+0,{motor}", [(60.0, 1.0, 15.0)])[0]["metrics"]
     for k, v in b.items():
         assert a[k] == pytest.approx(v, rel=1e-9, abs=1e-12), k
+    # A state space with direct feedthrough, x' = -x + u, y = x + 2 u: (2 s + 3) / (s + 1).
+    f = tmp_path / "biproper.toml"
+    f.write_text("A = [[-1]]\nB = [[1]]\nC = [[1]]\nD = [[2]]\n")
+    a = gaintune_points(cli, tmp_path, f"lti:plant={f},controller=pi,kp_max=5,ki_max=5", [(1.0, 1.0)])[0]["metrics"]
+    b = gaintune_points(cli, tmp_path, "lti:num=2+3,den=1+1,controller=pi,kp_max=5,ki_max=5", [(1.0, 1.0)])[0]["metrics"]
+    for k, v in b.items():
+        assert a[k] == pytest.approx(v, rel=1e-12, abs=1e-14), k
+    assert cli("simulate", "--problem", f"lti:plant={f},controller=sf,kp_max=5", check=False).returncode == 2
     # A complex pole pair and a delay from a file, against numpy's evaluation of the same plant.
     spec = f"lti:plant={DATA / 'resonant_zpk_delay.toml'},controller=pi,kp_max=1,ki_max=1,dt=0.01,horizon=40"
     m = gaintune_points(cli, tmp_path, spec, [(0.05, 0.3)])[0]["metrics"]
@@ -445,14 +474,14 @@ def test_a_suite_takes_plant_files_relative_to_itself(cli, tmp_path, monkeypatch
     ("num = [1]\nden = [1, 1]\nbogus = 1\n", ":3: key 'bogus': unknown (allowed: num, den | zeros, poles, gain | A, B, C, D; and delay, description)"),
     ("num = [1]\npoles = [[-1, 0]]\n", ": give exactly one form: num and den | zeros, poles and gain | A, B, C (and D); found num, poles"),
     ("num = [1]\n", ": key 'den': missing"),
-    ("num = [1, 2]\nden = [1, 1]\n", "num has degree 1, den 1: the plant must be strictly proper"),
+    ("num = [1, 2, 3]\nden = [1, 1]\n", "num has degree 2, den 1: the plant is improper"),
     ("num = [1]\nden = [0, 1, 1]\n", "den: the leading coefficient is 0"),
     ("num = [1]\nden = [1, nan]\n", ":2: key 'den[1]': expected a finite number"),
     ("num = [1]\nden = [1, 'x']\n", ":2: key 'den[1]': expected a number"),
     ("A = [[0, 1], [0, 0]]\nB = [[0], [1], [2]]\nC = [[1, 0]]\n", ":2: key 'B': 3 rows for 2 states"),
     ("A = [[0, 1], [0]]\nB = [[0], [1]]\nC = [[1, 0]]\n", ":1: key 'A': rows of different lengths"),
     ("A = [[0, 1], [0, 0]]\nB = [[0, 1], [1, 0]]\nC = [[1, 0]]\n", "key 'B': a 1 x 2 plant; one input and one output, or two and two (a 2 x 2 MIMO plant), are supported"),
-    ("A = [[-1]]\nB = [[1]]\nC = [[1]]\nD = [[1]]\n", ":4: key 'D': direct feedthrough (D != 0) is not supported"),
+    ("A = [[-1]]\nB = [[1]]\nC = [[1]]\nD = [[1, 0]]\n", ":4: key 'D': must be 1 x 1 (outputs x inputs)"),
     ("zeros = []\npoles = [[-1]]\ngain = 1\n", ":2: key 'poles[0]': expected [re, im]"),
     ("num = [1\n", ":1: "),
     ("num = [1]\nden = [1, 1]\ndelay = -1\n", ":3: key 'delay': must be >= 0"),
