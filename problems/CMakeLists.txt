@@ -27,6 +27,7 @@ add_library(gaintune_problems SHARED
   pid/plant.cpp
   pid/loop.cpp
   pid/loop_batch.cpp
+  pid/loop_metrics.cpp
   pid/rules.cpp
   pid/problem.cpp
   lti/model.cpp

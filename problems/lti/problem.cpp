@@ -27,6 +27,7 @@
 #include "problems/lti/mimo.hpp"
 #include "problems/lti/spec.hpp"
 #include "problems/pid/loop.hpp"
+#include "problems/pid/loop_metrics.hpp"
 #include "problems/pid/plant.hpp"
 
 namespace gaintune::lti {
@@ -208,30 +209,16 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     };
   }
 
-  static const std::vector<std::pair<std::string, std::string>>& metric_help() {
-    static const std::vector<std::pair<std::string, std::string>> m = {
-        {"cost", "the objective (cost=...; a finite penalty when the loop is unstable, docs/lti.md)"},
-        {"ms", "max |S(jw)|, S = 1 / (1 + L)"},
-        {"mt", "max |T(jw)|, T = L / (1 + L)"},
-        {"gm", "gain margin, a ratio (no phase crossover: +inf, written as null)"},
-        {"gm_db", "gain margin, dB"},
-        {"pm", "phase margin, degrees (no gain crossover: +inf)"},
-        {"dm", "delay margin pm / wc, s (the least over the gain crossovers)"},
-        {"wc", "gain crossover frequency, rad/s (0 without one)"},
-        {"bandwidth", "closed-loop bandwidth: first w with |T| < |T(0)| / sqrt 2, rad/s"},
-        {"cs_peak", "max |C S|: noise to the control input"},
-        {"rhp_poles", "closed-loop poles in the right half plane (Nyquist, the delay exact)"},
-        {"spectral_abscissa", "largest real part of the closed-loop poles (the delay by a Pade approximant), 1/s"},
-        {"damping_min", "least damping ratio -Re p / |p| of the closed-loop poles"},
-        {"overshoot", "set-point overshoot, % of the final value"},
-        {"rise_time", "set-point 10-90 % rise time, s"},
-        {"settling_time", "last t outside settle_band of the final value, set-point step, s"},
-        {"iae_setpoint", "sum |r - y| dt, unit set-point step"},
-        {"itae_setpoint", "sum t |r - y| dt, unit set-point step"},
-        {"peak_u", "max |u|, set-point step"},
-        {"iae_load", "sum |y| dt, unit load step at the plant input"},
-        {"peak_load", "max |y|, load step"},
-    };
+  static const pid::MetricHelp& metric_help() {
+    static const pid::MetricHelp m = [] {
+      pid::MetricHelp h = {{"cost", "the objective (cost=...; a finite penalty when the loop is unstable, docs/lti.md)"}};
+      h.insert(h.end(), pid::frequency_metric_help().begin(), pid::frequency_metric_help().end());
+      h.insert(h.end(), {{"rhp_poles", "closed-loop poles in the right half plane (Nyquist, the delay exact)"},
+                         {"spectral_abscissa", "largest real part of the closed-loop poles (the delay by a Pade approximant), 1/s"},
+                         {"damping_min", "least damping ratio -Re p / |p| of the closed-loop poles"}});
+      h.insert(h.end(), pid::step_metric_help().begin(), pid::step_metric_help().end());
+      return h;
+    }();
     return m;
   }
 
@@ -437,7 +424,6 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
   /// (none for an unstable loop: its metrics are the documented penalties).
   double finish(const Analysis& a, const pid::SampledLoop::Result* sp_run, const pid::SampledLoop::Result* load_run,
                 std::vector<double>* values, std::string* status) const {
-    constexpr double inf = std::numeric_limits<double>::infinity();
     const pid::Robustness& rob = a.rob;
     const pid::Margins& m = a.m;
     const pid::SampledLoop::Result none{};
@@ -467,29 +453,12 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
       *values = {cost, p, p, 0.0, -p, -180.0, 0.0, 0.0, 0.0, p, static_cast<double>(rob.rhp_poles), a.abscissa, a.damping,
                  p, p, p, p, p, p, p, p};
     } else if (values) {
-      const bool ok = !sp.diverged && !load.diverged;
-      auto step = [&](double v) { return ok ? v : inf; };
-      *values = {cost,
-                 std::max(rob.ms, 1.0 / std::abs(1.0 + tf_.feedthrough() * a.c.high_frequency_value())),  // |S(inf)| bounds the supremum
-                 m.mt,
-                 m.gm,
-                 20.0 * std::log10(m.gm),
-                 m.pm,
-                 m.dm,
-                 m.wc,
-                 m.bandwidth,
-                 m.cs_peak,
-                 static_cast<double>(rob.rhp_poles),
-                 a.abscissa,
-                 a.damping,
-                 step(100.0 * sp.step.overshoot),
-                 step(sp.step.rise_time),
-                 step(sp.step.settling_time),
-                 step(sp.error.iae),
-                 step(sp.error.itae),
-                 step(sp.input.peak[0]),
-                 step(load.error.iae),
-                 step(load.error.max)};
+      // |S(inf)| = 1 / |1 + L(inf)| bounds Ms from below (1 for a strictly proper plant).
+      const double ms = std::max(rob.ms, 1.0 / std::abs(1.0 + tf_.feedthrough() * a.c.high_frequency_value()));
+      *values = {cost};
+      for (double v : pid::frequency_metrics(ms, m)) values->push_back(v);
+      values->insert(values->end(), {static_cast<double>(rob.rhp_poles), a.abscissa, a.damping});
+      for (double v : pid::step_metrics(sp, load)) values->push_back(v);
     }
     return cost;
   }

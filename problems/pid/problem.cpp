@@ -10,6 +10,7 @@
 #include "core/parallel.hpp"
 #include "problems/closed_loop/penalty.hpp"
 #include "problems/closed_loop/simd.hpp"
+#include "problems/pid/loop_metrics.hpp"
 
 namespace gaintune::pid {
 
@@ -188,41 +189,56 @@ std::vector<SeriesLayout> PidProblem::series_layout() const {
           {"nyquist", {"w", "re_L", "im_L"}}};
 }
 
+namespace {
+
+/// The PID problem's metrics: the linear loop's (loop_metrics.hpp, docs/lti.md "Metrics") with
+/// the frequency of Ms, the Nyquist count and four more of the load step (docs/pid.md).
+const MetricHelp& pid_metric_help() {
+  static const MetricHelp m = [] {
+    MetricHelp h = {{"cost", "IAE of the unit load step (the cost; a finite penalty if unstable)"}};
+    h.insert(h.end(), frequency_metric_help().begin(), frequency_metric_help().end());
+    h.insert(h.end(), {{"w_ms", "frequency of the peak of |S| [rad/time]"}, {"rhp_poles", "closed-loop RHP poles (Nyquist)"}});
+    h.insert(h.end(), step_metric_help().begin(), step_metric_help().end());
+    h.insert(h.end(), {{"ise_load", "sum y^2 dt, load step"},
+                       {"itae_load", "sum t |y| dt, load step"},
+                       {"settling_load", "last t with |y| > 0.02, load step"},
+                       {"tv_u_load", "total variation of u, load step"}});
+    return h;
+  }();
+  return m;
+}
+
+}  // namespace
+
 std::vector<std::string> PidProblem::metric_names() const {
-  return {"cost",      "ms",           "w_ms",      "rhp_poles", "iae_load",          "ise_load",       "itae_load", "peak_load",
-          "settling_load", "tv_u_load", "iae_setpoint", "overshoot", "rise_time", "settling_setpoint", "peak_u_setpoint"};
+  std::vector<std::string> names;
+  for (const auto& m : pid_metric_help()) names.push_back(m.first);
+  return names;
 }
 
 PointReport PidProblem::report(std::span<const double> x, std::size_t every, bool with_series) const {
   PointReport rep;
   const Controller k = controller(x);
-  const Robustness rob = freq_->analyse(k);
+  Margins margins;
+  const Robustness rob = freq_->analyse(k, &margins);
   closed_loop::SeriesRecorder load_rec(SampledLoop::channels(), every, grid_.steps());
   closed_loop::SeriesRecorder sp_rec(SampledLoop::channels(), every, grid_.steps());
   // The report simulates even an unstable loop (to show it); the cost comes from the same
-  // analysis and simulation as evaluate_constrained's.
-  const auto [sp, load] = loop_->setpoint_and_load(k, with_series ? &sp_rec : nullptr, with_series ? &load_rec : nullptr);
+  // analysis and simulation as evaluate_constrained's. The set-point step's final value: 1 with
+  // integral action, T(0) = kp / (1 + kp) without (every plant of the batch has unit gain).
+  const double target = k.ki > 0.0 ? 1.0 : k.kp / (1.0 + k.kp);
+  const auto [sp, load] = loop_->setpoint_and_load(k, with_series ? &sp_rec : nullptr, with_series ? &load_rec : nullptr, target);
   double c[2];
   const bool finite = std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
   const double cost = finite ? cost_of(rob, &load, c) : constrained_cost(x, c);
   rep.status = !rob.stable() ? "unstable" : (load.diverged ? "diverged" : (c[0] > 0.0 ? "ms above ms_max" : "ok"));
-  rep.metrics = {
-      {"cost", cost, "IAE of the unit load step (the cost; a finite penalty if unstable)"},
-      {"ms", rob.ms, "max |S(jw)| (robustness; constraint ms <= ms_max)"},
-      {"w_ms", rob.w_peak, "frequency of the peak of |S| [rad/time]"},
-      {"rhp_poles", static_cast<double>(rob.rhp_poles), "closed-loop RHP poles (Nyquist)"},
-      {"iae_load", load.error.iae, "sum |y| dt, unit load step at the process input"},
-      {"ise_load", load.error.ise, "sum y^2 dt, load step"},
-      {"itae_load", load.error.itae, "sum t |y| dt, load step"},
-      {"peak_load", load.error.max, "max |y|, load step"},
-      {"settling_load", load.error.settling_time, "last t with |y| > 0.02, load step"},
-      {"tv_u_load", load.input.tv[0], "total variation of u, load step"},
-      {"iae_setpoint", sp.step.iae, "sum |r - y| dt, unit set-point step (weight b)"},
-      {"overshoot", sp.step.overshoot, "set-point overshoot, fraction of the step"},
-      {"rise_time", sp.step.rise_time, "set-point 10-90 % rise time"},
-      {"settling_setpoint", sp.step.settling_time, "last t with |r - y| > 0.02, set-point step"},
-      {"peak_u_setpoint", sp.input.peak[0], "max |u|, set-point step"},
-  };
+  std::vector<double> values = {cost};
+  for (double v : frequency_metrics(rob.ms, margins)) values.push_back(v);
+  values.insert(values.end(), {rob.w_peak, static_cast<double>(rob.rhp_poles)});
+  for (double v : step_metrics(sp, load)) values.push_back(v);
+  values.insert(values.end(), {load.error.ise, load.error.itae, load.error.settling_time, load.input.tv[0]});
+  const MetricHelp& help = pid_metric_help();
+  for (std::size_t i = 0; i < values.size(); ++i) rep.metrics.push_back({help[i].first, values[i], help[i].second});
   rep.parameters = {{"kp", k.kp, "proportional gain"},
                     {"ki", k.ki, "integral gain (kp / Ti)"},
                     {"kd", k.kd, "derivative gain (kp Td), filter Tf = Td / N"},

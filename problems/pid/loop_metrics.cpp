@@ -1,0 +1,48 @@
+#include "problems/pid/loop_metrics.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace gaintune::pid {
+
+const MetricHelp& frequency_metric_help() {
+  static const MetricHelp m = {
+      {"ms", "max |S(jw)|, S = 1 / (1 + L)"},
+      {"mt", "max |T(jw)|, T = L / (1 + L)"},
+      {"gm", "gain margin, a ratio (no phase crossover: +inf, written as null)"},
+      {"gm_db", "gain margin, dB"},
+      {"pm", "phase margin, degrees (no gain crossover: +inf)"},
+      {"dm", "delay margin pm / wc, s (the least over the gain crossovers)"},
+      {"wc", "gain crossover frequency, rad/s (0 without one)"},
+      {"bandwidth", "closed-loop bandwidth: first w with |T| < |T(0)| / sqrt 2, rad/s"},
+      {"cs_peak", "max |C S|: noise to the control input"},
+  };
+  return m;
+}
+
+std::vector<double> frequency_metrics(double ms, const Margins& m) {
+  return {ms, m.mt, m.gm, 20.0 * std::log10(m.gm), m.pm, m.dm, m.wc, m.bandwidth, m.cs_peak};
+}
+
+const MetricHelp& step_metric_help() {
+  static const MetricHelp m = {
+      {"overshoot", "set-point overshoot, % of the final value"},
+      {"rise_time", "set-point 10-90 % rise time, s"},
+      {"settling_time", "last t outside settle_band of the final value, set-point step, s"},
+      {"iae_setpoint", "sum |r - y| dt, unit set-point step"},
+      {"itae_setpoint", "sum t |r - y| dt, unit set-point step"},
+      {"peak_u", "max |u|, set-point step"},
+      {"iae_load", "sum |y| dt, unit load step at the plant input"},
+      {"peak_load", "max |y|, load step"},
+  };
+  return m;
+}
+
+std::vector<double> step_metrics(const SampledLoop::Result& sp, const SampledLoop::Result& load) {
+  const bool ok = !sp.diverged && !load.diverged;
+  auto v = [&](double x) { return ok ? x : std::numeric_limits<double>::infinity(); };
+  return {v(100.0 * sp.step.overshoot), v(sp.step.rise_time), v(sp.step.settling_time), v(sp.error.iae), v(sp.error.itae),
+          v(sp.input.peak[0]), v(load.error.iae), v(load.error.max)};
+}
+
+}  // namespace gaintune::pid
