@@ -193,9 +193,15 @@ class BasicStepAccumulator {
     const T e = abs_of(y - r_);
     iae_ = iae_ + e;
     peak_ = max_of(peak_, (y - r_) / abs_of(r_));
-    t10_ = select(t10_ < 0.0 && y / r_ >= 0.1, t, t10_);
-    t90_ = select(t90_ < 0.0 && y / r_ >= 0.9, t, t90_);
-    last_out_ = select(e > band_ * abs_of(r_), t, last_out_);
+    if constexpr (std::is_same_v<T, double>) {  // one loop: branches (rarely taken), the same values
+      if (t10_ < 0 && y / r_ >= 0.1) t10_ = t;
+      if (t90_ < 0 && y / r_ >= 0.9) t90_ = t;
+      if (e > band_ * std::abs(r_)) last_out_ = t;
+    } else {
+      t10_ = select(t10_ < 0.0 && y / r_ >= 0.1, t, t10_);
+      t90_ = select(t90_ < 0.0 && y / r_ >= 0.9, t, t90_);
+      last_out_ = select(e > band_ * abs_of(r_), t, last_out_);
+    }
   }
   StepMetrics finish(double dt, bool failed) const requires std::is_same_v<T, double> {
     constexpr double inf = std::numeric_limits<double>::infinity();

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 #include "problems/closed_loop/lanes.hpp"
 #include "problems/closed_loop/metrics.hpp"
@@ -66,7 +67,7 @@ struct LoopState {
 
 /// y(k) from the state and the input delay samples ago.
 template <class T, std::size_t N>
-inline T plant_output(const SampledPlant& p, const LoopState<T>& s, const T& v_old) {
+[[gnu::always_inline]] inline T plant_output(const SampledPlant& p, const LoopState<T>& s, const T& v_old) {
   T y = p.d * v_old;
   for (std::size_t i = 0; i < N; ++i) y = y + p.c[i] * s.x[i];
   return y;
@@ -74,7 +75,7 @@ inline T plant_output(const SampledPlant& p, const LoopState<T>& s, const T& v_o
 
 /// x(k+1) from x(k) and the input v_now entering the plant now.
 template <class T, std::size_t N>
-inline void plant_advance(const SampledPlant& p, LoopState<T>& s, const T& v_now) {
+[[gnu::always_inline]] inline void plant_advance(const SampledPlant& p, LoopState<T>& s, const T& v_now) {
   for (std::size_t i = 0; i < N; ++i) {
     T sum = p.gamma[i] * v_now;
     for (std::size_t j = 0; j < N; ++j) sum = sum + p.phi[i * kMaxStates + j] * s.x[j];
@@ -86,7 +87,7 @@ inline void plant_advance(const SampledPlant& p, LoopState<T>& s, const T& v_now
 /// The control u(k) for set-point r, output y and error e = r - y (`first`: k = 0), the
 /// actuator's limits applied; updates the controller's state.
 template <class T, std::size_t N>
-inline T control(const LoopShape& shape, const LoopGains<T>& g, LoopState<T>& s, const T& r, const T& y, const T& e,
+[[gnu::always_inline]] inline T control(const LoopShape& shape, const LoopGains<T>& g, LoopState<T>& s, const T& r, const T& y, const T& e,
                  const MaskOf<T>& first, double h) {
   using closed_loop::clamp_of;
   using closed_loop::select;
@@ -120,7 +121,12 @@ inline T control(const LoopShape& shape, const LoopGains<T>& g, LoopState<T>& s,
       s.u_prev = u;
     }
   } else {  // the PID form; c r - y steps from 0 at t = 0: the derivative's kick when c != 0
-    s.deriv = select(first, select(g.cw < 0.0 || g.cw > 0.0, g.bd * (g.cw * r - y), s.deriv), g.ad * s.deriv - g.bd * (y - s.y_prev));
+    if constexpr (std::is_same_v<T, double>) {  // one loop: a predicted branch keeps the select off the step's critical path
+      if (!first) s.deriv = g.ad * s.deriv - g.bd * (y - s.y_prev);
+      else if (g.cw != 0.0) s.deriv = g.bd * (g.cw * r - y);
+    } else {
+      s.deriv = select(first, select(g.cw < 0.0 || g.cw > 0.0, g.bd * (g.cw * r - y), s.deriv), g.ad * s.deriv - g.bd * (y - s.y_prev));
+    }
     u = g.kp * (g.b * r - y) + s.integral + s.deriv;
     if (shape.limited) {  // the actuator: rate limit, saturation, and the back-calculation of I
       const T v = u;
