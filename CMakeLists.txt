@@ -43,6 +43,8 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)  # the closed loop's deterministic vector libm
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # FMUs: unpacking the archive (problems/fmu)
+find_package(pugixml REQUIRED)  # FMUs: modelDescription.xml
 find_package(pagmo 2.18 REQUIRED)  # pagmo2: the exact hypervolume, and the nsga2 / moead anchors
 find_package(OpenSSL 3 REQUIRED)  # libcrypto: SHA-256 of the COMPLETE markers (sha256sum-checkable)
 find_package(MPI COMPONENTS CXX)  # optional: `mpirun -np K gaintune run SUITE` spreads a suite over ranks  # Boost.Math: distributions and quadrature of the statistics

@@ -41,6 +41,8 @@ constexpr unsigned kMachine = EM_AARCH64;
 #error "plugin loading checks ELF files of x86-64 or AArch64 only"
 #endif
 
+}  // namespace
+
 /// InputError naming `where` unless `file` is a whole ELF shared object for this machine: the
 /// header, the program and section header tables and every loadable segment lie inside the
 /// file. dlopen maps the segments; one that reaches past the end of a truncated file is a
@@ -80,7 +82,6 @@ void check_shared_object(const std::string& file, const std::string& where) {
   }
 }
 
-}  // namespace
 
 std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry* optimizers, ProblemRegistry* problems) {
   OptimizerRegistry& target = optimizers ? *optimizers : OptimizerRegistry::global();

@@ -46,6 +46,10 @@ std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry*
 /// Loads every "*.so" in `dir`, in name order.
 std::vector<std::string> load_plugin_dir(const std::string& dir, OptimizerRegistry* optimizers = nullptr,
                                          ProblemRegistry* problems = nullptr);
+/// InputError naming `where` unless `file` is a whole ELF shared object for this machine (the
+/// header, the program and section header tables and every loadable segment inside the file):
+/// the check every library gaintune dlopens passes first (plugins, FMU binaries).
+void check_shared_object(const std::string& file, const std::string& where);
 /// Directories in the environment variable GAINTUNE_PLUGIN_PATH (colon-separated).
 std::vector<std::string> plugin_dirs_from_env();
 

@@ -34,9 +34,12 @@ add_library(gaintune_problems SHARED
   lti/plant_file.cpp
   lti/problem.cpp
   lti/mimo.cpp
+  fmu/fmu.cpp
+  fmu/problem.cpp
   catalog.cpp
 )
-target_link_libraries(gaintune_problems PUBLIC gaintune_core Eigen3::Eigen PkgConfig::SLEEF PRIVATE Boost::headers tomlplusplus::tomlplusplus)
+target_link_libraries(gaintune_problems PUBLIC gaintune_core Eigen3::Eigen PkgConfig::SLEEF PRIVATE Boost::headers tomlplusplus::tomlplusplus
+                      PkgConfig::LIBZIP pugixml::pugixml ${CMAKE_DL_LIBS})
 # The lanes give the scalar bits only without FMA contraction: so for every user of the layer.
 target_compile_options(gaintune_problems INTERFACE -ffp-contract=off)
 set_target_properties(gaintune_problems PROPERTIES EXPORT_NAME problems)

@@ -173,6 +173,9 @@ add_test(NAME "structure: a narrow problem interface, short functions, thin CLI 
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_structure.py ${PROJECT_SOURCE_DIR})
 set_tests_properties("structure: a narrow problem interface, short functions, thin CLI files" PROPERTIES LABELS "fast")
 
+# The test FMUs (docs/fmu.md): built and zipped with the build, into ${CMAKE_BINARY_DIR}/fmus.
+add_subdirectory(fmu)
+
 # The Python package (python/; docs/python.md): pytest, one ctest entry per file, with the build's
 # package on PYTHONPATH and the CLI of the same build for the byte-identity tests.
 if(TARGET _gaintune)
@@ -182,7 +185,7 @@ if(TARGET _gaintune)
     add_test(NAME "python: ${n}" COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
              WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
     set_tests_properties("python: ${n}" PROPERTIES LABELS "python" ENVIRONMENT
-      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GAINTUNE=$<TARGET_FILE:gaintune>;GAINTUNE_DE_PLUGIN=$<TARGET_FILE:gaintune_plugin_de>")
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GAINTUNE=$<TARGET_FILE:gaintune>;GAINTUNE_DE_PLUGIN=$<TARGET_FILE:gaintune_plugin_de>;GAINTUNE_FMUS=${CMAKE_BINARY_DIR}/fmus")
   endforeach()
 endif()
 if(TARGET _gaintune)

@@ -1,0 +1,702 @@
+// The problem family `fmu:` (docs/fmu.md): an FMI 2.0 FMU simulated by co-simulation (its own
+// fmi2DoStep at the communication step) or model exchange (its derivatives integrated by
+// gaintune's fixed-step RK4, time events hit exactly), with FMU parameters tuned, outputs scored
+// (final, max, min, and against a target CSV), and optionally a PID block of the linear loop
+// (problems/pid/loop_step.hpp) closing a loop around the FMU from one output to one input.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/options.hpp"
+#include "core/parse.hpp"
+#include "core/registry.hpp"
+#include "problems/closed_loop/metrics.hpp"
+#include "problems/closed_loop/penalty.hpp"
+#include "problems/closed_loop/problem.hpp"
+#include "problems/fmu/fmu.hpp"
+#include "problems/pid/loop.hpp"
+#include "problems/pid/loop_metrics.hpp"
+#include "problems/pid/loop_step.hpp"
+
+namespace gaintune::fmu {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct FmuSpec {
+  std::string path, interface = "auto", start = "auto", stop = "auto", step = "auto";
+  std::string tune, target, record, cost;
+  std::string controller = "none", input, output;
+  double setpoint = 1.0, load = 1.0, N = 10.0, b = 1.0;
+  double kp_max = 0.0, ki_max = 0.0, kd_max = 0.0, u_max = 0.0, rate_max = 0.0, tt = -1.0, settle_band = 0.02;
+
+  static const OptionTable<FmuSpec>& table() {
+    static const auto t =
+        OptionTable<FmuSpec>("problem fmu")
+            .path("path", &FmuSpec::path, "the FMU: an FMI 2.0 .fmu file (co-simulation or model exchange, a linux64 binary)")
+            .choice("interface", &FmuSpec::interface, {"auto", "cs", "me"},
+                    "cs: the FMU's own fmi2DoStep at each step; me: its derivatives by gaintune's RK4; auto: cs when offered")
+            .text("start", &FmuSpec::start, "start time, s (auto: the DefaultExperiment's startTime, else 0)")
+            .text("stop", &FmuSpec::stop, "stop time, s (auto: the DefaultExperiment's stopTime)")
+            .text("step", &FmuSpec::step, "communication / integration step, s (auto: the DefaultExperiment's stepSize)")
+            .text("tune", &FmuSpec::tune,
+                  "FMU parameters to tune, NAME:LO:HI joined by + (NAME alone: the bounds from the XML's min and max)")
+            .path("target", &FmuSpec::target, "a CSV to fit: a time column, then columns named like the FMU's variables (calibration)")
+            .text("record", &FmuSpec::record, "local variables to record and score too (outputs always are), joined by +")
+            .text("cost", &FmuSpec::cost, "the metric minimised (default: mse with a target, iae_setpoint with a controller)")
+            .choice("controller", &FmuSpec::controller, {"none", "pi", "pid"},
+                    "a PI/PID block of the linear loop from output= to input= (docs/lti.md): its gains kp, ki (, kd) are tuned too")
+            .text("input", &FmuSpec::input, "controller: the FMU input it drives (a Real input)")
+            .text("output", &FmuSpec::output, "controller: the FMU output it measures")
+            .real("setpoint", &FmuSpec::setpoint, -1e9, 1e9, "controller: the set-point step, from the initial output")
+            .real("load", &FmuSpec::load, -1e9, 1e9, "controller: the load step added to the input (a second run)")
+            .real("N", &FmuSpec::N, 1.0, 1000.0, "controller=pid: derivative filter Tf = kd / (kp N)")
+            .real("b", &FmuSpec::b, 0.0, 1.0, "controller: set-point weight")
+            .real("kp_max", &FmuSpec::kp_max, 0.0, 1e12, "controller: upper bound of kp (required)")
+            .real("ki_max", &FmuSpec::ki_max, 0.0, 1e12, "controller: upper bound of ki (required)")
+            .real("kd_max", &FmuSpec::kd_max, 0.0, 1e12, "controller=pid: upper bound of kd (required)")
+            .real("u_max", &FmuSpec::u_max, 0.0, 1e12, "controller: saturation |u - u0| <= u_max (0 = none)")
+            .real("rate_max", &FmuSpec::rate_max, 0.0, 1e12, "controller: rate limit (0 = none)")
+            .real("tt", &FmuSpec::tt, -1.0, 1e6, "controller: back-calculation time (-1 = auto, 0 = none)")
+            .real("settle_band", &FmuSpec::settle_band, 1e-6, 0.5, "controller: settling band, fraction of the set-point step");
+    return t;
+  }
+};
+
+/// A metric name from a variable name: every character other than a letter, digit or _ becomes _.
+std::string metric_safe(const std::string& name) {
+  std::string s = name;
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') c = '_';
+  return s;
+}
+
+/// "auto" or a finite number.
+std::optional<double> auto_or_number(const std::string& text, const std::string& key) {
+  if (text == "auto") return std::nullopt;
+  const double v = parse_double(text, "problem fmu: " + key);
+  if (!std::isfinite(v)) throw InputError("problem fmu: " + key + ": " + quote_text(text) + " must be a finite number or auto");
+  return v;
+}
+
+/// The target CSV: a time column, then columns named like variables.
+struct Target {
+  std::vector<std::string> columns;  // variable names
+  std::vector<double> t;
+  std::vector<std::vector<double>> values;  // values[column][row]
+};
+Target read_target(const std::string& path) {
+  const std::string file = quote_path(path);
+  std::ifstream in(path);
+  if (!in) throw InputError("problem fmu: target: " + file + " cannot be read");
+  Target tg;
+  std::string line;
+  std::size_t n = 0;
+  auto cells = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) {
+      c.erase(0, c.find_first_not_of(" \t\r"));
+      c.erase(c.find_last_not_of(" \t\r") + 1);
+      out.push_back(c);
+    }
+    return out;
+  };
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    const auto c = cells(line);
+    if (tg.columns.empty() && tg.t.empty() && !tg.values.size()) {
+      if (c.size() < 2) throw InputError("problem fmu: target: " + file + ":" + std::to_string(n) + ": the header needs a time column and at least one variable");
+      tg.columns.assign(c.begin() + 1, c.end());
+      tg.values.assign(tg.columns.size(), {});
+      continue;
+    }
+    if (c.size() != tg.columns.size() + 1)
+      throw InputError("problem fmu: target: " + file + ":" + std::to_string(n) + ": " + std::to_string(c.size()) + " values, " +
+                       std::to_string(tg.columns.size() + 1) + " expected");
+    std::vector<double> row;
+    for (const std::string& v : c) {
+      char* end = nullptr;
+      const double d = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !std::isfinite(d))
+        throw InputError("problem fmu: target: " + file + ":" + std::to_string(n) + ": " + quote_text(v) + " is not a finite number");
+      row.push_back(d);
+    }
+    if (!tg.t.empty() && !(row[0] > tg.t.back()))
+      throw InputError("problem fmu: target: " + file + ":" + std::to_string(n) + ": time " + format_exact(row[0]) +
+                       " does not increase (the previous row has " + format_exact(tg.t.back()) + ")");
+    tg.t.push_back(row[0]);
+    for (std::size_t j = 0; j < tg.columns.size(); ++j) tg.values[j].push_back(row[j + 1]);
+  }
+  if (tg.columns.empty()) throw InputError("problem fmu: target: " + file + " is empty (a header: time, then variable names)");
+  if (tg.t.empty()) throw InputError("problem fmu: target: " + file + " has a header but no rows");
+  return tg;
+}
+
+/// An FMU status that ends a run: the failing function, the time and the FMU's message.
+struct FmuFailure {
+  std::string function;
+  double t;
+  std::string message;
+};
+
+class FmuProblem final : public closed_loop::ClosedLoopProblem {
+ public:
+  explicit FmuProblem(const FmuSpec& spec) : spec_(spec), archive_(std::make_unique<Archive>(spec.path, "problem fmu")) {
+    const ModelDescription& m = archive_->model();
+    const std::string file = quote_path(archive_->file());
+    // The interface.
+    const bool cs = !m.cs_identifier.empty(), me = !m.me_identifier.empty();
+    if (spec.interface == "cs" && !cs) throw InputError("problem fmu: interface=cs: " + file + " offers model exchange only (interface=me)");
+    if (spec.interface == "me" && !me) throw InputError("problem fmu: interface=me: " + file + " offers co-simulation only (interface=cs)");
+    type_ = spec.interface == "me" || (spec.interface == "auto" && !cs) ? fmi2::ModelExchange : fmi2::CoSimulation;
+    if (type_ == fmi2::ModelExchange && m.event_indicators > 0)
+      throw InputError("problem fmu: interface=me: " + file + " declares " + std::to_string(m.event_indicators) +
+                       " event indicators (state events), which gaintune's integrator does not locate; use interface=cs if the FMU offers it");
+    // The experiment.
+    start_ = auto_or_number(spec.start, "start").value_or(m.start_time.value_or(0.0));
+    const auto stop = auto_or_number(spec.stop, "stop");
+    if (!stop && !m.stop_time) throw InputError("problem fmu: stop: " + file + " has no DefaultExperiment stopTime: give stop=");
+    stop_ = stop.value_or(m.stop_time.value_or(0.0));
+    const auto step = auto_or_number(spec.step, "step");
+    if (!step && !m.step_size) throw InputError("problem fmu: step: " + file + " has no DefaultExperiment stepSize: give step=");
+    step_ = step.value_or(m.step_size.value_or(0.0));
+    if (!(stop_ > start_)) throw InputError("problem fmu: stop: " + format_exact(stop_) + " must be after start " + format_exact(start_));
+    if (!(step_ > 0.0)) throw InputError("problem fmu: step: " + format_exact(step_) + " must be > 0");
+    const double n = (stop_ - start_) / step_;
+    steps_ = static_cast<std::size_t>(std::llround(n));
+    if (steps_ < 1 || std::abs(n - static_cast<double>(steps_)) > 1e-9 * std::max(1.0, n))
+      throw InputError("problem fmu: step: " + format_exact(step_) + " does not divide stop - start = " + format_exact(stop_ - start_) +
+                       " into whole steps");
+    if (steps_ > 10000000) throw InputError("problem fmu: step: " + std::to_string(steps_) + " steps; at most 10^7");
+    // The variables: tuned parameters, observed outputs and locals, the controller's.
+    parse_tune();
+    for (std::size_t i : m.outputs)
+      if (m.variables[i].real) observe(m.variables[i].name, "outputs");
+    for (const std::string& name : spec.record.empty() ? std::vector<std::string>{} : split_list(spec.record)) {
+      const Variable* v = m.find(name);
+      if (!v || !v->real)
+        throw InputError("problem fmu: record: " + quote_text(name) + " is " + (v ? "not a Real variable" : "not a variable") + " of " + file);
+      observe(name, "record");
+    }
+    if (observed_.empty() && spec.controller == "none") throw InputError("problem fmu: " + file + " has no Real outputs: name locals with record=");
+    if (spec.controller != "none") setup_controller();
+    if (!spec.target.empty()) setup_target();
+    make_metric_names();
+    cost_ = spec.cost.empty() ? (target_ ? std::string("mse") : spec.controller != "none" ? std::string("iae_setpoint") : std::string()) : spec.cost;
+    if (cost_.empty())
+      throw InputError("problem fmu: cost: give the metric to minimise (cost=final_X, max_X, ...), a target=FILE.csv, or a controller");
+    const auto it = std::find(metric_names_.begin(), metric_names_.end(), cost_);
+    if (it == metric_names_.end() || it == metric_names_.begin())
+      throw InputError("problem fmu: cost: " + quote_text(cost_) + " is not a metric of this problem (allowed: " +
+                       join(std::vector<std::string>(metric_names_.begin() + 1, metric_names_.end())) + ")");
+    cost_index_ = static_cast<std::size_t>(it - metric_names_.begin());
+    set_variables(closed_loop::DecisionVector(names_, lo_, hi_));
+    library_ = std::make_unique<Library>(*archive_, type_, "problem fmu");
+    pool_ = std::make_unique<InstancePool>(*library_, *archive_, "problem fmu");
+    pool_->release(pool_->acquire());  // instantiation works (InputError now, not in a run)
+  }
+
+  std::string name() const override { return "fmu:" + archive_->model().model_name; }
+  double evaluate(std::span<const double> x) const override { return score(x, nullptr, nullptr, nullptr); }
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
+    refuse_unoffered(request);
+    std::vector<double> values;
+    const double f = score(x, request.metrics.empty() ? nullptr : &values, nullptr, nullptr);
+    if (!request.f.empty()) request.f[0] = f;
+    if (!request.metrics.empty()) std::copy(values.begin(), values.end(), request.metrics.begin());
+  }
+  std::vector<double> default_point() const override {
+    std::vector<double> x;
+    for (std::size_t k = 0; k < names_.size(); ++k) {
+      const double mid = 0.5 * (lo_[k] + hi_[k]);
+      x.push_back(k < tuned_.size() && start_values_[k] && *start_values_[k] >= lo_[k] && *start_values_[k] <= hi_[k] ? *start_values_[k] : mid);
+    }
+    return x;
+  }
+  std::vector<NamedPoint> reference_points() const override {
+    return {{"start", "the FMU's start values of the tuned parameters (the box's middle where it has none, and for the gains)", default_point()}};
+  }
+  std::vector<SeriesLayout> series_layout() const override {
+    std::vector<SeriesLayout> out;
+    if (controller_) {
+      out.push_back({"setpoint", {"t", "r", "d", "y", "u"}});
+      out.push_back({"load", {"t", "r", "d", "y", "u"}});
+    } else {
+      std::vector<std::string> ch{"t"};
+      for (const auto& o : observed_) ch.push_back(metric_safe(o.name));
+      out.push_back({"run", ch});
+    }
+    if (target_) {
+      std::vector<std::string> ch{"t"};
+      for (const auto& c : target_->columns) ch.push_back(metric_safe(c)), ch.push_back(metric_safe(c) + "_target");
+      out.push_back({"fit", ch});
+    }
+    return out;
+  }
+  std::vector<std::string> metric_names() const override { return metric_names_; }
+  PointReport report(std::span<const double> x, std::size_t every, bool with_series) const override {
+    std::vector<TimeSeries> series;
+    std::vector<double> values;
+    std::string status;
+    score(x, &values, &status, with_series ? &series : nullptr, every);
+    PointReport rep;
+    rep.status = status;
+    for (std::size_t k = 0; k < values.size(); ++k) rep.metrics.push_back({metric_names_[k], values[k], metric_help_[k]});
+    for (std::size_t k = 0; k < names_.size(); ++k) rep.parameters.push_back({names_[k], x[k], k < tuned_.size() ? "FMU parameter" : "controller gain"});
+    rep.parameters.push_back({"step", step_, "communication / integration step, s"});
+    if (with_series && !series.empty()) {
+      const auto layout = series_layout();
+      for (const auto& l : layout) rep.series_names.push_back(l.name);
+      rep.series = std::move(series);
+      for (const auto& l : layout) {
+        Figure f{l.name, l.name == "fit" ? "the outputs against the target" : "the FMU's run (" + l.name + ")", l.name, {}, "t", "", false};
+        if (l.name == "fit") {
+          for (std::size_t c = 1; c < l.channels.size(); ++c) f.lines.push_back({"t", l.channels[c]});
+        } else if (controller_) {
+          f.lines = {{"t", "r"}, {"t", "y"}, {"t", "u"}};
+        } else {
+          for (std::size_t c = 1; c < l.channels.size(); ++c) f.lines.push_back({"t", l.channels[c]});
+        }
+        rep.figures.push_back(std::move(f));
+      }
+    }
+    return rep;
+  }
+
+ private:
+  struct Observed {
+    std::string name;
+    fmi2::ValueReference vr;
+  };
+  void observe(const std::string& name, const char* why) {
+    (void)why;
+    for (const auto& o : observed_)
+      if (o.name == name) return;
+    observed_.push_back({name, archive_->model().find(name)->vr});
+  }
+  void parse_tune() {
+    const ModelDescription& m = archive_->model();
+    const std::string file = quote_path(archive_->file());
+    std::vector<std::string> tunable;
+    for (const Variable& v : m.variables)
+      if (v.real && v.causality == "parameter" && (v.variability == "fixed" || v.variability == "tunable")) tunable.push_back(v.name);
+    for (const std::string& item : spec_.tune.empty() ? std::vector<std::string>{} : split_list(spec_.tune)) {
+      std::vector<std::string> parts;
+      std::stringstream ss(item);
+      std::string p;
+      while (std::getline(ss, p, ':')) parts.push_back(p);
+      if (parts.size() != 1 && parts.size() != 3)
+        throw InputError("problem fmu: tune: " + quote_text(item) + ": give NAME or NAME:LO:HI");
+      const Variable* v = m.find(parts[0]);
+      if (!v || !v->real || v->causality != "parameter" || (v->variability != "fixed" && v->variability != "tunable"))
+        throw InputError("problem fmu: tune: " + quote_text(parts[0]) + " is not a Real parameter (causality parameter, variability fixed or tunable) of " +
+                         file + " (allowed: " + (tunable.empty() ? std::string("none") : join(tunable)) + ")");
+      double lo, hi;
+      if (parts.size() == 3) {
+        lo = parse_double(parts[1], "problem fmu: tune: " + parts[0] + " lower bound");
+        hi = parse_double(parts[2], "problem fmu: tune: " + parts[0] + " upper bound");
+      } else {
+        if (!v->min || !v->max)
+          throw InputError("problem fmu: tune: " + quote_text(parts[0]) + " has no min and max in the XML: give NAME:LO:HI");
+        lo = *v->min, hi = *v->max;
+      }
+      if (!(lo < hi) || !std::isfinite(lo) || !std::isfinite(hi))
+        throw InputError("problem fmu: tune: " + quote_text(parts[0]) + ": the bounds " + format_exact(lo) + ", " + format_exact(hi) + " must be finite with LO < HI");
+      if (std::find(names_.begin(), names_.end(), parts[0]) != names_.end())
+        throw InputError("problem fmu: tune: " + quote_text(parts[0]) + " is given twice");
+      names_.push_back(parts[0]), lo_.push_back(lo), hi_.push_back(hi);
+      tuned_.push_back(v->vr);
+      start_values_.push_back(v->start);
+    }
+  }
+  void setup_controller() {
+    const ModelDescription& m = archive_->model();
+    const std::string file = quote_path(archive_->file());
+    const Variable* in = m.find(spec_.input);
+    const Variable* out = m.find(spec_.output);
+    if (!in || !in->real || in->causality != "input")
+      throw InputError("problem fmu: input: " + quote_text(spec_.input) + " is not a Real input of " + file);
+    if (!out || !out->real)
+      throw InputError("problem fmu: output: " + quote_text(spec_.output) + " is not a Real variable of " + file);
+    const bool pid = spec_.controller == "pid";
+    if (spec_.kp_max == 0.0 || spec_.ki_max == 0.0 || (pid && spec_.kd_max == 0.0))
+      throw InputError(std::string("problem fmu: controller: give the bounds kp_max, ki_max") + (pid ? ", kd_max" : "") +
+                       " (an FMU has no frequency response to derive them from)");
+    for (const char* g : {"kp", "ki", "kd"})
+      if (std::find(names_.begin(), names_.end(), g) != names_.end())
+        throw InputError(std::string("problem fmu: tune: '") + g + "' is the controller's gain: rename is not possible, tune the FMU's without a controller");
+    names_.insert(names_.end(), {"kp", "ki"}), lo_.insert(lo_.end(), {0.0, 0.0}), hi_.insert(hi_.end(), {spec_.kp_max, spec_.ki_max});
+    if (pid) names_.push_back("kd"), lo_.push_back(0.0), hi_.push_back(spec_.kd_max);
+    controller_ = Loop{in->vr, out->vr, in->start.value_or(0.0)};
+    observe(spec_.output, "output");
+  }
+  void setup_target() {
+    const ModelDescription& m = archive_->model();
+    Target tg = read_target(spec_.target);
+    for (const std::string& c : tg.columns) {
+      const Variable* v = m.find(c);
+      if (!v || !v->real)
+        throw InputError("problem fmu: target: " + quote_path(spec_.target) + ": column " + quote_text(c) + " is " +
+                         (v ? "not a Real variable" : "not a variable") + " of " + quote_path(archive_->file()));
+      observe(c, "target");
+    }
+    if (tg.t.front() < start_ - 1e-12 || tg.t.back() > stop_ + 1e-12)
+      throw InputError("problem fmu: target: " + quote_path(spec_.target) + ": its times " + format_exact(tg.t.front()) + ".." +
+                       format_exact(tg.t.back()) + " lie outside the run " + format_exact(start_) + ".." + format_exact(stop_));
+    for (const std::string& c : tg.columns) {
+      const auto it = std::find_if(observed_.begin(), observed_.end(), [&](const Observed& o) { return o.name == c; });
+      target_column_.push_back(static_cast<std::size_t>(it - observed_.begin()));
+    }
+    target_ = std::move(tg);
+  }
+  void make_metric_names() {
+    auto add = [&](const std::string& n, const std::string& h) {
+      if (std::find(metric_names_.begin(), metric_names_.end(), n) != metric_names_.end())
+        throw InputError("problem fmu: two variables give the metric name " + quote_text(n) + " (names are made of letters, digits and _)");
+      metric_names_.push_back(n), metric_help_.push_back(h);
+    };
+    add("cost", "the objective (cost=...; a finite penalty when the FMU fails, docs/fmu.md)");
+    for (const auto& o : observed_) {
+      const std::string s = metric_safe(o.name);
+      add("final_" + s, o.name + " at the stop time" + (controller_ ? " (set-point run)" : ""));
+      add("max_" + s, "max of " + o.name);
+      add("min_" + s, "min of " + o.name);
+    }
+    if (target_) {
+      add("mse", "mean over the target's columns of the mean squared error at the target's times");
+      for (const auto& c : target_->columns) {
+        add("rms_error_" + metric_safe(c), "RMS of " + c + " - its target at the target's times (linear interpolation)");
+        add("max_error_" + metric_safe(c), "max |" + c + " - its target|");
+      }
+    }
+    if (controller_)
+      for (const auto& [n, h] : pid::step_metric_help()) add(n, h);
+  }
+
+  /// The loop around the FMU: the input it drives, the output it measures, the input's rest value.
+  struct Loop {
+    fmi2::ValueReference input, output;
+    double u0;
+  };
+  /// What one simulation gives.
+  struct Run {
+    std::optional<FmuFailure> failure;
+    std::vector<double> final_, max_, min_;
+    std::vector<double> sq, err_max;  // per target column
+    std::vector<std::size_t> count;
+    pid::SampledLoop::Result loop;  // controller runs
+  };
+
+  /// One simulation: set-point (r) and load (d) steps when there is a controller.
+  Run simulate(Instance& inst, std::span<const double> x, const pid::Controller* c, double r_step, double d_step, TimeSeries* series,
+               std::size_t every) const {
+    const Library& L = inst.library();
+    const fmi2::Component comp = inst.component();
+    const ModelDescription& m = archive_->model();
+    Run run;
+    const std::size_t no = observed_.size();
+    run.final_.assign(no, 0.0), run.max_.assign(no, -kInf), run.min_.assign(no, kInf);
+    if (target_) run.sq.assign(target_->columns.size(), 0.0), run.err_max.assign(target_->columns.size(), 0.0), run.count.assign(target_->columns.size(), 0);
+    std::vector<fmi2::ValueReference> vrs;
+    for (const auto& o : observed_) vrs.push_back(o.vr);
+    std::vector<double> y(no), y_prev(no);
+    double t = start_;
+    auto check = [&](fmi2::Status st, const char* fn) {
+      if (st == fmi2::OK || st == fmi2::Warning) return;
+      if (st == fmi2::Fatal)
+        throw InputError("problem fmu: " + quote_path(archive_->file()) + ": " + fn + " returned fmi2Fatal at t = " + format_exact(t) + ": " +
+                         inst.take_message());
+      const std::string said = inst.take_message();
+      throw FmuFailure{fn, t, std::string(st == fmi2::Discard ? "fmi2Discard" : st == fmi2::Pending ? "fmi2Pending" : "fmi2Error") +
+                                  (said.empty() ? "" : ": " + said)};
+    };
+    try {
+      if (inst.used) check(L.reset(comp), "fmi2Reset");
+      inst.used = true;
+      check(L.setup_experiment(comp, fmi2::False, 0.0, start_, fmi2::True, stop_), "fmi2SetupExperiment");
+      if (!tuned_.empty()) check(L.set_real(comp, tuned_.data(), tuned_.size(), x.data()), "fmi2SetReal");
+      check(L.enter_initialization_mode(comp), "fmi2EnterInitializationMode");
+      check(L.exit_initialization_mode(comp), "fmi2ExitInitializationMode");
+      // Model exchange: the event iteration after initialisation, then continuous time.
+      fmi2::EventInfo ev{};
+      std::vector<double> xs(m.states), k1(m.states), k2(m.states), k3(m.states), k4(m.states), tmp(m.states);
+      auto event_iteration = [&] {
+        ev.new_discrete_states_needed = fmi2::True;
+        while (ev.new_discrete_states_needed) {
+          check(L.new_discrete_states(comp, &ev), "fmi2NewDiscreteStates");
+          if (ev.terminate_simulation) throw FmuFailure{"fmi2NewDiscreteStates", t, "the FMU asked to terminate the simulation"};
+        }
+      };
+      if (type_ == fmi2::ModelExchange) {
+        event_iteration();
+        check(L.enter_continuous_time_mode(comp), "fmi2EnterContinuousTimeMode");
+        if (m.states) check(L.get_continuous_states(comp, xs.data(), xs.size()), "fmi2GetContinuousStates");
+      }
+      auto derivatives = [&](double tt, const std::vector<double>& xv, std::vector<double>& dx) {
+        check(L.set_time(comp, tt), "fmi2SetTime");
+        if (!xv.empty()) {
+          check(L.set_continuous_states(comp, xv.data(), xv.size()), "fmi2SetContinuousStates");
+          check(L.get_derivatives(comp, dx.data(), dx.size()), "fmi2GetDerivatives");
+        }
+      };
+      // The controller's state (the linear loop's PID law, its sampled form at the step).
+      pid::detail::LoopGains<double> gains;
+      pid::detail::LoopState<double> ls;
+      pid::detail::LoopShape shape;
+      std::optional<closed_loop::ErrorAccumulator> err;
+      std::optional<closed_loop::InputAccumulator<1>> inp;
+      std::optional<closed_loop::StepAccumulator> stp;
+      double y0 = 0.0;
+      std::size_t out_index = 0;
+      if (c) {
+        shape = pid::detail::shape_of(*c);
+        pid::detail::set_gains(gains, 0, *c, step_);
+        const std::size_t half = steps_ / 2;
+        err.emplace(half, 0.02), inp.emplace(half, std::array<double, 1>{0.0});
+        stp.emplace(r_step == 0.0 ? 1.0 : r_step, spec_.settle_band);
+        out_index = static_cast<std::size_t>(std::find_if(observed_.begin(), observed_.end(), [&](const Observed& o) { return o.vr == controller_->output; }) -
+                                              observed_.begin());
+      }
+      std::size_t tcur = 0;  // the next target row
+      for (std::size_t k = 0; k <= steps_; ++k) {
+        t = start_ + static_cast<double>(k) * step_;
+        if (no) check(L.get_real(comp, vrs.data(), vrs.size(), y.data()), "fmi2GetReal");
+        for (std::size_t i = 0; i < no; ++i)
+          if (!std::isfinite(y[i])) throw FmuFailure{"fmi2GetReal", t, observed_[i].name + " is not finite"};
+        if (k == 0 && c) y0 = y[out_index];
+        double u = 0.0, rr = 0.0, dd = 0.0;
+        if (c) {  // the law at this sample, held until the next (deviations from the initial output and the input's rest value)
+          rr = r_step, dd = d_step;
+          const double yv = y[out_index] - y0, e = rr - yv;
+          const bool first = k == 0;
+          u = pid::detail::control<double, 1>(shape, gains, ls, rr, yv, e, first, step_);
+          const closed_loop::SamplePosition<double> pos = closed_loop::sample_position(k, steps_ / 2);
+          err->add(pos, t - start_, std::abs(e));
+          inp->add(pos, {u});
+          stp->add(t - start_, yv);
+          const double in_value = controller_->u0 + u + dd;
+          check(L.set_real(comp, &controller_->input, 1, &in_value), "fmi2SetReal");
+        }
+        for (std::size_t i = 0; i < no; ++i) {
+          run.final_[i] = y[i];
+          run.max_[i] = std::max(run.max_[i], y[i]);
+          run.min_[i] = std::min(run.min_[i], y[i]);
+        }
+        if (target_) {  // target rows in (t_{k-1}, t_k] (t_0 itself at k = 0): linear interpolation
+          const double tp = k ? t - step_ : t;
+          while (tcur < target_->t.size() && target_->t[tcur] <= t + 1e-12 * std::max(1.0, std::abs(t))) {
+            const double s = k && t > tp ? std::clamp((target_->t[tcur] - tp) / (t - tp), 0.0, 1.0) : 1.0;
+            for (std::size_t j = 0; j < target_->columns.size(); ++j) {
+              const std::size_t i = target_column_[j];
+              const double sim = k ? y_prev[i] + s * (y[i] - y_prev[i]) : y[i];
+              const double d = sim - target_->values[j][tcur];
+              run.sq[j] += d * d, run.err_max[j] = std::max(run.err_max[j], std::abs(d)), ++run.count[j];
+            }
+            ++tcur;
+          }
+        }
+        if (series && (k % std::max<std::size_t>(every, 1) == 0 || k == steps_)) {
+          std::vector<double> row{t};
+          if (c) row.insert(row.end(), {rr, dd, y[out_index] - y0, u});
+          else row.insert(row.end(), y.begin(), y.end());
+          series->add_row(row);
+        }
+        y_prev = y;
+        if (k == steps_) break;
+        // Advance to t + step.
+        const double t_next = start_ + static_cast<double>(k + 1) * step_;
+        if (type_ == fmi2::CoSimulation) {
+          check(L.do_step(comp, t, t_next - t, fmi2::True), "fmi2DoStep");
+          continue;
+        }
+        double tc = t;
+        while (tc < t_next) {
+          double te = t_next;
+          const bool event_ahead = ev.next_event_time_defined && ev.next_event_time > tc && ev.next_event_time <= t_next;
+          if (event_ahead) te = ev.next_event_time;
+          const double h = te - tc;
+          derivatives(tc, xs, k1);
+          for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = xs[i] + 0.5 * h * k1[i];
+          derivatives(tc + 0.5 * h, tmp, k2);
+          for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = xs[i] + 0.5 * h * k2[i];
+          derivatives(tc + 0.5 * h, tmp, k3);
+          for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = xs[i] + h * k3[i];
+          derivatives(te, tmp, k4);
+          for (std::size_t i = 0; i < xs.size(); ++i) xs[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+          tc = te;
+          t = tc;
+          check(L.set_time(comp, tc), "fmi2SetTime");
+          if (!xs.empty()) check(L.set_continuous_states(comp, xs.data(), xs.size()), "fmi2SetContinuousStates");
+          fmi2::Boolean enter = fmi2::False, terminate = fmi2::False;
+          check(L.completed_integrator_step(comp, fmi2::True, &enter, &terminate), "fmi2CompletedIntegratorStep");
+          if (terminate) throw FmuFailure{"fmi2CompletedIntegratorStep", tc, "the FMU asked to terminate the simulation"};
+          if (enter || event_ahead) {  // a step event or the time event reached: the event iteration at tc
+            check(L.enter_event_mode(comp), "fmi2EnterEventMode");
+            event_iteration();
+            check(L.enter_continuous_time_mode(comp), "fmi2EnterContinuousTimeMode");
+            if (ev.values_of_continuous_states_changed && !xs.empty())
+              check(L.get_continuous_states(comp, xs.data(), xs.size()), "fmi2GetContinuousStates");
+          }
+        }
+      }
+      if (c) {
+        run.loop.error = err->finish(step_, false);
+        run.loop.input = inp->finish(step_);
+        run.loop.step = stp->finish(step_, false);
+      }
+    } catch (FmuFailure& f) {
+      run.failure = std::move(f);
+    }
+    return run;
+  }
+
+  pid::Controller controller(std::span<const double> x) const {
+    pid::Controller c;
+    const std::size_t k = tuned_.size();
+    c.kp = x[k], c.ki = x[k + 1], c.kd = spec_.controller == "pid" ? x[k + 2] : 0.0;
+    c.N = spec_.N, c.b = spec_.b;
+    if (spec_.u_max > 0.0) c.u_max = spec_.u_max;
+    if (spec_.rate_max > 0.0) c.rate_max = spec_.rate_max;
+    if (c.limited() && spec_.tt < 0.0 && c.ki > 0.0) {
+      const double ti = c.kp > 0.0 ? c.kp / c.ki : 1.0 / c.ki, td = c.kp > 0.0 ? c.kd / c.kp : 0.0;
+      c.tt = td > 0.0 ? std::sqrt(ti * td) : ti;
+    } else if (spec_.tt > 0.0) {
+      c.tt = spec_.tt;
+    }
+    return c;
+  }
+
+  double score(std::span<const double> x, std::vector<double>* values, std::string* status, std::vector<TimeSeries>* series,
+               std::size_t every = 1) const {
+    variables().check_size(x, "gain vector");
+    if (!std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); })) {
+      if (values) values->assign(metric_names_.size(), kInf);
+      if (status) *status = "infeasible";
+      return closed_loop::infeasible_cost(closed_loop::kNonFinitePenalty);
+    }
+    std::unique_ptr<Instance> inst = pool_->acquire();
+    const auto layout = series_layout();
+    std::vector<TimeSeries> out;
+    for (const auto& l : layout) out.emplace_back(l.channels);
+    std::optional<pid::Controller> c;
+    if (controller_) c = controller(x);
+    Run a, b;
+    try {
+      a = simulate(*inst, x, c ? &*c : nullptr, c ? spec_.setpoint : 0.0, 0.0, series ? &out[0] : nullptr, every);
+      if (c && !a.failure) b = simulate(*inst, x, &*c, 0.0, spec_.load, series ? &out[1] : nullptr, every);
+    } catch (...) {
+      inst.reset();  // fmi2Fatal: the instance is not used again
+      throw;
+    }
+    const std::optional<FmuFailure>& fail = a.failure ? a.failure : b.failure;
+    if (fail) inst.reset();  // after an error the instance is freed, a fresh one instantiated next time
+    else pool_->release(std::move(inst));
+    if (fail) {
+      if (status) *status = "fmu error: " + fail->function + " at t = " + format_exact(fail->t) + (fail->message.empty() ? "" : " (" + fail->message + ")");
+      if (values) values->assign(metric_names_.size(), kInf);
+      const double cost = closed_loop::failure_cost(fail->t - start_, stop_ - start_);
+      if (values) (*values)[0] = cost;
+      return cost;
+    }
+    std::vector<double> v{0.0};
+    for (std::size_t i = 0; i < observed_.size(); ++i) v.insert(v.end(), {a.final_[i], a.max_[i], a.min_[i]});
+    if (target_) {
+      double mse = 0.0;
+      std::vector<double> per;
+      for (std::size_t j = 0; j < target_->columns.size(); ++j) {
+        const double mean = a.count[j] ? a.sq[j] / static_cast<double>(a.count[j]) : 0.0;
+        mse += mean / static_cast<double>(target_->columns.size());
+        per.insert(per.end(), {std::sqrt(mean), a.err_max[j]});
+      }
+      v.push_back(mse);
+      v.insert(v.end(), per.begin(), per.end());
+    }
+    if (controller_) {
+      for (double m : pid::step_metrics(a.loop, b.loop)) v.push_back(m);
+    }
+    const double cost = closed_loop::compress_cost(v[cost_index_]);
+    v[0] = cost;
+    if (status) *status = "ok";
+    if (series) {
+      if (target_) {  // the fit: the simulated variables at the target's times (from the run's series at every step)
+        TimeSeries& fit = out.back();
+        const TimeSeries& run = out[0];
+        for (std::size_t r = 0; r < target_->t.size(); ++r) {
+          std::vector<double> row{target_->t[r]};
+          for (std::size_t j = 0; j < target_->columns.size(); ++j) {
+            row.push_back(interpolate(run, observed_[target_column_[j]].name, target_->t[r]));
+            row.push_back(target_->values[j][r]);
+          }
+          fit.add_row(row);
+        }
+      }
+      *series = std::move(out);
+    }
+    if (values) *values = std::move(v);
+    return cost;
+  }
+  /// A recorded series' value of `name` at time t (linear between its rows).
+  double interpolate(const TimeSeries& s, const std::string& name, double t) const {
+    const std::size_t ch = controller_ ? s.channel("y") : s.channel(metric_safe(name));
+    for (std::size_t r = 1; r < s.rows(); ++r)
+      if (s.at(r, 0) >= t) {
+        const double t0 = s.at(r - 1, 0), t1 = s.at(r, 0);
+        return s.at(r - 1, ch) + (t1 > t0 ? (t - t0) / (t1 - t0) : 1.0) * (s.at(r, ch) - s.at(r - 1, ch));
+      }
+    return s.rows() ? s.at(s.rows() - 1, ch) : 0.0;
+  }
+
+  FmuSpec spec_;
+  std::unique_ptr<Archive> archive_;
+  fmi2::Type type_ = fmi2::CoSimulation;
+  double start_ = 0.0, stop_ = 0.0, step_ = 0.0;
+  std::size_t steps_ = 0;
+  std::vector<std::string> names_;
+  std::vector<double> lo_, hi_;
+  std::vector<fmi2::ValueReference> tuned_;
+  std::vector<std::optional<double>> start_values_;
+  std::vector<Observed> observed_;
+  std::optional<Loop> controller_;
+  std::optional<Target> target_;
+  std::vector<std::size_t> target_column_;
+  std::vector<std::string> metric_names_, metric_help_;
+  std::string cost_;
+  std::size_t cost_index_ = 0;
+  std::unique_ptr<Library> library_;
+  std::unique_ptr<InstancePool> pool_;
+};
+
+std::unique_ptr<Problem> make_fmu(const std::vector<KeyValue>& kvs) {
+  FmuSpec s;
+  FmuSpec::table().set_all(s, kvs);
+  return std::make_unique<FmuProblem>(s);
+}
+
+std::string fmu_applies_to(const std::string& param, const std::map<std::string, std::string>& v) {
+  const bool ctl = v.at("controller") != "none";
+  static const std::vector<std::string> loop{"input", "output", "setpoint", "load", "b", "kp_max", "ki_max", "u_max", "rate_max", "tt", "settle_band"};
+  if (!ctl && std::find(loop.begin(), loop.end(), param) != loop.end()) return "controller=pi, pid";
+  if ((param == "N" || param == "kd_max") && v.at("controller") != "pid") return "controller=pid";
+  return "";
+}
+
+ProblemEntry fmu_entry() {
+  ProblemEntry e{"fmu", "an FMI 2.0 FMU (co-simulation or model exchange): its parameters and a PID around it tuned (docs/fmu.md)",
+                 FmuSpec::table().schema(), make_fmu};
+  e.applies_to = fmu_applies_to;
+  e.metric_goals = true;
+  return e;
+}
+const ProblemRegistrar fmu_registrar{fmu_entry()};
+
+}  // namespace
+}  // namespace gaintune::fmu
