@@ -31,7 +31,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct FmuSpec {
   std::string path, interface = "auto", start = "auto", stop = "auto", step = "auto";
-  std::string tune, target, record, cost;
+  std::string tune, set, target, record, cost;
   std::string controller = "none", input, output;
   double setpoint = 1.0, load = 1.0, N = 10.0, b = 1.0;
   double kp_max = 0.0, ki_max = 0.0, kd_max = 0.0, u_max = 0.0, rate_max = 0.0, tt = -1.0, settle_band = 0.02;
@@ -47,6 +47,7 @@ struct FmuSpec {
             .text("step", &FmuSpec::step, "communication / integration step, s (auto: the DefaultExperiment's stepSize)")
             .text("tune", &FmuSpec::tune,
                   "FMU parameters to tune, NAME:LO:HI joined by + (NAME alone: the bounds from the XML's min and max)")
+            .text("set", &FmuSpec::set, "FMU parameters (or inputs) given fixed values, NAME:VALUE joined by + (the rest keep their start values)")
             .path("target", &FmuSpec::target, "a CSV to fit: a time column, then columns named like the FMU's variables (calibration)")
             .text("record", &FmuSpec::record, "local variables to record and score too (outputs always are), joined by +")
             .text("cost", &FmuSpec::cost, "the metric minimised (default: mse with a target, iae_setpoint with a controller)")
@@ -179,6 +180,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     if (steps_ > 10000000) throw InputError("problem fmu: step: " + std::to_string(steps_) + " steps; at most 10^7");
     // The variables: tuned parameters, observed outputs and locals, the controller's.
     parse_tune();
+    parse_set();
     for (std::size_t i : m.outputs)
       if (m.variables[i].real) observe(m.variables[i].name, "outputs");
     for (const std::string& name : spec.record.empty() ? std::vector<std::string>{} : split_list(spec.record)) {
@@ -318,6 +320,22 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       start_values_.push_back(v->start);
     }
   }
+  void parse_set() {
+    const ModelDescription& m = archive_->model();
+    for (const std::string& item : spec_.set.empty() ? std::vector<std::string>{} : split_list(spec_.set)) {
+      const auto colon = item.find(':');
+      if (colon == std::string::npos) throw InputError("problem fmu: set: " + quote_text(item) + ": give NAME:VALUE");
+      const std::string name = item.substr(0, colon);
+      const Variable* v = m.find(name);
+      if (!v || !v->real || (v->causality != "parameter" && v->causality != "input") || v->variability == "constant")
+        throw InputError("problem fmu: set: " + quote_text(name) + " is not a Real parameter or input of " + quote_path(archive_->file()));
+      if (std::find(names_.begin(), names_.end(), name) != names_.end())
+        throw InputError("problem fmu: set: " + quote_text(name) + " is tuned too (tune=): give it once");
+      const double value = parse_double(item.substr(colon + 1), "problem fmu: set: " + name);
+      if (!std::isfinite(value)) throw InputError("problem fmu: set: " + name + ": the value must be finite");
+      fixed_vr_.push_back(v->vr), fixed_value_.push_back(value);
+    }
+  }
   void setup_controller() {
     const ModelDescription& m = archive_->model();
     const std::string file = quote_path(archive_->file());
@@ -336,7 +354,10 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
         throw InputError(std::string("problem fmu: tune: '") + g + "' is the controller's gain: rename is not possible, tune the FMU's without a controller");
     names_.insert(names_.end(), {"kp", "ki"}), lo_.insert(lo_.end(), {0.0, 0.0}), hi_.insert(hi_.end(), {spec_.kp_max, spec_.ki_max});
     if (pid) names_.push_back("kd"), lo_.push_back(0.0), hi_.push_back(spec_.kd_max);
-    controller_ = Loop{in->vr, out->vr, in->start.value_or(0.0)};
+    double u0 = in->start.value_or(0.0);  // the input's rest value: its start value, or set=
+    for (std::size_t i = 0; i < fixed_vr_.size(); ++i)
+      if (fixed_vr_[i] == in->vr) u0 = fixed_value_[i];
+    controller_ = Loop{in->vr, out->vr, u0};
     observe(spec_.output, "output");
   }
   void setup_target() {
@@ -396,12 +417,121 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     pid::SampledLoop::Result loop;  // controller runs
   };
 
+  /// One instance's run: the fmi2 calls with their status checked (fmi2Error, fmi2Discard end the
+  /// run as an FmuFailure; fmi2Fatal is an InputError), the model-exchange integrator.
+  struct Stepper {
+    Stepper(const FmuProblem& problem, Instance& instance, double t0)
+        : p(problem), inst(instance), L(instance.library()), comp(instance.component()), t(t0) {}
+    const FmuProblem& p;
+    Instance& inst;
+    const Library& L;
+    fmi2::Component comp;
+    double t;
+    fmi2::EventInfo ev{};  // model exchange: the last event iteration's answer (the next time event)
+    std::vector<double> xs, k1, k2, k3, k4, tmp;
+
+    void check(fmi2::Status st, const char* fn) {
+      if (st == fmi2::OK || st == fmi2::Warning) return;
+      const std::string said = inst.take_message();
+      if (st == fmi2::Fatal)
+        throw InputError("problem fmu: " + quote_path(p.archive_->file()) + ": " + fn + " returned fmi2Fatal at t = " + format_exact(t) + ": " + said);
+      throw FmuFailure{fn, t, std::string(st == fmi2::Discard ? "fmi2Discard" : st == fmi2::Pending ? "fmi2Pending" : "fmi2Error") +
+                                  (said.empty() ? "" : ": " + said)};
+    }
+    /// Reset (after a run), experiment, parameters (set= then the tuned ones), initialisation; for
+    /// model exchange the event iteration and the states.
+    void initialise(std::span<const double> x) {
+      if (inst.used) check(L.reset(comp), "fmi2Reset");
+      inst.used = true;
+      check(L.setup_experiment(comp, fmi2::False, 0.0, p.start_, fmi2::True, p.stop_), "fmi2SetupExperiment");
+      if (!p.fixed_vr_.empty()) check(L.set_real(comp, p.fixed_vr_.data(), p.fixed_vr_.size(), p.fixed_value_.data()), "fmi2SetReal");
+      if (!p.tuned_.empty()) check(L.set_real(comp, p.tuned_.data(), p.tuned_.size(), x.data()), "fmi2SetReal");
+      check(L.enter_initialization_mode(comp), "fmi2EnterInitializationMode");
+      check(L.exit_initialization_mode(comp), "fmi2ExitInitializationMode");
+      if (p.type_ != fmi2::ModelExchange) return;
+      const std::size_t n = p.archive_->model().states;
+      xs.assign(n, 0.0), k1 = k2 = k3 = k4 = tmp = xs;
+      event_iteration();
+      check(L.enter_continuous_time_mode(comp), "fmi2EnterContinuousTimeMode");
+      if (n) check(L.get_continuous_states(comp, xs.data(), n), "fmi2GetContinuousStates");
+    }
+    void event_iteration() {
+      ev.new_discrete_states_needed = fmi2::True;
+      while (ev.new_discrete_states_needed) {
+        check(L.new_discrete_states(comp, &ev), "fmi2NewDiscreteStates");
+        if (ev.terminate_simulation) throw FmuFailure{"fmi2NewDiscreteStates", t, "the FMU asked to terminate the simulation"};
+      }
+    }
+    void derivatives(double at, const std::vector<double>& xv, std::vector<double>& dx) {
+      check(L.set_time(comp, at), "fmi2SetTime");
+      if (xv.empty()) return;
+      check(L.set_continuous_states(comp, xv.data(), xv.size()), "fmi2SetContinuousStates");
+      check(L.get_derivatives(comp, dx.data(), dx.size()), "fmi2GetDerivatives");
+    }
+    /// From t to t_next: fmi2DoStep, or RK4 steps that stop at a time event and at t_next (the
+    /// event iteration at a time event or when fmi2CompletedIntegratorStep asks for one).
+    void advance(double t_next) {
+      if (p.type_ == fmi2::CoSimulation) {
+        check(L.do_step(comp, t, t_next - t, fmi2::True), "fmi2DoStep");
+        return;
+      }
+      double tc = t;
+      while (tc < t_next) {
+        const bool event_ahead = ev.next_event_time_defined && ev.next_event_time > tc && ev.next_event_time <= t_next;
+        const double te = event_ahead ? ev.next_event_time : t_next, h = te - tc;
+        derivatives(tc, xs, k1);
+        for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = xs[i] + 0.5 * h * k1[i];
+        derivatives(tc + 0.5 * h, tmp, k2);
+        for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = xs[i] + 0.5 * h * k2[i];
+        derivatives(tc + 0.5 * h, tmp, k3);
+        for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = xs[i] + h * k3[i];
+        derivatives(te, tmp, k4);
+        for (std::size_t i = 0; i < xs.size(); ++i) xs[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        t = tc = te;
+        check(L.set_time(comp, tc), "fmi2SetTime");
+        if (!xs.empty()) check(L.set_continuous_states(comp, xs.data(), xs.size()), "fmi2SetContinuousStates");
+        fmi2::Boolean enter = fmi2::False, terminate = fmi2::False;
+        check(L.completed_integrator_step(comp, fmi2::True, &enter, &terminate), "fmi2CompletedIntegratorStep");
+        if (terminate) throw FmuFailure{"fmi2CompletedIntegratorStep", tc, "the FMU asked to terminate the simulation"};
+        if (enter || event_ahead) {
+          check(L.enter_event_mode(comp), "fmi2EnterEventMode");
+          event_iteration();
+          check(L.enter_continuous_time_mode(comp), "fmi2EnterContinuousTimeMode");
+          if (ev.values_of_continuous_states_changed && !xs.empty()) check(L.get_continuous_states(comp, xs.data(), xs.size()), "fmi2GetContinuousStates");
+        }
+      }
+    }
+  };
+
+  /// The controller's law and metrics during a run (the linear loop's PID, sampled at the step).
+  struct Control {
+    pid::detail::LoopGains<double> gains;
+    pid::detail::LoopState<double> state;
+    pid::detail::LoopShape shape;
+    closed_loop::ErrorAccumulator err;
+    closed_loop::InputAccumulator<1> inp;
+    closed_loop::StepAccumulator step;
+    std::size_t output = 0;  // index into observed_
+    double y0 = 0.0;
+  };
+
+  /// Accumulates the target rows in (t - step, t] (t itself at k = 0), linearly interpolated.
+  void score_target(Run& run, std::size_t k, double t, const std::vector<double>& y, const std::vector<double>& y_prev, std::size_t& row) const {
+    const double tp = k ? t - step_ : t;
+    while (row < target_->t.size() && target_->t[row] <= t + 1e-12 * std::max(1.0, std::abs(t))) {
+      const double s = k && t > tp ? std::clamp((target_->t[row] - tp) / (t - tp), 0.0, 1.0) : 1.0;
+      for (std::size_t j = 0; j < target_->columns.size(); ++j) {
+        const std::size_t i = target_column_[j];
+        const double d = (k ? y_prev[i] + s * (y[i] - y_prev[i]) : y[i]) - target_->values[j][row];
+        run.sq[j] += d * d, run.err_max[j] = std::max(run.err_max[j], std::abs(d)), ++run.count[j];
+      }
+      ++row;
+    }
+  }
+
   /// One simulation: set-point (r) and load (d) steps when there is a controller.
   Run simulate(Instance& inst, std::span<const double> x, const pid::Controller* c, double r_step, double d_step, TimeSeries* series,
                std::size_t every) const {
-    const Library& L = inst.library();
-    const fmi2::Component comp = inst.component();
-    const ModelDescription& m = archive_->model();
     Run run;
     const std::size_t no = observed_.size();
     run.final_.assign(no, 0.0), run.max_.assign(no, -kInf), run.min_.assign(no, kInf);
@@ -409,150 +539,50 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     std::vector<fmi2::ValueReference> vrs;
     for (const auto& o : observed_) vrs.push_back(o.vr);
     std::vector<double> y(no), y_prev(no);
-    double t = start_;
-    auto check = [&](fmi2::Status st, const char* fn) {
-      if (st == fmi2::OK || st == fmi2::Warning) return;
-      if (st == fmi2::Fatal)
-        throw InputError("problem fmu: " + quote_path(archive_->file()) + ": " + fn + " returned fmi2Fatal at t = " + format_exact(t) + ": " +
-                         inst.take_message());
-      const std::string said = inst.take_message();
-      throw FmuFailure{fn, t, std::string(st == fmi2::Discard ? "fmi2Discard" : st == fmi2::Pending ? "fmi2Pending" : "fmi2Error") +
-                                  (said.empty() ? "" : ": " + said)};
-    };
+    Stepper st(*this, inst, start_);
+    std::optional<Control> ctl;
+    if (c) {
+      const std::size_t half = steps_ / 2;
+      ctl.emplace(Control{{}, {}, pid::detail::shape_of(*c), closed_loop::ErrorAccumulator(half, 0.02),
+                          closed_loop::InputAccumulator<1>(half, {0.0}), closed_loop::StepAccumulator(r_step == 0.0 ? 1.0 : r_step, spec_.settle_band)});
+      pid::detail::set_gains(ctl->gains, 0, *c, step_);
+      ctl->output = static_cast<std::size_t>(
+          std::find_if(observed_.begin(), observed_.end(), [&](const Observed& o) { return o.vr == controller_->output; }) - observed_.begin());
+    }
     try {
-      if (inst.used) check(L.reset(comp), "fmi2Reset");
-      inst.used = true;
-      check(L.setup_experiment(comp, fmi2::False, 0.0, start_, fmi2::True, stop_), "fmi2SetupExperiment");
-      if (!tuned_.empty()) check(L.set_real(comp, tuned_.data(), tuned_.size(), x.data()), "fmi2SetReal");
-      check(L.enter_initialization_mode(comp), "fmi2EnterInitializationMode");
-      check(L.exit_initialization_mode(comp), "fmi2ExitInitializationMode");
-      // Model exchange: the event iteration after initialisation, then continuous time.
-      fmi2::EventInfo ev{};
-      std::vector<double> xs(m.states), k1(m.states), k2(m.states), k3(m.states), k4(m.states), tmp(m.states);
-      auto event_iteration = [&] {
-        ev.new_discrete_states_needed = fmi2::True;
-        while (ev.new_discrete_states_needed) {
-          check(L.new_discrete_states(comp, &ev), "fmi2NewDiscreteStates");
-          if (ev.terminate_simulation) throw FmuFailure{"fmi2NewDiscreteStates", t, "the FMU asked to terminate the simulation"};
-        }
-      };
-      if (type_ == fmi2::ModelExchange) {
-        event_iteration();
-        check(L.enter_continuous_time_mode(comp), "fmi2EnterContinuousTimeMode");
-        if (m.states) check(L.get_continuous_states(comp, xs.data(), xs.size()), "fmi2GetContinuousStates");
-      }
-      auto derivatives = [&](double tt, const std::vector<double>& xv, std::vector<double>& dx) {
-        check(L.set_time(comp, tt), "fmi2SetTime");
-        if (!xv.empty()) {
-          check(L.set_continuous_states(comp, xv.data(), xv.size()), "fmi2SetContinuousStates");
-          check(L.get_derivatives(comp, dx.data(), dx.size()), "fmi2GetDerivatives");
-        }
-      };
-      // The controller's state (the linear loop's PID law, its sampled form at the step).
-      pid::detail::LoopGains<double> gains;
-      pid::detail::LoopState<double> ls;
-      pid::detail::LoopShape shape;
-      std::optional<closed_loop::ErrorAccumulator> err;
-      std::optional<closed_loop::InputAccumulator<1>> inp;
-      std::optional<closed_loop::StepAccumulator> stp;
-      double y0 = 0.0;
-      std::size_t out_index = 0;
-      if (c) {
-        shape = pid::detail::shape_of(*c);
-        pid::detail::set_gains(gains, 0, *c, step_);
-        const std::size_t half = steps_ / 2;
-        err.emplace(half, 0.02), inp.emplace(half, std::array<double, 1>{0.0});
-        stp.emplace(r_step == 0.0 ? 1.0 : r_step, spec_.settle_band);
-        out_index = static_cast<std::size_t>(std::find_if(observed_.begin(), observed_.end(), [&](const Observed& o) { return o.vr == controller_->output; }) -
-                                              observed_.begin());
-      }
-      std::size_t tcur = 0;  // the next target row
+      st.initialise(x);
+      std::size_t row = 0;  // the next target row
       for (std::size_t k = 0; k <= steps_; ++k) {
-        t = start_ + static_cast<double>(k) * step_;
-        if (no) check(L.get_real(comp, vrs.data(), vrs.size(), y.data()), "fmi2GetReal");
-        for (std::size_t i = 0; i < no; ++i)
-          if (!std::isfinite(y[i])) throw FmuFailure{"fmi2GetReal", t, observed_[i].name + " is not finite"};
-        if (k == 0 && c) y0 = y[out_index];
-        double u = 0.0, rr = 0.0, dd = 0.0;
-        if (c) {  // the law at this sample, held until the next (deviations from the initial output and the input's rest value)
-          rr = r_step, dd = d_step;
-          const double yv = y[out_index] - y0, e = rr - yv;
-          const bool first = k == 0;
-          u = pid::detail::control<double, 1>(shape, gains, ls, rr, yv, e, first, step_);
-          const closed_loop::SamplePosition<double> pos = closed_loop::sample_position(k, steps_ / 2);
-          err->add(pos, t - start_, std::abs(e));
-          inp->add(pos, {u});
-          stp->add(t - start_, yv);
-          const double in_value = controller_->u0 + u + dd;
-          check(L.set_real(comp, &controller_->input, 1, &in_value), "fmi2SetReal");
-        }
+        const double t = start_ + static_cast<double>(k) * step_;
+        st.t = t;
+        if (no) st.check(st.L.get_real(st.comp, vrs.data(), vrs.size(), y.data()), "fmi2GetReal");
         for (std::size_t i = 0; i < no; ++i) {
-          run.final_[i] = y[i];
-          run.max_[i] = std::max(run.max_[i], y[i]);
-          run.min_[i] = std::min(run.min_[i], y[i]);
+          if (!std::isfinite(y[i])) throw FmuFailure{"fmi2GetReal", t, observed_[i].name + " is not finite"};
+          run.final_[i] = y[i], run.max_[i] = std::max(run.max_[i], y[i]), run.min_[i] = std::min(run.min_[i], y[i]);
         }
-        if (target_) {  // target rows in (t_{k-1}, t_k] (t_0 itself at k = 0): linear interpolation
-          const double tp = k ? t - step_ : t;
-          while (tcur < target_->t.size() && target_->t[tcur] <= t + 1e-12 * std::max(1.0, std::abs(t))) {
-            const double s = k && t > tp ? std::clamp((target_->t[tcur] - tp) / (t - tp), 0.0, 1.0) : 1.0;
-            for (std::size_t j = 0; j < target_->columns.size(); ++j) {
-              const std::size_t i = target_column_[j];
-              const double sim = k ? y_prev[i] + s * (y[i] - y_prev[i]) : y[i];
-              const double d = sim - target_->values[j][tcur];
-              run.sq[j] += d * d, run.err_max[j] = std::max(run.err_max[j], std::abs(d)), ++run.count[j];
-            }
-            ++tcur;
-          }
+        double u = 0.0;
+        if (ctl) {  // the law at this sample, held to the next: deviations from the initial output and the input's rest value
+          if (k == 0) ctl->y0 = y[ctl->output];
+          const double yv = y[ctl->output] - ctl->y0, e = r_step - yv;
+          u = pid::detail::control<double, 1>(ctl->shape, ctl->gains, ctl->state, r_step, yv, e, k == 0, step_);
+          const closed_loop::SamplePosition<double> pos = closed_loop::sample_position(k, steps_ / 2);
+          ctl->err.add(pos, t - start_, std::abs(e));
+          ctl->inp.add(pos, {u});
+          ctl->step.add(t - start_, yv);
+          const double in_value = controller_->u0 + u + d_step;
+          st.check(st.L.set_real(st.comp, &controller_->input, 1, &in_value), "fmi2SetReal");
         }
+        if (target_) score_target(run, k, t, y, y_prev, row);
         if (series && (k % std::max<std::size_t>(every, 1) == 0 || k == steps_)) {
-          std::vector<double> row{t};
-          if (c) row.insert(row.end(), {rr, dd, y[out_index] - y0, u});
-          else row.insert(row.end(), y.begin(), y.end());
-          series->add_row(row);
+          std::vector<double> r{t};
+          if (ctl) r.insert(r.end(), {r_step, d_step, y[ctl->output] - ctl->y0, u});
+          else r.insert(r.end(), y.begin(), y.end());
+          series->add_row(r);
         }
         y_prev = y;
-        if (k == steps_) break;
-        // Advance to t + step.
-        const double t_next = start_ + static_cast<double>(k + 1) * step_;
-        if (type_ == fmi2::CoSimulation) {
-          check(L.do_step(comp, t, t_next - t, fmi2::True), "fmi2DoStep");
-          continue;
-        }
-        double tc = t;
-        while (tc < t_next) {
-          double te = t_next;
-          const bool event_ahead = ev.next_event_time_defined && ev.next_event_time > tc && ev.next_event_time <= t_next;
-          if (event_ahead) te = ev.next_event_time;
-          const double h = te - tc;
-          derivatives(tc, xs, k1);
-          for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = xs[i] + 0.5 * h * k1[i];
-          derivatives(tc + 0.5 * h, tmp, k2);
-          for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = xs[i] + 0.5 * h * k2[i];
-          derivatives(tc + 0.5 * h, tmp, k3);
-          for (std::size_t i = 0; i < xs.size(); ++i) tmp[i] = xs[i] + h * k3[i];
-          derivatives(te, tmp, k4);
-          for (std::size_t i = 0; i < xs.size(); ++i) xs[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-          tc = te;
-          t = tc;
-          check(L.set_time(comp, tc), "fmi2SetTime");
-          if (!xs.empty()) check(L.set_continuous_states(comp, xs.data(), xs.size()), "fmi2SetContinuousStates");
-          fmi2::Boolean enter = fmi2::False, terminate = fmi2::False;
-          check(L.completed_integrator_step(comp, fmi2::True, &enter, &terminate), "fmi2CompletedIntegratorStep");
-          if (terminate) throw FmuFailure{"fmi2CompletedIntegratorStep", tc, "the FMU asked to terminate the simulation"};
-          if (enter || event_ahead) {  // a step event or the time event reached: the event iteration at tc
-            check(L.enter_event_mode(comp), "fmi2EnterEventMode");
-            event_iteration();
-            check(L.enter_continuous_time_mode(comp), "fmi2EnterContinuousTimeMode");
-            if (ev.values_of_continuous_states_changed && !xs.empty())
-              check(L.get_continuous_states(comp, xs.data(), xs.size()), "fmi2GetContinuousStates");
-          }
-        }
+        if (k < steps_) st.advance(start_ + static_cast<double>(k + 1) * step_);
       }
-      if (c) {
-        run.loop.error = err->finish(step_, false);
-        run.loop.input = inp->finish(step_);
-        run.loop.step = stp->finish(step_, false);
-      }
+      if (ctl) run.loop.error = ctl->err.finish(step_, false), run.loop.input = ctl->inp.finish(step_), run.loop.step = ctl->step.finish(step_, false);
     } catch (FmuFailure& f) {
       run.failure = std::move(f);
     }
@@ -664,6 +694,8 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
   std::vector<double> lo_, hi_;
   std::vector<fmi2::ValueReference> tuned_;
   std::vector<std::optional<double>> start_values_;
+  std::vector<fmi2::ValueReference> fixed_vr_;  // set=
+  std::vector<double> fixed_value_;
   std::vector<Observed> observed_;
   std::optional<Loop> controller_;
   std::optional<Target> target_;
