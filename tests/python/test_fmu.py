@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-FMUS = Path(os.environ.get("GAINTUNE_FMUS", Path(__file__).resolve().parents[2] / "build" / "release" / "fmus"))
+FMUS = Path(os.environ.get("GAINTUNE_FMUS", Path(__file__).resolve().parents[2] / "build" / "release" / "fmus")).resolve()
 DATA = Path(__file__).resolve().parents[1] / "data" / "lti"
 
 
@@ -190,3 +190,25 @@ def test_rerun_refuses_a_changed_fmu(cli, tmp_path):
     copy.write_bytes(fmu("dc_motor").read_bytes())
     p = cli("rerun", str(out), "--out", str(tmp_path / "again2"), check=False)
     assert p.returncode == 2 and "changed" in p.stderr
+
+
+def test_the_shipped_fmu_suite_runs(cli, tmp_path):
+    # experiments/fmu.toml at 1 seed, the FMUs from this build: every CMA-ES run feasible and far
+    # below the start point; the fit recovers omega = 2, zeta = 0.3 to the noise.
+    src = Path(__file__).resolve().parents[2] / "experiments" / "fmu.toml"
+    text = src.read_text().replace("seeds = 3", "seeds = 1").replace("../build/release/fmus", str(FMUS))
+    text = text.replace("../tests/data/fmu", str(Path(__file__).resolve().parents[1] / "data" / "fmu"))
+    suite = tmp_path / "fmu.toml"
+    suite.write_text(text)
+    cli("run", str(suite), "--out", str(tmp_path / "out"), "--quiet")
+    rows = json.loads(cli("results", str(tmp_path / "out"), "--format", "json").stdout)["rows"]
+    assert len(rows) == 3 * 4
+    best = {(r["problem"], r["optimizer"]): r for r in rows}
+    for problem in ("pid-inside-fmu", "pid-around-motor", "oscillator-fit"):
+        cma = best[(problem, "CMA-ES")]
+        assert (cma.get("best_violation") or 0.0) == 0.0, problem
+        assert cma["best_f"] < 0.5 * best[(problem, "start")]["best_f"] or (best[(problem, "start")].get("best_violation") or 0) > 0, problem
+    fit = best[("oscillator-fit", "CMA-ES")]
+    assert fit["x.omega"] == pytest.approx(2.0, abs=0.01) and fit["x.zeta"] == pytest.approx(0.3, abs=0.01)
+    cli("report", str(tmp_path / "out"), "--quiet")
+    assert (tmp_path / "out" / "report" / "report.html").stat().st_size > 10000
