@@ -173,6 +173,7 @@ def test_bad_fmus_are_one_line_errors_and_nothing_is_written(case, cli, tmp_path
     ("time,x\n0,1\n2,0.5\n1,0.2\n", ":4: time 1 does not increase"),
     ("time,x\n0,1\n1,abc\n", ":3: 'abc' is not a finite number"),
     ("time,x\n0,1\n20,0.5\n", "lie outside the run 0..10"),
+    ("time,x\n0,1\n1\n", ":3: 1 values, 2 expected"),
 ])
 def test_bad_targets_are_one_line_errors(rows, message, cli, tmp_path):
     target = tmp_path / "target.csv"
@@ -212,3 +213,15 @@ def test_the_shipped_fmu_suite_runs(cli, tmp_path):
     assert fit["x.omega"] == pytest.approx(2.0, abs=0.01) and fit["x.zeta"] == pytest.approx(0.3, abs=0.01)
     cli("report", str(tmp_path / "out"), "--quiet")
     assert (tmp_path / "out" / "report" / "report.html").stat().st_size > 10000
+
+
+def test_fmu_problems_from_python(cli):
+    import gaintune
+    spec = f"fmu:path={fmu('oscillator')},tune=omega+zeta,cost=final_x"
+    p = gaintune.Problem(spec)
+    f = p.evaluate([2.0, 0.3])
+    assert f == metrics(cli, spec, "omega=2", "zeta=0.3")["metrics"]["cost"]
+    X = np.array([[2.0, 0.3], [1.0, 0.1], [3.0, 0.5]])  # one point per row
+    assert list(p.evaluate_batch(X, threads=2)) == [p.evaluate(x) for x in X]
+    with pytest.raises(ValueError, match="not a zip archive"):
+        gaintune.Problem(f"fmu:path={__file__},cost=final_x")
