@@ -594,14 +594,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     const std::size_t k = tuned_.size();
     c.kp = x[k], c.ki = x[k + 1], c.kd = spec_.controller == "pid" ? x[k + 2] : 0.0;
     c.N = spec_.N, c.b = spec_.b;
-    if (spec_.u_max > 0.0) c.u_max = spec_.u_max;
-    if (spec_.rate_max > 0.0) c.rate_max = spec_.rate_max;
-    if (c.limited() && spec_.tt < 0.0 && c.ki > 0.0) {
-      const double ti = c.kp > 0.0 ? c.kp / c.ki : 1.0 / c.ki, td = c.kp > 0.0 ? c.kd / c.kp : 0.0;
-      c.tt = td > 0.0 ? std::sqrt(ti * td) : ti;
-    } else if (spec_.tt > 0.0) {
-      c.tt = spec_.tt;
-    }
+    pid::set_actuator(c, spec_.u_max, spec_.rate_max, spec_.tt);
     return c;
   }
 

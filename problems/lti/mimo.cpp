@@ -30,6 +30,7 @@
 #include "problems/closed_loop/series.hpp"
 #include "problems/closed_loop/time_grid.hpp"
 #include "problems/pid/loop.hpp"
+#include "problems/pid/loop_metrics.hpp"
 #include "problems/pid/loop_step.hpp"
 
 namespace gaintune::lti {
@@ -201,22 +202,9 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
   double evaluate(std::span<const double> x) const override { return score(x, nullptr); }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
-    if (request.metrics.empty()) {
-      if (!request.f.empty()) request.f[0] = evaluate(x);
-      return;
-    }
-    std::vector<double> values;
-    const double f = score(x, &values);
-    if (!request.f.empty()) request.f[0] = f;
-    std::copy(values.begin(), values.end(), request.metrics.begin());
+    pid::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v); });
   }
-  std::vector<double> default_point() const override {
-    const auto refs = reference_points();
-    if (!refs.empty()) return refs.front().x;
-    std::vector<double> mid;
-    for (std::size_t k = 0; k < dimension(); ++k) mid.push_back(0.5 * (bounds().lower[k] + bounds().upper[k]));
-    return mid;
-  }
+  std::vector<double> default_point() const override { return pid::reference_or_middle(*this); }
   std::vector<NamedPoint> reference_points() const override {
     // Ziegler & Nichols (1942) on each channel's own loop, the other open (PI: 0.45 Ku, Tu / 1.2;
     // PID: 0.6 Ku, Tu / 2, Tu / 8); full: those gains on the diagonals of Kp and Ki.
@@ -392,13 +380,8 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
       pid::Controller& k = c.ch[i];
       k.kp = x[i * per], k.ki = x[i * per + 1], k.kd = per == 3 ? x[i * per + 2] : 0.0;
       k.N = spec_.N, k.b = spec_.b;
-      // Astrom & Hagglund's tracking time per channel: sqrt(Ti Td) with derivative action, Ti without.
-      if (c.limited() && spec_.tt < 0.0 && k.ki > 0.0) {
-        const double ti = k.kp > 0.0 ? k.kp / k.ki : 1.0 / k.ki, td = k.kp > 0.0 ? k.kd / k.kp : 0.0;
-        k.tt = td > 0.0 ? std::sqrt(ti * td) : ti;
-      } else if (spec_.tt > 0.0) {
-        k.tt = spec_.tt;
-      }
+      // The channel's tracking time by the single loop's rule (its limits act on u, below).
+      pid::set_actuator(k, spec_.u_max, spec_.rate_max, spec_.tt);
     }
     return c;
   }

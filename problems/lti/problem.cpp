@@ -93,22 +93,9 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
   double evaluate(std::span<const double> x) const override { return score(x, nullptr); }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
-    if (request.metrics.empty()) {
-      if (!request.f.empty()) request.f[0] = evaluate(x);
-      return;
-    }
-    std::vector<double> values;
-    const double f = score(x, &values);
-    if (!request.f.empty()) request.f[0] = f;
-    std::copy(values.begin(), values.end(), request.metrics.begin());
+    pid::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v); });
   }
-  std::vector<double> default_point() const override {
-    const auto refs = reference_points();
-    if (!refs.empty()) return refs.front().x;
-    std::vector<double> mid;
-    for (std::size_t k = 0; k < dimension(); ++k) mid.push_back(0.5 * (bounds().lower[k] + bounds().upper[k]));
-    return mid;
-  }
+  std::vector<double> default_point() const override { return pid::reference_or_middle(*this); }
   std::vector<NamedPoint> reference_points() const override {
     if (!ultimate_.found || unstable_ > 0 || general_) return {};
     // Ziegler & Nichols (1942), the frequency-response rule: PI kp = 0.45 Ku, Ti = Tu / 1.2;
@@ -355,15 +342,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     }
     c.kp = x[0], c.ki = x[1], c.kd = pid_ ? x[2] : 0.0;
     c.N = spec_.N, c.b = two_dof_ ? x[3] : spec_.b, c.c = two_dof_ ? x[4] : 0.0;
-    if (spec_.u_max > 0.0) c.u_max = spec_.u_max;
-    if (spec_.rate_max > 0.0) c.rate_max = spec_.rate_max;
-    // Astrom & Hagglund's rule for the tracking time: sqrt(Ti Td) with derivative action, Ti without.
-    if (c.limited() && spec_.tt < 0.0 && c.ki > 0.0) {
-      const double ti = c.kp > 0.0 ? c.kp / c.ki : 1.0 / c.ki, td = c.kp > 0.0 ? c.kd / c.kp : 0.0;
-      c.tt = td > 0.0 ? std::sqrt(ti * td) : ti;
-    } else if (spec_.tt > 0.0) {
-      c.tt = spec_.tt;
-    }
+    pid::set_actuator(c, spec_.u_max, spec_.rate_max, spec_.tt);
     return c;
   }
   /// The closed-loop characteristic polynomial den_P den_C Q(sL) + num_P num_C Q(-sL) (Q the

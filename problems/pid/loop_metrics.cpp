@@ -45,4 +45,23 @@ std::vector<double> step_metrics(const SampledLoop::Result& sp, const SampledLoo
           v(sp.input.peak[0]), v(load.error.iae), v(load.error.max)};
 }
 
+std::vector<double> reference_or_middle(const closed_loop::ClosedLoopProblem& p) {
+  const auto refs = p.reference_points();
+  if (!refs.empty()) return refs.front().x;
+  std::vector<double> mid;
+  for (std::size_t k = 0; k < p.dimension(); ++k) mid.push_back(0.5 * (p.bounds().lower[k] + p.bounds().upper[k]));
+  return mid;
+}
+
+void set_actuator(Controller& c, double u_max, double rate_max, double tt) {
+  if (u_max > 0.0) c.u_max = u_max;
+  if (rate_max > 0.0) c.rate_max = rate_max;
+  if (c.limited() && tt < 0.0 && c.ki > 0.0) {
+    const double ti = c.kp > 0.0 ? c.kp / c.ki : 1.0 / c.ki, td = c.kp > 0.0 ? c.kd / c.kp : 0.0;
+    c.tt = td > 0.0 ? std::sqrt(ti * td) : ti;
+  } else if (tt > 0.0) {
+    c.tt = tt;
+  }
+}
+
 }  // namespace gaintune::pid

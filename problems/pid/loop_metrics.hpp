@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "problems/closed_loop/problem.hpp"
 #include "problems/pid/loop.hpp"
 
 namespace gaintune::pid {
@@ -21,5 +22,27 @@ std::vector<double> frequency_metrics(double ms, const Margins& m);
 const MetricHelp& step_metric_help();
 /// Their values from a set-point and a load response; +inf for each when either diverged.
 std::vector<double> step_metrics(const SampledLoop::Result& setpoint, const SampledLoop::Result& load);
+
+/// evaluate_point of a problem whose `score(x, values)` returns the cost and, given a vector,
+/// fills every metric: the cost alone when no metric is wanted.
+template <class Score>
+void answer_point(std::span<const double> x, const PointRequest& request, Score&& score) {
+  if (request.metrics.empty()) {
+    if (!request.f.empty()) request.f[0] = score(x, nullptr);
+    return;
+  }
+  std::vector<double> values;
+  const double f = score(x, &values);
+  if (!request.f.empty()) request.f[0] = f;
+  std::copy(values.begin(), values.end(), request.metrics.begin());
+}
+
+/// The first reference point, or the middle of the box when there is none.
+std::vector<double> reference_or_middle(const closed_loop::ClosedLoopProblem& p);
+
+/// The actuator of the spec (u_max, rate_max: 0 = none) and the back-calculation time: `tt` when
+/// > 0, none when 0, and for -1 (auto) Åström & Hägglund's rule with a limit: sqrt(Ti Td) with
+/// derivative action, Ti without (docs/lti.md).
+void set_actuator(Controller& c, double u_max, double rate_max, double tt);
 
 }  // namespace gaintune::pid
