@@ -163,8 +163,9 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
     if (spec.mimo == "full" && ctl != "pi")
       throw InputError("problem lti: mimo=full is a multivariable PI: give controller=pi (not " + ctl + ")");
     n_ = plant.A.rows();
-    theta_ = time_scale();
-    make_grid();
+    const Eigen::EigenSolver<MatrixXd> es(plant.A, false);
+    theta_ = time_scale(std::vector<cplx>(es.eigenvalues().begin(), es.eigenvalues().end()), plant.delay);
+    grid_ = loop_grid(spec.dt, spec.horizon, theta_, plant.delay, "problem lti");
     ds_ = grid_.whole_steps(plant.delay, "problem lti: delay with dt");
     if (ds_ > pid::SampledLoop::kMaxDelaySteps)
       throw InputError("problem lti: the delay is " + std::to_string(ds_) + " steps of dt, at most " +
@@ -308,23 +309,6 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
   Mat2c plant_response(double w) const {
     const Eigen::MatrixXcd R = (cplx(0.0, w) * Eigen::MatrixXcd::Identity(n_, n_) - plant_.A.cast<cplx>()).partialPivLu().solve(plant_.B.cast<cplx>());
     return (plant_.C.cast<cplx>() * R) * std::polar(1.0, -w * plant_.delay);
-  }
-  double time_scale() const {
-    const Eigen::EigenSolver<MatrixXd> es(plant_.A, false);
-    double slowest = 0.0;
-    for (long i = 0; i < es.eigenvalues().size(); ++i)
-      if (std::abs(es.eigenvalues()[i]) > 0.0) slowest = std::max(slowest, 1.0 / std::abs(es.eigenvalues()[i]));
-    return (slowest > 0.0 ? slowest : 1.0) + plant_.delay;
-  }
-  void make_grid() {
-    double horizon = spec_.horizon, dt = spec_.dt;
-    if (horizon == 0.0) horizon = 20.0 * theta_;
-    if (dt == 0.0) {
-      dt = horizon / 2000.0;
-      if (plant_.delay > 0.0) dt = plant_.delay / std::ceil(plant_.delay / dt);
-    }
-    if (spec_.horizon == 0.0) horizon = std::round(horizon / dt) * dt;
-    grid_ = TimeGrid(dt, horizon, 1e4, 1e7, 2000000, "problem lti: dt", "problem lti: horizon");
   }
   /// Per channel: kp, ki (, kd) from the channel's ultimate point ((G W)_ii with the other loop
   /// open), 3 x Ziegler-Nichols, unless kp_max, ki_max, kd_max are given; full: Kp, Ki entries

@@ -174,6 +174,24 @@ StateSpace realise(const TransferFunction& tf) {
   return ss;
 }
 
+double time_scale(const std::vector<cplx>& poles, double delay) {
+  double slowest = 0.0;
+  for (const cplx& p : poles)
+    if (std::abs(p) > 0.0) slowest = std::max(slowest, 1.0 / std::abs(p));
+  return (slowest > 0.0 ? slowest : 1.0) + delay;
+}
+
+closed_loop::TimeGrid loop_grid(double dt, double horizon, double theta, double delay, const std::string& what) {
+  const bool auto_horizon = horizon == 0.0;
+  if (auto_horizon) horizon = 20.0 * theta;
+  if (dt == 0.0) {
+    dt = horizon / 2000.0;
+    if (delay > 0.0) dt = delay / std::ceil(delay / dt);
+  }
+  if (auto_horizon) horizon = std::round(horizon / dt) * dt;
+  return closed_loop::TimeGrid(dt, horizon, 1e4, 1e7, 2000000, what + ": dt", what + ": horizon");
+}
+
 Ultimate ultimate_point(const std::function<cplx(double)>& response, double w_lo, double w_hi) {
   const int n = 4000;
   double w_prev = w_lo;

@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include "problems/closed_loop/time_grid.hpp"
+
 namespace gaintune::lti {
 
 using Polynomial = std::vector<double>;  // highest power first
@@ -103,6 +105,13 @@ struct Ultimate {
   double ku = 0.0, tu = 0.0;
 };
 Ultimate ultimate_point(const std::function<cplx(double)>& response, double w_lo, double w_hi);
+
+/// Theta: the slowest pole's time constant (1 s when every pole is at 0) plus the delay; the grid
+/// and the frequency range are in units of it (docs/lti.md, "The grid").
+double time_scale(const std::vector<cplx>& poles, double delay);
+/// The grid: the horizon 20 Theta and dt the horizon / 2000, shortened so the delay is whole
+/// steps, unless given (dt, horizon > 0). InputError naming `what`'s dt or horizon.
+closed_loop::TimeGrid loop_grid(double dt, double horizon, double theta, double delay, const std::string& what);
 
 /// The Padé approximant of e^(-s L) of the given order: (numerator, denominator).
 std::pair<Polynomial, Polynomial> pade(double delay, int order);

@@ -70,8 +70,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     integrators_ = tf_.integrators();
     if (integrators_ < 0) throw InputError("problem lti: num: a zero at s = 0 (the loop could not remove a steady error); not supported");
     unstable_ = tf_.unstable_poles();
-    theta_ = time_scale();
-    make_grid();
+    theta_ = time_scale(tf_.poles(), tf_.delay);
+    grid_ = loop_grid(spec.dt, spec.horizon, theta_, tf_.delay, "problem lti");
     sf_ = spec.controller == "sf";
     if (sf_ && file_ss_.A.size() == 0)
       throw InputError("problem lti: controller=sf feeds back the plant's state: it needs a state-space plant (plant=FILE.toml with A, B, C); "
@@ -209,24 +209,6 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     return m;
   }
 
-  /// Theta: the slowest pole's time constant (1 s for a plant of integrators only) plus the
-  /// delay; the grid and the frequency range are in units of it.
-  double time_scale() const {
-    double slowest = 0.0;
-    for (const cplx& p : tf_.poles())
-      if (std::abs(p) > 0.0) slowest = std::max(slowest, 1.0 / std::abs(p));
-    return (slowest > 0.0 ? slowest : 1.0) + tf_.delay;
-  }
-  void make_grid() {
-    double horizon = spec_.horizon, dt = spec_.dt;
-    if (horizon == 0.0) horizon = 20.0 * theta_;
-    if (dt == 0.0) {
-      dt = horizon / 2000.0;
-      if (tf_.delay > 0.0) dt = tf_.delay / std::ceil(tf_.delay / dt);
-    }
-    if (spec_.horizon == 0.0) horizon = std::round(horizon / dt) * dt;
-    grid_ = TimeGrid(dt, horizon, 1e4, 1e7, 2000000, "problem lti: dt", "problem lti: horizon");
-  }
   void make_box() {
     pid_ = spec_.controller == "pid" || spec_.controller == "pid2";
     two_dof_ = spec_.controller == "pid2";
