@@ -39,40 +39,48 @@ double direct(const gaintune::fmu::Library& L, gaintune::fmu::Instance& inst, co
   L.set_real(c, tuned, 2, x.data());
   L.enter_initialization_mode(c);
   L.exit_initialization_mode(c);
-  double y = 0.0, s[2], k1[2], k2[2], k3[2], k4[2], tmp[2];
+  // The state count at run time, as a program reading it from the model description holds it (a
+  // compile-time 2 lets GCC pair the stages' loads into 16-byte ones right after the FMU's 8-byte
+  // stores: a store-forwarding stall per stage that is the baseline's, not the FMU's).
+  const std::size_t n = x.size();  // 2: the oscillator's two states
+  std::vector<double> sv(n), k1v(n), k2v(n), k3v(n), k4v(n), tmpv(n);
+  double *s = sv.data(), *k1 = k1v.data(), *k2 = k2v.data(), *k3 = k3v.data(), *k4 = k4v.data(), *tmp = tmpv.data();
+  double y = 0.0;
   fmi2::EventInfo ev{};
   if (!cs) {
     ev.new_discrete_states_needed = fmi2::True;
     while (ev.new_discrete_states_needed) L.new_discrete_states(c, &ev);
     L.enter_continuous_time_mode(c);
-    L.get_continuous_states(c, s, 2);
+    L.get_continuous_states(c, s, n);
   }
-  auto f = [&](double t, const double* xs, double* dx) {
-    L.set_time(c, t);
-    L.set_continuous_states(c, xs, 2);
-    L.get_derivatives(c, dx, 2);
-  };
+  // The function pointers as locals, as a C program holds them.
+  const auto set_time = L.set_time;
+  const auto set_states = L.set_continuous_states;
+  const auto get_der = L.get_derivatives;
+  const auto get_real = L.get_real;
+  const auto do_step = L.do_step;
+  const auto completed = L.completed_integrator_step;
   const double h = 0.01;
   for (int k = 0; k <= 1000; ++k) {
     const double t = k * h;
-    L.get_real(c, &out, 1, &y);
+    get_real(c, &out, 1, &y);
     if (k == 1000) break;
     if (cs) {
-      L.do_step(c, t, h, fmi2::True);
+      do_step(c, t, h, fmi2::True);
       continue;
     }
-    f(t, s, k1);
-    for (int i = 0; i < 2; ++i) tmp[i] = s[i] + 0.5 * h * k1[i];
-    f(t + 0.5 * h, tmp, k2);
-    for (int i = 0; i < 2; ++i) tmp[i] = s[i] + 0.5 * h * k2[i];
-    f(t + 0.5 * h, tmp, k3);
-    for (int i = 0; i < 2; ++i) tmp[i] = s[i] + h * k3[i];
-    f(t + h, tmp, k4);
-    for (int i = 0; i < 2; ++i) s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    L.set_time(c, t + h);
-    L.set_continuous_states(c, s, 2);
+    set_time(c, t), set_states(c, s, n), get_der(c, k1, n);
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + 0.5 * h * k1[i];
+    set_time(c, t + 0.5 * h), set_states(c, tmp, n), get_der(c, k2, n);
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + 0.5 * h * k2[i];
+    set_time(c, t + 0.5 * h), set_states(c, tmp, n), get_der(c, k3, n);
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = s[i] + h * k3[i];
+    set_time(c, t + h), set_states(c, tmp, n), get_der(c, k4, n);
+    for (std::size_t i = 0; i < n; ++i) s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    set_time(c, t + h);
+    set_states(c, s, n);
     fmi2::Boolean enter = 0, term = 0;
-    L.completed_integrator_step(c, fmi2::True, &enter, &term);
+    completed(c, fmi2::True, &enter, &term);
   }
   return y;
 }
