@@ -213,6 +213,13 @@ def test_the_shipped_fmu_suite_runs(cli, tmp_path):
     assert fit["x.omega"] == pytest.approx(2.0, abs=0.01) and fit["x.zeta"] == pytest.approx(0.3, abs=0.01)
     cli("report", str(tmp_path / "out"), "--quiet")
     assert (tmp_path / "out" / "report" / "report.html").stat().st_size > 10000
+    # The same suite on 1 thread and a pool of 1, against 2 threads and a pool of 4: the same files.
+    cli("run", str(suite), "--out", str(tmp_path / "serial"), "--threads", "1", "--pool", "1", "--quiet")
+    cli("run", str(suite), "--out", str(tmp_path / "pooled"), "--threads", "2", "--pool", "4", "--quiet")
+    names = sorted(p.relative_to(tmp_path / "serial") for p in (tmp_path / "serial" / "runs").rglob("*") if p.name in ("result.json", "trace.csv"))
+    assert len(names) == 2 * 12
+    for n in names:
+        assert (tmp_path / "serial" / n).read_bytes() == (tmp_path / "pooled" / n).read_bytes(), n
 
 
 def test_fmu_problems_from_python(cli):
