@@ -154,7 +154,8 @@ ModelDescription parse_model(const std::string& xml_path, const std::string& whe
 Archive::Archive(const std::string& path, const std::string& what) : what_(what) {
   std::error_code ec;
   const std::string where = what + ": path: " + quote_path(path);
-  if (path.empty() || !fs::is_regular_file(path, ec)) throw InputError(where + " is not a regular file (an FMI 2.0 .fmu)");
+  if (path.empty()) throw InputError(what + ": path: required: the FMU file (path=FILE.fmu, an FMI 2.0 archive)");
+  if (!fs::is_regular_file(path, ec)) throw InputError(where + " is not a regular file (an FMI 2.0 .fmu)");
   file_ = fs::canonical(path, ec).string();
   std::string tmpl = (fs::temp_directory_path(ec) / "gaintune-fmu-XXXXXX").string();
   if (!::mkdtemp(tmpl.data())) throw InputError(where + ": cannot create a temporary folder to unpack it (" + std::strerror(errno) + ")");
