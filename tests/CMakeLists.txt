@@ -50,6 +50,8 @@ gaintune_add_test(test_reliability SOURCES test_reliability.cpp LIBS gaintune_cl
 target_compile_definitions(test_reliability PRIVATE GAINTUNE_TEST_PLUGIN="$<TARGET_FILE:gaintune_plugin_de>")
 add_dependencies(test_reliability gaintune_plugin_de)
 gaintune_add_test(test_specs SOURCES test_specs.cpp LIBS gaintune_cli)
+target_compile_definitions(test_specs PRIVATE GAINTUNE_FMU_DIR="${CMAKE_BINARY_DIR}/fmus")
+add_dependencies(test_specs test_fmus)
 gaintune_add_test(test_statistics SOURCES test_statistics.cpp LIBS gaintune_analysis nlohmann_json::nlohmann_json)
 gaintune_add_test(test_benchmarks SOURCES test_benchmarks.cpp
   LIBS gaintune_problems nlohmann_json::nlohmann_json)

@@ -104,13 +104,15 @@ TEST_CASE("every registered problem family: parse -> canonical -> parse is the s
     }
     if (!e->metric_goals) continue;
     // Requirements and references with every awkward bound, on the family's own metrics.
-    const auto problem = ProblemRegistry::global().make(e->name);
+    // A family whose problems need a file gets one: a test FMU (tests/fmu/, built with the tree).
+    const std::string base = e->name == "fmu" ? "fmu:path=" GAINTUNE_FMU_DIR "/oscillator.fmu,cost=final_x," : e->name + ":";
+    const auto problem = ProblemRegistry::global().make(base.substr(0, base.size() - 1));
     const auto names = problem->reporter()->metric_names();
     REQUIRE(names.size() >= 3);
     for (double b : {1e5, 1e-7, 1e300, -0.0, 0.0033, -2.5e-300, 100000.0}) {
       const std::string bound = format_exact(b);
-      tried += round_trips(e->name + ":require=" + names[1] + "<" + bound + "+" + names[2] + ">" + bound, true);
-      tried += round_trips(e->name + ":objectives=" + names[1] + "+" + names[2] + ",reference=" + bound + "+" + format_exact(b / 3), true);
+      tried += round_trips(base + "require=" + names[1] + "<" + bound + "+" + names[2] + ">" + bound, true);
+      tried += round_trips(base + "objectives=" + names[1] + "+" + names[2] + ",reference=" + bound + "+" + format_exact(b / 3), true);
     }
   }
   CHECK(tried > 300);
