@@ -232,3 +232,14 @@ def test_fmu_problems_from_python(cli):
     assert list(p.evaluate_batch(X, threads=2)) == [p.evaluate(x) for x in X]
     with pytest.raises(ValueError, match="not a zip archive"):
         gaintune.Problem(f"fmu:path={__file__},cost=final_x")
+
+
+def test_a_front_of_an_fmu_s_metrics(cli, tmp_path):
+    # The PID inside pid_loop: its integral of |e| against its peak control, by NSGA-II.
+    spec = f"fmu:path={fmu('pid_loop')},tune=kp:0:10+ki:0:5+kd:0:5,cost=final_iae,objectives=final_iae+max_u,reference=3+100"
+    out = tmp_path / "front"
+    cli("tune", "--problem", spec, "--optimizer", "nsga2", "--budget", "400", "--seed", "1", "--out", str(out), "--quiet")
+    d = json.loads((out / "result.json").read_text())
+    front = sorted(p["f"] for p in d["archive"])
+    assert len(front) >= 10 and d["hypervolume"] > 200.0
+    assert all(b[1] < a[1] for a, b in zip(front, front[1:]))  # less iae costs more control: a trade-off
