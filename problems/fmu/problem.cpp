@@ -388,9 +388,10 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     add("cost", "the objective (cost=...; a finite penalty when the FMU fails, docs/fmu.md)");
     for (const auto& o : observed_) {
       const std::string s = metric_safe(o.name);
-      add("final_" + s, o.name + " at the stop time" + (controller_ ? " (set-point run)" : ""));
-      add("max_" + s, "max of " + o.name);
-      add("min_" + s, "min of " + o.name);
+      const std::string run = controller_ ? " (set-point run)" : "";
+      add("final_" + s, o.name + " at the stop time" + run);
+      add("max_" + s, "max of " + o.name + run);
+      add("min_" + s, "min of " + o.name + run);
     }
     if (target_) {
       add("mse", "mean over the target's columns of the mean squared error at the target's times");
