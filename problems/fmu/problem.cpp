@@ -182,12 +182,12 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     parse_tune();
     parse_set();
     for (std::size_t i : m.outputs)
-      if (m.variables[i].real) observe(m.variables[i].name, "outputs");
+      if (m.variables[i].real) observe(m.variables[i].name);
     for (const std::string& name : spec.record.empty() ? std::vector<std::string>{} : split_list(spec.record)) {
       const Variable* v = m.find(name);
       if (!v || !v->real)
         throw InputError("problem fmu: record: " + quote_text(name) + " is " + (v ? "not a Real variable" : "not a variable") + " of " + file);
-      observe(name, "record");
+      observe(name);
     }
     if (observed_.empty() && spec.controller == "none") throw InputError("problem fmu: " + file + " has no Real outputs: name locals with record=");
     if (spec.controller != "none") setup_controller();
@@ -279,8 +279,8 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     std::string name;
     fmi2::ValueReference vr;
   };
-  void observe(const std::string& name, const char* why) {
-    (void)why;
+  /// Adds a Real variable to those read at every step (once).
+  void observe(const std::string& name) {
     for (const auto& o : observed_)
       if (o.name == name) return;
     observed_.push_back({name, archive_->model().find(name)->vr});
@@ -351,14 +351,15 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
                        " (an FMU has no frequency response to derive them from)");
     for (const char* g : {"kp", "ki", "kd"})
       if (std::find(names_.begin(), names_.end(), g) != names_.end())
-        throw InputError(std::string("problem fmu: tune: '") + g + "' is the controller's gain: rename is not possible, tune the FMU's without a controller");
+        throw InputError(std::string("problem fmu: tune: the FMU parameter '") + g +
+                         "' has the name of a controller gain (kp, ki, kd): tune it without controller=, or the controller's gains without it");
     names_.insert(names_.end(), {"kp", "ki"}), lo_.insert(lo_.end(), {0.0, 0.0}), hi_.insert(hi_.end(), {spec_.kp_max, spec_.ki_max});
     if (pid) names_.push_back("kd"), lo_.push_back(0.0), hi_.push_back(spec_.kd_max);
     double u0 = in->start.value_or(0.0);  // the input's rest value: its start value, or set=
     for (std::size_t i = 0; i < fixed_vr_.size(); ++i)
       if (fixed_vr_[i] == in->vr) u0 = fixed_value_[i];
     controller_ = Loop{in->vr, out->vr, u0};
-    observe(spec_.output, "output");
+    observe(spec_.output);
   }
   void setup_target() {
     const ModelDescription& m = archive_->model();
@@ -368,7 +369,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       if (!v || !v->real)
         throw InputError("problem fmu: target: " + quote_path(spec_.target) + ": column " + quote_text(c) + " is " +
                          (v ? "not a Real variable" : "not a variable") + " of " + quote_path(archive_->file()));
-      observe(c, "target");
+      observe(c);
     }
     if (tg.t.front() < start_ - 1e-12 || tg.t.back() > stop_ + 1e-12)
       throw InputError("problem fmu: target: " + quote_path(spec_.target) + ": its times " + format_exact(tg.t.front()) + ".." +
