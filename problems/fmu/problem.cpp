@@ -78,6 +78,9 @@ std::string metric_safe(const std::string& name) {
   return s;
 }
 
+/// The items of a '+'-joined spec list; none for an empty value.
+std::vector<std::string> list_items(const std::string& text) { return text.empty() ? std::vector<std::string>{} : split_list(text); }
+
 /// "auto" or a finite number.
 std::optional<double> auto_or_number(const std::string& text, const std::string& key) {
   if (text == "auto") return std::nullopt;
@@ -183,7 +186,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     parse_set();
     for (std::size_t i : m.outputs)
       if (m.variables[i].real) observe(m.variables[i].name);
-    for (const std::string& name : spec.record.empty() ? std::vector<std::string>{} : split_list(spec.record)) {
+    for (const std::string& name : list_items(spec.record)) {
       const Variable* v = m.find(name);
       if (!v || !v->real)
         throw InputError("problem fmu: record: " + quote_text(name) + " is " + (v ? "not a Real variable" : "not a variable") + " of " + file);
@@ -211,10 +214,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
   double evaluate(std::span<const double> x) const override { return score(x, nullptr, nullptr, nullptr); }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
-    std::vector<double> values;
-    const double f = score(x, request.metrics.empty() ? nullptr : &values, nullptr, nullptr);
-    if (!request.f.empty()) request.f[0] = f;
-    if (!request.metrics.empty()) std::copy(values.begin(), values.end(), request.metrics.begin());
+    pid::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v, nullptr, nullptr); });
   }
   std::vector<double> default_point() const override {
     std::vector<double> x;
@@ -261,13 +261,9 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       rep.series = std::move(series);
       for (const auto& l : layout) {
         Figure f{l.name, l.name == "fit" ? "the outputs against the target" : "the FMU's run (" + l.name + ")", l.name, {}, "t", "", false};
-        if (l.name == "fit") {
+        if (controller_ && l.name != "fit") f.lines = {{"t", "r"}, {"t", "y"}, {"t", "u"}};
+        else
           for (std::size_t c = 1; c < l.channels.size(); ++c) f.lines.push_back({"t", l.channels[c]});
-        } else if (controller_) {
-          f.lines = {{"t", "r"}, {"t", "y"}, {"t", "u"}};
-        } else {
-          for (std::size_t c = 1; c < l.channels.size(); ++c) f.lines.push_back({"t", l.channels[c]});
-        }
         rep.figures.push_back(std::move(f));
       }
     }
@@ -279,11 +275,13 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     std::string name;
     fmi2::ValueReference vr;
   };
-  /// Adds a Real variable to those read at every step (once).
-  void observe(const std::string& name) {
-    for (const auto& o : observed_)
-      if (o.name == name) return;
+  /// Adds a Real variable to those read at every step (once); its index in observed_.
+  std::size_t observe(const std::string& name) {
+    for (std::size_t i = 0; i < observed_.size(); ++i)
+      if (observed_[i].name == name) return i;
     observed_.push_back({name, archive_->model().find(name)->vr});
+    observed_vr_.push_back(observed_.back().vr);
+    return observed_.size() - 1;
   }
   void parse_tune() {
     const ModelDescription& m = archive_->model();
@@ -291,7 +289,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     std::vector<std::string> tunable;
     for (const Variable& v : m.variables)
       if (v.real && v.causality == "parameter" && (v.variability == "fixed" || v.variability == "tunable")) tunable.push_back(v.name);
-    for (const std::string& item : spec_.tune.empty() ? std::vector<std::string>{} : split_list(spec_.tune)) {
+    for (const std::string& item : list_items(spec_.tune)) {
       std::vector<std::string> parts;
       std::stringstream ss(item);
       std::string p;
@@ -322,7 +320,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
   }
   void parse_set() {
     const ModelDescription& m = archive_->model();
-    for (const std::string& item : spec_.set.empty() ? std::vector<std::string>{} : split_list(spec_.set)) {
+    for (const std::string& item : list_items(spec_.set)) {
       const auto colon = item.find(':');
       if (colon == std::string::npos) throw InputError("problem fmu: set: " + quote_text(item) + ": give NAME:VALUE");
       const std::string name = item.substr(0, colon);
@@ -358,8 +356,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     double u0 = in->start.value_or(0.0);  // the input's rest value: its start value, or set=
     for (std::size_t i = 0; i < fixed_vr_.size(); ++i)
       if (fixed_vr_[i] == in->vr) u0 = fixed_value_[i];
-    controller_ = Loop{in->vr, out->vr, u0};
-    observe(spec_.output);
+    controller_ = Loop{in->vr, observe(spec_.output), u0};
   }
   void setup_target() {
     const ModelDescription& m = archive_->model();
@@ -369,15 +366,11 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       if (!v || !v->real)
         throw InputError("problem fmu: target: " + quote_path(spec_.target) + ": column " + quote_text(c) + " is " +
                          (v ? "not a Real variable" : "not a variable") + " of " + quote_path(archive_->file()));
-      observe(c);
+      target_column_.push_back(observe(c));
     }
     if (tg.t.front() < start_ - 1e-12 || tg.t.back() > stop_ + 1e-12)
       throw InputError("problem fmu: target: " + quote_path(spec_.target) + ": its times " + format_exact(tg.t.front()) + ".." +
                        format_exact(tg.t.back()) + " lie outside the run " + format_exact(start_) + ".." + format_exact(stop_));
-    for (const std::string& c : tg.columns) {
-      const auto it = std::find_if(observed_.begin(), observed_.end(), [&](const Observed& o) { return o.name == c; });
-      target_column_.push_back(static_cast<std::size_t>(it - observed_.begin()));
-    }
     target_ = std::move(tg);
   }
   void make_metric_names() {
@@ -407,7 +400,8 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
 
   /// The loop around the FMU: the input it drives, the output it measures, the input's rest value.
   struct Loop {
-    fmi2::ValueReference input, output;
+    fmi2::ValueReference input;
+    std::size_t output;  // index into observed_
     double u0;
   };
   /// What one simulation gives.
@@ -513,33 +507,36 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     closed_loop::ErrorAccumulator err;
     closed_loop::InputAccumulator<1> inp;
     closed_loop::StepAccumulator step;
-    std::size_t output = 0;  // index into observed_
     double y0 = 0.0;
   };
 
-  /// Accumulates the target rows in (t - step, t] (t itself at k = 0), linearly interpolated.
-  void score_target(Run& run, std::size_t k, double t, const std::vector<double>& y, const std::vector<double>& y_prev, std::size_t& row) const {
+  /// Accumulates the target rows in (t - step, t] (t itself at k = 0), the simulated values
+  /// linearly interpolated; with `fit`, each row's simulated and target values too.
+  void score_target(Run& run, std::size_t k, double t, const std::vector<double>& y, const std::vector<double>& y_prev, std::size_t& row,
+                    TimeSeries* fit) const {
     const double tp = k ? t - step_ : t;
+    std::vector<double> out;
     while (row < target_->t.size() && target_->t[row] <= t + 1e-12 * std::max(1.0, std::abs(t))) {
       const double s = k && t > tp ? std::clamp((target_->t[row] - tp) / (t - tp), 0.0, 1.0) : 1.0;
+      if (fit) out.assign(1, target_->t[row]);
       for (std::size_t j = 0; j < target_->columns.size(); ++j) {
         const std::size_t i = target_column_[j];
-        const double d = (k ? y_prev[i] + s * (y[i] - y_prev[i]) : y[i]) - target_->values[j][row];
+        const double sim = k ? y_prev[i] + s * (y[i] - y_prev[i]) : y[i], d = sim - target_->values[j][row];
         run.sq[j] += d * d, run.err_max[j] = std::max(run.err_max[j], std::abs(d)), ++run.count[j];
+        if (fit) out.insert(out.end(), {sim, target_->values[j][row]});
       }
+      if (fit) fit->add_row(out);
       ++row;
     }
   }
 
   /// One simulation: set-point (r) and load (d) steps when there is a controller.
   Run simulate(Instance& inst, std::span<const double> x, const pid::Controller* c, double r_step, double d_step, TimeSeries* series,
-               std::size_t every) const {
+               TimeSeries* fit, std::size_t every) const {
     Run run;
     const std::size_t no = observed_.size();
     run.final_.assign(no, 0.0), run.max_.assign(no, -kInf), run.min_.assign(no, kInf);
     if (target_) run.sq.assign(target_->columns.size(), 0.0), run.err_max.assign(target_->columns.size(), 0.0), run.count.assign(target_->columns.size(), 0);
-    std::vector<fmi2::ValueReference> vrs;
-    for (const auto& o : observed_) vrs.push_back(o.vr);
     std::vector<double> y(no), y_prev(no);
     Stepper st(*this, inst, start_);
     std::optional<Control> ctl;
@@ -548,8 +545,6 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       ctl.emplace(Control{{}, {}, pid::detail::shape_of(*c), closed_loop::ErrorAccumulator(half, 0.02),
                           closed_loop::InputAccumulator<1>(half, {0.0}), closed_loop::StepAccumulator(r_step == 0.0 ? 1.0 : r_step, spec_.settle_band)});
       pid::detail::set_gains(ctl->gains, 0, *c, step_);
-      ctl->output = static_cast<std::size_t>(
-          std::find_if(observed_.begin(), observed_.end(), [&](const Observed& o) { return o.vr == controller_->output; }) - observed_.begin());
     }
     try {
       st.initialise(x);
@@ -557,15 +552,15 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       for (std::size_t k = 0; k <= steps_; ++k) {
         const double t = start_ + static_cast<double>(k) * step_;
         st.t = t;
-        if (no) st.check(st.L.get_real(st.comp, vrs.data(), vrs.size(), y.data()), "fmi2GetReal");
+        if (no) st.check(st.L.get_real(st.comp, observed_vr_.data(), no, y.data()), "fmi2GetReal");
         for (std::size_t i = 0; i < no; ++i) {
           if (!std::isfinite(y[i])) throw FmuFailure{"fmi2GetReal", t, observed_[i].name + " is not finite"};
           run.final_[i] = y[i], run.max_[i] = std::max(run.max_[i], y[i]), run.min_[i] = std::min(run.min_[i], y[i]);
         }
         double u = 0.0;
         if (ctl) {  // the law at this sample, held to the next: deviations from the initial output and the input's rest value
-          if (k == 0) ctl->y0 = y[ctl->output];
-          const double yv = y[ctl->output] - ctl->y0, e = r_step - yv;
+          if (k == 0) ctl->y0 = y[controller_->output];
+          const double yv = y[controller_->output] - ctl->y0, e = r_step - yv;
           u = pid::detail::control<double, 1>(ctl->shape, ctl->gains, ctl->state, r_step, yv, e, k == 0, step_);
           const closed_loop::SamplePosition<double> pos = closed_loop::sample_position(k, steps_ / 2);
           ctl->err.add(pos, t - start_, std::abs(e));
@@ -574,10 +569,10 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
           const double in_value = controller_->u0 + u + d_step;
           st.check(st.L.set_real(st.comp, &controller_->input, 1, &in_value), "fmi2SetReal");
         }
-        if (target_) score_target(run, k, t, y, y_prev, row);
+        if (target_) score_target(run, k, t, y, y_prev, row, fit);
         if (series && (k % std::max<std::size_t>(every, 1) == 0 || k == steps_)) {
           std::vector<double> r{t};
-          if (ctl) r.insert(r.end(), {r_step, d_step, y[ctl->output] - ctl->y0, u});
+          if (ctl) r.insert(r.end(), {r_step, d_step, y[controller_->output] - ctl->y0, u});
           else r.insert(r.end(), y.begin(), y.end());
           series->add_row(r);
         }
@@ -609,15 +604,16 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       return closed_loop::infeasible_cost(closed_loop::kNonFinitePenalty);
     }
     std::unique_ptr<Instance> inst = pool_->acquire();
-    const auto layout = series_layout();
-    std::vector<TimeSeries> out;
-    for (const auto& l : layout) out.emplace_back(l.channels);
+    std::vector<TimeSeries> out;  // the report's series (series_layout's order), only when asked for
+    if (series)
+      for (const auto& l : series_layout()) out.emplace_back(l.channels);
+    TimeSeries* fit = series && target_ ? &out.back() : nullptr;
     std::optional<pid::Controller> c;
     if (controller_) c = controller(x);
     Run a, b;
     try {
-      a = simulate(*inst, x, c ? &*c : nullptr, c ? spec_.setpoint : 0.0, 0.0, series ? &out[0] : nullptr, every);
-      if (c && !a.failure) b = simulate(*inst, x, &*c, 0.0, spec_.load, series ? &out[1] : nullptr, every);
+      a = simulate(*inst, x, c ? &*c : nullptr, c ? spec_.setpoint : 0.0, 0.0, series ? &out[0] : nullptr, fit, every);
+      if (c && !a.failure) b = simulate(*inst, x, &*c, 0.0, spec_.load, series ? &out[1] : nullptr, nullptr, every);
     } catch (...) {
       inst.reset();  // fmi2Fatal: the instance is not used again
       throw;
@@ -651,34 +647,11 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     const double cost = closed_loop::compress_cost(v[cost_index_]);
     v[0] = cost;
     if (status) *status = "ok";
-    if (series) {
-      if (target_) {  // the fit: the simulated variables at the target's times (from the run's series at every step)
-        TimeSeries& fit = out.back();
-        const TimeSeries& run = out[0];
-        for (std::size_t r = 0; r < target_->t.size(); ++r) {
-          std::vector<double> row{target_->t[r]};
-          for (std::size_t j = 0; j < target_->columns.size(); ++j) {
-            row.push_back(interpolate(run, observed_[target_column_[j]].name, target_->t[r]));
-            row.push_back(target_->values[j][r]);
-          }
-          fit.add_row(row);
-        }
-      }
-      *series = std::move(out);
-    }
+    if (series) *series = std::move(out);
     if (values) *values = std::move(v);
     return cost;
   }
-  /// A recorded series' value of `name` at time t (linear between its rows).
-  double interpolate(const TimeSeries& s, const std::string& name, double t) const {
-    const std::size_t ch = controller_ ? s.channel("y") : s.channel(metric_safe(name));
-    for (std::size_t r = 1; r < s.rows(); ++r)
-      if (s.at(r, 0) >= t) {
-        const double t0 = s.at(r - 1, 0), t1 = s.at(r, 0);
-        return s.at(r - 1, ch) + (t1 > t0 ? (t - t0) / (t1 - t0) : 1.0) * (s.at(r, ch) - s.at(r - 1, ch));
-      }
-    return s.rows() ? s.at(s.rows() - 1, ch) : 0.0;
-  }
+
 
   FmuSpec spec_;
   std::unique_ptr<Archive> archive_;
@@ -692,6 +665,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
   std::vector<fmi2::ValueReference> fixed_vr_;  // set=
   std::vector<double> fixed_value_;
   std::vector<Observed> observed_;
+  std::vector<fmi2::ValueReference> observed_vr_;  // their value references, read with one fmi2GetReal
   std::optional<Loop> controller_;
   std::optional<Target> target_;
   std::vector<std::size_t> target_column_;
