@@ -182,6 +182,7 @@ TEST_CASE("lti and pid: a batch in SIMD lanes has the bits of one point at a tim
   Eigen::MatrixXd X(3, 9);
   for (long j = 0; j < 9; ++j)
     for (long i = 0; i < 3; ++i) X(i, j) = p->bounds().upper[static_cast<std::size_t>(i)] * (0.1 + 0.11 * static_cast<double>((j * 3 + i) % 9));
+  X(1, 8) = std::numeric_limits<double>::quiet_NaN();  // a non-finite column
   std::vector<double> f_ref(9), c_ref(18);
   for (long j = 0; j < 9; ++j)
     p->evaluate_point(std::span<const double>(X.col(j).data(), 3),

@@ -123,13 +123,9 @@ void PidProblem::evaluate_batch(const BatchRequest& request) const {
     if (!p.started || (p.job >= 0 && !ran[static_cast<std::size_t>(p.job)])) continue;  // the deadline
     double own[2];
     const std::span<double> c = request.c.empty() ? std::span<double>(own) : request.c.subspan(2 * i, 2);
-    double f;
-    if (!p.finite) {
-      c[0] = c[1] = closed_loop::kNonFinitePenalty;
-      f = closed_loop::infeasible_cost(closed_loop::kNonFinitePenalty);
-    } else {
-      f = cost_of(p.rob, p.job >= 0 ? &runs[static_cast<std::size_t>(p.job)] : nullptr, c);
-    }
+    // A non-finite column: constrained_cost's own answer (it simulates nothing for one).
+    const double f = p.finite ? cost_of(p.rob, p.job >= 0 ? &runs[static_cast<std::size_t>(p.job)] : nullptr, c)
+                              : constrained_cost(std::span<const double>(request.X.col(static_cast<long>(i)).data(), dimension()), c);
     if (!request.f.empty()) request.f[i] = f;
     if (!request.violation.empty()) request.violation[i] = violation(c);
     request.done[i] = 1;
