@@ -31,7 +31,7 @@ namespace {
 
 constexpr std::uint64_t kMaxUnpacked = std::uint64_t{1} << 30;  // 1 GiB in all
 
-/// Unpacks every entry of the zip at `path` into `dir`; InputError for anything wrong.
+/// Unpacks the entries a run needs of the zip at `path` into `dir`; InputError for anything wrong.
 void unpack(const std::string& path, const std::string& dir, const std::string& where) {
   int code = 0;
   zip_t* z = zip_open(path.c_str(), ZIP_RDONLY, &code);
@@ -57,6 +57,10 @@ void unpack(const std::string& path, const std::string& dir, const std::string& 
     const fs::path rel = fs::path(name).lexically_normal();
     if (name.empty() || rel.is_absolute() || (!rel.empty() && *rel.begin() == ".."))
       throw InputError(where + ": entry " + quote_path(name) + " lies outside the archive's folder");
+    // What a run needs: the description, this platform's binaries and the resources (not the
+    // sources, documentation or other platforms' binaries an FMU may carry).
+    const std::string r = rel.generic_string();
+    if (r != "modelDescription.xml" && r.rfind("binaries/linux64/", 0) != 0 && r.rfind("resources/", 0) != 0) continue;
     const fs::path out = fs::path(dir) / rel;
     if (name.back() == '/') {
       fs::create_directories(out);

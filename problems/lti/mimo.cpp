@@ -10,8 +10,6 @@
 // delay as whole samples): set-point steps on each output and load steps at each input.
 #include "problems/lti/mimo.hpp"
 
-#include <boost/math/tools/minima.hpp>
-
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -82,18 +80,10 @@ Ss append(const Ss& a, const Ss& b) {
   };
   return {diag(a.A, b.A), diag(a.B, b.B), diag(a.C, b.C), diag(a.D, b.D)};
 }
-/// A proper SISO transfer function num / den (deg num <= deg den) in controllable canonical form.
+/// A proper SISO transfer function num / den (deg num <= deg den): model.hpp's realisation.
 Ss siso(const Polynomial& num, const Polynomial& den) {
-  const long n = static_cast<long>(den.size()) - 1;
-  Ss s{MatrixXd::Zero(n, n), MatrixXd::Zero(n, 1), MatrixXd::Zero(1, n), MatrixXd::Zero(1, 1)};
-  std::vector<double> b(den.size(), 0.0);
-  for (std::size_t i = 0; i < num.size(); ++i) b[den.size() - num.size() + i] = num[i] / den[0];
-  s.D(0, 0) = b[0];
-  for (long j = 0; j < n; ++j) s.A(0, j) = -den[static_cast<std::size_t>(j) + 1] / den[0];
-  for (long i = 1; i < n; ++i) s.A(i, i - 1) = 1.0;
-  if (n > 0) s.B(0, 0) = 1.0;
-  for (long j = 0; j < n; ++j) s.C(0, j) = b[static_cast<std::size_t>(j) + 1] - b[0] * den[static_cast<std::size_t>(j) + 1] / den[0];
-  return s;
+  const StateSpace r = realise(TransferFunction{num, den, 0.0});
+  return {r.A, r.B, r.C, MatrixXd::Constant(1, 1, r.D)};
 }
 
 /// The controller of a point.
@@ -414,9 +404,7 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
           const Parts p = parts_at(c, plant_response(w), w);
           return j == 0 ? p.s.first : j == 1 ? p.t.first : p.cs.first;
         };
-        std::uintmax_t iters = 60;
-        const auto [lw, v] = boost::math::tools::brent_find_minima([&](double l) { return -value(std::exp(l)); }, std::log(a), std::log(b), 40, iters);
-        peak[j] = std::max(peak[j], -v);
+        peak[j] = std::max(peak[j], pid::max_on_log(value, a, b).first);
       }
     }
     f.ms = std::max(peak[0], 1.0);  // S -> I as w -> inf (a strictly proper plant): its supremum is at least 1

@@ -1,6 +1,5 @@
 #include "problems/pid/loop.hpp"
 
-#include <boost/math/tools/minima.hpp>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -132,10 +131,8 @@ struct Peak {
   void refine(F&& value) {
     if (want_after) w_after = w;  // the peak is the last point
     if (!(w_after > w_before)) return;
-    std::uintmax_t iters = 60;
-    const auto [lw, v] = boost::math::tools::brent_find_minima([&](double x) { return -value(std::exp(x)); }, std::log(w_before),
-                                                               std::log(w_after), 40, iters);
-    if (-v > max) max = -v, w = std::exp(lw);
+    const auto [v, at] = max_on_log(value, w_before, w_after);
+    if (v > max) max = v, w = at;
   }
 };
 

@@ -2,6 +2,8 @@
 // The PID loop of the benchmark problem: the controller (parallel form with a derivative
 // filter and set-point weighting), its frequency response, the robustness analysis (Ms and
 // closed-loop stability by the Nyquist criterion) and the sampled closed-loop simulation.
+#include <boost/math/tools/minima.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -88,6 +90,15 @@ double bisect_log(G&& g, double wa, double wb) {
     ((g(std::exp(lm)) < 0.0) == neg_a ? la : lb) = lm;
   }
   return std::exp(0.5 * (la + lb));
+}
+
+/// The largest value of g on [wa, wb] by Brent's method on log w (a peak of |S|, |T|, |C S| or a
+/// singular value between the grid points around it): (its value, where).
+template <class G>
+std::pair<double, double> max_on_log(G&& g, double wa, double wb) {
+  std::uintmax_t iters = 60;
+  const auto [lw, v] = boost::math::tools::brent_find_minima([&](double x) { return -g(std::exp(x)); }, std::log(wa), std::log(wb), 40, iters);
+  return {-v, std::exp(lw)};
 }
 
 /// The loop's margins and peaks (docs/lti.md), from the same refined curve as Robustness.

@@ -243,3 +243,16 @@ def test_a_front_of_an_fmu_s_metrics(cli, tmp_path):
     front = sorted(p["f"] for p in d["archive"])
     assert len(front) >= 10 and d["hypervolume"] > 200.0
     assert all(b[1] < a[1] for a, b in zip(front, front[1:]))  # less iae costs more control: a trade-off
+
+
+def test_only_what_a_run_needs_is_unpacked(cli, tmp_path):
+    # Sources, documentation and other platforms' binaries, which many FMUs carry, are skipped when
+    # unpacking: the FMU runs as without them.
+    fat = tmp_path / "fat.fmu"
+    repack(fmu("oscillator"), fat)
+    with zipfile.ZipFile(fat, "a") as z:
+        z.writestr("sources/model.c", "int x;\n")
+        z.writestr("binaries/win64/oscillator.dll", b"MZ" + bytes(1000))
+        z.writestr("documentation/index.html", "<html></html>")
+    spec = "cost=final_x,tune=omega+zeta"
+    assert metrics(cli, f"fmu:path={fat},{spec}")["metrics"] == metrics(cli, f"fmu:path={fmu('oscillator')},{spec}")["metrics"]
