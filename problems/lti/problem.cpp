@@ -414,10 +414,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
       *values = {cost, p, p, 0.0, -p, -180.0, 0.0, 0.0, 0.0, p, static_cast<double>(rob.rhp_poles), a.abscissa, a.damping,
                  p, p, p, p, p, p, p, p};
     } else if (values) {
-      // |S(inf)| = 1 / |1 + L(inf)| bounds Ms from below (1 for a strictly proper plant).
-      const double ms = std::max(rob.ms, 1.0 / std::abs(1.0 + tf_.feedthrough() * a.c.high_frequency_value()));
       *values = {cost};
-      for (double v : pid::frequency_metrics(ms, m)) values->push_back(v);
+      for (double v : pid::frequency_metrics(rob.ms, m)) values->push_back(v);
       values->insert(values->end(), {static_cast<double>(rob.rhp_poles), a.abscissa, a.damping});
       for (double v : pid::step_metrics(sp, load)) values->push_back(v);
     }

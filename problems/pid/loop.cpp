@@ -217,15 +217,17 @@ Robustness FrequencyAnalysis::analyse(const Controller& c, Margins* margins) con
     w_prev = w;
   });
   s_peak.refine([&](double w) { return 1.0 / std::abs(1.0 + loop_at(w)); });
+  // At w -> inf L -> L(inf) = P(inf) C(inf) (0 for a strictly proper plant): the suprema of |S|,
+  // |T| and |C S| include their limits there, 1 / |1 + L(inf)| for |S| (so Ms >= 1 when strictly
+  // proper), often the supremum of |C S| (the grid's top is finite).
+  const double l_inf = feedthrough_ != 0.0 ? feedthrough_ * c.high_frequency_value() : 0.0;
+  if (1.0 / std::abs(1.0 + l_inf) > s_peak.max) s_peak.max = 1.0 / std::abs(1.0 + l_inf), s_peak.w = HUGE_VAL;
   r.ms = s_peak.max;
   r.w_peak = s_peak.w;
   if (margins) {
     t_peak.refine([&](double w) { const cplx l = loop_at(w); return std::abs(l / (1.0 + l)); });
     cs_peak.refine([&](double w) { return std::abs(c.response(w) / (1.0 + loop_at(w))); });
-    // At w -> inf S -> 1 / (1 + L(inf)) (1 for a strictly proper plant), so |C S| tends to
-    // |C(inf)| / |1 + L(inf)|, C(inf) = kp + kd / Tf (kp for PI): often its supremum (the grid's
-    // top is finite); |T| tends to |L(inf) / (1 + L(inf))| (0 when strictly proper).
-    const double l_inf = feedthrough_ != 0.0 ? feedthrough_ * c.high_frequency_value() : 0.0;
+    // |C S| -> |C(inf)| / |1 + L(inf)|, C(inf) = kp + kd / Tf (kp for PI); |T| -> |L(inf) / (1 + L(inf))|.
     cs_peak.max = std::max(cs_peak.max, c.high_frequency_gain() / std::abs(1.0 + l_inf));
     if (std::abs(l_inf / (1.0 + l_inf)) > t_peak.max) t_peak.max = std::abs(l_inf / (1.0 + l_inf)), t_peak.w = HUGE_VAL;
     // And |T| at w = 0 (the grid's first point is near it), often the supremum of a loop without an integrator.
@@ -243,8 +245,7 @@ Robustness FrequencyAnalysis::analyse(const Controller& c, Margins* margins) con
   r.rhp_poles = unstable_ + static_cast<int>(std::lround(z));
   // The curve reached its end L(inf) (0 for a strictly proper plant) on the grid, and the loop is
   // well posed (1 + L(inf) > 0, the end the count assumes: arg(1 + L) -> 0).
-  const double l_end = feedthrough_ != 0.0 ? feedthrough_ * c.high_frequency_value() : 0.0;
-  r.resolved = std::abs(l_last - l_end) < 0.5 && 1.0 + l_end > 0.0 && std::isfinite(delta);
+  r.resolved = std::abs(l_last - l_inf) < 0.5 && 1.0 + l_inf > 0.0 && std::isfinite(delta);
   if (c.is_zero()) {  // no controller (kd alone acts through kp, docs/pid.md): the open loop
     r.rhp_poles = unstable_;
     r.resolved = integrators_ == 0;

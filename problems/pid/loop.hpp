@@ -69,8 +69,8 @@ struct Controller {
 
 /// Ms and stability of the continuous loop L = P C.
 struct Robustness {
-  double ms = 0.0;      // max_w |1 / (1 + L(jw))|
-  double w_peak = 0.0;  // where
+  double ms = 0.0;      // sup_w |1 / (1 + L(jw))|, the limit at w -> inf included
+  double w_peak = 0.0;  // where (+inf when the limit is the supremum)
   int rhp_poles = 0;    // closed-loop poles in the right half plane (Nyquist: encirclements of -1)
   bool resolved = true; // false if |L| is still >= 0.5 at the top of the grid (treated as unstable)
   double crossing = 0.0; // leftmost crossing of the negative real axis by L (0 if none): an
