@@ -85,6 +85,9 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     } catch (const std::exception& e) {
       err << "gaintune: error: " << one_line(e.what()) << "\n";
       return 1;
+    } catch (...) {  // never an abort: whatever reached here came from code outside gaintune
+      err << "gaintune: error: an exception that is not a std::exception (from a plugin or FMU?)\n";
+      return 1;
     }
   }
   return kExitBadInput;

@@ -1,4 +1,4 @@
-// `gaintune list [--problem NAME]`: one problem in full — its parameters (the spec's keys with
+// `gaintune list [--problem SPEC]`: one problem in full — its parameters (the spec's keys with
 // defaults and ranges), its decision variables with their box and help, and its reference
 // points. All of it comes from the problem's own description; nothing is repeated here.
 #include <nlohmann/json.hpp>
@@ -17,13 +17,14 @@ int run_list(const std::string& name, bool json, std::ostream& out) {
   using analysis::format_number;
   using analysis::json_number;
   const auto& reg = ProblemRegistry::global();
-  const ProblemEntry* entry = reg.find(name);
+  const std::string family = split_problem_spec(name).family;
+  const ProblemEntry* entry = reg.find(family);
   if (!entry) {
     std::vector<std::string> names;
     for (const auto* e : reg.entries()) names.push_back(e->name);
-    throw InputError("--problem: unknown problem " + quote_text(name) + " (allowed: " + join(names) + ")");
+    throw InputError("--problem: unknown problem " + quote_text(family) + " (allowed: " + join(names) + ")");
   }
-  const auto problem = reg.make(name);  // the default configuration
+  const auto problem = reg.make(name);  // a family alone: its default configuration
   const auto refs = problem->reference_points();
   const auto names = problem->variable_names();
   // The help of each variable, where the problem's report names it.
@@ -80,7 +81,7 @@ Action add_list(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   auto name = std::make_shared<std::string>("pvtol");
   auto* cmd = app.add_subcommand("list", "One problem in full: parameters, decision variables with their box, reference points");
-  cmd->add_option("--problem", *name, "problem name (see 'gaintune problems')")->capture_default_str();
+  cmd->add_option("--problem", *name, "problem name or a whole spec (NAME:key=value,...; see 'gaintune problems')")->capture_default_str();
   cmd->add_flag("--json", *json, "Print as JSON");
   return [json, name](std::ostream& out, std::ostream&) { return run_list(*name, *json, out); };
 }

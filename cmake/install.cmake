@@ -22,7 +22,7 @@ install(TARGETS gaintune_core gaintune_problems gaintune_optimizers EXPORT gaint
 install(TARGETS gaintune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS gaintune_plugin_de LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/gaintune/plugins)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaintune/core
-        FILES_MATCHING PATTERN "*.hpp")
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "plugin_guard.hpp" EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/problems/closed_loop/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaintune/problems/closed_loop
         FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${PROJECT_BINARY_DIR}/generated/gaintune_version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaintune)

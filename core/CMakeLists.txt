@@ -13,6 +13,7 @@ add_library(gaintune_core SHARED
   options.cpp
   registry.cpp
   plugin.cpp
+  plugin_guard.cpp
   toml_options.cpp
   pareto.cpp
   goals.cpp

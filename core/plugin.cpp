@@ -18,6 +18,7 @@
 
 #include "core/error.hpp"
 #include "core/parse.hpp"
+#include "core/plugin_guard.hpp"
 #include "core/registry.hpp"
 
 namespace gaintune {
@@ -132,6 +133,8 @@ std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry*
         throw InputError(where + ": " + e.what());
       } catch (const std::exception& e) {
         throw InputError(where + ": its registration failed: " + e.what());
+      } catch (...) {
+        throw InputError(where + ": its registration threw something that is not a std::exception");
       }
       for (const auto* e : staging.entries()) added.push_back(e->name);
       for (const auto* e : problem_staging.entries()) added.push_back(e->name);
@@ -139,6 +142,7 @@ std::vector<std::string> load_plugin(const std::string& path, OptimizerRegistry*
       for (const auto* e : staging.entries())
         if (const auto* mine = target.find(e->name))
           throw InputError(where + ": optimizer '" + e->name + "' is already registered (by " + mine->origin + ")");
+      for (const auto* e : problem_staging.entries()) check_plugin_problem_name(e->name, file);
       for (const auto* e : problem_staging.entries())
         if (const auto* mine = problem_target.find(e->name))
           throw InputError(where + ": problem '" + e->name + "' is already registered (by " + mine->origin + ")");

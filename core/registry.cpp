@@ -1,5 +1,6 @@
 #include "core/registry.hpp"
 
+#include <cctype>
 #include <cstdio>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/goals.hpp"
+#include "core/plugin_guard.hpp"
 
 namespace gaintune {
 namespace {
@@ -37,6 +39,7 @@ void OptimizerRegistry::add(OptimizerEntry entry) {
   if (entry.name.empty() || !entry.make) throw InputError("optimizer registry: an entry needs a name and a factory");
   const auto it = entries_.find(entry.name);
   if (it != entries_.end()) {
+    if (it->second.origin == entry.origin) throw InputError("optimizer " + quote_text(entry.name) + " is registered twice");
     throw InputError("optimizer '" + entry.name + "' is already registered (by " + it->second.origin +
                      "); registered again by " + entry.origin);
   }
@@ -117,6 +120,13 @@ void OptimizerRegistry::merge(OptimizerRegistry& other, const std::string& origi
   }
   for (auto& [name, e] : other.entries_) {
     e.origin = origin;
+    const std::string where = "plugin " + quote_path(origin) + ": optimizer " + quote_text(name);
+    e.make = [make = std::move(e.make), where](const std::vector<KeyValue>& options) -> std::unique_ptr<Optimizer> {
+      std::unique_ptr<Optimizer> o;
+      guard_call(where, "its factory", [&] { o = make(options); });
+      if (!o) throw InputError(where + ": its factory returned no optimizer (a null pointer)");
+      return o;
+    };
     entries_.emplace(name, std::move(e));
   }
   other.entries_.clear();
@@ -135,9 +145,13 @@ bool is_goal_key(const std::string& key) { return std::find(kGoalKeys.begin(), k
 }  // namespace
 
 void ProblemRegistry::add(ProblemEntry entry) {
-  if (const auto it = entries_.find(entry.name); it != entries_.end())
+  if (!entry.make) throw InputError("problem registry: the entry " + quote_text(entry.name) + " has no factory");
+  if (const auto it = entries_.find(entry.name); it != entries_.end()) {
+    // A plugin's staging registry: both entries are the same plugin's (the loader names it).
+    if (it->second.origin == entry.origin) throw InputError("problem " + quote_text(entry.name) + " is registered twice");
     throw InputError("problem '" + entry.name + "' is already registered (by " + it->second.origin + "); registered again by " +
                      entry.origin);
+  }
   if (entry.metric_goals) {
     entry.params.push_back({"require", OptionType::text, "", 0, 0, {},
                             "hard requirements on metrics, METRIC<BOUND or METRIC>BOUND joined by + (docs/multiobjective.md)"});
@@ -152,12 +166,29 @@ void ProblemRegistry::add(ProblemEntry entry) {
 
 const ProblemEntry* ProblemRegistry::find(const std::string& name) const { return find_in(entries_, name); }
 
+
 void ProblemRegistry::merge(ProblemRegistry& other, const std::string& origin) {
-  for (const auto& [name, e] : other.entries_)
+  for (const auto& [name, e] : other.entries_) {
+    check_plugin_problem_name(name, origin);
     if (const auto* mine = find(name))
       throw InputError("plugin '" + origin + "': problem '" + name + "' is already registered (by " + mine->origin + ")");
+  }
   for (auto& [name, e] : other.entries_) {
     e.origin = origin;
+    e.make = guard_plugin_factory(std::move(e.make), origin, name);
+    const std::string where = "plugin " + quote_path(origin) + ": problem " + quote_text(name);
+    if (auto f = std::move(e.applies_to))
+      e.applies_to = [f, where](const std::string& param, const std::map<std::string, std::string>& values) {
+        std::string out;
+        guard_call(where, "applies_to", [&] { out = f(param, values); });
+        return out;
+      };
+    if (auto f = std::move(e.memory_estimate))
+      e.memory_estimate = [f, where](const std::map<std::string, std::string>& values) {
+        double out = 0.0;
+        guard_call(where, "memory_estimate", [&] { out = f(values); });
+        return out;
+      };
     entries_.emplace(name, std::move(e));
   }
   other.entries_.clear();

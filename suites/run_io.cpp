@@ -4,7 +4,10 @@
 #include <iostream>
 
 #include "analysis/table.hpp"
+#include "core/error.hpp"
+#include "core/interrupt.hpp"
 #include "core/parse.hpp"
+#include "core/registry.hpp"
 #include "suites/inputs.hpp"
 #include "suites/plugins.hpp"
 #include "suites/point_report_io.hpp"
@@ -29,11 +32,38 @@ results::RunExtras run_extra(const Problem& problem, const RunResult& r, std::os
   return extra;
 }
 
+namespace {
+
+/// minimize, with a plugin's optimizer behind the boundary (docs/extending.md): whatever its run
+/// throws becomes one InputError naming the plugin; a problem's own errors (guarded already)
+/// and an interrupt pass unchanged.
+RunResult guarded_minimize(const Problem& problem, Optimizer& optimizer, const Budget& budget, const RunOptions& ro) {
+  const std::string spec = optimizer.spec();
+  const std::string origin = OptimizerRegistry::global().origin_of(spec);
+  if (origin.empty() || origin.front() != '/') return minimize(problem, optimizer, budget, ro);
+  const std::string where = "plugin " + quote_path(origin) + ": optimizer " + quote_text(OptimizerRegistry::split_spec(spec).first);
+  try {
+    return minimize(problem, optimizer, budget, ro);
+  } catch (const InputError&) {
+    throw;
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(where + ": its run failed: " + e.what());
+  } catch (...) {
+    throw InputError(where + ": its run threw something that is not a std::exception");
+  }
+}
+
+}  // namespace
+
 RunResult drive_run(const Problem& problem, std::unique_ptr<Problem> pooled, Optimizer& optimizer, const Budget& budget,
                     const RunOptions& ro, const RunOrigin& origin, RunDirectory& unit, std::ostream& text,
                     results::RunExtras* extra_out) {
   unit.check_targets(kRunFiles);
-  const RunResult r = minimize(pooled ? *pooled : problem, optimizer, budget, ro);
+  const RunResult r = guarded_minimize(pooled ? *pooled : problem, optimizer, budget, ro);
   pooled.reset();  // leave the gate now: a cohort's other runs must not wait for this one's files
   text << r.brief() << "\n";
   results::RunExtras extra = run_extra(problem, r, text);

@@ -28,6 +28,8 @@
 #include "resultstore/run_dir.hpp"
 #include "cli/cli.hpp"
 #include "suites/cohorts.hpp"
+#include "suites/inputs.hpp"
+#include "suites/plugins.hpp"
 #include "suites/ranks.hpp"
 #include "suites/run_io.hpp"
 #include "suites/schedule.hpp"
@@ -159,7 +161,19 @@ std::unique_ptr<RunDirectory> claim_output(const std::filesystem::path& out_dir,
   auto top = std::make_unique<RunDirectory>(out_dir, "--out");  // one runner (or one MPI job) per directory
   // --resume trusts nothing it did not declare: every complete folder must hold its
   // declared run (a copied, swapped or symlinked folder is refused, not skipped or redone).
-  if (options.resume) check_declared_runs(out_dir, suite, expand(suite));
+  if (options.resume) {
+    // ... and read what it read: a plant file, FMU, target or plugin changed since would mix
+    // runs of two problems in one suite.
+    const auto runs = expand(suite);
+    std::vector<results::StoredRun> stored;
+    const auto states = check_declared_runs(out_dir, suite, runs, &stored);
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      if (states[i] != DeclaredRun::complete) continue;
+      const std::string where = "--resume: run folder " + quote_path((out_dir / runs[i].dir).string());
+      ensure_plugins(stored[i].decoded.extras.plugins, where);
+      ensure_inputs(stored[i].decoded.extras.inputs, where);
+    }
+  }
   // A resumed suite whose studies changed keeps its old suite.toml until its studies are
   // planned (run_suite): a refused study leaves the finished suite as it was.
   if (!std::filesystem::exists(stored, ec)) write_file_atomic(stored, suite.text, "--out");
@@ -206,6 +220,8 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
   // Rank 0 checks and prepares the directory; the others wait for its verdict.
   std::unique_ptr<RunDirectory> top;
   std::string refused;
+  std::error_code exists_ec;
+  const bool fresh = !std::filesystem::exists(stored, exists_ec);  // this call writes suite.toml
   if (ranks.rank() == 0) {
     try {
       top = claim_output(out_dir, suite, options, hash);
@@ -249,6 +265,12 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
       body();
     } catch (const std::exception& e) {
       if (ranks.distributed()) ranks.abort(e.what());  // the other ranks must not wait for this one
+      // A new suite whose first runs failed leaves nothing: no suite.toml, no folder.
+      if (fresh && ranks.rank() == 0 &&
+          std::none_of(runs.begin(), runs.end(), [&](const SuiteRun& r) { return is_complete_run(out_dir / r.dir); })) {
+        std::error_code ec;
+        std::filesystem::remove(stored, ec);
+      }
       throw;
     }
   };

@@ -96,20 +96,25 @@ void read_targets(const toml::table& root, const Reader& r, Suite& suite) {
   if (suite.targets.values.empty() && suite.targets.rule.empty()) suite.targets.rule = "log";
 }
 
-/// Where the plugin `text` of the suite at `path` is (a relative path: from the working directory
-/// if it exists there, else from the suite file's folder), absolute; empty when it is in neither.
-std::string suite_plugin_file(const std::string& text, const std::string& path) {
-  std::error_code ec;
-  std::filesystem::path p(text);
-  if (p.is_relative() && !std::filesystem::exists(p, ec)) p = std::filesystem::path(path).parent_path() / p;
-  return std::filesystem::exists(p, ec) ? std::filesystem::absolute(p).string() : std::string();
+/// A path of a suite file: relative ones from `base`, the suite file's folder; normalised.
+std::filesystem::path from_suite_folder(const std::string& text, const std::string& base) {
+  const std::filesystem::path p(text);
+  return (p.is_relative() ? std::filesystem::path(base) / p : p).lexically_normal();
 }
 
-/// Loads the plugin `text` of the suite at `path` (suite_plugin_file); returns its absolute path.
-/// A missing or refused plugin fails at `key`.
+/// Where the plugin `text` of a suite whose paths are taken from `base` (the suite file's folder,
+/// docs/experiments.md "Paths in a suite") is, absolute and normalised; empty when missing.
+std::string suite_plugin_file(const std::string& text, const std::string& base) {
+  std::error_code ec;
+  const std::filesystem::path p = from_suite_folder(text, base);
+  return std::filesystem::exists(p, ec) ? p.string() : std::string();
+}
+
+/// Loads the plugin `text` of a suite whose paths are taken from `base` (suite_plugin_file);
+/// returns its absolute path. A missing or refused plugin fails at `key`.
 std::string load_suite_plugin(const Reader& r, const toml::node* node, const std::string& key, const std::string& text,
-                              const std::string& path) {
-  const std::string file = suite_plugin_file(text, path);
+                              const std::string& base) {
+  const std::string file = suite_plugin_file(text, base);
   if (file.empty()) r.fail(node, key, "no such file " + quote_text(text));
   try {
     load_plugin(file);
@@ -123,13 +128,13 @@ std::string load_suite_plugin(const Reader& r, const toml::node* node, const std
 /// may name them. Without `build` (a report, the copy in a suite's output) a plugin that is not
 /// found is skipped: one already loaded (--plugin) may define its problems, and a problem spec
 /// that stays unknown is refused by name.
-void read_plugins(const toml::table& root, const Reader& r, const std::string& path, bool build, Suite& suite) {
+void read_plugins(const toml::table& root, const Reader& r, const std::string& base, bool build, Suite& suite) {
   const std::vector<std::string> files = r.strings(root, "plugins", "plugins", "plugin files");
   if (files.empty()) return;
   const auto* list = root.get("plugins")->as_array();
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (build || !suite_plugin_file(files[i], path).empty())
-      load_suite_plugin(r, list->get(i), "plugins[" + std::to_string(i) + "]", files[i], path);
+    if (build || !suite_plugin_file(files[i], base).empty())
+      load_suite_plugin(r, list->get(i), "plugins[" + std::to_string(i) + "]", files[i], base);
     else
       suite.plugins_not_found.push_back(files[i]);
   }
@@ -137,7 +142,7 @@ void read_plugins(const toml::table& root, const Reader& r, const std::string& p
 
 /// The [[optimizers]]: names, labels, options, plugins (relative to the suite file, loaded before
 /// anything is built) and problem lists.
-const toml::node* read_optimizers(const toml::table& root, const Reader& r, Suite& suite, const std::string& path, bool build) {
+const toml::node* read_optimizers(const toml::table& root, const Reader& r, Suite& suite, const std::string& base, bool build) {
   // Optimizers first: their plugins must be loaded before anything is built.
   const auto* opts = root.get("optimizers");
   if (!opts || !opts->is_array_of_tables() || opts->as_array()->empty())
@@ -154,7 +159,7 @@ const toml::node* read_optimizers(const toml::table& root, const Reader& r, Suit
     if (!labels.insert(o.label).second) r.fail(t.get("label") ? t.get("label") : &t, at + "label", "duplicate label " + quote_text(o.label));
     o.problems = r.strings(t, "problems", at + "problems", "problem labels");
     o.plugin = r.string(t, "plugin", at + "plugin", false);
-    if (!o.plugin.empty() && build) o.plugin = load_suite_plugin(r, t.get("plugin"), at + "plugin", o.plugin, path);
+    if (!o.plugin.empty() && build) o.plugin = load_suite_plugin(r, t.get("plugin"), at + "plugin", o.plugin, base);
     if (const auto* on = t.get("options")) {
       const auto* ot = on->as_table();
       if (!ot) r.fail(on, at + "options", "expected a table of option = value");
@@ -251,13 +256,15 @@ Suite load_suite(const std::string& path, bool build, const std::string& files_f
   }
   r.only_keys(root, "", {"name", "output", "budget", "budgets", "seeds", "paired", "targets", "plugins", "problems", "optimizers", "studies"});
   suite.name = r.string(root, "name", "name", false, std::filesystem::path(path).stem().string());
-  suite.output = r.string(root, "output", "output", false, "results/" + suite.name);
+  // Every path in a suite is taken from the suite file's folder (a stored copy: the original's).
+  const std::string base = files_from.empty() ? std::filesystem::absolute(path).parent_path().lexically_normal().string() : files_from;
+  suite.output = from_suite_folder(r.string(root, "output", "output", false, "results/" + suite.name), base).string();
 
   read_budgets_and_seeds(root, r, suite);
   read_targets(root, r, suite);
-  read_plugins(root, r, path, build, suite);
-  const toml::node* opts = read_optimizers(root, r, suite, path, build);
-  read_problems(root, r, suite, files_from.empty() ? std::filesystem::absolute(path).parent_path().string() : files_from, build);
+  read_plugins(root, r, base, build, suite);
+  const toml::node* opts = read_optimizers(root, r, suite, base, build);
+  read_problems(root, r, suite, base, build);
   // The run count, before anything expands or runs: a documented cap, so a typo such as
   // seeds = 100000 on a large grid is refused here, not after minutes and gigabytes.
   {

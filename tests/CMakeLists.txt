@@ -77,6 +77,22 @@ foreach(bad MISSING_SYMBOL VERSION DUPLICATE PROBLEM_DUPLICATE)
   target_link_libraries(bad_plugin_${lower} PRIVATE gaintune_core)
   set_target_properties(bad_plugin_${lower} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bad_plugins")
 endforeach()
+# The plugin boundary: a plugin that misbehaves on request, and four with bad problem names.
+add_library(misbehaving_plugin MODULE plugins/misbehaving_plugin.cpp)
+target_link_libraries(misbehaving_plugin PRIVATE gaintune_core)
+set_target_properties(misbehaving_plugin PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bad_plugins")
+foreach(bad NAME_COMMA NAME_PYTHON NAME_DOTS TWICE)
+  string(TOLOWER ${bad} lower)
+  add_library(bad_${lower} MODULE plugins/misbehaving_plugin.cpp)
+  target_compile_definitions(bad_${lower} PRIVATE BAD_${bad})
+  target_link_libraries(bad_${lower} PRIVATE gaintune_core)
+  set_target_properties(bad_${lower} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bad_plugins")
+endforeach()
+add_test(NAME "plugin: a misbehaving plugin (null, throw of anything, NaN, inf, bad names) ends in one line, exit 2, nothing left"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plugin_boundary.sh $<TARGET_FILE:gaintune> $<TARGET_FILE:misbehaving_plugin>
+          ${CMAKE_BINARY_DIR}/bad_plugins ${CMAKE_BINARY_DIR}/test_out/plugin_boundary)
+set_tests_properties("plugin: a misbehaving plugin (null, throw of anything, NaN, inf, bad names) ends in one line, exit 2, nothing left"
+  PROPERTIES LABELS "fast")
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
 add_test(NAME "plugin: example loads with --plugin and runs"
   COMMAND sh -c "rm -rf \"$1\" && exec \"$0\" 0 'tune de: 600/600' \"$2\" --plugin \"$3\" tune --problem sphere:dim=4 --optimizer de --budget 600 --out \"$1\""

@@ -5,6 +5,7 @@
 // (problems/pid/loop_step.hpp) closing a loop around the FMU from one output to one input.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -95,13 +96,29 @@ struct Target {
   std::vector<double> t;
   std::vector<std::vector<double>> values;  // values[column][row]
 };
+/// The most bytes a target CSV may have (docs/fmu.md, "Limits").
+constexpr std::uintmax_t kMaxTargetBytes = std::uintmax_t{64} << 20;
+
 Target read_target(const std::string& path) {
   const std::string file = quote_path(path);
-  std::ifstream in(path);
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError("problem fmu: target: " + file + ": no such file");
+  if (std::filesystem::is_directory(status)) throw InputError("problem fmu: target: " + file + " is a directory, not a CSV file");
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError("problem fmu: target: " + file + " is not a regular file (a FIFO, device or socket?); give a CSV file");
+  if (std::filesystem::file_size(path, ec) > kMaxTargetBytes)
+    throw InputError("problem fmu: target: " + file + " is larger than 64 MiB (the limit of a target CSV)");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("problem fmu: target: " + file + " cannot be read");
   Target tg;
   std::string line;
   std::size_t n = 0;
+  if (in.peek() == 0xEF) {  // a UTF-8 byte-order mark (spreadsheets write one)
+    char bom[3] = {};
+    in.read(bom, 3);
+    if (std::string(bom, 3) != "\xEF\xBB\xBF") in.seekg(0);
+  }
   auto cells = [](const std::string& l) {
     std::vector<std::string> out;
     std::stringstream ss(l);
@@ -523,6 +540,8 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
         const std::size_t i = target_column_[j];
         const double sim = k ? y_prev[i] + s * (y[i] - y_prev[i]) : y[i], d = sim - target_->values[j][row];
         run.sq[j] += d * d, run.err_max[j] = std::max(run.err_max[j], std::abs(d)), ++run.count[j];
+        if (!std::isfinite(run.sq[j]))  // a failure, never an inf mse: docs/fmu.md, "Failures"
+          throw FmuFailure{"fit", t, "the squared error of " + target_->columns[j] + " overflows"};
         if (fit) out.insert(out.end(), {sim, target_->values[j][row]});
       }
       if (fit) fit->add_row(out);
