@@ -4,7 +4,11 @@
 #include <map>
 #include <sstream>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include "core/error.hpp"
+#include "core/interrupt.hpp"
 #include "gaintune_version.hpp"
 #include "core/parse.hpp"
 
@@ -79,6 +83,9 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     } catch (const InputError& e) {  // our own messages: whole (lists of names are not cut)
       err_line << "gaintune: error: " << one_line(e.what(), 4096) << "\n";
       return bad_input(err, err_line.str());
+    } catch (const Interrupted&) {  // Ctrl-C or SIGTERM (install_interrupt_handlers)
+      err << "gaintune: interrupted: the unfinished runs kept nothing (a suite continues with run --resume)\n";
+      return 130;
     } catch (const std::bad_alloc&) {
       err << "gaintune: error: out of memory (reduce the dimension, population or budget)\n";
       return 1;
@@ -93,7 +100,28 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   return kExitBadInput;
 }
 
+namespace {
+
+/// The first SIGINT or SIGTERM asks every run to stop at its next batch (core/interrupt.hpp), so
+/// run folders, their .lock and unpacked FMUs are removed as for any failed run; a second one
+/// ends the process at once.
+void on_interrupt(int) {
+  if (interrupt_requested()) ::_exit(130);
+  request_interrupt(true);
+}
+
+void install_interrupt_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::sigaction(SIGTERM, &sa, nullptr);
+}
+
+}  // namespace
+
 int run(int argc, char** argv) {
+  install_interrupt_handlers();
   std::vector<std::string> args;
   for (int i = 1; i < argc; ++i) args.emplace_back(argv[i]);
   return run(args, std::cout, std::cerr);

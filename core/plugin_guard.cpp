@@ -42,12 +42,17 @@ std::string point_text(std::span<const double> x) {
   return out;
 }
 
-/// The rule for values a user problem returns (docs/extending.md): objectives, residuals and
-/// metrics are finite (a failed evaluation returns a finite penalty); a NaN constraint is the
+/// The rule for values a user problem returns (docs/extending.md, "Values a problem returns"):
+/// objectives and residuals are finite (a failed evaluation returns a finite penalty); a metric
+/// is finite or +inf (the closed-loop layer's "does not exist": a failed run, a response that
+/// never settles; written as null, it violates every requirement); a NaN constraint is the
 /// largest violation (Problem::violation), so constraints are not checked.
-void check_finite(const std::string& where, const char* what, std::span<const double> values, std::span<const double> x) {
+bool allowed(double v, bool metric) { return std::isfinite(v) || (metric && v > 0.0 && std::isinf(v)); }
+
+void check_finite(const std::string& where, const char* what, std::span<const double> values, std::span<const double> x,
+                  bool metrics = false) {
   for (std::size_t k = 0; k < values.size(); ++k)
-    if (!std::isfinite(values[k]))
+    if (!allowed(values[k], metrics))
       throw InputError(where + ": " + what + " returned " + format_exact(values[k]) + " (value " + std::to_string(k) + ") at x = " +
                        point_text(x) + "; a problem returns finite values (a finite penalty for a failed evaluation: docs/extending.md)");
 }
@@ -69,15 +74,15 @@ class GuardedReporter final : public PointReporter {
     PointReport out;
     guard_call(where_, "report", [&] { out = inner_.report(x, every, with_series); });
     for (const auto& m : out.metrics)
-      if (!std::isfinite(m.value))
+      if (!allowed(m.value, true))
         throw InputError(where_ + ": report returned the metric " + m.name + " = " + format_exact(m.value) + " at x = " + point_text(x) +
-                         "; metrics are finite (docs/extending.md)");
+                         "; a metric is finite, or +inf where it does not exist (docs/extending.md)");
     return out;
   }
   void metric_values_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& values,
                            int threads) const override {
     guard_call(where_, "metric_values_batch", [&] { inner_.metric_values_batch(xs, values, threads); });
-    for (std::size_t i = 0; i < values.size() && i < xs.size(); ++i) check_finite(where_, "metric_values_batch", values[i], xs[i]);
+    for (std::size_t i = 0; i < values.size() && i < xs.size(); ++i) check_finite(where_, "metric_values_batch", values[i], xs[i], true);
   }
 
  private:
@@ -114,7 +119,7 @@ class GuardedProblem final : private Owned, public ForwardingProblem {
     guard_call(where_, "evaluate_point", [&] { problem->evaluate_point(x, request); });
     check_finite(where_, "evaluate_point", request.f, x);
     check_finite(where_, "evaluate_point (residuals)", request.r, x);
-    check_finite(where_, "evaluate_point (metrics)", request.metrics, x);
+    check_finite(where_, "evaluate_point (metrics)", request.metrics, x, true);
   }
   void evaluate_batch(const BatchRequest& request) const override {
     guard_call(where_, "evaluate_batch", [&] { problem->evaluate_batch(request); });
@@ -127,7 +132,7 @@ class GuardedProblem final : private Owned, public ForwardingProblem {
       const PointRequest p = request.point(i, m, constraint_count(), nr, nm);
       check_finite(where_, "evaluate_batch", p.f, x);
       check_finite(where_, "evaluate_batch (residuals)", p.r, x);
-      check_finite(where_, "evaluate_batch (metrics)", p.metrics, x);
+      check_finite(where_, "evaluate_batch (metrics)", p.metrics, x, true);
     }
   }
   const PointReporter* reporter() const override { return reporter_.get(); }

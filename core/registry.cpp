@@ -39,7 +39,7 @@ void OptimizerRegistry::add(OptimizerEntry entry) {
   if (entry.name.empty() || !entry.make) throw InputError("optimizer registry: an entry needs a name and a factory");
   const auto it = entries_.find(entry.name);
   if (it != entries_.end()) {
-    if (it->second.origin == entry.origin) throw InputError("optimizer " + quote_text(entry.name) + " is registered twice");
+    if (it->second.origin == entry.origin && entry.origin == "builtin") throw InputError("optimizer " + quote_text(entry.name) + " is registered twice");
     throw InputError("optimizer '" + entry.name + "' is already registered (by " + it->second.origin +
                      "); registered again by " + entry.origin);
   }
@@ -148,7 +148,7 @@ void ProblemRegistry::add(ProblemEntry entry) {
   if (!entry.make) throw InputError("problem registry: the entry " + quote_text(entry.name) + " has no factory");
   if (const auto it = entries_.find(entry.name); it != entries_.end()) {
     // A plugin's staging registry: both entries are the same plugin's (the loader names it).
-    if (it->second.origin == entry.origin) throw InputError("problem " + quote_text(entry.name) + " is registered twice");
+    if (it->second.origin == entry.origin && entry.origin == "builtin") throw InputError("problem " + quote_text(entry.name) + " is registered twice");
     throw InputError("problem '" + entry.name + "' is already registered (by " + it->second.origin + "); registered again by " +
                      entry.origin);
   }

@@ -35,6 +35,7 @@ add_library(gaintune_problems SHARED
   lti/problem.cpp
   lti/mimo.cpp
   fmu/fmu.cpp
+  fmu/supervisor.cpp
   fmu/problem.cpp
   catalog.cpp
 )

@@ -278,9 +278,9 @@ class PythonProblem final : public Problem, public PointReporter {
         throw InputError(name_ + ": " + call + " returned " + names_[k] + " = " + repr_text(v) + " at point " + std::to_string(index) +
                          " (metrics are floats)");
       out[k] = py::float_(v).cast<double>();
-      if (!std::isfinite(out[k]))
+      if (!std::isfinite(out[k]) && !(out[k] > 0.0))  // +inf: "does not exist" (a failed run), as in C++ problems
         throw InputError(name_ + ": " + call + " returned " + names_[k] + " = " + format_exact(out[k]) + " at point " +
-                         std::to_string(index) + "; metrics must be finite (return a finite penalty for a failed evaluation)");
+                         std::to_string(index) + "; metrics must be finite, or +inf where they do not exist (docs/extending.md)");
     }
   }
   /// batch_metrics(X)'s dict of N-vectors, point by point into the request's metrics.

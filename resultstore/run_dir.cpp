@@ -1,4 +1,5 @@
 #include "resultstore/run_dir.hpp"
+#include "resultstore/run_files.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -119,7 +120,7 @@ bool is_complete_run(const std::filesystem::path& dir) {
     if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..") return false;
     std::string content;
     try {
-      content = read_text_file((dir / name).string(), "run file", 64u << 20, false);
+      content = read_text_file((dir / name).string(), "run file", results::kMaxRunFileBytes, false);
     } catch (const InputError&) {
       return false;
     }

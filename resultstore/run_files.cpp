@@ -1,6 +1,7 @@
 #include "resultstore/run_files.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -386,17 +387,34 @@ std::string trace_csv(const RunResult& r) {
   return out;
 }
 
+namespace {
+
+/// The files of a unit, refused (InputError) when one is larger than the reader accepts: the
+/// writer and the reader agree on kMaxRunFileBytes, so nothing is written that is never read.
+void commit_checked(RunDirectory& dir, const std::vector<std::pair<std::string, std::string>>& files) {
+  for (const auto& [name, content] : files)
+    if (content.size() > kMaxRunFileBytes) {
+      char size[64];
+      std::snprintf(size, sizeof size, "%.1f MiB", static_cast<double>(content.size()) / 1048576.0);
+      throw InputError(quote_path((dir.path() / name).string()) + " would have " + size + ", over the " +
+                       std::to_string(kMaxRunFileBytes >> 20) + " MiB a run file may have (fewer points, or a larger every= for series)");
+    }
+  dir.commit(files);
+}
+
+}  // namespace
+
 void write_run(RunDirectory& dir, const RunResult& r, const RunExtras& extras, const RunManifest& manifest) {
-  dir.commit({{kRunFiles[0], result_json(r, extras).dump(1) + "\n"},
-              {kRunFiles[1], trace_csv(r)},
-              {kRunFiles[2], manifest_json(manifest).dump(1) + "\n"}});
+  commit_checked(dir, {{kRunFiles[0], result_json(r, extras).dump(1) + "\n"},
+                       {kRunFiles[1], trace_csv(r)},
+                       {kRunFiles[2], manifest_json(manifest).dump(1) + "\n"}});
 }
 
 namespace {
 
 nlohmann::json read_json(const std::filesystem::path& file, const std::string& what) {
   try {
-    return nlohmann::json::parse(read_text_file(file.string(), what, 64u << 20, false));
+    return nlohmann::json::parse(read_text_file(file.string(), what, kMaxRunFileBytes, false));
   } catch (const nlohmann::json::exception&) {
     throw InputError(what + ": " + quote_path(file.string()) + ": not JSON");
   }
@@ -427,7 +445,7 @@ StoredRun read_run(const std::filesystem::path& dir, const std::string& what) {
 }
 
 void write_cell(RunDirectory& dir, const nlohmann::json& cell, const nlohmann::json& manifest) {
-  dir.commit({{kCellFile, cell.dump(1) + "\n"}, {"manifest.json", manifest.dump(1) + "\n"}});
+  commit_checked(dir, {{kCellFile, cell.dump(1) + "\n"}, {"manifest.json", manifest.dump(1) + "\n"}});
 }
 
 StoredRun read_cell(const std::filesystem::path& dir, const std::string& what) {

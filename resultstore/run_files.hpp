@@ -90,6 +90,8 @@ nlohmann::json result_json(const RunResult& r, const RunExtras& extras = {});
 std::string trace_csv(const RunResult& r);
 /// The files of one run, in the order they are written.
 inline const std::vector<std::string> kRunFiles = {"result.json", "trace.csv", "manifest.json"};
+/// The largest run or study-cell file the reader accepts, and so the writer writes (64 MiB).
+inline constexpr std::size_t kMaxRunFileBytes = std::size_t{64} << 20;
 /// Writes result.json, trace.csv and manifest.json into `dir` as one unit.
 void write_run(RunDirectory& dir, const RunResult& r, const RunExtras& extras, const RunManifest& manifest);
 

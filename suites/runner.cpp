@@ -265,8 +265,9 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
       body();
     } catch (const std::exception& e) {
       if (ranks.distributed()) ranks.abort(e.what());  // the other ranks must not wait for this one
-      // A new suite whose first runs failed leaves nothing: no suite.toml, no folder.
-      if (fresh && ranks.rank() == 0 &&
+      // A new suite whose first runs failed on bad input leaves nothing: no suite.toml, no folder
+      // (an interrupted one stays, to be resumed).
+      if (fresh && ranks.rank() == 0 && dynamic_cast<const InputError*>(&e) &&
           std::none_of(runs.begin(), runs.end(), [&](const SuiteRun& r) { return is_complete_run(out_dir / r.dir); })) {
         std::error_code ec;
         std::filesystem::remove(stored, ec);

@@ -1,6 +1,7 @@
 #include "suites/study.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <set>
 
@@ -444,6 +445,10 @@ void execute_simulate_cell(const ResolvedCell& cell, RunDirectory& unit, int thr
     const auto every = static_cast<std::size_t>(cell.identity.value("every", std::uint64_t{1}));
     const auto channels = cell.identity.value("channels", std::vector<std::string>{});
     std::vector<json> rows(xs.size());
+    // The series are bounded as they come (docs/experiments.md, "Limits"): a cell whose series
+    // would exceed what a cell file may hold is refused before its points are all in memory.
+    std::atomic<std::size_t> series_values{0};
+    constexpr std::size_t kMaxSeriesValues = results::kMaxRunFileBytes / 8;  // a value takes at least 8 bytes of JSON
     parallel_for_by_index(static_cast<long>(xs.size()), threads, [&](long i) {
       const auto k = static_cast<std::size_t>(i);
       json row = labels[k];
@@ -453,6 +458,15 @@ void execute_simulate_cell(const ResolvedCell& cell, RunDirectory& unit, int thr
         for (const auto& [key, v] : report.items()) row[key] = v;
         if (!series.empty()) {  // checked at load; a point whose report lacks it (infeasible) has none
           const TimeSeries* ts = pr.find_series(series);
+          if (ts) {
+            const std::size_t n = ts->rows() * (channels.empty() ? ts->channels().size() : channels.size());
+            const std::size_t total = series_values.fetch_add(n) + n;
+            if (total > kMaxSeriesValues)
+              throw InputError("study " + quote_text(cell.identity.at("study").get<std::string>()) + ": its series hold more than " +
+                               std::to_string(total) + " values (" + std::to_string(ts->rows()) + " samples a point at every=" +
+                               std::to_string(every) + "), over the " + std::to_string(kMaxSeriesValues) +
+                               " a cell file may hold: raise every= or choose fewer channels");
+          }
           row["series"] = ts ? series_json(*ts, channels) : json(nullptr);
         }
       } else {

@@ -93,6 +93,10 @@ add_test(NAME "plugin: a misbehaving plugin (null, throw of anything, NaN, inf, 
           ${CMAKE_BINARY_DIR}/bad_plugins ${CMAKE_BINARY_DIR}/test_out/plugin_boundary)
 set_tests_properties("plugin: a misbehaving plugin (null, throw of anything, NaN, inf, bad names) ends in one line, exit 2, nothing left"
   PROPERTIES LABELS "fast")
+add_test(NAME "fmu: an FMU that crashes, calls exit() or hangs: one line, non-zero status, no unpacked copy left; Ctrl-C removes the run"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fmu_misbehave.sh $<TARGET_FILE:gaintune> ${CMAKE_BINARY_DIR}/fmus ${CMAKE_BINARY_DIR}/test_out/fmu_misbehave)
+set_tests_properties("fmu: an FMU that crashes, calls exit() or hangs: one line, non-zero status, no unpacked copy left; Ctrl-C removes the run"
+  PROPERTIES LABELS "fast")
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect.sh)
 add_test(NAME "plugin: example loads with --plugin and runs"
   COMMAND sh -c "rm -rf \"$1\" && exec \"$0\" 0 'tune de: 600/600' \"$2\" --plugin \"$3\" tune --problem sphere:dim=4 --optimizer de --budget 600 --out \"$1\""

@@ -13,10 +13,16 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <tuple>
+
+#include <unistd.h>
 
 #include "core/error.hpp"
 #include "core/parse.hpp"
 #include "core/plugin.hpp"
+#include "problems/fmu/supervisor.hpp"
 
 namespace gaintune::fmu {
 namespace fs = std::filesystem;
@@ -61,6 +67,14 @@ void unpack(const std::string& path, const std::string& dir, const std::string& 
     // sources, documentation or other platforms' binaries an FMU may carry).
     const std::string r = rel.generic_string();
     if (r != "modelDescription.xml" && r.rfind("binaries/linux64/", 0) != 0 && r.rfind("resources/", 0) != 0) continue;
+    zip_uint8_t opsys = 0;
+    zip_uint32_t attributes = 0;
+    if (zip_file_get_external_attributes(z, static_cast<zip_uint64_t>(i), 0, &opsys, &attributes) == 0 && opsys == ZIP_OPSYS_UNIX) {
+      const unsigned type = (attributes >> 16) & 0170000u;
+      if (type == 0120000u) throw InputError(where + ": entry " + quote_path(name) + " is a symbolic link; an FMU holds regular files and folders");
+      if (type != 0 && type != 0100000u && type != 0040000u)
+        throw InputError(where + ": entry " + quote_path(name) + " is not a regular file or folder (a device or FIFO entry)");
+    }
     const fs::path out = fs::path(dir) / rel;
     if (name.back() == '/') {
       fs::create_directories(out);
@@ -110,7 +124,10 @@ ModelDescription parse_model(const std::string& xml_path, const std::string& whe
   m.model_name = root.attribute("modelName").value();
   m.guid = root.attribute("guid").value();
   if (m.guid.empty()) throw InputError(where + ": modelDescription.xml: <fmiModelDescription> has no guid");
-  m.event_indicators = static_cast<std::size_t>(number_attribute(root, "numberOfEventIndicators", where).value_or(0.0));
+  const double indicators = number_attribute(root, "numberOfEventIndicators", where).value_or(0.0);
+  if (indicators < 0 || indicators != std::floor(indicators) || indicators > 1e9)
+    throw InputError(where + ": modelDescription.xml: numberOfEventIndicators is " + format_exact(indicators) + ", not a count (0, 1, 2, ...)");
+  m.event_indicators = static_cast<std::size_t>(indicators);
   if (const auto me = root.child("ModelExchange")) m.me_identifier = me.attribute("modelIdentifier").value();
   if (const auto cs = root.child("CoSimulation")) m.cs_identifier = cs.attribute("modelIdentifier").value();
   if (m.me_identifier.empty() && m.cs_identifier.empty())
@@ -125,7 +142,10 @@ ModelDescription parse_model(const std::string& xml_path, const std::string& whe
     v.name = sv.attribute("name").value();
     if (v.name.empty()) throw InputError(where + ": modelDescription.xml: a <ScalarVariable> without a name");
     const auto vr = number_attribute(sv, "valueReference", where);
-    if (!vr || *vr < 0) throw InputError(where + ": modelDescription.xml: variable " + quote_text(v.name) + " has no valueReference");
+    if (!vr) throw InputError(where + ": modelDescription.xml: variable " + quote_text(v.name) + " has no valueReference");
+    if (*vr < 0 || *vr != std::floor(*vr) || *vr > 4294967295.0)
+      throw InputError(where + ": modelDescription.xml: variable " + quote_text(v.name) + ": valueReference " + format_exact(*vr) +
+                       " is not an unsigned 32-bit integer");
     v.vr = static_cast<fmi2::ValueReference>(*vr);
     if (const auto a = sv.attribute("causality")) v.causality = a.value();
     if (const auto a = sv.attribute("variability")) v.variability = a.value();
@@ -155,40 +175,77 @@ ModelDescription parse_model(const std::string& xml_path, const std::string& whe
 
 }  // namespace
 
+struct Archive::Unpacked {
+  std::string file, dir;
+  ModelDescription model;
+  ~Unpacked() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    unregister_unpacked(dir);
+  }
+};
+
+namespace {
+
+/// The unpacked copies of this process by (canonical path, size, modification time): a file
+/// rewritten in between is unpacked again.
+using UnpackKey = std::tuple<std::string, std::uintmax_t, long long>;
+std::mutex& unpack_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<UnpackKey, std::shared_ptr<const Archive::Unpacked>>& unpacked_cache() {
+  static std::map<UnpackKey, std::shared_ptr<const Archive::Unpacked>> cache;
+  return cache;
+}
+
+std::shared_ptr<const Archive::Unpacked> unpack_once(const std::string& file, const std::string& where) {
+  std::error_code ec;
+  const UnpackKey key{file, fs::file_size(file, ec), static_cast<long long>(fs::last_write_time(file, ec).time_since_epoch().count())};
+  const std::lock_guard lock(unpack_mutex());
+  auto& cache = unpacked_cache();
+  if (const auto it = cache.find(key); it != cache.end()) return it->second;
+  const fs::path tmp = fs::temp_directory_path(ec);
+  static std::once_flag stale;
+  std::call_once(stale, [&] { remove_stale_unpacked(tmp.string()); });  // a crashed or killed process's copies
+  std::string tmpl = (tmp / ("gaintune-fmu-" + std::to_string(::getpid()) + "-XXXXXX")).string();
+  if (!::mkdtemp(tmpl.data())) throw InputError(where + ": cannot create a temporary folder to unpack it (" + std::strerror(errno) + ")");
+  auto u = std::make_shared<Archive::Unpacked>();
+  u->file = file;
+  u->dir = tmpl;
+  register_unpacked(u->dir);
+  unpack(file, u->dir, where);  // on a throw, u's destructor removes the folder
+  const fs::path xml = fs::path(u->dir) / "modelDescription.xml";
+  if (!fs::is_regular_file(xml, ec)) throw InputError(where + ": the archive has no modelDescription.xml at its top");
+  u->model = parse_model(xml.string(), where);
+  cache[key] = u;
+  return u;
+}
+
+}  // namespace
+
 Archive::Archive(const std::string& path, const std::string& what) : what_(what) {
   std::error_code ec;
   const std::string where = what + ": path: " + quote_path(path);
   if (path.empty()) throw InputError(what + ": path: required: the FMU file (path=FILE.fmu, an FMI 2.0 archive)");
   if (!fs::is_regular_file(path, ec)) throw InputError(where + " is not a regular file (an FMI 2.0 .fmu)");
-  file_ = fs::canonical(path, ec).string();
-  std::string tmpl = (fs::temp_directory_path(ec) / "gaintune-fmu-XXXXXX").string();
-  if (!::mkdtemp(tmpl.data())) throw InputError(where + ": cannot create a temporary folder to unpack it (" + std::strerror(errno) + ")");
-  dir_ = tmpl;
-  try {
-    unpack(file_, dir_, where);
-    const fs::path xml = fs::path(dir_) / "modelDescription.xml";
-    if (!fs::is_regular_file(xml, ec)) throw InputError(where + ": the archive has no modelDescription.xml at its top");
-    model_ = parse_model(xml.string(), where);
-  } catch (...) {
-    fs::remove_all(dir_, ec);
-    throw;
-  }
+  unpacked_ = unpack_once(fs::canonical(path, ec).string(), where);
 }
 
-Archive::~Archive() {
-  std::error_code ec;
-  fs::remove_all(dir_, ec);
-}
+Archive::~Archive() = default;
+
+const ModelDescription& Archive::model() const { return unpacked_->model; }
+const std::string& Archive::file() const { return unpacked_->file; }
 
 std::string Archive::binary(const std::string& identifier) const {
-  const fs::path so = fs::path(dir_) / "binaries" / "linux64" / (identifier + ".so");
+  const fs::path so = fs::path(unpacked_->dir) / "binaries" / "linux64" / (identifier + ".so");
   std::error_code ec;
   if (!fs::is_regular_file(so, ec))
-    throw InputError(what_ + ": path: " + quote_path(file_) + " has no binary for this platform (binaries/linux64/" + identifier + ".so)");
+    throw InputError(what_ + ": path: " + quote_path(file()) + " has no binary for this platform (binaries/linux64/" + identifier + ".so)");
   return so.string();
 }
 
-std::string Archive::resources_uri() const { return "file://" + (fs::path(dir_) / "resources").string(); }
+std::string Archive::resources_uri() const { return "file://" + (fs::path(unpacked_->dir) / "resources").string(); }
 
 Library::Library(const Archive& archive, fmi2::Type type, const std::string& what) : type_(type) {
   const ModelDescription& m = archive.model();

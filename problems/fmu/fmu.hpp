@@ -33,7 +33,7 @@ struct ModelDescription {
   const Variable* find(const std::string& name) const;
 };
 
-/// The FMU at `path` unpacked into a private temporary folder, removed with the object.
+/// The FMU at `path` unpacked into a private temporary folder (gaintune-fmu-PID-XXXXXX).
 class Archive {
  public:
   /// InputError "WHAT: FILE: ..." for a file that is not a zip archive or is truncated, an entry
@@ -44,16 +44,20 @@ class Archive {
   ~Archive();
   Archive(const Archive&) = delete;
   Archive& operator=(const Archive&) = delete;
-  const ModelDescription& model() const { return model_; }
-  const std::string& file() const { return file_; }
+  const ModelDescription& model() const;
+  const std::string& file() const;
   /// binaries/linux64/ID.so: InputError when the archive has none.
   std::string binary(const std::string& identifier) const;
   /// file:// URI of the resources folder (what fmi2Instantiate is given).
   std::string resources_uri() const;
 
+  struct Unpacked;
+
  private:
-  std::string file_, what_, dir_;
-  ModelDescription model_;
+  std::string what_;
+  /// One unpacked copy per FMU file (path, size, modification time) and process, shared by every
+  /// problem built from it and removed when the process ends (docs/fmu.md, "Limits").
+  std::shared_ptr<const Unpacked> unpacked_;
 };
 
 /// The binary's functions for one interface. InputError for a missing symbol.

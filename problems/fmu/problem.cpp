@@ -21,6 +21,7 @@
 #include "problems/closed_loop/penalty.hpp"
 #include "problems/closed_loop/problem.hpp"
 #include "problems/fmu/fmu.hpp"
+#include "problems/fmu/supervisor.hpp"
 #include "problems/pid/loop.hpp"
 #include "problems/pid/loop_metrics.hpp"
 #include "problems/pid/loop_step.hpp"
@@ -35,7 +36,7 @@ struct FmuSpec {
   std::string tune, set, target, record, cost;
   std::string controller = "none", input, output;
   double setpoint = 1.0, load = 1.0, N = 10.0, b = 1.0;
-  double kp_max = 0.0, ki_max = 0.0, kd_max = 0.0, u_max = 0.0, rate_max = 0.0, tt = -1.0, settle_band = 0.02;
+  double kp_max = 0.0, ki_max = 0.0, kd_max = 0.0, u_max = 0.0, rate_max = 0.0, tt = -1.0, settle_band = 0.02, timeout = 0.0;
 
   static const OptionTable<FmuSpec>& table() {
     static const auto t =
@@ -66,7 +67,9 @@ struct FmuSpec {
             .real("u_max", &FmuSpec::u_max, 0.0, 1e12, "controller: saturation |u - u0| <= u_max (0 = none)")
             .real("rate_max", &FmuSpec::rate_max, 0.0, 1e12, "controller: rate limit (0 = none)")
             .real("tt", &FmuSpec::tt, -1.0, 1e6, "controller: back-calculation time (-1 = auto, 0 = none)")
-            .real("settle_band", &FmuSpec::settle_band, 1e-6, 0.5, "controller: settling band, fraction of the set-point step");
+            .real("settle_band", &FmuSpec::settle_band, 1e-6, 0.5, "controller: settling band, fraction of the set-point step")
+            .real("timeout", &FmuSpec::timeout, 0.0, 1e6,
+                  "seconds one evaluation may spend inside the FMU before gaintune stops with status 2 (0 = no limit; docs/fmu.md)");
     return t;
   }
 };
@@ -443,6 +446,12 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     fmi2::EventInfo ev{};  // model exchange: the last event iteration's answer (the next time event)
     std::vector<double> xs, k1, k2, k3, k4, tmp;
 
+    /// One FMI call: the supervisor is told which (a crash or hang names it), its status checked.
+    template <class Fn, class... Args>
+    void call(const char* fn, Fn f, Args... args) {
+      Supervised::at(fn);
+      check(f(args...), fn);
+    }
     void check(fmi2::Status st, const char* fn) {
       if (st == fmi2::OK || st == fmi2::Warning) return;
       const std::string said = inst.take_message();
@@ -454,38 +463,38 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     /// Reset (after a run), experiment, parameters (set= then the tuned ones), initialisation; for
     /// model exchange the event iteration and the states.
     void initialise(std::span<const double> x) {
-      if (inst.used) check(L.reset(comp), "fmi2Reset");
+      if (inst.used) call("fmi2Reset", L.reset, comp);
       inst.used = true;
-      check(L.setup_experiment(comp, fmi2::False, 0.0, p.start_, fmi2::True, p.stop_), "fmi2SetupExperiment");
-      if (!p.fixed_vr_.empty()) check(L.set_real(comp, p.fixed_vr_.data(), p.fixed_vr_.size(), p.fixed_value_.data()), "fmi2SetReal");
-      if (!p.tuned_.empty()) check(L.set_real(comp, p.tuned_.data(), p.tuned_.size(), x.data()), "fmi2SetReal");
-      check(L.enter_initialization_mode(comp), "fmi2EnterInitializationMode");
-      check(L.exit_initialization_mode(comp), "fmi2ExitInitializationMode");
+      call("fmi2SetupExperiment", L.setup_experiment, comp, fmi2::False, 0.0, p.start_, fmi2::True, p.stop_);
+      if (!p.fixed_vr_.empty()) call("fmi2SetReal", L.set_real, comp, p.fixed_vr_.data(), p.fixed_vr_.size(), p.fixed_value_.data());
+      if (!p.tuned_.empty()) call("fmi2SetReal", L.set_real, comp, p.tuned_.data(), p.tuned_.size(), x.data());
+      call("fmi2EnterInitializationMode", L.enter_initialization_mode, comp);
+      call("fmi2ExitInitializationMode", L.exit_initialization_mode, comp);
       if (p.type_ != fmi2::ModelExchange) return;
       const std::size_t n = p.archive_->model().states;
       xs.assign(n, 0.0), k1 = k2 = k3 = k4 = tmp = xs;
       event_iteration();
-      check(L.enter_continuous_time_mode(comp), "fmi2EnterContinuousTimeMode");
-      if (n) check(L.get_continuous_states(comp, xs.data(), n), "fmi2GetContinuousStates");
+      call("fmi2EnterContinuousTimeMode", L.enter_continuous_time_mode, comp);
+      if (n) call("fmi2GetContinuousStates", L.get_continuous_states, comp, xs.data(), n);
     }
     void event_iteration() {
       ev.new_discrete_states_needed = fmi2::True;
       while (ev.new_discrete_states_needed) {
-        check(L.new_discrete_states(comp, &ev), "fmi2NewDiscreteStates");
+        call("fmi2NewDiscreteStates", L.new_discrete_states, comp, &ev);
         if (ev.terminate_simulation) throw FmuFailure{"fmi2NewDiscreteStates", t, "the FMU asked to terminate the simulation"};
       }
     }
     void derivatives(double at, const std::vector<double>& xv, std::vector<double>& dx) {
-      check(L.set_time(comp, at), "fmi2SetTime");
+      call("fmi2SetTime", L.set_time, comp, at);
       if (xv.empty()) return;
-      check(L.set_continuous_states(comp, xv.data(), xv.size()), "fmi2SetContinuousStates");
-      check(L.get_derivatives(comp, dx.data(), dx.size()), "fmi2GetDerivatives");
+      call("fmi2SetContinuousStates", L.set_continuous_states, comp, xv.data(), xv.size());
+      call("fmi2GetDerivatives", L.get_derivatives, comp, dx.data(), dx.size());
     }
     /// From t to t_next: fmi2DoStep, or RK4 steps that stop at a time event and at t_next (the
     /// event iteration at a time event or when fmi2CompletedIntegratorStep asks for one).
     void advance(double t_next) {
       if (p.type_ == fmi2::CoSimulation) {
-        check(L.do_step(comp, t, t_next - t, fmi2::True), "fmi2DoStep");
+        call("fmi2DoStep", L.do_step, comp, t, t_next - t, fmi2::True);
         return;
       }
       double tc = t;
@@ -501,16 +510,16 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
         derivatives(te, tmp, k4);
         for (std::size_t i = 0; i < xs.size(); ++i) xs[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         t = tc = te;
-        check(L.set_time(comp, tc), "fmi2SetTime");
-        if (!xs.empty()) check(L.set_continuous_states(comp, xs.data(), xs.size()), "fmi2SetContinuousStates");
+        call("fmi2SetTime", L.set_time, comp, tc);
+        if (!xs.empty()) call("fmi2SetContinuousStates", L.set_continuous_states, comp, xs.data(), xs.size());
         fmi2::Boolean enter = fmi2::False, terminate = fmi2::False;
-        check(L.completed_integrator_step(comp, fmi2::True, &enter, &terminate), "fmi2CompletedIntegratorStep");
+        call("fmi2CompletedIntegratorStep", L.completed_integrator_step, comp, fmi2::True, &enter, &terminate);
         if (terminate) throw FmuFailure{"fmi2CompletedIntegratorStep", tc, "the FMU asked to terminate the simulation"};
         if (enter || event_ahead) {
-          check(L.enter_event_mode(comp), "fmi2EnterEventMode");
+          call("fmi2EnterEventMode", L.enter_event_mode, comp);
           event_iteration();
-          check(L.enter_continuous_time_mode(comp), "fmi2EnterContinuousTimeMode");
-          if (ev.values_of_continuous_states_changed && !xs.empty()) check(L.get_continuous_states(comp, xs.data(), xs.size()), "fmi2GetContinuousStates");
+          call("fmi2EnterContinuousTimeMode", L.enter_continuous_time_mode, comp);
+          if (ev.values_of_continuous_states_changed && !xs.empty()) call("fmi2GetContinuousStates", L.get_continuous_states, comp, xs.data(), xs.size());
         }
       }
     }
@@ -571,7 +580,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       for (std::size_t k = 0; k <= steps_; ++k) {
         const double t = start_ + static_cast<double>(k) * step_;
         st.t = t;
-        if (no) st.check(st.L.get_real(st.comp, observed_vr_.data(), no, y.data()), "fmi2GetReal");
+        if (no) st.call("fmi2GetReal", st.L.get_real, st.comp, observed_vr_.data(), no, y.data());
         for (std::size_t i = 0; i < no; ++i) {
           if (!std::isfinite(y[i])) throw FmuFailure{"fmi2GetReal", t, observed_[i].name + " is not finite"};
           run.final_[i] = y[i], run.max_[i] = std::max(run.max_[i], y[i]), run.min_[i] = std::min(run.min_[i], y[i]);
@@ -586,7 +595,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
           ctl->inp.add(pos, {u});
           ctl->step.add(t - start_, yv);
           const double in_value = controller_->u0 + u + d_step;
-          st.check(st.L.set_real(st.comp, &controller_->input, 1, &in_value), "fmi2SetReal");
+          st.call("fmi2SetReal", st.L.set_real, st.comp, &controller_->input, 1, &in_value);
         }
         if (target_) score_target(run, k, t, y, y_prev, row, fit);
         if (series && (k % std::max<std::size_t>(every, 1) == 0 || k == steps_)) {
@@ -622,6 +631,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       if (status) *status = "infeasible";
       return closed_loop::infeasible_cost(closed_loop::kNonFinitePenalty);
     }
+    const Supervised supervised(archive_->file(), spec_.timeout);  // a crash, exit() or hang inside names the FMU
     std::unique_ptr<Instance> inst = pool_->acquire();
     std::vector<TimeSeries> out;  // the report's series (series_layout's order), only when asked for
     if (series)
@@ -698,6 +708,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
 std::unique_ptr<Problem> make_fmu(const std::vector<KeyValue>& kvs) {
   FmuSpec s;
   FmuSpec::table().set_all(s, kvs);
+  pid::check_tracking_time(s.tt, "problem fmu");
   return std::make_unique<FmuProblem>(s);
 }
 
@@ -706,6 +717,8 @@ std::string fmu_applies_to(const std::string& param, const std::map<std::string,
   static const std::vector<std::string> loop{"input", "output", "setpoint", "load", "b", "kp_max", "ki_max", "u_max", "rate_max", "tt", "settle_band"};
   if (!ctl && std::find(loop.begin(), loop.end(), param) != loop.end()) return "controller=pi, pid";
   if ((param == "N" || param == "kd_max") && v.at("controller") != "pid") return "controller=pid";
+  const auto zero = [](const std::string& text) { return text.empty() || std::strtod(text.c_str(), nullptr) == 0.0; };
+  if (param == "tt" && zero(v.at("u_max")) && zero(v.at("rate_max"))) return "u_max > 0 or rate_max > 0";
   return "";
 }
 

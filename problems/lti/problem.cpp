@@ -514,6 +514,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
 std::unique_ptr<Problem> make_lti(const std::vector<KeyValue>& kvs) {
   LtiSpec s;
   LtiSpec::table().set_all(s, kvs);
+  pid::check_tracking_time(s.tt, "problem lti");
   if (!s.plant.empty()) {
     const PlantFile file = load_plant_file(s.plant, "problem lti");
     if (file.is_mimo) return make_mimo(s, file.mimo);

@@ -2,6 +2,10 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/parse.hpp"
 
 namespace gaintune::pid {
 
@@ -51,6 +55,11 @@ std::vector<double> reference_or_middle(const closed_loop::ClosedLoopProblem& p)
   std::vector<double> mid;
   for (std::size_t k = 0; k < p.dimension(); ++k) mid.push_back(0.5 * (p.bounds().lower[k] + p.bounds().upper[k]));
   return mid;
+}
+
+void check_tracking_time(double tt, const std::string& what) {
+  if (tt < 0.0 && tt != -1.0)
+    throw InputError(what + ": tt: " + format_exact(tt) + " not allowed (allowed: -1 = auto, 0 = none, or a time > 0)");
 }
 
 void set_actuator(Controller& c, double u_max, double rate_max, double tt) {

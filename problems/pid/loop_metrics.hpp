@@ -44,5 +44,8 @@ std::vector<double> reference_or_middle(const closed_loop::ClosedLoopProblem& p)
 /// > 0, none when 0, and for -1 (auto) Åström & Hägglund's rule with a limit: sqrt(Ti Td) with
 /// derivative action, Ti without (docs/lti.md).
 void set_actuator(Controller& c, double u_max, double rate_max, double tt);
+/// InputError "`what`: tt: ..." unless tt is -1 (auto), 0 (none) or positive: a value in (-1, 0)
+/// would silently mean auto.
+void check_tracking_time(double tt, const std::string& what);
 
 }  // namespace gaintune::pid

@@ -12,7 +12,8 @@
  * Co-simulation integrates with RK4 at COSIM_SUBSTEPS substeps per communication step, hitting
  * time events exactly. Test switches: OMIT_DOSTEP (no fmi2DoStep symbol), FAIL_INSTANTIATE
  * (fmi2Instantiate logs and returns NULL), FAIL_AT (fmi2Error from fmi2DoStep and
- * fmi2GetDerivatives from that time on), FATAL_AT (fmi2Fatal likewise). */
+ * fmi2GetDerivatives from that time on), FATAL_AT (fmi2Fatal likewise), EXIT_AT (exit(0)),
+ * CRASH_AT (a SIGSEGV), HANG_AT (an endless loop): the misbehaving models of tests/fmu_misbehave.sh. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -67,6 +68,20 @@ static void sync_outputs(Instance* m) {
 }
 
 static fmi2Status failing(Instance* m, double t) {
+#ifdef EXIT_AT
+  if (t >= EXIT_AT) exit(0); /* a model that ends the process: gaintune must not exit 0 */
+#endif
+#ifdef CRASH_AT
+  if (t >= CRASH_AT) {
+    volatile int* volatile nowhere = NULL;
+    *nowhere = 1; /* SIGSEGV */
+  }
+#endif
+#ifdef HANG_AT
+  if (t >= HANG_AT)
+    for (volatile unsigned long spin = 0;; ++spin) {
+    }
+#endif
 #ifdef FATAL_AT
   if (t >= FATAL_AT) {
     if (m->cb.logger) m->cb.logger(m->cb.componentEnvironment, "model", fmi2Fatal, "error", "fatal failure at t = %g", t);
