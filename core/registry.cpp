@@ -247,6 +247,12 @@ ParsedSpec parse_problem_spec(const std::map<std::string, ProblemEntry>& entries
   const auto parts = split_problem_spec(spec);
   const std::string& name = parts.family;
   const auto it = entries.find(name);
+  if (it == entries.end() && name.find_first_of(",=") != std::string::npos) {
+    const std::string family = name.substr(0, name.find_first_of(",="));
+    const std::string head = family.find('=') == std::string::npos && family.find(',') == std::string::npos ? family : name;
+    throw InputError("problem " + quote_text(name) + ": the parameters follow a ':' after the name (" + head + ":key=value,..." +
+                     (name.starts_with(kPythonProblemPrefix) ? "; a Python problem's after a second ':', python:NAME:key=value" : "") + ")");
+  }
   if (it == entries.end() && name.starts_with(kPythonProblemPrefix))
     throw InputError("problem " + quote_text(name) + " is defined in Python: register it with gaintune.register_problem and run it from Python "
                      "(gaintune.tune, gaintune.run_suite; docs/python.md), not from the command line");

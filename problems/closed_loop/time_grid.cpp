@@ -13,13 +13,15 @@ TimeGrid::TimeGrid(double dt, double horizon, double max_dt, double max_horizon,
   if (!(dt > 0.0) || !(dt <= max_dt)) throw InputError(dt_key + ": " + format_exact(dt) + " outside (0, " + format_exact(max_dt) + "]");
   if (!(horizon > 0.0) || !(horizon <= max_horizon))
     throw InputError(horizon_key + ": " + format_exact(horizon) + " outside (0, " + format_exact(max_horizon) + "]");
+  if (dt > horizon)
+    throw InputError(dt_key + ": " + format_exact(dt) + " is longer than the horizon " + format_exact(horizon) + " (a step fits in it)");
   const double n = std::round(horizon / dt);
+  if (!(n <= static_cast<double>(max_steps)))  // before the cast: 1e-300 would give 1e300 steps
+    throw InputError(dt_key + ": " + format_exact(dt) + " gives " + format_exact(n) + " steps over the horizon " + format_exact(horizon) +
+                     ", at most " + std::to_string(max_steps) + " allowed (a larger dt or a shorter horizon)");
   if (std::abs(n * dt - horizon) > 1e-9 * horizon)
     throw InputError(horizon_key + ": " + format_exact(horizon) + " is not a whole number of steps " + dt_key + " = " +
                      format_exact(dt));
-  if (n > static_cast<double>(max_steps))
-    throw InputError(horizon_key + "/" + dt_key + ": " + std::to_string(static_cast<long long>(n)) + " steps, at most " +
-                     std::to_string(max_steps) + " allowed");
   steps_ = static_cast<std::size_t>(n);
   second_half_ = steps_ + 1;
   for (std::size_t k = 0; k <= steps_; ++k) {

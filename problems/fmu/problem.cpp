@@ -30,6 +30,8 @@ namespace gaintune::fmu {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Said where a variable is not Real: the FMI 2.0 types gaintune reads.
+constexpr const char* kRealOnly = " (gaintune reads Real variables only: Integer, Boolean, String and Enumeration ones are not supported)";
 
 struct FmuSpec {
   std::string path, interface = "auto", start = "auto", stop = "auto", step = "auto";
@@ -206,13 +208,21 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     parse_set();
     for (std::size_t i : m.outputs)
       if (m.variables[i].real) observe(m.variables[i].name);
-    for (const std::string& name : list_items(spec.record)) {
+    const std::vector<std::string> recorded = list_items(spec.record);
+    for (std::size_t k = 0; k < recorded.size(); ++k) {
+      const std::string& name = recorded[k];
+      if (std::find(recorded.begin(), recorded.begin() + static_cast<long>(k), name) != recorded.begin() + static_cast<long>(k))
+        throw InputError("problem fmu: record: " + quote_text(name) + " is given twice");
       const Variable* v = m.find(name);
       if (!v || !v->real)
-        throw InputError("problem fmu: record: " + quote_text(name) + " is " + (v ? "not a Real variable" : "not a variable") + " of " + file);
+        throw InputError("problem fmu: record: " + quote_text(name) + " is " + (v ? "not a Real variable" : "not a variable") + " of " + file +
+                         (v ? kRealOnly : ""));
       observe(name);
     }
-    if (observed_.empty() && spec.controller == "none") throw InputError("problem fmu: " + file + " has no Real outputs: name locals with record=");
+    if (observed_.empty() && spec.controller == "none")
+      throw InputError("problem fmu: " + file + " has no Real outputs: name locals with record=" +
+                       (std::any_of(m.variables.begin(), m.variables.end(), [](const Variable& v) { return !v.real && v.causality == "output"; })
+                            ? std::string(kRealOnly) : ""));
     if (spec.controller != "none") setup_controller();
     if (!spec.target.empty()) setup_target();
     make_metric_names();
@@ -319,7 +329,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       const Variable* v = m.find(parts[0]);
       if (!v || !v->real || v->causality != "parameter" || (v->variability != "fixed" && v->variability != "tunable"))
         throw InputError("problem fmu: tune: " + quote_text(parts[0]) + " is not a Real parameter (causality parameter, variability fixed or tunable) of " +
-                         file + " (allowed: " + (tunable.empty() ? std::string("none") : join(tunable)) + ")");
+                         file + " (allowed: " + (tunable.empty() ? std::string("none") : join(tunable)) + ")" + (v && !v->real ? kRealOnly : ""));
       double lo, hi;
       if (parts.size() == 3) {
         lo = parse_double(parts[1], "problem fmu: tune: " + parts[0] + " lower bound");
@@ -346,7 +356,10 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       const std::string name = item.substr(0, colon);
       const Variable* v = m.find(name);
       if (!v || !v->real || (v->causality != "parameter" && v->causality != "input") || v->variability == "constant")
-        throw InputError("problem fmu: set: " + quote_text(name) + " is not a Real parameter or input of " + quote_path(archive_->file()));
+        throw InputError("problem fmu: set: " + quote_text(name) + " is not a Real parameter or input of " + quote_path(archive_->file()) +
+                         (v && !v->real ? kRealOnly : ""));
+      if (std::find(fixed_vr_.begin(), fixed_vr_.end(), v->vr) != fixed_vr_.end())
+        throw InputError("problem fmu: set: " + quote_text(name) + " is given twice");
       if (std::find(names_.begin(), names_.end(), name) != names_.end())
         throw InputError("problem fmu: set: " + quote_text(name) + " is tuned too (tune=): give it once");
       const double value = parse_double(item.substr(colon + 1), "problem fmu: set: " + name);
@@ -362,7 +375,10 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     if (!in || !in->real || in->causality != "input")
       throw InputError("problem fmu: input: " + quote_text(spec_.input) + " is not a Real input of " + file);
     if (!out || !out->real)
-      throw InputError("problem fmu: output: " + quote_text(spec_.output) + " is not a Real variable of " + file);
+      throw InputError("problem fmu: output: " + quote_text(spec_.output) + " is not a Real variable of " + file + (out ? kRealOnly : ""));
+    if (out->causality == "input")
+      throw InputError("problem fmu: output: " + quote_text(spec_.output) + " is an input of " + file +
+                       "; the controller measures an output or a local variable");
     const bool pid = spec_.controller == "pid";
     if (spec_.kp_max == 0.0 || spec_.ki_max == 0.0 || (pid && spec_.kd_max == 0.0))
       throw InputError(std::string("problem fmu: controller: give the bounds kp_max, ki_max") + (pid ? ", kd_max" : "") +

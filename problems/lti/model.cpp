@@ -149,7 +149,50 @@ TransferFunction make_transfer_function(Polynomial num, Polynomial den, double d
     throw InputError(what + ": delay: a biproper plant (deg num = deg den, direct feedthrough) with a delay is not supported "
                      "(its Nyquist curve turns without end at high frequency); give delay = 0 or a strictly proper plant");
   tf.delay = delay;
+  check_scaling(tf, what);
   return tf;
+}
+
+void check_roots_scaling(const std::vector<cplx>& roots, const std::string& what, const char* kind) {
+  for (const cplx& r : roots) {
+    const double m = std::abs(r);
+    if (!std::isfinite(m))
+      throw InputError(what + ": the plant is badly scaled: its " + kind + " overflow (coefficients near 1e308?); rescale its units or time");
+    if (m != 0.0 && (m < kMinRootMagnitude || m > kMaxRootMagnitude))
+      throw InputError(what + ": the plant is badly scaled: a " + kind + " of magnitude " + format_exact(m) +
+                       " rad/s, outside [1e-8, 1e8] (nonzero poles and zeros; docs/lti.md, \"Limits\"); rescale its time unit");
+  }
+}
+
+namespace {
+
+/// The roots of p, refused unless their product is p's (|a_n / a_0| over the roots that are not
+/// exact zeros, within 3 decades): a polynomial such as s^8 + 1e-100 has roots of 1e-12.5 that
+/// the eigenvalue solver returns as 0, and would be analysed as an eightfold integrator.
+std::vector<cplx> checked_roots(const Polynomial& p, const std::string& what, const char* kind) {
+  const std::vector<cplx> r = roots(p);
+  check_roots_scaling(r, what, kind);
+  std::size_t last = p.size() - 1;
+  while (last > 0 && p[last] == 0.0) --last;  // exact zeros at s = 0
+  double log_product = 0.0;
+  std::size_t nonzero = 0;
+  for (const cplx& z : r)
+    if (std::abs(z) != 0.0) log_product += std::log10(std::abs(z)), ++nonzero;
+  if (last > 0 && (nonzero != last || std::abs(log_product - std::log10(std::abs(p[last] / p[0]))) > 3.0))
+    throw InputError(what + ": the plant is badly scaled: its " + kind + "s cannot be computed accurately from " + to_text(p) +
+                     " (coefficients spanning too many decades); rescale its time unit");
+  return r;
+}
+
+}  // namespace
+
+void check_scaling(const TransferFunction& tf, const std::string& what) {
+  checked_roots(tf.den, what, "pole");
+  checked_roots(tf.num, what, "zero");
+  const double gain = std::abs(tf.num[0] / tf.den[0]);
+  if (!std::isfinite(gain) || gain < 1e-40 || gain > 1e40)
+    throw InputError(what + ": the plant is badly scaled: its leading coefficients' ratio num[0] / den[0] is " + format_exact(gain) +
+                     ", outside [1e-40, 1e40]; rescale its units");
 }
 
 StateSpace realise(const TransferFunction& tf) {
@@ -188,8 +231,14 @@ closed_loop::TimeGrid loop_grid(double dt, double horizon, double theta, double 
     dt = horizon / 2000.0;
     if (delay > 0.0) dt = delay / std::ceil(delay / dt);
   }
-  if (auto_horizon) horizon = std::round(horizon / dt) * dt;
-  return closed_loop::TimeGrid(dt, horizon, 1e4, 1e7, 2000000, what + ": dt", what + ": horizon");
+  constexpr std::size_t kMaxSteps = 2000000;
+  if (auto_horizon) {
+    if (!(horizon / dt <= static_cast<double>(kMaxSteps)))
+      throw InputError(what + ": dt: " + format_exact(dt) + " gives more than " + std::to_string(kMaxSteps) +
+                       " steps over the automatic horizon " + format_exact(horizon) + " s (a larger dt, or horizon=)");
+    horizon = std::max(std::round(horizon / dt), 1.0) * dt;
+  }
+  return closed_loop::TimeGrid(dt, horizon, 1e4, 1e7, kMaxSteps, what + ": dt", what + ": horizon");
 }
 
 Ultimate ultimate_point(const std::function<cplx(double)>& response, double w_lo, double w_hi) {

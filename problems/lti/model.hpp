@@ -55,6 +55,16 @@ TransferFunction make_transfer_function(const std::string& num, const std::strin
 /// The same from coefficients (finite numbers; a plant file's).
 TransferFunction make_transfer_function(Polynomial num, Polynomial den, double delay, const std::string& what);
 
+/// Nonzero poles and zeros lie in [kMinRootMagnitude, kMaxRootMagnitude] rad/s: a plant outside
+/// is badly scaled (its frequency grid, time grid and pole count could not agree) and refused.
+inline constexpr double kMinRootMagnitude = 1e-8, kMaxRootMagnitude = 1e8;
+/// InputError naming `what` and `kind` ("pole", "zero", "eigenvalue of A") for a root that is not
+/// finite or whose nonzero magnitude lies outside that range.
+void check_roots_scaling(const std::vector<cplx>& roots, const std::string& what, const char* kind);
+/// The plant's poles and zeros as above, and num[0] / den[0] within [1e-40, 1e40]
+/// (make_transfer_function calls it).
+void check_scaling(const TransferFunction& tf, const std::string& what);
+
 /// A two-input two-output state space x' = A x + B u, y = C x (D = 0), u delayed by `delay`
 /// (both inputs): a MIMO plant file's (docs/lti.md, "Two-by-two plants").
 struct MimoStateSpace {

@@ -1,6 +1,7 @@
 // A plant from a TOML file (docs/lti.md, "Plant files"): a transfer function, zeros/poles/gain
 // or a single-input single-output state space, each with a delay, converted to the transfer
 // function the loop is built on. Every error names the file, the line and the key.
+#include <Eigen/Eigenvalues>
 #include <toml++/toml.h>
 
 #include <Eigen/Core>
@@ -152,6 +153,10 @@ PlantFile load_plant_file(const std::string& path, const std::string& what) {
       if (mimo && D.cwiseAbs().maxCoeff() != 0.0)
         r.fail(root.get("D"), "D", "direct feedthrough (D != 0) of a 2 x 2 plant is not supported: it must be strictly proper");
       feedthrough = D(0, 0);
+    }
+    {  // an A badly scaled is refused before its characteristic polynomial cancels into nonsense
+      const Eigen::VectorXcd eig = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
+      check_roots_scaling(std::vector<cplx>(eig.data(), eig.data() + eig.size()), where, "eigenvalue of A");
     }
     if (mimo) {
       PlantFile out;

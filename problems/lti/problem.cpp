@@ -313,6 +313,9 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     }
     if (general_) {
       if (spec_.controller == "leadlag") {
+        if (!(x[2] > 0.0))  // outside the box (a point given by hand): T2 >= Theta / 100 inside it
+          throw InputError("problem lti: controller=leadlag: T2 = " + format_exact(x[2]) +
+                           " must be > 0 (k (1 + s T1) / (1 + s T2) is improper without its pole)");
         c.set_transfer_function({x[0] * x[1], x[0]}, {x[2], 1.0}, grid_.dt());
       } else {
         const double t = theta_;
