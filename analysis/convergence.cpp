@@ -23,8 +23,8 @@ double best_at(const RunTrace& run, std::size_t evals) {
 }
 
 std::optional<std::size_t> runtime_to(const RunTrace& run, double target) {
-  for (const auto& t : run.trace)
-    if (t.best_f <= target) return t.evals;
+  for (const auto& t : run.trace)  // a target counts only when reached by a feasible point
+    if (t.violation == 0.0 && std::isfinite(t.best_f) && t.best_f <= target) return t.evals;
   return std::nullopt;
 }
 

@@ -5,7 +5,9 @@ Usage: plot_series.py FIGURES.json OUT_DIR
 
 FIGURES.json (written by gaintune simulate/tune/report) holds
   "runs":    [{"label": ..., "status": ..., "series": {NAME: CSV, ...}}, ...]
-  "figures": [{"name", "title", "series", "lines": [{"x", "y"}], "xlabel", "ylabel", "equal_axes", "log_x"}]
+  "figures": [{"name", "title", "series", "lines": [{"x", "y", "right"}], "xlabel", "ylabel", "equal_axes", "log_x"}]
+A line with "right": true is drawn dashed on a second y axis of its own (a control input u next
+to the outputs r and y, whose scales differ).
 Each figure overlays every run: one line per (run, line), the channel y over the channel x of
 that run's series NAME; a line that equals one already drawn (a reference signal shared by
 every run) is drawn once. The y range is set by the bulk of the data (0.5 % .. 99.5 %
@@ -51,6 +53,9 @@ def main():
     cache = {}
     for fig_spec in figures:
         fig, ax = plt.subplots(figsize=(7, 4.5 if not fig_spec.get("equal_axes") else 6))
+        main_ax = ax
+        right_ax = None  # lines with "right": their own y axis (a control input next to outputs)
+        right_names = []
         drawn = []  # (x, y) arrays already on the axes
         ys = []
         for run in runs:
@@ -67,14 +72,25 @@ def main():
                         fail(f"'{csv}' has no channel '{channel}'")
                 x, y = data[line["x"]], data[line["y"]]
                 name = line["y"] if line["x"] == "t" else f"{line['y']}({line['x']})"
+                if line.get("right"):
+                    if right_ax is None:
+                        right_ax = main_ax.twinx()
+                    ax = right_ax
+                    if name not in right_names:
+                        right_names.append(name)
+                else:
+                    ax = main_ax
                 same = [h for dx, dy, h in drawn if len(x) == len(dx) and np.array_equal(x, dx) and np.array_equal(y, dy)]
                 if same:  # the same curve for several runs (a reference signal): drawn once, unprefixed
                     same[0].set_label(name)
                     continue
                 label = name if len(runs) == 1 else f"{run['label']}: {name}"
-                handle, = ax.plot(x, y, label=label, linewidth=1.0)
+                style = {"linestyle": "--"} if ax is right_ax else {}
+                handle, = ax.plot(x, y, label=label + (" (right axis)" if ax is right_ax else ""), linewidth=1.0, **style)
                 drawn.append((x, y, handle))
-                ys.append(y[np.isfinite(y)])
+                if ax is main_ax:
+                    ys.append(y[np.isfinite(y)])
+        ax = main_ax
         title = fig_spec["title"]
         if ys and not fig_spec.get("equal_axes"):
             allv = np.concatenate(ys)
@@ -93,7 +109,12 @@ def main():
         if fig_spec.get("equal_axes"):
             ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8)
+        handles, labels = ax.get_legend_handles_labels()
+        if right_ax is not None:
+            right_ax.set_ylabel(", ".join(right_names))
+            more_h, more_l = right_ax.get_legend_handles_labels()
+            handles, labels = handles + more_h, labels + more_l
+        ax.legend(handles, labels, fontsize=8)
         fig.tight_layout()
         fig.savefig(os.path.join(out, fig_spec["name"] + ".png"), dpi=100)
         plt.close(fig)

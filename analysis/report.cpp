@@ -109,8 +109,9 @@ RunRecord run_record(const RunResult& res, const RunIdentity& id, const std::fil
   // feasible value yet; the statistics see +inf, worse than every feasible value.
   r.constrained = res.constrained;
   r.best_violation = res.best_violation;
-  if (res.constrained && r.best_violation > 0.0) r.best_f = kInf;
-  for (const auto& t : res.trace) r.trace.trace.push_back({t.evals, res.constrained && t.violation > 0.0 ? kInf : t.best_f});
+  // A front whose archive holds no feasible point yet records its violation the same way.
+  if (r.best_violation > 0.0) r.best_f = kInf;
+  for (const auto& t : res.trace) r.trace.trace.push_back({t.evals, t.violation > 0.0 ? kInf : t.best_f});
   r.trace.evaluations = res.evaluations;
   if (!res.objective_names.empty()) {
     r.objectives = res.objective_names;

@@ -35,16 +35,19 @@ struct SimulateArgs {
   // The decision view (docs/multiobjective.md): a front run's point that meets --pick with the
   // least of --least.
   std::string front, pick, least;
+  std::string run;  // a run's folder or result.json: its best point
   bool problem_given = false;
 };
 
 int run_simulate(const SimulateArgs& a, std::ostream& out) {
   FrontPick front{{}, a.problem, ""};
-  if (!a.front.empty()) {
+  if (!a.front.empty() && !a.run.empty()) throw InputError("--run, --front: give one run");
+  if (!a.front.empty() || !a.run.empty()) {
+    const std::string flag = a.front.empty() ? "--run " + quote_path(a.run) : "--front " + quote_path(a.front);
     if (a.problem_given || !a.point.empty() || !a.reference.empty() || !a.points.empty())
-      throw InputError("--front " + quote_path(a.front) +
-                       ": the problem and the point come from the run (leave out --problem, --point, --reference, --points)");
-    front = pick_from_front(a.front, a.pick, a.least);
+      throw InputError(flag + ": the problem and the point come from the run (leave out --problem, --point, --reference, --points)");
+    if (!a.run.empty() && (!a.pick.empty() || !a.least.empty())) throw InputError("--pick, --least: with --front, not --run");
+    front = a.run.empty() ? pick_from_front(a.front, a.pick, a.least) : best_of_run(a.run);
   } else if (!a.pick.empty() || !a.least.empty()) {
     throw InputError("--pick, --least: need --front RUN_DIR (a front run)");
   }
@@ -52,9 +55,14 @@ int run_simulate(const SimulateArgs& a, std::ostream& out) {
   const std::string& chosen = front.description;
   const auto problem = ProblemRegistry::global().make(spec);
   const PointReporter* reporter = problem->reporter();
-  if (!reporter)
-    throw InputError("--problem: " + quote_text(problem->name()) +
-                     " offers no point report (simulate runs closed-loop problems, e.g. pvtol, pid)");
+  if (!reporter) {  // a benchmark function: its value at the point
+    if (!a.points.empty() || !a.out.empty() || !a.figures.empty() || !a.series.empty())
+      throw InputError("--problem: " + quote_text(problem->name()) + " has no time series or figures (--points, --out, --series, --figures "
+                       "need a closed loop, e.g. pvtol, pid, lti); its value is printed without them");
+    const std::vector<double> x = a.front.empty() && a.run.empty() ? assign_point(*problem, reference_point(*problem, a.reference), a.point) : front.x;
+    print_point_value(*problem, x, front.description, a.json, out);
+    return 0;
+  }
   if (!a.points.empty()) {
     if (!a.point.empty() || !a.out.empty() || !a.figures.empty())
       throw InputError("--points: cannot be combined with --point, --out or --figures (allowed with it: --reference, --series, --every, --threads)");
@@ -62,7 +70,7 @@ int run_simulate(const SimulateArgs& a, std::ostream& out) {
     report_points(*problem, *reporter, points, a.every, a.series, resolve_threads(a.threads), out);
     return 0;
   }
-  const std::vector<double> x = a.front.empty() ? assign_point(*problem, reference_point(*problem, a.reference), a.point) : front.x;
+  const std::vector<double> x = a.front.empty() && a.run.empty() ? assign_point(*problem, reference_point(*problem, a.reference), a.point) : front.x;
   if (!a.out.empty()) {  // before the run: a refused target fails fast
     ensure_directory(std::filesystem::absolute(a.out).parent_path(), "--out");
     check_output_file(a.out, "--out");
@@ -118,6 +126,8 @@ Action add_simulate(CLI::App& app) {
   cmd->add_option("--front", args->front,
                   "A front run's directory: simulate the point of its archive that meets --pick with the least of --least "
                   "(docs/multiobjective.md)")
+      ->type_name("RUN_DIR");
+  cmd->add_option("--run", args->run, "A complete run's directory (or its result.json): simulate its best point on its problem")
       ->type_name("RUN_DIR");
   cmd->add_option("--pick", args->pick, "Requirements on the front's objectives, e.g. rms_error<0.0033+tv_u2<2000")->type_name("REQS");
   cmd->add_option("--least", args->least, "The objective to minimise among the points that meet --pick (default: the first)")

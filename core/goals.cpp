@@ -274,7 +274,10 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
     std::copy(values.begin(), values.end(), out.begin());
     for (std::size_t j = 0; j < goals_.require.size(); ++j) out[values.size() + j] = margin(j, values[require_at_[j]]);
   }
-  double margin(std::size_t j, double value) const { return -goals_.require[j].constraint(value); }
+  double margin(std::size_t j, double value) const {
+    const double c = goals_.require[j].constraint(value);
+    return c == 0.0 ? 0.0 : -c;  // a bound met exactly: margin 0, never -0
+  }
 
   std::unique_ptr<Problem> inner_;
   MetricGoals goals_;

@@ -35,6 +35,7 @@ class TimeSeries {
 /// a phase plane such as y over x when `equal_axes`).
 struct Line {
   std::string x, y;
+  bool right_axis = false;  // on a second y axis of its own (a control input next to outputs)
 };
 struct Figure {
   std::string name;    // file stem, e.g. "xy"

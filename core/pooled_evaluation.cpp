@@ -84,10 +84,12 @@ void EvaluationGate::run_round(std::unique_lock<std::mutex>& lock) {
   const int threads = round_threads_ ? std::max(1, round_threads_()) : 1;
   {
     std::lock_guard<std::mutex> busy(compute_);
+    std::exception_ptr whole_error;
     try {
       problem_->evaluate_costs(all, f, v, done, {threads, std::nullopt, caps});
     } catch (...) {
       whole_failed = true;
+      whole_error = std::current_exception();
     }
     if (whole_failed) {
       // Each request alone, so that each run gets the exception its own columns raise, as
@@ -102,6 +104,11 @@ void EvaluationGate::run_round(std::unique_lock<std::mutex>& lock) {
           r->error = std::current_exception();
         }
       }
+      // None failed alone: the problem is not a function of x (a Python fitness that raised once,
+      // a counter): the round's exception is every request's, never swallowed by the retry, so
+      // the outcome does not depend on the pool.
+      if (std::none_of(round.begin(), round.end(), [](const Request* r) { return static_cast<bool>(r->error); }))
+        for (Request* r : round) r->error = whole_error;
     }
   }
   if (!whole_failed) {

@@ -154,7 +154,7 @@ void ProblemRegistry::add(ProblemEntry entry) {
   }
   if (entry.metric_goals) {
     entry.params.push_back({"require", OptionType::text, "", 0, 0, {},
-                            "hard requirements on metrics, METRIC<BOUND or METRIC>BOUND joined by + (docs/multiobjective.md)"});
+                            "hard requirements on metrics, METRIC<BOUND (at most) or METRIC>BOUND (at least) joined by +; a value equal to its bound meets it (docs/multiobjective.md)"});
     entry.params.push_back({"objectives", OptionType::text, "", 0, 0, {},
                             "two or more metrics to minimise as a front, joined by + (docs/multiobjective.md)"});
     entry.params.push_back({"reference", OptionType::text, "", 0, 0, {},

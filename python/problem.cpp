@@ -228,6 +228,8 @@ class PythonProblem final : public Problem, public PointReporter {
     all_names_ = objectives;
     all_names_.insert(all_names_.end(), names_.begin(), names_.end());
     has_batch_metrics_ = py::hasattr(obj_, "batch_metrics");
+    if (has_batch_metrics_ && !has_batch_)
+      throw InputError(name_ + ": batch_metrics is defined without batch_fitness: define both batch forms, or neither (docs/python.md)");
   }
 
   /// fitness(x): the objectives f and the constraint values c.

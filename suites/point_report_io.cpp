@@ -190,7 +190,7 @@ std::vector<std::pair<std::string, std::filesystem::path>> draw_figures(const st
     spec["figures"] = json::array();
     for (const auto& f : reports.front()->figures) {
       json lines = json::array();
-      for (const auto& l : f.lines) lines.push_back({{"x", l.x}, {"y", l.y}});
+      for (const auto& l : f.lines) lines.push_back({{"x", l.x}, {"y", l.y}, {"right", l.right_axis}});
       spec["figures"].push_back({{"name", f.name}, {"title", f.title}, {"series", f.series}, {"lines", lines},
                                  {"xlabel", f.xlabel}, {"ylabel", f.ylabel}, {"equal_axes", f.equal_axes},
                                  {"log_x", f.log_x}});

@@ -5,6 +5,7 @@
 #include "suites/points.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
@@ -46,6 +47,44 @@ FrontPick pick_from_front(const std::string& front_dir, const std::string& pick,
   FrontPick out{best->x, stored.problem, "front point: evaluation " + std::to_string(best->evaluation) + " of " + run.dir.string()};
   for (std::size_t k = 0; k < names.size(); ++k) out.description += ", " + names[k] + " = " + format_exact(best->f[k]);
   return out;
+}
+
+/// A problem without a point report: its objectives (and f - f*, constraints) at x.
+void print_point_value(const Problem& problem, const std::vector<double>& x, const std::string& chosen, bool json, std::ostream& out) {
+  std::vector<double> f(problem.objective_count()), c(problem.constraint_count());
+  problem.evaluate_objectives(x, f, c);
+  const auto names = problem.objective_names();
+  if (json) {
+    nlohmann::json j{{"problem", problem.spec()}, {"x", nlohmann::json::array()}};
+    for (double v : x) j["x"].push_back(analysis::json_number(v));
+    for (std::size_t k = 0; k < f.size(); ++k) j[names[k]] = analysis::json_number(f[k]);
+    if (problem.known_optimum()) j["f_minus_fopt"] = analysis::json_number(f[0] - *problem.known_optimum());
+    if (!c.empty()) j["violation"] = analysis::json_number(problem.violation(c));
+    out << j.dump() << "\n";
+    return;
+  }
+  if (!chosen.empty()) out << chosen << "\n";
+  out << "problem " << problem.spec() << "\n" << variables_table(problem, {"value"}, {x}).text() << "\n";
+  for (std::size_t k = 0; k < f.size(); ++k) out << names[k] << " = " << format_exact(f[k]) << "\n";
+  if (problem.known_optimum()) out << "f - f* = " << format_exact(f[0] - *problem.known_optimum()) << "\n";
+  const auto cn = problem.constraint_names();
+  for (std::size_t k = 0; k < c.size(); ++k) out << cn[k] << " = " << format_exact(c[k]) << (c[k] <= problem.constraint_tolerance() ? " (met)" : " (violated)") << "\n";
+}
+
+FrontPick best_of_run(const std::string& run_path) {
+  // The run's folder, or its result.json.
+  std::filesystem::path dir(run_path);
+  if (dir.filename() == "result.json") dir = dir.parent_path();
+  const std::string what = "--run " + quote_path(run_path);
+  const results::StoredRun run = results::read_run(dir, "--run");
+  ensure_problem_plugins(run.decoded.extras.plugins, what);
+  ensure_inputs(run.decoded.extras.inputs, what);
+  const RunResult& stored = run.decoded.run;
+  if (run.decoded.not_applicable || stored.best_x.empty())
+    throw InputError(what + ": the run has no best point (a study cell not applicable, or a front: use --front)");
+  return {stored.best_x, stored.problem,
+          "best point of " + run.dir.string() + ": " + stored.optimizer_spec + ", seed " + std::to_string(stored.seed) + ", f = " +
+              format_exact(stored.best_f)};
 }
 
 std::vector<double> reference_point(const Problem& problem, const std::string& reference) {

@@ -21,6 +21,14 @@ struct FrontPick {
 };
 FrontPick pick_from_front(const std::string& front_dir, const std::string& pick, const std::string& least);
 
+/// A problem without a point report (a benchmark function): its objectives, f - f* and
+/// constraints at x as text (or one JSON object), after `chosen` when not empty.
+void print_point_value(const Problem& problem, const std::vector<double>& x, const std::string& chosen, bool json, std::ostream& out);
+
+/// The best point of the complete run in `run_path` (its folder or its result.json) and the
+/// run's problem, its plugins and input files checked as for rerun.
+FrontPick best_of_run(const std::string& run_path);
+
 /// The named reference point (the problem's first when `reference` is empty; the box centre if
 /// it has none); InputError naming the reference points for an unknown name.
 std::vector<double> reference_point(const Problem& problem, const std::string& reference);

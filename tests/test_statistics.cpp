@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "analysis/statistics.hpp"
@@ -189,6 +190,19 @@ TEST_CASE("convergence: best-so-far on a grid, runtimes, ERT by hand, ECDF", "[s
   CHECK(t.size() == 51u);
   CHECK(t[5] == Approx(10.0));
   CHECK(t.back() == 1e-8);
+}
+
+TEST_CASE("convergence: an infeasible or infinite best-so-far reaches no target, not even +inf", "[statistics][convergence]") {
+  // A front whose archive never held a feasible point: values +inf (or 0 with a violation).
+  const RunTrace never{{{100, std::numeric_limits<double>::infinity()}, {300, std::numeric_limits<double>::infinity()}}, 400};
+  const RunTrace infeasible{{{100, 0.0, 1.26}, {300, 0.0, 1.16}}, 400};
+  CHECK_FALSE(runtime_to(never, std::numeric_limits<double>::infinity()).has_value());
+  CHECK_FALSE(runtime_to(infeasible, 1.0).has_value());
+  const auto e = expected_runtime({never, never, infeasible}, std::numeric_limits<double>::infinity(), 1);
+  CHECK(e.successes == 0u);
+  CHECK(std::isinf(e.ert));
+  const RunTrace later{{{100, 0.0, 1.0}, {300, 0.5, 0.0}}, 400};  // feasible from 300 on
+  CHECK(runtime_to(later, 1.0) == 300u);
 }
 
 TEST_CASE("ranks: +inf (no feasible point) ranks last and ties, NaN is refused, never an endless loop", "[statistics]") {

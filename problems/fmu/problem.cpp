@@ -227,10 +227,9 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     if (!spec.target.empty()) setup_target();
     make_metric_names();
     cost_ = spec.cost.empty() ? (target_ ? std::string("mse") : spec.controller != "none" ? std::string("iae_setpoint") : std::string()) : spec.cost;
-    if (cost_.empty())
-      throw InputError("problem fmu: cost: give the metric to minimise (cost=final_X, max_X, ...), a target=FILE.csv, or a controller");
-    const auto it = std::find(metric_names_.begin(), metric_names_.end(), cost_);
-    if (it == metric_names_.end() || it == metric_names_.begin())
+    // Without a cost the FMU can be simulated (its outputs shown), not tuned: evaluate refuses.
+    const auto it = cost_.empty() ? metric_names_.begin() : std::find(metric_names_.begin(), metric_names_.end(), cost_);
+    if (!cost_.empty() && (it == metric_names_.end() || it == metric_names_.begin()))
       throw InputError("problem fmu: cost: " + quote_text(cost_) + " is not a metric of this problem (allowed: " +
                        join(std::vector<std::string>(metric_names_.begin() + 1, metric_names_.end())) + ")");
     cost_index_ = static_cast<std::size_t>(it - metric_names_.begin());
@@ -241,9 +240,13 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
   }
 
   std::string name() const override { return "fmu:" + archive_->model().model_name; }
-  double evaluate(std::span<const double> x) const override { return score(x, nullptr, nullptr, nullptr); }
+  double evaluate(std::span<const double> x) const override {
+    require_cost();
+    return score(x, nullptr, nullptr, nullptr);
+  }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
+    if (!request.f.empty()) require_cost();
     pid::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v, nullptr, nullptr); });
   }
   std::vector<double> default_point() const override {
@@ -291,7 +294,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       rep.series = std::move(series);
       for (const auto& l : layout) {
         Figure f{l.name, l.name == "fit" ? "the outputs against the target" : "the FMU's run (" + l.name + ")", l.name, {}, "t", "", false};
-        if (controller_ && l.name != "fit") f.lines = {{"t", "r"}, {"t", "y"}, {"t", "u"}};
+        if (controller_ && l.name != "fit") f.lines = {{"t", "r"}, {"t", "y"}, {"t", "u", true}};
         else
           for (std::size_t c = 1; c < l.channels.size(); ++c) f.lines.push_back({"t", l.channels[c]});
         rep.figures.push_back(std::move(f));
@@ -301,6 +304,12 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
   }
 
  private:
+  void require_cost() const {
+    if (cost_.empty())
+      throw InputError("problem fmu: cost: give the metric to minimise (cost=final_X, max_X, ...; allowed: " +
+                       join(std::vector<std::string>(metric_names_.begin() + 1, metric_names_.end())) +
+                       "), a target=FILE.csv, or a controller (without one, simulate shows the outputs)");
+  }
   struct Observed {
     std::string name;
     fmi2::ValueReference vr;

@@ -138,7 +138,9 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
                       {"tt", c.tt, "back-calculation tracking time (0: none)"},
                       {"integrators", static_cast<double>(integrators_), "the plant's integrators (poles at s = 0)"},
                       {"unstable_poles", static_cast<double>(unstable_), "the plant's poles in the right half plane"},
-                      {"theta", theta_, "the time scale Theta of the grid (docs/lti.md)"}};
+                      {"theta", theta_, "the time scale Theta of the grid (docs/lti.md)"},
+                      {"dt", grid_.dt(), "the sampling step of the loop, s (dt=0: horizon / 2000)"},
+                      {"horizon", grid_.horizon(), "the simulated time of each step response, s (horizon=0: 20 Theta)"}};
     if (with_series && status != "unstable") {
       for (const auto& l : series_layout()) rep.series_names.push_back(l.name);
       rep.series.push_back(std::move(sp_rec.series));
@@ -183,8 +185,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     rep.series.push_back(std::move(nyq));
     auto num = [](double x) { return std::isfinite(x) ? format_exact(std::round(x * 1000.0) / 1000.0) : std::string("inf"); };
     rep.figures = {
-        {"setpoint", "unit set-point step", "setpoint", {{"t", "r"}, {"t", "y"}, {"t", "u"}}, "t", "", false},
-        {"load", "unit load step at the plant input", "load", {{"t", "y"}, {"t", "u"}}, "t", "", false},
+        {"setpoint", "unit set-point step", "setpoint", {{"t", "r"}, {"t", "y"}, {"t", "u", true}}, "t", "", false},
+        {"load", "unit load step at the plant input", "load", {{"t", "y"}, {"t", "u", true}}, "t", "", false},
         {"bode_magnitude", "|L(jw)| in dB: gm " + num(v[4]) + " dB, crossover " + num(v[7]) + " rad/s",
          "frequency", {{"w", "mag_L_db"}, {"w", "zero_db"}}, "w [rad/s]", "dB", false, true},
         {"bode_phase", "arg L(jw): pm " + num(v[5]) + " deg at " + num(v[7]) + " rad/s, delay margin " + num(v[6]) + " s",

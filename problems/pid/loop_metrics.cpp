@@ -30,14 +30,14 @@ std::vector<double> frequency_metrics(double ms, const Margins& m) {
 
 const MetricHelp& step_metric_help() {
   static const MetricHelp m = {
-      {"overshoot", "set-point overshoot, % of the final value"},
-      {"rise_time", "set-point 10-90 % rise time, s"},
-      {"settling_time", "last t outside settle_band of the final value, set-point step, s"},
-      {"iae_setpoint", "sum |r - y| dt, unit set-point step"},
-      {"itae_setpoint", "sum t |r - y| dt, unit set-point step"},
-      {"peak_u", "max |u|, set-point step"},
-      {"iae_load", "sum |y| dt, unit load step at the plant input"},
-      {"peak_load", "max |y|, load step"},
+      {"overshoot", "set-point overshoot, % of the final value (step metrics: of the sampled loop, at t = k dt)"},
+      {"rise_time", "set-point 10-90 % rise time, s (sampled loop)"},
+      {"settling_time", "last t outside settle_band of the final value, set-point step, s (sampled loop)"},
+      {"iae_setpoint", "sum |r - y| dt, unit set-point step (sampled loop)"},
+      {"itae_setpoint", "sum t |r - y| dt, unit set-point step (sampled loop)"},
+      {"peak_u", "max |u|, set-point step (sampled loop)"},
+      {"iae_load", "sum |y| dt, unit load step at the plant input (sampled loop)"},
+      {"peak_load", "max |y|, load step (sampled loop)"},
   };
   return m;
 }

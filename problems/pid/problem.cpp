@@ -263,8 +263,8 @@ PointReport PidProblem::report(std::span<const double> x, std::size_t every, boo
     rep.series.push_back(std::move(freq));
     rep.series.push_back(std::move(nyq));
     rep.figures = {
-        {"load", "unit load step at the process input", "load", {{"t", "y"}, {"t", "u"}}, "t", "", false},
-        {"setpoint", "unit set-point step", "setpoint", {{"t", "r"}, {"t", "y"}, {"t", "u"}}, "t", "", false},
+        {"load", "unit load step at the process input", "load", {{"t", "y"}, {"t", "u", true}}, "t", "", false},
+        {"setpoint", "unit set-point step", "setpoint", {{"t", "r"}, {"t", "y"}, {"t", "u", true}}, "t", "", false},
         {"sensitivity", "|S(jw)| (Ms is its peak) and |L(jw)|", "frequency", {{"w", "abs_S"}, {"w", "abs_L"}}, "w",
          "", false, true},
         {"nyquist", "Nyquist curve L(jw) where |L| <= 3", "nyquist", {{"re_L", "im_L"}}, "Re L", "Im L", true},

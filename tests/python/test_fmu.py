@@ -71,7 +71,8 @@ def test_a_gaintune_pid_around_a_plant_fmu_is_the_same_loop_as_lti(interface, cl
     b = metrics(cli, f"lti:plant={DATA / 'motor_ss.toml'},controller=pid,kp_max=500,ki_max=200,kd_max=100,dt=0.01,horizon=5",
                 *point)["metrics"]
     for k in ("overshoot", "rise_time", "settling_time", "iae_setpoint", "itae_setpoint", "peak_u", "iae_load", "peak_load"):
-        assert a[k] == pytest.approx(b[k], rel=1e-6), k
+        # measured: 9.6e-10 (cs) and 2.6e-7 (me) relative at worst (docs/fmu.md)
+        assert a[k] == pytest.approx(b[k], rel=1e-8 if interface == "cs" else 1e-6), k
 
 
 def test_calibration_to_a_target_recovers_the_parameters(cli, tmp_path):
