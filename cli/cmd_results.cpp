@@ -35,7 +35,7 @@ std::string csv_cell(const ordered_json& v) {
 int run_results(const std::string& dir_text, const std::string& format, const std::string& study, bool traces,
                 std::ostream& out) {
   if (format != "csv" && format != "json") throw InputError("--format: " + quote_text(format) + " not allowed (allowed: csv, json)");
-  const auto dir = std::filesystem::absolute(dir_text);
+  const auto dir = std::filesystem::absolute(dir_text).lexically_normal();
   check_real_directory(dir, "results");
   const SuiteOutput output = read_suite_output(dir, "results");
   if (traces && !study.empty()) throw InputError("--traces: not with --study (a study's rows are its cells)");

@@ -310,7 +310,7 @@ PyResult tune(const ProblemHandle& problem, const OptimizerHandle& optimizer, co
       // A registry problem is rebuilt from its spec exactly as `gaintune tune` builds it.
       results::RunExtras extra;
       res.r = suites::execute_run_result(req, text, problem.python ? problem.p.get() : nullptr, opt.get(), &extra);
-      res.directory = std::filesystem::absolute(*out).string();
+      res.directory = std::filesystem::absolute(*out).lexically_normal().string();
       res.result_json = results::result_json(res.r, extra).dump(1) + "\n";  // the bytes write_run wrote
       res.trace_csv = results::trace_csv(res.r);
     } else {
@@ -669,7 +669,7 @@ void bind_suites(py::module_& m) {
       std::ostringstream text;
       const int status = suites::run_suite(suite, o, text);
       if (status != 0) throw std::runtime_error("run_suite: the runner exited with status " + std::to_string(status));
-      return std::filesystem::absolute(o.out.empty() ? suite.output : o.out).string();
+      return std::filesystem::absolute(o.out.empty() ? suite.output : o.out).lexically_normal().string();
     });
   }, py::arg("path"), py::arg("out") = py::none(), py::arg("resume") = true, py::arg("threads") = 0, py::arg("pool") = 16,
      py::arg("quiet") = false);
@@ -684,7 +684,7 @@ void bind_suites(py::module_& m) {
     std::string text;
     {
       py::gil_scoped_release release;
-      const auto abs = std::filesystem::absolute(dir);
+      const auto abs = std::filesystem::absolute(dir).lexically_normal();
       check_real_directory(abs, "results");
       const suites::SuiteOutput output = suites::read_suite_output(abs, "results");
       if (traces) text = rows_json(suites::trace_rows(output));

@@ -127,13 +127,13 @@ analysis::RunRecord suite_run_record(const results::StoredResult& result, const 
 
 int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,
                std::ostream& out) {
-  const auto dir = std::filesystem::absolute(dir_text);
+  const auto dir = std::filesystem::absolute(dir_text).lexically_normal();
   check_real_directory(dir, "report");
   DeclaredSuite declared = read_declared(dir);
   auto& cfg = declared.config;
   const auto& runs = declared.runs;
   const std::size_t skipped = declared.declared - runs.size();
-  const auto report_dir = out_text.empty() ? dir / "report" : std::filesystem::absolute(out_text);
+  const auto report_dir = out_text.empty() ? dir / "report" : std::filesystem::absolute(out_text).lexically_normal();
   ensure_directory(report_dir, "--out");
   if (!quiet)
     std::fprintf(stderr, "report: %zu of %zu declared runs complete, statistics...\n", runs.size(), declared.declared);
@@ -157,7 +157,7 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     for (const char* f : {"_convergence.png", "_ecdf.png", "_final.png", "_attainment.png", "_eafdiff.png", "_parallel.png"})
       names.push_back("p" + std::to_string(i) + f);
   for (const auto& n : names) check_output_file(report_dir / n, "--out");
-  if (!ioh.empty()) ensure_directory(std::filesystem::absolute(ioh), "--ioh");
+  if (!ioh.empty()) ensure_directory(std::filesystem::absolute(ioh).lexically_normal(), "--ioh");
   remove_stale_staging(report_dir);
   // The report is built in a private staging directory and installed file by file at the end
   // (util/files.hpp, install_staged): the plot scripts never write into report_dir.
@@ -188,8 +188,8 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
   install_staged(stage, report_dir, "--out");
   cleanup.p.clear();
   if (!ioh.empty()) {
-    analysis::write_ioh(runs, std::filesystem::absolute(ioh));
-    out << "IOHprofiler data: " << std::filesystem::absolute(ioh).string() << " (" << runs.size() << " runs)\n";
+    analysis::write_ioh(runs, std::filesystem::absolute(ioh).lexically_normal());
+    out << "IOHprofiler data: " << std::filesystem::absolute(ioh).lexically_normal().string() << " (" << runs.size() << " runs)\n";
   }
   out << "report: " << (report_dir / "report.html").string() << " (" << doc.figures() << " figures, " << doc.tables()
       << " tables; numbers in report.json, text in report.md)\n";

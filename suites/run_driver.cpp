@@ -47,7 +47,7 @@ RunResult execute_run_result(const RunRequest& req, std::ostream& out, const Pro
   ro.run = req.run;
   ro.max_memory_bytes = max_memory;
   check_run(problem, optimizer, budget, ro.max_memory_bytes);  // a refused run creates no directory
-  const auto out_dir = std::filesystem::absolute(req.out);
+  const auto out_dir = std::filesystem::absolute(req.out).lexically_normal();
   check_new_run_directory(out_dir);
   RunDirectory unit(out_dir, "--out");  // created and locked before the run: fail fast, not after it
   check_new_run_directory(out_dir);     // again under the lock: another process may have finished one

@@ -191,7 +191,7 @@ nlohmann::json suite_manifest(const Suite& suite, const RunnerOptions& options, 
                               const SuiteCounts& counts, const std::string& started) {
   return {{"format", "gaintune-suite-manifest/1"},
                              {"suite", suite.name},
-                             {"suite_file", std::filesystem::absolute(suite.path).string()},
+                             {"suite_file", std::filesystem::absolute(suite.path).lexically_normal().string()},
                              {"suite_hash_fnv1a64", hash},
                              {"git_revision", GAINTUNE_GIT_REVISION},
                              {"versions", versions_json()},
@@ -214,7 +214,7 @@ nlohmann::json suite_manifest(const Suite& suite, const RunnerOptions& options, 
 
 int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& out) {
   const Ranks ranks;
-  const auto out_dir = std::filesystem::absolute(options.out.empty() ? suite.output : options.out);
+  const auto out_dir = std::filesystem::absolute(options.out.empty() ? suite.output : options.out).lexically_normal();
   const std::string hash = fnv1a_hex(suite.text);
   const auto stored = out_dir / "suite.toml";
   // Rank 0 checks and prepares the directory; the others wait for its verdict.

@@ -65,4 +65,27 @@ expect2 "plugin '.*bad_twice.so': problem 'twin' is registered twice$" --plugin 
 "$gaintune" --plugin "$plugin" tune --problem misbehave --optimizer cmaes --budget 200 --out "$out/ok" --quiet > /dev/null \
   || fail "a behaving plugin problem failed"
 [ -f "$out/ok/COMPLETE" ] || fail "no COMPLETE"
+# A plugin replaced between a suite's runs: --resume refuses it, naming the file.
+mkdir -p "$out/replaced"
+cp "$plugin" "$out/replaced/p.so"
+cat > "$out/replaced/s.toml" <<TOML
+name = "s"
+output = "out"
+budget = 20
+seeds = 2
+plugins = ["p.so"]
+[[problems]]
+spec = "misbehave"
+[[optimizers]]
+name = "random"
+TOML
+"$gaintune" run "$out/replaced/s.toml" --quiet > /dev/null 2>&1 || fail "the suite with a copied plugin"
+run=$(dirname "$(find "$out/replaced/out" -name result.json | head -1)")
+rm -rf "$run"
+printf 'x' >> "$out/replaced/p.so"  # still a loadable library, another file
+msg=$("$gaintune" run "$out/replaced/s.toml" --resume --quiet 2>&1); rc=$?
+[ $rc = 2 ] || fail "resume with a replaced plugin: exit $rc ($msg)"
+printf '%s\n' "$msg" | grep -q "the plugin '.*p.so' has changed since the run" || fail "resume with a replaced plugin: $msg"
+[ ! -e "$run" ] || fail "resume with a replaced plugin ran the removed run again"
+echo "ok: $msg"
 echo "plugin boundary: every case as documented"

@@ -406,7 +406,7 @@ TEST_CASE("bad input, table-driven: exit 2, one line naming the item, nothing al
       {{"simulate", "--every", "-1", "--out", f}, "--every: '-1' is not an integer in [1, 1000000000]"},
       {{"simulate", "--every", "99999999999999999999", "--out", f}, "--every: '99999999999999999999' outside"},
       {{"simulate", "--problem", "pvtol:horizon=0.0015", "--out", f}, "is not a whole number of steps"},
-      {{"simulate", "--problem", "sphere", "--out", f}, "offers no point report"},
+      {{"simulate", "--problem", "sphere", "--out", f}, "has no time series or figures (--points, --out, --series, --figures need a closed loop"},
       {{"simulate", "--reference", "table9", "--out", f}, "--reference: unknown 'table9' (allowed: table1)"},
       // pid: plant parameters out of range, a delay that is not whole steps, Ms_max <= 1, a short horizon
       {{"simulate", "--problem", "pid:plant=fotd,T=0", "--out", f}, "problem pid: option 'T': 0 not allowed (allowed: [0.001, 10000])"},
