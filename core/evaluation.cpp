@@ -7,7 +7,9 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "core/parse.hpp"
 
 namespace gaintune {
 
@@ -61,9 +63,15 @@ void EvaluationContext::check_inside(std::span<const double> x) const {
 }
 
 void EvaluationContext::record(std::span<const double> x, double f, double v) {
+  // Problems promise finite values (docs/extending.md, "Values a problem returns"); one that
+  // breaks it stops the run here, the one place every evaluation passes, before anything
+  // unreadable (a null best_f, an inf in trace.csv) could be written. (A front's objective may
+  // be +inf, a metric that does not exist at the point: its archive and hypervolume handle it.)
+  if (!std::isfinite(f) && (std::isnan(f) || problem_.objective_count() == 1))
+    throw InputError("problem " + quote_text<200>(problem_.spec()) + ": an evaluation returned " + format_exact(f) +
+                     "; a problem returns finite values (a finite penalty for a failed evaluation: docs/extending.md)");
   ++evals_;
-  // NaN never becomes the best (problems promise finite values; this is a second line). The
-  // first point is the best whatever its violation.
+  // The first point is the best whatever its violation.
   if (!best_x_.empty() ? feasibility_better(f, v, best_f_, best_v_) : !std::isnan(f)) {
     best_f_ = f;
     best_v_ = v;

@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <limits>
 #include <cmath>
 #include <chrono>
 #include <memory>
@@ -307,6 +309,30 @@ TEST_CASE("an exception inside a batch: the lowest index's, rethrown the same wi
     ro.threads = threads;
     CHECK_THROWS_WITH(minimize(all, *opt, Budget{100, std::nullopt, std::nullopt}, ro), "model error");
   }
+}
+
+TEST_CASE("a problem returning NaN or inf stops the run with one line, whatever the optimizer", "[core][evaluation]") {
+  // The evaluation context is the one place every evaluation passes (docs/extending.md, "Values
+  // a problem returns"): no null best_f, no inf in a trace, however the optimizer evaluates.
+  class NonFinite final : public Problem {
+   public:
+    explicit NonFinite(double v, int after) : v_(v), after_(after) {}
+    std::string name() const override { return "non-finite"; }
+    const Bounds& bounds() const override { return b_; }
+    double evaluate(std::span<const double> x) const override { return count_++ < after_ ? x[0] : v_; }
+    Bounds b_{{0.0, 0.0}, {1.0, 1.0}};
+    double v_;
+    int after_;
+    mutable std::atomic<int> count_{0};
+  };
+  for (const char* name : {"random", "cmaes", "pso", "fofa", "nlopt:LN_BOBYQA"})
+    for (double v : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()})
+      for (int after : {0, 7}) {
+        INFO(name << " " << v << " after " << after);
+        const NonFinite p(v, after);
+        auto opt = OptimizerRegistry::global().make(name);
+        CHECK_THROWS_AS(minimize(p, *opt, Budget{60, std::nullopt, std::nullopt}, RunOptions{}), InputError);
+      }
 }
 
 TEST_CASE("a time limit holds inside a batch of long evaluations", "[core][evaluation][time]") {
