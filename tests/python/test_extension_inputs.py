@@ -183,3 +183,24 @@ def test_suite_paths_are_taken_from_the_suite_folder(cli, tmp_path, de_plugin):
     rerun = run("rerun", str(next(out.rglob("result.json")).parent), "--out", str(tmp_path / "again"), "--quiet")
     assert rerun.returncode == 0, rerun.stderr
     assert "/../" not in p.stdout
+
+
+def test_a_simulate_study_whose_series_exceed_a_cell_file_is_refused_not_written(cli, tmp_path):
+    # 3 seeds x 2 plants, each point's set-point series 1e6 samples x 3 channels: 1.8e7 values,
+    # more than a cell file may hold (docs/experiments.md, "Input files", limits): refused while the
+    # points are simulated, naming the values; the runs stay; every=100 fits and is written.
+    suite = tmp_path / "s.toml"
+    text = ('name = "s"\noutput = "out"\nbudget = 20\nseeds = 3\n[[problems]]\nlabel = "p"\n'
+            'spec = "lti:num=1,den=1+3+3+1,dt=0.001,horizon=1000"\n[[optimizers]]\nname = "random"\n'
+            '[[studies]]\nlabel = "long"\nkind = "simulate"\nproblems = ["p"]\nseries = "setpoint"\nEVERY'
+            'channels = ["t", "y", "u"]\nvary.settle_band = [0.02, 0.05]\n')
+    suite.write_text(text.replace("EVERY", ""))
+    p = cli("run", str(suite), "--quiet", check=False)
+    assert p.returncode == 2, p.stderr
+    assert "study 'long': its series hold more than" in p.stderr and "raise every=" in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
+    assert not list((tmp_path / "out").rglob("cell.json"))
+    assert len(list((tmp_path / "out").rglob("result.json"))) == 3  # the runs are kept
+    suite.write_text(text.replace("EVERY", "every = 100\n"))
+    cli("run", str(suite), "--resume", "--quiet")
+    assert len(list((tmp_path / "out").rglob("cell.json"))) == 2
