@@ -21,6 +21,7 @@ add_library(gaintune_problems SHARED
   pvtol/dispatch.cpp
   pvtol/report.cpp
   benchmarks/bbob.cpp
+  benchmarks/bbob_functions.cpp
   benchmarks/textbook.cpp
   benchmarks/constrained.cpp
   benchmarks/multiobjective.cpp

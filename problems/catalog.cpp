@@ -30,14 +30,14 @@ struct BbobParams {
   int f = 1, dim = 10, instance = 1;
   static const OptionTable<BbobParams>& table() {
     static const auto t = OptionTable<BbobParams>("problem bbob")
-                              .integer("f", &BbobParams::f, 1, 24, "function: 1, 2, 3, 8, 9, 10 or 15")
-                              .integer("dim", &BbobParams::dim, 2, 200, "dimension")
-                              .integer("instance", &BbobParams::instance, 1, 100000, "instance (seeds xopt, fopt, rotations)");
+                              .integer("f", &BbobParams::f, 1, 24, "function 1..24 (docs/bbob.md): separable 1-5, moderate 6-9, ill-conditioned 10-14, multimodal 15-19, weakly structured 20-24")
+                              .integer("dim", &BbobParams::dim, 2, 200, "dimension (COCO's suite: 2, 3, 5, 10, 20, 40)")
+                              .integer("instance", &BbobParams::instance, 1, 100000, "instance (COCO's seeding: xopt, fopt, rotations; the 2009 set 1-15, today's 1-5, 101-110)");
     return t;
   }
 };
 
-const ProblemRegistrar bbob_entry{{"bbob", "COCO BBOB noiseless f1, f2, f3, f8, f9, f10, f15 on [-5, 5]^D",
+const ProblemRegistrar bbob_entry{{"bbob", "COCO's 24 BBOB noiseless functions on [-5, 5]^D, equal to COCO's code (docs/bbob.md)",
                                    BbobParams::table().schema(), [](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Problem> {
                                      BbobParams p;
                                      BbobParams::table().set_all(p, kvs);

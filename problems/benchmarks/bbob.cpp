@@ -1,9 +1,12 @@
+// The BBOB2009 pseudo-random machinery and each function's instance data, as COCO builds them
+// (src/suite_bbob_legacy_code.c and the *_bbob_problem_allocate functions of src/f_*.c); the
+// evaluations are in bbob_functions.cpp. docs/bbob.md.
 #include "problems/benchmarks/bbob.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
+#include <numeric>
 
 #include "core/error.hpp"
 
@@ -16,68 +19,33 @@ void lcg_step(long long& seed) {
   if (seed < 0) seed += 2147483647;
 }
 
-// The transforms, written as COCO evaluates them (the order of operations matters at 1e-12).
-void oscillate(std::vector<double>& x) {
-  constexpr double alpha = 0.1;
-  for (double& v : x) {
-    if (v > 0.0) {
-      const double t = std::log(v) / alpha;
-      v = std::pow(std::exp(t + 0.49 * (std::sin(t) + std::sin(0.79 * t))), alpha);
-    } else if (v < 0.0) {
-      const double t = std::log(-v) / alpha;
-      v = -std::pow(std::exp(t + 0.49 * (std::sin(0.55 * t) + std::sin(0.31 * t))), alpha);
-    }
-  }
+using Rows = std::vector<std::vector<double>>;
+
+std::vector<double> flat(const Rows& m) {
+  std::vector<double> out;
+  for (const auto& row : m) out.insert(out.end(), row.begin(), row.end());
+  return out;
 }
 
-void asymmetric(std::vector<double>& x, double beta) {
-  const double n = static_cast<double>(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (x[i] > 0.0) {
-      const double exponent = 1.0 + ((beta * static_cast<double>(i)) / (n - 1.0)) * std::sqrt(x[i]);
-      x[i] = std::pow(x[i], exponent);
-    }
-  }
+/// rot1 diag(base^(k / (D - 1))) rot2, summed as COCO does (f6, f13, f15, f16, f23).
+std::vector<double> sandwich(const Rows& rot1, const Rows& rot2, double base, std::size_t dim) {
+  std::vector<double> M(dim * dim, 0.0);
+  for (std::size_t i = 0; i < dim; ++i)
+    for (std::size_t j = 0; j < dim; ++j)
+      for (std::size_t k = 0; k < dim; ++k) {
+        const double exponent = 1.0 * static_cast<double>(static_cast<int>(k)) / (static_cast<double>(dim) - 1.0);
+        M[i * dim + j] += rot1[i][k] * std::pow(base, exponent) * rot2[k][j];
+      }
+  return M;
 }
 
-void conditioning(std::vector<double>& x, double alpha) {
-  const double n = static_cast<double>(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] *= std::pow(alpha, 0.5 * static_cast<double>(i) / (n - 1.0));
-}
-
-std::vector<double> affine(const std::vector<std::vector<double>>& M, const std::vector<double>& x, double b) {
-  std::vector<double> y(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    y[i] = b;
-    for (std::size_t j = 0; j < x.size(); ++j) y[i] += x[j] * M[i][j];
-  }
-  return y;
-}
-
-double ellipsoid_raw(const std::vector<double>& x) {
-  const double n = static_cast<double>(x.size());
-  double r = x[0] * x[0];
-  for (std::size_t i = 1; i < x.size(); ++i) r += std::pow(1.0e6, static_cast<double>(i) / (n - 1.0)) * x[i] * x[i];
-  return r;
-}
-
-double rastrigin_raw(const std::vector<double>& x) {
-  double s1 = 0.0, s2 = 0.0;
-  for (double v : x) {
-    s1 += std::cos(2.0 * std::numbers::pi * v);
-    s2 += v * v;
-  }
-  return 10.0 * (static_cast<double>(x.size()) - s1) + s2;
-}
-
-double rosenbrock_raw(const std::vector<double>& x) {
-  double s1 = 0.0, s2 = 0.0;
-  for (std::size_t i = 0; i + 1 < x.size(); ++i) {
-    const double c1 = x[i] * x[i] - x[i + 1], c2 = 1.0 - x[i];
-    s1 += c1 * c1;
-    s2 += c2 * c2;
-  }
-  return 100.0 * s1 + s2;
+/// The order of 0..n-1 that sorts `values` ascending (COCO's qsort of value/index pairs; the
+/// values are distinct draws).
+std::vector<std::size_t> sorted_order(const std::vector<double>& values, std::size_t n) {
+  std::vector<std::size_t> idx(n);
+  std::iota(idx.begin(), idx.end(), std::size_t{0});
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  return idx;
 }
 
 }  // namespace
@@ -147,92 +115,243 @@ double compute_fopt(int function, int instance) {
   return std::min(1000.0, std::max(-1000.0, std::floor(100.0 * 100.0 * g1 / g2 + 0.5) / 100.0));
 }
 
-BbobFunction::BbobFunction(int function, std::size_t dim, int instance)
-    : function_(function), instance_(instance), dim_(dim) {
-  if (function != 1 && function != 2 && function != 3 && function != 8 && function != 9 && function != 10 &&
-      function != 15)
-    throw InputError("bbob: f=" + std::to_string(function) + " not implemented (allowed: 1, 2, 3, 8, 9, 10, 15)");
-  if (dim < 2 || dim > 200) throw InputError("bbob: dim=" + std::to_string(dim) + " outside [2, 200]");
-  if (instance < 1) throw InputError("bbob: instance must be >= 1");
+const char* function_group(int f) {
+  if (f <= 5) return "separable";
+  if (f <= 9) return "moderate";
+  if (f <= 14) return "ill-conditioned";
+  if (f <= 19) return "multimodal";
+  return "weakly structured";
+}
+
+const char* function_name(int f) {
+  static const char* const names[] = {"Sphere",
+                                      "Ellipsoid separable",
+                                      "Rastrigin separable",
+                                      "Bueche-Rastrigin",
+                                      "Linear slope",
+                                      "Attractive sector",
+                                      "Step ellipsoid",
+                                      "Rosenbrock original",
+                                      "Rosenbrock rotated",
+                                      "Ellipsoid",
+                                      "Discus",
+                                      "Bent cigar",
+                                      "Sharp ridge",
+                                      "Sum of different powers",
+                                      "Rastrigin",
+                                      "Weierstrass",
+                                      "Schaffer F7, condition 10",
+                                      "Schaffer F7, condition 1000",
+                                      "Griewank-Rosenbrock F8F2",
+                                      "Schwefel x*sin(x)",
+                                      "Gallagher 101 peaks",
+                                      "Gallagher 21 peaks",
+                                      "Katsuura",
+                                      "Lunacek bi-Rastrigin"};
+  return f >= 1 && f <= 24 ? names[f - 1] : "?";
+}
+
+BbobFunction::BbobFunction(int function, std::size_t dim, int instance) : function_(function), instance_(instance), dim_(dim) {
+  if (function < 1 || function > 24) throw InputError("problem bbob: f=" + std::to_string(function) + " not allowed (allowed: 1..24)");
+  if (dim < 2 || dim > kMaxDim)
+    throw InputError("problem bbob: dim=" + std::to_string(dim) + " not allowed (allowed: 2.." + std::to_string(kMaxDim) + ")");
+  if (instance < 1) throw InputError("problem bbob: instance=" + std::to_string(instance) + " not allowed (allowed: >= 1)");
   bounds_.lower.assign(dim, -5.0);
   bounds_.upper.assign(dim, 5.0);
-  const long rseed = function + 10000L * instance;
+  // COCO's seeds: f4 and f18 share f3's and f17's (suite_bbob.c).
+  rseed_ = (function == 4 ? 3 : function == 18 ? 17 : function) + 10000L * instance;
   fopt_ = compute_fopt(function, instance);
-  xopt_ = compute_xopt(rseed, dim);
-  factor_ = std::max(1.0, std::sqrt(static_cast<double>(dim)) / 8.0);
-  if (function == 8) {
-    for (double& v : xopt_) v *= 0.75;
-  } else if (function == 9) {
-    R_ = rotation(rseed, dim);
-    M_ = R_;
-    for (auto& row : M_)
-      for (double& v : row) v *= factor_;
-    // z = M x + 0.5 = 1 at x = R^T 1 / (2 factor).
-    for (std::size_t j = 0; j < dim; ++j) {
-      xopt_[j] = 0.0;
-      for (std::size_t i = 0; i < dim; ++i) xopt_[j] += R_[i][j] * 0.5 / factor_;
-    }
-  } else if (function == 10) {
-    R_ = rotation(rseed + 1000000, dim);
-  } else if (function == 15) {
-    R_ = rotation(rseed + 1000000, dim);
-    const auto Q = rotation(rseed, dim);
-    M_.assign(dim, std::vector<double>(dim, 0.0));
-    const double n = static_cast<double>(dim);
-    for (std::size_t i = 0; i < dim; ++i)
-      for (std::size_t j = 0; j < dim; ++j)
-        for (std::size_t k = 0; k < dim; ++k)
-          M_[i][j] += R_[i][k] * std::pow(std::sqrt(10.0), static_cast<double>(k) / (n - 1.0)) * Q[k][j];
+  set_up();
+  if (minimizer_.empty()) minimizer_ = xopt_;
+  best_value_ = fopt_;
+  if (function == 20) {
+    // COCO's best_value: the raw function at its own optimum 420.96874633 (not exactly 0).
+    const double z = 420.96874633;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < dim; ++i) sum += z * std::sin(std::sqrt(std::fabs(z)));
+    best_value_ = 0.01 * (0.0 + 418.9828872724339 - sum / static_cast<double>(dim)) + fopt_;
+  } else if (function == 21 || function == 22) {
+    double a[kMaxDim];
+    best_value_ = gallagher(minimizer_.data(), a) + fopt_;
   }
   Capabilities caps;
-  caps.known_optimum = fopt_;
-  caps.known_minimizer = xopt_;
+  caps.known_optimum = best_value_;
+  caps.known_minimizer = minimizer_;
   caps.residuals = residual_size();
   declare(std::move(caps));
+}
+
+void BbobFunction::set_up() {
+  const std::size_t dim = dim_;
+  const double n = static_cast<double>(dim);
+  const long rseed = rseed_;
+  factor_ = std::max(1.0, std::sqrt(n) / 8.0);
+  switch (function_) {
+    case 1: case 2: case 3: case 5: case 11: case 14: xopt_ = compute_xopt(rseed, dim); break;
+    default: break;
+  }
+  switch (function_) {
+    case 4:
+      xopt_ = compute_xopt(rseed, dim);
+      for (std::size_t i = 0; i < dim; i += 2) xopt_[i] = std::fabs(xopt_[i]);
+      break;
+    case 5:  // the optimum on the boundary, on xopt's side; s_i its slope
+      minimizer_.resize(dim);
+      signs_.resize(dim);
+      for (std::size_t i = 0; i < dim; ++i) {
+        minimizer_[i] = xopt_[i] < 0.0 ? -5.0 : 5.0;
+        const double exponent = static_cast<double>(i) / (n - 1.0);
+        signs_[i] = minimizer_[i] > 0.0 ? std::pow(std::sqrt(100.0), exponent) : -std::pow(std::sqrt(100.0), exponent);
+      }
+      break;
+    case 6:
+      xopt_ = compute_xopt(rseed, dim);
+      M_ = sandwich(rotation(rseed + 1000000, dim), rotation(rseed, dim), std::sqrt(10.0), dim);
+      break;
+    case 7:
+      xopt_ = compute_xopt(rseed, dim);
+      R_ = flat(rotation(rseed + 1000000, dim));
+      Q_ = flat(rotation(rseed, dim));
+      break;
+    case 8:
+      xopt_ = compute_xopt(rseed, dim);
+      for (double& v : xopt_) v *= 0.75;
+      break;
+    case 9: {
+      const auto R = rotation(rseed, dim);
+      R_ = flat(R);
+      M_ = R_;
+      for (double& v : M_) v *= factor_;
+      // z = M x + 0.5 = 1 at x = R^T 1 / (2 factor).
+      xopt_.assign(dim, 0.0);
+      for (std::size_t j = 0; j < dim; ++j)
+        for (std::size_t i = 0; i < dim; ++i) xopt_[j] += R[i][j] * 0.5 / factor_;
+      break;
+    }
+    case 10: case 11: case 14:
+      if (xopt_.empty()) xopt_ = compute_xopt(rseed, dim);
+      R_ = flat(rotation(rseed + 1000000, dim));
+      break;
+    case 12:  // its xopt from the rotation's seed (COCO's f_bent_cigar.c)
+      xopt_ = compute_xopt(rseed + 1000000, dim);
+      R_ = flat(rotation(rseed + 1000000, dim));
+      break;
+    case 13: case 23:
+      xopt_ = compute_xopt(rseed, dim);
+      M_ = sandwich(rotation(rseed + 1000000, dim), rotation(rseed, dim), function_ == 13 ? std::sqrt(10.0) : std::sqrt(100.0), dim);
+      break;
+    case 15: {
+      xopt_ = compute_xopt(rseed, dim);
+      const auto R = rotation(rseed + 1000000, dim);
+      R_ = flat(R);
+      M_ = sandwich(R, rotation(rseed, dim), std::sqrt(10.0), dim);
+      break;
+    }
+    case 16: {
+      xopt_ = compute_xopt(rseed, dim);
+      const auto R = rotation(rseed + 1000000, dim);
+      R_ = flat(R);
+      M_ = sandwich(R, rotation(rseed, dim), 1.0 / std::sqrt(100.0), dim);
+      weierstrass_a_.resize(12);
+      weierstrass_b_.resize(12);
+      for (std::size_t i = 0; i < 12; ++i) {
+        weierstrass_a_[i] = std::pow(0.5, static_cast<double>(i));
+        weierstrass_b_[i] = std::pow(3., static_cast<double>(i));
+        weierstrass_f0_ += weierstrass_a_[i] * std::cos(2 * std::numbers::pi * weierstrass_b_[i] * 0.5);
+      }
+      break;
+    }
+    case 17: case 18: {
+      xopt_ = compute_xopt(rseed, dim);
+      R_ = flat(rotation(rseed + 1000000, dim));
+      const auto Q = rotation(rseed, dim);
+      const double conditioning = function_ == 17 ? 10.0 : 1000.0;
+      M_.resize(dim * dim);
+      for (std::size_t i = 0; i < dim; ++i)
+        for (std::size_t j = 0; j < dim; ++j) {
+          const double exponent = 1.0 * static_cast<double>(static_cast<int>(i)) / (n - 1.0);
+          M_[i * dim + j] = Q[i][j] * std::pow(std::sqrt(conditioning), exponent);
+        }
+      break;
+    }
+    case 19: {
+      auto R = rotation(rseed, dim);
+      for (auto& row : R)
+        for (double& v : row) v *= factor_;
+      M_ = flat(R);
+      minimizer_.assign(dim, 0.0);
+      for (std::size_t j = 0; j < dim; ++j) {
+        double tmp = 0.0;
+        for (std::size_t i = 0; i < dim; ++i) tmp += R[i][j];
+        minimizer_[j] = tmp / (2. * factor_);
+      }
+      xopt_ = minimizer_;
+      break;
+    }
+    case 20: {
+      const auto u = unif(dim, rseed);
+      xopt_.resize(dim);
+      signs_.resize(dim);
+      for (std::size_t i = 0; i < dim; ++i) {
+        xopt_[i] = (u[i] < 0.5 ? -1 : 1) * 0.5 * 4.2096874637;
+        signs_[i] = u[i] < 0.5 ? -1.0 : 1.0;  // x_hat (transform_vars_x_hat draws the same numbers)
+      }
+      break;
+    }
+    case 21: case 22: {
+      peaks_ = function_ == 21 ? 101 : 21;
+      const double b = function_ == 21 ? 10. : 9.8, c = function_ == 21 ? 5. : 4.9;
+      const double maxcondition = 1000., maxcondition1 = function_ == 21 ? std::sqrt(1000.) : 1000.;
+      const double fit0 = 1.1, fit1 = 9.1;
+      const auto R = rotation(rseed, dim);
+      R_ = flat(R);
+      const auto perm = sorted_order(unif(peaks_ - 1, rseed), peaks_ - 1);
+      std::vector<double> condition(peaks_);
+      peak_values_.assign(peaks_, 0.0);
+      condition[0] = maxcondition1;
+      peak_values_[0] = 10;
+      for (std::size_t i = 1; i < peaks_; ++i) {
+        condition[i] = std::pow(maxcondition, static_cast<double>(perm[i - 1]) / static_cast<double>(peaks_ - 2));
+        peak_values_[i] = static_cast<double>(i - 1) / static_cast<double>(peaks_ - 2) * (fit1 - fit0) + fit0;
+      }
+      arr_scales_.assign(peaks_ * dim, 0.0);
+      for (std::size_t i = 0; i < peaks_; ++i) {
+        const auto order = sorted_order(unif(dim, rseed + static_cast<long>(1000 * i)), dim);
+        for (std::size_t j = 0; j < dim; ++j)
+          arr_scales_[i * dim + j] = std::pow(condition[i], static_cast<double>(order[j]) / static_cast<double>(dim - 1) - 0.5);
+      }
+      const auto r = unif(dim * peaks_, rseed);
+      constexpr double scale = 0.8;  // optima in [-4, 4] (bbob; the boxed suite's 1.0 is not ours)
+      xopt_.resize(dim);
+      x_local_.assign(dim * peaks_, 0.0);
+      for (std::size_t i = 0; i < dim; ++i) {
+        xopt_[i] = scale * (b * r[i] - c);
+        for (std::size_t j = 0; j < peaks_; ++j) {
+          double v = 0.0;
+          for (std::size_t k = 0; k < dim; ++k) v += R[i][k] * (b * r[j * dim + k] - c);
+          x_local_[i * peaks_ + j] = j == 0 ? v * scale : v;
+        }
+      }
+      break;
+    }
+    case 24: {
+      const auto g = gauss(dim, rseed);
+      xopt_.resize(dim);
+      for (std::size_t i = 0; i < dim; ++i) xopt_[i] = g[i] < 0.0 ? -0.5 * 2.5 : 0.5 * 2.5;
+      R_ = flat(rotation(rseed + 1000000, dim));
+      Q_ = flat(rotation(rseed, dim));
+      break;
+    }
+    default: break;
+  }
 }
 
 std::string BbobFunction::name() const {
   return "bbob:f=" + std::to_string(function_) + ",dim=" + std::to_string(dim_) + ",instance=" + std::to_string(instance_);
 }
 
-double BbobFunction::evaluate(std::span<const double> x) const { return evaluate_unbounded(x); }
-
-double BbobFunction::evaluate_unbounded(std::span<const double> xin) const {
-  std::vector<double> z(xin.begin(), xin.end());
-  switch (function_) {
-    case 1: {
-      double r = 0.0;
-      for (std::size_t i = 0; i < dim_; ++i) r += (z[i] - xopt_[i]) * (z[i] - xopt_[i]);
-      return r + fopt_;
-    }
-    case 2:
-      for (std::size_t i = 0; i < dim_; ++i) z[i] -= xopt_[i];
-      oscillate(z);
-      return ellipsoid_raw(z) + fopt_;
-    case 3:
-      for (std::size_t i = 0; i < dim_; ++i) z[i] -= xopt_[i];
-      oscillate(z);
-      asymmetric(z, 0.2);
-      conditioning(z, 10.0);
-      return rastrigin_raw(z) + fopt_;
-    case 8:
-      for (std::size_t i = 0; i < dim_; ++i) z[i] = factor_ * (z[i] - xopt_[i]) + 1.0;
-      return rosenbrock_raw(z) + fopt_;
-    case 9:
-      return rosenbrock_raw(affine(M_, z, 0.5)) + fopt_;
-    case 10:
-      for (std::size_t i = 0; i < dim_; ++i) z[i] -= xopt_[i];
-      z = affine(R_, z, 0.0);
-      oscillate(z);
-      return ellipsoid_raw(z) + fopt_;
-    case 15:
-      for (std::size_t i = 0; i < dim_; ++i) z[i] -= xopt_[i];
-      z = affine(R_, z, 0.0);
-      oscillate(z);
-      asymmetric(z, 0.2);
-      return rastrigin_raw(affine(M_, z, 0.0)) + fopt_;
-  }
-  return 0.0;
+std::vector<NamedPoint> BbobFunction::reference_points() const {
+  return {{"xopt", "COCO's optimum of this instance (f = f_opt)", minimizer_}};
 }
 
 std::size_t BbobFunction::residual_size() const {
@@ -249,15 +368,15 @@ void BbobFunction::evaluate_point(std::span<const double> x, const PointRequest&
 
 void BbobFunction::residual_vector(std::span<const double> x, std::span<double> r) const {
   // 1/2 |r|^2 = (f - fopt) / 2: a monotone surrogate of f.
-  std::vector<double> z(x.begin(), x.end());
+  double z[kMaxDim];
   if (function_ == 1) {
-    for (std::size_t i = 0; i < dim_; ++i) r[i] = z[i] - xopt_[i];
+    for (std::size_t i = 0; i < dim_; ++i) r[i] = x[i] - xopt_[i];
     return;
   }
   if (function_ == 8)
-    for (std::size_t i = 0; i < dim_; ++i) z[i] = factor_ * (z[i] - xopt_[i]) + 1.0;
+    for (std::size_t i = 0; i < dim_; ++i) z[i] = factor_ * (x[i] - xopt_[i]) + 1.0;
   else if (function_ == 9)
-    z = affine(M_, z, 0.5);
+    affine(M_, x.data(), z, 0.5);
   else
     throw std::logic_error("problem '" + name() + "' offers no residuals");
   for (std::size_t i = 0; i + 1 < dim_; ++i) {
