@@ -22,6 +22,7 @@ add_library(gaintune_problems SHARED
   pvtol/report.cpp
   benchmarks/bbob.cpp
   benchmarks/bbob_functions.cpp
+  benchmarks/bbob_biobj.cpp
   benchmarks/textbook.cpp
   benchmarks/constrained.cpp
   benchmarks/multiobjective.cpp

@@ -4,6 +4,7 @@
 // with its own registrar; no core file changes.
 #include "core/registry.hpp"
 #include "problems/benchmarks/bbob.hpp"
+#include "problems/benchmarks/bbob_biobj.hpp"
 #include "problems/benchmarks/constrained.hpp"
 #include "problems/benchmarks/multiobjective.hpp"
 #include "problems/benchmarks/textbook.hpp"
@@ -44,6 +45,25 @@ const ProblemRegistrar bbob_entry{{"bbob", "COCO's 24 BBOB noiseless functions o
                                      return std::make_unique<bbob::BbobFunction>(p.f, static_cast<std::size_t>(p.dim),
                                                                                   p.instance);
                                    }}};
+
+struct BiobjParams {
+  int f = 1, dim = 10, instance = 1;
+  static const OptionTable<BiobjParams>& table() {
+    static const auto t = OptionTable<BiobjParams>("problem bbob-biobj")
+                              .integer("f", &BiobjParams::f, 1, 55, "function 1..55: a pair of bbob functions (docs/bbob.md, bbob-biobj)")
+                              .integer("dim", &BiobjParams::dim, 2, 200, "dimension (COCO's suite: 2, 3, 5, 10, 20, 40)")
+                              .integer("instance", &BiobjParams::instance, 1, 100000,
+                                       "instance (COCO's mapping to two bbob instances; reference hypervolumes for 1-10)");
+    return t;
+  }
+};
+
+const ProblemRegistrar biobj_entry{{"bbob-biobj", "COCO's 55 bi-objective functions (pairs of bbob functions) on [-100, 100]^D (docs/bbob.md)",
+                                    BiobjParams::table().schema(), [](const std::vector<KeyValue>& kvs) -> std::unique_ptr<Problem> {
+                                      BiobjParams p;
+                                      BiobjParams::table().set_all(p, kvs);
+                                      return std::make_unique<bbob::BiobjFunction>(p.f, static_cast<std::size_t>(p.dim), p.instance);
+                                    }}};
 
 ProblemEntry textbook_entry(benchmarks::Textbook kind, const std::string& summary) {
   return {benchmarks::to_string(kind), summary, TextbookParams::table(kind).schema(),

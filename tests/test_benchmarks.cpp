@@ -1,6 +1,9 @@
 // BBOB functions against COCO's values; textbook functions and their shifts.
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
 #include <set>
+#include <string>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -68,9 +71,69 @@ TEST_CASE("BBOB functions reproduce COCO's regression data (docs/design/benchmar
 }
 
 TEST_CASE("BBOB rejects functions and dimensions it does not have", "[bbob]") {
-  CHECK_THROWS_AS(bbob::BbobFunction(4, 10, 1), InputError);
+  CHECK_THROWS_WITH(bbob::BbobFunction(25, 10, 1), "problem bbob: f=25 not allowed (allowed: 1..24)");
+  CHECK_THROWS_AS(bbob::BbobFunction(0, 10, 1), InputError);
   CHECK_THROWS_AS(bbob::BbobFunction(1, 1, 1), InputError);
+  CHECK_THROWS_AS(bbob::BbobFunction(1, 201, 1), InputError);
   CHECK_THROWS_AS(bbob::BbobFunction(1, 10, 0), InputError);
+}
+
+TEST_CASE("BBOB, all 24 functions: f(xopt) = f_opt, f >= f_opt everywhere (COCO's own assertion), deterministic",
+          "[bbob]") {
+  // COCO asserts y + 1e-13 >= best_value at every evaluation (src/f_*.c); its optimum is its
+  // best_parameter. Checked here on every function, COCO's dimensions and both instance sets.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> box(-5.0, 5.0), wide(-8.0, 8.0);
+  for (int f = 1; f <= 24; ++f)
+    for (std::size_t d : {2u, 3u, 5u, 10u, 20u, 40u})
+      for (int inst : {1, 2, 15, 101, 110}) {
+        INFO("f" << f << " D" << d << " inst" << inst);
+        const bbob::BbobFunction fn(f, d, inst);
+        const double fopt = *fn.known_optimum();
+        const auto& xopt = *fn.known_minimizer();
+        REQUIRE(fn.reference_points().front().name == "xopt");
+        CHECK(fn.reference_points().front().x == xopt);
+        // f20's optimum is 420.96874633 in COCO's raw function and 420.96874637 in its xopt.
+        CHECK(fn.evaluate(xopt) == Approx(fopt).margin(f == 20 ? 1e-9 : 1e-12 * std::max(1.0, std::fabs(fopt))));
+        CHECK(fopt == (f == 20 ? fopt : bbob::compute_fopt(f, inst)));
+        for (int k = 0; k < 20; ++k) {
+          std::vector<double> x(d);
+          for (double& v : x) v = k < 10 ? box(rng) : wide(rng);
+          const double y = fn.evaluate_unbounded(x);
+          CHECK(std::isfinite(y));
+          CHECK(y + 1e-13 >= fopt - 1e-12 * std::fabs(fopt));
+          CHECK(fn.evaluate_unbounded(x) == y);
+        }
+      }
+}
+
+TEST_CASE("BBOB closed forms: the linear slope at 0, the sphere at 0, penalties outside the box", "[bbob]") {
+  for (std::size_t d : {2u, 5u, 10u}) {
+    // f5 at 0: sum 5 |s_i|, s_i = 10^(i / (D - 1)) (Hansen et al. 2009, f5).
+    const bbob::BbobFunction slope(5, d, 3);
+    double expected = 0.0;
+    for (std::size_t i = 0; i < d; ++i) expected += 5.0 * std::pow(10.0, static_cast<double>(i) / static_cast<double>(d - 1));
+    CHECK(slope.evaluate(std::vector<double>(d, 0.0)) - *slope.known_optimum() == Approx(expected).epsilon(1e-14));
+    // ... and constant beyond its optimum in each coordinate.
+    std::vector<double> beyond = *slope.known_minimizer();
+    for (double& v : beyond) v *= 1.2;
+    CHECK(slope.evaluate_unbounded(beyond) == Approx(*slope.known_optimum()).epsilon(1e-15));
+    const bbob::BbobFunction sphere(1, d, 7);
+    double s = 0.0;
+    for (double v : *sphere.known_minimizer()) s += v * v;
+    CHECK(sphere.evaluate(std::vector<double>(d, 0.0)) == Approx(s + *sphere.known_optimum()).epsilon(1e-14));
+    // Penalised functions (f4: 100, f16: 10/D, f17/18: 10, f23: 1 times the squared distance
+    // outside [-5, 5]^D) grow outside the box; f7, f21, f22, f24 carry their own term.
+    for (int f : {4, 7, 16, 17, 18, 21, 22, 23, 24}) {
+      INFO("f" << f);
+      const bbob::BbobFunction fn(f, d, 1);
+      std::vector<double> far(d, 0.0);
+      far[0] = 105.0;
+      CHECK(fn.evaluate_unbounded(far) - *fn.known_optimum() > 1000.0 * (f == 16 ? 10.0 / static_cast<double>(d) : 1e-3));
+    }
+  }
+  CHECK(std::string(bbob::function_group(12)) == "ill-conditioned");
+  CHECK(std::string(bbob::function_name(24)) == "Lunacek bi-Rastrigin");
 }
 
 TEST_CASE("textbook functions: optimum 0 at the (shifted) minimiser, shift inside the inner 80 %", "[benchmarks]") {
@@ -121,7 +184,7 @@ TEST_CASE("problem registry builds NAME[:key=value,...] and rejects bad specs", 
   CHECK(reg.make("pvtol:controller=hob,trajectory=spiral_eight,gains=paper")->dimension() == 3);
   CHECK(reg.make("pvtol:gains=b1+b3")->variable_names() == std::vector<std::string>{"b1", "b3"});
   CHECK(reg.make("pvtol")->dimension() == 12);
-  for (const char* bad : {"nope", "sphere:dim=0", "sphere:dims=3", "sphere:dim", "bbob:f=4", "pvtol:controller=pid",
+  for (const char* bad : {"nope", "sphere:dim=0", "sphere:dims=3", "sphere:dim", "pvtol:controller=pid", "bbob:f=25",
                           "pvtol:gains=b9", "pvtol:horizon=-1"}) {
     INFO(bad);
     CHECK_THROWS_AS(reg.make(bad), InputError);

@@ -292,9 +292,18 @@ void BbobFunction::set_up() {
       const auto u = unif(dim, rseed);
       xopt_.resize(dim);
       signs_.resize(dim);
+      minimizer_.resize(dim);
       for (std::size_t i = 0; i < dim; ++i) {
         xopt_[i] = (u[i] < 0.5 ? -1 : 1) * 0.5 * 4.2096874637;
         signs_[i] = u[i] < 0.5 ? -1.0 : 1.0;  // x_hat (transform_vars_x_hat draws the same numbers)
+        // COCO's best_parameter: the raw optimum 420.96874633 carried back through the
+        // transforms that update it (scale 100, the two shifts, scale 2, x_hat's signs).
+        double b = 420.96874633;
+        b /= 100;
+        b += -2 * std::fabs(xopt_[i]);
+        b += 2 * std::fabs(xopt_[i]);
+        b /= 2;
+        minimizer_[i] = u[i] < 0.5 ? b * -1 : b;
       }
       break;
     }
