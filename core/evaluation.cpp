@@ -232,7 +232,15 @@ std::size_t EvaluationContext::evaluate_objectives_batch(const Eigen::Ref<const 
 }
 
 void EvaluationContext::record_archive() {
-  hypervolume_ = gaintune::hypervolume(archive_.feasible_objectives(), reference_objectives_);
+  const auto& ideal = problem_.capabilities().ideal_objectives;
+  if (ideal.size() == objectives_) {  // COCO's normalisation: ideal -> 0, reference -> 1
+    auto points = archive_.feasible_objectives();
+    for (auto& p : points)
+      for (std::size_t k = 0; k < objectives_; ++k) p[k] = (p[k] - ideal[k]) / (reference_objectives_[k] - ideal[k]);
+    hypervolume_ = gaintune::hypervolume(points, std::vector<double>(objectives_, 1.0));
+  } else {
+    hypervolume_ = gaintune::hypervolume(archive_.feasible_objectives(), reference_objectives_);
+  }
   double least = std::numeric_limits<double>::infinity();
   for (const auto& e : archive_.entries()) least = std::min(least, e.violation);
   const double f = hypervolume_ > 0.0 ? -hypervolume_ : 0.0;  // the hypervolume never shrinks

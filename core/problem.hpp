@@ -56,7 +56,12 @@ struct Capabilities {
   /// problem can stop an evaluation once its cost exceeds the request's cap. Unconstrained
   /// single-objective problems only.
   bool capping = false;
-  /// The known optimal value f* and a minimiser (benchmark functions).
+  /// A front problem's ideal point (objectives entries; empty: none): with it, the hypervolume
+  /// is that of the objectives normalised to (f - ideal) / (reference - ideal), reference point
+  /// (1, ..., 1) — COCO's normalisation of bbob-biobj (docs/bbob.md).
+  std::vector<double> ideal_objectives = {};
+  /// The known optimal value f* and a minimiser (benchmark functions). For a front, f* is minus
+  /// the best hypervolume known, so that f - f* is the hypervolume indicator's gap.
   std::optional<double> known_optimum = {};
   std::optional<std::vector<double>> known_minimizer = {};
   /// The memory the problem holds, in bytes (an estimate; the run's memory check adds it).

@@ -58,7 +58,7 @@ void print_point_value(const Problem& problem, const std::vector<double>& x, con
     nlohmann::json j{{"problem", problem.spec()}, {"x", nlohmann::json::array()}};
     for (double v : x) j["x"].push_back(analysis::json_number(v));
     for (std::size_t k = 0; k < f.size(); ++k) j[names[k]] = analysis::json_number(f[k]);
-    if (problem.known_optimum()) j["f_minus_fopt"] = analysis::json_number(f[0] - *problem.known_optimum());
+    if (problem.known_optimum() && f.size() == 1) j["f_minus_fopt"] = analysis::json_number(f[0] - *problem.known_optimum());
     if (!c.empty()) j["violation"] = analysis::json_number(problem.violation(c));
     out << j.dump() << "\n";
     return;
@@ -66,7 +66,7 @@ void print_point_value(const Problem& problem, const std::vector<double>& x, con
   if (!chosen.empty()) out << chosen << "\n";
   out << "problem " << problem.spec() << "\n" << variables_table(problem, {"value"}, {x}).text() << "\n";
   for (std::size_t k = 0; k < f.size(); ++k) out << names[k] << " = " << format_exact(f[k]) << "\n";
-  if (problem.known_optimum()) out << "f - f* = " << format_exact(f[0] - *problem.known_optimum()) << "\n";
+  if (problem.known_optimum() && f.size() == 1) out << "f - f* = " << format_exact(f[0] - *problem.known_optimum()) << "\n";
   const auto cn = problem.constraint_names();
   for (std::size_t k = 0; k < c.size(); ++k) out << cn[k] << " = " << format_exact(c[k]) << (c[k] <= problem.constraint_tolerance() ? " (met)" : " (violated)") << "\n";
 }

@@ -54,7 +54,7 @@ target_compile_definitions(test_specs PRIVATE GAINTUNE_FMU_DIR="${CMAKE_BINARY_D
 add_dependencies(test_specs test_fmus)
 gaintune_add_test(test_statistics SOURCES test_statistics.cpp LIBS gaintune_analysis nlohmann_json::nlohmann_json)
 gaintune_add_test(test_benchmarks SOURCES test_benchmarks.cpp
-  LIBS gaintune_problems nlohmann_json::nlohmann_json)
+  LIBS gaintune_problems gaintune_optimizers nlohmann_json::nlohmann_json)
 set(GAINTUNE_ALL_LIBS gaintune_problems gaintune_optimizers gaintune_analysis)
 gaintune_add_test(test_framework SOURCES test_framework.cpp LIBS ${GAINTUNE_ALL_LIBS})
 gaintune_add_test(test_optimizers SOURCES test_optimizers.cpp LIBS ${GAINTUNE_ALL_LIBS})

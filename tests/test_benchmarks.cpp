@@ -190,3 +190,58 @@ TEST_CASE("problem registry builds NAME[:key=value,...] and rejects bad specs", 
     CHECK_THROWS_AS(reg.make(bad), InputError);
   }
 }
+
+#include "core/optimizer.hpp"
+#include "problems/benchmarks/bbob_biobj.hpp"
+
+TEST_CASE("bbob-biobj: COCO's 55 pairs, its instance mapping, ideal and nadir, reference hypervolumes", "[bbob][biobj]") {
+  // The 55 functions are the pairs (a <= b) of {f1, f2, f6, f8, f13, f14, f15, f17, f20, f21} in
+  // COCO's order (Brockhoff et al., "Using well-understood single-objective functions in
+  // multiobjective black-box optimization test suites", 2022, Table 1).
+  const int sel[] = {1, 2, 6, 8, 13, 14, 15, 17, 20, 21};
+  int f = 1;
+  for (int a = 0; a < 10; ++a)
+    for (int b = a; b < 10; ++b, ++f) CHECK(bbob::biobj_functions(f) == std::make_pair(sel[a], sel[b]));
+  CHECK(f == 56);
+  CHECK(bbob::biobj_instances(1) == std::make_pair(2, 4));
+  CHECK(bbob::biobj_instances(15) == std::make_pair(31, 34));
+  CHECK(bbob::biobj_instances(16) == std::make_pair(33, 34));  // COCO: "Instance 16 created from instances 33 and 34"
+  for (int fn : {1, 9, 28, 55})
+    for (std::size_t d : {2u, 10u}) {
+      INFO("f" << fn << " D" << d);
+      const bbob::BiobjFunction p(fn, d, 3);
+      CHECK(p.bounds().lower.front() == -100.0);
+      const auto refs = p.reference_points();
+      const auto& x1 = refs[0].x;
+      const auto& x2 = refs[1].x;
+      double y[2];
+      p.evaluate_point(x1, PointRequest{.f = std::span<double>(y, 2)});
+      CHECK(y[0] == Approx(p.ideal()[0]).margin(1e-9));
+      CHECK(y[1] == p.nadir()[1]);
+      p.evaluate_point(x2, PointRequest{.f = std::span<double>(y, 2)});
+      CHECK(y[1] == Approx(p.ideal()[1]).margin(1e-9));
+      CHECK(y[0] == p.nadir()[0]);
+      CHECK(p.reference_objectives() == p.nadir());
+      CHECK(p.capabilities().ideal_objectives == p.ideal());
+      CHECK(p.reference_hypervolume().has_value());
+    }
+  CHECK(*bbob::biobj_reference_hypervolume(1, 2, 1) == 0.833332923849452);
+  CHECK_FALSE(bbob::biobj_reference_hypervolume(1, 2, 11).has_value());
+  CHECK_THROWS_WITH(bbob::BiobjFunction(56, 2, 1), "problem bbob-biobj: f=56 not allowed (allowed: 1..55)");
+}
+
+TEST_CASE("bbob-biobj: front algorithms run on it, the hypervolume normalised as COCO's (at most the reference)", "[bbob][biobj]") {
+  auto& reg = ProblemRegistry::global();
+  const auto p = reg.make("bbob-biobj:f=1,dim=3,instance=1");
+  const double best = -*p->known_optimum();  // COCO's reference: 0.8333 for the double sphere
+  for (const char* name : {"nsga2", "moead"}) {
+    INFO(name);
+    const auto opt = OptimizerRegistry::global().make(name);
+    RunOptions ro;
+    ro.seed = 3;
+    const RunResult r = minimize(*p, *opt, Budget{1500, std::nullopt, std::nullopt}, ro);
+    CHECK(r.hypervolume > 0.5);
+    CHECK(r.hypervolume <= best + 1e-6);
+    CHECK(r.best_f == -r.hypervolume);
+  }
+}

@@ -113,6 +113,8 @@ BiobjFunction::BiobjFunction(int function, std::size_t dim, int instance)
   Capabilities caps;
   caps.objectives = 2;
   caps.objective_names = {"f1", "f2"};
+  caps.ideal_objectives = ideal_;
+  if (reference_hv_) caps.known_optimum = -*reference_hv_;  // f - f* = COCO's HV_ref - HV
   declare(std::move(caps));
 }
 
