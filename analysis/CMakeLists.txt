@@ -8,5 +8,6 @@ add_library(gaintune_analysis
   attainment.cpp
   document.cpp
   report_document.cpp
+  coco.cpp
 )
 target_link_libraries(gaintune_analysis PUBLIC gaintune_core gaintune_util nlohmann_json::nlohmann_json PRIVATE Boost::headers)

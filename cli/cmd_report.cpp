@@ -9,7 +9,7 @@ namespace gaintune::cli {
 
 Action add_report(CLI::App& app) {
   struct Args {
-    std::string dir, out, ioh;
+    std::string dir, out, ioh, coco;
     bool quiet = false;
   };
   auto a = std::make_shared<Args>();
@@ -17,8 +17,10 @@ Action add_report(CLI::App& app) {
   cmd->add_option("dir", a->dir, "a suite's output directory (gaintune run ... --out DIR)")->required()->type_name("DIR");
   cmd->add_option("--out", a->out, "report directory (default DIR/report)")->type_name("REPORT_DIR");
   cmd->add_option("--ioh", a->ioh, "also export the traces in IOHprofiler format into this directory")->type_name("IOH_DIR");
+  cmd->add_option("--coco", a->coco, "also write COCO's data format (bbob-new2, for cocopp) of the bbob runs, one folder per optimizer (docs/bbob.md)")
+      ->type_name("COCO_DIR");
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
-  return [a](std::ostream& out, std::ostream&) { return run_report(a->dir, a->out, a->ioh, a->quiet, out); };
+  return [a](std::ostream& out, std::ostream&) { return run_report(a->dir, a->out, a->ioh, a->quiet, out, a->coco); };
 }
 
 }  // namespace gaintune::cli

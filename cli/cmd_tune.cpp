@@ -28,7 +28,7 @@ struct TuneArgs {
   std::optional<double> target, max_seconds;
   double max_memory_mib = kDefaultMaxMemoryBytes / (1024.0 * 1024.0);
   std::string out;
-  bool quiet = false;
+  bool quiet = false, record = false;
 };
 
 int run_tune(const TuneArgs& a, std::ostream& out) {
@@ -56,6 +56,7 @@ int run_tune(const TuneArgs& a, std::ostream& out) {
   req.max_memory_bytes = a.max_memory_mib * 1024.0 * 1024.0;
   req.out = a.out;
   req.quiet = a.quiet;
+  req.record_evaluations = a.record;
   return execute_run(req, out);
 }
 
@@ -84,6 +85,7 @@ Action add_tune(CLI::App& app) {
                 "refuse runs whose estimated memory exceeds this many MiB");
   cmd->add_option("--out", a->out, "directory for result.json, trace.csv, manifest.json")->required();
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
+  cmd->add_flag("--record-evaluations", a->record, "also write evaluations.csv, every evaluation's f (COCO's data format: docs/bbob.md)");
   return [a](std::ostream& out, std::ostream&) { return run_tune(*a, out); };
 }
 

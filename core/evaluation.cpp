@@ -71,6 +71,10 @@ void EvaluationContext::record(std::span<const double> x, double f, double v) {
     throw InputError("problem " + quote_text<200>(problem_.spec()) + ": an evaluation returned " + format_exact(f) +
                      "; a problem returns finite values (a finite penalty for a failed evaluation: docs/extending.md)");
   ++evals_;
+  if (recording_) {
+    recorded_f_.push_back(f);
+    if (recording_x_) recorded_x_.insert(recorded_x_.end(), x.begin(), x.end());
+  }
   // The first point is the best whatever its violation.
   if (!best_x_.empty() ? feasibility_better(f, v, best_f_, best_v_) : !std::isnan(f)) {
     best_f_ = f;

@@ -133,6 +133,16 @@ class EvaluationContext {
   bool has_best() const { return !best_x_.empty(); }
   const std::vector<TracePoint>& trace() const { return trace_; }
 
+  /// Keeps every evaluation's f, in order (and its x when `with_x`), for the loggers of other
+  /// tools' formats (COCO's: docs/bbob.md); off by default.
+  void record_evaluations(bool with_x) {
+    recording_ = true;
+    recording_x_ = with_x;
+  }
+  const std::vector<double>& evaluation_values() const { return recorded_f_; }
+  /// The recorded points, dimension() values each (with_x only).
+  const std::vector<double>& evaluation_points() const { return recorded_x_; }
+
   /// Algorithm-specific facts for the result (e.g. NLopt's result code, restarts).
   void note(const std::string& key, const std::string& value) { notes_[key] = value; }
   const std::map<std::string, std::string>& notes() const { return notes_; }
@@ -182,6 +192,8 @@ class EvaluationContext {
   double best_v_ = std::numeric_limits<double>::infinity();
   std::vector<double> best_x_;
   std::vector<TracePoint> trace_;
+  bool recording_ = false, recording_x_ = false;
+  std::vector<double> recorded_f_, recorded_x_;
   std::map<std::string, std::string> notes_;
   bool converged_ = false, failed_ = false;
   bool capping_ = default_capping();

@@ -113,6 +113,7 @@ RunResult minimize(const Problem& problem, Optimizer& optimizer, const Budget& b
   check_run(problem, optimizer, budget, options.max_memory_bytes);
   EvaluationContext ctx(problem, budget, options.threads);
   if (options.progress) ctx.set_progress(options.progress);
+  if (options.record_evaluations) ctx.record_evaluations(problem.dimension() < 7);  // COCO writes x below 7 variables
   Rng rng(derive_seed(options.seed, options.run, Stream::optimizer));
   try {
     optimizer.run(ctx, rng);
@@ -153,6 +154,8 @@ RunResult minimize(const Problem& problem, Optimizer& optimizer, const Budget& b
     }
   }
   r.seconds = ctx.elapsed_seconds();
+  r.evaluation_f = ctx.evaluation_values();
+  r.evaluation_x = ctx.evaluation_points();
   return r;
 }
 

@@ -113,6 +113,9 @@ struct RunResult {
   double hypervolume = 0.0;
   std::optional<double> igd_plus, epsilon;
   double seconds = 0.0;  // wall clock; goes to manifests and logs, never into result files
+  /// With RunOptions::record_evaluations: every evaluation's f in order, and its x (row-major,
+  /// dimension values each) when the dimension is below 7 (what COCO's logger writes).
+  std::vector<double> evaluation_f, evaluation_x;
   /// One line: algorithm, problem, best f, evaluations, stop reason.
   std::string brief() const;
 };
@@ -126,6 +129,8 @@ struct RunOptions {
   int threads = 1;
   ProgressFn progress;  // optional, e.g. a stderr reporter
   double max_memory_bytes = kDefaultMaxMemoryBytes;
+  /// Keep every evaluation's f (and x below 7 variables) in RunResult (docs/bbob.md).
+  bool record_evaluations = false;
 };
 
 /// InputError unless `optimizer` can run on `problem` with `budget` within `max_memory_bytes`

@@ -404,10 +404,56 @@ void commit_checked(RunDirectory& dir, const std::vector<std::pair<std::string, 
 
 }  // namespace
 
+namespace {
+std::string evaluations_csv(const RunResult& r) {
+  const std::size_t n = r.evaluation_f.size(), d = n && !r.evaluation_x.empty() ? r.evaluation_x.size() / n : 0;
+  std::string out = "evaluation,f";
+  for (std::size_t k = 0; k < d; ++k) out += ",x" + std::to_string(k);
+  out += "\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    out += std::to_string(i + 1) + "," + format_exact(r.evaluation_f[i]);
+    for (std::size_t k = 0; k < d; ++k) out += "," + format_exact(r.evaluation_x[i * d + k]);
+    out += "\n";
+  }
+  return out;
+}
+}  // namespace
+
 void write_run(RunDirectory& dir, const RunResult& r, const RunExtras& extras, const RunManifest& manifest) {
-  commit_checked(dir, {{kRunFiles[0], result_json(r, extras).dump(1) + "\n"},
-                       {kRunFiles[1], trace_csv(r)},
-                       {kRunFiles[2], manifest_json(manifest).dump(1) + "\n"}});
+  std::vector<std::pair<std::string, std::string>> files{{kRunFiles[0], result_json(r, extras).dump(1) + "\n"},
+                                                         {kRunFiles[1], trace_csv(r)},
+                                                         {kRunFiles[2], manifest_json(manifest).dump(1) + "\n"}};
+  if (!r.evaluation_f.empty()) files.insert(files.begin() + 2, {kEvaluationsFile, evaluations_csv(r)});
+  commit_checked(dir, files);
+}
+
+RecordedEvaluations read_evaluations(const std::filesystem::path& dir, const std::string& what) {
+  const auto file = dir / kEvaluationsFile;
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec))
+    throw InputError(what + ": " + quote_path(dir.string()) + " recorded no evaluations (run it with record_evaluations = true: docs/bbob.md)");
+  const std::string text = read_text_file(file.string(), what, kMaxRunFileBytes, false);
+  RecordedEvaluations out;
+  std::size_t line_no = 0, start = 0, columns = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    start = end == std::string::npos ? text.size() : end + 1;
+    ++line_no;
+    const auto cells = split(line, ',');
+    const std::string where = what + ": " + quote_path(file.string()) + ":" + std::to_string(line_no);
+    if (line_no == 1) {
+      if (cells.size() < 2 || cells[0] != "evaluation" || cells[1] != "f") throw InputError(where + ": not an evaluations file");
+      columns = cells.size();
+      out.dimension = columns - 2;
+      continue;
+    }
+    if (cells.size() != columns) throw InputError(where + ": " + std::to_string(cells.size()) + " values, " + std::to_string(columns) + " expected");
+    if (parse_double(cells[0], where) != static_cast<double>(line_no - 1)) throw InputError(where + ": evaluations out of order");
+    out.f.push_back(parse_double(cells[1], where));
+    for (std::size_t k = 2; k < columns; ++k) out.x.push_back(parse_double(cells[k], where));
+  }
+  return out;
 }
 
 namespace {

@@ -92,8 +92,20 @@ std::string trace_csv(const RunResult& r);
 inline const std::vector<std::string> kRunFiles = {"result.json", "trace.csv", "manifest.json"};
 /// The largest run or study-cell file the reader accepts, and so the writer writes (64 MiB).
 inline constexpr std::size_t kMaxRunFileBytes = std::size_t{64} << 20;
-/// Writes result.json, trace.csv and manifest.json into `dir` as one unit.
+/// A run's recorded evaluations (RunOptions::record_evaluations), docs/bbob.md: one row per
+/// evaluation "evaluation,f[,x0,...]" (x below 7 variables), shortest round-trip numbers.
+inline constexpr const char* kEvaluationsFile = "evaluations.csv";
+/// Writes result.json, trace.csv and manifest.json into `dir` as one unit (and evaluations.csv
+/// when the run recorded its evaluations).
 void write_run(RunDirectory& dir, const RunResult& r, const RunExtras& extras, const RunManifest& manifest);
+/// The recorded evaluations of the complete run in `dir`: f in order and, below 7 variables,
+/// the points (row-major); InputError naming `what` when the run recorded none or the file is
+/// malformed.
+struct RecordedEvaluations {
+  std::vector<double> f, x;
+  std::size_t dimension = 0;  // of the points (0 without them)
+};
+RecordedEvaluations read_evaluations(const std::filesystem::path& dir, const std::string& what);
 
 /// A run's result.json decoded (format gaintune-run/1; docs/experiments.md): `run` and `extras`
 /// are what result_json wrote — its exact inverse: result_json(run, extras) is the same document

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "analysis/coco.hpp"
 #include "analysis/report_document.hpp"
 #include "analysis/report.hpp"
 #include "analysis/table.hpp"
@@ -19,6 +20,9 @@
 #include "core/json_number.hpp"
 #include "core/parse.hpp"
 #include "core/registry.hpp"
+#include "gaintune_version.hpp"
+#include "problems/benchmarks/bbob.hpp"
+#include "resultstore/run_files.hpp"
 #include "suites/report.hpp"
 #include "suites/suite.hpp"
 #include "suites/inputs.hpp"
@@ -125,8 +129,32 @@ analysis::RunRecord suite_run_record(const results::StoredResult& result, const 
   return analysis::run_record(result.run, {s.problem, s.optimizer, s.budget, s.seed, f_minus_fopt, result.closed_loop()}, dir);
 }
 
+namespace {
+
+/// The suite's runs on bbob problems in COCO's terms, by optimizer label: checked (a bbob
+/// problem, recorded evaluations) before the report writes anything.
+std::map<std::string, std::vector<analysis::CocoRun>> coco_runs(const std::vector<analysis::RunRecord>& runs) {
+  std::map<std::string, std::vector<analysis::CocoRun>> out;
+  for (const auto& r : runs) {
+    if (split_problem_spec(r.problem_spec).family != "bbob") continue;
+    const auto problem = ProblemRegistry::global().make(r.problem_spec);
+    const auto* fn = dynamic_cast<const bbob::BbobFunction*>(problem.get());
+    if (!fn) continue;
+    const results::RecordedEvaluations e = results::read_evaluations(r.dir, "--coco: run");
+    if (e.f.size() != r.trace.evaluations)
+      throw InputError("--coco: run " + quote_path(r.dir.string()) + ": " + std::to_string(e.f.size()) + " recorded evaluations of " +
+                       std::to_string(r.trace.evaluations) + " (residual evaluations are not recorded: leave out +ceres)");
+    out[r.optimizer_label].push_back({fn->function(), fn->instance(), fn->dimension(), fn->best_value(), r.seed, e.f, e.x});
+  }
+  if (out.empty())
+    throw InputError("--coco: the suite has no run on a bbob problem (allowed: suites of bbob:f=F,dim=D,instance=I problems; docs/bbob.md)");
+  return out;
+}
+
+}  // namespace
+
 int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,
-               std::ostream& out) {
+               std::ostream& out, const std::string& coco) {
   const auto dir = std::filesystem::absolute(dir_text).lexically_normal();
   check_real_directory(dir, "report");
   DeclaredSuite declared = read_declared(dir);
@@ -147,6 +175,11 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     if (!std::isfinite(f)) return std::nullopt;
     return std::make_pair(refs.front().name, f);
   };
+  std::map<std::string, std::vector<analysis::CocoRun>> coco_data;
+  if (!coco.empty()) {
+    coco_data = coco_runs(runs);
+    ensure_directory(std::filesystem::absolute(coco).lexically_normal(), "--coco");
+  }
   json report = analysis::compute_report(runs, cfg);
   report["declared_runs"] = declared.declared;
   report["incomplete_runs_skipped"] = skipped;
@@ -190,6 +223,16 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
   if (!ioh.empty()) {
     analysis::write_ioh(runs, std::filesystem::absolute(ioh).lexically_normal());
     out << "IOHprofiler data: " << std::filesystem::absolute(ioh).lexically_normal().string() << " (" << runs.size() << " runs)\n";
+  }
+  if (!coco.empty()) {
+    const auto folder = std::filesystem::absolute(coco).lexically_normal();
+    for (const auto& [label, rs] : coco_data) {
+      std::string spec;
+      for (const auto& r : runs)
+        if (r.optimizer_label == label) spec = r.optimizer_spec;
+      analysis::write_coco_bbob(rs, label, "gaintune " + spec, std::string("gaintune-") + GAINTUNE_VERSION, folder / label);
+    }
+    out << "COCO data (bbob-new2, for cocopp): " << folder.string() << " (" << coco_data.size() << " algorithms)\n";
   }
   out << "report: " << (report_dir / "report.html").string() << " (" << doc.figures() << " figures, " << doc.tables()
       << " tables; numbers in report.json, text in report.md)\n";

@@ -18,7 +18,9 @@ analysis::RunRecord suite_run_record(const results::StoredResult& result, const 
 
 /// `gaintune report DIR [--out REPORT_DIR] [--ioh IOH_DIR] [--quiet]`; returns the exit status
 /// (InputError for bad input).
+/// With `coco` non-empty, also COCO's data format of every optimizer over the suite's bbob
+/// problems, one folder each under it (docs/bbob.md).
 int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,
-               std::ostream& out);
+               std::ostream& out, const std::string& coco = "");
 
 }  // namespace gaintune::suites

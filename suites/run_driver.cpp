@@ -46,6 +46,7 @@ RunResult execute_run_result(const RunRequest& req, std::ostream& out, const Pro
   ro.seed = req.seed;
   ro.run = req.run;
   ro.max_memory_bytes = max_memory;
+  ro.record_evaluations = req.record_evaluations;
   check_run(problem, optimizer, budget, ro.max_memory_bytes);  // a refused run creates no directory
   const auto out_dir = std::filesystem::absolute(req.out).lexically_normal();
   check_new_run_directory(out_dir);

@@ -27,6 +27,7 @@ struct RunRequest {
   double max_memory_bytes = 0.0;
   std::string out;
   bool quiet = false;
+  bool record_evaluations = false;  // evaluations.csv: every evaluation's f (docs/bbob.md)
   std::string label = "tune";  // progress and manifest
   // A rerun of a suite's run or of a study's tune cell: its identity, kept in result.json.
   std::optional<results::SuiteIdentity> suite;

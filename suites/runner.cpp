@@ -90,6 +90,7 @@ struct RunPlan {
   // The identity result.json records: a suite's run's, or a study's tune cell's block.
   std::optional<results::SuiteIdentity> suite;
   nlohmann::json study;
+  bool record_evaluations = false;  // evaluations.csv (the suite's record_evaluations)
 };
 
 /// One run, written as a unit into its (claimed) directory; with a cohort, its evaluations are
@@ -101,6 +102,7 @@ void execute(const RunPlan& plan, RunDirectory& unit, int threads, int rank, Sui
   RunOptions ro;
   ro.seed = plan.seed;
   ro.run = plan.run;  // with the seed, the run's streams: independent of order and threads
+  ro.record_evaluations = plan.record_evaluations;
   ro.threads = threads;
   std::size_t reported = 0;
   ro.progress = [&](std::size_t evals, std::size_t, double, double) {
@@ -242,8 +244,8 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
   const auto runs = expand(suite);
   std::vector<RunPlan> plans;
   for (const auto& r : runs) {
-    const results::SuiteIdentity suite{r.problem->label, r.optimizer->label, r.budget, r.seed};
-    plans.push_back({r.problem->spec, r.optimizer, r.budget, r.budget_index, r.seed, suite, nullptr});
+    const results::SuiteIdentity identity{r.problem->label, r.optimizer->label, r.budget, r.seed};
+    plans.push_back({r.problem->spec, r.optimizer, r.budget, r.budget_index, r.seed, identity, nullptr, suite.record_evaluations});
   }
   std::uint64_t budget = 0;
   std::vector<Unit> units;

@@ -63,6 +63,10 @@ void read_budgets_and_seeds(const toml::table& root, const Reader& r, Suite& sui
   const toml::node* seeds = root.get("seeds");
   if (!seeds) r.fail(&root, "seeds", "missing (a count, or a list of seeds)");
   suite.seeds = r.seeds(seeds, "seeds");
+  if (const auto* p = root.get("record_evaluations")) {
+    if (!p->is_boolean()) r.fail(p, "record_evaluations", "expected true or false");
+    suite.record_evaluations = p->as_boolean()->get();
+  }
   if (const auto* p = root.get("paired")) {
     if (!p->is_boolean()) r.fail(p, "paired", "expected true or false");
     suite.paired = p->as_boolean()->get();
@@ -254,7 +258,7 @@ Suite load_suite(const std::string& path, bool build, const std::string& files_f
     std::replace(msg.begin(), msg.end(), '\n', ' ');
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": " + msg);
   }
-  r.only_keys(root, "", {"name", "output", "budget", "budgets", "seeds", "paired", "targets", "plugins", "problems", "optimizers", "studies"});
+  r.only_keys(root, "", {"name", "output", "budget", "budgets", "seeds", "paired", "record_evaluations", "targets", "plugins", "problems", "optimizers", "studies"});
   suite.name = r.string(root, "name", "name", false, std::filesystem::path(path).stem().string());
   // Every path in a suite is taken from the suite file's folder (a stored copy: the original's).
   const std::string base = files_from.empty() ? std::filesystem::absolute(path).parent_path().lexically_normal().string() : files_from;

@@ -115,6 +115,7 @@ struct Suite {
   std::vector<std::uint64_t> budgets;
   std::vector<std::uint64_t> seeds;
   bool paired = true;  // every optimizer sees the same seeds: paired tests are allowed
+  bool record_evaluations = false;  // every run writes evaluations.csv (report --coco: docs/bbob.md)
   SuiteTargets targets;
   std::vector<SuiteStudy> studies;  // after the runs, in file order
   std::vector<std::string> plugins_not_found;  // without `build`: the suite's plugins not found here
