@@ -162,7 +162,10 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
   const auto& runs = declared.runs;
   const std::size_t skipped = declared.declared - runs.size();
   const auto report_dir = out_text.empty() ? dir / "report" : std::filesystem::absolute(out_text).lexically_normal();
+  // --coco's runs checked before anything is written.
+  const std::map<std::string, std::vector<analysis::CocoRun>> coco_data = coco.empty() ? decltype(coco_runs(runs)){} : coco_runs(runs);
   ensure_directory(report_dir, "--out");
+  if (!coco.empty()) ensure_directory(std::filesystem::absolute(coco).lexically_normal(), "--coco");
   if (!quiet)
     std::fprintf(stderr, "report: %zu of %zu declared runs complete, statistics...\n", runs.size(), declared.declared);
   // The target rule's baseline: the problem's first reference point, evaluated once (within
@@ -175,11 +178,6 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     if (!std::isfinite(f)) return std::nullopt;
     return std::make_pair(refs.front().name, f);
   };
-  std::map<std::string, std::vector<analysis::CocoRun>> coco_data;
-  if (!coco.empty()) {
-    coco_data = coco_runs(runs);
-    ensure_directory(std::filesystem::absolute(coco).lexically_normal(), "--coco");
-  }
   json report = analysis::compute_report(runs, cfg);
   report["declared_runs"] = declared.declared;
   report["incomplete_runs_skipped"] = skipped;

@@ -251,3 +251,24 @@ TEST_CASE("Friedman: a table whose every block ties all algorithms is refused, n
   CHECK(std::isfinite(f.chi2));
   CHECK(f.pvalue <= 1.0);
 }
+
+#include "analysis/coco.hpp"
+
+TEST_CASE("COCO's bbob logger rows: the first and last evaluation, new targets, evaluation triggers", "[coco]") {
+  // f - f_opt = 10^(1 - k/5): every evaluation crosses 4 of COCO's 20-per-decade targets, so each
+  // is a .dat row; a constant f gives the first and the last only.
+  gaintune::analysis::CocoRun falling{1, 3, 10, 2.0, 1, {}, {}};
+  for (int k = 0; k < 40; ++k) falling.f.push_back(2.0 + std::pow(10.0, 1.0 - k / 5.0));
+  const auto t = gaintune::analysis::coco_run_text(falling);
+  auto lines = [](const std::string& s) { return std::count(s.begin(), s.end(), '\n'); };
+  CHECK(lines(t.dat) == 1 + 40);  // the header and a row per evaluation
+  CHECK(t.dat.find("\n1 0 +1.000000000e+01 +1.200000000e+01 +1.200000000e+01\n") != std::string::npos);
+  CHECK(t.info_entry == ", 3:40|1.6e-07");
+  // .tdat: the floors of 10^(k/20) (1-8, 10, 11, 12, 14, 15, 17, 19, 22, 25, 28, 31, 35, 39: no 9),
+  // D {1, 2, 5} 10^i (10, 20) and the last, 40: 23 rows.
+  CHECK(lines(t.tdat) == 1 + 23);
+  gaintune::analysis::CocoRun flat{5, 1, 2, -3.0, 1, std::vector<double>(30, 1.0), std::vector<double>(60, 0.5)};
+  const auto u = gaintune::analysis::coco_run_text(flat);
+  CHECK(lines(u.dat) == 1 + 2);
+  CHECK(u.dat.find("\n30 0 +4.000000000e+00 +1.000000000e+00 +1.000000000e+00 +5.0000e-01 +5.0000e-01\n") != std::string::npos);
+}

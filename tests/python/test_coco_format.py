@@ -1,0 +1,138 @@
+# COCO's data format (docs/bbob.md): `gaintune report DIR --coco COCO_DIR` writes the folder COCO's
+# bbob logger writes (bbob-new2). cocopp is not packaged, so this reader of our own checks every
+# field cocopp reads (src/cocopp/pproc.py: the .info lines, the data files, their rows), and the
+# rows against the run's own recorded evaluations: COCO's targets (20 per decade down to 1e-8)
+# and evaluation triggers (10^(k/20) and D {1, 2, 5} 10^i).
+import math
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+INFO_HEAD = re.compile(r"^suite = 'bbob', funcId = (\d+), DIM = (\d+), Precision = 1\.000e-08, algId = '([^']+)', "
+                       r"coco_version = '([^']+)', logger = 'bbob', data_format = 'bbob-new2'$")
+
+
+def evaluations(run_dir):
+    rows = (run_dir / "evaluations.csv").read_text().splitlines()
+    assert rows[0].startswith("evaluation,f")
+    return [float(r.split(",")[1]) for r in rows[1:]]
+
+
+def parse_info(path):
+    lines = path.read_text().split("\n")
+    blocks = []
+    i = 0
+    while i < len(lines):
+        if not lines[i]:
+            i += 1
+            continue
+        m = INFO_HEAD.match(lines[i])
+        assert m, lines[i]
+        assert lines[i + 1].startswith("% ")
+        data, *entries = lines[i + 2].split(", ")
+        runs = [re.fullmatch(r"(\d+):(\d+)\|([-+0-9.e]+)", e).groups() for e in entries]
+        blocks.append({"f": int(m.group(1)), "dim": int(m.group(2)), "alg": m.group(3), "data": data, "runs": runs})
+        i += 3
+    return blocks
+
+
+def parse_data(path, dim):
+    """The runs of a .dat/.tdat file: each a header and rows of 5 (+ dim below 7) columns."""
+    runs = []
+    for line in path.read_text().splitlines():
+        if line.startswith("%"):
+            assert "best noise-free fitness - Fopt (" in line
+            runs.append({"fopt": float(re.search(r"Fopt \(([^)]+)\)", line).group(1)), "rows": []})
+            continue
+        cols = line.split()
+        assert len(cols) == 5 + (dim if dim < 7 else 0), line
+        runs[-1]["rows"].append((int(cols[0]), int(cols[1]), float(cols[2]), float(cols[3]), float(cols[4])))
+    return runs
+
+
+def expected_triggers(n, dim):
+    out, e = set(), 0
+    while True:  # floor(10^(k/20))
+        v = math.floor(10 ** (e / 20))
+        if v > n:
+            break
+        out.add(v)
+        e += 1
+    i = 0
+    while True:
+        done = True
+        for b in (1, 2, 5):
+            v = round(10 ** i * dim * b)
+            if v <= n:
+                out.add(v)
+                done = False
+        if done:
+            break
+        i += 1
+    return out
+
+
+def test_report_coco_writes_bbob_new2_that_our_reader_checks(cli, tmp_path):
+    suite = tmp_path / "s.toml"
+    text = 'name = "c"\noutput = "out"\nbudget = 300\nseeds = 2\nrecord_evaluations = true\n'
+    for f, d, i in ((1, 2, 1), (1, 2, 101), (12, 10, 1), (12, 10, 2)):
+        text += f'[[problems]]\nlabel = "f{f}-d{d}-i{i}"\nspec = "bbob:f={f},dim={d},instance={i}"\n'
+    text += '[[optimizers]]\nname = "cmaes"\n[[optimizers]]\nname = "random"\n'
+    suite.write_text(text)
+    cli("run", str(suite), "--quiet")
+    coco = tmp_path / "coco"
+    p = cli("report", str(tmp_path / "out"), "--coco", str(coco), "--quiet")
+    assert "COCO data (bbob-new2" in p.stdout
+    for alg in ("cmaes", "random"):
+        infos = sorted((coco / alg).glob("bbobexp_f*.info"))
+        assert [x.name for x in infos] == ["bbobexp_f1.info", "bbobexp_f12.info"]
+        for info in infos:
+            for block in parse_info(info):
+                assert block["alg"] == alg
+                assert len(block["runs"]) == 4  # 2 instances x 2 seeds
+                data = coco / alg / block["data"]
+                dim = block["dim"]
+                dat = parse_data(data, dim)
+                tdat = parse_data(data.with_suffix(".tdat"), dim)
+                assert len(dat) == len(tdat) == 4
+                for stem in (".rdat", ".mdat"):
+                    assert data.with_suffix(stem).read_text().count("% f evaluations") == 4
+                # The rows against the runs' own evaluations, in the .info's order (instance, seed).
+                insts = [int(r[0]) for r in block["runs"]]
+                assert insts == sorted(insts)
+                for k, (inst, n, delta) in enumerate(block["runs"]):
+                    seed = 1 + k % 2
+                    run_dir = next((tmp_path / "out" / "runs").glob(f"f{block['f']}-d{dim}-i{inst}/{alg}/*/s{seed}"))
+                    f = evaluations(run_dir)
+                    assert int(n) == len(f) == 300
+                    fopt = dat[k]["fopt"]
+                    best = [min(max(v, fopt) for v in f[:j + 1]) for j in range(len(f))]
+                    rows = dat[k]["rows"]
+                    assert rows[0][0] == 1 and rows[-1][0] == 300
+                    for e, g, dfx, current, best_v in rows:
+                        assert g == 0
+                        assert dfx == pytest.approx(best[e - 1] - fopt, rel=1e-9, abs=1e-9)
+                    # the .dat rows: where best - fopt first drops below a new target 10^(-j/20)
+                    deltas = [r[2] for r in rows[1:-1]]
+                    assert deltas == sorted(deltas, reverse=True)
+                    assert float(delta) == pytest.approx(best[-1] - fopt, rel=0.06)
+                    assert {r[0] for r in tdat[k]["rows"]} == expected_triggers(300, dim) | {300}
+
+
+def test_report_coco_refuses_suites_it_cannot_export(cli, tmp_path):
+    suite = tmp_path / "s.toml"
+    suite.write_text('name = "c"\noutput = "out"\nbudget = 30\nseeds = 1\n[[problems]]\nspec = "bbob:f=3,dim=2"\n'
+                     '[[optimizers]]\nname = "random"\n')
+    cli("run", str(suite), "--quiet")
+    p = cli("report", str(tmp_path / "out"), "--coco", str(tmp_path / "coco"), "--quiet", check=False)
+    assert p.returncode == 2 and "recorded no evaluations (run it with record_evaluations = true" in p.stderr
+    assert not (tmp_path / "coco").exists() and not (tmp_path / "out" / "report").exists()
+    other = tmp_path / "o.toml"
+    other.write_text('name = "o"\noutput = "o"\nbudget = 30\nseeds = 1\nrecord_evaluations = true\n[[problems]]\nspec = "sphere:dim=2"\n'
+                     '[[optimizers]]\nname = "random"\n')
+    cli("run", str(other), "--quiet")
+    p = cli("report", str(tmp_path / "o"), "--coco", str(tmp_path / "coco"), "--quiet", check=False)
+    assert p.returncode == 2 and "--coco: the suite has no run on a bbob problem" in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
