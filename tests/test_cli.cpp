@@ -311,7 +311,7 @@ TEST_CASE("optimizers and problems list the registries with their options", "[cl
     INFO(s);
     CHECK(p.out.find(s) != std::string::npos);
   }
-  CHECK(nlohmann::json::parse(cli({"problems", "--json"}).out).size() == 22);
+  CHECK(nlohmann::json::parse(cli({"problems", "--json"}).out).size() == 23);
 }
 
 TEST_CASE("tune --opt-file reads optimizer options from TOML, --opt overrides it", "[cli][tune][toml]") {

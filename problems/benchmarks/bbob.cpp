@@ -307,42 +307,7 @@ void BbobFunction::set_up() {
       }
       break;
     }
-    case 21: case 22: {
-      peaks_ = function_ == 21 ? 101 : 21;
-      const double b = function_ == 21 ? 10. : 9.8, c = function_ == 21 ? 5. : 4.9;
-      const double maxcondition = 1000., maxcondition1 = function_ == 21 ? std::sqrt(1000.) : 1000.;
-      const double fit0 = 1.1, fit1 = 9.1;
-      const auto R = rotation(rseed, dim);
-      R_ = flat(R);
-      const auto perm = sorted_order(unif(peaks_ - 1, rseed), peaks_ - 1);
-      std::vector<double> condition(peaks_);
-      peak_values_.assign(peaks_, 0.0);
-      condition[0] = maxcondition1;
-      peak_values_[0] = 10;
-      for (std::size_t i = 1; i < peaks_; ++i) {
-        condition[i] = std::pow(maxcondition, static_cast<double>(perm[i - 1]) / static_cast<double>(peaks_ - 2));
-        peak_values_[i] = static_cast<double>(i - 1) / static_cast<double>(peaks_ - 2) * (fit1 - fit0) + fit0;
-      }
-      arr_scales_.assign(peaks_ * dim, 0.0);
-      for (std::size_t i = 0; i < peaks_; ++i) {
-        const auto order = sorted_order(unif(dim, rseed + static_cast<long>(1000 * i)), dim);
-        for (std::size_t j = 0; j < dim; ++j)
-          arr_scales_[i * dim + j] = std::pow(condition[i], static_cast<double>(order[j]) / static_cast<double>(dim - 1) - 0.5);
-      }
-      const auto r = unif(dim * peaks_, rseed);
-      constexpr double scale = 0.8;  // optima in [-4, 4] (bbob; the boxed suite's 1.0 is not ours)
-      xopt_.resize(dim);
-      x_local_.assign(dim * peaks_, 0.0);
-      for (std::size_t i = 0; i < dim; ++i) {
-        xopt_[i] = scale * (b * r[i] - c);
-        for (std::size_t j = 0; j < peaks_; ++j) {
-          double v = 0.0;
-          for (std::size_t k = 0; k < dim; ++k) v += R[i][k] * (b * r[j * dim + k] - c);
-          x_local_[i * peaks_ + j] = j == 0 ? v * scale : v;
-        }
-      }
-      break;
-    }
+    case 21: case 22: set_up_gallagher(); break;
     case 24: {
       const auto g = gauss(dim, rseed);
       xopt_.resize(dim);
@@ -352,6 +317,45 @@ void BbobFunction::set_up() {
       break;
     }
     default: break;
+  }
+}
+
+/// Gallagher's peaks (f21: 101, f22: 21) as COCO draws them (src/f_gallagher.c).
+void BbobFunction::set_up_gallagher() {
+  const std::size_t dim = dim_;
+  const long rseed = rseed_;
+  peaks_ = function_ == 21 ? 101 : 21;
+  const double b = function_ == 21 ? 10. : 9.8, c = function_ == 21 ? 5. : 4.9;
+  const double maxcondition = 1000., maxcondition1 = function_ == 21 ? std::sqrt(1000.) : 1000.;
+  const double fit0 = 1.1, fit1 = 9.1;
+  const auto R = rotation(rseed, dim);
+  R_ = flat(R);
+  const auto perm = sorted_order(unif(peaks_ - 1, rseed), peaks_ - 1);
+  std::vector<double> condition(peaks_);
+  peak_values_.assign(peaks_, 0.0);
+  condition[0] = maxcondition1;
+  peak_values_[0] = 10;
+  for (std::size_t i = 1; i < peaks_; ++i) {
+    condition[i] = std::pow(maxcondition, static_cast<double>(perm[i - 1]) / static_cast<double>(peaks_ - 2));
+    peak_values_[i] = static_cast<double>(i - 1) / static_cast<double>(peaks_ - 2) * (fit1 - fit0) + fit0;
+  }
+  arr_scales_.assign(peaks_ * dim, 0.0);
+  for (std::size_t i = 0; i < peaks_; ++i) {
+    const auto order = sorted_order(unif(dim, rseed + static_cast<long>(1000 * i)), dim);
+    for (std::size_t j = 0; j < dim; ++j)
+      arr_scales_[i * dim + j] = std::pow(condition[i], static_cast<double>(order[j]) / static_cast<double>(dim - 1) - 0.5);
+  }
+  const auto r = unif(dim * peaks_, rseed);
+  constexpr double scale = 0.8;  // optima in [-4, 4] (bbob; the boxed suite's 1.0 is not ours)
+  xopt_.resize(dim);
+  x_local_.assign(dim * peaks_, 0.0);
+  for (std::size_t i = 0; i < dim; ++i) {
+    xopt_[i] = scale * (b * r[i] - c);
+    for (std::size_t j = 0; j < peaks_; ++j) {
+      double v = 0.0;
+      for (std::size_t k = 0; k < dim; ++k) v += R[i][k] * (b * r[j * dim + k] - c);
+      x_local_[i * peaks_ + j] = j == 0 ? v * scale : v;
+    }
   }
 }
 

@@ -54,10 +54,12 @@ class BbobFunction final : public Problem {
  private:
   using Matrix = std::vector<double>;  // row-major dim x dim
   void set_up();
+  void set_up_gallagher();
   std::size_t residual_size() const;
   void residual_vector(std::span<const double> x, std::span<double> r) const;
   double evaluate_legacy(const double* x, double* a, double* b) const;  // f1, f2, f3, f8, f9, f10, f15
-  double evaluate_new(const double* x, double* a, double* b) const;     // the others
+  double evaluate_new(const double* x, double* a, double* b) const;     // f4-f7, f11-f14
+  double evaluate_multimodal(const double* x, double* a, double* b) const;  // f16-f24
   double gallagher(const double* x, double* a) const;
   void affine(const Matrix& M, const double* x, double* y, double b = 0.0) const;
 

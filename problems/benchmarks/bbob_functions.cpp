@@ -274,6 +274,14 @@ double BbobFunction::evaluate_new(const double* x, double* z, double* w) const {
       for (std::size_t i = 0; i < n; ++i) sum += std::pow(std::fabs(z[i]), 2.0 + (4.0 * static_cast<double>(i)) / (nd - 1.0));
       return std::sqrt(sum) + fopt_;
     }
+    default: return evaluate_multimodal(x, z, w);
+  }
+}
+
+double BbobFunction::evaluate_multimodal(const double* x, double* z, double* w) const {
+  const std::size_t n = dim_;
+  const double nd = static_cast<double>(n);
+  switch (function_) {
     case 16: {  // Weierstrass
       const double pen = penalty(x, n);
       minus(x, xopt_, w, n);
