@@ -204,3 +204,41 @@ def test_a_simulate_study_whose_series_exceed_a_cell_file_is_refused_not_written
     suite.write_text(text.replace("EVERY", "every = 100\n"))
     cli("run", str(suite), "--resume", "--quiet")
     assert len(list((tmp_path / "out").rglob("cell.json"))) == 2
+
+
+def test_friction_a_new_user_met(cli, tmp_path):
+    # list takes a whole spec, as docs/fmu.md's first command does
+    p = cli("list", "--problem", "lti:num=1,den=1+3+3+1")
+    assert "decision variables of lti:" in p.stdout and "den=1+3+3+1" in p.stdout
+    p = cli("list", "--problem", f"fmu:path={FMUS / 'oscillator.fmu'},cost=final_x,tune=omega+zeta")
+    assert "omega" in p.stdout
+    # a benchmark function simulated gives its value
+    p = cli("simulate", "--problem", "bbob:f=1,dim=2,instance=1", "--point", "x0=0", "x1=0")
+    assert "f = 80.88209408" in p.stdout and "f - f* = " in p.stdout
+    # an FMU without cost= is simulated (its outputs), and tune refuses it with one line
+    spec = f"fmu:path={FMUS / 'oscillator.fmu'},tune=omega"
+    p = cli("simulate", "--problem", spec)
+    assert "final_x" in p.stdout
+    p = cli("tune", "--problem", spec, "--optimizer", "random", "--budget", "5", "--out", str(tmp_path / "r"), check=False)
+    assert p.returncode == 2 and "cost: give the metric to minimise" in p.stderr and not (tmp_path / "r").exists()
+    # simulate --run replays a run's best point with its metrics and figures
+    run = tmp_path / "pid"
+    cli("tune", "--problem", "pid", "--optimizer", "random", "--budget", "30", "--out", str(run), "--quiet")
+    p = cli("simulate", "--run", str(run / "result.json"))
+    assert p.stdout.startswith("best point of ") and "ms" in p.stdout
+    p = cli("simulate", "--run", str(run), "--problem", "pid", check=False)
+    assert p.returncode == 2 and "the problem and the point come from the run" in p.stderr
+    # lti reports its grid; step metrics say they are the sampled loop's
+    d = __import__("json").loads(cli("simulate", "--problem", "lti:num=1,den=1+3+3+1", "--json").stdout)
+    assert {"dt", "horizon"} <= set(d["parameters"])
+    p = cli("simulate", "--problem", "lti:num=1,den=1+3+3+1")
+    assert "(sampled loop)" in p.stdout
+
+
+def test_a_bound_met_exactly_has_margin_0_not_minus_0(cli):
+    import json
+    ms = json.loads(cli("simulate", "--problem", "pid", "--json").stdout)["metrics"]["ms"]
+    p = cli("simulate", "--problem", f"pid:require=ms<{ms!r}", "--json")
+    margin = json.loads(p.stdout)["metrics"][f"margin:ms<{ms!r}"]
+    assert margin == 0.0 and str(margin) == "0.0"  # not -0.0
+    assert "-0 " not in cli("simulate", "--problem", f"pid:require=ms<{ms!r}").stdout
