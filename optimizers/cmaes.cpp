@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/error.hpp"
 #include "core/registry.hpp"
 
 namespace gaintune {
@@ -22,8 +23,10 @@ const OptionTable<CmaesOptions>& CmaesOptions::table(const std::string&) {
                             .real("tol_x_up", &O::tol_x_up, 1.0, 1e300, "stop when sigma max(D) grows by this factor")
                             .real("tol_fun", &O::tol_fun, 0.0, 1e12, "function-value tolerance")
                             .real("max_condition", &O::max_condition, 1.0, 1e300, "condition-number limit of C")
-                            .boolean("ipop", &O::ipop, "IPOP: restart with a larger population on stagnation")
-                            .integer("max_restarts", &O::max_restarts, 0, 1000, "IPOP restarts at most")
+                            .boolean("ipop", &O::ipop, "IPOP: restart with a larger population on stagnation (restarts=ipop)")
+                            .choice("restarts", &O::restarts, {"none", "ipop", "bipop"},
+                                    "none; ipop: a larger population each time; bipop: Hansen's BI-population regimes under one budget")
+                            .integer("max_restarts", &O::max_restarts, 0, 1000, "restarts at most (IPOP or BIPOP)")
                             .real("ipop_factor", &O::ipop_factor, 1.0, 100.0, "population multiplier per restart")
                             .real("bound_penalty", &O::bound_penalty, 0.0, 1e12, "ranking penalty on the distance to the box");
   return t;
@@ -31,6 +34,10 @@ const OptionTable<CmaesOptions>& CmaesOptions::table(const std::string&) {
 
 Cmaes::Cmaes(CmaesOptions options, std::string name) : opt_(options), name_(std::move(name)) {
   CmaesOptions::table(name_).validate(opt_);
+  if (opt_.ipop && opt_.restarts == "bipop")
+    throw InputError("optimizer " + name_ + ": ipop=true and restarts=bipop: give one restart strategy (ipop=true is restarts=ipop)");
+  if (opt_.ipop) opt_.restarts = "ipop";
+  opt_.ipop = opt_.restarts == "ipop";
 }
 
 Eigen::VectorXd Cmaes::to_raw(const Eigen::VectorXd& u) const {
@@ -50,11 +57,17 @@ void Cmaes::initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng)
   stopped_ = false;
   lambda_history_.clear();
   counteval_ = 0;
-  start(opt_.lambda > 0 ? opt_.lambda : 4 + static_cast<int>(std::floor(3.0 * std::log(static_cast<double>(n_)))));
+  lambda0_ = lambda_large_ = opt_.lambda > 0 ? opt_.lambda : 4 + static_cast<int>(std::floor(3.0 * std::log(static_cast<double>(n_))));
+  large_runs_ = 0;
+  evals_large_ = evals_small_ = run_start_ = 0;
+  small_run_ = false;
+  start(lambda0_, opt_.sigma0);
 }
 
-void Cmaes::start(int lambda) {
+void Cmaes::start(int lambda, double sigma) {
   const double n = n_;
+  run_start_ = counteval_;
+  sigma_start_ = sigma;
   lambda_ = std::max(2, lambda);
   lambda_history_.push_back(lambda_);
   mu_ = lambda_ / 2;
@@ -86,7 +99,7 @@ void Cmaes::start(int lambda) {
     const double c = 0.5 * (wlo_[i] + whi_[i]), h = 0.5 * opt_.x0_inner * (whi_[i] - wlo_[i]);
     m_[i] = h > 0.0 ? rng_->uniform(c - h, c + h) : c;
   }
-  sigma_ = opt_.sigma0;
+  sigma_ = sigma;
   ps_ = Eigen::VectorXd::Zero(n_);
   pc_ = Eigen::VectorXd::Zero(n_);
   C_ = Eigen::MatrixXd::Identity(n_, n_);
@@ -192,12 +205,32 @@ void Cmaes::tell(const Eigen::MatrixXd&, std::span<const double> f, std::span<co
   const std::string reason = termination(sorted);
   if (reason.empty()) return;
   last_stop_ = reason;
-  if (opt_.ipop && restarts_ < opt_.max_restarts) {
-    ++restarts_;
-    start(static_cast<int>(std::lround(lambda_ * opt_.ipop_factor)));
-  } else {
+  restart();
+}
+
+void Cmaes::restart() {
+  if (opt_.restarts == "none" || restarts_ >= opt_.max_restarts) {
     stopped_ = true;
+    return;
   }
+  ++restarts_;
+  if (opt_.restarts == "ipop") {
+    start(static_cast<int>(std::lround(lambda_ * opt_.ipop_factor)), opt_.sigma0);
+    return;
+  }
+  // BIPOP: the evaluations of the run that ended go to its regime (the first run is the large
+  // regime's, at the default population); the first restart is large (so that a small
+  // population lies in [lambda0, lambda_large / 2]), then the regime that has used fewer.
+  (small_run_ ? evals_small_ : evals_large_) += counteval_ - run_start_;
+  small_run_ = large_runs_ > 0 && evals_small_ < evals_large_;
+  if (!small_run_) {
+    lambda_large_ = static_cast<int>(std::lround(lambda0_ * std::pow(2.0, ++large_runs_)));
+    start(lambda_large_, opt_.sigma0);
+    return;
+  }
+  const double u = rng_->uniform(), u2 = rng_->uniform();
+  const int lambda = static_cast<int>(std::floor(lambda0_ * std::pow(0.5 * lambda_large_ / lambda0_, u * u)));
+  start(lambda, opt_.sigma0 * std::pow(10.0, -2.0 * u2));
 }
 
 namespace {
@@ -222,7 +255,7 @@ std::string Cmaes::termination(const std::vector<double>& sorted_fit) const {
   // NoEffectAxis: 0.1 standard deviations along principal axis (generation mod n) do not change it.
   const int axis = static_cast<int>(generation_ % n_);
   if (m_ == m_ + 0.1 * sigma_ * D_[axis] * B_.col(axis)) return "no_effect_axis";
-  if (sigma_ * dmax > opt_.tol_x_up * opt_.sigma0) return "tol_x_up";
+  if (sigma_ * dmax > opt_.tol_x_up * sigma_start_) return "tol_x_up";
   const std::size_t window = 10 + static_cast<std::size_t>(std::ceil(30.0 * n / lambda_));
   if (best_history_.size() >= window) {
     const auto first = best_history_.end() - static_cast<long>(window);
@@ -231,7 +264,7 @@ std::string Cmaes::termination(const std::vector<double>& sorted_fit) const {
     if (hmax - hmin < opt_.tol_fun && sorted_fit.back() - sorted_fit.front() < opt_.tol_fun) return "tol_fun";
   }
   const double step = sigma_ * std::max(pc_.cwiseAbs().maxCoeff(), C_.diagonal().cwiseSqrt().maxCoeff());
-  if (step < opt_.tol_x * opt_.sigma0) return "tol_x";
+  if (step < opt_.tol_x * sigma_start_) return "tol_x";
   // Stagnation: over the last 20 % of the generations (at least 120 + 30 n / lambda, at most
   // 20000), the median of the newest 30 % of the best and of the median values is no better
   // than the median of the oldest 30 %.
@@ -255,7 +288,8 @@ double Cmaes::memory_estimate(const Problem& problem, std::size_t budget) const 
   // matrices; the samples, their clipped copies and the sorted steps: about 4 n x lambda.
   const double n = static_cast<double>(problem.dimension());
   double lambda = opt_.lambda > 0 ? opt_.lambda : 4.0 + std::floor(3.0 * std::log(n));
-  if (opt_.ipop) lambda *= std::pow(opt_.ipop_factor, opt_.max_restarts);
+  if (opt_.restarts == "ipop") lambda *= std::pow(opt_.ipop_factor, opt_.max_restarts);
+  if (opt_.restarts == "bipop") lambda *= std::pow(2.0, opt_.max_restarts);
   lambda = std::min(lambda, static_cast<double>(budget));  // ask() never samples more than the budget
   return 8.0 * (8.0 * n * n + 4.0 * n * lambda);
 }
@@ -271,7 +305,7 @@ void Cmaes::run(EvaluationContext& ctx, Rng& rng) {
 
 namespace {
 const OptimizerRegistrar registrar{make_entry<Cmaes, CmaesOptions>(
-    "cmaes", "CMA-ES (Hansen's tutorial defaults), normalised box, optional IPOP restarts")};
+    "cmaes", "CMA-ES (Hansen's tutorial defaults), normalised box, optional IPOP or BIPOP restarts")};
 }
 
 }  // namespace gaintune

@@ -1,7 +1,11 @@
 #pragma once
 // CMA-ES, (mu/mu_w, lambda) with cumulative step-size adaptation and rank-one + rank-mu
 // covariance updates, following Hansen's tutorial (arXiv:1604.00772, Table 1 defaults), with
-// optional IPOP restarts (Auger & Hansen 2005). No CMA-ES library is packaged for Debian, so
+// optional IPOP restarts (Auger & Hansen 2005) or BIPOP restarts (Hansen 2009, "Benchmarking a
+// BI-population CMA-ES on the BBOB-2009 function testbed": after the first run and a first large
+// restart, each restart takes the regime that has used fewer evaluations so far — a large population, doubled at each
+// such restart, with sigma0; or a small one, floor(lambda0 (lambda_large / (2 lambda0))^(U^2))
+// with sigma0 10^(-2 U'), U and U' uniform in [0, 1]). No CMA-ES library is packaged for Debian, so
 // this one is ours, written on Eigen.
 //
 // Works in the range-normalised box [0, 1]^n by default (sigma0 = 0.3). Bounds: the evaluated
@@ -32,7 +36,8 @@ struct CmaesOptions {
   double tol_x_up = 1e4;       // stop when sigma * max(D) grew by more than this (sigma0 far too small)
   double tol_fun = 1e-12;      // stop when best values of recent generations and the population span < tol_fun
   double max_condition = 1e14; // stop when cond(C) exceeds this
-  bool ipop = false;           // restart with a larger population instead of stopping
+  bool ipop = false;           // restart with a larger population instead of stopping (= restarts=ipop)
+  std::string restarts = "none";  // none | ipop | bipop
   int max_restarts = 9;
   double ipop_factor = 2.0;    // lambda multiplier per restart
   double bound_penalty = 1.0;
@@ -59,7 +64,8 @@ class Cmaes final : public AskTellOptimizer {
   long generations_since_restart() const { return generation_; }
 
  private:
-  void start(int lambda);  // (re)start with population lambda
+  void start(int lambda, double sigma);  // (re)start with population lambda and step size sigma
+  void restart();                         // the next run of the restart regime, or stop
   void update_eigen();
   /// The first termination criterion that holds after a generation ("" if none).
   std::string termination(const std::vector<double>& sorted_fit) const;
@@ -81,6 +87,12 @@ class Cmaes final : public AskTellOptimizer {
   std::vector<double> best_history_, median_history_;
   std::vector<int> lambda_history_;
   int restarts_ = 0;
+  // BIPOP: the default population, the large regime's population and restarts, the evaluations
+  // each regime has used, where the current run started and whether it is a small one.
+  int lambda0_ = 0, lambda_large_ = 0, large_runs_ = 0;
+  long evals_large_ = 0, evals_small_ = 0, run_start_ = 0;
+  bool small_run_ = false;
+  double sigma_start_ = 0.0;
   bool stopped_ = false;
   std::string last_stop_;
 };

@@ -715,3 +715,50 @@ TEST_CASE("NLopt: every listed algorithm runs, result codes are stop details, th
     }
   }
 }
+
+TEST_CASE("BIPOP-CMA-ES: large and small regimes under one budget, thread-independent; beats a single run on Rastrigin",
+          "[cmaes][bipop]") {
+  using namespace gaintune;
+  CHECK_THROWS_WITH(OptimizerRegistry::global().make("cmaes", {{"ipop", "true"}, {"restarts", "bipop"}}),
+                    Catch::Contains("give one restart strategy"));
+  CHECK_THROWS_AS(OptimizerRegistry::global().make("cmaes", {{"restarts", "pop"}}), InputError);
+  const bbob::BbobFunction rastrigin(15, 5, 1);
+  auto run = [&](const std::string& restarts, std::uint64_t seed, int threads) {
+    auto opt = OptimizerRegistry::global().make("cmaes", {{"restarts", restarts}, {"max_restarts", "20"}});
+    RunOptions ro;
+    ro.seed = seed;
+    ro.threads = threads;
+    return minimize(rastrigin, *opt, Budget{20000, std::nullopt, std::nullopt}, ro);
+  };
+  const RunResult a = run("bipop", 1, 1), b = run("bipop", 1, 2);
+  CHECK(a.best_f == b.best_f);
+  CHECK(a.trace == b.trace);
+  CHECK(a.evaluations <= 20000);
+  // The lambda history: 8 first (4 + floor(3 ln 5)), large runs doubling (16, 32, ...), small runs
+  // in between (at most half the last large population, at least the default).
+  std::vector<int> lambdas;
+  for (const auto& item : split(a.notes.at("cmaes_lambda_history"), ',')) lambdas.push_back(std::stoi(item));
+  REQUIRE(lambdas.size() >= 4);
+  CHECK(lambdas.front() == 8);
+  int large = 8, small_runs = 0, large_runs = 0;
+  for (std::size_t i = 1; i < lambdas.size(); ++i) {
+    if (lambdas[i] == 2 * large) {
+      large = lambdas[i], ++large_runs;
+    } else {
+      CHECK(lambdas[i] >= 8);
+      CHECK(lambdas[i] <= std::max(8, large / 2));
+      ++small_runs;
+    }
+  }
+  CHECK(large_runs >= 1);
+  CHECK(small_runs >= 1);
+  // Over 5 seeds, BIPOP's median final f - f* on Rastrigin is below a single run's.
+  std::vector<double> bipop, single;
+  for (std::uint64_t s = 1; s <= 5; ++s) {
+    bipop.push_back(run("bipop", s, 1).best_f - *rastrigin.known_optimum());
+    single.push_back(run("none", s, 1).best_f - *rastrigin.known_optimum());
+  }
+  std::sort(bipop.begin(), bipop.end());
+  std::sort(single.begin(), single.end());
+  CHECK(bipop[2] < single[2]);
+}
