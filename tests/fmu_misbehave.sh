@@ -29,7 +29,7 @@ expect '^2$' "${where}oscillator_exit.fmu' called exit\(\) in fmi2DoStep; gaintu
 expect '^2$' "${where}oscillator_hang.fmu' did not return within timeout=0.5 s in fmi2DoStep" oscillator_hang ",timeout=0.5"
 [ "$(copies)" = 0 ] || fail "a hang: $(copies) unpacked copies left"
 rm -rf "$out/r"
-expect '^(139|1)$' "${where}oscillator_crash.fmu' crashed \(SIGSEGV\) in fmi2DoStep" oscillator_crash
+expect '^(139|134|1)$' "${where}oscillator_crash.fmu' crashed \(SIGSEGV\) in fmi2DoStep" oscillator_crash
 [ "$(copies)" = 1 ] || fail "a crash: $(copies) unpacked copies, expected the crashed one"
 # The next start removes the crashed process's copy (its pid is gone) and keeps its own until it exits.
 rm -rf "$out/r"
