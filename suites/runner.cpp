@@ -178,7 +178,10 @@ std::unique_ptr<RunDirectory> claim_output(const std::filesystem::path& out_dir,
   }
   // A resumed suite whose studies changed keeps its old suite.toml until its studies are
   // planned (run_suite): a refused study leaves the finished suite as it was.
-  if (!std::filesystem::exists(stored, ec)) write_file_atomic(stored, suite.text, "--out");
+  if (!std::filesystem::exists(stored, ec)) {
+    write_file_atomic(out_dir / kSuiteOriginFile, std::filesystem::absolute(suite.path).lexically_normal().string() + "\n", "--out");
+    write_file_atomic(stored, suite.text, "--out");
+  }
   return top;
 }
 
@@ -273,6 +276,7 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
           std::none_of(runs.begin(), runs.end(), [&](const SuiteRun& r) { return is_complete_run(out_dir / r.dir); })) {
         std::error_code ec;
         std::filesystem::remove(stored, ec);
+        std::filesystem::remove(out_dir / kSuiteOriginFile, ec);
       }
       throw;
     }
@@ -302,7 +306,10 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
     return kExitBadInput;
   }
   if (!refused.empty()) ranks.abort(refused);  // this rank alone disagrees with rank 0: its files differ
-  if (ranks.rank() == 0 && read_text_file(stored.string(), "--resume") != suite.text) write_file_atomic(stored, suite.text, "--out");
+  if (ranks.rank() == 0 && read_text_file(stored.string(), "--resume") != suite.text) {
+    write_file_atomic(out_dir / kSuiteOriginFile, std::filesystem::absolute(suite.path).lexically_normal().string() + "\n", "--out");
+    write_file_atomic(stored, suite.text, "--out");
+  }
   std::vector<Unit> simulate_units, tune_units;
   for (std::size_t i = 0; i < stage.cells.size(); ++i) {
     const StudyCell& c = stage.cells[i];

@@ -375,7 +375,14 @@ DeclaredRun check_declared_run(const std::filesystem::path& out_dir, const Suite
 std::string stored_suite_origin(const std::filesystem::path& dir) {
   std::error_code ec;
   const auto manifest = dir / "manifest.json";
-  if (!std::filesystem::is_regular_file(manifest, ec)) return "";
+  if (!std::filesystem::is_regular_file(manifest, ec)) {
+    // A suite not finished yet has no manifest: the origin its runner wrote beside suite.toml.
+    const auto origin = dir / kSuiteOriginFile;
+    if (!std::filesystem::is_regular_file(origin, ec)) return "";
+    std::string text = read_text_file(origin.string(), "suite", 8192, false);
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    return std::filesystem::path(text).parent_path().string();
+  }
   const nlohmann::json m = read_json_file(manifest.string(), "suite", "manifest.json");
   if (!m.is_object() || !m.contains("suite_file") || !m.at("suite_file").is_string()) return "";
   return std::filesystem::path(m.at("suite_file").get<std::string>()).parent_path().string();

@@ -135,8 +135,11 @@ std::string runs_signature(const Suite& suite);
 /// "" = the suite file's own (a suite's stored copy passes the original's: its manifest's
 /// suite_file).
 Suite load_suite(const std::string& path, bool build = true, const std::string& files_from = "");
+/// Beside a suite's stored copy: the suite file's absolute path, written when the runner claims
+/// the output (a killed suite has no manifest yet), so the copy's relative paths keep their meaning.
+inline constexpr const char* kSuiteOriginFile = "suite.origin";
 /// The folder of the suite file a suite's output directory was run from (its manifest's
-/// suite_file), "" when not recorded.
+/// suite_file, else suite.origin), "" when not recorded.
 std::string stored_suite_origin(const std::filesystem::path& dir);
 
 /// One run of a suite.
