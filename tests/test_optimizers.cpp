@@ -716,7 +716,7 @@ TEST_CASE("NLopt: every listed algorithm runs, result codes are stop details, th
   }
 }
 
-TEST_CASE("BIPOP-CMA-ES: large and small regimes under one budget, thread-independent; beats a single run on Rastrigin",
+TEST_CASE("BIPOP-CMA-ES: large and small regimes under one budget and thread-independent and better than a single run on Rastrigin",
           "[cmaes][bipop]") {
   using namespace gaintune;
   CHECK_THROWS_WITH(OptimizerRegistry::global().make("cmaes", {{"ipop", "true"}, {"restarts", "bipop"}}),

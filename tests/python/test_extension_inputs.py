@@ -183,6 +183,11 @@ def test_suite_paths_are_taken_from_the_suite_folder(cli, tmp_path, de_plugin):
     rerun = run("rerun", str(next(out.rglob("result.json")).parent), "--out", str(tmp_path / "again"), "--quiet")
     assert rerun.returncode == 0, rerun.stderr
     assert "/../" not in p.stdout
+    # A suite not finished yet (no manifest.json) is read with the original's folder too.
+    assert (out / "suite.origin").read_text().strip() == str(where / "s.toml")
+    (out / "manifest.json").unlink()
+    p = run("results", str(out), "--format", "csv")
+    assert p.returncode == 0, p.stderr
 
 
 def test_a_simulate_study_whose_series_exceed_a_cell_file_is_refused_not_written(cli, tmp_path):
