@@ -190,8 +190,9 @@ void read_problems(const toml::table& root, const Reader& r, Suite& suite, const
   for (std::size_t i = 0; i < probs->as_array()->size(); ++i) {
     const auto& t = *probs->as_array()->get(i)->as_table();
     const std::string at = "problems[" + std::to_string(i) + "].";
-    r.only_keys(t, at, {"label", "spec", "pick", "least"});
+    r.only_keys(t, at, {"label", "spec", "pick", "least", "budget"});
     SuiteProblem p;
+    if (const auto* b = t.get("budget")) p.budgets.push_back(r.positive(b, at + "budget", 1000000000000));
     p.spec = r.string(t, "spec", at + "spec", true);
     p.pick = r.string(t, "pick", at + "pick", false, "");
     p.least = r.string(t, "least", at + "least", false, "");
@@ -230,7 +231,7 @@ void read_problems(const toml::table& root, const Reader& r, Suite& suite, const
       const auto& o = suite.optimizers[j];
       if (!o.runs_on(p.label)) continue;
       const auto opt = OptimizerRegistry::global().make(o.name, o.options);
-      for (const auto b : suite.budgets) {
+      for (const auto b : p.budgets_or(suite.budgets)) {
         try {
           check_run(*built, *opt, Budget{b, std::nullopt, std::nullopt}, kDefaultMaxMemoryBytes);
         } catch (const InputError& e) {
@@ -275,7 +276,7 @@ Suite load_suite(const std::string& path, bool build, const std::string& files_f
     std::uint64_t total = 0;
     for (const auto& p : suite.problems)
       for (const auto& o : suite.optimizers)
-        if (o.runs_on(p.label)) total += static_cast<std::uint64_t>(suite.budgets.size()) * suite.seeds.size();
+        if (o.runs_on(p.label)) total += static_cast<std::uint64_t>(p.budgets_or(suite.budgets).size()) * suite.seeds.size();
     if (total > kMaxSuiteRuns)
       r.fail(&root, "seeds", "the suite has " + std::to_string(total) + " runs (problems x optimizers x budgets x seeds); at most " +
                                  std::to_string(kMaxSuiteRuns) + " allowed (split it into several suites)");
@@ -292,7 +293,10 @@ Suite load_suite(const std::string& path, bool build, const std::string& files_f
 
 std::string runs_signature(const Suite& suite) {
   nlohmann::json j;
-  for (const auto& p : suite.problems) j["problems"].push_back({p.label, ProblemRegistry::global().canonical(p.spec)});
+  for (const auto& p : suite.problems) {
+    j["problems"].push_back({p.label, ProblemRegistry::global().canonical(p.spec)});
+    if (!p.budgets.empty()) j["problems"].back().push_back(p.budgets);  // (absent: signatures of earlier suites unchanged)
+  }
   for (const auto& o : suite.optimizers) {
     nlohmann::json options = nlohmann::json::array();
     for (const auto& kv : o.options) options.push_back({kv.key, kv.value});
@@ -316,10 +320,11 @@ std::vector<SuiteRun> expand(const Suite& suite) {
   for (const auto& p : suite.problems)
     for (const auto& o : suite.optimizers) {
       if (!o.runs_on(p.label)) continue;
-      for (std::size_t b = 0; b < suite.budgets.size(); ++b)
+      const auto& budgets = p.budgets_or(suite.budgets);
+      for (std::size_t b = 0; b < budgets.size(); ++b)
         for (const auto s : suite.seeds) {
-          SuiteRun r{runs.size(), &p, &o, suite.budgets[b], b, s, {}};
-          r.dir = std::filesystem::path("runs") / p.label / o.label / ("b" + std::to_string(suite.budgets[b])) /
+          SuiteRun r{runs.size(), &p, &o, budgets[b], b, s, {}};
+          r.dir = std::filesystem::path("runs") / p.label / o.label / ("b" + std::to_string(budgets[b])) /
                   ("s" + std::to_string(s));
           runs.push_back(r);
         }

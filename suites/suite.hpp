@@ -19,6 +19,10 @@ struct SuiteProblem {
   std::string label;  // unique; a directory name
   std::string spec;   // as written; the runs record the canonical form
   std::string pick, least;  // the report's decision view on a front (empty: none)
+  /// This problem's own budget (`budget = N` in its table: COCO's 10^3 D per dimension), else
+  /// the suite's budgets.
+  std::vector<std::uint64_t> budgets;
+  const std::vector<std::uint64_t>& budgets_or(const std::vector<std::uint64_t>& suite) const { return budgets.empty() ? suite : budgets; }
 };
 
 struct SuiteOptimizer {

@@ -10,6 +10,8 @@ gaintune=$1 fmus=$2 out=$3
 rm -rf "$out" && mkdir -p "$out/tmp"
 export TMPDIR=$out/tmp
 fail() { echo "FAIL: $*"; exit 1; }
+sanitized=0
+ldd "$gaintune" 2>/dev/null | grep -q libasan && sanitized=1
 copies() { find "$TMPDIR" -maxdepth 1 -name 'gaintune-fmu-*' | wc -l; }
 # expect STATUS REGEX FMU [SPEC...]: the last stderr line matches, nothing complete is left.
 expect() {
@@ -19,7 +21,8 @@ expect() {
         --out "$out/r" --quiet 2>&1 >/dev/null); rc=$?
   [ "$rc" = 124 ] && fail "$fmu: gaintune hung"
   [[ "$rc" =~ $status ]] || fail "$fmu: exit $rc, expected $status ($msg)"
-  printf '%s\n' "$msg" | tail -1 | grep -Eq -- "$regex" || fail "$fmu: last line /$regex/: $msg"
+  # The last line (under ASan its own report of the crash follows ours: any line then).
+  printf '%s\n' "$msg" | if [ "$sanitized" = 1 ]; then cat; else tail -1; fi | grep -Eq -- "$regex" || fail "$fmu: last line /$regex/: $msg"
   [ ! -e "$out/r/COMPLETE" ] || fail "$fmu: a complete run"
   echo "ok: $fmu: status $rc: $(printf '%s\n' "$msg" | tail -1)"
 }
