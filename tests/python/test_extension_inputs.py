@@ -247,3 +247,16 @@ def test_a_bound_met_exactly_has_margin_0_not_minus_0(cli):
     margin = json.loads(p.stdout)["metrics"][f"margin:ms<{ms!r}"]
     assert margin == 0.0 and str(margin) == "0.0"  # not -0.0
     assert "-0 " not in cli("simulate", "--problem", f"pid:require=ms<{ms!r}").stdout
+
+
+def test_a_problem_may_have_its_own_budget(cli, tmp_path):
+    suite = tmp_path / "s.toml"
+    suite.write_text('name = "b"\noutput = "out"\nbudget = 50\nseeds = 1\n'
+                     '[[problems]]\nlabel = "d2"\nspec = "bbob:f=1,dim=2"\nbudget = 20\n'
+                     '[[problems]]\nlabel = "d3"\nspec = "bbob:f=1,dim=3"\n[[optimizers]]\nname = "random"\n')
+    cli("run", str(suite), "--quiet")
+    assert (tmp_path / "out/runs/d2/random/b20/s1/COMPLETE").is_file()
+    assert (tmp_path / "out/runs/d3/random/b50/s1/COMPLETE").is_file()
+    suite.write_text(suite.read_text().replace("budget = 20", "budget = 0"))
+    p = cli("run", str(suite), "--out", str(tmp_path / "o2"), "--quiet", check=False)
+    assert p.returncode == 2 and "key 'problems[0].budget'" in p.stderr and not (tmp_path / "o2").exists()
