@@ -3,6 +3,7 @@
 #include <ostream>
 
 #include "cli/cli.hpp"
+#include "core/error.hpp"
 #include "suites/report.hpp"
 
 namespace gaintune::cli {
@@ -10,7 +11,7 @@ namespace gaintune::cli {
 Action add_report(CLI::App& app) {
   struct Args {
     std::string dir, out, ioh, coco;
-    bool quiet = false;
+    bool quiet = false, coco_only = false;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("report", "Statistics, tables and figures of a suite's results (report.html)");
@@ -19,8 +20,13 @@ Action add_report(CLI::App& app) {
   cmd->add_option("--ioh", a->ioh, "also export the traces in IOHprofiler format into this directory")->type_name("IOH_DIR");
   cmd->add_option("--coco", a->coco, "also write COCO's data format (bbob-new2, for cocopp) of the bbob runs, one folder per optimizer (docs/bbob.md)")
       ->type_name("COCO_DIR");
+  cmd->add_flag("--coco-only", a->coco_only, "with --coco: write only COCO's data, no report (a large suite's figures take long)");
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
-  return [a](std::ostream& out, std::ostream&) { return run_report(a->dir, a->out, a->ioh, a->quiet, out, a->coco); };
+  return [a](std::ostream& out, std::ostream&) {
+    if (a->coco_only && a->coco.empty()) throw InputError("--coco-only: needs --coco COCO_DIR");
+    if (a->coco_only && (!a->out.empty() || !a->ioh.empty())) throw InputError("--coco-only: writes no report (leave out --out and --ioh)");
+    return run_report(a->dir, a->out, a->ioh, a->quiet, out, a->coco, a->coco_only);
+  };
 }
 
 }  // namespace gaintune::cli

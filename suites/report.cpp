@@ -151,10 +151,24 @@ std::map<std::string, std::vector<analysis::CocoRun>> coco_runs(const std::vecto
   return out;
 }
 
+/// The COCO folders of coco_runs' runs, one per optimizer label, under `coco`.
+void write_coco(const std::map<std::string, std::vector<analysis::CocoRun>>& coco_data, const std::vector<analysis::RunRecord>& runs,
+                const std::string& coco, std::ostream& out) {
+  const auto folder = std::filesystem::absolute(coco).lexically_normal();
+  ensure_directory(folder, "--coco");
+  for (const auto& [label, rs] : coco_data) {
+    std::string spec;
+    for (const auto& r : runs)
+      if (r.optimizer_label == label) spec = r.optimizer_spec;
+    analysis::write_coco_bbob(rs, label, "gaintune " + spec, std::string("gaintune-") + GAINTUNE_VERSION, folder / label);
+  }
+  out << "COCO data (bbob-new2, for cocopp): " << folder.string() << " (" << coco_data.size() << " algorithms)\n";
+}
+
 }  // namespace
 
 int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,
-               std::ostream& out, const std::string& coco) {
+               std::ostream& out, const std::string& coco, bool coco_only) {
   const auto dir = std::filesystem::absolute(dir_text).lexically_normal();
   check_real_directory(dir, "report");
   DeclaredSuite declared = read_declared(dir);
@@ -164,8 +178,11 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
   const auto report_dir = out_text.empty() ? dir / "report" : std::filesystem::absolute(out_text).lexically_normal();
   // --coco's runs checked before anything is written.
   const std::map<std::string, std::vector<analysis::CocoRun>> coco_data = coco.empty() ? decltype(coco_runs(runs)){} : coco_runs(runs);
+  if (coco_only) {
+    write_coco(coco_data, runs, coco, out);
+    return 0;
+  }
   ensure_directory(report_dir, "--out");
-  if (!coco.empty()) ensure_directory(std::filesystem::absolute(coco).lexically_normal(), "--coco");
   if (!quiet)
     std::fprintf(stderr, "report: %zu of %zu declared runs complete, statistics...\n", runs.size(), declared.declared);
   // The target rule's baseline: the problem's first reference point, evaluated once (within
@@ -222,16 +239,7 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     analysis::write_ioh(runs, std::filesystem::absolute(ioh).lexically_normal());
     out << "IOHprofiler data: " << std::filesystem::absolute(ioh).lexically_normal().string() << " (" << runs.size() << " runs)\n";
   }
-  if (!coco.empty()) {
-    const auto folder = std::filesystem::absolute(coco).lexically_normal();
-    for (const auto& [label, rs] : coco_data) {
-      std::string spec;
-      for (const auto& r : runs)
-        if (r.optimizer_label == label) spec = r.optimizer_spec;
-      analysis::write_coco_bbob(rs, label, "gaintune " + spec, std::string("gaintune-") + GAINTUNE_VERSION, folder / label);
-    }
-    out << "COCO data (bbob-new2, for cocopp): " << folder.string() << " (" << coco_data.size() << " algorithms)\n";
-  }
+  if (!coco.empty()) write_coco(coco_data, runs, coco, out);
   out << "report: " << (report_dir / "report.html").string() << " (" << doc.figures() << " figures, " << doc.tables()
       << " tables; numbers in report.json, text in report.md)\n";
   return 0;

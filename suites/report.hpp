@@ -21,6 +21,6 @@ analysis::RunRecord suite_run_record(const results::StoredResult& result, const 
 /// With `coco` non-empty, also COCO's data format of every optimizer over the suite's bbob
 /// problems, one folder each under it (docs/bbob.md).
 int run_report(const std::string& dir_text, const std::string& out_text, const std::string& ioh, bool quiet,
-               std::ostream& out, const std::string& coco = "");
+               std::ostream& out, const std::string& coco = "", bool coco_only = false);
 
 }  // namespace gaintune::suites
