@@ -85,6 +85,14 @@ def test_report_coco_writes_bbob_new2_that_our_reader_checks(cli, tmp_path):
     coco = tmp_path / "coco"
     p = cli("report", str(tmp_path / "out"), "--coco", str(coco), "--quiet")
     assert "COCO data (bbob-new2" in p.stdout
+    # --coco-only writes the same folders and no report
+    only = tmp_path / "only"
+    cli("report", str(tmp_path / "out"), "--coco", str(only), "--coco-only", "--out", str(tmp_path / "r2"), check=False)
+    cli("report", str(tmp_path / "out"), "--coco", str(only), "--coco-only", "--quiet")
+    assert not (tmp_path / "r2").exists()
+    for f in coco.rglob("*"):
+        if f.is_file():
+            assert (only / f.relative_to(coco)).read_bytes() == f.read_bytes()
     for alg in ("cmaes", "random"):
         infos = sorted((coco / alg).glob("bbobexp_f*.info"))
         assert [x.name for x in infos] == ["bbobexp_f1.info", "bbobexp_f12.info"]
