@@ -249,8 +249,7 @@ ParsedSpec parse_problem_spec(const std::map<std::string, ProblemEntry>& entries
   const auto it = entries.find(name);
   if (it == entries.end() && name.find_first_of(",=") != std::string::npos) {
     const std::string family = name.substr(0, name.find_first_of(",="));
-    const std::string head = family.find('=') == std::string::npos && family.find(',') == std::string::npos ? family : name;
-    throw InputError("problem " + quote_text(name) + ": the parameters follow a ':' after the name (" + head + ":key=value,..." +
+    throw InputError("problem " + quote_text(name) + ": the parameters follow a ':' after the name (" + family + ":key=value,..." +
                      (name.starts_with(kPythonProblemPrefix) ? "; a Python problem's after a second ':', python:NAME:key=value" : "") + ")");
   }
   if (it == entries.end() && name.starts_with(kPythonProblemPrefix))

@@ -142,6 +142,13 @@ StudyStage plan_studies(const std::filesystem::path& out_dir, const Suite& suite
   return stage;
 }
 
+/// The suite's stored copy, OUT/suite.toml, and beside it the suite file's path (suite.origin):
+/// the copy's relative paths keep their meaning before the manifest records it.
+void write_stored_suite(const std::filesystem::path& out_dir, const Suite& suite) {
+  write_file_atomic(out_dir / kSuiteOriginFile, std::filesystem::absolute(suite.path).lexically_normal().string() + "\n", "--out");
+  write_file_atomic(out_dir / "suite.toml", suite.text, "--out");
+}
+
 /// Rank 0's claim of the suite's output directory: a new one, or (with --resume) the same
 /// suite's, every complete folder holding its declared run; suite.toml written for a new one.
 std::unique_ptr<RunDirectory> claim_output(const std::filesystem::path& out_dir, const Suite& suite, const RunnerOptions& options,
@@ -178,10 +185,7 @@ std::unique_ptr<RunDirectory> claim_output(const std::filesystem::path& out_dir,
   }
   // A resumed suite whose studies changed keeps its old suite.toml until its studies are
   // planned (run_suite): a refused study leaves the finished suite as it was.
-  if (!std::filesystem::exists(stored, ec)) {
-    write_file_atomic(out_dir / kSuiteOriginFile, std::filesystem::absolute(suite.path).lexically_normal().string() + "\n", "--out");
-    write_file_atomic(stored, suite.text, "--out");
-  }
+  if (!std::filesystem::exists(stored, ec)) write_stored_suite(out_dir, suite);
   return top;
 }
 
@@ -306,10 +310,7 @@ int run_suite(const Suite& suite, const RunnerOptions& options, std::ostream& ou
     return kExitBadInput;
   }
   if (!refused.empty()) ranks.abort(refused);  // this rank alone disagrees with rank 0: its files differ
-  if (ranks.rank() == 0 && read_text_file(stored.string(), "--resume") != suite.text) {
-    write_file_atomic(out_dir / kSuiteOriginFile, std::filesystem::absolute(suite.path).lexically_normal().string() + "\n", "--out");
-    write_file_atomic(stored, suite.text, "--out");
-  }
+  if (ranks.rank() == 0 && read_text_file(stored.string(), "--resume") != suite.text) write_stored_suite(out_dir, suite);
   std::vector<Unit> simulate_units, tune_units;
   for (std::size_t i = 0; i < stage.cells.size(); ++i) {
     const StudyCell& c = stage.cells[i];
