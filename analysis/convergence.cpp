@@ -101,6 +101,10 @@ Ert expected_runtime(const std::vector<RunTrace>& runs, double target, std::uint
     out.low = out.high = kInf;
     return out;
   }
+  if (resamples == 0) {  // no interval asked for
+    out.low = out.high = out.ert;
+    return out;
+  }
   // COCO's simulated restarts: draw runs uniformly with replacement until a successful one is
   // drawn; the sample is the sum of the drawn failures' lengths plus the success's runtime. Their
   // mean is the ERT; the interval is their 10th and 90th percentile.

@@ -41,7 +41,8 @@ CurveBand convergence_band(const std::vector<RunTrace>& runs, const std::vector<
 /// ERT (aRT) to a target: the evaluations of all runs up to the target (a failed run counts all
 /// its evaluations) divided by the number of successes; +inf without success. The interval is
 /// the 10th-90th percentile of `resamples` runtimes of simulated restarts (COCO's bootstrap:
-/// runs drawn with replacement until a success; seeded); +inf without success.
+/// runs drawn with replacement until a success; seeded); +inf without success; with no
+/// resamples, low = high = ert.
 struct Ert {
   double ert = 0.0;
   std::size_t successes = 0, runs = 0;

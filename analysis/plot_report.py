@@ -7,7 +7,10 @@ this script only draws them). Writes into OUT, per problem i (the order of repor
   p{i}_eafdiff.png      two-objective fronts: differences of the optimizers' attainment functions
   p{i}_parallel.png     three or more objectives: parallel coordinates of the median fronts
   p{i}_attainment.png   two-objective fronts: each optimizer's median, best and worst attainment
-and ranking_cd.png (mean ranks with Nemenyi's critical difference) when there are >= 2 blocks.
+and ranking_cd.png (mean ranks with Nemenyi's critical difference) when there are >= 2 blocks;
+for runs on COCO's suites, coco_{suite}_d{D}_ecdf.png: the runtime ECDF of each function group
+with COCO's reference algorithm (best 2009, best 2016) beside the optimizers. A problem marked
+"figures": false (a large COCO suite's instances, summarised by the COCO section) gets none.
 Usage: plot_report.py REPORT.json OUT_DIR. Exit status 2 on bad input."""
 import json
 import os
@@ -83,6 +86,43 @@ def finish(fig, ax, path, logx=True):
     plt.close(fig)
 
 
+def coco_figures(coco, out):
+    """Per suite and dimension, one panel per function group: the fraction of (function,
+    run, target) triples reached against evaluations / D, COCO's reference in black."""
+    if not coco:
+        return
+    for s in coco["suites"]:
+        for d in s["dimensions"]:
+            groups = d["groups"]
+            cols = min(3, len(groups))
+            rows = (len(groups) + cols - 1) // cols
+            fig, axes = plt.subplots(rows, cols, figsize=(4.4 * cols, 3.4 * rows), squeeze=False)
+            xs = d["ecdf_budgets"]
+            for k, g in enumerate(groups):
+                ax = axes[k // cols][k % cols]
+                for o in g["ecdf"]["optimizers"]:
+                    ax.step(xs, o["values"], where="post", label=o["label"])
+                if g["ecdf"]["reference"] is not None:
+                    ax.step(xs, g["ecdf"]["reference"], where="post", color="black", lw=2, alpha=0.6,
+                            label=s["reference"])
+                ax.set_xscale("log")
+                ax.set_ylim(-0.02, 1.02)
+                ax.grid(True, which="both", alpha=0.3)
+                ax.set_title(f"{g['title']} ({len(g['functions'])} f)", fontsize=9)
+                ax.tick_params(labelsize=8)
+                ax.set_xlabel("evaluations / dimension", fontsize=8)
+                if k % cols == 0:
+                    ax.set_ylabel("fraction of targets reached", fontsize=8)
+                if k == 0:
+                    ax.legend(fontsize=7)
+            for k in range(len(groups), rows * cols):
+                axes[k // cols][k % cols].axis("off")
+            fig.suptitle(f"{s['suite']}, {d['dimension']}-D: runtime ECDFs, {s['ecdf_targets']} targets", fontsize=10)
+            fig.tight_layout()
+            fig.savefig(os.path.join(out, f"coco_{s['suite']}_d{d['dimension']}_ecdf.png"), dpi=100)
+            plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 3:
         fail("usage: plot_report.py REPORT.json OUT_DIR")
@@ -95,7 +135,10 @@ def main():
         fail(f"{sys.argv[1]}: not a gaintune report (format gaintune-report/1 expected)")
     out = sys.argv[2]
     os.makedirs(out, exist_ok=True)
+    coco_figures(report.get("coco"), out)
     for i, p in enumerate(report["problems"]):
+        if not p.get("figures", True):
+            continue
         grid = p["grid"]
         finals = [v for o in p["optimizers"] for v in o["finals"] if v is not None]
         positive_q = [v for v in finals if v > 0]

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "analysis/attainment.hpp"
+#include "analysis/coco_compare.hpp"
 #include "analysis/json.hpp"
 #include "analysis/statistics.hpp"
 #include "analysis/summary.hpp"
@@ -486,6 +487,14 @@ json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& cfg)
     report["problems"].push_back(p);
   }
   report["ranking"] = ranking_json(rank_table, rank_blocks, seed_table, seed_blocks, optimizer_order, groups.size(), cfg);
+  if (json coco = coco_comparison(runs, optimizer_order); !coco.is_null()) {
+    report["coco"] = std::move(coco);
+    std::vector<std::size_t> coco_problems;
+    for (std::size_t gi = 0; gi < groups.size(); ++gi)
+      if (by[groups[gi]].begin()->second.front()->coco) coco_problems.push_back(gi);
+    if (coco_problems.size() > kMaxCocoSections)
+      for (std::size_t gi : coco_problems) report["problems"][gi]["figures"] = false;
+  }
   return report;
 }
 

@@ -19,6 +19,16 @@
 
 namespace gaintune::analysis {
 
+/// A run's identity in COCO's suites (bbob, bbob-biobj; docs/bbob.md): the suite, function,
+/// dimension and instance, and for bbob-biobj the two bbob functions it pairs.
+struct CocoProblem {
+  std::string suite;
+  int function = 0;
+  std::size_t dimension = 0;
+  int instance = 0;
+  int first = 0, second = 0;
+};
+
 /// One complete run, as read from its directory.
 struct RunRecord {
   std::string problem_label, optimizer_label;
@@ -39,6 +49,7 @@ struct RunRecord {
   std::vector<std::vector<double>> front_x;  // the points of `front`
   std::optional<double> igd_plus, epsilon;  // against the true front, where it is known
   nlohmann::json extra;  // the problem's part of result.json ("closed_loop")
+  std::optional<CocoProblem> coco;  // set by the caller for runs on COCO's functions
   std::filesystem::path dir;
 };
 
@@ -79,6 +90,10 @@ struct ReportConfig {
 /// n_a, n_b, median_a, median_b. std::invalid_argument for an empty sample or paired sizes
 /// that differ.
 nlohmann::json compare_samples(const std::vector<double>& a, const std::vector<double>& b, bool paired);
+
+/// A suite with more problems on COCO's functions than this gives them no section or figures
+/// of their own ("figures": false in report.json): the COCO comparison summarises them.
+inline constexpr std::size_t kMaxCocoSections = 30;
 
 /// The report's numbers (format "gaintune-report/1").
 nlohmann::json compute_report(const std::vector<RunRecord>& runs, const ReportConfig& config);

@@ -2,10 +2,13 @@
 // `gaintune report` (suites/report.hpp computes the numbers and draws the figures).
 #include "analysis/report_document.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "analysis/report.hpp"
 #include "core/json_number.hpp"
 #include "core/parse.hpp"
 
@@ -254,6 +257,65 @@ void ranking_section(Document& doc, const json& report, const fs::path& stage) {
                   rk.at("friedman_absent").get<std::string>() + ".");
 }
 
+/// "(a/b)" of a count and its total.
+std::string of(const json& a, const json& b) { return "(" + cell(a) + "/" + cell(b) + ")"; }
+
+/// The comparison with COCO's reference algorithms (analysis/coco_compare.hpp): per suite and
+/// dimension the ECDF figure, the ratio table of the function groups and the ERT table of the
+/// functions, as cocopp's pptables show them.
+void coco_section(Document& doc, const json& coco, const fs::path& stage) {
+  for (const auto& s : coco.at("suites")) {
+    const std::string suite = s.at("suite").get<std::string>(), ref = s.at("reference").get<std::string>();
+    doc.heading(2, "Against the field: " + suite + " and COCO's " + ref);
+    doc.paragraph("ERT (evaluations over all runs until the target, divided by the successes; COCO's aRT) of every optimizer "
+                  "over the instances and seeds of each function, next to COCO's reference algorithm '" + ref +
+                  "' (per function and target the best ERT of that year's algorithms; cocopp's refalgs). Targets on " +
+                  (suite == "bbob" ? std::string("f - f_opt") : std::string("the hypervolume indicator's difference to COCO's reference")) +
+                  ". A ratio below 1 is better than the reference; '—': not reached within the budget.");
+    std::vector<std::string> theader;
+    for (const auto& t : s.at("table_targets")) theader.push_back("1e" + std::to_string(static_cast<int>(std::lround(std::log10(t.get<double>())))));
+    for (const auto& d : s.at("dimensions")) {
+      const std::string dim = cell(d.at("dimension"));
+      const std::string png = "coco_" + suite + "_d" + dim + "_ecdf.png";
+      doc.heading(3, suite + ", " + dim + "-D");
+      doc.figure(stage / png, suite + " " + dim + "-D: runtime ECDFs per function group (" + cell(s.at("ecdf_targets")) + " targets; black: " + ref + ")", png);
+      std::vector<std::string> h{"group", "optimizer"};
+      h.insert(h.end(), theader.begin(), theader.end());
+      auto g = report_table("geometric mean of ERT / ERT(" + ref + ") over the functions both solve (in brackets: functions the optimizer solves / the group's)", h);
+      for (const auto& grp : d.at("groups"))
+        for (const auto& r : grp.at("ratios")) {
+          std::vector<std::string> row{grp.at("name").get<std::string>(), r.at("label").get<std::string>()};
+          for (std::size_t i = 0; i < theader.size(); ++i)
+            row.push_back(cell(r.at("geomean")[i], 3) + " " + of(r.at("solved")[i], grp.at("functions").size()));
+          g.add_row(row);
+        }
+      doc.table(g);
+      std::vector<std::string> fh{"function", "algorithm"};
+      fh.insert(fh.end(), theader.begin(), theader.end());
+      fh.push_back("successes at " + theader.back());
+      auto t = report_table("ERT of " + ref + " per target, and each optimizer's ERT / ERT(" + ref + ")", fh);
+      for (const auto& f : d.at("functions")) {
+        const std::string fname = "f" + cell(f.at("function"));
+        const auto& rf = f.at("reference");
+        if (rf.at("available").get<bool>()) {
+          std::vector<std::string> row{fname, ref + " (ERT)"};
+          for (const auto& e : rf.at("ert")) row.push_back(cell(e, 3));
+          row.push_back(cell(rf.at("successes").back()) + "/" + cell(rf.at("trials").back()));
+          t.add_row(row);
+        }
+        for (const auto& o : f.at("optimizers")) {
+          std::vector<std::string> row{fname, o.at("label").get<std::string>()};
+          for (std::size_t i = 0; i < theader.size(); ++i)
+            row.push_back(rf.at("available").get<bool>() || o.at("ert")[i].is_null() ? cell(o.at("ratio")[i], 3) : "ERT " + cell(o.at("ert")[i], 3));
+          row.push_back(cell(o.at("successes").back()) + "/" + cell(o.at("runs")));
+          t.add_row(row);
+        }
+      }
+      doc.table(t);
+    }
+  }
+}
+
 }  // namespace
 
 Document report_document(const json& report, const ReportSummary& summary, const fs::path& stage,
@@ -268,8 +330,14 @@ Document report_document(const json& report, const ReportSummary& summary, const
                 ". Every number below is in report.json. Tests are two-sided at alpha = " + cell(report.at("alpha")) +
                 ", Holm-corrected within each problem; P(row better) is 1 - A12 of the costs.");
   const auto& problems = report.at("problems");
+  if (report.contains("coco")) coco_section(doc, report.at("coco"), stage);
+  const auto brief = std::count_if(problems.begin(), problems.end(), [](const json& p) { return !p.value("figures", true); });
+  if (brief)
+    doc.paragraph(std::to_string(brief) + " problems on COCO's functions have no section of their own: the suite has more than " +
+                  std::to_string(kMaxCocoSections) + " of them, and the comparison above summarises them (their numbers are in report.json).");
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const auto& p = problems[i];
+    if (!p.value("figures", true)) continue;
     problem_heading(doc, p, i, stage);
     final_tables(doc, p);
     if (p.contains("objectives")) front_tables(doc, p);

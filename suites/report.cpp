@@ -22,6 +22,7 @@
 #include "core/registry.hpp"
 #include "gaintune_version.hpp"
 #include "problems/benchmarks/bbob.hpp"
+#include "problems/benchmarks/bbob_biobj.hpp"
 #include "resultstore/run_files.hpp"
 #include "suites/report.hpp"
 #include "suites/suite.hpp"
@@ -117,6 +118,22 @@ analysis::PointsView decision_view(const json& problem, std::size_t index, const
 
 }  // namespace
 
+namespace {
+/// A run's identity in COCO's suites, from its problem (nullopt for other problems).
+std::optional<analysis::CocoProblem> coco_problem(const std::string& spec) {
+  const std::string family = split_problem_spec(spec).family;
+  if (family != "bbob" && family != "bbob-biobj") return std::nullopt;
+  const auto problem = ProblemRegistry::global().make(spec);
+  if (const auto* f = dynamic_cast<const bbob::BbobFunction*>(problem.get()))
+    return analysis::CocoProblem{"bbob", f->function(), f->dimension(), f->instance()};
+  if (const auto* f = dynamic_cast<const bbob::BiobjFunction*>(problem.get())) {
+    const auto [a, b] = bbob::biobj_functions(f->function());
+    return analysis::CocoProblem{"bbob-biobj", f->function(), f->first().dimension(), f->instance(), a, b};
+  }
+  return std::nullopt;
+}
+}  // namespace
+
 analysis::RunRecord suite_run_record(const results::StoredResult& result, const std::filesystem::path& dir) {
   if (!result.extras.suite)
     throw InputError("report: " + quote_path((dir / "result.json").string()) + ": not a suite run's result file (no suite block)");
@@ -126,7 +143,9 @@ analysis::RunRecord suite_run_record(const results::StoredResult& result, const 
   const auto& s = *result.extras.suite;
   std::optional<double> f_minus_fopt = result.extras.f_minus_fopt;  // null (a run with no finite f): none
   if (f_minus_fopt && std::isnan(*f_minus_fopt)) f_minus_fopt.reset();
-  return analysis::run_record(result.run, {s.problem, s.optimizer, s.budget, s.seed, f_minus_fopt, result.closed_loop()}, dir);
+  analysis::RunRecord r = analysis::run_record(result.run, {s.problem, s.optimizer, s.budget, s.seed, f_minus_fopt, result.closed_loop()}, dir);
+  r.coco = coco_problem(r.problem_spec);
+  return r;
 }
 
 namespace {
@@ -204,6 +223,10 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
   for (std::size_t i = 0; i < report.at("problems").size(); ++i)
     for (const char* f : {"_convergence.png", "_ecdf.png", "_final.png", "_attainment.png", "_eafdiff.png", "_parallel.png"})
       names.push_back("p" + std::to_string(i) + f);
+  if (report.contains("coco"))
+    for (const auto& s : report.at("coco").at("suites"))
+      for (const auto& d : s.at("dimensions"))
+        names.push_back("coco_" + s.at("suite").get<std::string>() + "_d" + std::to_string(d.at("dimension").get<std::size_t>()) + "_ecdf.png");
   for (const auto& n : names) check_output_file(report_dir / n, "--out");
   if (!ioh.empty()) ensure_directory(std::filesystem::absolute(ioh).lexically_normal(), "--ioh");
   remove_stale_staging(report_dir);

@@ -191,6 +191,10 @@ add_test(NAME "paper reproduction: the document from miniature suites has every 
 add_test(NAME "docs: parameters.md equals the problems' own descriptions"
   COMMAND env GAINTUNE=$<TARGET_FILE:gaintune> bash ${PROJECT_SOURCE_DIR}/scripts/param-docs --check)
 set_tests_properties("docs: parameters.md equals the problems' own descriptions" PROPERTIES LABELS "fast")
+# analysis/data/coco_reference.inc is made from COCO's refalgs archives in tests/data/coco.
+add_test(NAME "data: the report's best 2009 and best 2016 table equals COCO's refalgs archives"
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/coco-reference --check)
+set_tests_properties("data: the report's best 2009 and best 2016 table equals COCO's refalgs archives" PROPERTIES LABELS "fast")
 add_test(NAME "cli: --version prints the project's version (project() in CMakeLists.txt)" COMMAND $<TARGET_FILE:gaintune> --version)
 set_tests_properties("cli: --version prints the project's version (project() in CMakeLists.txt)" PROPERTIES LABELS "fast"
   PASS_REGULAR_EXPRESSION "^gaintune ${PROJECT_VERSION}\n$")

@@ -272,3 +272,83 @@ TEST_CASE("COCO's bbob logger rows: the first and last evaluation, new targets, 
   CHECK(lines(u.dat) == 1 + 2);
   CHECK(u.dat.find("\n30 0 +4.000000000e+00 +1.000000000e+00 +1.000000000e+00 +5.0000e-01 +5.0000e-01\n") != std::string::npos);
 }
+
+#include "analysis/coco_compare.hpp"
+
+TEST_CASE("COCO's reference algorithms: best 2009 and best 2016 ERTs as cocopp's refalgs hold them", "[coco]") {
+  // bbob-bestalg_f01_d10.dat: "23 1e-08 ... BFGS 15 15", "22 2.51 ..."; f15 10-D reaches 1e-1 at
+  // 73643 evaluations in 12 of 15 trials, and a target between two rows takes the next row.
+  auto r = reference_ert("bbob", 1, 10, 1e-8);
+  CHECK((r.available && r.ert == 23 && r.successes == 15 && r.trials == 15));
+  CHECK(reference_ert("bbob", 1, 10, 2.6).ert == 22);
+  CHECK(reference_ert("bbob", 1, 10, 1e3).ert == 1);
+  r = reference_ert("bbob", 15, 10, 0.15);
+  CHECK((r.ert == 73643 && r.successes == 12 && r.trials == 15));
+  CHECK(reference_ert("bbob", 24, 20, 1e-8).ert == 52059210);
+  CHECK(std::isinf(reference_ert("bbob", 1, 10, 1e-9).ert));  // below COCO's final target
+  CHECK(!reference_ert("bbob", 1, 7, 1.0).available);           // COCO has 2, 3, 5, 10, 20, 40
+  CHECK(reference_ert("bbob-biobj", 1, 10, 1.0).ert == 1);
+  CHECK(reference_ert("bbob-biobj", 1, 10, 0.1).ert == 93);
+  CHECK(std::isinf(reference_ert("bbob-biobj", 1, 10, 0.0).ert));
+  CHECK(reference_name("bbob") == "best 2009");
+  CHECK_THROWS(reference_ert("bbob-noisy", 1, 10, 1.0));
+}
+
+TEST_CASE("The comparison with the field: ERT ratios per function, geometric means per group, ECDFs", "[coco]") {
+  // Two separable functions in 2-D, two runs each of one optimizer; f_opt = 5.
+  auto run = [](int f, int instance, std::vector<gaintune::TracePoint> trace, std::size_t evals) {
+    RunRecord r;
+    r.optimizer_label = "opt";
+    r.fopt = 5.0;
+    for (auto& p : trace) p.best_f += 5.0;
+    r.trace = {trace, evals};
+    r.coco = CocoProblem{"bbob", f, 2, instance};
+    return r;
+  };
+  std::vector<RunRecord> runs{run(1, 1, {{1, 100.0}, {12, 5.0}, {40, 0.0}}, 100), run(1, 2, {{1, 100.0}, {20, 0.5}}, 100),
+                              run(2, 1, {{3, 1.0}}, 50), run(2, 2, {{1, 1e3}}, 50)};
+  runs.push_back(runs.front());
+  runs.back().coco.reset();  // not a COCO run: ignored
+  const auto c = coco_comparison(runs, {"opt"});
+  REQUIRE(c.at("suites").size() == 1);
+  const auto& d = c.at("suites")[0].at("dimensions")[0];
+  CHECK(d.at("dimension") == 2);
+  const auto& f1 = d.at("functions")[0];
+  CHECK(f1.at("instances") == nlohmann::json({1, 2}));
+  const auto& o = f1.at("optimizers")[0];
+  // Target 10: both runs reach it (12, 20): ERT 16. Target 1: at 40 and 20: 30. Target 1e-1:
+  // the first at 40, the second fails after 100: 140.
+  CHECK(o.at("ert")[0] == 16.0);
+  CHECK(o.at("ert")[1] == 30.0);
+  CHECK(o.at("ert")[2] == 140.0);
+  CHECK(o.at("successes")[2] == 1);
+  const double ref10 = reference_ert("bbob", 1, 2, 10).ert, ref1 = reference_ert("bbob", 1, 2, 1).ert;
+  CHECK(o.at("ratio")[0].get<double>() == Approx(16.0 / ref10));
+  CHECK(o.at("ratio")[1].get<double>() == Approx(30.0 / ref1));
+  CHECK(o.at("ert")[6] == 140.0);  // 1e-7: the first run at 40, the second fails after 100
+  // f2: target 10 at 3 and a failure after 50.
+  const auto& o2 = d.at("functions")[1].at("optimizers")[0];
+  CHECK(o2.at("ert")[0] == 53.0);
+  CHECK(o2.at("ert")[2].is_null());
+  const double ref2 = reference_ert("bbob", 2, 2, 10).ert;
+  const auto& groups = d.at("groups");
+  REQUIRE(groups.size() == 1);  // one group: no "all"
+  const auto& g = groups[0];
+  CHECK(g.at("name") == "separ");
+  const auto& ratios = g.at("ratios")[0];
+  CHECK(ratios.at("geomean")[0].get<double>() == Approx(std::sqrt(16.0 / ref10 * 53.0 / ref2)));
+  CHECK(ratios.at("solved")[2] == 1);
+  CHECK(ratios.at("compared")[2] == 1);
+  // The ECDF, 51 targets 10^2 .. 10^-8: after 1 evaluation / D (2 evaluations) each f1 run has
+  // reached 10^2 and f2's none; at the end f1's runs 51 + 12 targets, f2's 11 + 0, each function
+  // weighing the same.
+  const auto& e = g.at("ecdf");
+  const auto& values = e.at("optimizers")[0].at("values");
+  CHECK(values[0].get<double>() == Approx((1.0 / 51) / 2));
+  CHECK(values.back().get<double>() == Approx((63.0 / 102 + 11.0 / 102) / 2));
+  CHECK(e.at("reference_functions") == 2);
+  CHECK(e.at("reference").back().get<double>() == Approx(1.0));  // best 2009 solves f1 and f2 in 2-D
+  const auto budgets = d.at("ecdf_budgets").get<std::vector<double>>();
+  CHECK(budgets.front() == 1.0);
+  CHECK(budgets.back() >= 50.0);
+}

@@ -3,6 +3,7 @@
 # field cocopp reads (src/cocopp/pproc.py: the .info lines, the data files, their rows), and the
 # rows against the run's own recorded evaluations: COCO's targets (20 per decade down to 1e-8)
 # and evaluation triggers (10^(k/20) and D {1, 2, 5} 10^i).
+import json
 import math
 import os
 import re
@@ -144,3 +145,65 @@ def test_report_coco_refuses_suites_it_cannot_export(cli, tmp_path):
     p = cli("report", str(tmp_path / "o"), "--coco", str(tmp_path / "coco"), "--quiet", check=False)
     assert p.returncode == 2 and "--coco: the suite has no run on a bbob problem" in p.stderr
     assert len(p.stderr.strip().splitlines()) == 1
+
+
+def reference_erts(archive, function, dim):
+    """COCO's reference ERT per target from cocopp's refalgs archive (tests/data/coco), read here
+    independently of gaintune: rows "ERT target target algorithm successes trials"."""
+    import tarfile
+    with tarfile.open(archive) as tar:
+        name = next(m for m in tar.getnames() if m.endswith(f"_f{function:02d}_d{dim:02d}.dat"))
+        rows = [line.split() for line in tar.extractfile(name).read().decode().splitlines() if not line.startswith("%")]
+    return [(int(r[0]), float(r[1])) for r in rows]
+
+
+def test_report_places_the_runs_next_to_best_2009_and_best_2016(cli, tmp_path):
+    data = Path(__file__).resolve().parents[1] / "data" / "coco"
+    suite = tmp_path / "s.toml"
+    text = 'name = "c"\noutput = "out"\nbudget = 40\nseeds = 1\n'
+    bbob = [(f, i) for f in (1, 2, 6, 10, 15, 21) for i in range(1, 6)]  # 30 problems + 2 bi-objective
+    for f, i in bbob:
+        text += f'[[problems]]\nlabel = "f{f}-i{i}"\nspec = "bbob:f={f},dim=3,instance={i}"\n'
+    for i in (1, 2):
+        text += f'[[problems]]\nlabel = "b12-i{i}"\nspec = "bbob-biobj:f=12,dim=2,instance={i}"\nbudget = 200\n'
+    labels = "[" + ", ".join(f'"f{f}-i{i}"' for f, i in bbob) + "]"
+    text += f'[[optimizers]]\nname = "cmaes"\nproblems = {labels}\n[[optimizers]]\nname = "random"\nproblems = {labels}\n'
+    text += '[[optimizers]]\nname = "nsga2"\noptions = { population = 20 }\nproblems = ["b12-i1", "b12-i2"]\n'
+    suite.write_text(text)
+    cli("run", str(suite), "--quiet")
+    cli("report", str(tmp_path / "out"), "--quiet")
+    rep = tmp_path / "out" / "report"
+    report = json.loads((rep / "report.json").read_text())
+    suites = {s["suite"]: s for s in report["coco"]["suites"]}
+    assert suites["bbob"]["reference"] == "best 2009" and suites["bbob-biobj"]["reference"] == "best 2016"
+    d3 = suites["bbob"]["dimensions"][0]
+    assert d3["dimension"] == 3 and [f["function"] for f in d3["functions"]] == [1, 2, 6, 10, 15, 21]
+    assert [g["name"] for g in d3["groups"]] == ["separ", "lcond", "hcond", "multi", "mult2", "all"]
+    for f in d3["functions"]:
+        rows = reference_erts(data / "best2009-bbob.tar.gz", f["function"], 3)
+        for k, t in enumerate(suites["bbob"]["table_targets"]):
+            reached = [e for e, target in rows if target <= t * (1 + 1e-9)]
+            assert f["reference"]["ert"][k] == (reached[0] if reached else None)
+            for o in f["optimizers"]:
+                # ERT from the runs' own result files: sum of runtimes (or all evaluations) / successes
+                total, hits = 0, 0
+                for i in range(1, 6):
+                    res = json.loads(next((tmp_path / "out" / "runs").glob(f"f{f['function']}-i{i}/{o['label']}/*/s1/result.json")).read_text())
+                    fopt = res["best_f"] - res["f_minus_fopt"]
+                    hit = next((p[0] for p in res["trace"] if p[1] - fopt <= t), None)
+                    total += hit if hit is not None else res["evaluations"]
+                    hits += hit is not None
+                assert o["ert"][k] == (pytest.approx(total / hits) if hits else None)
+                if hits and reached:
+                    assert o["ratio"][k] == pytest.approx(total / hits / reached[0])
+    biobj = suites["bbob-biobj"]["dimensions"][0]["functions"][0]
+    assert biobj["function"] == 12 and biobj["pair"] == [2, 6] and biobj["group"] == "separ-lcond"
+    rows = reference_erts(data / "best2016-bbob-biobj.tar.gz", 12, 2)
+    assert biobj["reference"]["ert"][0] == next(e for e, target in rows if target <= 1.0)
+    # More than 30 problems on COCO's functions: the COCO section summarises them, no per-problem figures.
+    assert all(p["figures"] is False for p in report["problems"])
+    figures = sorted(x.name for x in rep.glob("*.png"))
+    assert figures == ["coco_bbob-biobj_d2_ecdf.png", "coco_bbob_d3_ecdf.png"]
+    md = (rep / "report.md").read_text()
+    assert "## Against the field: bbob and COCO's best 2009" in md and "## Against the field: bbob-biobj and COCO's best 2016" in md
+    assert "32 problems on COCO's functions have no section of their own" in md
