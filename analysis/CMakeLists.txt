@@ -9,6 +9,7 @@ add_library(gaintune_analysis
   document.cpp
   report_document.cpp
   coco.cpp
+  coco_biobj.cpp
   coco_compare.cpp
 )
 target_link_libraries(gaintune_analysis PUBLIC gaintune_core gaintune_util nlohmann_json::nlohmann_json PRIVATE Boost::headers)

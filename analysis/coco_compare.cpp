@@ -278,7 +278,7 @@ json coco_comparison(const std::vector<RunRecord>& runs, const std::vector<std::
     auto& fr = by[suite_index(r.coco->suite)][r.coco->dimension][r.coco->function];
     fr.problem = *r.coco;
     fr.instances.insert(r.coco->instance);
-    fr.by_optimizer[r.optimizer_label].push_back(quality_trace(r));
+    fr.by_optimizer[r.optimizer_label].push_back(r.coco_trace ? *r.coco_trace : quality_trace(r));
     if (std::find(names.begin(), names.end(), r.optimizer_label) == names.end()) names.push_back(r.optimizer_label);
   }
   if (by.empty()) return nullptr;

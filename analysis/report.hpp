@@ -50,6 +50,10 @@ struct RunRecord {
   std::optional<double> igd_plus, epsilon;  // against the true front, where it is known
   nlohmann::json extra;  // the problem's part of result.json ("closed_loop")
   std::optional<CocoProblem> coco;  // set by the caller for runs on COCO's functions
+  /// The run's quality as COCO's logger measures it after every evaluation (bbob-biobj runs that
+  /// recorded their evaluations: the indicator with COCO's rounding and its distance to the
+  /// region of interest); the COCO comparison uses it where it is set.
+  std::optional<RunTrace> coco_trace;
   std::filesystem::path dir;
 };
 

@@ -225,6 +225,10 @@ std::size_t EvaluationContext::evaluate_objectives_batch(const Eigen::Ref<const 
       if (std::isnan(F(k, c))) F(k, c) = std::numeric_limits<double>::infinity();
     ++evals_;
     ++count;
+    if (recording_) {
+      for (long k = 0; k < mo; ++k) recorded_f_.push_back(F(k, c));
+      if (recording_x_) recorded_x_.insert(recorded_x_.end(), X.col(c).data(), X.col(c).data() + dimension());
+    }
     grew = archive_.offer(std::span<const double>(X.col(c).data(), dimension()),
                           std::span<const double>(F.col(c).data(), objectives_), v[i], evals_) || grew;
   }

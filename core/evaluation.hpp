@@ -133,8 +133,9 @@ class EvaluationContext {
   bool has_best() const { return !best_x_.empty(); }
   const std::vector<TracePoint>& trace() const { return trace_; }
 
-  /// Keeps every evaluation's f, in order (and its x when `with_x`), for the loggers of other
-  /// tools' formats (COCO's: docs/bbob.md); off by default.
+  /// Keeps every evaluation's f (a front problem: its objective_count() objectives), in order,
+  /// and its x when `with_x`, for the loggers of other tools' formats (COCO's: docs/bbob.md);
+  /// off by default.
   void record_evaluations(bool with_x) {
     recording_ = true;
     recording_x_ = with_x;

@@ -113,7 +113,8 @@ struct RunResult {
   double hypervolume = 0.0;
   std::optional<double> igd_plus, epsilon;
   double seconds = 0.0;  // wall clock; goes to manifests and logs, never into result files
-  /// With RunOptions::record_evaluations: every evaluation's f in order, and its x (row-major,
+  /// With RunOptions::record_evaluations: every evaluation's f in order (a front problem: its
+  /// objectives, objective_names.size() values each), and its x (row-major,
   /// dimension values each) when the dimension is below 7 (what COCO's logger writes).
   std::vector<double> evaluation_f, evaluation_x;
   /// One line: algorithm, problem, best f, evaluations, stop reason.

@@ -406,12 +406,17 @@ void commit_checked(RunDirectory& dir, const std::vector<std::pair<std::string, 
 
 namespace {
 std::string evaluations_csv(const RunResult& r) {
-  const std::size_t n = r.evaluation_f.size(), d = n && !r.evaluation_x.empty() ? r.evaluation_x.size() / n : 0;
-  std::string out = "evaluation,f";
+  // One f column, or f1..fm for a front problem's m objectives.
+  const std::size_t m = std::max<std::size_t>(1, r.objective_names.size());
+  const std::size_t n = r.evaluation_f.size() / m, d = n && !r.evaluation_x.empty() ? r.evaluation_x.size() / n : 0;
+  std::string out = "evaluation";
+  if (m == 1) out += ",f";
+  for (std::size_t k = 0; k < m && m > 1; ++k) out += ",f" + std::to_string(k + 1);
   for (std::size_t k = 0; k < d; ++k) out += ",x" + std::to_string(k);
   out += "\n";
   for (std::size_t i = 0; i < n; ++i) {
-    out += std::to_string(i + 1) + "," + format_exact(r.evaluation_f[i]);
+    out += std::to_string(i + 1);
+    for (std::size_t k = 0; k < m; ++k) out += "," + format_exact(r.evaluation_f[i * m + k]);
     for (std::size_t k = 0; k < d; ++k) out += "," + format_exact(r.evaluation_x[i * d + k]);
     out += "\n";
   }
@@ -443,15 +448,17 @@ RecordedEvaluations read_evaluations(const std::filesystem::path& dir, const std
     const auto cells = split(line, ',');
     const std::string where = what + ": " + quote_path(file.string()) + ":" + std::to_string(line_no);
     if (line_no == 1) {
-      if (cells.size() < 2 || cells[0] != "evaluation" || cells[1] != "f") throw InputError(where + ": not an evaluations file");
+      if (cells.size() < 2 || cells[0] != "evaluation" || (cells[1] != "f" && cells[1] != "f1")) throw InputError(where + ": not an evaluations file");
       columns = cells.size();
-      out.dimension = columns - 2;
+      if (cells[1] == "f1")
+        while (out.objectives < columns - 1 && cells[out.objectives + 1] == "f" + std::to_string(out.objectives + 1)) ++out.objectives;
+      out.dimension = columns - 1 - out.objectives;
       continue;
     }
     if (cells.size() != columns) throw InputError(where + ": " + std::to_string(cells.size()) + " values, " + std::to_string(columns) + " expected");
     if (parse_double(cells[0], where) != static_cast<double>(line_no - 1)) throw InputError(where + ": evaluations out of order");
-    out.f.push_back(parse_double(cells[1], where));
-    for (std::size_t k = 2; k < columns; ++k) out.x.push_back(parse_double(cells[k], where));
+    for (std::size_t k = 1; k <= out.objectives; ++k) out.f.push_back(parse_double(cells[k], where));
+    for (std::size_t k = 1 + out.objectives; k < columns; ++k) out.x.push_back(parse_double(cells[k], where));
   }
   return out;
 }

@@ -93,7 +93,8 @@ inline const std::vector<std::string> kRunFiles = {"result.json", "trace.csv", "
 /// The largest run or study-cell file the reader accepts, and so the writer writes (64 MiB).
 inline constexpr std::size_t kMaxRunFileBytes = std::size_t{64} << 20;
 /// A run's recorded evaluations (RunOptions::record_evaluations), docs/bbob.md: one row per
-/// evaluation "evaluation,f[,x0,...]" (x below 7 variables), shortest round-trip numbers.
+/// evaluation "evaluation,f[,x0,...]" (a front problem: "evaluation,f1,...,fm[,x0,...]"; x below
+/// 7 variables), shortest round-trip numbers.
 inline constexpr const char* kEvaluationsFile = "evaluations.csv";
 /// Writes result.json, trace.csv and manifest.json into `dir` as one unit (and evaluations.csv
 /// when the run recorded its evaluations).
@@ -102,7 +103,8 @@ void write_run(RunDirectory& dir, const RunResult& r, const RunExtras& extras, c
 /// the points (row-major); InputError naming `what` when the run recorded none or the file is
 /// malformed.
 struct RecordedEvaluations {
-  std::vector<double> f, x;
+  std::vector<double> f, x;   // f: `objectives` values per evaluation
+  std::size_t objectives = 1;
   std::size_t dimension = 0;  // of the points (0 without them)
 };
 RecordedEvaluations read_evaluations(const std::filesystem::path& dir, const std::string& what);

@@ -119,18 +119,45 @@ analysis::PointsView decision_view(const json& problem, std::size_t index, const
 }  // namespace
 
 namespace {
-/// A run's identity in COCO's suites, from its problem (nullopt for other problems).
-std::optional<analysis::CocoProblem> coco_problem(const std::string& spec) {
-  const std::string family = split_problem_spec(spec).family;
-  if (family != "bbob" && family != "bbob-biobj") return std::nullopt;
-  const auto problem = ProblemRegistry::global().make(spec);
-  if (const auto* f = dynamic_cast<const bbob::BbobFunction*>(problem.get()))
-    return analysis::CocoProblem{"bbob", f->function(), f->dimension(), f->instance()};
-  if (const auto* f = dynamic_cast<const bbob::BiobjFunction*>(problem.get())) {
-    const auto [a, b] = bbob::biobj_functions(f->function());
-    return analysis::CocoProblem{"bbob-biobj", f->function(), f->first().dimension(), f->instance(), a, b};
+/// A bbob-biobj run in COCO's terms, from its problem and recorded evaluations.
+analysis::CocoBiobjRun biobj_run(const bbob::BiobjFunction& b, std::uint64_t seed, results::RecordedEvaluations e) {
+  const auto [f1, f2] = bbob::biobj_functions(b.function());
+  analysis::CocoBiobjRun c;
+  c.function = b.function();
+  c.instance = b.instance();
+  c.first = f1;
+  c.second = f2;
+  c.first_instance = b.first().instance();
+  c.second_instance = b.second().instance();
+  c.dimension = b.dimension();
+  for (std::size_t k = 0; k < 2; ++k) {
+    c.ideal[k] = b.ideal()[k];
+    c.nadir[k] = b.nadir()[k];
   }
-  return std::nullopt;
+  c.reference_hv = b.reference_hypervolume().value_or(1.0);
+  c.seed = seed;
+  c.y = std::move(e.f);
+  c.x = std::move(e.x);
+  return c;
+}
+
+/// A run's identity in COCO's suites, from its problem (none for other problems), and for a
+/// bbob-biobj run that recorded its evaluations COCO's indicator after every evaluation.
+void set_coco(analysis::RunRecord& r) {
+  const std::string family = split_problem_spec(r.problem_spec).family;
+  if (family != "bbob" && family != "bbob-biobj") return;
+  const auto problem = ProblemRegistry::global().make(r.problem_spec);
+  if (const auto* f = dynamic_cast<const bbob::BbobFunction*>(problem.get())) {
+    r.coco = analysis::CocoProblem{"bbob", f->function(), f->dimension(), f->instance()};
+  } else if (const auto* b = dynamic_cast<const bbob::BiobjFunction*>(problem.get())) {
+    const auto [f1, f2] = bbob::biobj_functions(b->function());
+    r.coco = analysis::CocoProblem{"bbob-biobj", b->function(), b->dimension(), b->instance(), f1, f2};
+    std::error_code ec;
+    if (b->reference_hypervolume() && std::filesystem::exists(r.dir / results::kEvaluationsFile, ec)) {
+      auto e = results::read_evaluations(r.dir, "report: run");
+      if (e.objectives == 2) r.coco_trace = analysis::coco_biobj_indicator_trace(biobj_run(*b, r.seed, std::move(e)));
+    }
+  }
 }
 }  // namespace
 
@@ -144,44 +171,68 @@ analysis::RunRecord suite_run_record(const results::StoredResult& result, const 
   std::optional<double> f_minus_fopt = result.extras.f_minus_fopt;  // null (a run with no finite f): none
   if (f_minus_fopt && std::isnan(*f_minus_fopt)) f_minus_fopt.reset();
   analysis::RunRecord r = analysis::run_record(result.run, {s.problem, s.optimizer, s.budget, s.seed, f_minus_fopt, result.closed_loop()}, dir);
-  r.coco = coco_problem(r.problem_spec);
+  set_coco(r);
   return r;
 }
 
 namespace {
 
-/// The suite's runs on bbob problems in COCO's terms, by optimizer label: checked (a bbob
-/// problem, recorded evaluations) before the report writes anything.
-std::map<std::string, std::vector<analysis::CocoRun>> coco_runs(const std::vector<analysis::RunRecord>& runs) {
-  std::map<std::string, std::vector<analysis::CocoRun>> out;
+/// The suite's runs on COCO's functions in COCO's terms, by optimizer label.
+struct CocoData {
+  std::map<std::string, std::vector<analysis::CocoRun>> bbob;
+  std::map<std::string, std::vector<analysis::CocoBiobjRun>> biobj;
+};
+
+/// coco_runs' recorded evaluations of one run, checked against its evaluations.
+results::RecordedEvaluations coco_evaluations(const analysis::RunRecord& r, std::size_t objectives) {
+  results::RecordedEvaluations e = results::read_evaluations(r.dir, "--coco: run");
+  if (e.objectives != objectives || e.f.size() != r.trace.evaluations * objectives)
+    throw InputError("--coco: run " + quote_path(r.dir.string()) + ": " + std::to_string(e.f.size() / std::max<std::size_t>(e.objectives, 1)) +
+                     " recorded evaluations of " + std::to_string(r.trace.evaluations) + " (residual evaluations are not recorded: leave out +ceres)");
+  return e;
+}
+
+/// The suite's runs on bbob and bbob-biobj problems in COCO's terms: checked (recorded
+/// evaluations, COCO's reference hypervolume) before the report writes anything.
+CocoData coco_runs(const std::vector<analysis::RunRecord>& runs) {
+  CocoData out;
   for (const auto& r : runs) {
-    if (split_problem_spec(r.problem_spec).family != "bbob") continue;
+    const std::string family = split_problem_spec(r.problem_spec).family;
+    if (family != "bbob" && family != "bbob-biobj") continue;
     const auto problem = ProblemRegistry::global().make(r.problem_spec);
-    const auto* fn = dynamic_cast<const bbob::BbobFunction*>(problem.get());
-    if (!fn) continue;
-    const results::RecordedEvaluations e = results::read_evaluations(r.dir, "--coco: run");
-    if (e.f.size() != r.trace.evaluations)
-      throw InputError("--coco: run " + quote_path(r.dir.string()) + ": " + std::to_string(e.f.size()) + " recorded evaluations of " +
-                       std::to_string(r.trace.evaluations) + " (residual evaluations are not recorded: leave out +ceres)");
-    out[r.optimizer_label].push_back({fn->function(), fn->instance(), fn->dimension(), fn->best_value(), r.seed, e.f, e.x});
+    if (const auto* fn = dynamic_cast<const bbob::BbobFunction*>(problem.get())) {
+      auto e = coco_evaluations(r, 1);
+      out.bbob[r.optimizer_label].push_back({fn->function(), fn->instance(), fn->dimension(), fn->best_value(), r.seed, e.f, e.x});
+    } else if (const auto* b = dynamic_cast<const bbob::BiobjFunction*>(problem.get())) {
+      if (!b->reference_hypervolume())
+        throw InputError("--coco: run " + quote_path(r.dir.string()) + ": COCO has no reference hypervolume for bbob-biobj instance " +
+                         std::to_string(b->instance()) + " (allowed: instances 1-10; docs/bbob.md)");
+      analysis::CocoBiobjRun c = biobj_run(*b, r.seed, coco_evaluations(r, 2));
+      out.biobj[r.optimizer_label].push_back(std::move(c));
+    }
   }
-  if (out.empty())
-    throw InputError("--coco: the suite has no run on a bbob problem (allowed: suites of bbob:f=F,dim=D,instance=I problems; docs/bbob.md)");
+  if (out.bbob.empty() && out.biobj.empty())
+    throw InputError("--coco: the suite has no run on a bbob or bbob-biobj problem (allowed: suites of bbob:f=F,dim=D,instance=I and "
+                     "bbob-biobj:f=F,dim=D,instance=I problems; docs/bbob.md)");
   return out;
 }
 
-/// The COCO folders of coco_runs' runs, one per optimizer label, under `coco`.
-void write_coco(const std::map<std::string, std::vector<analysis::CocoRun>>& coco_data, const std::vector<analysis::RunRecord>& runs,
-                const std::string& coco, std::ostream& out) {
+/// The COCO folders of coco_runs' runs under `coco`: one per optimizer label and suite (a label
+/// with runs on both suites: LABEL for bbob, LABEL-biobj for bbob-biobj).
+void write_coco(const CocoData& coco_data, const std::vector<analysis::RunRecord>& runs, const std::string& coco, std::ostream& out) {
   const auto folder = std::filesystem::absolute(coco).lexically_normal();
   ensure_directory(folder, "--coco");
-  for (const auto& [label, rs] : coco_data) {
-    std::string spec;
+  auto spec_of = [&](const std::string& label) {
     for (const auto& r : runs)
-      if (r.optimizer_label == label) spec = r.optimizer_spec;
-    analysis::write_coco_bbob(rs, label, "gaintune " + spec, std::string("gaintune-") + GAINTUNE_VERSION, folder / label);
-  }
-  out << "COCO data (bbob-new2, for cocopp): " << folder.string() << " (" << coco_data.size() << " algorithms)\n";
+      if (r.optimizer_label == label) return r.optimizer_spec;
+    return std::string();
+  };
+  const std::string version = std::string("gaintune-") + GAINTUNE_VERSION;
+  for (const auto& [label, rs] : coco_data.bbob) analysis::write_coco_bbob(rs, label, "gaintune " + spec_of(label), version, folder / label);
+  for (const auto& [label, rs] : coco_data.biobj)
+    analysis::write_coco_biobj(rs, label, "gaintune " + spec_of(label), version, folder / (coco_data.bbob.count(label) ? label + "-biobj" : label));
+  out << "COCO data (bbob-new2 and bbob-biobj, for cocopp): " << folder.string() << " (" << coco_data.bbob.size() + coco_data.biobj.size()
+      << " algorithm folders)\n";
 }
 
 }  // namespace
@@ -196,7 +247,7 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
   const std::size_t skipped = declared.declared - runs.size();
   const auto report_dir = out_text.empty() ? dir / "report" : std::filesystem::absolute(out_text).lexically_normal();
   // --coco's runs checked before anything is written.
-  const std::map<std::string, std::vector<analysis::CocoRun>> coco_data = coco.empty() ? decltype(coco_runs(runs)){} : coco_runs(runs);
+  const CocoData coco_data = coco.empty() ? CocoData{} : coco_runs(runs);
   if (coco_only) {
     write_coco(coco_data, runs, coco, out);
     return 0;

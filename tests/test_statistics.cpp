@@ -352,3 +352,37 @@ TEST_CASE("The comparison with the field: ERT ratios per function, geometric mea
   CHECK(budgets.front() == 1.0);
   CHECK(budgets.back() >= 50.0);
 }
+
+TEST_CASE("COCO's bbob-biobj logger rows: the indicator, the distance to the region of interest, the final archive", "[coco]") {
+  // Ideal (0, 0), nadir (1, 1), reference hypervolume 0.5, in 2-D: (2, 2) lies outside the
+  // region of interest at distance sqrt 2; (0.5, 0.5) brings the hypervolume to 0.25; (0.25,
+  // 0.75) adds 0.25 x 0.25; a repeat changes nothing; (0.1, 0.1) dominates every point: 0.81.
+  gaintune::analysis::CocoBiobjRun run;
+  run.function = 1;
+  run.instance = 2;
+  run.first = run.second = 1;
+  run.first_instance = 3;
+  run.second_instance = 5;
+  run.dimension = 2;
+  run.ideal[0] = run.ideal[1] = 0.0;
+  run.nadir[0] = run.nadir[1] = 1.0;
+  run.reference_hv = 0.5;
+  run.y = {2, 2, 0.5, 0.5, 0.25, 0.75, 0.5, 0.5, 0.1, 0.1};
+  run.x = {1, 1, 2, 2, 3, 3, 4, 4, 5, 5};
+  const auto t = gaintune::analysis::coco_biobj_run_text(run);
+  CHECK(t.dat.rfind("%\n% index = 1, name = bbob_f001_i03_d02__bbob_f001_i05_d02\n% instance = 2, reference value = 5.000000000000000e-01\n"
+                    "% function evaluation | indicator value | target hit\n", 0) == 0);
+  CHECK(t.dat.find("\n1\t1.914213562373095e+00\t") != std::string::npos);
+  CHECK(t.dat.find("\n2\t2.500000000000000e-01\t") != std::string::npos);
+  CHECK(t.dat.find("\n3\t1.875000000000000e-01\t") != std::string::npos);
+  CHECK(t.dat.find("\n4\t") == std::string::npos);  // no update, no row
+  CHECK(t.dat.find("\n5\t-3.100000000000001e-01\t") != std::string::npos);
+  CHECK(t.info_entry == ", 2:5|-3.1e-01");
+  CHECK(t.adat == "% instance = 2, name = bbob_f001_i03_d02__bbob_f001_i05_d02\n% function evaluation | 2 objectives | 2 variables\n"
+                  "5\t1.000000000000000e-01\t1.000000000000000e-01\t5.00000000e+00\t5.00000000e+00\t\n% evaluations = 5\n");
+  const auto trace = gaintune::analysis::coco_biobj_indicator_trace(run);
+  REQUIRE(trace.trace.size() == 4);
+  CHECK(trace.trace[2].evals == 3);
+  CHECK(trace.trace[2].best_f == Approx(0.1875));
+  CHECK(gaintune::analysis::coco_biobj_folder(2, 13) == "1-separable_3-ill-conditioned");
+}

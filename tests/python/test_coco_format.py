@@ -143,7 +143,7 @@ def test_report_coco_refuses_suites_it_cannot_export(cli, tmp_path):
                      '[[optimizers]]\nname = "random"\n')
     cli("run", str(other), "--quiet")
     p = cli("report", str(tmp_path / "o"), "--coco", str(tmp_path / "coco"), "--quiet", check=False)
-    assert p.returncode == 2 and "--coco: the suite has no run on a bbob problem" in p.stderr
+    assert p.returncode == 2 and "--coco: the suite has no run on a bbob or bbob-biobj problem" in p.stderr
     assert len(p.stderr.strip().splitlines()) == 1
 
 
@@ -207,3 +207,72 @@ def test_report_places_the_runs_next_to_best_2009_and_best_2016(cli, tmp_path):
     md = (rep / "report.md").read_text()
     assert "## Against the field: bbob and COCO's best 2009" in md and "## Against the field: bbob-biobj and COCO's best 2016" in md
     assert "32 problems on COCO's functions have no section of their own" in md
+
+
+BIOBJ_INFO_HEAD = re.compile(r"^suite = 'bbob-biobj', algorithm = '([^']+)', indicator = 'hyp', folder = '([^']+)', "
+                             r"coco_version = '([^']+)' $")
+
+
+def test_report_coco_writes_the_biobj_loggers_folder_that_our_reader_checks(cli, tmp_path):
+    suite = tmp_path / "s.toml"
+    text = 'name = "c"\noutput = "out"\nbudget = 300\nseeds = 2\nrecord_evaluations = true\n'
+    problems = [(1, 2, 1), (1, 2, 2), (12, 3, 1), (12, 10, 1)]
+    for f, d, i in problems:
+        text += f'[[problems]]\nlabel = "b{f}-d{d}-i{i}"\nspec = "bbob-biobj:f={f},dim={d},instance={i}"\n'
+    text += '[[optimizers]]\nname = "nsga2"\noptions = { population = 20 }\n'
+    suite.write_text(text)
+    cli("run", str(suite), "--quiet")
+    coco = tmp_path / "coco" / "nsga2"
+    p = cli("report", str(tmp_path / "out"), "--coco", str(tmp_path / "coco"), "--coco-only")
+    assert "bbob-biobj" in p.stdout
+    folders = {1: "1-separable_1-separable", 12: "1-separable_2-moderate"}  # f12 pairs f2 (separable) and f6 (moderate)
+    assert sorted(x.name for x in coco.glob("*.info")) == sorted(f"{v}_hyp.info" for v in folders.values())
+    for f, folder in folders.items():
+        lines = (coco / f"{folder}_hyp.info").read_text().split("\n")
+        m = BIOBJ_INFO_HEAD.match(lines[0])
+        assert m and m.group(1) == "nsga2" and m.group(2) == folder
+        assert lines[1].startswith("% gaintune nsga2")
+        entries = lines[2:]
+        dims = sorted({d for ff, d, _ in problems if ff == f})
+        assert len(entries) == len(dims)  # one line per (function, dimension)
+        for line, d in zip(entries, dims):
+            head = f"function = {f:2d}, dim = {d:2d}, bbob-biobj_f{f:02d}_d{d:02d}_hyp.dat, "
+            assert line.startswith(head)
+            runs = [r.split(":") for r in line[len(head):].split(", ")]
+            insts = sorted(i for ff, dd, i in problems if ff == f and dd == d)
+            assert [int(i) for i, _ in runs] == [i for i in insts for _ in (1, 2)]  # two seeds each
+            blocks = (coco / folder / f"bbob-biobj_f{f:02d}_d{d:02d}_hyp.dat").read_text().split("%\n% index = ")[1:]
+            tblocks = (coco / folder / f"bbob-biobj_f{f:02d}_d{d:02d}_hyp.tdat").read_text().split("%\n% index = ")[1:]
+            assert len(blocks) == len(tblocks) == len(runs)
+            for k, (block, tblock) in enumerate(zip(blocks, tblocks)):
+                inst, seed = int(runs[k][0]), 1 + k % 2
+                run_dir = next((tmp_path / "out" / "runs").glob(f"b{f}-d{d}-i{inst}/nsga2/*/s{seed}"))
+                res = json.loads((run_dir / "result.json").read_text())
+                hv_ref = res["f_minus_fopt"] - res["best_f"]  # best_f = -HV, f - f* = HV_ref - HV
+                header = block.split("\n")[:3]
+                assert header[1] == f"% instance = {inst}, reference value = {hv_ref:.15e}"
+                rows = [[float(v) for v in r.split("\t")] for r in block.split("\n")[3:] if r]
+                evals = [int(r[0]) for r in rows]
+                assert evals[0] == 1 and evals[-1] == 300 and evals == sorted(evals)
+                values = [r[1] for r in rows]
+                assert values == sorted(values, reverse=True)  # the indicator never grows
+                # COCO's indicator at the end against gaintune's own hypervolume of the run (two
+                # implementations; COCO rounds objectives to 5e-13): equal where the front reached
+                # the region of interest.
+                if res["best_f"] < 0:
+                    assert values[-1] == pytest.approx(hv_ref + res["best_f"], abs=1e-9)
+                assert float(runs[k][1].split("|")[1]) == pytest.approx(values[-1], rel=0.06, abs=1e-12)
+                trows = [int(r.split("\t")[0]) for r in tblock.split("\n")[3:] if r]
+                assert set(trows) == expected_triggers(300, d) | {300}
+                # The final archive: the nondominated recorded evaluations, in the order of evaluation.
+                adat = (coco / "archive" / f"bbob-biobj_f{f:02d}_i{inst:02d}_d{d:02d}_nondom_final.adat").read_text()
+                archive_blocks = adat.split("% instance = ")[1:]
+                lines_a = archive_blocks[k % 2].split("\n")
+                assert lines_a[1] == (f"% function evaluation | 2 objectives | {d} variables" if d <= 5 else
+                                      "% function evaluation | 2 objectives ")
+                assert lines_a[-2] == "% evaluations = 300"
+                rows_e = (run_dir / "evaluations.csv").read_text().splitlines()[1:]
+                ys = [tuple(float(v) for v in r.split(",")[1:3]) for r in rows_e]
+                front = [j + 1 for j, y in enumerate(ys)
+                         if not any((z[0] <= y[0] and z[1] <= y[1] and z != y) or (z == y and jj < j) for jj, z in enumerate(ys))]
+                assert [int(r.split("\t")[0]) for r in lines_a[2:-2]] == front
