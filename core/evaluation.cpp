@@ -71,6 +71,7 @@ void EvaluationContext::record(std::span<const double> x, double f, double v) {
     throw InputError("problem " + quote_text<200>(problem_.spec()) + ": an evaluation returned " + format_exact(f) +
                      "; a problem returns finite values (a finite penalty for a failed evaluation: docs/extending.md)");
   ++evals_;
+  if (!warm_start_f_ && !warm_start_.empty() && std::equal(x.begin(), x.end(), warm_start_.begin(), warm_start_.end())) warm_start_f_ = f;
   if (recording_) {
     recorded_f_.push_back(f);
     if (recording_x_) recorded_x_.insert(recorded_x_.end(), x.begin(), x.end());

@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -141,6 +142,11 @@ class EvaluationContext {
     recording_x_ = with_x;
   }
   const std::vector<double>& evaluation_values() const { return recorded_f_; }
+  /// The run's warm start (empty: none; minimize() sets it from Optimizer::start()), and f the
+  /// first time that point was evaluated.
+  void set_start(std::vector<double> x) { warm_start_ = std::move(x); }
+  const std::vector<double>& start() const { return warm_start_; }
+  const std::optional<double>& start_value() const { return warm_start_f_; }
   /// The recorded points, dimension() values each (with_x only).
   const std::vector<double>& evaluation_points() const { return recorded_x_; }
 
@@ -195,6 +201,8 @@ class EvaluationContext {
   std::vector<TracePoint> trace_;
   bool recording_ = false, recording_x_ = false;
   std::vector<double> recorded_f_, recorded_x_;
+  std::vector<double> warm_start_;
+  std::optional<double> warm_start_f_;
   std::map<std::string, std::string> notes_;
   bool converged_ = false, failed_ = false;
   bool capping_ = default_capping();

@@ -1,10 +1,14 @@
 #include "core/optimizer.hpp"
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/parse.hpp"
 
 namespace gaintune {
 
@@ -15,6 +19,7 @@ void AskTellOptimizer::tell_objectives(const Eigen::MatrixXd&, const Eigen::Matr
 void AskTellOptimizer::run(EvaluationContext& ctx, Rng& rng) {
   // The evaluations this run may use: the budget, or a stage's limit inside a composite.
   set_objectives(ctx.objective_count());
+  set_start_point(ctx.start());
   initialize(ctx.bounds(), ctx.evaluations() + ctx.remaining(), rng);
   std::vector<double> f, v;
   Eigen::MatrixXd F;
@@ -45,7 +50,43 @@ std::string Optimizer::spec() const {
     out += (first ? ":" : ",") + k + "=" + v;
     first = false;
   }
+  if (!start_.empty()) out += (first ? ":" : ",") + std::string("start=") + start_;
   return out;
+}
+
+std::vector<double> resolve_start(const Problem& problem, const std::string& text, const std::string& owner) {
+  const std::string where = owner + ": option 'start'";
+  std::vector<std::string> names;
+  for (const auto& p : problem.reference_points()) {
+    if (p.name == text) return p.x;
+    names.push_back(p.name);
+  }
+  const std::string allowed = "allowed: " + (names.empty() ? std::string() : "a reference point of the problem (" + join(names) + ") or ") +
+                              std::to_string(problem.dimension()) + " values joined by '+', inside the box";
+  std::vector<double> x;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    // '+' separates values; a '+' right after 'e' belongs to an exponent (1e+3).
+    std::size_t end = begin;
+    while (end < text.size() && !(text[end] == '+' && end > begin && text[end - 1] != 'e' && text[end - 1] != 'E')) ++end;
+    const std::string token = text.substr(begin, end - begin);
+    char* stop = nullptr;
+    errno = 0;
+    const double v = token.empty() ? 0.0 : std::strtod(token.c_str(), &stop);
+    if (token.empty() || stop != token.c_str() + token.size() || errno == ERANGE || !std::isfinite(v))
+      throw InputError(where + ": " + quote_text(text) + " is neither a reference point nor a list of numbers (" + allowed + ")");
+    x.push_back(v);
+    begin = end + 1;
+  }
+  if (x.size() != problem.dimension())
+    throw InputError(where + ": " + std::to_string(x.size()) + " values, the problem has " + std::to_string(problem.dimension()) +
+                     " variables (" + allowed + ")");
+  const Bounds& b = problem.bounds();
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (!(x[i] >= b.lower[i] && x[i] <= b.upper[i]))
+      throw InputError(where + ": " + problem.variable_names()[i] + " = " + format_exact(x[i]) + " is outside the box [" +
+                       format_exact(b.lower[i]) + ", " + format_exact(b.upper[i]) + "] (" + allowed + ")");
+  return x;
 }
 
 std::string RunResult::brief() const {
@@ -66,6 +107,12 @@ std::string RunResult::brief() const {
 }
 
 void check_run(const Problem& problem, const Optimizer& optimizer, const Budget& budget, double max_memory_bytes) {
+  if (!optimizer.start().empty()) {
+    if (!optimizer.supports_start())
+      throw InputError("optimizer " + optimizer.name() + ": option 'start': this algorithm takes no warm start (allowed with: cmaes, pso, "
+                       "fa, fofa, random, nlopt:<local algorithm>, pagmo:<algorithm>, de; docs/optimizers.md)");
+    resolve_start(problem, optimizer.start(), "optimizer " + optimizer.name());
+  }
   budget.validate();
   problem.bounds().validate("problem " + problem.name());
   if (problem.constraint_count() > 0 && !optimizer.supports_constraints())
@@ -112,6 +159,7 @@ void check_run(const Problem& problem, const Optimizer& optimizer, const Budget&
 RunResult minimize(const Problem& problem, Optimizer& optimizer, const Budget& budget, const RunOptions& options) {
   check_run(problem, optimizer, budget, options.max_memory_bytes);
   EvaluationContext ctx(problem, budget, options.threads);
+  if (!optimizer.start().empty()) ctx.set_start(resolve_start(problem, optimizer.start(), "optimizer " + optimizer.name()));
   if (options.progress) ctx.set_progress(options.progress);
   if (options.record_evaluations) ctx.record_evaluations(problem.dimension() < 7);  // COCO writes x below 7 variables
   Rng rng(derive_seed(options.seed, options.run, Stream::optimizer));
@@ -141,6 +189,13 @@ RunResult minimize(const Problem& problem, Optimizer& optimizer, const Budget& b
   if (r.stop == StopReason::none) r.stop = StopReason::converged;  // the algorithm ended by itself
   r.stop_detail = ctx.stop_detail();
   r.notes = ctx.notes();
+  if (!optimizer.start().empty()) {  // whether the search beat its warm start (docs/optimizers.md)
+    r.notes["start"] = optimizer.start();
+    if (ctx.start_value()) {
+      r.notes["start_f"] = format_exact(*ctx.start_value());
+      r.notes["beat_start"] = ctx.has_best() && feasibility_better(ctx.best_f(), ctx.best_violation(), *ctx.start_value(), 0.0) ? "true" : "false";
+    }
+  }
   r.trace = ctx.trace();
   if (problem.objective_count() > 1) {
     r.objective_names = problem.objective_names();

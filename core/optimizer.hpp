@@ -45,7 +45,25 @@ class Optimizer {
   /// through EvaluationContext::evaluate_objectives_batch). Such an algorithm runs only on
   /// problems of two or more objectives, the others only on problems of one.
   virtual bool supports_multiobjective() const { return false; }
+
+  /// The warm start as written (`start=NAME`: a reference point of the problem, or
+  /// `start=v0+v1+...`; docs/optimizers.md, "Warm starts"), "" for none. The registry takes it
+  /// from any optimizer's options; spec() writes it back.
+  const std::string& start() const { return start_; }
+  void set_start(std::string text) { start_ = std::move(text); }
+  /// True for the algorithms that take a warm start: they evaluate EvaluationContext::start()
+  /// in their first batch (CMA-ES as its first mean and first candidate, populations as one
+  /// individual, NLopt's local methods as x0). A start is refused for the others.
+  virtual bool supports_start() const { return false; }
+
+ private:
+  std::string start_;
 };
+
+/// The point a warm start names on `problem` (a reference point's name, or the values joined
+/// by '+'): InputError naming the option and what is allowed for a name the problem does not
+/// have, a wrong count, a non-finite value or a point outside the box.
+std::vector<double> resolve_start(const Problem& problem, const std::string& text, const std::string& owner);
 
 /// Population methods: ask() proposes candidates, tell() receives their values.
 class AskTellOptimizer : public Optimizer {
@@ -63,6 +81,9 @@ class AskTellOptimizer : public Optimizer {
   /// initialize (run() and the Python stepper set it from the problem).
   virtual void tell_objectives(const Eigen::MatrixXd& X, const Eigen::MatrixXd& F, std::span<const double> v);
   void set_objectives(std::size_t m) { objectives_ = m; }
+  /// The warm start of the next initialize() (run() sets it from the context; empty: none).
+  void set_start_point(std::vector<double> x) { start_point_ = std::move(x); }
+  const std::vector<double>& start_point() const { return start_point_; }
   std::size_t objectives() const { return objectives_; }
   /// Exact capping (docs/optimizers.md, "Capping"): for each column of the last ask(), the
   /// incumbent value tell() compares it against — an algorithm may return them only if tell()
@@ -82,6 +103,7 @@ class AskTellOptimizer : public Optimizer {
 
  private:
   std::size_t objectives_ = 1;
+  std::vector<double> start_point_;
 };
 
 /// The outcome of one run. No timings: result files must compare byte for byte.

@@ -55,6 +55,23 @@ std::vector<const OptimizerEntry*> OptimizerRegistry::entries() const { return v
 
 std::unique_ptr<Optimizer> OptimizerRegistry::make(const std::string& name, const std::vector<KeyValue>& options) const {
   check_unique_keys(options, "optimizer " + name);
+  std::vector<KeyValue> rest;
+  std::string start;
+  for (const auto& kv : options) {
+    if (kv.key != "start") {
+      rest.push_back(kv);
+      continue;
+    }
+    if (kv.value.empty())
+      throw InputError("optimizer " + name + ": option 'start': empty (allowed: a reference point of the problem, or its values joined by '+')");
+    start = kv.value;
+  }
+  auto optimizer = make_without_start(name, rest);
+  if (!start.empty()) optimizer->set_start(start);
+  return optimizer;
+}
+
+std::unique_ptr<Optimizer> OptimizerRegistry::make_without_start(const std::string& name, const std::vector<KeyValue>& options) const {
   for (const auto& c : composites_) {
     if (name.size() > c.suffix.size() && name.ends_with(c.suffix)) {
       const std::string base_name = name.substr(0, name.size() - c.suffix.size());

@@ -47,7 +47,8 @@ class OptimizerRegistry {
   /// Entries sorted by name.
   std::vector<const OptimizerEntry*> entries() const;
   const std::vector<CompositeEntry>& composites() const { return composites_; }
-  /// Builds "name" or "name+suffix" with options; InputError naming the allowed names.
+  /// Builds "name" or "name+suffix" with options; InputError naming the allowed names. The
+  /// option `start` (a warm start) is every optimizer's: it goes to Optimizer::set_start.
   std::unique_ptr<Optimizer> make(const std::string& name, const std::vector<KeyValue>& options = {}) const;
   /// Builds from a spec string "name[:key=value,...]" (Optimizer::spec). The options part is
   /// the text after the last ':' when it holds a '=' (NLopt names contain ':' themselves).
@@ -61,6 +62,7 @@ class OptimizerRegistry {
   std::string origin_of(const std::string& spec) const;
 
  private:
+  std::unique_ptr<Optimizer> make_without_start(const std::string& name, const std::vector<KeyValue>& options) const;
   std::map<std::string, OptimizerEntry> entries_;
   std::vector<CompositeEntry> composites_;
 };

@@ -51,6 +51,7 @@ class CeresComposite final : public Optimizer {
  public:
   CeresComposite(std::unique_ptr<Optimizer> base, CompositeOptions composite, CeresOptions refine);
   std::string name() const override { return base_->name() + "+ceres"; }
+  bool supports_start() const override { return base_->supports_start(); }  // the first stage starts there
   std::map<std::string, std::string> options() const override;
   void run(EvaluationContext& ctx, Rng& rng) override;
   std::size_t min_budget(std::size_t dimension) const override;

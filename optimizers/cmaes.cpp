@@ -61,10 +61,17 @@ void Cmaes::initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng)
   large_runs_ = 0;
   evals_large_ = evals_small_ = run_start_ = 0;
   small_run_ = false;
-  start(lambda0_, opt_.sigma0);
+  begin_run(lambda0_, opt_.sigma0);
+  // A warm start (docs/optimizers.md): the first run's mean, and its first candidate (a zero
+  // step, so the start is evaluated and ranked like any sample). Restarts draw their means.
+  inject_start_ = !start_point().empty();
+  if (inject_start_)
+    for (int i = 0; i < n_; ++i)
+      m_[i] = opt_.normalize ? (range_[i] > 0.0 ? (start_point()[static_cast<std::size_t>(i)] - lb_[i]) / range_[i] : 0.0)
+                             : start_point()[static_cast<std::size_t>(i)];
 }
 
-void Cmaes::start(int lambda, double sigma) {
+void Cmaes::begin_run(int lambda, double sigma) {
   const double n = n_;
   run_start_ = counteval_;
   sigma_start_ = sigma;
@@ -119,6 +126,7 @@ Eigen::MatrixXd Cmaes::ask() {
   Eigen::MatrixXd Z(n_, cols);
   for (int k = 0; k < cols; ++k)
     for (int i = 0; i < n_; ++i) Z(i, k) = rng_->normal();
+  if (inject_start_) Z.col(0).setZero();  // the warm start itself
   arx_ = (B_ * D_.asDiagonal() * Z * sigma_).colwise() + m_;
   dist2_.resize(cols);
   Eigen::MatrixXd out(n_, cols);
@@ -127,8 +135,10 @@ Eigen::MatrixXd Cmaes::ask() {
     dist2_[k] = (arx_.col(k) - u).squaredNorm();
     Eigen::VectorXd x = to_raw(u);
     for (int i = 0; i < n_; ++i) x[i] = std::clamp(x[i], lb_[i], ub_[i]);  // rounding of lb + u range
+    if (inject_start_ && k == 0) x = Eigen::Map<const Eigen::VectorXd>(start_point().data(), n_);  // bit for bit
     out.col(k) = x;
   }
+  inject_start_ = false;
   return out;
 }
 
@@ -215,7 +225,7 @@ void Cmaes::restart() {
   }
   ++restarts_;
   if (opt_.restarts == "ipop") {
-    start(static_cast<int>(std::lround(lambda_ * opt_.ipop_factor)), opt_.sigma0);
+    begin_run(static_cast<int>(std::lround(lambda_ * opt_.ipop_factor)), opt_.sigma0);
     return;
   }
   // BIPOP: the evaluations of the run that ended go to its regime (the first run is the large
@@ -225,12 +235,12 @@ void Cmaes::restart() {
   small_run_ = large_runs_ > 0 && evals_small_ < evals_large_;
   if (!small_run_) {
     lambda_large_ = static_cast<int>(std::lround(lambda0_ * std::pow(2.0, ++large_runs_)));
-    start(lambda_large_, opt_.sigma0);
+    begin_run(lambda_large_, opt_.sigma0);
     return;
   }
   const double u = rng_->uniform(), u2 = rng_->uniform();
   const int lambda = static_cast<int>(std::floor(lambda0_ * std::pow(0.5 * lambda_large_ / lambda0_, u * u)));
-  start(lambda, opt_.sigma0 * std::pow(10.0, -2.0 * u2));
+  begin_run(lambda, opt_.sigma0 * std::pow(10.0, -2.0 * u2));
 }
 
 namespace {

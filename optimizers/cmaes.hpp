@@ -53,6 +53,7 @@ class Cmaes final : public AskTellOptimizer {
   Eigen::MatrixXd ask() override;
   void tell(const Eigen::MatrixXd& X, std::span<const double> f, std::span<const double> v) override;
   bool supports_constraints() const override { return true; }
+  bool supports_start() const override { return true; }
   bool converged() const override { return stopped_; }
   std::string convergence_detail() const override { return last_stop_.empty() ? "" : "cmaes " + last_stop_; }
   void run(EvaluationContext& ctx, Rng& rng) override;
@@ -64,7 +65,7 @@ class Cmaes final : public AskTellOptimizer {
   long generations_since_restart() const { return generation_; }
 
  private:
-  void start(int lambda, double sigma);  // (re)start with population lambda and step size sigma
+  void begin_run(int lambda, double sigma);  // (re)start with population lambda and step size sigma
   void restart();                         // the next run of the restart regime, or stop
   void update_eigen();
   /// The first termination criterion that holds after a generation ("" if none).
@@ -73,6 +74,7 @@ class Cmaes final : public AskTellOptimizer {
 
   CmaesOptions opt_;
   std::string name_;
+  bool inject_start_ = false;  // the next ask() puts the warm start in column 0
   Rng* rng_ = nullptr;
   Eigen::VectorXd lb_, ub_, range_, wlo_, whi_;  // raw bounds; working-box bounds
   int n_ = 0, lambda_ = 0, mu_ = 0;

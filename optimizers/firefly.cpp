@@ -119,6 +119,7 @@ Eigen::MatrixXd Firefly::ask() {
   if (!initialised_) {  // D15: initial population first, i = 0..n-1, k = 0..D-1
     for (std::size_t i = 0; i < n_; ++i)
       for (long k = 0; k < d; ++k) out(k, static_cast<long>(i)) = rng_->uniform(lb_[k], ub_[k]);
+    if (!start_point().empty()) out.col(0) = Eigen::Map<const Eigen::VectorXd>(start_point().data(), d);  // a warm start: firefly 0
     return out;
   }
   const double alpha = alpha_at(generation_ + 1);

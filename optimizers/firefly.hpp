@@ -47,6 +47,7 @@ class Firefly final : public AskTellOptimizer {
   std::string name() const override { return name_; }
   std::map<std::string, std::string> options() const override { return FireflyOptions::table(name_).to_strings(opt_); }
   void initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng) override;
+  bool supports_start() const override { return true; }
   Eigen::MatrixXd ask() override;
   void tell(const Eigen::MatrixXd& X, std::span<const double> f, std::span<const double> v) override;
   bool supports_constraints() const override { return true; }

@@ -175,6 +175,7 @@ void NloptOptimizer::run(EvaluationContext& ctx, Rng& rng) {
   std::vector<double> x(n);
   for (unsigned i = 0; i < n; ++i)
     x[i] = opt_.x0 == "random" ? rng.uniform(b.lower[i], b.upper[i]) : 0.5 * (b.lower[i] + b.upper[i]);
+  if (!ctx.start().empty()) x = ctx.start();  // a warm start (docs/optimizers.md): the local method's x0
   const std::uint64_t seed = rng.next();
   nlopt::srand(static_cast<unsigned long>(seed));  // in this thread, right before the run
   double f = 0.0;

@@ -33,6 +33,8 @@ class NloptOptimizer final : public Optimizer {
   /// LN_COBYLA, GN_ISRES, AUGLAG (local: an LN_ algorithm), GN_ORIG_DIRECT(_L) receive the
   /// problem's constraints natively (add_inequality_mconstraint, tolerance = the problem's).
   bool supports_constraints() const override;
+  /// The local algorithms (LN_*, LD_*) start at a warm start; the global ones sample the box.
+  bool supports_start() const override { return algorithm_.starts_with("LN_") || algorithm_.starts_with("LD_"); }
   double memory_estimate(const Problem& problem, std::size_t budget) const override;
 
  private:

@@ -174,7 +174,10 @@ void PagmoAlgorithm::run(EvaluationContext& ctx, Rng& rng) {
   try {
     const pagmo::algorithm algo = algorithm(gen, seed);
     pagmo::problem prob{ContextProblem{&ctx, ctx.objective_count()}};
-    pagmo::population population(prob, batch, pop, seed());
+    // A warm start (docs/optimizers.md) is one individual of the first population.
+    const bool warm = !ctx.start().empty();
+    pagmo::population population(prob, batch, warm ? pop - 1 : pop, seed());
+    if (warm) population.push_back(ctx.start());
     algo.evolve(population);
   } catch (const BudgetExhausted&) {
     throw;

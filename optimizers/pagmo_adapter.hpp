@@ -42,6 +42,7 @@ class PagmoAlgorithm final : public Optimizer {
   /// pagmo's own checks of the settings against a population of the problem's shape.
   void check_problem(const Problem& problem) const override;
   bool supports_multiobjective() const override { return multiobjective_; }
+  bool supports_start() const override { return true; }
   std::size_t min_budget(std::size_t) const override { return 2 * static_cast<std::size_t>(opt_.population); }
   double memory_estimate(const Problem& problem, std::size_t) const override {
     return 8.0 * 4.0 * static_cast<double>(opt_.population) * static_cast<double>(problem.dimension() + problem.objective_count());

@@ -62,6 +62,7 @@ void ParticleSwarm::initialize(const Bounds& bounds, std::size_t, Rng& rng) {
     for (long k = 0; k < d; ++k)
       V_(k, i) = spso_ ? rng.uniform(lb_[k] - X_(k, i), ub_[k] - X_(k, i)) : rng.uniform(-vmax_[k], vmax_[k]);
   }
+  if (!start_point().empty()) X_.col(0) = Eigen::Map<const Eigen::VectorXd>(start_point().data(), d);  // a warm start: particle 0
   P_ = X_;
   Pf_ = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
   Pv_ = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());

@@ -44,6 +44,7 @@ class ParticleSwarm final : public AskTellOptimizer {
   /// The particles' best values: tell() only asks whether a new value beats them.
   std::vector<double> caps() const override { return {Pf_.data(), Pf_.data() + Pf_.size()}; }
   bool supports_constraints() const override { return true; }
+  bool supports_start() const override { return true; }
   std::size_t min_budget(std::size_t) const override { return static_cast<std::size_t>(opt_.population); }
   /// Positions, velocities, personal bests and the batch: about 5 population x n doubles; for
   /// spso2011 also the informant lists (at most population x min(population, K + 1) indices).

@@ -17,6 +17,7 @@ RandomSearch::RandomSearch(RandomSearchOptions options, std::string name) : opt_
 void RandomSearch::initialize(const Bounds& bounds, std::size_t, Rng& rng) {
   bounds_ = bounds;
   rng_ = &rng;
+  first_ = true;
 }
 
 Eigen::MatrixXd RandomSearch::ask() {
@@ -24,6 +25,8 @@ Eigen::MatrixXd RandomSearch::ask() {
   Eigen::MatrixXd X(d, opt_.batch);
   for (long i = 0; i < X.cols(); ++i)
     for (long k = 0; k < d; ++k) X(k, i) = rng_->uniform(bounds_.lower[k], bounds_.upper[k]);
+  if (first_ && !start_point().empty()) X.col(0) = Eigen::Map<const Eigen::VectorXd>(start_point().data(), d);  // a warm start first
+  first_ = false;
   return X;
 }
 

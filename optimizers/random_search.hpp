@@ -25,6 +25,7 @@ class RandomSearch final : public AskTellOptimizer {
     return std::vector<double>(opt_.batch, -std::numeric_limits<double>::infinity());
   }
   bool supports_constraints() const override { return true; }  // the context keeps the best by the feasibility rules
+  bool supports_start() const override { return true; }
   /// One batch and its copy in the run loop.
   double memory_estimate(const Problem& problem, std::size_t) const override {
     return 8.0 * 2.0 * static_cast<double>(opt_.batch) * static_cast<double>(problem.dimension());
@@ -35,6 +36,7 @@ class RandomSearch final : public AskTellOptimizer {
   std::string name_;
   Bounds bounds_;
   Rng* rng_ = nullptr;
+  bool first_ = true;  // the next ask() is the run's first (a warm start goes into it)
 };
 
 }  // namespace gaintune

@@ -762,3 +762,58 @@ TEST_CASE("BIPOP-CMA-ES: large and small regimes under one budget and thread-ind
   std::sort(single.begin(), single.end());
   CHECK(bipop[2] < single[2]);
 }
+
+TEST_CASE("Warm starts: every optimizer that takes one evaluates it in its first batch and says whether it beat it", "[start]") {
+  // bbob f10 in 5-D: the start is COCO's x_opt (nothing beats it) or a point of our choosing.
+  const bbob::BbobFunction f(10, 5, 1);
+  const auto xopt = f.reference_points().front().x;
+  const std::vector<double> mine{1.0, -2.0, 0.5, 3.0, -4.0};
+  const double f_mine = f.evaluate(mine);
+  for (const std::string name : {"cmaes", "pso", "fa", "fofa", "random", "nlopt:LN_BOBYQA", "pagmo:sade"}) {
+    INFO(name);
+    const auto at_optimum = run(f, name, 300, 3, {{"start", "xopt"}});
+    CHECK(at_optimum.notes.at("start") == "xopt");
+    CHECK(at_optimum.notes.at("beat_start") == "false");
+    CHECK(at_optimum.best_f == f.evaluate(xopt));
+    const auto a = run(f, name, 300, 3, {{"start", "1+-2+0.5+3+-4"}});
+    CHECK(a.notes.at("start_f") == format_exact(f_mine));
+    CHECK(a.notes.at("beat_start") == (a.best_f < f_mine ? "true" : "false"));
+    CHECK(a.best_f <= f_mine);
+    if (name != "pagmo:sade") CHECK(a.trace.front().evals == 1);  // the first evaluation (pagmo: the population's last)
+    // The spec holds the start and rebuilds the same run; threads change nothing.
+    CHECK(a.optimizer_spec.ends_with(",start=1+-2+0.5+3+-4"));
+    auto again = OptimizerRegistry::global().make_spec(a.optimizer_spec);
+    RunOptions ro;
+    ro.seed = 3;
+    ro.threads = 2;
+    const auto b = minimize(f, *again, Budget{300, std::nullopt, std::nullopt}, ro);
+    CHECK(same(a, b));
+  }
+  // CMA-ES's first mean is the start: its first generation is centred there.
+  CHECK(run(f, "cmaes", 300, 3, {{"start", "1+-2+0.5+3+-4"}}).best_f != run(f, "cmaes", 300, 3).best_f);
+  // A composite starts its first stage there (f1 has the residuals Ceres refines).
+  const bbob::BbobFunction sphere(1, 5, 1);
+  const auto c = run(sphere, "cmaes+ceres", 300, 3, {{"start", "1+-2+0.5+3+-4"}});
+  CHECK(c.notes.at("start_f") == format_exact(sphere.evaluate(mine)));
+  CHECK(c.notes.at("beat_start") == "true");
+}
+
+TEST_CASE("Warm starts: a name the problem does not have, a wrong count, a point outside the box are refused", "[start]") {
+  const bbob::BbobFunction f(1, 3, 1);
+  auto refused = [&](const std::string& optimizer, const std::string& start, const std::string& part) {
+    INFO(optimizer << " start=" << start);
+    try {
+      run(f, optimizer, 50, 1, {{"start", start}});
+      FAIL("accepted");
+    } catch (const InputError& e) {
+      CHECK_THAT(e.what(), Catch::Contains(part));
+      CHECK_THAT(e.what(), Catch::Contains("option 'start'"));
+    }
+  };
+  refused("cmaes", "table1", "neither a reference point nor a list of numbers (allowed: a reference point of the problem (xopt) or 3 values");
+  refused("cmaes", "1+2", "2 values, the problem has 3 variables");
+  refused("pso", "1+2+9", "x2 = 9 is outside the box [-5, 5]");
+  refused("random", "1+nan+2", "neither a reference point");
+  refused("nlopt:GN_DIRECT", "xopt", "this algorithm takes no warm start");
+  CHECK_THROWS_WITH(OptimizerRegistry::global().make("cmaes", {{"start", ""}}), Catch::Contains("option 'start': empty"));
+}

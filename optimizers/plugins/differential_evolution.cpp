@@ -45,6 +45,7 @@ class DifferentialEvolution final : public AskTellOptimizer {
     if (X_.size() == 0) {
       for (long i = 0; i < n; ++i)
         for (long k = 0; k < d; ++k) T(k, i) = rng_->uniform(b_.lower[k], b_.upper[k]);
+      if (!start_point().empty()) T.col(0) = Eigen::Map<const Eigen::VectorXd>(start_point().data(), d);  // a warm start
       return T;
     }
     for (long i = 0; i < n; ++i) {
@@ -63,6 +64,7 @@ class DifferentialEvolution final : public AskTellOptimizer {
     return T;
   }
   bool supports_constraints() const override { return true; }
+  bool supports_start() const override { return true; }
   // Exact capping: a trial only has to beat its target's value (the first generation has none).
   std::vector<double> caps() const override {
     if (X_.size() == 0) return {};
