@@ -50,11 +50,11 @@ std::pair<std::size_t, std::size_t> rows_of(int suite, int function, int dimensi
   return it == index.end() ? std::make_pair(std::size_t{0}, std::size_t{0}) : it->second;
 }
 
-/// cocopp's targets: the tables' (pptable_targetsOfInterest) and the ECDFs'
-/// (pprldmany_target_values), bbob: 10^[2..-8] five per decade; bbob-biobj: 10^[0..-5] ten
-/// per decade, 0 and -10^[-5..-4].
+/// cocopp's targets: the tables' (pptable_targetsOfInterest, and for bbob its success target
+/// 1e-8 last) and the ECDFs' (pprldmany_target_values), bbob: 10^[2..-8] five per decade;
+/// bbob-biobj: 10^[0..-5] ten per decade, 0 and -10^[-5..-4].
 std::vector<double> table_targets(int suite) {
-  if (suite == 0) return {10, 1, 1e-1, 1e-2, 1e-3, 1e-5, 1e-7};
+  if (suite == 0) return {10, 1, 1e-1, 1e-2, 1e-3, 1e-5, 1e-7, 1e-8};
   return {1, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5};
 }
 std::vector<double> ecdf_targets(int suite) {

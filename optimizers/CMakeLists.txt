@@ -10,6 +10,7 @@ add_library(gaintune_optimizers SHARED
   firefly.cpp
   pso.cpp
   cmaes.cpp
+  lqcmaes.cpp
   nlopt_adapter.cpp
   ceres_refine.cpp
   pagmo_adapter.cpp

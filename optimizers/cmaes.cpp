@@ -11,24 +11,7 @@
 namespace gaintune {
 
 const OptionTable<CmaesOptions>& CmaesOptions::table(const std::string&) {
-  using O = CmaesOptions;
-  static const auto t = OptionTable<O>("optimizer cmaes")
-                            .integer("lambda", &O::lambda, 0, 1000000, "population; 0 = 4 + floor(3 ln n)")
-                            .real("sigma0", &O::sigma0, 1e-12, 1e12, "initial step size (working units)")
-                            .boolean("normalize", &O::normalize, "work in the range-normalised box [0, 1]^n")
-                            .real("x0_inner", &O::x0_inner, 0.0, 1.0, "initial mean uniform in this central fraction of the box")
-                            .choice("weights", &O::weights, {"active", "positive"},
-                                    "active = negative weights for the worst (tutorial Table 1); positive = mu best only")
-                            .real("tol_x", &O::tol_x, 0.0, 1.0, "step-size tolerance, relative to sigma0")
-                            .real("tol_x_up", &O::tol_x_up, 1.0, 1e300, "stop when sigma max(D) grows by this factor")
-                            .real("tol_fun", &O::tol_fun, 0.0, 1e12, "function-value tolerance")
-                            .real("max_condition", &O::max_condition, 1.0, 1e300, "condition-number limit of C")
-                            .boolean("ipop", &O::ipop, "IPOP: restart with a larger population on stagnation (restarts=ipop)")
-                            .choice("restarts", &O::restarts, {"none", "ipop", "bipop"},
-                                    "none; ipop: a larger population each time; bipop: Hansen's BI-population regimes under one budget")
-                            .integer("max_restarts", &O::max_restarts, 0, 1000, "restarts at most (IPOP or BIPOP)")
-                            .real("ipop_factor", &O::ipop_factor, 1.0, 100.0, "population multiplier per restart")
-                            .real("bound_penalty", &O::bound_penalty, 0.0, 1e12, "ranking penalty on the distance to the box");
+  static const auto t = cmaes_option_table<CmaesOptions>("optimizer cmaes");
   return t;
 }
 
@@ -64,12 +47,21 @@ void Cmaes::initialize(const Bounds& bounds, std::size_t budget_evals, Rng& rng)
   begin_run(lambda0_, opt_.sigma0);
   // A warm start (docs/optimizers.md): the first run's mean, and its first candidate (a zero
   // step, so the start is evaluated and ranked like any sample). Restarts draw their means.
-  inject_start_ = !start_point().empty();
-  if (inject_start_)
-    for (int i = 0; i < n_; ++i)
-      m_[i] = opt_.normalize ? (range_[i] > 0.0 ? (start_point()[static_cast<std::size_t>(i)] - lb_[i]) / range_[i] : 0.0)
-                             : start_point()[static_cast<std::size_t>(i)];
+  injected_.reset();
+  if (!start_point().empty()) {
+    m_ = to_working(Eigen::Map<const Eigen::VectorXd>(start_point().data(), n_));
+    injected_ = m_;
+  }
 }
+
+Eigen::VectorXd Cmaes::to_working(const Eigen::VectorXd& x) const {
+  if (!opt_.normalize) return x;
+  Eigen::VectorXd u(n_);
+  for (int i = 0; i < n_; ++i) u[i] = range_[i] > 0.0 ? (x[i] - lb_[i]) / range_[i] : 0.0;
+  return u;
+}
+
+void Cmaes::inject(const Eigen::VectorXd& x) { injected_ = to_working(x); }
 
 void Cmaes::begin_run(int lambda, double sigma) {
   const double n = n_;
@@ -126,8 +118,18 @@ Eigen::MatrixXd Cmaes::ask() {
   Eigen::MatrixXd Z(n_, cols);
   for (int k = 0; k < cols; ++k)
     for (int i = 0; i < n_; ++i) Z(i, k) = rng_->normal();
-  if (inject_start_) Z.col(0).setZero();  // the warm start itself
   arx_ = (B_ * D_.asDiagonal() * Z * sigma_).colwise() + m_;
+  // An injected point (a warm start, a surrogate's minimiser) replaces column 0; its step is
+  // shortened to the expected length of a sample's when its Mahalanobis length is larger, so
+  // one far point cannot drag the distribution (Hansen 2011, "Injecting external solutions").
+  bool exact_start = false;
+  if (injected_) {
+    Eigen::VectorXd y = (*injected_ - m_) / sigma_;
+    const double len = (invsqrtC_ * y).norm();
+    if (len > chin_) y *= chin_ / len;
+    exact_start = len == 0.0 && !start_point().empty() && generation_ == 0 && restarts_ == 0;
+    arx_.col(0) = m_ + sigma_ * y;
+  }
   dist2_.resize(cols);
   Eigen::MatrixXd out(n_, cols);
   for (int k = 0; k < cols; ++k) {
@@ -135,10 +137,10 @@ Eigen::MatrixXd Cmaes::ask() {
     dist2_[k] = (arx_.col(k) - u).squaredNorm();
     Eigen::VectorXd x = to_raw(u);
     for (int i = 0; i < n_; ++i) x[i] = std::clamp(x[i], lb_[i], ub_[i]);  // rounding of lb + u range
-    if (inject_start_ && k == 0) x = Eigen::Map<const Eigen::VectorXd>(start_point().data(), n_);  // bit for bit
+    if (exact_start && k == 0) x = Eigen::Map<const Eigen::VectorXd>(start_point().data(), n_);  // the warm start bit for bit
     out.col(k) = x;
   }
-  inject_start_ = false;
+  injected_.reset();
   return out;
 }
 

@@ -18,6 +18,7 @@
 // Arnold 2006); `positive` uses the mu best only (the original rank-mu update).
 // Termination (tutorial, Annex B.3; every criterion restarts IPOP): tol_x (relative to sigma0),
 // tol_x_up, tol_fun, equal_fun_values, stagnation, no_effect_axis, no_effect_coord, condition.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,34 @@ struct CmaesOptions {
   static const OptionTable<CmaesOptions>& table(const std::string& name);
 };
 
+/// CMA-ES's option table for any options struct T that derives from CmaesOptions (lqcmaes adds
+/// its surrogate's options to the same table).
+template <class T>
+OptionTable<T> cmaes_option_table(const std::string& owner) {
+  using O = CmaesOptions;
+  // CmaesOptions' members as members of T (a base's member pointer converts to the derived's).
+  auto d = [](double O::*p) { return static_cast<double T::*>(p); };
+  auto i = [](int O::*p) { return static_cast<int T::*>(p); };
+  auto b = [](bool O::*p) { return static_cast<bool T::*>(p); };
+  auto c = [](std::string O::*p) { return static_cast<std::string T::*>(p); };
+  return OptionTable<T>(owner)
+      .integer("lambda", i(&O::lambda), 0, 1000000, "population; 0 = 4 + floor(3 ln n)")
+      .real("sigma0", d(&O::sigma0), 1e-12, 1e12, "initial step size (working units)")
+      .boolean("normalize", b(&O::normalize), "work in the range-normalised box [0, 1]^n")
+      .real("x0_inner", d(&O::x0_inner), 0.0, 1.0, "initial mean uniform in this central fraction of the box")
+      .choice("weights", c(&O::weights), {"active", "positive"}, "active = negative weights for the worst (tutorial Table 1); positive = mu best only")
+      .real("tol_x", d(&O::tol_x), 0.0, 1.0, "step-size tolerance, relative to sigma0")
+      .real("tol_x_up", d(&O::tol_x_up), 1.0, 1e300, "stop when sigma max(D) grows by this factor")
+      .real("tol_fun", d(&O::tol_fun), 0.0, 1e12, "function-value tolerance")
+      .real("max_condition", d(&O::max_condition), 1.0, 1e300, "condition-number limit of C")
+      .boolean("ipop", b(&O::ipop), "IPOP: restart with a larger population on stagnation (restarts=ipop)")
+      .choice("restarts", c(&O::restarts), {"none", "ipop", "bipop"},
+              "none; ipop: a larger population each time; bipop: Hansen's BI-population regimes under one budget")
+      .integer("max_restarts", i(&O::max_restarts), 0, 1000, "restarts at most (IPOP or BIPOP)")
+      .real("ipop_factor", d(&O::ipop_factor), 1.0, 100.0, "population multiplier per restart")
+      .real("bound_penalty", d(&O::bound_penalty), 0.0, 1e12, "ranking penalty on the distance to the box");
+}
+
 class Cmaes final : public AskTellOptimizer {
  public:
   explicit Cmaes(CmaesOptions options = {}, std::string name = "cmaes");
@@ -59,6 +88,9 @@ class Cmaes final : public AskTellOptimizer {
   void run(EvaluationContext& ctx, Rng& rng) override;
   double memory_estimate(const Problem& problem, std::size_t budget) const override;
 
+  /// Puts x (problem coordinates) into the next ask() as column 0, its step shortened to the
+  /// expected sample length when longer (lqcmaes injects its model's minimiser).
+  void inject(const Eigen::VectorXd& x);
   int lambda() const { return lambda_; }
   double sigma() const { return sigma_; }
   /// Generations since the current (re)start: the g of h_sigma's bias correction.
@@ -71,10 +103,11 @@ class Cmaes final : public AskTellOptimizer {
   /// The first termination criterion that holds after a generation ("" if none).
   std::string termination(const std::vector<double>& sorted_fit) const;
   Eigen::VectorXd to_raw(const Eigen::VectorXd& u) const;
+  Eigen::VectorXd to_working(const Eigen::VectorXd& x) const;
 
   CmaesOptions opt_;
   std::string name_;
-  bool inject_start_ = false;  // the next ask() puts the warm start in column 0
+  std::optional<Eigen::VectorXd> injected_;  // the next ask()'s column 0 (working units)
   Rng* rng_ = nullptr;
   Eigen::VectorXd lb_, ub_, range_, wlo_, whi_;  // raw bounds; working-box bounds
   int n_ = 0, lambda_ = 0, mu_ = 0;

@@ -817,3 +817,67 @@ TEST_CASE("Warm starts: a name the problem does not have, a wrong count, a point
   refused("nlopt:GN_DIRECT", "xopt", "this algorithm takes no warm start");
   CHECK_THROWS_WITH(OptimizerRegistry::global().make("cmaes", {{"start", ""}}), Catch::Contains("option 'start': empty"));
 }
+
+#include <Eigen/LU>
+
+#include "optimizers/lqcmaes.hpp"
+
+TEST_CASE("lq-CMA-ES's model: linear, then with squares, then full as data accrue; exact on a quadratic", "[lqcmaes]") {
+  // f = 3 (x0 - 0.1)^2 + (x1 + 0.2)^2 + 2 (x2 - 0.3)^2 + x0 x1 in 3-D: coefficients 4 (linear),
+  // 7 (squares) and 10 (full); a type once size x 0.75 >= 1.1 x its coefficients.
+  auto f = [](const Eigen::VectorXd& x) {
+    return 3 * std::pow(x[0] - 0.1, 2) + std::pow(x[1] + 0.2, 2) + 2 * std::pow(x[2] - 0.3, 2) + x[0] * x[1];
+  };
+  LqModel model(LqCmaesOptions{});
+  Rng rng(7);
+  std::vector<std::size_t> coefficients;
+  for (int i = 0; i < 30; ++i) {
+    Eigen::VectorXd x(3);
+    for (int k = 0; k < 3; ++k) x[k] = rng.uniform(-1, 1);
+    model.add(x, f(x));
+    coefficients.push_back(model.coefficients());
+  }
+  CHECK(coefficients[9] == 4);   // 10 data
+  CHECK(coefficients[10] == 7);  // 11: 8.25 >= 7.7
+  CHECK(coefficients[13] == 7);
+  CHECK(coefficients[14] == 10);  // 15: 11.25 >= 11
+  Eigen::VectorXd x(3);
+  x << 0.4, -0.5, 0.9;
+  CHECK(model.eval(x) == Approx(f(x)).margin(1e-9));
+  // The stationary point: grad = 0 solves [6 1 0; 1 2 0; 0 0 4] x = [0.6, -0.4, 1.2].
+  const auto xo = model.minimiser();
+  REQUIRE(xo.size() == 3);
+  const Eigen::Vector3d expected = (Eigen::Matrix3d() << 6, 1, 0, 1, 2, 0, 0, 0, 4).finished().inverse() * Eigen::Vector3d(0.6, -0.4, 1.2);
+  for (int k = 0; k < 3; ++k) CHECK(xo[static_cast<std::size_t>(k)] == Approx(expected[k]).margin(1e-9));
+  CHECK(model.kendall(20) == Approx(1.0));
+  model.reset();
+  CHECK(model.size() == 0);
+  CHECK(model.minimiser().empty());
+}
+
+TEST_CASE("lq-CMA-ES needs fewer evaluations than CMA-ES on smooth functions, deterministically", "[lqcmaes]") {
+  auto runtime = [](const RunResult& r, double fopt) -> std::size_t {
+    for (const auto& p : r.trace)
+      if (p.best_f - fopt <= 1e-8) return p.evals;
+    return 0;
+  };
+  for (int fn : {1, 10}) {
+    const bbob::BbobFunction f(fn, 5, 1);
+    INFO("f" << fn);
+    const auto c = run(f, "cmaes", 20000, 1);
+    const auto l = run(f, "lqcmaes", 20000, 1);
+    const std::size_t rc = runtime(c, f.best_value()), rl = runtime(l, f.best_value());
+    REQUIRE(rc > 0);
+    REQUIRE(rl > 0);
+    CHECK(3 * rl < rc);  // measured: f1 5-D 33 vs 800, f10 ~ 10x fewer
+    CHECK(same(l, run(f, "lqcmaes", 20000, 1, {}, 2)));  // 2 threads: the same run
+  }
+  const bbob::BbobFunction f(8, 5, 2);
+  const auto a = run(f, "lqcmaes", 3000, 4, {{"restarts", "bipop"}});
+  CHECK(a.evaluations <= 3000);
+  CHECK(same(a, run(f, "lqcmaes", 3000, 4, {{"restarts", "bipop"}}, 2)));
+  CHECK_THROWS_WITH(OptimizerRegistry::global().make("lqcmaes", {{"tau", "2"}}), Catch::Contains("option 'tau'"));
+  CHECK_THROWS_WITH(OptimizerRegistry::global().make("lqcmaes", {{"truncation", "0.5"}}),
+                    Catch::Contains("min_relative_size / truncation (2.2) exceeds max_relative_size"));
+  CHECK_THROWS_WITH(OptimizerRegistry::global().make("lqcmaes", {{"ipop", "true"}, {"restarts", "bipop"}}), Catch::Contains("one restart strategy"));
+}
