@@ -822,7 +822,7 @@ TEST_CASE("Warm starts: a name the problem does not have, a wrong count, a point
 
 #include "optimizers/lqcmaes.hpp"
 
-TEST_CASE("lq-CMA-ES's model: linear, then with squares, then full as data accrue; exact on a quadratic", "[lqcmaes]") {
+TEST_CASE("lq-CMA-ES model: linear, then with squares, then full as data accrue, exact on a quadratic", "[lqcmaes]") {
   // f = 3 (x0 - 0.1)^2 + (x1 + 0.2)^2 + 2 (x2 - 0.3)^2 + x0 x1 in 3-D: coefficients 4 (linear),
   // 7 (squares) and 10 (full); a type once size x 0.75 >= 1.1 x its coefficients.
   auto f = [](const Eigen::VectorXd& x) {
