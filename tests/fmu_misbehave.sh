@@ -21,8 +21,11 @@ expect() {
         --out "$out/r" --quiet 2>&1 >/dev/null); rc=$?
   [ "$rc" = 124 ] && fail "$fmu: gaintune hung"
   [[ "$rc" =~ $status ]] || fail "$fmu: exit $rc, expected $status ($msg)"
-  # The last line (under ASan its own report of the crash follows ours: any line then).
-  printf '%s\n' "$msg" | if [ "$sanitized" = 1 ]; then cat; else tail -1; fi | grep -Eq -- "$regex" || fail "$fmu: last line /$regex/: $msg"
+  # The last line (under ASan its own report of the crash follows ours: any line then). No
+  # pipe into grep -q: with pipefail, the writer's SIGPIPE after grep's early exit failed the test.
+  local lines=$msg
+  [ "$sanitized" = 1 ] || lines=$(printf '%s\n' "$msg" | tail -1)
+  grep -Eq -- "$regex" <<< "$lines" || fail "$fmu: last line /$regex/: $msg"
   [ ! -e "$out/r/COMPLETE" ] || fail "$fmu: a complete run"
   echo "ok: $fmu: status $rc: $(printf '%s\n' "$msg" | tail -1)"
 }

@@ -15,7 +15,7 @@ expect2() {
   msg=$("$gaintune" "$@" 2>&1 >/dev/null); rc=$?
   [ $rc = 2 ] || fail "$*: exit $rc ($msg)"
   [ "$(printf '%s\n' "$msg" | wc -l)" = 1 ] || fail "$*: more than one line: $msg"
-  printf '%s\n' "$msg" | grep -Eq -- "$regex" || fail "$*: message /$regex/: $msg"
+  grep -Eq -- "$regex" <<< "$msg" || fail "$*: message /$regex/: $msg"
   [ ! -e "$out/r" ] || fail "$*: left $out/r"
   echo "ok: $msg"
 }
@@ -85,7 +85,7 @@ rm -rf "$run"
 printf 'x' >> "$out/replaced/p.so"  # still a loadable library, another file
 msg=$("$gaintune" run "$out/replaced/s.toml" --resume --quiet 2>&1); rc=$?
 [ $rc = 2 ] || fail "resume with a replaced plugin: exit $rc ($msg)"
-printf '%s\n' "$msg" | grep -q "the plugin '.*p.so' has changed since the run" || fail "resume with a replaced plugin: $msg"
+grep -q "the plugin '.*p.so' has changed since the run" <<< "$msg" || fail "resume with a replaced plugin: $msg"
 [ ! -e "$run" ] || fail "resume with a replaced plugin ran the removed run again"
 echo "ok: $msg"
 echo "plugin boundary: every case as documented"
