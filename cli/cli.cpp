@@ -7,12 +7,16 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include "core/build_info.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
 #include "gaintune_version.hpp"
 #include "core/parse.hpp"
 
 namespace gaintune::cli {
+
+// The command line's own library in run manifests (core/build_info.hpp).
+const ComponentRegistrar cli11_component{"cli11", CLI11_VERSION};
 
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {

@@ -2,15 +2,9 @@
 // names the problem and the optimizer by canonical spec strings (every parameter and option),
 // so the rerun's result.json is byte-identical to the original (for any thread count).
 #include <filesystem>
-#include <nlohmann/json.hpp>
-#include <tuple>
 
-#include "util/files.hpp"
-#include "core/error.hpp"
-#include "core/registry.hpp"
 #include "cli/cli.hpp"
-#include "resultstore/run_files.hpp"
-#include "suites/inputs.hpp"
+#include "suites/run_driver.hpp"
 
 namespace gaintune::cli {
 namespace {
@@ -28,25 +22,7 @@ int run_rerun(const RerunArgs& given, std::ostream& out) {
   if (!a.file.empty() && a.file.find('\0') == std::string::npos && std::filesystem::is_directory(a.file, ec) &&
       !std::filesystem::is_symlink(a.file, ec))
     a.file = (std::filesystem::path(a.file) / "result.json").string();
-  const std::string where = "rerun: " + quote_path(a.file);
-  const results::StoredResult res = results::decode_result(read_json_file(a.file, "rerun", where), where);
-  if (res.not_applicable) throw InputError(where + ": a study cell that did not apply (" + res.reason + "): nothing to repeat");
-  const RunResult& r = res.run;
-  RunRequest req;
-  req.label = "rerun";
-  req.problem = r.problem;
-  std::tie(req.optimizer, req.options) = OptimizerRegistry::split_spec(r.optimizer_spec);
-  req.seed = r.seed;
-  req.run = r.run;
-  req.max_evals = r.max_evals;
-  req.target = r.target;
-  req.max_seconds = r.max_seconds;
-  // A suite's run or a study's tune cell: the identity block is part of the result repeated.
-  ensure_plugins(res.extras.plugins, where);  // the problem and optimizer may come from plugins
-  ensure_inputs(res.extras.inputs, where);    // and the problem may read files
-  req.suite = res.extras.suite;
-  req.study = res.extras.study;
-  req.plugins = res.extras.plugins;
+  RunRequest req = rerun_request(a.file);
   req.threads = static_cast<int>(a.threads);
   req.out = a.out;
   req.quiet = a.quiet;

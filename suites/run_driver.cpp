@@ -4,13 +4,18 @@
 
 #include <filesystem>
 #include <ostream>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/registry.hpp"
 #include "resultstore/run_dir.hpp"
+#include "resultstore/run_files.hpp"
+#include "suites/inputs.hpp"
+#include "suites/plugins.hpp"
 #include "suites/run_io.hpp"
 #include "util/files.hpp"
+#include "util/json_file.hpp"
 
 namespace gaintune::suites {
 
@@ -67,6 +72,32 @@ RunResult execute_run_result(const RunRequest& req, std::ostream& out, const Pro
 int execute_run(const RunRequest& req, std::ostream& out) {
   execute_run_result(req, out);
   return 0;
+}
+
+RunRequest rerun_request(const std::string& result_file) {
+  const std::string where = "rerun: " + quote_path(result_file);
+  const results::StoredResult res = results::decode_result(read_json_file(result_file, "rerun", where), where);
+  if (res.not_applicable) throw InputError(where + ": a study cell that did not apply (" + res.reason + "): nothing to repeat");
+  const RunResult& r = res.run;
+  RunRequest req;
+  req.label = "rerun";
+  req.problem = r.problem;
+  std::tie(req.optimizer, req.options) = OptimizerRegistry::split_spec(r.optimizer_spec);
+  req.seed = r.seed;
+  req.run = r.run;
+  req.max_evals = r.max_evals;
+  req.target = r.target;
+  req.max_seconds = r.max_seconds;
+  // A suite's run or a study's tune cell: the identity block is part of the result repeated.
+  ensure_plugins(res.extras.plugins, where);  // the problem and optimizer may come from plugins
+  ensure_inputs(res.extras.inputs, where);    // and the problem may read files
+  req.suite = res.extras.suite;
+  req.study = res.extras.study;
+  req.plugins = res.extras.plugins;
+  // A run that recorded its evaluations (COCO's data format) records them again.
+  std::error_code ec;
+  req.record_evaluations = std::filesystem::exists(std::filesystem::path(result_file).parent_path() / results::kEvaluationsFile, ec);
+  return req;
 }
 
 }  // namespace gaintune::suites

@@ -34,6 +34,12 @@ struct RunRequest {
   nlohmann::json study;  // null: not a study's cell
   std::vector<results::PluginRecord> plugins;  // the plugins it recorded (RunOrigin::recorded_plugins)
 };
+/// The request that repeats the run of a result.json (`gaintune rerun`, docs/experiments.md):
+/// its canonical problem and optimizer specs, seed, run index, budget, the identity block of a
+/// suite's run or a study's cell, its plugins and input files (checked: InputError when one is
+/// missing or changed), and evaluations.csv again when the run recorded it. Threads, out and
+/// quiet are the caller's.
+RunRequest rerun_request(const std::string& result_file);
 /// Runs the request; 0 (errors are exceptions: InputError for bad input).
 int execute_run(const RunRequest& request, std::ostream& out);
 /// The same run and files, returning the result. With `problem` the run minimises that object

@@ -4,7 +4,6 @@
 #include <sys/utsname.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <algorithm>
 #include <boost/version.hpp>
@@ -26,7 +25,6 @@
 #include "core/error.hpp"
 #include "core/registry.hpp"
 #include "resultstore/run_dir.hpp"
-#include "cli/cli.hpp"
 #include "suites/cohorts.hpp"
 #include "suites/inputs.hpp"
 #include "suites/plugins.hpp"
@@ -77,7 +75,6 @@ nlohmann::json versions_json() {
                        "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH);
   v["tomlplusplus"] = std::to_string(TOML_LIB_MAJOR) + "." + std::to_string(TOML_LIB_MINOR) + "." +
                       std::to_string(TOML_LIB_PATCH);
-  v["cli11"] = CLI11_VERSION;
   for (const auto& [name, version] : build_components()) v[name] = version;
   return v;
 }

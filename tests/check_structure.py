@@ -3,7 +3,11 @@
 - core/problem.hpp declares at most 12 virtual functions (the public problem interface);
 - no function outside tests/ is longer than 150 lines (a definition that opens at column 0 and
   closes at column 0: every function at namespace scope, PYBIND11_MODULE included);
-- every file of the command line (cli/) is at most 150 lines.
+- every file of the command line (cli/) is at most 150 lines;
+- the libraries include one way (docs/architecture.md): core nothing of ours but core/; util
+  core/ and util/; problems, optimizers, resultstore and analysis core/, util/ and themselves
+  (resultstore and analysis not problems/ or optimizers/); no library includes suites/ but
+  the suite library, and none includes cli/ or python/.
 
     /usr/bin/python3 tests/check_structure.py SOURCE_DIR
 """
@@ -40,6 +44,30 @@ def functions(path):
     return out
 
 
+# Which folders of ours a library's files may include.
+ALLOWED = {
+    "core": {"core"},
+    "util": {"core", "util"},
+    "problems": {"core", "util", "problems"},
+    "optimizers": {"core", "util", "optimizers"},
+    "resultstore": {"core", "util", "resultstore"},
+    "analysis": {"core", "util", "analysis"},
+    "suites": {"core", "util", "problems", "optimizers", "resultstore", "analysis", "suites"},
+}
+INCLUDE = re.compile(r'^\s*#\s*include\s+"([a-z_]+)/')
+
+
+def layering(root):
+    out = []
+    for lib, allowed in ALLOWED.items():
+        for path in sorted((root / lib).rglob("*.[ch]pp")):
+            for n, line in enumerate(path.read_text().split("\n"), 1):
+                m = INCLUDE.match(line)
+                if m and m.group(1) in CODE_DIRS and m.group(1) not in allowed:
+                    out.append(f"{path.relative_to(root)}:{n}: {lib}/ includes {m.group(1)}/ (allowed: {', '.join(sorted(allowed))})")
+    return out
+
+
 def main(root):
     root = pathlib.Path(root)
     problems = []
@@ -57,6 +85,7 @@ def main(root):
         n = len(path.read_text().rstrip("\n").split("\n"))
         if n > MAX_CLI_FILE:
             problems.append(f"{path.relative_to(root)}: {n} lines (a command-line file has at most {MAX_CLI_FILE})")
+    problems += layering(root)
     longest.sort(reverse=True)
     print(f"core/problem.hpp: {virtuals} virtual functions; longest functions:")
     for length, where in longest[:5]:
