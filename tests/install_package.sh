@@ -4,7 +4,8 @@
 # cmake --install into a fresh prefix, then move the prefix (relocatable: nothing may point back
 # at the build tree or the first prefix); the CLI's --version and gaintuneConfigVersion.cmake
 # agree; only the public headers are installed; examples/quadrotor is configured, built and
-# tested out of tree against the moved prefix (find_package(gaintune)); the Python package
+# tested out of tree against the moved prefix (find_package(gaintune)), and examples/cartpole;
+# the Python package
 # imports from the prefix and loads the plugin.
 set -euo pipefail
 build=$1 src=$2 out=$3
@@ -36,6 +37,14 @@ cmake -S "$src/examples/quadrotor" -B "$out/quadrotor" -DCMAKE_PREFIX_PATH="$pre
 cmake --build "$out/quadrotor" -j2 > "$out/quadrotor-build.log" 2>&1 || { cat "$out/quadrotor-build.log"; exit 1; }
 if grep -q "warning" "$out/quadrotor-build.log"; then cat "$out/quadrotor-build.log"; echo "FAIL: the example builds with warnings"; exit 1; fi
 ctest --test-dir "$out/quadrotor" --output-on-failure
+
+# The first-problem example (docs/extending.md, "Your first problem"), the same way.
+cmake -S "$src/examples/cartpole" -B "$out/cartpole" -DCMAKE_PREFIX_PATH="$prefix" > "$out/cartpole-configure.log"
+cmake --build "$out/cartpole" -j2 > "$out/cartpole-build.log" 2>&1 || { cat "$out/cartpole-build.log"; exit 1; }
+if grep -q "warning" "$out/cartpole-build.log"; then cat "$out/cartpole-build.log"; echo "FAIL: the cart-pole example builds with warnings"; exit 1; fi
+ctest --test-dir "$out/cartpole" --output-on-failure
+lines=$(wc -l < "$src/examples/cartpole/cartpole.cpp")
+[ "$lines" -le 250 ] || { echo "FAIL: examples/cartpole/cartpole.cpp has $lines lines (a first problem: at most 250)"; exit 1; }
 
 # Python from the prefix: the package, the problem plugin, a requirement on its metrics.
 cd /
