@@ -1,6 +1,6 @@
 # What `cmake --install BUILD --prefix PREFIX` puts under PREFIX (docs/extending.md):
 #   bin/gaintune                                  the CLI
-#   lib/libgaintune_{core,problems,optimizers}.so the libraries (exported targets gaintune::core,
+#   lib/libgaintune_{core,problems,optimizers}.so the libraries (.so.VERSION, soname .so.MAJOR.MINOR; exported targets gaintune::core,
 #                                                 gaintune::problems — the closed-loop layer and
 #                                                 the built-in problems —, gaintune::optimizers)
 #   lib/gaintune/plugins/de.so                    the example optimizer plugin
@@ -15,6 +15,10 @@ include(CMakePackageConfigHelpers)
 set(GAINTUNE_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/gaintune)
 set_target_properties(gaintune PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(gaintune_core gaintune_problems gaintune_optimizers PROPERTIES INSTALL_RPATH "$ORIGIN")
+# VERSION and SOVERSION: libgaintune_core.so.0.1.0, its soname .so.0.1 (while the major is 0 the
+# minor version is the ABI: docs/extending.md, "The installed package").
+set_target_properties(gaintune_core gaintune_problems gaintune_optimizers PROPERTIES VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 set_target_properties(gaintune_plugin_de PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
 
 install(TARGETS gaintune_core gaintune_problems gaintune_optimizers EXPORT gaintuneTargets
