@@ -5,7 +5,7 @@
 #                                                 the built-in problems —, gaintune::optimizers)
 #   lib/gaintune/plugins/de.so                    the example optimizer plugin
 #   lib/cmake/gaintune/                           gaintuneConfig.cmake, gaintuneConfigVersion.cmake
-#   include/gaintune/                             core/*.hpp, problems/closed_loop/*.hpp, gaintune_version.hpp
+#   include/gaintune/                             the public core/*.hpp, problems/closed_loop/*.hpp, gaintune_version.hpp
 #   share/gaintune/analysis/                      the plot scripts reports run
 #   lib/python3/dist-packages/gaintune/           the Python package (with GAINTUNE_BUILD_PYTHON)
 # Every binary finds its libraries relative to itself ($ORIGIN), so the tree can be moved.
@@ -25,8 +25,15 @@ install(TARGETS gaintune_core gaintune_problems gaintune_optimizers EXPORT gaint
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS gaintune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS gaintune_plugin_de LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/gaintune/plugins)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaintune/core
-        FILES_MATCHING PATTERN "*.hpp" PATTERN "plugin_guard.hpp" EXCLUDE)
+# The public core headers: what a problem or optimizer plugin includes and what those include
+# (the rest of core/ — the plugin boundary, pooled evaluation, interrupts, build records, goals,
+# TOML options — is the framework's own). tests/install_package.sh checks that each compiles
+# alone from the prefix.
+set(GAINTUNE_PUBLIC_CORE_HEADERS budget error evaluation fastmath optimizer options pareto parse plugin point_report
+    problem registry rk4 rng)
+foreach(h ${GAINTUNE_PUBLIC_CORE_HEADERS})
+  install(FILES ${PROJECT_SOURCE_DIR}/core/${h}.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaintune/core)
+endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/problems/closed_loop/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaintune/problems/closed_loop
         FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${PROJECT_BINARY_DIR}/generated/gaintune_version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaintune)

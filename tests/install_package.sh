@@ -23,6 +23,15 @@ for h in core/problem.hpp core/plugin.hpp core/registry.hpp problems/closed_loop
 done
 extra=$(cd "$prefix/include/gaintune" && find . -name '*.hpp' | grep -v -E '^\./(core|problems/closed_loop)/|^\./gaintune_version\.hpp$' || true)
 [ -z "$extra" ] || { echo "FAIL: headers outside the public API installed: $extra"; exit 1; }
+for h in core/goals.hpp core/plugin_guard.hpp core/pooled_evaluation.hpp core/interrupt.hpp core/build_info.hpp core/toml_options.hpp; do
+  [ ! -e "$prefix/include/gaintune/$h" ] || { echo "FAIL: the internal header $h is installed"; exit 1; }
+done
+# Each public header compiles alone from the prefix (as <gaintune/...>, with the package's include dirs).
+for h in $(cd "$prefix/include" && find gaintune -name '*.hpp' | sort); do
+  printf '#include <%s>\nint main() { return 0; }\n' "$h" > "$out/one_header.cpp"
+  g++ -std=c++20 -fsyntax-only -Wall -Wextra -I"$prefix/include" -I"$prefix/include/gaintune" -I/usr/include/eigen3 "$out/one_header.cpp" \
+    2> "$out/one_header.log" || { cat "$out/one_header.log"; echo "FAIL: $h does not compile alone"; exit 1; }
+done
 if grep -rl "$build" "$prefix/lib/cmake" > /dev/null; then echo "FAIL: the package names the build tree"; exit 1; fi
 for f in "$prefix/bin/gaintune" "$prefix"/lib/libgaintune_*.so "$prefix/lib/gaintune/plugins/de.so"; do
   if readelf -d "$f" | grep -E 'R(UN)?PATH' | grep -q -e "$build" -e "$out/first"; then echo "FAIL: $f's run path names the build tree"; exit 1; fi

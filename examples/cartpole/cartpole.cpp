@@ -12,9 +12,9 @@
 #include <limits>
 #include <memory>
 
-#include "core/plugin.hpp"
-#include "core/registry.hpp"
-#include "problems/closed_loop/problem.hpp"
+#include <gaintune/core/plugin.hpp>
+#include <gaintune/core/registry.hpp>
+#include <gaintune/problems/closed_loop/problem.hpp>
 
 namespace cartpole {
 namespace {
