@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#define GAINTUNE_PLUGIN_ABI_VERSION 9u  // 2: min_budget, memory_estimate, check_problem; 3: constraints (tell gets violations); 4: caps (exact capping); 5: AskTellOptimizer::tell_objectives and set_objectives (a vector tell for fronts); 6: the narrow Problem interface (Capabilities, PointRequest, BatchRequest); 7: problem plugins (register_problems, ProblemEntry::origin); 8: Line::right_axis, plugin problems behind the boundary (core/plugin_guard.hpp); 9: warm starts (Optimizer::start, supports_start, AskTellOptimizer::start_point)
+#define GAINTUNE_PLUGIN_ABI_VERSION 10u  // 2: min_budget, memory_estimate, check_problem; 3: constraints (tell gets violations); 4: caps (exact capping); 5: AskTellOptimizer::tell_objectives and set_objectives (a vector tell for fronts); 6: the narrow Problem interface (Capabilities, PointRequest, BatchRequest); 7: problem plugins (register_problems, ProblemEntry::origin); 8: Line::right_axis, plugin problems behind the boundary (core/plugin_guard.hpp); 9: warm starts (Optimizer::start, supports_start, AskTellOptimizer::start_point); 10: PointReporter without metric_values_batch (3 virtuals)
 
 extern "C" {
 struct gaintune_plugin_v1 {

@@ -79,11 +79,6 @@ class GuardedReporter final : public PointReporter {
                          "; a metric is finite, or +inf where it does not exist (docs/extending.md)");
     return out;
   }
-  void metric_values_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& values,
-                           int threads) const override {
-    guard_call(where_, "metric_values_batch", [&] { inner_.metric_values_batch(xs, values, threads); });
-    for (std::size_t i = 0; i < values.size() && i < xs.size(); ++i) check_finite(where_, "metric_values_batch", values[i], xs[i], true);
-  }
 
  private:
   const PointReporter& inner_;

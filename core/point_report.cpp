@@ -1,9 +1,5 @@
 #include "core/point_report.hpp"
 
-#include <limits>
-
-#include "core/parallel.hpp"
-
 #include <ostream>
 #include <stdexcept>
 
@@ -41,16 +37,6 @@ const TimeSeries* PointReport::find_series(const std::string& name) const {
   for (std::size_t i = 0; i < series_names.size(); ++i)
     if (series_names[i] == name) return &series[i];
   return nullptr;
-}
-
-void PointReporter::metric_values_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& values,
-                                        int threads) const {
-  values.assign(xs.size(), {});
-  parallel_for_by_index(static_cast<long>(xs.size()), threads, [&](long i) {
-    const PointReport rep = report(xs[static_cast<std::size_t>(i)], std::numeric_limits<std::size_t>::max(), false);
-    auto& v = values[static_cast<std::size_t>(i)];
-    for (const Metric& m : rep.metrics) v.push_back(m.value);
-  });
 }
 
 }  // namespace gaintune

@@ -89,13 +89,6 @@ class PointReporter {
   /// The report of x (inside or outside the box; InputError for a wrong size). Time series are
   /// sampled every `every`-th step (and the last); with_series = false skips them.
   virtual PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const = 0;
-  /// The values of report()'s metrics (metric_names() order) at several points at once:
-  /// values[i] for xs[i], bit for bit those of report(xs[i], .., false) — so requirements and
-  /// objectives on metrics (core/goals.hpp) evaluate a batch as fast as the problem's cost.
-  /// The default reports each point, in parallel by index on `threads` threads; closed loops
-  /// override it with their batch path (SIMD lanes).
-  virtual void metric_values_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& values,
-                                   int threads) const;
 };
 
 }  // namespace gaintune

@@ -130,18 +130,6 @@ class PythonProblem final : public Problem, public PointReporter {
       r.metrics.push_back({all_names_[k], values[k], k < nobj_ ? "objective (fitness)" : "metric (metrics(x))"});
     return r;
   }
-  void metric_values_batch(const std::vector<std::vector<double>>& xs, std::vector<std::vector<double>>& values,
-                           int threads) const override {
-    const std::size_t n = xs.size(), nm = all_names_.size();
-    Eigen::MatrixXd X(static_cast<long>(dimension()), static_cast<long>(n));
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t k = 0; k < dimension(); ++k) X(static_cast<long>(k), static_cast<long>(i)) = xs[i].at(k);
-    std::vector<double> flat(n * nm);
-    std::vector<unsigned char> done(n);
-    evaluate_batch(BatchRequest{.X = X, .metrics = flat, .done = done, .control = BatchControl{.threads = threads}});
-    values.assign(n, {});
-    for (std::size_t i = 0; i < n; ++i) values[i].assign(flat.begin() + static_cast<long>(i * nm), flat.begin() + static_cast<long>((i + 1) * nm));
-  }
 
  private:
   void read_bounds() {

@@ -115,7 +115,7 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   /// the point is infeasible): the robust score as "cost", then the scenario statistics.
   std::vector<Metric> robust_metrics(const Metrics& nominal, const std::vector<Metrics>& cases) const;
   /// report()'s metrics: the nominal run's list and, with a robust cost, robust_metrics spliced
-  /// in (the score as "cost", the statistics after it). report() and metric_values_batch both.
+  /// in (the score as "cost", the statistics after it). report() and the batch path both.
   std::vector<Metric> report_metrics(const Metrics& nominal, const std::vector<Metrics>& cases) const;
   static bool all_finite(std::span<const double> x);
   static Metrics nonfinite_metrics();  // the metrics of a point with a non-finite gain
