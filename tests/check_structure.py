@@ -2,7 +2,8 @@
 
 - core/problem.hpp declares at most 12 virtual functions (the public problem interface);
 - no function outside tests/ is longer than 150 lines (a definition that opens at column 0 and
-  closes at column 0: every function at namespace scope, PYBIND11_MODULE included);
+  closes at column 0: every function at namespace scope, PYBIND11_MODULE included; and every
+  member function defined inside its class, by its indentation);
 - every file of the command line (cli/) is at most 150 lines;
 - the libraries include one way (docs/architecture.md): core nothing of ours but core/; util
   core/ and util/; problems, optimizers, resultstore and analysis core/, util/ and themselves
@@ -68,6 +69,27 @@ def layering(root):
     return out
 
 
+MEMBER = re.compile(r"^(\s+)(?!(?:if|for|while|switch|catch|else|do|return|try)\b)[A-Za-z_~][\w:<>,\s*&~\[\]]*\([^;]*\)[\w\s&]*\{\s*$")
+
+
+def member_functions(path):
+    """(name line, first line number, length) of each member function defined inside a class body
+    (an indented signature that opens its body at the end of the line and closes at the same
+    indentation)."""
+    lines = path.read_text().split("\n")
+    out = []
+    for i, line in enumerate(lines):
+        m = MEMBER.match(line)
+        if not m or "=" in line.split("(")[0] or "](" in line or line.strip().startswith(("[", "}")):
+            continue
+        close = m.group(1) + "}"
+        for k in range(i + 1, len(lines)):
+            if lines[k].rstrip() == close or lines[k].startswith(close + ";"):
+                out.append((line.strip(), i + 1, k - i + 1))
+                break
+    return out
+
+
 def main(root):
     root = pathlib.Path(root)
     problems = []
@@ -77,7 +99,7 @@ def main(root):
     longest = []
     for d in CODE_DIRS:
         for path in sorted((root / d).rglob("*.[ch]pp")):
-            for name, at, length in functions(path):
+            for name, at, length in functions(path) + member_functions(path):
                 longest.append((length, f"{path.relative_to(root)}:{at}: {name[:70]}"))
                 if length > MAX_FUNCTION:
                     problems.append(f"{path.relative_to(root)}:{at}: a function of {length} lines (at most {MAX_FUNCTION}): {name[:70]}")
