@@ -769,7 +769,7 @@ TEST_CASE("Warm starts: every optimizer that takes one evaluates it in its first
   const auto xopt = f.reference_points().front().x;
   const std::vector<double> mine{1.0, -2.0, 0.5, 3.0, -4.0};
   const double f_mine = f.evaluate(mine);
-  for (const std::string name : {"cmaes", "pso", "fa", "fofa", "random", "nlopt:LN_BOBYQA", "pagmo:sade"}) {
+  for (const std::string name : {"cmaes", "lqcmaes", "pso", "fa", "fofa", "random", "nlopt:LN_BOBYQA", "pagmo:sade"}) {
     INFO(name);
     const auto at_optimum = run(f, name, 300, 3, {{"start", "xopt"}});
     CHECK(at_optimum.notes.at("start") == "xopt");
