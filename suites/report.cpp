@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/wait.h>
@@ -141,22 +142,30 @@ analysis::CocoBiobjRun biobj_run(const bbob::BiobjFunction& b, std::uint64_t see
   return c;
 }
 
-/// A run's identity in COCO's suites, from its problem (none for other problems), and for a
-/// bbob-biobj run that recorded its evaluations COCO's indicator after every evaluation.
+/// The problem of a run on COCO's functions, and which of its two suites it is (both null for
+/// other problems; no problem is built for them).
+struct CocoFunction {
+  std::unique_ptr<Problem> problem;
+  const bbob::BbobFunction* bbob = nullptr;
+  const bbob::BiobjFunction* biobj = nullptr;
+};
+CocoFunction coco_function(const std::string& spec) {
+  CocoFunction c;
+  const std::string family = split_problem_spec(spec).family;
+  if (family != "bbob" && family != "bbob-biobj") return c;
+  c.problem = ProblemRegistry::global().make(spec);
+  c.bbob = dynamic_cast<const bbob::BbobFunction*>(c.problem.get());
+  c.biobj = dynamic_cast<const bbob::BiobjFunction*>(c.problem.get());
+  return c;
+}
+
+/// A run's identity in COCO's suites, from its problem (none for other problems).
 void set_coco(analysis::RunRecord& r) {
-  const std::string family = split_problem_spec(r.problem_spec).family;
-  if (family != "bbob" && family != "bbob-biobj") return;
-  const auto problem = ProblemRegistry::global().make(r.problem_spec);
-  if (const auto* f = dynamic_cast<const bbob::BbobFunction*>(problem.get())) {
-    r.coco = analysis::CocoProblem{"bbob", f->function(), f->dimension(), f->instance()};
-  } else if (const auto* b = dynamic_cast<const bbob::BiobjFunction*>(problem.get())) {
-    const auto [f1, f2] = bbob::biobj_functions(b->function());
-    r.coco = analysis::CocoProblem{"bbob-biobj", b->function(), b->dimension(), b->instance(), f1, f2};
-    std::error_code ec;
-    if (b->reference_hypervolume() && std::filesystem::exists(r.dir / results::kEvaluationsFile, ec)) {
-      auto e = results::read_evaluations(r.dir, "report: run");
-      if (e.objectives == 2) r.coco_trace = analysis::coco_biobj_indicator_trace(biobj_run(*b, r.seed, std::move(e)));
-    }
+  const CocoFunction c = coco_function(r.problem_spec);
+  if (c.bbob) r.coco = analysis::CocoProblem{"bbob", c.bbob->function(), c.bbob->dimension(), c.bbob->instance()};
+  if (c.biobj) {
+    const auto [f1, f2] = bbob::biobj_functions(c.biobj->function());
+    r.coco = analysis::CocoProblem{"bbob-biobj", c.biobj->function(), c.biobj->dimension(), c.biobj->instance(), f1, f2};
   }
 }
 }  // namespace
@@ -193,28 +202,43 @@ results::RecordedEvaluations coco_evaluations(const analysis::RunRecord& r, std:
 }
 
 /// The suite's runs on bbob and bbob-biobj problems in COCO's terms: checked (recorded
-/// evaluations, COCO's reference hypervolume) before the report writes anything.
-CocoData coco_runs(const std::vector<analysis::RunRecord>& runs) {
+/// evaluations, COCO's reference hypervolume) before the report writes anything. Each
+/// bbob-biobj run also gets COCO's indicator after every evaluation (its coco_trace), from the
+/// evaluations read here once.
+CocoData coco_runs(std::vector<analysis::RunRecord>& runs) {
   CocoData out;
-  for (const auto& r : runs) {
-    const std::string family = split_problem_spec(r.problem_spec).family;
-    if (family != "bbob" && family != "bbob-biobj") continue;
-    const auto problem = ProblemRegistry::global().make(r.problem_spec);
-    if (const auto* fn = dynamic_cast<const bbob::BbobFunction*>(problem.get())) {
+  for (auto& r : runs) {
+    const CocoFunction c = coco_function(r.problem_spec);
+    if (c.bbob) {
       auto e = coco_evaluations(r, 1);
-      out.bbob[r.optimizer_label].push_back({fn->function(), fn->instance(), fn->dimension(), fn->best_value(), r.seed, e.f, e.x});
-    } else if (const auto* b = dynamic_cast<const bbob::BiobjFunction*>(problem.get())) {
-      if (!b->reference_hypervolume())
+      out.bbob[r.optimizer_label].push_back({c.bbob->function(), c.bbob->instance(), c.bbob->dimension(), c.bbob->best_value(), r.seed, e.f, e.x});
+    } else if (c.biobj) {
+      if (!c.biobj->reference_hypervolume())
         throw InputError("--coco: run " + quote_path(r.dir.string()) + ": COCO has no reference hypervolume for bbob-biobj instance " +
-                         std::to_string(b->instance()) + " (allowed: instances 1-10; docs/bbob.md)");
-      analysis::CocoBiobjRun c = biobj_run(*b, r.seed, coco_evaluations(r, 2));
-      out.biobj[r.optimizer_label].push_back(std::move(c));
+                         std::to_string(c.biobj->instance()) + " (allowed: instances 1-10; docs/bbob.md)");
+      analysis::CocoBiobjRun run = biobj_run(*c.biobj, r.seed, coco_evaluations(r, 2));
+      r.coco_trace = analysis::coco_biobj_indicator_trace(run);
+      out.biobj[r.optimizer_label].push_back(std::move(run));
     }
   }
   if (out.bbob.empty() && out.biobj.empty())
     throw InputError("--coco: the suite has no run on a bbob or bbob-biobj problem (allowed: suites of bbob:f=F,dim=D,instance=I and "
                      "bbob-biobj:f=F,dim=D,instance=I problems; docs/bbob.md)");
   return out;
+}
+
+/// Without --coco: COCO's indicator after every evaluation for each bbob-biobj run that recorded
+/// its evaluations and has COCO's reference hypervolume (the report's COCO comparison reads its
+/// runtimes from it; docs/bbob.md, "Against the field").
+void attach_biobj_traces(std::vector<analysis::RunRecord>& runs) {
+  for (auto& r : runs) {
+    if (!r.coco || r.coco->suite != "bbob-biobj") continue;
+    const CocoFunction c = coco_function(r.problem_spec);
+    std::error_code ec;
+    if (!c.biobj || !c.biobj->reference_hypervolume() || !std::filesystem::exists(r.dir / results::kEvaluationsFile, ec)) continue;
+    auto e = results::read_evaluations(r.dir, "report: run");
+    if (e.objectives == 2) r.coco_trace = analysis::coco_biobj_indicator_trace(biobj_run(*c.biobj, r.seed, std::move(e)));
+  }
 }
 
 /// The COCO folders of coco_runs' runs under `coco`: one per optimizer label and suite (a label
@@ -243,15 +267,16 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
   check_real_directory(dir, "report");
   DeclaredSuite declared = read_declared(dir);
   auto& cfg = declared.config;
-  const auto& runs = declared.runs;
-  const std::size_t skipped = declared.declared - runs.size();
+  const std::size_t skipped = declared.declared - declared.runs.size();
   const auto report_dir = out_text.empty() ? dir / "report" : std::filesystem::absolute(out_text).lexically_normal();
-  // --coco's runs checked before anything is written.
-  const CocoData coco_data = coco.empty() ? CocoData{} : coco_runs(runs);
+  // --coco's runs checked before anything is written (and their evaluations read once).
+  const CocoData coco_data = coco.empty() ? CocoData{} : coco_runs(declared.runs);
+  const auto& runs = declared.runs;
   if (coco_only) {
     write_coco(coco_data, runs, coco, out);
     return 0;
   }
+  if (coco.empty()) attach_biobj_traces(declared.runs);
   ensure_directory(report_dir, "--out");
   if (!quiet)
     std::fprintf(stderr, "report: %zu of %zu declared runs complete, statistics...\n", runs.size(), declared.declared);
