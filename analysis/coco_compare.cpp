@@ -93,12 +93,6 @@ struct FunctionRuns {
   std::map<std::string, std::vector<RunTrace>> by_optimizer;
 };
 
-RunTrace quality_trace(const RunRecord& r) {
-  RunTrace t = r.trace;
-  for (auto& p : t.trace) p.best_f -= *r.fopt;
-  return t;
-}
-
 double ratio(double ert, double ref) { return std::isfinite(ert) && std::isfinite(ref) && ref > 0 ? ert / ref : kInf; }
 
 json function_json(const FunctionRuns& fr, int suite, const std::vector<std::string>& names) {

@@ -33,12 +33,6 @@ json num_array(const std::vector<double>& v) {
 /// The quality of a value: f - f* when the optimum is known, f otherwise.
 double quality(const RunRecord& r, double f) { return r.fopt ? f - *r.fopt : f; }
 
-RunTrace quality_trace(const RunRecord& r) {
-  RunTrace t = r.trace;
-  for (auto& p : t.trace) p.best_f = quality(r, p.best_f);
-  return t;
-}
-
 /// Deterministic bootstrap streams per (problem, optimizer, target).
 std::uint64_t stream(std::uint64_t seed, std::size_t a, std::size_t b, std::size_t c) {
   return seed * 0x9E3779B97F4A7C15ull + 1000003ull * a + 1009ull * b + c;
@@ -93,6 +87,12 @@ json front_json(const std::vector<const RunRecord*>& rs, std::uint64_t seed) {
 }
 
 }  // namespace
+
+RunTrace quality_trace(const RunRecord& r) {
+  RunTrace t = r.trace;
+  for (auto& p : t.trace) p.best_f = quality(r, p.best_f);
+  return t;
+}
 
 RunRecord run_record(const RunResult& res, const RunIdentity& id, const std::filesystem::path& d) {
   RunRecord r;

@@ -70,6 +70,9 @@ struct RunIdentity {
 };
 RunRecord run_record(const RunResult& result, const RunIdentity& identity, const std::filesystem::path& dir);
 
+/// The run's best-so-far trace on its quality: f - f* when the optimum is known, f otherwise.
+RunTrace quality_trace(const RunRecord& r);
+
 struct ReportConfig {
   std::string suite_name;
   std::vector<std::string> optimizer_order;  // the suite's order of optimizer labels (others follow by name)
