@@ -1,9 +1,8 @@
 #include "core/optimizer.hpp"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -64,19 +63,15 @@ std::vector<double> resolve_start(const Problem& problem, const std::string& tex
   const std::string allowed = "allowed: " + (names.empty() ? std::string() : "a reference point of the problem (" + join(names) + ") or ") +
                               std::to_string(problem.dimension()) + " values joined by '+', inside the box";
   std::vector<double> x;
-  std::size_t begin = 0;
-  while (begin <= text.size()) {
-    // '+' separates values; a '+' right after 'e' belongs to an exponent (1e+3).
-    std::size_t end = begin;
-    while (end < text.size() && !(text[end] == '+' && end > begin && text[end - 1] != 'e' && text[end - 1] != 'E')) ++end;
-    const std::string token = text.substr(begin, end - begin);
-    char* stop = nullptr;
-    errno = 0;
-    const double v = token.empty() ? 0.0 : std::strtod(token.c_str(), &stop);
-    if (token.empty() || stop != token.c_str() + token.size() || errno == ERANGE || !std::isfinite(v))
+  for (const std::string& token : split_list(text)) {  // '+'-joined, exponents kept (1e+3)
+    double v = std::numeric_limits<double>::quiet_NaN();
+    try {
+      v = parse_double(token, where);
+    } catch (const InputError&) {
+    }
+    if (!std::isfinite(v))
       throw InputError(where + ": " + quote_text(text) + " is neither a reference point nor a list of numbers (" + allowed + ")");
     x.push_back(v);
-    begin = end + 1;
   }
   if (x.size() != problem.dimension())
     throw InputError(where + ": " + std::to_string(x.size()) + " values, the problem has " + std::to_string(problem.dimension()) +
@@ -109,7 +104,7 @@ std::string RunResult::brief() const {
 void check_run(const Problem& problem, const Optimizer& optimizer, const Budget& budget, double max_memory_bytes) {
   if (!optimizer.start().empty()) {
     if (!optimizer.supports_start())
-      throw InputError("optimizer " + optimizer.name() + ": option 'start': this algorithm takes no warm start (allowed with: cmaes, pso, "
+      throw InputError("optimizer " + optimizer.name() + ": option 'start': this algorithm takes no warm start (allowed with: cmaes, lqcmaes, pso, spso2011, "
                        "fa, fofa, random, nlopt:<local algorithm>, pagmo:<algorithm>, de; docs/optimizers.md)");
     resolve_start(problem, optimizer.start(), "optimizer " + optimizer.name());
   }
