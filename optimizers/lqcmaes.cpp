@@ -181,7 +181,7 @@ void LqCmaes::run(EvaluationContext& ctx, Rng& rng) {
     scale[i] = w > 0.0 ? w : 1.0;
   }
   LqModel model(opt_);
-  std::size_t true_evals = 0, generations = 0;
+  std::size_t generations = 0;
   while (!ctx.should_stop() && !cma.converged()) {
     const Eigen::MatrixXd X = cma.ask();
     const long lambda = X.cols();
@@ -222,7 +222,6 @@ void LqCmaes::run(EvaluationContext& ctx, Rng& rng) {
         model.add(U.col(batch[j]), fb[j]);
       }
       done += got;
-      true_evals += got;
       if (got < batch.size()) {
         out_of_budget = true;
         break;
