@@ -222,6 +222,11 @@ def test_report_coco_writes_the_biobj_loggers_folder_that_our_reader_checks(cli,
     text += '[[optimizers]]\nname = "nsga2"\noptions = { population = 20 }\n'
     suite.write_text(text)
     cli("run", str(suite), "--quiet")
+    # A front's recorded evaluations are the same for 1 and 2 threads.
+    for t in ("1", "2"):
+        cli("tune", "--problem", "bbob-biobj:f=12,dim=3", "--optimizer", "moead", "--budget", "400", "--threads", t,
+            "--record-evaluations", "--quiet", "--out", str(tmp_path / f"t{t}"))
+    assert (tmp_path / "t1" / "evaluations.csv").read_bytes() == (tmp_path / "t2" / "evaluations.csv").read_bytes()
     coco = tmp_path / "coco" / "nsga2"
     p = cli("report", str(tmp_path / "out"), "--coco", str(tmp_path / "coco"), "--coco-only")
     assert "bbob-biobj" in p.stdout
