@@ -11,7 +11,7 @@ rm -rf "$out" && mkdir -p "$out/tmp"
 export TMPDIR=$out/tmp
 fail() { echo "FAIL: $*"; exit 1; }
 sanitized=0
-ldd "$gaintune" 2>/dev/null | grep -q libasan && sanitized=1
+grep -q libasan <<< "$(ldd "$gaintune" 2>/dev/null)" && sanitized=1  # (no pipe into grep -q: see expect)
 copies() { find "$TMPDIR" -maxdepth 1 -name 'gaintune-fmu-*' | wc -l; }
 # expect STATUS REGEX FMU [SPEC...]: the last stderr line matches, nothing complete is left.
 expect() {

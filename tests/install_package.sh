@@ -34,7 +34,8 @@ for h in $(cd "$prefix/include" && find gaintune -name '*.hpp' | sort); do
 done
 if grep -rl "$build" "$prefix/lib/cmake" > /dev/null; then echo "FAIL: the package names the build tree"; exit 1; fi
 for f in "$prefix/bin/gaintune" "$prefix"/lib/libgaintune_*.so "$prefix/lib/gaintune/plugins/de.so"; do
-  if readelf -d "$f" | grep -E 'R(UN)?PATH' | grep -q -e "$build" -e "$out/first"; then echo "FAIL: $f's run path names the build tree"; exit 1; fi
+  rpath=$(grep -E 'R(UN)?PATH' <<< "$(readelf -d "$f")" || true)  # no pipe into grep -q under pipefail
+  if grep -q -e "$build" -e "$out/first" <<< "$rpath"; then echo "FAIL: $f's run path names the build tree"; exit 1; fi
 done
 
 # The CLI from the prefix alone: a run with the installed optimizer plugin.

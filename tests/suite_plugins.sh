@@ -23,12 +23,12 @@ write_suite no_such.so
 msg=$("$gaintune" run "$out/s.toml" 2>&1); rc=$?
 [ $rc = 2 ] || fail "a missing plugin: exit $rc ($msg)"
 [ "$(echo "$msg" | wc -l)" = 1 ] || fail "more than one line: $msg"
-echo "$msg" | grep -q "s.toml:5: key 'plugins\[0\]': no such file 'no_such.so'" || fail "message: $msg"
+grep -q "s.toml:5: key 'plugins\[0\]': no such file 'no_such.so'" <<< "$msg" || fail "message: $msg"
 [ ! -e "$out/results" ] || fail "a refused suite wrote $out/results"
 write_suite "$refused"
 msg=$("$gaintune" run "$out/s.toml" 2>&1); rc=$?
 [ $rc = 2 ] || fail "a refused plugin: exit $rc ($msg)"
-echo "$msg" | grep -q "problem 'pvtol' is already registered (by builtin)" || fail "message: $msg"
+grep -q "problem 'pvtol' is already registered (by builtin)" <<< "$msg" || fail "message: $msg"
 [ ! -e "$out/results" ] || fail "a refused suite wrote $out/results"
 # Nothing of the refused plugin was added (its optimizer neither).
 "$gaintune" --plugin "$refused" optimizers > /dev/null 2>&1 && fail "the refused plugin loaded"

@@ -78,7 +78,7 @@ PY
 set +e
 msg=$(g tune --problem quadrotor:horizon=2,robust=0.1 --optimizer reference+ceres --budget 50 --out "$out/ceres-robust" --quiet 2>&1); rc=$?
 set -e
-test $rc = 2 && echo "$msg" | grep -q "offers no residual vector" && test ! -e "$out/ceres-robust" || { echo "FAIL: robust + ceres: $rc $msg"; exit 1; }
+test $rc = 2 && grep -q "offers no residual vector" <<< "$msg" && test ! -e "$out/ceres-robust" || { echo "FAIL: robust + ceres: $rc $msg"; exit 1; }
 
 # 3. requirements on the plugin's metrics
 g tune --problem 'quadrotor:horizon=4,w_e=0,w_u=1,require=settling_time<3+rotor_max<1400' --optimizer pso --budget 200 \
@@ -102,7 +102,7 @@ set +e
 msg=$("$gaintune" rerun "$out/changed.json" --out "$out/rerun2" --quiet 2>&1); rc=$?
 set -e
 test $rc = 2 || { echo "FAIL: a changed plugin: exit $rc"; exit 1; }
-echo "$msg" | grep -q "has changed since the run" || { echo "FAIL: message: $msg"; exit 1; }
+grep -q "has changed since the run" <<< "$msg" || { echo "FAIL: message: $msg"; exit 1; }
 test ! -e "$out/rerun2"
 
 # 5. a suite naming the plugin
