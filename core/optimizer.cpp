@@ -114,8 +114,8 @@ void check_run(const Problem& problem, const Optimizer& optimizer, const Budget&
     throw InputError("optimizer " + optimizer.name() + ": does not handle constraints, and problem " + problem.name() +
                      " has " + std::to_string(problem.constraint_count()) +
                      (problem.objective_count() > 1 ? std::string(" (use nsga2; see 'gaintune optimizers')")
-                                                    : std::string(" (use fa, fofa, cmaes, random, de or nlopt:LN_COBYLA, nlopt:GN_ISRES, "
-                                                                  "nlopt:AUGLAG; see 'gaintune optimizers')")));
+                                                    : std::string(" (use cmaes, pso, spso2011, fa, fofa, de, random, pagmo:gaco, pagmo:ihs "
+                                                                  "or nlopt:LN_COBYLA, nlopt:GN_ISRES, nlopt:AUGLAG; see 'gaintune optimizers')")));
   if (problem.objective_count() > 1 && !optimizer.supports_multiobjective())
     throw InputError("optimizer " + optimizer.name() + ": minimises one objective, and problem " + problem.name() + " has " +
                      std::to_string(problem.objective_count()) + " (use nsga2, or see 'gaintune optimizers')");

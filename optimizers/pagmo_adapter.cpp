@@ -4,11 +4,16 @@
 #include <pagmo/algorithms/bee_colony.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/de.hpp>
+#include <pagmo/algorithms/de1220.hpp>
+#include <pagmo/algorithms/gaco.hpp>
 #include <pagmo/algorithms/gwo.hpp>
+#include <pagmo/algorithms/ihs.hpp>
 #include <pagmo/algorithms/moead.hpp>
 #include <pagmo/algorithms/nsga2.hpp>
 #include <pagmo/algorithms/pso.hpp>
 #include <pagmo/algorithms/sade.hpp>
+#include <pagmo/algorithms/sea.hpp>
+#include <pagmo/algorithms/sga.hpp>
 #include <pagmo/algorithms/xnes.hpp>
 #include <pagmo/batch_evaluators/member_bfe.hpp>
 #include <pagmo/bfe.hpp>
@@ -27,17 +32,32 @@ namespace gaintune {
 namespace {
 
 const std::vector<std::string> kMultiObjective = {"nsga2", "moead"};
-const std::vector<std::string> kSingleObjective = {"de", "sade", "pso", "cmaes", "xnes", "gwo", "bee_colony"};
+const std::vector<std::string> kSingleObjective = {"de",  "de1220", "sade", "pso", "cmaes", "xnes", "gwo",
+                                                   "bee_colony", "sea", "sga", "gaco", "ihs"};
+/// pagmo's algorithms that take inequality constraints: they see one, the context's total violation.
+const std::vector<std::string> kConstrained = {"gaco", "ihs"};
 
 std::string bare(const std::string& name) { return name.substr(name.find(':') + 1); }
 bool is_multiobjective(const std::string& name) {
   return std::find(kMultiObjective.begin(), kMultiObjective.end(), bare(name)) != kMultiObjective.end();
 }
+bool is_constrained(const std::string& name) {
+  return std::find(kConstrained.begin(), kConstrained.end(), bare(name)) != kConstrained.end();
+}
+/// Evaluations pagmo spends per generation: one for sea and ihs (a steady state), two
+/// populations for bee_colony, a population otherwise.
+std::size_t evaluations_per_generation(const std::string& b, std::size_t pop) {
+  if (b == "sea" || b == "ihs") return 1;
+  return b == "bee_colony" ? 2 * pop : pop;
+}
 
 /// pagmo's user problem: every fitness call is an evaluation of the run's context.
+/// On a constrained problem (pagmo's gaco and ihs only) the fitness of a point is (f, v), v the
+/// context's total violation as pagmo's one inequality constraint v <= 0.
 struct ContextProblem {
   EvaluationContext* ctx = nullptr;
   std::size_t nobj = 1;
+  std::size_t nic = 0;
   pagmo::vector_double fitness(const pagmo::vector_double& x) const { return batch_fitness(x); }
   pagmo::vector_double batch_fitness(const pagmo::vector_double& dvs) const {
     const auto d = static_cast<long>(ctx->dimension());
@@ -51,10 +71,17 @@ struct ContextProblem {
     }
     std::vector<double> f(static_cast<std::size_t>(n));
     if (ctx->evaluate_batch(X, f, v) < static_cast<std::size_t>(n)) throw BudgetExhausted();
-    return f;
+    if (nic == 0) return f;
+    pagmo::vector_double fc(2 * f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      fc[2 * i] = f[i];
+      fc[2 * i + 1] = v[i];
+    }
+    return fc;
   }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const { return {ctx->bounds().lower, ctx->bounds().upper}; }
   pagmo::vector_double::size_type get_nobj() const { return nobj; }
+  pagmo::vector_double::size_type get_nic() const { return nic; }
   std::string get_name() const { return "gaintune evaluation context"; }
 };
 
@@ -105,7 +132,7 @@ PagmoOptions PagmoOptions::defaults(const std::string& name) {
 }
 
 PagmoAlgorithm::PagmoAlgorithm(PagmoOptions options, std::string name)
-    : opt_(std::move(options)), name_(std::move(name)), multiobjective_(is_multiobjective(name_)) {
+    : opt_(std::move(options)), name_(std::move(name)), multiobjective_(is_multiobjective(name_)), constrained_(is_constrained(name_)) {
   PagmoOptions::table(name_).validate(opt_);
   if (bare(name_) == "nsga2" && opt_.population % 4 != 0)
     throw InputError("optimizer " + name_ + ": population must be a multiple of 4 (given " + std::to_string(opt_.population) + ")");
@@ -130,6 +157,15 @@ pagmo::algorithm PagmoAlgorithm::algorithm(unsigned gen, const std::function<uns
     return pagmo::algorithm{pagmo::cmaes(gen, -1, -1, -1, -1, 0.5, 0.0, 0.0, false, true, seed())};
   if (b == "xnes") return pagmo::algorithm{pagmo::xnes(gen, -1, -1, -1, -1, 0.0, 0.0, false, true, seed())};
   if (b == "gwo") return pagmo::algorithm{pagmo::gwo(gen, seed())};
+  if (b == "de1220")  // pagmo's 18 variants, adaptive (variant_adptv 1); no tolerance stop
+    return pagmo::algorithm{pagmo::de1220(gen, pagmo::de1220_statics<void>::allowed_variants, 1u, 0.0, 0.0, false, seed())};
+  if (b == "sea") return pagmo::algorithm{pagmo::sea(gen, seed())};
+  if (b == "sga") return pagmo::algorithm{pagmo::sga(gen, 0.9, 1.0, 0.02, 1.0, 2u, "exponential", "polynomial", "tournament", seed())};
+  if (b == "gaco") {  // pagmo's kernel of 63 solutions at most the population; no improvement or evaluation stop
+    const unsigned ker = std::min(63u, static_cast<unsigned>(opt_.population));
+    return pagmo::algorithm{pagmo::gaco(gen, ker, 1.0, 0.0, 0.01, 1u, 7u, 4000000000u, 4000000000u, 0.0, false, seed())};
+  }
+  if (b == "ihs") return pagmo::algorithm{pagmo::ihs(gen, 0.85, 0.35, 0.99, 1e-5, 1.0, seed())};
   return pagmo::algorithm{pagmo::bee_colony(gen, 20u, seed())};
 }
 
@@ -138,12 +174,14 @@ namespace {
 struct ShapeProblem {
   Bounds box;
   std::size_t nobj = 1;
-  pagmo::vector_double fitness(const pagmo::vector_double&) const { return pagmo::vector_double(nobj, 0.0); }
+  std::size_t nic = 0;
+  pagmo::vector_double fitness(const pagmo::vector_double&) const { return pagmo::vector_double(nobj + nic, 0.0); }
   pagmo::vector_double batch_fitness(const pagmo::vector_double& dvs) const {
-    return pagmo::vector_double(dvs.size() / box.size() * nobj, 0.0);
+    return pagmo::vector_double(dvs.size() / box.size() * (nobj + nic), 0.0);
   }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const { return {box.lower, box.upper}; }
   pagmo::vector_double::size_type get_nobj() const { return nobj; }
+  pagmo::vector_double::size_type get_nic() const { return nic; }
 };
 }  // namespace
 
@@ -154,7 +192,8 @@ void PagmoAlgorithm::check_problem(const Problem& problem) const {
   try {
     unsigned next = 1;
     const pagmo::algorithm algo = algorithm(1, [&] { return next++; });  // pagmo checks nothing for 0 generations
-    pagmo::population pop(pagmo::problem{ShapeProblem{problem.bounds(), problem.objective_count()}},
+    const std::size_t nic = supports_constraints() && problem.constraint_count() > 0 ? 1 : 0;
+    pagmo::population pop(pagmo::problem{ShapeProblem{problem.bounds(), problem.objective_count(), nic}},
                           static_cast<pagmo::population::size_type>(opt_.population), 1u);
     algo.evolve(pop);
   } catch (const std::invalid_argument& e) {
@@ -165,7 +204,7 @@ void PagmoAlgorithm::check_problem(const Problem& problem) const {
 void PagmoAlgorithm::run(EvaluationContext& ctx, Rng& rng) {
   const std::string b = bare(name_);
   const auto pop = static_cast<std::size_t>(opt_.population);
-  const std::size_t per_generation = b == "bee_colony" ? 2 * pop : pop;
+  const std::size_t per_generation = evaluations_per_generation(b, pop);
   const std::size_t left = ctx.remaining();
   if (left < pop) return;
   const auto gen = static_cast<unsigned>(std::min<std::size_t>((left - pop) / per_generation, 4000000000u));
@@ -173,7 +212,7 @@ void PagmoAlgorithm::run(EvaluationContext& ctx, Rng& rng) {
   const pagmo::bfe batch{pagmo::member_bfe{}};
   try {
     const pagmo::algorithm algo = algorithm(gen, seed);
-    pagmo::problem prob{ContextProblem{&ctx, ctx.objective_count()}};
+    pagmo::problem prob{ContextProblem{&ctx, ctx.objective_count(), ctx.constrained() ? 1u : 0u}};
     // A warm start (docs/optimizers.md) is one individual of the first population.
     const bool warm = !ctx.start().empty();
     pagmo::population population(prob, batch, warm ? pop - 1 : pop, seed());
@@ -213,6 +252,11 @@ struct PagmoRegistrars {
     add("xnes", "pagmo2's exponential natural evolution strategies (bounds forced)");
     add("gwo", "pagmo2's grey wolf optimizer");
     add("bee_colony", "pagmo2's artificial bee colony");
+    add("de1220", "pagmo2's self-adaptive DE over its 18 variants (pDE)");
+    add("sea", "pagmo2's (N+1)-EA, one evaluation per generation");
+    add("sga", "pagmo2's simple genetic algorithm (exponential crossover, polynomial mutation, tournament)");
+    add("gaco", "pagmo2's extended ant colony (Schlueter) [constraints: the total violation]");
+    add("ihs", "pagmo2's improved harmony search, one evaluation per generation [constraints: the total violation]");
   }
 };
 const PagmoRegistrars registrars;

@@ -7,8 +7,10 @@
 // reproducible and independent of the thread count. pagmo runs whole generations: the
 // generations that fit in the budget are run (gen = (budget - population) / evaluations per
 // generation) and the rest of the budget is left unused.
-//   multi-objective: nsga2, moead;   single-objective: de, sade, pso, cmaes, xnes, gwo, bee_colony.
-// Unconstrained problems only (pagmo's nsga2 and moead refuse constraints).
+//   multi-objective: nsga2, moead;   single-objective: de, de1220, sade, pso, cmaes, xnes, gwo,
+//   bee_colony, sea, sga, gaco, ihs. Constraints: gaco and ihs only, which see one inequality,
+//   the context's total violation v <= 0 (pagmo compares feasible points by f, infeasible ones by
+//   v: the feasibility rules); the others refuse a constrained problem.
 #include <functional>
 #include <string>
 
@@ -43,6 +45,7 @@ class PagmoAlgorithm final : public Optimizer {
   void check_problem(const Problem& problem) const override;
   bool supports_multiobjective() const override { return multiobjective_; }
   bool supports_start() const override { return true; }
+  bool supports_constraints() const override { return constrained_; }
   std::size_t min_budget(std::size_t) const override { return 2 * static_cast<std::size_t>(opt_.population); }
   double memory_estimate(const Problem& problem, std::size_t) const override {
     return 8.0 * 4.0 * static_cast<double>(opt_.population) * static_cast<double>(problem.dimension() + problem.objective_count());
@@ -54,6 +57,7 @@ class PagmoAlgorithm final : public Optimizer {
   PagmoOptions opt_;
   std::string name_;
   bool multiobjective_;
+  bool constrained_;
 };
 
 }  // namespace gaintune

@@ -299,10 +299,11 @@ TEST_CASE("pagmo: the anchor's algorithms run through the context, reproducibly 
     CHECK(a == b);
   }
   // Single-objective: each minimises the sphere, and a run repeats bit for bit.
-  for (const std::string name : {"pagmo:de", "pagmo:sade", "pagmo:pso", "pagmo:cmaes", "pagmo:xnes", "pagmo:gwo", "pagmo:bee_colony"}) {
+  for (const std::string name : {"pagmo:de", "pagmo:de1220", "pagmo:sade", "pagmo:pso", "pagmo:cmaes", "pagmo:xnes", "pagmo:gwo",
+                                 "pagmo:bee_colony", "pagmo:sea", "pagmo:sga", "pagmo:gaco", "pagmo:ihs"}) {
     CAPTURE(name);
     const RunResult r = run("sphere:dim=5", name + ":population=20", 3000, 1, 2);
-    CHECK(r.best_f < 1e-2);
+    CHECK(r.best_f < (name == "pagmo:sga" ? 0.1 : 1e-2));  // a GA's polynomial mutation refines slowly (0.03 here)
     CHECK(r.evaluations <= 3000);
     CHECK(results::result_json(run("sphere:dim=5", name + ":population=20", 3000, 1, 1)).dump() == results::result_json(r).dump());
   }
@@ -310,6 +311,16 @@ TEST_CASE("pagmo: the anchor's algorithms run through the context, reproducibly 
   CHECK_THROWS_WITH(run("zdt1", "pagmo:nsga2:population=30", 1000, 1), Catch::Contains("multiple of 4"));
   CHECK_THROWS_AS(run("dtlz2", "pagmo:moead:population=20", 1000, 1), InputError);  // no 3-objective grid of 20 weights
   CHECK_THROWS_WITH(run("binh_korn", "pagmo:nsga2", 1000, 1), Catch::Contains("constraints"));
+  // Constraints: gaco and ihs see the total violation as one inequality and end feasible on
+  // g06 (two nonlinear constraints; f* = -6961.81); the others refuse a constrained problem.
+  for (const std::string name : {"pagmo:gaco", "pagmo:ihs"}) {
+    CAPTURE(name);
+    const RunResult r = run("g06", name, 3000, 1, 2);
+    CHECK(r.best_violation == 0.0);
+    CHECK(r.best_f < -5000.0);
+    CHECK(results::result_json(run("g06", name, 3000, 1, 1)).dump() == results::result_json(r).dump());
+  }
+  CHECK_THROWS_WITH(run("g06", "pagmo:gwo", 1000, 1), Catch::Contains("pagmo:gaco, pagmo:ihs"));
 }
 
 TEST_CASE("moead: pagmo's MOEA/D converges to the fronts of ZDT1 and DTLZ2", "[pagmo][slow]") {
