@@ -24,10 +24,10 @@ class Trivial final : public Problem {
   explicit Trivial(std::size_t d) : b_{std::vector<double>(d, -1.0), std::vector<double>(d, 1.0)} {}
   std::string name() const override { return "trivial"; }
   const Bounds& bounds() const override { return b_; }
-  double evaluate(std::span<const double> x) const override {
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     double s = 0.0;
     for (double v : x) s += v;
-    return s;
+    request.f[0] = s;
   }
 
  private:
@@ -160,7 +160,7 @@ class Recording final : public ForwardingProblem {
  public:
   explicit Recording(const Problem& p) : ForwardingProblem(p) {}
   void evaluate_batch(const BatchRequest& request) const override {
-    inner().evaluate_batch(request);
+    forward_batch(request);
     const auto m = static_cast<long>(objective_count());
     for (long i = 0; i < request.X.cols(); ++i)
       xs.push_back(request.X.col(i)), fs.push_back(Eigen::Map<const Eigen::VectorXd>(request.f.data() + i * m, m));
@@ -170,17 +170,18 @@ class Recording final : public ForwardingProblem {
 
 class Replay final : public Problem {
  public:
-  explicit Replay(const Recording& r, const Problem& p) : r_(r), p_(p) { declare(Capabilities{.objectives = p.objective_count()}); }
+  /// The fixed reference point of the suite's runs: the problem's.
+  explicit Replay(const Recording& r, const Problem& p) : r_(r), p_(p) {
+    declare(Capabilities{.objectives = p.objective_count(), .reference_objectives = p.reference_objectives()});
+  }
   std::string name() const override { return "replay"; }
   const Bounds& bounds() const override { return p_.bounds(); }
-  double evaluate(std::span<const double>) const override { return 0.0; }
-  std::vector<double> reference_objectives() const override { return reference_; }
+  void evaluate_point(std::span<const double>, const PointRequest& request) const override { std::fill(request.f.begin(), request.f.end(), 0.0); }
   void evaluate_batch(const BatchRequest& request) const override {
     const auto m = static_cast<long>(objective_count());
     for (long i = 0; i < request.X.cols(); ++i, ++next)
       Eigen::Map<Eigen::VectorXd>(request.f.data() + i * m, m) = r_.fs[next], request.done[static_cast<std::size_t>(i)] = 1;
   }
-  std::vector<double> reference_;
   mutable std::size_t next = 0;
 
  private:
@@ -206,7 +207,6 @@ void BM_FrontBookkeeping(benchmark::State& state) {
   const auto problem = ProblemRegistry::global().make(kFrontSpec);
   for (auto _ : state) {
     Replay replay(rec, *problem);
-    replay.reference_ = problem->reference_objectives();  // the fixed reference point of the suite's runs
     EvaluationContext ctx(replay, Budget{rec.fs.size(), std::nullopt, std::nullopt}, 1);
     Eigen::MatrixXd X(static_cast<long>(problem->dimension()), 100), F;
     std::vector<double> v(100);

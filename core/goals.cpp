@@ -153,18 +153,16 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
     caps.capping = false;
     caps.known_optimum.reset();
     caps.known_minimizer.reset();
-    declare(std::move(caps));
+    caps.true_front = {};
+    caps.reference_objectives.clear();
+    declare(caps);
+    if (!goals_.objectives.empty()) {  // evaluates the reference points: this problem's own f, declared above
+      caps.reference_objectives = default_reference();
+      declare(std::move(caps));
+    }
   }
 
   const PointReporter* reporter() const override { return this; }
-  std::vector<std::vector<double>> true_front(std::size_t) const override { return {}; }
-
-  double evaluate(std::span<const double> x) const override {
-    std::vector<double> f(objective_count());
-    ConstraintBuffer c(constraint_count());
-    evaluate_point(x, PointRequest{.f = f, .c = c.span()});
-    return f[0];
-  }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
     const std::size_t own = inner_->constraint_count();
@@ -204,16 +202,12 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
     }
   }
 
-  /// Given, or 1.1 x the worst value of each objective over the problem's reference points (the
-  /// designs every front is compared with), computed once.
-  std::vector<double> reference_objectives() const override {
-    if (goals_.objectives.empty()) return {};
-    std::call_once(reference_once_, [this] {
-      if (!goals_.reference.empty()) {
-        reference_ = goals_.reference;
-        return;
-      }
-      const auto refs = inner_->reference_points();
+  /// The hypervolume's reference: given, or 1.1 x the worst value of each objective over the
+  /// problem's reference points (the designs every front is compared with).
+  std::vector<double> default_reference() const {
+    if (!goals_.reference.empty()) return goals_.reference;
+    {
+      const auto& refs = inner_->reference_points();
       if (refs.empty())
         throw InputError("problem " + inner_->name() + ": no reference points to place the hypervolume's reference; give reference=...");
       std::vector<double> worst(objective_count(), -std::numeric_limits<double>::infinity());
@@ -232,9 +226,8 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
       // (docs/multiobjective.md).
       for (double& w : worst) w = w > 0.0 ? 1.1 * w : (w < 0.0 ? 0.9 * w : 1.0);
       check_reference_volume(worst, "problem " + inner_->name() + ": the default reference point");
-      reference_ = worst;
-    });
-    return reference_;
+      return worst;
+    }
   }
 
   std::vector<SeriesLayout> series_layout() const override { return reporter_->series_layout(); }
@@ -284,8 +277,6 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
   const PointReporter* reporter_ = nullptr;
   std::size_t metric_count_ = 0;  // the inner's metrics
   std::vector<std::size_t> require_at_, objective_at_;
-  mutable std::once_flag reference_once_;
-  mutable std::vector<double> reference_;
 };
 
 }  // namespace

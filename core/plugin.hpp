@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#define GAINTUNE_PLUGIN_ABI_VERSION 10u  // 2: min_budget, memory_estimate, check_problem; 3: constraints (tell gets violations); 4: caps (exact capping); 5: AskTellOptimizer::tell_objectives and set_objectives (a vector tell for fronts); 6: the narrow Problem interface (Capabilities, PointRequest, BatchRequest); 7: problem plugins (register_problems, ProblemEntry::origin); 8: Line::right_axis, plugin problems behind the boundary (core/plugin_guard.hpp); 9: warm starts (Optimizer::start, supports_start, AskTellOptimizer::start_point); 10: PointReporter without metric_values_batch (3 virtuals)
+#define GAINTUNE_PLUGIN_ABI_VERSION 11u  // 2: min_budget, memory_estimate, check_problem; 3: constraints (tell gets violations); 4: caps (exact capping); 5: AskTellOptimizer::tell_objectives and set_objectives (a vector tell for fronts); 6: the narrow Problem interface (Capabilities, PointRequest, BatchRequest); 7: problem plugins (register_problems, ProblemEntry::origin); 8: Line::right_axis, plugin problems behind the boundary (core/plugin_guard.hpp); 9: warm starts (Optimizer::start, supports_start, AskTellOptimizer::start_point); 10: PointReporter without metric_values_batch (3 virtuals); 11: one evaluation virtual (evaluate_point; evaluate non-virtual), reference points, reference objectives and the true front declared in Capabilities, ForwardingProblem without evaluate_batch (5 virtuals)
 
 extern "C" {
 struct gaintune_plugin_v1 {

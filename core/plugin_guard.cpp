@@ -100,16 +100,19 @@ class GuardedProblem final : private Owned, public ForwardingProblem {
     const PointReporter* rep = nullptr;
     guard_call(where_, "reporter", [&] { rep = problem->reporter(); });
     if (rep) reporter_ = std::make_unique<GuardedReporter>(*rep, where_);
+    // The declared front is the plugin's code too: its calls are guarded.
+    Capabilities caps = capabilities();
+    if (caps.true_front)
+      caps.true_front = [front = caps.true_front, where = where_](std::size_t n) {
+        std::vector<std::vector<double>> out;
+        guard_call(where, "true_front", [&] { out = front(n); });
+        return out;
+      };
+    declare(std::move(caps));
   }
 
   std::string name() const override { return name_; }
   const Bounds& bounds() const override { return bounds_; }
-  double evaluate(std::span<const double> x) const override {
-    double f = 0.0;
-    guard_call(where_, "evaluate", [&] { f = problem->evaluate(x); });
-    check_finite(where_, "evaluate", std::span<const double>(&f, 1), x);
-    return f;
-  }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     guard_call(where_, "evaluate_point", [&] { problem->evaluate_point(x, request); });
     check_finite(where_, "evaluate_point", request.f, x);
@@ -131,21 +134,6 @@ class GuardedProblem final : private Owned, public ForwardingProblem {
     }
   }
   const PointReporter* reporter() const override { return reporter_.get(); }
-  std::vector<NamedPoint> reference_points() const override {
-    std::vector<NamedPoint> out;
-    guard_call(where_, "reference_points", [&] { out = problem->reference_points(); });
-    return out;
-  }
-  std::vector<double> reference_objectives() const override {
-    std::vector<double> out;
-    guard_call(where_, "reference_objectives", [&] { out = problem->reference_objectives(); });
-    return out;
-  }
-  std::vector<std::vector<double>> true_front(std::size_t n) const override {
-    std::vector<std::vector<double>> out;
-    guard_call(where_, "true_front", [&] { out = problem->true_front(n); });
-    return out;
-  }
 
  private:
   std::string where_, name_;

@@ -135,16 +135,6 @@ PooledProblem::PooledProblem(const Problem& own, EvaluationGate& gate) : Forward
 
 PooledProblem::~PooledProblem() { gate_.leave(); }
 
-double PooledProblem::evaluate(std::span<const double> x) const {
-  if (objective_count() > 1) {  // fronts are not pooled: the first objective, from the run's own problem
-    std::lock_guard<std::mutex> busy(gate_.compute());
-    return own_.evaluate(x);
-  }
-  double f = 0.0;
-  evaluate_point(x, PointRequest{.f = std::span<double>(&f, 1)});
-  return f;
-}
-
 bool PooledProblem::poolable(std::span<const double> f, std::span<const double> c, std::span<const double> r,
                              std::span<const double> metrics) const {
   return objective_count() == 1 && !f.empty() && c.empty() && r.empty() && metrics.empty();

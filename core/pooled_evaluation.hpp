@@ -93,7 +93,6 @@ class PooledProblem final : public ForwardingProblem {
   // docs/optimizers.md, "Capping"); those a round cannot take (constraint values, fronts,
   // residuals, metrics, batches with a deadline) are the run's own problem's, holding the
   // group's compute mutex. Everything else is forwarded.
-  double evaluate(std::span<const double> x) const override;
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
   void evaluate_batch(const BatchRequest& request) const override;
 

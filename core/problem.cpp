@@ -61,12 +61,19 @@ std::size_t Problem::metric_count() const {
   return rep ? rep->metric_names().size() : 0;
 }
 
-void Problem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
-  if (!request.r.empty()) throw std::logic_error("problem '" + name() + "' offers no residuals");
-  if ((!request.c.empty() && constraint_count() > 0) || objective_count() > 1)
-    throw std::logic_error("problem '" + name() + "' declares constraints or objectives but does not evaluate them (evaluate_point)");
-  if (!request.f.empty()) request.f[0] = evaluate(x);
-  if (!request.metrics.empty()) metrics_from_report(x, request.metrics);
+double Problem::evaluate(std::span<const double> x) const {
+  if (objective_count() == 1) {
+    double f = 0.0;
+    evaluate_point(x, PointRequest{.f = std::span<double>(&f, 1)});
+    return f;
+  }
+  std::vector<double> f(objective_count());
+  evaluate_point(x, PointRequest{.f = f});
+  return f[0];
+}
+
+std::vector<std::vector<double>> Problem::true_front(std::size_t n) const {
+  return capabilities_.true_front ? capabilities_.true_front(n) : std::vector<std::vector<double>>{};
 }
 
 void Problem::refuse_unoffered(const PointRequest& request) const {
@@ -88,6 +95,10 @@ void Problem::evaluate_batch(const BatchRequest& request) const {
   const std::size_t nc = constraint_count(), m = objective_count(), nr = residual_count();
   const std::size_t nm = request.metrics.empty() ? 0 : request.metrics.size() / request.size();
   const bool want_violation = !request.violation.empty() && nc > 0;
+  if (!request.r.empty() && nr == 0) throw std::logic_error("problem '" + name() + "' offers no residuals");
+  if (!request.metrics.empty() && !reporter()) throw std::logic_error("problem '" + name() + "' offers no metrics");
+  // f is given to every column unless residuals or metrics alone are wanted (PointRequest).
+  const bool own_f = request.f.empty() && request.r.empty() && request.metrics.empty();
   std::fill(request.done.begin(), request.done.begin() + n, static_cast<unsigned char>(0));
   parallel_for_by_index(n, request.control.threads, [&](long i) {
     if (request.control.expired()) return;  // a time limit: the columns not yet started are skipped
@@ -95,6 +106,8 @@ void Problem::evaluate_batch(const BatchRequest& request) const {
     PointRequest p = request.point(k, m, nc, nr, nm);
     ConstraintBuffer own(want_violation && p.c.empty() ? nc : 0);
     if (want_violation && p.c.empty()) p.c = own.span();
+    std::vector<double> f(own_f ? m : 0);
+    if (own_f) p.f = f;
     evaluate_point(std::span<const double>(request.X.col(i).data(), d), p);
     if (!request.violation.empty()) request.violation[k] = nc > 0 ? violation(p.c) : 0.0;
     request.done[k] = 1;
@@ -119,7 +132,6 @@ double Problem::evaluate_capped(std::span<const double> x, double cap) const {
 
 double Problem::evaluate_constrained(std::span<const double> x, std::span<double> c) const {
   if (objective_count() == 1) {
-    if (constraint_count() == 0) return evaluate(x);
     double f = 0.0;
     evaluate_point(x, PointRequest{.f = std::span<double>(&f, 1), .c = c});
     return f;
@@ -130,10 +142,6 @@ double Problem::evaluate_constrained(std::span<const double> x, std::span<double
 }
 
 void Problem::evaluate_objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const {
-  if (objective_count() == 1 && constraint_count() == 0) {
-    f[0] = evaluate(x);
-    return;
-  }
   evaluate_point(x, PointRequest{.f = f, .c = constraint_count() ? c : std::span<double>()});
 }
 

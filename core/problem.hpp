@@ -1,19 +1,23 @@
 #pragma once
 // The problem interface every optimizer sees (docs/problems.md, the public problem API). A user
-// problem needs only a name, bounds and `evaluate` (pagmo's minimum); everything else is
-// optional, with correct defaults:
-//   - what the problem is (objectives, constraints, residuals, capping, names, a known optimum)
-//     is declared once, in one Capabilities value its constructor sets (declare());
+// problem needs only a name, bounds and evaluate_point (the one evaluation: a point in, what the
+// request wants out); everything else is optional, with correct defaults:
+//   - what the problem is (objectives, constraints, residuals, capping, names, a known optimum,
+//     its reference points and front) is data, declared once in one Capabilities value its
+//     constructor sets (declare());
 //   - one point's full evaluation is one request (PointRequest: what is wanted, and a cap);
 //   - a batch is one request (BatchRequest: the points, what is wanted for each, per-point caps,
-//     threads and a deadline) through the one batch entry, evaluate_batch;
-//   - everything else (evaluate_constrained, residuals, ...) is a non-virtual convenience on
-//     these, so a wrapper (ForwardingProblem) overrides only what it changes.
+//     threads and a deadline); by default it goes point by point through evaluate_point, and a
+//     problem with a faster path (SIMD lanes) overrides evaluate_batch, the kernel hook;
+//   - everything else (evaluate, evaluate_constrained, residuals, ...) is a non-virtual
+//     convenience on these, so a wrapper (ForwardingProblem) that changes evaluate_point changes
+//     every entry point.
 // Evaluations must be thread-safe: batches are evaluated in parallel by index.
 #include <Eigen/Core>
 #include <array>
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <span>
@@ -66,10 +70,21 @@ struct Capabilities {
   std::optional<std::vector<double>> known_minimizer = {};
   /// The memory the problem holds, in bytes (an estimate; the run's memory check adds it).
   double memory_bytes = 0.0;
+  /// Named points every user would compare with (the paper's gains, tuning rules, bbob's xopt),
+  /// each inside the box.
+  std::vector<NamedPoint> reference_points = {};
+  /// The hypervolume's fixed reference point in objective space (objectives entries; required
+  /// when objectives > 1): every point of interest is below it in each objective.
+  std::vector<double> reference_objectives = {};
+  /// About n points of the true Pareto front (benchmarks with known fronts), for IGD+ and the
+  /// additive epsilon indicator; empty (or returning none) if unknown.
+  std::function<std::vector<std::vector<double>>(std::size_t n)> true_front = {};
 };
 
 /// One point's evaluation: what is wanted (non-empty spans) and where it goes. A problem writes
-/// every span it is given and may compute more; an empty span is "not wanted".
+/// every span it is given and may compute more; an empty span is "not wanted". f is empty only
+/// in a request for residuals or metrics alone, which reaches only a problem that declares
+/// residuals or has a reporter: a problem without either may always write f.
 struct PointRequest {
   /// The objectives (objectives entries). With a cap (capping problems), f[0] may be any value
   /// v with cap < v <= f(x) once f(x) > cap; f(x) itself when f(x) <= cap.
@@ -140,34 +155,24 @@ class Problem {
  public:
   virtual ~Problem() = default;
 
-  // ---- the virtual functions (10): the minimum is name, bounds and evaluate ----
+  // ---- the virtual functions (5): the minimum is name, bounds and evaluate_point ----
 
   /// Stable identifier, e.g. "pvtol:controller=hob,trajectory=spiral_eight".
   virtual std::string name() const = 0;
   virtual const Bounds& bounds() const = 0;
-  /// The (first) objective at x. Thread-safe; finite for every x inside the bounds.
-  virtual double evaluate(std::span<const double> x) const = 0;
-  /// One point, everything the request wants. The default writes f[0] = evaluate(x) and the
-  /// metrics from reporter(); a problem that declares constraints, several objectives, residuals
-  /// or capping overrides it.
-  virtual void evaluate_point(std::span<const double> x, const PointRequest& request) const;
-  /// The one batch entry (BatchRequest). The default evaluates the columns in parallel with
+  /// The one evaluation: one point, everything the request wants (the objectives, and the
+  /// constraint values, residuals and metrics the problem declares when asked). Thread-safe;
+  /// finite for every x inside the bounds.
+  virtual void evaluate_point(std::span<const double> x, const PointRequest& request) const = 0;
+  /// The batch kernel hook (BatchRequest). The default evaluates the columns in parallel with
   /// OpenMP (dynamic schedule, control.threads threads) through evaluate_point. If evaluations
   /// throw, the exception of the lowest column index is rethrown after the loop, so 1 and N
   /// threads behave the same. A problem with a faster batch path (SIMD lanes) may override it,
-  /// but must keep "result i in slot i, independent of the batch" and these rules.
+  /// but must keep "result i in slot i, independent of the batch", evaluate_point's values and
+  /// these rules.
   virtual void evaluate_batch(const BatchRequest& request) const;
   /// Optional: a report of a point (metrics, time series, figures); nullptr = not offered.
   virtual const PointReporter* reporter() const { return nullptr; }
-  /// Optional: named points every user would compare with (the paper's gains, tuning rules),
-  /// each inside the box.
-  virtual std::vector<NamedPoint> reference_points() const { return {}; }
-  /// The hypervolume's fixed reference point in objective space (objectives entries; required
-  /// when objectives > 1): every point of interest is below it in each objective.
-  virtual std::vector<double> reference_objectives() const { return {}; }
-  /// Optional: about n points of the true Pareto front (benchmarks with known fronts), for
-  /// IGD+ and the additive epsilon indicator; empty if unknown.
-  virtual std::vector<std::vector<double>> true_front(std::size_t /*n*/) const { return {}; }
 
   // ---- declared once ----
 
@@ -189,11 +194,17 @@ class Problem {
   const std::optional<double>& known_optimum() const { return capabilities_.known_optimum; }
   const std::optional<std::vector<double>>& known_minimizer() const { return capabilities_.known_minimizer; }
   double memory_bytes() const { return capabilities_.memory_bytes; }
+  /// Capabilities::reference_points, reference_objectives and true_front (empty if not given).
+  const std::vector<NamedPoint>& reference_points() const { return capabilities_.reference_points; }
+  const std::vector<double>& reference_objectives() const { return capabilities_.reference_objectives; }
+  std::vector<std::vector<double>> true_front(std::size_t n) const;
   /// The number of metrics a request may want (reporter()'s metric names; 0 without a reporter).
   std::size_t metric_count() const;
 
   // ---- conveniences over evaluate_point / evaluate_batch ----
 
+  /// The (first) objective at x.
+  double evaluate(std::span<const double> x) const;
   /// Total violation of constraint values c: the sum of the c_i above the tolerance (0 when
   /// feasible); a NaN constraint counts as the largest finite violation.
   double violation(std::span<const double> c) const;
@@ -225,9 +236,12 @@ class Problem {
 };
 
 /// A problem seen through a wrapper (a pool's gate, a decorator, a scalarisation): it declares
-/// the inner's capabilities and every virtual function forwards to `inner`, so a wrapper
-/// overrides only what it changes and cannot drop a capability by forgetting it (pagmo's rule;
-/// docs/problems.md). The spec is the inner's.
+/// the inner's capabilities (reference points and front included) and forwards name, bounds,
+/// evaluate_point and reporter to `inner`, so a wrapper overrides only what it changes and cannot
+/// drop a capability by forgetting it (pagmo's rule; docs/problems.md). Batches are not forwarded:
+/// they go through the wrapper's own evaluate_point (the default), so a wrapper that changes f
+/// changes every entry point; one that keeps f may pass batches to the inner's kernel by
+/// overriding evaluate_batch with forward_batch. The spec is the inner's.
 class ForwardingProblem : public Problem {
  public:
   explicit ForwardingProblem(const Problem& inner) : inner_(inner) {
@@ -238,13 +252,12 @@ class ForwardingProblem : public Problem {
 
   std::string name() const override { return inner_.name(); }
   const Bounds& bounds() const override { return inner_.bounds(); }
-  double evaluate(std::span<const double> x) const override { return inner_.evaluate(x); }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override { inner_.evaluate_point(x, request); }
-  void evaluate_batch(const BatchRequest& request) const override { inner_.evaluate_batch(request); }
   const PointReporter* reporter() const override { return inner_.reporter(); }
-  std::vector<NamedPoint> reference_points() const override { return inner_.reference_points(); }
-  std::vector<double> reference_objectives() const override { return inner_.reference_objectives(); }
-  std::vector<std::vector<double>> true_front(std::size_t n) const override { return inner_.true_front(n); }
+
+ protected:
+  /// The inner's batch path (its SIMD lanes), for wrappers whose values are the inner's.
+  void forward_batch(const BatchRequest& request) const { inner_.evaluate_batch(request); }
 
  private:
   const Problem& inner_;

@@ -42,14 +42,16 @@ void SweepDriver::check_problem(const Problem& problem) const {
   if ((opt_.method == "epsilon" || problem.constraint_count() > 0) && !base_->supports_constraints())
     throw InputError("optimizer " + name() + ": " + base_->name() + " does not handle constraints, which " +
                      (opt_.method == "epsilon" ? std::string("sweep.method=epsilon needs") : std::string("this problem has")) +
-                     " (use fa, fofa, cmaes, random, pso, nlopt:LN_COBYLA, ...)");
+                     " (use cmaes, pso, fa, fofa, de, random, pagmo:gaco, nlopt:LN_COBYLA, ...)");
   // A's own checks on what its subproblems look like: the box, constraints, no residuals.
   class Probe final : public Problem {
    public:
     Probe(const Problem& p, std::size_t constraints) : p_(p) { declare(Capabilities{.constraints = constraints}); }
     std::string name() const override { return p_.name() + " (scalarised)"; }
     const Bounds& bounds() const override { return p_.bounds(); }
-    double evaluate(std::span<const double>) const override { return 0.0; }
+    void evaluate_point(std::span<const double>, const PointRequest& request) const override {
+      if (!request.f.empty()) request.f[0] = 0.0;
+    }
 
    private:
     const Problem& p_;
@@ -72,12 +74,6 @@ class Scalarised final : public Problem {
   }
   std::string name() const override { return ctx_.problem().name() + " (scalarised)"; }
   const Bounds& bounds() const override { return ctx_.bounds(); }
-  double evaluate(std::span<const double> x) const override {
-    ConstraintBuffer c(constraint_count());
-    double f = 0.0;
-    evaluate_point(x, PointRequest{.f = std::span<double>(&f, 1), .c = c.span()});
-    return f;
-  }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     const Eigen::Map<const Eigen::MatrixXd> X(x.data(), static_cast<long>(x.size()), 1);
     double f = 0.0;

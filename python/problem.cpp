@@ -82,8 +82,10 @@ class PythonProblem final : public Problem, public PointReporter {
       caps.objective_names = read_names("objective_names", nobj_);
       read_reference_objectives();
     }
-    declare(std::move(caps));
     read_reference_points();
+    caps.reference_points = references_;
+    caps.reference_objectives = reference_objectives_;
+    declare(std::move(caps));
     read_metric_names();
   }
   ~PythonProblem() override {
@@ -93,12 +95,6 @@ class PythonProblem final : public Problem, public PointReporter {
 
   std::string name() const override { return name_; }
   const Bounds& bounds() const override { return bounds_; }
-  double evaluate(std::span<const double> x) const override {
-    std::vector<double> f(nobj_);
-    ConstraintBuffer c(nic_);
-    fitness(x, f, c.span());
-    return f[0];
-  }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
     std::vector<double> f(nobj_);
@@ -113,8 +109,6 @@ class PythonProblem final : public Problem, public PointReporter {
   }
   void evaluate_batch(const BatchRequest& request) const override;
   const PointReporter* reporter() const override { return names_.empty() ? nullptr : this; }
-  std::vector<NamedPoint> reference_points() const override { return references_; }
-  std::vector<double> reference_objectives() const override { return reference_objectives_; }
 
   // The point report: the metrics only (a Python problem has no time series).
   std::vector<SeriesLayout> series_layout() const override { return {}; }

@@ -111,7 +111,7 @@ add_test(NAME "plugin: missing entry point is refused"
   COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_missing_symbol.so': no symbol 'gaintune_plugin_entry'"
           $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_missing_symbol> optimizers)
 add_test(NAME "plugin: wrong ABI version is refused"
-  COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_version.so': plugin ABI version 99, this gaintune supports 10"
+  COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_version.so': plugin ABI version 99, this gaintune supports 11"
           $<TARGET_FILE:gaintune> --plugin $<TARGET_FILE:bad_plugin_version> optimizers)
 add_test(NAME "plugin: duplicate name is refused"
   COMMAND ${expect} 2 "^gaintune: error: plugin '.*bad_plugin_duplicate.so': optimizer 'fa' is already registered \\(by builtin\\)"

@@ -1,6 +1,7 @@
 """Structural limits of the code (issue 29; docs/architecture.md):
 
-- core/problem.hpp declares at most 12 virtual functions (the public problem interface);
+- core/problem.hpp has at most 6 lines starting with `virtual` (the public problem interface: 5 and
+  the destructor);
 - no function outside tests/ is longer than 150 lines (a definition that opens at column 0 and
   closes at column 0: every function at namespace scope, PYBIND11_MODULE included; and every
   member function defined inside its class, by its indentation);
@@ -16,7 +17,7 @@ import pathlib
 import re
 import sys
 
-MAX_VIRTUALS, MAX_FUNCTION, MAX_CLI_FILE = 12, 150, 150
+MAX_VIRTUALS, MAX_FUNCTION, MAX_CLI_FILE = 6, 150, 150
 CODE_DIRS = ["core", "util", "problems", "optimizers", "resultstore", "analysis", "suites", "cli", "python", "bench"]
 START = re.compile(r"^[A-Za-z_][^;()]*\(.*\)?[^;]*\{\s*$|^[A-Za-z_][\w:<>,\s*&]*\([^;]*$")
 

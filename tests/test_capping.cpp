@@ -185,7 +185,6 @@ TEST_CASE("capping: pooled runs cap through the gate, bit for bit the runs alone
       }
       std::string name() const override { return p_->name(); }
       const Bounds& bounds() const override { return p_->bounds(); }
-      double evaluate(std::span<const double> x) const override { return p_->evaluate(x); }
       void evaluate_point(std::span<const double> x, const PointRequest& request) const override { p_->evaluate_point(x, request); }
       void evaluate_batch(const BatchRequest& request) const override {
         for (double c : request.control.caps) capped += std::isfinite(c) ? 1 : 0;

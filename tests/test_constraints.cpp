@@ -20,7 +20,6 @@ class HalfLine final : public Problem {
   std::string name() const override { return "halfline"; }
   const Bounds& bounds() const override { return b_; }
   HalfLine() { declare(Capabilities{.constraints = 1}); }
-  double evaluate(std::span<const double> x) const override { return x[0]; }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     if (!request.c.empty()) request.c[0] = 0.5 - x[0];
     if (!request.f.empty()) request.f[0] = x[0];

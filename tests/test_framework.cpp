@@ -18,6 +18,7 @@
 #include "core/optimizer.hpp"
 #include "core/pooled_evaluation.hpp"
 #include "core/options.hpp"
+#include "core/parse.hpp"
 #include "core/registry.hpp"
 #include "core/rng.hpp"
 #include "problems/benchmarks/textbook.hpp"
@@ -263,7 +264,8 @@ class Throwing final : public Problem {
   }
   std::string name() const override { return "throwing"; }
   const Bounds& bounds() const override { return b_; }
-  double evaluate(std::span<const double> x) const override {
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override { request.f[0] = value(x); }
+  double value(std::span<const double> x) const {
     if (ms_ > 0) std::this_thread::sleep_for(std::chrono::milliseconds(ms_));
     for (double v : bad_)
       if (x[0] == v) throw std::runtime_error("evaluation failed at x0 = " + std::to_string(static_cast<int>(v)));
@@ -301,7 +303,7 @@ TEST_CASE("an exception inside a batch: the lowest index's, rethrown the same wi
    public:
     std::string name() const override { return "all-throw"; }
     const Bounds& bounds() const override { return b_; }
-    double evaluate(std::span<const double>) const override { throw std::runtime_error("model error"); }
+    void evaluate_point(std::span<const double>, const PointRequest&) const override { throw std::runtime_error("model error"); }
     Bounds b_{{0.0}, {1.0}};
   } all;
   for (int threads : {1, 2}) {
@@ -319,7 +321,8 @@ TEST_CASE("a problem returning NaN or inf stops the run with one line, whatever 
     explicit NonFinite(double v, int after) : v_(v), after_(after) {}
     std::string name() const override { return "non-finite"; }
     const Bounds& bounds() const override { return b_; }
-    double evaluate(std::span<const double> x) const override { return count_++ < after_ ? x[0] : v_; }
+    void evaluate_point(std::span<const double> x, const PointRequest& request) const override { request.f[0] = value(x); }
+  double value(std::span<const double> x) const { return count_++ < after_ ? x[0] : v_; }
     Bounds b_{{0.0, 0.0}, {1.0, 1.0}};
     double v_;
     int after_;
@@ -392,7 +395,8 @@ class BatchSizes final : public Problem {
  public:
   std::string name() const override { return "batch-sizes"; }
   const Bounds& bounds() const override { return b_; }
-  double evaluate(std::span<const double> x) const override {
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override { request.f[0] = value(x); }
+  double value(std::span<const double> x) const {
     if (x[0] == 13.0) throw std::runtime_error("evaluation failed at x0 = 13");
     return x[0] * x[0] + x[1] * x[1];
   }
@@ -529,6 +533,46 @@ TEST_CASE("pooled evaluation: concurrent runs give the results they give alone, 
   CHECK_THROWS_AS(PooledProblem(*other, gate), std::logic_error);
 }
 
+TEST_CASE("a wrapper that changes f changes every entry point (ForwardingProblem)", "[core][problem]") {
+  // f + 1 over PVTOL (whose batches run in SIMD lanes) and over g06 (constrained): the one
+  // override of evaluate_point is what evaluate, the capped, constrained and objective
+  // conveniences and the batch paths (evaluate_batch, evaluate_costs) all answer.
+  class PlusOne final : public ForwardingProblem {
+   public:
+    using ForwardingProblem::ForwardingProblem;
+    void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
+      inner().evaluate_point(x, request);
+      if (!request.f.empty()) request.f[0] += 1.0;
+    }
+  };
+  for (const std::string spec : {"pvtol:horizon=2,gains=paper", "g06"}) {
+    INFO(spec);
+    const auto p = ProblemRegistry::global().make(spec);
+    const PlusOne q(*p);
+    const auto x = p->reference_points().empty() ? std::vector<double>{14.5, 1.0} : p->reference_points().front().x;
+    const double f = p->evaluate(x);
+    CHECK(q.evaluate(x) == f + 1.0);
+    CHECK(q.evaluate_capped(x, std::numeric_limits<double>::infinity()) == f + 1.0);
+    std::vector<double> c(q.constraint_count()), fo(1);
+    CHECK(q.evaluate_constrained(x, c) == f + 1.0);
+    q.evaluate_objectives(x, fo, c);
+    CHECK(fo[0] == f + 1.0);
+    Eigen::MatrixXd X(static_cast<long>(x.size()), 3);
+    for (long i = 0; i < 3; ++i) X.col(i) = Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<long>(x.size()));
+    std::vector<double> fb(3), v(3);
+    std::vector<unsigned char> done(3);
+    q.evaluate_batch(BatchRequest{.X = X, .f = fb, .violation = v, .done = done, .control = {.threads = 2}});
+    CHECK(fb == std::vector<double>(3, f + 1.0));
+    q.evaluate_costs(X, fb, v, done);
+    CHECK(fb == std::vector<double>(3, f + 1.0));
+    // And a run sees it: a run whose one evaluation is x (a warm start) ends at f + 1.
+    std::string start;
+    for (double xi : x) start += (start.empty() ? "" : "+") + format_exact(xi);
+    auto opt = OptimizerRegistry::global().make("random", {{"start", start}});
+    CHECK(minimize(q, *opt, Budget{1, std::nullopt, std::nullopt}, RunOptions{}).best_f == f + 1.0);
+  }
+}
+
 TEST_CASE("wrappers forward every capability they do not change (ForwardingProblem)", "[core][problem]") {
   // A pool's view of each registered kind of problem answers every query as the problem does:
   // none is dropped (the pool once lost capping this way).
@@ -568,12 +612,13 @@ TEST_CASE("wrappers forward every capability they do not change (ForwardingProbl
   CHECK(goal->constraint_count() == 1);
 }
 
-TEST_CASE("a user problem needs only name, bounds and evaluate (pagmo's minimum)", "[core][problem]") {
+TEST_CASE("a user problem needs only name, bounds and evaluate_point (pagmo's minimum)", "[core][problem]") {
   class Minimal final : public Problem {
    public:
     std::string name() const override { return "minimal"; }
     const Bounds& bounds() const override { return box_; }
-    double evaluate(std::span<const double> x) const override { return (x[0] - 1.0) * (x[0] - 1.0) + x[1] * x[1]; }
+    void evaluate_point(std::span<const double> x, const PointRequest& request) const override { request.f[0] = value(x); }
+  double value(std::span<const double> x) const { return (x[0] - 1.0) * (x[0] - 1.0) + x[1] * x[1]; }
 
    private:
     Bounds box_{{-5.0, -5.0}, {5.0, 5.0}};
@@ -597,9 +642,11 @@ TEST_CASE("a user problem needs only name, bounds and evaluate (pagmo's minimum)
   CHECK(f == std::vector<double>{0.0, 10.0, 2.0});
   CHECK(v == std::vector<double>{0.0, 0.0, 0.0});
   CHECK(done == std::vector<unsigned char>{1, 1, 1});
+  CHECK(p.evaluate(x) == 10.0);
   std::vector<double> r(2);
-  CHECK_THROWS_AS(p.evaluate_point(x, PointRequest{.r = r}), std::logic_error);
-  CHECK_THROWS_AS(p.evaluate_point(x, PointRequest{.metrics = r}), std::logic_error);
+  CHECK_THROWS_AS(p.residuals(x, r), std::logic_error);
+  CHECK_THROWS_AS(p.evaluate_batch(BatchRequest{.X = X, .metrics = r, .done = done}), std::logic_error);
+  CHECK_THROWS_AS(p.evaluate_batch(BatchRequest{.X = X, .r = r, .done = done}), std::logic_error);
   // Tuned like any registered problem.
   const RunResult result = minimize(p, *OptimizerRegistry::global().make("cmaes"), Budget{2000, std::nullopt, std::nullopt}, RunOptions{});
   CHECK(result.best_f < 1e-8);

@@ -50,7 +50,8 @@ class Shifted final : public Problem {
   }
   std::string name() const override { return "shifted"; }
   const Bounds& bounds() const override { return bounds_; }
-  double evaluate(std::span<const double> x) const override {
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override { request.f[0] = value(x); }
+  double value(std::span<const double> x) const {
     std::vector<double> y(x.begin(), x.end());
     for (auto& v : y) v -= o_;
     return p_.evaluate(y);
@@ -68,7 +69,8 @@ class Recorder final : public Problem {
   explicit Recorder(const Problem& p) : p_(p) {}
   std::string name() const override { return p_.name(); }
   const Bounds& bounds() const override { return p_.bounds(); }
-  double evaluate(std::span<const double> x) const override {
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override { request.f[0] = value(x); }
+  double value(std::span<const double> x) const {
     points.emplace_back(x.begin(), x.end());
     return p_.evaluate(x);
   }
@@ -268,7 +270,8 @@ TEST_CASE("gamma acts on normalised distances: scaling the box by 10 leaves FA u
     }
     std::string name() const override { return "scaled"; }
     const Bounds& bounds() const override { return b_; }
-    double evaluate(std::span<const double> x) const override {
+    void evaluate_point(std::span<const double> x, const PointRequest& request) const override { request.f[0] = value(x); }
+  double value(std::span<const double> x) const {
       std::vector<double> y(x.begin(), x.end());
       for (auto& v : y) v /= 10;
       return p_.evaluate(y);
@@ -300,7 +303,8 @@ TEST_CASE("CMA-ES textbook figures on 10-D BBOB f1, f8, f10 (optimizers.md, CMA-
     }
     std::string name() const override { return f_.name(); }
     const Bounds& bounds() const override { return b_; }
-    double evaluate(std::span<const double> x) const override { return f_.evaluate_unbounded(x); }
+    void evaluate_point(std::span<const double> x, const PointRequest& request) const override { request.f[0] = value(x); }
+  double value(std::span<const double> x) const { return f_.evaluate_unbounded(x); }
 
    private:
     const bbob::BbobFunction& f_;
@@ -574,7 +578,8 @@ class FunctionProblem final : public Problem {
       : b_{std::vector<double>(n, lo), std::vector<double>(n, hi)}, f_(std::move(f)) {}
   std::string name() const override { return "function"; }
   const Bounds& bounds() const override { return b_; }
-  double evaluate(std::span<const double> x) const override { return f_(x); }
+  void evaluate_point(std::span<const double> x, const PointRequest& request) const override { request.f[0] = value(x); }
+  double value(std::span<const double> x) const { return f_(x); }
 
  private:
   Bounds b_;
@@ -697,7 +702,8 @@ TEST_CASE("NLopt: every listed algorithm runs, result codes are stop details, th
    public:
     std::string name() const override { return "failing"; }
     const Bounds& bounds() const override { return b_; }
-    double evaluate(std::span<const double> x) const override {
+    void evaluate_point(std::span<const double> x, const PointRequest& request) const override { request.f[0] = value(x); }
+  double value(std::span<const double> x) const {
       if (++calls_ == 5) throw InputError("model: gain " + std::to_string(x[0]) + " is not supported");
       return x[0] * x[0];
     }

@@ -23,10 +23,6 @@ class ThreadRecorder final : public gaintune::Problem {
     note_thread();
     p_.evaluate_point(x, request);
   }
-  double evaluate(std::span<const double> x) const override {
-    note_thread();
-    return p_.evaluate(x);
-  }
   int distinct_threads() const { return distinct_.load(); }
 
  private:

@@ -60,9 +60,9 @@ class CartPole final : public gaintune::closed_loop::ClosedLoopProblem {
  public:
   explicit CartPole(Spec spec) : spec_(spec), steps_(static_cast<std::size_t>(std::lround(spec.horizon / spec.dt))) {
     set_variables(gaintune::closed_loop::DecisionVector({"kp", "kv", "kt", "kw"}, {0, 0, 0, 0}, {20, 30, 150, 40}));
+    set_reference_points({{"poles", "pole placement on the linearised loop at -2, -2.5, -3, -3.5 (Ackermann)", pole_placement()}});
   }
   std::string name() const override { return "cartpole"; }
-  double evaluate(std::span<const double> x) const override { return simulate(x).cost; }
   void evaluate_point(std::span<const double> x, const gaintune::PointRequest& request) const override {
     refuse_unoffered(request);
     const Run r = simulate(x);
@@ -70,9 +70,6 @@ class CartPole final : public gaintune::closed_loop::ClosedLoopProblem {
     if (!request.metrics.empty()) metric_values(r, request.metrics);
   }
   std::vector<double> default_point() const override { return pole_placement(); }
-  std::vector<gaintune::NamedPoint> reference_points() const override {
-    return {{"poles", "pole placement on the linearised loop at -2, -2.5, -3, -3.5 (Ackermann)", pole_placement()}};
-  }
   std::vector<gaintune::SeriesLayout> series_layout() const override { return {{"run", {"t", "p", "theta", "u"}}}; }
   std::vector<std::string> metric_names() const override { return {"J", "settling_time", "u_peak", "effort"}; }
   gaintune::PointReport report(std::span<const double> x, std::size_t every, bool with_series) const override {

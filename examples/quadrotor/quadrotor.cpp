@@ -370,12 +370,12 @@ class QuadrotorProblem final : public cl::ClosedLoopProblem {
     // Residuals for least-squares refinement (+ceres): the one plant's cost is a sum of squares;
     // the worst case over several plants is not, so robust > 0 offers none.
     caps.residuals = plants_.size() == 1 ? kResidualsPerSample * (n + 1) : 0;
+    caps.reference_points = {{"lee2010", "Lee, Leok & McClamroch (2010): kx = 16 m, kv = 5.6 m, kR = 8.81, kW = 2.54",
+                              {16.0 * model_.m, 5.6 * model_.m, 8.81, 2.54}}};
     declare(std::move(caps));
   }
 
   std::string name() const override { return "quadrotor"; }
-
-  double evaluate(std::span<const double> x) const override { return simulate(x).cost; }
 
   void evaluate_point(std::span<const double> x, const gaintune::PointRequest& request) const override {
     refuse_unoffered(request);
@@ -412,11 +412,6 @@ class QuadrotorProblem final : public cl::ClosedLoopProblem {
   }
 
   std::vector<double> default_point() const override { return reference_points().front().x; }
-  std::vector<gaintune::NamedPoint> reference_points() const override {
-    const double m = model_.m;
-    return {{"lee2010", "Lee, Leok & McClamroch (2010): kx = 16 m, kv = 5.6 m, kR = 8.81, kW = 2.54",
-             {16.0 * m, 5.6 * m, 8.81, 2.54}}};
-  }
   std::vector<gaintune::SeriesLayout> series_layout() const override { return {{"run", channels()}}; }
   std::vector<std::string> metric_names() const override {
     std::vector<std::string> names;

@@ -178,6 +178,7 @@ BbobFunction::BbobFunction(int function, std::size_t dim, int instance) : functi
   caps.known_optimum = best_value_;
   caps.known_minimizer = minimizer_;
   caps.residuals = residual_size();
+  caps.reference_points = {{"xopt", "COCO's optimum of this instance (f = f_opt)", minimizer_}};  // its best_parameter
   declare(std::move(caps));
 }
 
@@ -363,10 +364,6 @@ std::string BbobFunction::name() const {
   return "bbob:f=" + std::to_string(function_) + ",dim=" + std::to_string(dim_) + ",instance=" + std::to_string(instance_);
 }
 
-std::vector<NamedPoint> BbobFunction::reference_points() const {
-  return {{"xopt", "COCO's optimum of this instance (f = f_opt)", minimizer_}};
-}
-
 std::size_t BbobFunction::residual_size() const {
   // Least-squares forms exist for the sums of squares: f1 (z), f8/f9 (Rosenbrock terms).
   if (function_ == 1) return dim_;
@@ -375,7 +372,7 @@ std::size_t BbobFunction::residual_size() const {
 }
 
 void BbobFunction::evaluate_point(std::span<const double> x, const PointRequest& request) const {
-  if (!request.f.empty()) request.f[0] = evaluate(x);
+  if (!request.f.empty()) request.f[0] = evaluate_unbounded(x);
   if (!request.r.empty()) residual_vector(x, request.r);
 }
 

@@ -38,13 +38,10 @@ class BbobFunction final : public Problem {
   BbobFunction(int function, std::size_t dim, int instance);
   std::string name() const override;
   const Bounds& bounds() const override { return bounds_; }
-  double evaluate(std::span<const double> x) const override;
   /// Also accepts points outside the domain (with COCO's penalties where it has them).
   double evaluate_unbounded(std::span<const double> x) const;
   /// f, and the residuals of the sums of squares (f1, f8, f9).
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
-  /// COCO's xopt (its problem's best_parameter) as the reference point `xopt`.
-  std::vector<NamedPoint> reference_points() const override;
   int function() const { return function_; }
   int instance() const { return instance_; }
   /// COCO's best_value: the f_opt of its targets and of f - f_opt (fopt itself for all but f20,

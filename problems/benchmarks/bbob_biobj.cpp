@@ -115,6 +115,9 @@ BiobjFunction::BiobjFunction(int function, std::size_t dim, int instance)
   caps.objective_names = {"f1", "f2"};
   caps.ideal_objectives = ideal_;
   if (reference_hv_) caps.known_optimum = -*reference_hv_;  // f - f* = COCO's HV_ref - HV
+  caps.reference_objectives = nadir_;
+  caps.reference_points = {{"xopt1", "the first objective's optimum (its f_opt, the ideal point's f1)", *f1_.known_minimizer()},
+                           {"xopt2", "the second objective's optimum", *f2_.known_minimizer()}};
   declare(std::move(caps));
 }
 
@@ -122,7 +125,6 @@ std::string BiobjFunction::name() const {
   return "bbob-biobj:f=" + std::to_string(function_) + ",dim=" + std::to_string(dim_) + ",instance=" + std::to_string(instance_);
 }
 
-double BiobjFunction::evaluate(std::span<const double> x) const { return f1_.evaluate_unbounded(x); }
 
 void BiobjFunction::evaluate_point(std::span<const double> x, const PointRequest& request) const {
   if (!request.r.empty()) throw std::logic_error("problem '" + name() + "' offers no residuals");
@@ -130,11 +132,6 @@ void BiobjFunction::evaluate_point(std::span<const double> x, const PointRequest
     request.f[0] = f1_.evaluate_unbounded(x);
     request.f[1] = f2_.evaluate_unbounded(x);
   }
-}
-
-std::vector<NamedPoint> BiobjFunction::reference_points() const {
-  return {{"xopt1", "the first objective's optimum (its f_opt, the ideal point's f1)", *f1_.known_minimizer()},
-          {"xopt2", "the second objective's optimum", *f2_.known_minimizer()}};
 }
 
 }  // namespace gaintune::bbob

@@ -25,12 +25,10 @@ class BiobjFunction final : public Problem {
   BiobjFunction(int function, std::size_t dim, int instance);
   std::string name() const override;
   const Bounds& bounds() const override { return bounds_; }
-  double evaluate(std::span<const double> x) const override;
+  /// Both objectives. Declared: the nadir point as the reference objectives (COCO's
+  /// normalisation maps it to (1, 1), the ideal to (0, 0)); the two single-objective optima
+  /// (each objective's xopt) as the reference points.
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
-  /// The nadir point (COCO's normalisation maps it to (1, 1), the ideal to (0, 0)).
-  std::vector<double> reference_objectives() const override { return nadir_; }
-  /// The two single-objective optima (each objective's xopt).
-  std::vector<NamedPoint> reference_points() const override;
   const std::vector<double>& ideal() const { return ideal_; }
   const std::vector<double>& nadir() const { return nadir_; }
   /// COCO's reference hypervolume of the normalised objectives (instances 1-10).

@@ -138,7 +138,6 @@ void BbobFunction::affine(const Matrix& M, const double* x, double* y, double b)
   }
 }
 
-double BbobFunction::evaluate(std::span<const double> x) const { return evaluate_unbounded(x); }
 
 double BbobFunction::evaluate_unbounded(std::span<const double> x) const {
   double a[kMaxDim], b[kMaxDim];

@@ -27,11 +27,6 @@ std::string Cec2006Problem::name() const {
   return "?";
 }
 
-double Cec2006Problem::evaluate(std::span<const double> x) const {
-  double c[2];
-  return constrained_cost(x, c);
-}
-
 void Cec2006Problem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
   refuse_unoffered(request);
   double own[2];

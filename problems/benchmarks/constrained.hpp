@@ -16,7 +16,6 @@ class Cec2006Problem final : public Problem {
   explicit Cec2006Problem(Cec2006 kind);
   std::string name() const override;
   const Bounds& bounds() const override { return bounds_; }
-  double evaluate(std::span<const double> x) const override;
   /// f and the two constraints.
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
 

@@ -54,17 +54,12 @@ MultiObjectiveProblem::MultiObjectiveProblem(MultiObjective kind, std::size_t di
   Capabilities caps;
   caps.objectives = m_;
   caps.constraints = kind == MultiObjective::binh_korn ? 2 : 0;
+  caps.reference_objectives = reference();
+  caps.true_front = [this](std::size_t points) { return front(points); };
   declare(std::move(caps));
 }
 
 std::string MultiObjectiveProblem::name() const { return to_string(kind_); }
-
-double MultiObjectiveProblem::evaluate(std::span<const double> x) const {
-  double c[2];
-  std::vector<double> f(m_);
-  objectives(x, f, c);
-  return f[0];
-}
 
 void MultiObjectiveProblem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
   refuse_unoffered(request);
@@ -135,7 +130,7 @@ void MultiObjectiveProblem::objectives(std::span<const double> x, std::span<doub
   }
 }
 
-std::vector<double> MultiObjectiveProblem::reference_objectives() const {
+std::vector<double> MultiObjectiveProblem::reference() const {
   switch (kind_) {
     case MultiObjective::dtlz1: return std::vector<double>(m_, 1.0);  // the front is sum f = 1/2
     case MultiObjective::dtlz2: return std::vector<double>(m_, 1.1);  // the unit sphere's octant
@@ -144,7 +139,7 @@ std::vector<double> MultiObjectiveProblem::reference_objectives() const {
   }
 }
 
-std::vector<std::vector<double>> MultiObjectiveProblem::true_front(std::size_t n) const {
+std::vector<std::vector<double>> MultiObjectiveProblem::front(std::size_t n) const {
   std::vector<std::vector<double>> out;
   const double last = static_cast<double>(std::max<std::size_t>(n, 2) - 1);
   switch (kind_) {

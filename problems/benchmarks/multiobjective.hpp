@@ -25,13 +25,14 @@ class MultiObjectiveProblem final : public Problem {
   MultiObjectiveProblem(MultiObjective kind, std::size_t dim, std::size_t objectives = 3, std::size_t k = 5);
   std::string name() const override;
   const Bounds& bounds() const override { return bounds_; }
-  double evaluate(std::span<const double> x) const override;
+  MultiObjectiveProblem(const MultiObjectiveProblem&) = delete;  // the declared front refers to this problem
+  MultiObjectiveProblem& operator=(const MultiObjectiveProblem&) = delete;
   /// The objectives and (Binh-Korn) the two constraints.
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
-  std::vector<double> reference_objectives() const override;
-  std::vector<std::vector<double>> true_front(std::size_t n) const override;
 
  private:
+  std::vector<double> reference() const;
+  std::vector<std::vector<double>> front(std::size_t n) const;
   void objectives(std::span<const double> x, std::span<double> f, std::span<double> c) const;
   MultiObjective kind_;
   std::size_t m_;

@@ -47,7 +47,7 @@ std::string TextbookFunction::name() const {
   return to_string(kind_) + ":dim=" + std::to_string(dim_) + (shift_ ? ",shift=1,seed=" + std::to_string(seed_) : "");
 }
 
-double TextbookFunction::evaluate(std::span<const double> x) const {
+double TextbookFunction::value(std::span<const double> x) const {
   const double n = static_cast<double>(dim_);
   double s = 0.0;
   switch (kind_) {
@@ -98,7 +98,7 @@ std::size_t TextbookFunction::residual_size() const {
 }
 
 void TextbookFunction::evaluate_point(std::span<const double> x, const PointRequest& request) const {
-  if (!request.f.empty()) request.f[0] = evaluate(x);
+  if (!request.f.empty()) request.f[0] = value(x);
   if (!request.r.empty()) residual_vector(x, request.r);
 }
 

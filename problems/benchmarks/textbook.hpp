@@ -18,11 +18,11 @@ class TextbookFunction final : public Problem {
   TextbookFunction(Textbook kind, std::size_t dim, bool shift, std::uint64_t seed = 1);
   std::string name() const override;
   const Bounds& bounds() const override { return bounds_; }
-  double evaluate(std::span<const double> x) const override;
   /// f, and the residuals of the sums of squares.
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
 
  private:
+  double value(std::span<const double> x) const;
   std::size_t residual_size() const;
   void residual_vector(std::span<const double> x, std::span<double> r) const;
   double z(std::span<const double> x, std::size_t i) const { return x[i] - minimizer_[i] + home_; }

@@ -11,4 +11,10 @@ void ClosedLoopProblem::set_variables(DecisionVector variables) {
   declare(std::move(caps));
 }
 
+void ClosedLoopProblem::set_reference_points(std::vector<NamedPoint> points) {
+  Capabilities caps = capabilities();
+  caps.reference_points = std::move(points);
+  declare(std::move(caps));
+}
+
 }  // namespace gaintune::closed_loop

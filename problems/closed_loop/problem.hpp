@@ -3,7 +3,7 @@
 // whose parameters form the decision vector, a scenario on a fixed time grid and a cost. This
 // base class gives every such problem the Problem interface from one DecisionVector (names,
 // box), the report capability (PointReporter) and the named reference points; the problem
-// implements the simulation (evaluate, and evaluate_point for what it declares) and report().
+// implements the simulation (evaluate_point, for what it declares) and report().
 #include <string>
 #include <vector>
 
@@ -25,6 +25,8 @@ class ClosedLoopProblem : public Problem, public PointReporter {
  protected:
   /// Sets the decision vector: the box and the variable names (Capabilities::variable_names).
   void set_variables(DecisionVector variables);
+  /// Declares the named reference points (Capabilities::reference_points), after set_variables.
+  void set_reference_points(std::vector<NamedPoint> points);
 
  private:
   DecisionVector variables_;

@@ -234,16 +234,14 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
                        join(std::vector<std::string>(metric_names_.begin() + 1, metric_names_.end())) + ")");
     cost_index_ = static_cast<std::size_t>(it - metric_names_.begin());
     set_variables(closed_loop::DecisionVector(names_, lo_, hi_));
+    set_reference_points(
+        {{"start", "the FMU's start values of the tuned parameters (the box's middle where it has none, and for the gains)", default_point()}});
     library_ = std::make_unique<Library>(*archive_, type_, "problem fmu");
     pool_ = std::make_unique<InstancePool>(*library_, *archive_, "problem fmu");
     pool_->release(pool_->acquire());  // instantiation works (InputError now, not in a run)
   }
 
   std::string name() const override { return "fmu:" + archive_->model().model_name; }
-  double evaluate(std::span<const double> x) const override {
-    require_cost();
-    return score(x, nullptr, nullptr, nullptr);
-  }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
     if (!request.f.empty()) require_cost();
@@ -256,9 +254,6 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       x.push_back(k < tuned_.size() && start_values_[k] && *start_values_[k] >= lo_[k] && *start_values_[k] <= hi_[k] ? *start_values_[k] : mid);
     }
     return x;
-  }
-  std::vector<NamedPoint> reference_points() const override {
-    return {{"start", "the FMU's start values of the tuned parameters (the box's middle where it has none, and for the gains)", default_point()}};
   }
   std::vector<SeriesLayout> series_layout() const override {
     std::vector<SeriesLayout> out;

@@ -187,16 +187,17 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
       w_.push_back(w), g_.push_back(plant_response(w));
     }
     make_box();
+    set_reference_points(zn_points());
   }
 
   std::string name() const override { return "lti:mimo=" + spec_.mimo + ",controller=" + spec_.controller; }
-  double evaluate(std::span<const double> x) const override { return score(x, nullptr); }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
     pid::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v); });
   }
   std::vector<double> default_point() const override { return pid::reference_or_middle(*this); }
-  std::vector<NamedPoint> reference_points() const override {
+  /// The Ziegler-Nichols point, declared by the constructor.
+  std::vector<NamedPoint> zn_points() const {
     // Ziegler & Nichols (1942) on each channel's own loop, the other open (PI: 0.45 Ku, Tu / 1.2;
     // PID: 0.6 Ku, Tu / 2, Tu / 8); full: those gains on the diagonals of Kp and Ki.
     if (!ultimate_[0].found || !ultimate_[1].found) return {};

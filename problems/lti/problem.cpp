@@ -87,16 +87,17 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
                                                      static_cast<std::size_t>(spec.frequencies), integrators_, tf_.static_gain(),
                                                      unstable_, tf_.feedthrough());
     make_box();
+    set_reference_points(zn_points());
   }
 
   std::string name() const override { return "lti:controller=" + spec_.controller; }
-  double evaluate(std::span<const double> x) const override { return score(x, nullptr); }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
     pid::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v); });
   }
   std::vector<double> default_point() const override { return pid::reference_or_middle(*this); }
-  std::vector<NamedPoint> reference_points() const override {
+  /// The Ziegler-Nichols point, declared by the constructor.
+  std::vector<NamedPoint> zn_points() const {
     if (!ultimate_.found || unstable_ > 0 || general_) return {};
     // Ziegler & Nichols (1942), the frequency-response rule: PI kp = 0.45 Ku, Ti = Tu / 1.2;
     // PID kp = 0.6 Ku, Ti = Tu / 2, Td = Tu / 8.

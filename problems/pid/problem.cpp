@@ -57,6 +57,14 @@ PidProblem::PidProblem(const PidSpec& spec) : spec_(spec), plant_(spec.plant) {
   Capabilities caps = capabilities();
   caps.constraints = 2;
   caps.constraint_names = {"1 - ms_max/ms", "instability"};
+  auto vec = [&](const RuleGains& g) {
+    std::vector<double> x{g.kp, g.ki};
+    if (spec_.pid) x.push_back(g.kd);
+    return x;
+  };
+  caps.reference_points = {{"amigo", "AMIGO (Åström & Hägglund 2004) from the tangent FOTD model", vec(amigo_)},
+                           {"simc", "SIMC (Skogestad 2003), tau_c = theta, half-rule model", vec(simc_)},
+                           {"zn", "Ziegler–Nichols step response from the tangent FOTD model", vec(zn_)}};
   declare(std::move(caps));
 }
 
@@ -70,11 +78,6 @@ Controller PidProblem::controller(std::span<const double> x) const {
   c.kp = x[0], c.ki = x[1], c.kd = spec_.pid ? x[2] : 0.0;
   c.N = spec_.N, c.b = spec_.b;
   return c;
-}
-
-double PidProblem::evaluate(std::span<const double> x) const {
-  double c[2];
-  return constrained_cost(x, c);
 }
 
 void PidProblem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
@@ -166,17 +169,6 @@ double PidProblem::cost_of(const Robustness& rob, const SampledLoop::Result* loa
 }
 
 std::vector<double> PidProblem::default_point() const { return reference_points().front().x; }
-
-std::vector<NamedPoint> PidProblem::reference_points() const {
-  auto vec = [&](const RuleGains& g) {
-    std::vector<double> x{g.kp, g.ki};
-    if (spec_.pid) x.push_back(g.kd);
-    return x;
-  };
-  return {{"amigo", "AMIGO (Åström & Hägglund 2004) from the tangent FOTD model", vec(amigo_)},
-          {"simc", "SIMC (Skogestad 2003), tau_c = theta, half-rule model", vec(simc_)},
-          {"zn", "Ziegler–Nichols step response from the tangent FOTD model", vec(zn_)}};
-}
 
 std::vector<SeriesLayout> PidProblem::series_layout() const {
   return {{"load", SampledLoop::channels()},

@@ -33,14 +33,12 @@ class PidProblem final : public closed_loop::ClosedLoopProblem {
   /// InputError (one line naming the key) for an unsupported plant or setting.
   explicit PidProblem(const PidSpec& spec);
   std::string name() const override;
-  double evaluate(std::span<const double> x) const override;
   /// The cost, the constraints (1 - ms_max/ms and instability) and the metrics.
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override;
   /// The batch: the load responses of the stable loops in SIMD lanes (docs/lti.md, "Batches in
   /// lanes"); the values of evaluate_point.
   void evaluate_batch(const BatchRequest& request) const override;
   std::vector<double> default_point() const override;
-  std::vector<NamedPoint> reference_points() const override;
   PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const override;
   std::vector<SeriesLayout> series_layout() const override;
   std::vector<std::string> metric_names() const override;

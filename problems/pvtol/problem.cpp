@@ -51,6 +51,7 @@ PvtolProblem::PvtolProblem(PvtolSpec spec) : spec_(std::move(spec)) {
   caps.residuals = robust_.empty() ? pvtol::residual_count(*scenario_) : 0;
   // The signal grids of the nominal scenario and of every robust one.
   caps.memory_bytes = static_cast<double>(1 + robust_.size()) * scenario_bytes(scenario_->horizon(), scenario_->dt());
+  caps.reference_points = {{"table1", "the paper's Table 1 gains (the spec's base gains)", base_point()}};
   declare(std::move(caps));
 }
 
@@ -64,10 +65,6 @@ Metrics PvtolProblem::nonfinite_metrics() {  // a non-finite gain is infeasible,
   m.penalty = kNonFinitePenalty;
   m.cost = kInfeasibleBase + m.penalty;
   return m;
-}
-
-double PvtolProblem::evaluate(std::span<const double> x) const {
-  return cost(x, std::numeric_limits<double>::infinity());  // an infinite cap never stops a run
 }
 
 void PvtolProblem::evaluate_point(std::span<const double> x, const PointRequest& request) const {
@@ -126,10 +123,6 @@ std::vector<double> PvtolProblem::base_point() const {
   std::vector<double> x;
   for (auto member : members_) x.push_back(spec_.setup.gains.*member);
   return x;
-}
-
-std::vector<NamedPoint> PvtolProblem::reference_points() const {
-  return {{"table1", "the paper's Table 1 gains (the spec's base gains)", base_point()}};
 }
 
 namespace {

@@ -51,9 +51,8 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   explicit PvtolProblem(PvtolSpec spec);
 
   std::string name() const override;
-  /// J at x: the nominal run's, or with robust scenarios their mean or CVaR.
-  double evaluate(std::span<const double> x) const override;
-  /// What a request wants: the cost with exact capping (docs/optimizers.md, "Capping": the
+  /// What a request wants: J at x (the nominal run's, or with robust scenarios their mean or
+  /// CVaR) with exact capping (docs/optimizers.md, "Capping": the
   /// nominal run stops once its J exceeds the cap; robust scores stop after the scenario that
   /// proves the score exceeds it — the mean's and the CVaR's values over the scenarios so far
   /// are lower bounds of the final ones), the least-squares residuals for Ceres refinement
@@ -75,7 +74,6 @@ class PvtolProblem final : public closed_loop::ClosedLoopProblem {
   /// The decision vector of the spec's base gains (Table 1 by default).
   std::vector<double> base_point() const;
   std::vector<double> default_point() const override { return base_point(); }
-  std::vector<NamedPoint> reference_points() const override;
   PointReport report(std::span<const double> x, std::size_t every = 1, bool with_series = true) const override;
   std::vector<SeriesLayout> series_layout() const override;
   std::vector<std::string> metric_names() const override;

@@ -32,7 +32,8 @@ class Misbehave final : public gaintune::Problem {
   }
   std::string name() const override { return "misbehave"; }
   const gaintune::Bounds& bounds() const override { return bounds_; }
-  double evaluate(std::span<const double> x) const override {
+  void evaluate_point(std::span<const double> x, const gaintune::PointRequest& request) const override { request.f[0] = value(x); }
+  double value(std::span<const double> x) const {
     double f = 0.0;
     for (double v : x) f += v * v;
     if (count_.fetch_add(1) < after_) return f;
