@@ -6,7 +6,8 @@
 #   lib/gaintune/plugins/de.so                    the example optimizer plugin
 #   lib/cmake/gaintune/                           gaintuneConfig.cmake, gaintuneConfigVersion.cmake
 #   include/gaintune/                             the public core/*.hpp, problems/closed_loop/*.hpp, gaintune_version.hpp
-#   share/gaintune/analysis/                      the plot scripts reports run
+#   share/gaintune/analysis/                      the plot scripts reports run (not the paper_* scripts of the
+#                                                 repository's paper reproduction: scripts/)
 #   lib/python3/dist-packages/gaintune/           the Python package (with GAINTUNE_BUILD_PYTHON)
 # Every binary finds its libraries relative to itself ($ORIGIN), so the tree can be moved.
 include(GNUInstallDirs)
@@ -38,7 +39,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/problems/closed_loop/ DESTINATION ${CMAK
         FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${PROJECT_BINARY_DIR}/generated/gaintune_version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaintune)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/analysis/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gaintune/analysis
-        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE PATTERN "paper_*" EXCLUDE)
 
 install(EXPORT gaintuneTargets NAMESPACE gaintune:: DESTINATION ${GAINTUNE_INSTALL_CMAKEDIR})
 file(READ ${PROJECT_SOURCE_DIR}/core/plugin.hpp GAINTUNE_PLUGIN_HEADER)

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "core/error.hpp"
+#include "error.hpp"
 
 namespace gaintune {
 

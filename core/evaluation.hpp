@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "core/budget.hpp"
-#include "core/pareto.hpp"
-#include "core/problem.hpp"
+#include "budget.hpp"
+#include "pareto.hpp"
+#include "problem.hpp"
 
 namespace gaintune {
 

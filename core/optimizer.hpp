@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/evaluation.hpp"
-#include "core/rng.hpp"
+#include "evaluation.hpp"
+#include "rng.hpp"
 
 namespace gaintune {
 

@@ -13,8 +13,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/parse.hpp"
+#include "error.hpp"
+#include "parse.hpp"
 
 namespace gaintune {
 

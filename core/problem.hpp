@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "core/point_report.hpp"
+#include "point_report.hpp"
 
 namespace gaintune {
 

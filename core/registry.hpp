@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "core/optimizer.hpp"
-#include "core/options.hpp"
-#include "core/parse.hpp"
-#include "core/problem.hpp"
+#include "optimizer.hpp"
+#include "options.hpp"
+#include "parse.hpp"
+#include "problem.hpp"
 
 namespace gaintune {
 

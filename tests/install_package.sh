@@ -26,12 +26,18 @@ extra=$(cd "$prefix/include/gaintune" && find . -name '*.hpp' | grep -v -E '^\./
 for h in core/goals.hpp core/plugin_guard.hpp core/pooled_evaluation.hpp core/interrupt.hpp core/build_info.hpp core/toml_options.hpp; do
   [ ! -e "$prefix/include/gaintune/$h" ] || { echo "FAIL: the internal header $h is installed"; exit 1; }
 done
-# Each public header compiles alone from the prefix (as <gaintune/...>, with the package's include dirs).
+# The public headers include each other by relative paths, never as "core/..." or "problems/...":
+# a user's include path holds PREFIX/include only (no core/ or problems/ of ours on it).
+bare=$(grep -rn -E '^\s*#\s*include\s+"(core|problems)/' "$prefix/include/gaintune" || true)
+[ -z "$bare" ] || { echo "FAIL: an installed header includes a bare core/ or problems/ path: $bare"; exit 1; }
+# Each public header compiles alone from the prefix (as <gaintune/...>, PREFIX/include on the path).
 for h in $(cd "$prefix/include" && find gaintune -name '*.hpp' | sort); do
   printf '#include <%s>\nint main() { return 0; }\n' "$h" > "$out/one_header.cpp"
-  g++ -std=c++20 -fsyntax-only -Wall -Wextra -I"$prefix/include" -I"$prefix/include/gaintune" -I/usr/include/eigen3 "$out/one_header.cpp" \
+  g++ -std=c++20 -fsyntax-only -Wall -Wextra -I"$prefix/include" -I/usr/include/eigen3 "$out/one_header.cpp" \
     2> "$out/one_header.log" || { cat "$out/one_header.log"; echo "FAIL: $h does not compile alone"; exit 1; }
 done
+paper=$(cd "$prefix/share/gaintune/analysis" && ls paper_* 2> /dev/null || true)
+[ -z "$paper" ] || { echo "FAIL: the paper reproduction's scripts are installed: $paper"; exit 1; }
 if grep -rl "$build" "$prefix/lib/cmake" > /dev/null; then echo "FAIL: the package names the build tree"; exit 1; fi
 for f in "$prefix/bin/gaintune" "$prefix"/lib/libgaintune_*.so "$prefix/lib/gaintune/plugins/de.so"; do
   rpath=$(grep -E 'R(UN)?PATH' <<< "$(readelf -d "$f")" || true)  # no pipe into grep -q under pipefail

@@ -19,8 +19,8 @@
 #include <limits>
 #include <type_traits>
 
-#include "core/fastmath.hpp"
-#include "problems/closed_loop/vecmath.hpp"
+#include "../../core/fastmath.hpp"
+#include "vecmath.hpp"
 
 namespace gaintune::closed_loop {
 

@@ -27,9 +27,9 @@
 #include <optional>
 #include <stdexcept>
 
-#include "core/problem.hpp"
-#include "problems/closed_loop/lanes.hpp"
-#include "problems/closed_loop/simd.hpp"
+#include "../../core/problem.hpp"
+#include "lanes.hpp"
+#include "simd.hpp"
 
 namespace gaintune::closed_loop {
 

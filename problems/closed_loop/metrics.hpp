@@ -9,7 +9,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "problems/closed_loop/lanes.hpp"
+#include "lanes.hpp"
 
 namespace gaintune::closed_loop {
 

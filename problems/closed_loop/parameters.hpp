@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/options.hpp"
+#include "../../core/options.hpp"
 
 namespace gaintune::closed_loop {
 

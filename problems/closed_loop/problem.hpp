@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/problem.hpp"
-#include "problems/closed_loop/parameters.hpp"
+#include "../../core/problem.hpp"
+#include "parameters.hpp"
 
 namespace gaintune::closed_loop {
 

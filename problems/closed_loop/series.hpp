@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/point_report.hpp"
+#include "../../core/point_report.hpp"
 
 namespace gaintune::closed_loop {
 
