@@ -26,11 +26,11 @@ add_library(gaintune_problems SHARED
   benchmarks/textbook.cpp
   benchmarks/constrained.cpp
   benchmarks/multiobjective.cpp
-  pid/plant.cpp
-  pid/loop.cpp
-  pid/loop_batch.cpp
-  pid/loop_metrics.cpp
-  pid/rules.cpp
+  linear_loop/plant.cpp
+  linear_loop/loop.cpp
+  linear_loop/loop_batch.cpp
+  linear_loop/loop_metrics.cpp
+  linear_loop/rules.cpp
   pid/problem.cpp
   lti/model.cpp
   lti/plant_file.cpp
@@ -58,4 +58,4 @@ set_source_files_properties(closed_loop/vecmath_avx512.cpp PROPERTIES COMPILE_OP
 # The lane kernels' vector helpers are inlined into one function per target (AVX2, AVX-512),
 # never called across targets: GCC's note that their ABI would differ there does not apply.
 # -fno-math-errno: sqrt need not set errno (its result is the same), so it can stay in registers.
-set_source_files_properties(pvtol/kernel.cpp pid/loop_batch.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-fno-math-errno")
+set_source_files_properties(pvtol/kernel.cpp linear_loop/loop_batch.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-fno-math-errno")

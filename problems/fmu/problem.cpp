@@ -2,7 +2,7 @@
 // fmi2DoStep at the communication step) or model exchange (its derivatives integrated by
 // gaintune's fixed-step RK4, time events hit exactly), with FMU parameters tuned, outputs scored
 // (final, max, min, and against a target CSV), and optionally a PID block of the linear loop
-// (problems/pid/loop_step.hpp) closing a loop around the FMU from one output to one input.
+// (problems/linear_loop/loop_step.hpp) closing a loop around the FMU from one output to one input.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -22,9 +22,9 @@
 #include "problems/closed_loop/problem.hpp"
 #include "problems/fmu/fmu.hpp"
 #include "problems/fmu/supervisor.hpp"
-#include "problems/pid/loop.hpp"
-#include "problems/pid/loop_metrics.hpp"
-#include "problems/pid/loop_step.hpp"
+#include "problems/linear_loop/loop.hpp"
+#include "problems/linear_loop/loop_metrics.hpp"
+#include "problems/linear_loop/loop_step.hpp"
 
 namespace gaintune::fmu {
 namespace {
@@ -245,7 +245,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
     if (!request.f.empty()) require_cost();
-    pid::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v, nullptr, nullptr); });
+    linear_loop::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v, nullptr, nullptr); });
   }
   std::vector<double> default_point() const override {
     std::vector<double> x;
@@ -435,7 +435,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       }
     }
     if (controller_)
-      for (const auto& [n, h] : pid::step_metric_help()) add(n, h);
+      for (const auto& [n, h] : linear_loop::step_metric_help()) add(n, h);
   }
 
   /// The loop around the FMU: the input it drives, the output it measures, the input's rest value.
@@ -450,7 +450,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     std::vector<double> final_, max_, min_;
     std::vector<double> sq, err_max;  // per target column
     std::vector<std::size_t> count;
-    pid::SampledLoop::Result loop;  // controller runs
+    linear_loop::SampledLoop::Result loop;  // controller runs
   };
 
   /// One instance's run: the fmi2 calls with their status checked (fmi2Error, fmi2Discard end the
@@ -547,9 +547,9 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
 
   /// The controller's law and metrics during a run (the linear loop's PID, sampled at the step).
   struct Control {
-    pid::detail::LoopGains<double> gains;
-    pid::detail::LoopState<double> state;
-    pid::detail::LoopShape shape;
+    linear_loop::LoopGains<double> gains;
+    linear_loop::LoopState<double> state;
+    linear_loop::LoopShape shape;
     closed_loop::ErrorAccumulator err;
     closed_loop::InputAccumulator<1> inp;
     closed_loop::StepAccumulator step;
@@ -579,7 +579,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
   }
 
   /// One simulation: set-point (r) and load (d) steps when there is a controller.
-  Run simulate(Instance& inst, std::span<const double> x, const pid::Controller* c, double r_step, double d_step, TimeSeries* series,
+  Run simulate(Instance& inst, std::span<const double> x, const linear_loop::Controller* c, double r_step, double d_step, TimeSeries* series,
                TimeSeries* fit, std::size_t every) const {
     Run run;
     const std::size_t no = observed_.size();
@@ -590,9 +590,9 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     std::optional<Control> ctl;
     if (c) {
       const std::size_t half = steps_ / 2;
-      ctl.emplace(Control{{}, {}, pid::detail::shape_of(*c), closed_loop::ErrorAccumulator(half, 0.02),
+      ctl.emplace(Control{{}, {}, linear_loop::shape_of(*c), closed_loop::ErrorAccumulator(half, 0.02),
                           closed_loop::InputAccumulator<1>(half, {0.0}), closed_loop::StepAccumulator(r_step == 0.0 ? 1.0 : r_step, spec_.settle_band)});
-      pid::detail::set_gains(ctl->gains, 0, *c, step_);
+      linear_loop::set_gains(ctl->gains, 0, *c, step_);
     }
     try {
       st.initialise(x);
@@ -609,7 +609,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
         if (ctl) {  // the law at this sample, held to the next: deviations from the initial output and the input's rest value
           if (k == 0) ctl->y0 = y[controller_->output];
           const double yv = y[controller_->output] - ctl->y0, e = r_step - yv;
-          u = pid::detail::control<double, 1>(ctl->shape, ctl->gains, ctl->state, r_step, yv, e, k == 0, step_);
+          u = linear_loop::control<double, 1>(ctl->shape, ctl->gains, ctl->state, r_step, yv, e, k == 0, step_);
           const closed_loop::SamplePosition<double> pos = closed_loop::sample_position(k, steps_ / 2);
           ctl->err.add(pos, t - start_, std::abs(e));
           ctl->inp.add(pos, {u});
@@ -634,12 +634,12 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     return run;
   }
 
-  pid::Controller controller(std::span<const double> x) const {
-    pid::Controller c;
+  linear_loop::Controller controller(std::span<const double> x) const {
+    linear_loop::Controller c;
     const std::size_t k = tuned_.size();
     c.kp = x[k], c.ki = x[k + 1], c.kd = spec_.controller == "pid" ? x[k + 2] : 0.0;
     c.N = spec_.N, c.b = spec_.b;
-    pid::set_actuator(c, spec_.u_max, spec_.rate_max, spec_.tt);
+    linear_loop::set_actuator(c, spec_.u_max, spec_.rate_max, spec_.tt);
     return c;
   }
 
@@ -657,7 +657,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     if (series)
       for (const auto& l : series_layout()) out.emplace_back(l.channels);
     TimeSeries* fit = series && target_ ? &out.back() : nullptr;
-    std::optional<pid::Controller> c;
+    std::optional<linear_loop::Controller> c;
     if (controller_) c = controller(x);
     Run a, b;
     try {
@@ -691,7 +691,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
       v.insert(v.end(), per.begin(), per.end());
     }
     if (controller_) {
-      for (double m : pid::step_metrics(a.loop, b.loop)) v.push_back(m);
+      for (double m : linear_loop::step_metrics(a.loop, b.loop)) v.push_back(m);
     }
     const double cost = closed_loop::compress_cost(v[cost_index_]);
     v[0] = cost;
@@ -728,7 +728,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
 std::unique_ptr<Problem> make_fmu(const std::vector<KeyValue>& kvs) {
   FmuSpec s;
   FmuSpec::table().set_all(s, kvs);
-  pid::check_tracking_time(s.tt, "problem fmu");
+  linear_loop::check_tracking_time(s.tt, "problem fmu");
   return std::make_unique<FmuProblem>(s);
 }
 

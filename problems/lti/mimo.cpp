@@ -27,9 +27,10 @@
 #include "problems/closed_loop/problem.hpp"
 #include "problems/closed_loop/series.hpp"
 #include "problems/closed_loop/time_grid.hpp"
-#include "problems/pid/loop.hpp"
-#include "problems/pid/loop_metrics.hpp"
-#include "problems/pid/loop_step.hpp"
+#include "problems/linear_loop/loop.hpp"
+#include "problems/linear_loop/loop_metrics.hpp"
+#include "problems/linear_loop/loop_step.hpp"
+#include "problems/linear_loop/rules.hpp"
 
 namespace gaintune::lti {
 namespace {
@@ -89,7 +90,7 @@ Ss siso(const Polynomial& num, const Polynomial& den) {
 /// The controller of a point.
 struct MimoController {
   bool full = false;
-  std::array<pid::Controller, 2> ch;  // diagonal, decoupled: the channel blocks
+  std::array<linear_loop::Controller, 2> ch;  // diagonal, decoupled: the channel blocks
   Mat2 W = Mat2::Identity(), Winv = Mat2::Identity();
   Mat2 Kp = Mat2::Zero(), Ki = Mat2::Zero();  // full
   double u_max = kInf, rate_max = kInf, tt = 0.0;
@@ -115,7 +116,7 @@ struct MimoController {
       if (Ki.isZero(0.0)) return {MatrixXd::Zero(0, 0), MatrixXd::Zero(0, 2), MatrixXd::Zero(2, 0), Kp};
       return {MatrixXd::Zero(2, 2), MatrixXd::Identity(2, 2), Ki, Kp};
     }
-    auto channel = [](const pid::Controller& c) {
+    auto channel = [](const linear_loop::Controller& c) {
       const double tf = c.filter_time();
       const bool d = c.kd > 0.0 && std::isfinite(tf) && tf > 0.0;
       const long n = (c.ki > 0.0 ? 1 : 0) + (d ? 1 : 0);
@@ -157,9 +158,9 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
     theta_ = time_scale(std::vector<cplx>(es.eigenvalues().begin(), es.eigenvalues().end()), plant.delay);
     grid_ = loop_grid(spec.dt, spec.horizon, theta_, plant.delay, "problem lti");
     ds_ = grid_.whole_steps(plant.delay, "problem lti: delay with dt");
-    if (ds_ > pid::SampledLoop::kMaxDelaySteps)
+    if (ds_ > linear_loop::SampledLoop::kMaxDelaySteps)
       throw InputError("problem lti: the delay is " + std::to_string(ds_) + " steps of dt, at most " +
-                       std::to_string(pid::SampledLoop::kMaxDelaySteps) + " allowed (raise dt)");
+                       std::to_string(linear_loop::SampledLoop::kMaxDelaySteps) + " allowed (raise dt)");
     // Exact ZOH of both inputs (Van Loan): exp([[A, B], [0, 0]] h).
     MatrixXd M = MatrixXd::Zero(n_ + 2, n_ + 2);
     M.topLeftCorner(n_, n_) = plant.A * grid_.dt();
@@ -193,20 +194,20 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
   std::string name() const override { return "lti:mimo=" + spec_.mimo + ",controller=" + spec_.controller; }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
-    pid::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v); });
+    linear_loop::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v); });
   }
-  std::vector<double> default_point() const override { return pid::reference_or_middle(*this); }
+  std::vector<double> default_point() const override { return linear_loop::reference_or_middle(*this); }
   /// The Ziegler-Nichols point, declared by the constructor.
   std::vector<NamedPoint> zn_points() const {
-    // Ziegler & Nichols (1942) on each channel's own loop, the other open (PI: 0.45 Ku, Tu / 1.2;
-    // PID: 0.6 Ku, Tu / 2, Tu / 8); full: those gains on the diagonals of Kp and Ki.
+    // Ziegler & Nichols (1942) on each channel's own loop, the other open (the frequency-response
+    // rule, linear_loop::ziegler_nichols_ultimate); full: those gains on the diagonals of Kp and Ki.
     if (!ultimate_[0].found || !ultimate_[1].found) return {};
     const bool pid = spec_.controller == "pid";
     std::vector<double> x;
     std::array<std::array<double, 3>, 2> g{};
     for (std::size_t i = 0; i < 2; ++i) {
-      const double ku = ultimate_[i].ku, tu = ultimate_[i].tu;
-      g[i] = pid ? std::array<double, 3>{0.6 * ku, 1.2 * ku / tu, 0.075 * ku * tu} : std::array<double, 3>{0.45 * ku, 0.54 * ku / tu, 0.0};
+      const linear_loop::RuleGains r = linear_loop::ziegler_nichols_ultimate(ultimate_[i].ku, ultimate_[i].tu, pid);
+      g[i] = {r.kp, r.ki, r.kd};
     }
     if (spec_.mimo == "full") x = {g[0][0], 0.0, 0.0, g[1][0], g[0][1], 0.0, 0.0, g[1][1]};
     else
@@ -352,11 +353,11 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
     c.W = W_, c.Winv = W_.inverse();
     const std::size_t per = spec_.controller == "pid" ? 3 : 2;
     for (std::size_t i = 0; i < 2; ++i) {
-      pid::Controller& k = c.ch[i];
+      linear_loop::Controller& k = c.ch[i];
       k.kp = x[i * per], k.ki = x[i * per + 1], k.kd = per == 3 ? x[i * per + 2] : 0.0;
       k.N = spec_.N, k.b = spec_.b;
       // The channel's tracking time by the single loop's rule (its limits act on u, below).
-      pid::set_actuator(k, spec_.u_max, spec_.rate_max, spec_.tt);
+      linear_loop::set_actuator(k, spec_.u_max, spec_.rate_max, spec_.tt);
     }
     return c;
   }
@@ -379,7 +380,7 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
 
   struct Frequency {
     double ms = 0.0, mt = 0.0, cs = 0.0, bandwidth = kInf;
-    pid::Margins m;  // the least of the two loops
+    linear_loop::Margins m;  // the least of the two loops
   };
   Frequency frequency(const MimoController& c, bool margins) const {
     Frequency f;
@@ -394,7 +395,7 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
       for (std::size_t j = 0; j < 3; ++j)
         if (v[j] > peak[j]) peak[j] = v[j], at[j] = k;
       if (margins && !std::isfinite(f.bandwidth) && k > 0 && prev_tmin >= t0 / std::sqrt(2.0) && p.t.second < t0 / std::sqrt(2.0))
-        f.bandwidth = pid::bisect_log([&](double w) { return parts_at(c, plant_response(w), w).t.second - t0 / std::sqrt(2.0); }, w_[k - 1], w_[k]);
+        f.bandwidth = linear_loop::bisect_log([&](double w) { return parts_at(c, plant_response(w), w).t.second - t0 / std::sqrt(2.0); }, w_[k - 1], w_[k]);
       prev_tmin = p.t.second;
     }
     for (std::size_t j = 0; j < (margins ? 3u : 1u); ++j) {
@@ -405,7 +406,7 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
           const Parts p = parts_at(c, plant_response(w), w);
           return j == 0 ? p.s.first : j == 1 ? p.t.first : p.cs.first;
         };
-        peak[j] = std::max(peak[j], pid::max_on_log(value, a, b).first);
+        peak[j] = std::max(peak[j], linear_loop::max_on_log(value, a, b).first);
       }
     }
     f.ms = std::max(peak[0], 1.0);  // S -> I as w -> inf (a strictly proper plant): its supremum is at least 1
@@ -416,9 +417,9 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
     f.m.pm = f.m.dm = f.m.gm = kInf;
     for (int i = 0; i < 2; ++i) {
       // Each input's loop through the single loop's analysis (a unit controller around l_i).
-      const pid::FrequencyAnalysis fa([&, i](double w) { return input_loop(c, i, w); }, w_.front(), w_.back(), w_.size(), 0, 1.0, 0);
-      pid::Margins m;
-      pid::Controller unit;
+      const linear_loop::FrequencyAnalysis fa([&, i](double w) { return input_loop(c, i, w); }, w_.front(), w_.back(), w_.size(), 0, 1.0, 0);
+      linear_loop::Margins m;
+      linear_loop::Controller unit;
       unit.kp = 1.0;
       fa.analyse(unit, &m);
       if (m.pm < f.m.pm) f.m.pm = m.pm, f.m.wc = m.wc;
@@ -459,10 +460,10 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
     const std::size_t steps = grid_.steps(), ws = grid_.second_half_start();
     const Eigen::Vector2d unit = Eigen::Vector2d::Unit(channel), zero = Eigen::Vector2d::Zero();
     const Eigen::Vector2d r = load ? zero : unit, dist = load ? unit : zero;
-    const pid::detail::LoopShape shape{};  // the PID law, unlimited: the actuator acts on u below
-    std::array<pid::detail::LoopGains<double>, 2> gains;
-    std::array<pid::detail::LoopState<double>, 2> state;
-    for (int i = 0; i < 2; ++i) pid::detail::set_gains(gains[static_cast<std::size_t>(i)], 0, c.ch[static_cast<std::size_t>(i)], h);
+    const linear_loop::LoopShape shape{};  // the PID law, unlimited: the actuator acts on u below
+    std::array<linear_loop::LoopGains<double>, 2> gains;
+    std::array<linear_loop::LoopState<double>, 2> state;
+    for (int i = 0; i < 2; ++i) linear_loop::set_gains(gains[static_cast<std::size_t>(i)], 0, c.ch[static_cast<std::size_t>(i)], h);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(n_);
     Eigen::Vector2d integral = Eigen::Vector2d::Zero(), u_prev = Eigen::Vector2d::Zero();
     std::vector<Eigen::Vector2d> line(std::max<std::size_t>(ds_, 1), Eigen::Vector2d::Zero());
@@ -487,7 +488,7 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
         Eigen::Vector2d w;
         for (int i = 0; i < 2; ++i) {
           const auto ui = static_cast<std::size_t>(i);
-          w[i] = pid::detail::control<double, 1>(shape, gains[ui], state[ui], r[i], y[i], e[i], k == 0, h);
+          w[i] = linear_loop::control<double, 1>(shape, gains[ui], state[ui], r[i], y[i], e[i], k == 0, h);
         }
         v = c.W * w;
       }

@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/parse.hpp"
-#include "problems/pid/loop.hpp"
+#include "problems/linear_loop/loop.hpp"
 
 namespace gaintune::lti {
 
@@ -249,7 +249,7 @@ Ultimate ultimate_point(const std::function<cplx(double)>& response, double w_lo
     const double w = w_lo * std::pow(w_hi / w_lo, static_cast<double>(i) / n);
     const cplx p = response(w);
     if ((p_prev.imag() < 0.0) != (p.imag() < 0.0) && p.real() + p_prev.real() < 0.0) {
-      const double wu = pid::bisect_log([&](double v) { return response(v).imag(); }, w_prev, w);
+      const double wu = linear_loop::bisect_log([&](double v) { return response(v).imag(); }, w_prev, w);
       return {true, 1.0 / std::abs(response(wu)), 2.0 * std::numbers::pi / wu};
     }
     w_prev = w, p_prev = p;

@@ -26,27 +26,28 @@
 #include "problems/lti/model.hpp"
 #include "problems/lti/mimo.hpp"
 #include "problems/lti/spec.hpp"
-#include "problems/pid/loop.hpp"
-#include "problems/pid/loop_metrics.hpp"
-#include "problems/pid/plant.hpp"
+#include "problems/linear_loop/loop.hpp"
+#include "problems/linear_loop/loop_metrics.hpp"
+#include "problems/linear_loop/plant.hpp"
+#include "problems/linear_loop/rules.hpp"
 
 namespace gaintune::lti {
 namespace {
 
 using closed_loop::TimeGrid;
-using pid::Controller;
+using linear_loop::Controller;
 
 /// The value of an unstable loop's peaks and responses (docs/lti.md, "Unstable loops").
 inline constexpr double kUnstableMetric = 1e6;
 
-/// A plant of the Astrom-Hagglund batch (the PID problem's families, problems/pid/plant.hpp) as
+/// A plant of the Astrom-Hagglund batch (the PID problem's families, problems/linear_loop/plant.hpp) as
 /// a transfer function: (1 + z s) e^(-sL) / prod (1 + tau_i s).
 TransferFunction batch_plant(const LtiSpec& s) {
   const std::vector<std::string> families{"fotd", "sotd", "lag", "fourpole", "rhpzero"};
-  pid::PlantSpec ps;
-  ps.family = static_cast<pid::Family>(std::find(families.begin(), families.end(), s.family) - families.begin());
+  linear_loop::PlantSpec ps;
+  ps.family = static_cast<linear_loop::Family>(std::find(families.begin(), families.end(), s.family) - families.begin());
   ps.T = s.T, ps.L = s.L, ps.n = s.n, ps.alpha = s.alpha;
-  const pid::Plant plant(ps);
+  const linear_loop::Plant plant(ps);
   TransferFunction tf;
   tf.den = {1.0};
   for (double tau : plant.lags()) tf.den = multiply(tf.den, {tau, 1.0});
@@ -64,9 +65,9 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
         tf_(file ? file->tf
             : spec.family != "none" ? batch_plant(spec)
                                     : make_transfer_function(spec.num, spec.den, spec.delay, "problem lti")) {
-    if (tf_.den.size() - 1 > pid::SampledLoop::kMaxStates)
+    if (tf_.den.size() - 1 > linear_loop::SampledLoop::kMaxStates)
       throw InputError("problem lti: den: a plant of order " + std::to_string(tf_.den.size() - 1) + "; at most " +
-                       std::to_string(pid::SampledLoop::kMaxStates));
+                       std::to_string(linear_loop::SampledLoop::kMaxStates));
     integrators_ = tf_.integrators();
     if (integrators_ < 0) throw InputError("problem lti: num: a zero at s = 0 (the loop could not remove a steady error); not supported");
     unstable_ = tf_.unstable_poles();
@@ -80,10 +81,10 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     if (sf_ && tf_.feedthrough() != 0.0)
       throw InputError("problem lti: controller=sf on a plant with direct feedthrough (D != 0) is not supported (give D = 0)");
     const StateSpace ss = sf_ ? file_ss_ : realise(tf_);
-    loop_ = std::make_unique<pid::SampledLoop>(
-        pid::discretise(ss.A, ss.B, ss.C, ss.D, grid_.dt(), grid_.whole_steps(tf_.delay, "problem lti: delay with dt")), grid_,
+    loop_ = std::make_unique<linear_loop::SampledLoop>(
+        linear_loop::discretise(ss.A, ss.B, ss.C, ss.D, grid_.dt(), grid_.whole_steps(tf_.delay, "problem lti: delay with dt")), grid_,
         "problem lti");
-    freq_ = std::make_unique<pid::FrequencyAnalysis>([this](double w) { return tf_.response(w); }, 1e-3 / theta_, 1e3 / theta_,
+    freq_ = std::make_unique<linear_loop::FrequencyAnalysis>([this](double w) { return tf_.response(w); }, 1e-3 / theta_, 1e3 / theta_,
                                                      static_cast<std::size_t>(spec.frequencies), integrators_, tf_.static_gain(),
                                                      unstable_, tf_.feedthrough());
     make_box();
@@ -93,24 +94,22 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
   std::string name() const override { return "lti:controller=" + spec_.controller; }
   void evaluate_point(std::span<const double> x, const PointRequest& request) const override {
     refuse_unoffered(request);
-    pid::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v); });
+    linear_loop::answer_point(x, request, [this](std::span<const double> p, std::vector<double>* v) { return score(p, v); });
   }
-  std::vector<double> default_point() const override { return pid::reference_or_middle(*this); }
+  std::vector<double> default_point() const override { return linear_loop::reference_or_middle(*this); }
   /// The Ziegler-Nichols point, declared by the constructor.
   std::vector<NamedPoint> zn_points() const {
     if (!ultimate_.found || unstable_ > 0 || general_) return {};
-    // Ziegler & Nichols (1942), the frequency-response rule: PI kp = 0.45 Ku, Ti = Tu / 1.2;
-    // PID kp = 0.6 Ku, Ti = Tu / 2, Td = Tu / 8.
-    const double ku = ultimate_.ku, tu = ultimate_.tu;
-    std::vector<double> x = pid_ ? std::vector<double>{0.6 * ku, 1.2 * ku / tu, 0.075 * ku * tu}
-                                 : std::vector<double>{0.45 * ku, 0.54 * ku / tu};
+    // Ziegler & Nichols (1942), the frequency-response rule from the ultimate point.
+    const linear_loop::RuleGains r = linear_loop::ziegler_nichols_ultimate(ultimate_.ku, ultimate_.tu, pid_);
+    std::vector<double> x = pid_ ? std::vector<double>{r.kp, r.ki, r.kd} : std::vector<double>{r.kp, r.ki};
     if (two_dof_) x.insert(x.end(), {1.0, 0.0});  // the rule's set-point weights: b = 1, c = 0
     if (!bounds().contains(x)) return {};
     return {{"zn", "Ziegler-Nichols frequency-response rule from the ultimate point (Ku, Tu)", x}};
   }
   std::vector<SeriesLayout> series_layout() const override {
-    return {{"setpoint", pid::SampledLoop::channels()},
-            {"load", pid::SampledLoop::channels()},
+    return {{"setpoint", linear_loop::SampledLoop::channels()},
+            {"load", linear_loop::SampledLoop::channels()},
             {"frequency", {"w", "mag_L_db", "zero_db", "phase_L_deg", "minus_180", "abs_S", "abs_T"}},
             {"nyquist", {"re_L", "im_L", "re_ms", "im_ms"}}};
   }
@@ -120,8 +119,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     return names;
   }
   PointReport report(std::span<const double> x, std::size_t every, bool with_series) const override {
-    closed_loop::SeriesRecorder sp_rec(pid::SampledLoop::channels(), every, grid_.steps());
-    closed_loop::SeriesRecorder load_rec(pid::SampledLoop::channels(), every, grid_.steps());
+    closed_loop::SeriesRecorder sp_rec(linear_loop::SampledLoop::channels(), every, grid_.steps());
+    closed_loop::SeriesRecorder load_rec(linear_loop::SampledLoop::channels(), every, grid_.steps());
     std::vector<double> values;
     std::string status;
     score(x, &values, &status, with_series ? &sp_rec : nullptr, with_series ? &load_rec : nullptr);
@@ -199,14 +198,14 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     };
   }
 
-  static const pid::MetricHelp& metric_help() {
-    static const pid::MetricHelp m = [] {
-      pid::MetricHelp h = {{"cost", "the objective (cost=...; a finite penalty when the loop is unstable, docs/lti.md)"}};
-      h.insert(h.end(), pid::frequency_metric_help().begin(), pid::frequency_metric_help().end());
+  static const linear_loop::MetricHelp& metric_help() {
+    static const linear_loop::MetricHelp m = [] {
+      linear_loop::MetricHelp h = {{"cost", "the objective (cost=...; a finite penalty when the loop is unstable, docs/lti.md)"}};
+      h.insert(h.end(), linear_loop::frequency_metric_help().begin(), linear_loop::frequency_metric_help().end());
       h.insert(h.end(), {{"rhp_poles", "closed-loop poles in the right half plane (Nyquist, the delay exact)"},
                          {"spectral_abscissa", "largest real part of the closed-loop poles (the delay by a Pade approximant), 1/s"},
                          {"damping_min", "least damping ratio -Re p / |p| of the closed-loop poles"}});
-      h.insert(h.end(), pid::step_metric_help().begin(), pid::step_metric_help().end());
+      h.insert(h.end(), linear_loop::step_metric_help().begin(), linear_loop::step_metric_help().end());
       return h;
     }();
     return m;
@@ -275,7 +274,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
   /// The loop broken at the plant input: L = K (sI - A)^-1 B (+ ki/s C (sI - A)^-1 B), as the
   /// "plant" of a frequency analysis under a unit controller, with the open loop's integrators
   /// (A's poles at 0, and the integrator's) and unstable poles.
-  std::unique_ptr<pid::FrequencyAnalysis> feedback_analysis(const Controller& c) const {
+  std::unique_ptr<linear_loop::FrequencyAnalysis> feedback_analysis(const Controller& c) const {
     const auto& A = file_ss_.A;
     const long n = A.rows();
     Eigen::RowVectorXcd K(n);
@@ -293,7 +292,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     const int m = zeros + (ki > 0.0 ? 1 : 0);
     const double w0 = 1e-6 / theta_;
     const double g0 = (std::pow(cplx(0.0, w0), m) * L(w0)).real();
-    return std::make_unique<pid::FrequencyAnalysis>(L, 1e-3 / theta_, 1e3 / theta_, static_cast<std::size_t>(spec_.frequencies), m,
+    return std::make_unique<linear_loop::FrequencyAnalysis>(L, 1e-3 / theta_, 1e3 / theta_, static_cast<std::size_t>(spec_.frequencies), m,
                                                     g0, unstable_);
   }
   Controller controller(std::span<const double> x) const {
@@ -330,7 +329,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     }
     c.kp = x[0], c.ki = x[1], c.kd = pid_ ? x[2] : 0.0;
     c.N = spec_.N, c.b = two_dof_ ? x[3] : spec_.b, c.c = two_dof_ ? x[4] : 0.0;
-    pid::set_actuator(c, spec_.u_max, spec_.rate_max, spec_.tt);
+    linear_loop::set_actuator(c, spec_.u_max, spec_.rate_max, spec_.tt);
     return c;
   }
   /// The closed-loop characteristic polynomial den_P den_C Q(sL) + num_P num_C Q(-sL) (Q the
@@ -366,8 +365,8 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
   /// What the frequency domain says of a point, before its responses are simulated.
   struct Analysis {
     Controller c;
-    pid::Robustness rob;
-    pid::Margins m;
+    linear_loop::Robustness rob;
+    linear_loop::Margins m;
     double abscissa = 0.0, damping = 0.0;  // with metrics only
     double target = 1.0;                   // the set-point response's final value
   };
@@ -389,13 +388,13 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
   }
   /// The cost and (with `values`) every metric from the analysis and the responses it needed
   /// (none for an unstable loop: its metrics are the documented penalties).
-  double finish(const Analysis& a, const pid::SampledLoop::Result* sp_run, const pid::SampledLoop::Result* load_run,
+  double finish(const Analysis& a, const linear_loop::SampledLoop::Result* sp_run, const linear_loop::SampledLoop::Result* load_run,
                 std::vector<double>* values, std::string* status) const {
-    const pid::Robustness& rob = a.rob;
-    const pid::Margins& m = a.m;
-    const pid::SampledLoop::Result none{};
-    const pid::SampledLoop::Result& sp = sp_run ? *sp_run : none;
-    const pid::SampledLoop::Result& load = load_run ? *load_run : none;
+    const linear_loop::Robustness& rob = a.rob;
+    const linear_loop::Margins& m = a.m;
+    const linear_loop::SampledLoop::Result none{};
+    const linear_loop::SampledLoop::Result& sp = sp_run ? *sp_run : none;
+    const linear_loop::SampledLoop::Result& load = load_run ? *load_run : none;
     double cost = 0.0;
     if (!rob.stable()) {
       // Less unstable is cheaper: 1e6 + 1e4 s/(1 + s), s = the spectral abscissa x Theta (> 0).
@@ -404,7 +403,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     } else {
       // The cost's own response only: the same cost whether or not the metrics (and so the
       // other response) are wanted.
-      const pid::SampledLoop::Result& run = spec_.cost == "iae_load" ? load : sp;
+      const linear_loop::SampledLoop::Result& run = spec_.cost == "iae_load" ? load : sp;
       if (run.diverged)
         cost = closed_loop::failure_cost(run.t_fail, grid_.horizon());
       else
@@ -421,9 +420,9 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
                  p, p, p, p, p, p, p, p};
     } else if (values) {
       *values = {cost};
-      for (double v : pid::frequency_metrics(rob.ms, m)) values->push_back(v);
+      for (double v : linear_loop::frequency_metrics(rob.ms, m)) values->push_back(v);
       values->insert(values->end(), {static_cast<double>(rob.rhp_poles), a.abscissa, a.damping});
-      for (double v : pid::step_metrics(sp, load)) values->push_back(v);
+      for (double v : linear_loop::step_metrics(sp, load)) values->push_back(v);
     }
     return cost;
   }
@@ -441,7 +440,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     const Analysis a = analyse(x, values != nullptr);
     if (!a.rob.stable()) return finish(a, nullptr, nullptr, values, status);
     const Needs want = needs(values != nullptr);
-    pid::SampledLoop::Result sp, load;
+    linear_loop::SampledLoop::Result sp, load;
     if (want.setpoint && want.load) std::tie(sp, load) = loop_->setpoint_and_load(a.c, sp_rec, load_rec, a.target, spec_.settle_band);
     else if (want.setpoint) sp = loop_->setpoint(a.c, sp_rec, a.target, spec_.settle_band);
     else load = loop_->load(a.c, load_rec);
@@ -450,7 +449,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
 
  public:
   /// The batch: every column's frequency analysis (in parallel), the stable loops' responses in
-  /// SIMD lanes (pid::SampledLoop::run_batch), then the costs and metrics: the values of
+  /// SIMD lanes (linear_loop::SampledLoop::run_batch), then the costs and metrics: the values of
   /// evaluate_point column by column, bit for bit.
   void evaluate_batch(const BatchRequest& request) const override {
     const std::size_t n = request.size();
@@ -473,7 +472,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     });
     // The stable loops' responses: job j of column i (set-point first).
     const Needs want = needs(metrics);
-    std::vector<pid::SampledLoop::Job> jobs;
+    std::vector<linear_loop::SampledLoop::Job> jobs;
     std::vector<std::array<long, 2>> job_of(n, {-1, -1});
     for (std::size_t i = 0; i < n; ++i) {
       if (!analysed[i] || !analysed[i]->rob.stable()) continue;
@@ -481,7 +480,7 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
       if (want.setpoint) job_of[i][0] = static_cast<long>(jobs.size()), jobs.push_back({&a.c, 1.0, 0.0, a.target});
       if (want.load) job_of[i][1] = static_cast<long>(jobs.size()), jobs.push_back({&a.c, 0.0, 1.0, 1.0});
     }
-    std::vector<pid::SampledLoop::Result> runs(jobs.size());
+    std::vector<linear_loop::SampledLoop::Result> runs(jobs.size());
     std::vector<unsigned char> ran(jobs.size());
     loop_->run_batch(jobs, runs, ran, request.control, closed_loop::simd_path(), spec_.settle_band);
     parallel_for_by_index(static_cast<long>(n), request.control.threads, [&](long li) {
@@ -512,15 +511,15 @@ class LtiProblem final : public closed_loop::ClosedLoopProblem {
     return u;
   }
   TimeGrid grid_;
-  std::unique_ptr<pid::SampledLoop> loop_;
-  std::unique_ptr<pid::FrequencyAnalysis> freq_;
+  std::unique_ptr<linear_loop::SampledLoop> loop_;
+  std::unique_ptr<linear_loop::FrequencyAnalysis> freq_;
   Ultimate ultimate_;
 };
 
 std::unique_ptr<Problem> make_lti(const std::vector<KeyValue>& kvs) {
   LtiSpec s;
   LtiSpec::table().set_all(s, kvs);
-  pid::check_tracking_time(s.tt, "problem lti");
+  linear_loop::check_tracking_time(s.tt, "problem lti");
   if (!s.plant.empty()) {
     const PlantFile file = load_plant_file(s.plant, "problem lti");
     if (file.is_mimo) return make_mimo(s, file.mimo);

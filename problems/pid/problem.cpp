@@ -10,9 +10,11 @@
 #include "core/parallel.hpp"
 #include "problems/closed_loop/penalty.hpp"
 #include "problems/closed_loop/simd.hpp"
-#include "problems/pid/loop_metrics.hpp"
+#include "problems/linear_loop/loop_metrics.hpp"
 
 namespace gaintune::pid {
+
+using namespace linear_loop;  // the layer this problem is built of
 
 PidProblem::PidProblem(const PidSpec& spec) : spec_(spec), plant_(spec.plant) {
   if (!(spec.ms_max > 1.0) || !(spec.ms_max <= 10.0))

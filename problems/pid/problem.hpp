@@ -11,11 +11,23 @@
 
 #include "problems/closed_loop/problem.hpp"
 #include "problems/closed_loop/time_grid.hpp"
-#include "problems/pid/loop.hpp"
-#include "problems/pid/plant.hpp"
-#include "problems/pid/rules.hpp"
+#include "problems/linear_loop/loop.hpp"
+#include "problems/linear_loop/plant.hpp"
+#include "problems/linear_loop/rules.hpp"
 
 namespace gaintune::pid {
+
+// MIGO's problem on the Åström–Hägglund batch: named plants (PlantSpec, Family) of the
+// linear-loop layer under its PI/PID controller (docs/pid.md).
+using linear_loop::Controller;
+using linear_loop::Family;
+using linear_loop::FrequencyAnalysis;
+using linear_loop::Fotd;
+using linear_loop::Plant;
+using linear_loop::PlantSpec;
+using linear_loop::Robustness;
+using linear_loop::RuleGains;
+using linear_loop::SampledLoop;
 
 struct PidSpec {
   PlantSpec plant;

@@ -1,4 +1,4 @@
-#include "problems/pid/plant.hpp"
+#include "problems/linear_loop/plant.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "core/error.hpp"
 #include "core/parse.hpp"
 
-namespace gaintune::pid {
+namespace gaintune::linear_loop {
 
 std::string to_string(Family f) {
   switch (f) {
@@ -147,4 +147,4 @@ Plant::HalfRule Plant::half_rule(int order) const {
   return r;
 }
 
-}  // namespace gaintune::pid
+}  // namespace gaintune::linear_loop

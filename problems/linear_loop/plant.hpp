@@ -16,7 +16,7 @@
 
 #include <Eigen/Core>
 
-namespace gaintune::pid {
+namespace gaintune::linear_loop {
 
 enum class Family { fotd, sotd, lag, fourpole, rhpzero };
 std::string to_string(Family f);
@@ -85,4 +85,4 @@ DiscretePlant discretise(const Plant& plant, double h, std::size_t delay_steps);
 DiscretePlant discretise(const Eigen::MatrixXd& A, const Eigen::VectorXd& B, const Eigen::RowVectorXd& C, double D, double h,
                          std::size_t delay_steps);
 
-}  // namespace gaintune::pid
+}  // namespace gaintune::linear_loop

@@ -10,9 +10,9 @@
 
 #include "problems/closed_loop/lanes.hpp"
 #include "problems/closed_loop/metrics.hpp"
-#include "problems/pid/loop.hpp"
+#include "problems/linear_loop/loop.hpp"
 
-namespace gaintune::pid::detail {
+namespace gaintune::linear_loop {
 
 using closed_loop::MaskOf;
 
@@ -189,4 +189,4 @@ inline LoopAccumulators<double> fresh_accumulators(std::size_t window_start, dou
           closed_loop::StepAccumulator(r == 0.0 ? 1.0 : target, band)};
 }
 
-}  // namespace gaintune::pid::detail
+}  // namespace gaintune::linear_loop

@@ -1,7 +1,11 @@
 #pragma once
-// The PID loop of the benchmark problem: the controller (parallel form with a derivative
-// filter and set-point weighting), its frequency response, the robustness analysis (Ms and
-// closed-loop stability by the Nyquist criterion) and the sampled closed-loop simulation.
+// The linear-loop layer (docs/lti.md, docs/pid.md), shared by the pid:, lti: and fmu: problems:
+// the controller blocks (parallel PID with a derivative filter and set-point weighting, the
+// actuator's limits, the channel's law and state: LoopShape, LoopGains, LoopState, control),
+// the frequency response and robustness analysis (Ms, closed-loop stability by the Nyquist
+// criterion), and the sampled closed-loop simulation (SampledLoop, its lanes in loop_batch.cpp).
+// plant.hpp holds the plant families of the Åström–Hägglund batch, rules.hpp the tuning rules,
+// loop_metrics.hpp the loop metrics; loop_step.hpp the per-sample steps every loop runs.
 #include <boost/math/tools/minima.hpp>
 
 #include <algorithm>
@@ -20,9 +24,9 @@
 #include "problems/closed_loop/simd.hpp"
 #include "problems/closed_loop/series.hpp"
 #include "problems/closed_loop/time_grid.hpp"
-#include "problems/pid/plant.hpp"
+#include "problems/linear_loop/plant.hpp"
 
-namespace gaintune::pid {
+namespace gaintune::linear_loop {
 
 /// u = kp (b r - y) + ki/s (r - y) - kd s / (1 + s Tf) y, Tf = Td / N with Td = kd / kp
 /// (derivative on the measurement, c = 0). kp = 0 leaves no derivative action (Tf -> inf).
@@ -146,7 +150,6 @@ class FrequencyAnalysis {
   std::vector<std::complex<double>> p_;
 };
 
-namespace detail {
 /// The sampled plant: x(k+1) = Phi x(k) + Gamma v(k - delay), y = C x + D v(k - delay).
 struct SampledPlant {
   static constexpr std::size_t kMaxStates = 8;
@@ -155,13 +158,12 @@ struct SampledPlant {
   std::array<double, kMaxStates> gamma{}, c{};
   double d = 0.0;
 };
-}  // namespace detail
 
 /// The sampled loop: exact ZOH plant with the delay as a sample shift, the controller
 /// discretised as in Åström & Hägglund (forward integral, backward-difference filter).
 class SampledLoop {
  public:
-  static constexpr std::size_t kMaxStates = detail::SampledPlant::kMaxStates;
+  static constexpr std::size_t kMaxStates = SampledPlant::kMaxStates;
   static constexpr std::size_t kMaxDelaySteps = 8192;
   SampledLoop(const Plant& plant, const closed_loop::TimeGrid& grid);
   /// Any discretised plant (at most kMaxStates states, kMaxDelaySteps of delay; with direct
@@ -214,7 +216,7 @@ class SampledLoop {
   void run_states(const Controller& c, const std::array<Input, M>& in, std::array<Result, M>& out, double band) const;
   void set_plant(const DiscretePlant& d, const std::string& what);
   const closed_loop::TimeGrid* grid_;
-  detail::SampledPlant p_;
+  SampledPlant p_;
 };
 
-}  // namespace gaintune::pid
+}  // namespace gaintune::linear_loop

@@ -1,4 +1,4 @@
-#include "problems/pid/loop_metrics.hpp"
+#include "problems/linear_loop/loop_metrics.hpp"
 
 #include <cmath>
 #include <limits>
@@ -7,7 +7,7 @@
 #include "core/error.hpp"
 #include "core/parse.hpp"
 
-namespace gaintune::pid {
+namespace gaintune::linear_loop {
 
 const MetricHelp& frequency_metric_help() {
   static const MetricHelp m = {
@@ -73,4 +73,4 @@ void set_actuator(Controller& c, double u_max, double rate_max, double tt) {
   }
 }
 
-}  // namespace gaintune::pid
+}  // namespace gaintune::linear_loop

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "problems/closed_loop/lockstep.hpp"
-#include "problems/pid/loop.hpp"
-#include "problems/pid/loop_step.hpp"
+#include "problems/linear_loop/loop.hpp"
+#include "problems/linear_loop/loop_step.hpp"
 
-namespace gaintune::pid {
+namespace gaintune::linear_loop {
 namespace {
 
 using closed_loop::LaneBits;
@@ -23,7 +23,7 @@ class LoopKernel {
   static constexpr int width = W;
   using T = closed_loop::LaneNumber<W>;
 
-  LoopKernel(const detail::SampledPlant& plant, const closed_loop::TimeGrid& grid, const detail::LoopShape& shape,
+  LoopKernel(const SampledPlant& plant, const closed_loop::TimeGrid& grid, const LoopShape& shape,
              std::span<const SampledLoop::Job> jobs, std::span<SampledLoop::Result> out, std::span<unsigned char> done, double band)
       : p_(plant), g_(grid), shape_(shape), jobs_(jobs), out_(out), done_(done), band_(band),
         acc_{closed_loop::BasicErrorAccumulator<T>(grid.second_half_start(), 0.02),
@@ -34,11 +34,11 @@ class LoopKernel {
     using closed_loop::set_lane;
     const SampledLoop::Job& job = jobs_[i];
     job_[lane] = i, k_[lane] = 0, head_[lane] = 0, diverged_[lane] = false;
-    detail::set_gains(gains_, lane, *job.controller, g_.dt());
+    set_gains(gains_, lane, *job.controller, g_.dt());
     for (std::size_t j = 0; j < N; ++j) set_lane(s_.x[j], lane, 0.0);
     for (std::size_t j = 0; j < 2; ++j) set_lane(s_.xc[j], lane, 0.0);
     set_lane(s_.integral, lane, 0.0), set_lane(s_.deriv, lane, 0.0), set_lane(s_.y_prev, lane, 0.0), set_lane(s_.u_prev, lane, 0.0);
-    const detail::LoopAccumulators<double> fresh = detail::fresh_accumulators(g_.second_half_start(), job.r, job.target, band_);
+    const LoopAccumulators<double> fresh = fresh_accumulators(g_.second_half_start(), job.r, job.target, band_);
     acc_.err.set_lane(lane, fresh.err), acc_.inp.set_lane(lane, fresh.inp), acc_.step.set_lane(lane, fresh.step);
     set_lane(r_, lane, job.r), set_lane(dist_, lane, job.dist);
     std::fill_n(line_.begin() + static_cast<long>(static_cast<std::size_t>(lane) * p_.delay), p_.delay, 0.0);
@@ -75,8 +75,8 @@ class LoopKernel {
     if (delay)
       for (int l = 0; l < W; ++l) set_lane(v_old, l, line_[static_cast<std::size_t>(l) * delay + head_[l]]);
     const T y = delay == 0 && p_.d != 0.0
-                    ? detail::feedthrough_output<T, N>(shape_, gains_, s_, p_.d, r_, detail::plant_output<T, N>(p_, s_, dist_), first, h)
-                    : detail::plant_output<T, N>(p_, s_, v_old);
+                    ? feedthrough_output<T, N>(shape_, gains_, s_, p_.d, r_, plant_output<T, N>(p_, s_, dist_), first, h)
+                    : plant_output<T, N>(p_, s_, v_old);
     // Divergence (or NaN) ends a lane's run before this sample enters its metrics, as in the
     // scalar loop: its results are taken now.
     LaneBits ended = busy & ~closed_loop::bits(closed_loop::abs_of(y) <= 1e6);
@@ -90,7 +90,7 @@ class LoopKernel {
       diverged_[l] = true;
     }
     const T e = r_ - y;
-    const T u = detail::control<T, N>(shape_, gains_, s_, r_, y, e, first, h);
+    const T u = control<T, N>(shape_, gains_, s_, r_, y, e, first, h);
     acc_.err.add(pos, t, closed_loop::abs_of(e));
     acc_.inp.add(pos, {u});
     acc_.step.add(t, y);
@@ -104,7 +104,7 @@ class LoopKernel {
         head_[l] = head_[l] + 1 == delay ? 0 : head_[l] + 1;
       }
     }
-    detail::plant_advance<T, N>(p_, s_, v);
+    plant_advance<T, N>(p_, s_, v);
     for (int l = 0; l < W; ++l) {
       if (!(busy >> l & 1u) || (ended >> l & 1u)) continue;
       if (++k_[l] > g_.steps()) ended |= 1u << l;
@@ -124,16 +124,16 @@ class LoopKernel {
   }
 
  private:
-  const detail::SampledPlant& p_;
+  const SampledPlant& p_;
   const closed_loop::TimeGrid& g_;
-  detail::LoopShape shape_;
+  LoopShape shape_;
   std::span<const SampledLoop::Job> jobs_;
   std::span<SampledLoop::Result> out_;
   std::span<unsigned char> done_;
   double band_;
-  detail::LoopGains<T> gains_;
-  detail::LoopState<T> s_;
-  detail::LoopAccumulators<T> acc_;
+  LoopGains<T> gains_;
+  LoopState<T> s_;
+  LoopAccumulators<T> acc_;
   T r_ = 0.0, dist_ = 0.0;
   std::vector<double> line_;  // lane l's delay line at [l delay, (l + 1) delay)
   std::array<std::size_t, W> job_{}, k_{}, head_{};
@@ -141,7 +141,7 @@ class LoopKernel {
 };
 
 template <std::size_t N>
-void run_lanes(const detail::SampledPlant& plant, const closed_loop::TimeGrid& grid, const detail::LoopShape& shape,
+void run_lanes(const SampledPlant& plant, const closed_loop::TimeGrid& grid, const LoopShape& shape,
                 std::span<const SampledLoop::Job> jobs, std::span<SampledLoop::Result> out, std::span<unsigned char> done,
                 const BatchControl& control, closed_loop::SimdPath path, double band) {
   closed_loop::lockstep_batch(path, jobs.size(), control,
@@ -155,9 +155,9 @@ void SampledLoop::run_batch(std::span<const Job> jobs, std::span<Result> out, st
   if (out.size() < jobs.size() || done.size() < jobs.size()) throw std::logic_error("SampledLoop::run_batch: result spans too small");
   std::fill_n(done.begin(), jobs.size(), static_cast<unsigned char>(0));
   if (jobs.empty()) return;
-  const detail::LoopShape shape = detail::shape_of(*jobs[0].controller);
+  const LoopShape shape = shape_of(*jobs[0].controller);
   for (const Job& j : jobs)
-    if (!(detail::shape_of(*j.controller) == shape)) throw std::logic_error("SampledLoop::run_batch: controllers of different forms");
+    if (!(shape_of(*j.controller) == shape)) throw std::logic_error("SampledLoop::run_batch: controllers of different forms");
   switch (p_.n) {
     case 1: return run_lanes<1>(p_, *grid_, shape, jobs, out, done, control, path, band);
     case 2: return run_lanes<2>(p_, *grid_, shape, jobs, out, done, control, path, band);
@@ -170,4 +170,4 @@ void SampledLoop::run_batch(std::span<const Job> jobs, std::span<Result> out, st
   }
 }
 
-}  // namespace gaintune::pid
+}  // namespace gaintune::linear_loop

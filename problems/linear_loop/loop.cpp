@@ -1,4 +1,4 @@
-#include "problems/pid/loop.hpp"
+#include "problems/linear_loop/loop.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,9 @@
 
 #include "core/error.hpp"
 #include "problems/closed_loop/time_grid.hpp"
-#include "problems/pid/loop_step.hpp"
+#include "problems/linear_loop/loop_step.hpp"
 
-namespace gaintune::pid {
+namespace gaintune::linear_loop {
 
 using cplx = std::complex<double>;
 
@@ -326,19 +326,19 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
   const double h = g.dt();
   const std::size_t steps = g.steps(), delay = p_.delay;
   const bool through = delay == 0 && p_.d != 0.0;  // direct feedthrough: an algebraic loop per step
-  const detail::LoopShape shape = detail::shape_of(c);
-  detail::LoopGains<double> gains;
-  detail::set_gains(gains, 0, c, h);
+  const LoopShape shape = shape_of(c);
+  LoopGains<double> gains;
+  set_gains(gains, 0, c, h);
   struct Chain {
-    explicit Chain(const detail::LoopAccumulators<double>& a) : acc(a) {}
-    detail::LoopState<double> s;
-    detail::LoopAccumulators<double> acc;
+    explicit Chain(const LoopAccumulators<double>& a) : acc(a) {}
+    LoopState<double> s;
+    LoopAccumulators<double> acc;
     std::array<double, kMaxDelaySteps + 1> line;  // v(k - delay) .. v(k - 1): the delay line (its first `delay` entries)
     bool alive = true;
   };
   std::array<std::optional<Chain>, M> chains;  // (the delay lines are not cleared beyond their `delay` entries)
   for (std::size_t m = 0; m < M; ++m) {
-    chains[m].emplace(detail::fresh_accumulators(g.second_half_start(), in[m].r, in[m].target, band));
+    chains[m].emplace(fresh_accumulators(g.second_half_start(), in[m].r, in[m].target, band));
     std::fill_n(chains[m]->line.begin(), delay, 0.0);
     out[m] = Result{};
   }
@@ -350,9 +350,9 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
       Chain& ch = *chains[m];
       if (!ch.alive) continue;
       const double r = in[m].r, dist = in[m].dist;
-      const double y = through ? detail::feedthrough_output<double, N>(shape, gains, ch.s, p_.d, r, detail::plant_output<double, N>(p_, ch.s, dist),
+      const double y = through ? feedthrough_output<double, N>(shape, gains, ch.s, p_.d, r, plant_output<double, N>(p_, ch.s, dist),
                                                                        k == 0, h)
-                               : detail::plant_output<double, N>(p_, ch.s, delay ? ch.line[head] : 0.0);
+                               : plant_output<double, N>(p_, ch.s, delay ? ch.line[head] : 0.0);
       if (!(std::abs(y) <= 1e6)) {  // divergence (or NaN): the finite penalty of the layer
         out[m].diverged = true;
         out[m].t_fail = t;
@@ -361,7 +361,7 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
         continue;
       }
       const double e = r - y;
-      const double u = detail::control<double, N>(shape, gains, ch.s, r, y, e, k == 0, h);
+      const double u = control<double, N>(shape, gains, ch.s, r, y, e, k == 0, h);
       ch.acc.err.add(pos, t, std::abs(e));
       ch.acc.inp.add(pos, {u});
       ch.acc.step.add(t, y);
@@ -371,7 +371,7 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
       }
       double v = u + dist;  // the load enters at the process input
       if (delay) std::swap(v, ch.line[head]);
-      detail::plant_advance<double, N>(p_, ch.s, v);
+      plant_advance<double, N>(p_, ch.s, v);
     }
     if (delay) head = head + 1 == delay ? 0 : head + 1;
   }
@@ -382,4 +382,4 @@ void SampledLoop::run_states(const Controller& c, const std::array<Input, M>& in
   }
 }
 
-}  // namespace gaintune::pid
+}  // namespace gaintune::linear_loop

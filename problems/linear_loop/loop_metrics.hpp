@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "problems/closed_loop/problem.hpp"
-#include "problems/pid/loop.hpp"
+#include "problems/linear_loop/loop.hpp"
 
-namespace gaintune::pid {
+namespace gaintune::linear_loop {
 
 using MetricHelp = std::vector<std::pair<std::string, std::string>>;
 
@@ -48,4 +48,4 @@ void set_actuator(Controller& c, double u_max, double rate_max, double tt);
 /// would silently mean auto.
 void check_tracking_time(double tt, const std::string& what);
 
-}  // namespace gaintune::pid
+}  // namespace gaintune::linear_loop

@@ -1,8 +1,8 @@
-#include "problems/pid/rules.hpp"
+#include "problems/linear_loop/rules.hpp"
 
 #include <algorithm>
 
-namespace gaintune::pid {
+namespace gaintune::linear_loop {
 
 RuleGains ziegler_nichols(const Fotd& m, bool pid) {
   const double a = m.K * m.L / m.T;  // the tangent's intercept
@@ -12,6 +12,11 @@ RuleGains ziegler_nichols(const Fotd& m, bool pid) {
   }
   const double kp = 1.2 / a;
   return {kp, kp / (2.0 * m.L), kp * 0.5 * m.L};
+}
+
+RuleGains ziegler_nichols_ultimate(double ku, double tu, bool pid) {
+  if (!pid) return {0.45 * ku, 0.54 * ku / tu, 0.0};
+  return {0.6 * ku, 1.2 * ku / tu, 0.075 * ku * tu};
 }
 
 RuleGains amigo(const Fotd& m, bool pid) {
@@ -37,4 +42,4 @@ RuleGains simc(const Plant::HalfRule& m, bool pid) {
   return {kc * (1.0 + td / ti), kc / ti, kc * td};
 }
 
-}  // namespace gaintune::pid
+}  // namespace gaintune::linear_loop
