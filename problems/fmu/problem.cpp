@@ -547,12 +547,8 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
 
   /// The controller's law and metrics during a run (the linear loop's PID, sampled at the step).
   struct Control {
-    linear_loop::LoopGains<double> gains;
-    linear_loop::LoopState<double> state;
-    linear_loop::LoopShape shape;
-    closed_loop::ErrorAccumulator err;
-    closed_loop::InputAccumulator<1> inp;
-    closed_loop::StepAccumulator step;
+    linear_loop::Channel channel;
+    linear_loop::LoopAccumulators<double> acc;
     double y0 = 0.0;
   };
 
@@ -590,9 +586,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
     std::optional<Control> ctl;
     if (c) {
       const std::size_t half = steps_ / 2;
-      ctl.emplace(Control{{}, {}, linear_loop::shape_of(*c), closed_loop::ErrorAccumulator(half, 0.02),
-                          closed_loop::InputAccumulator<1>(half, {0.0}), closed_loop::StepAccumulator(r_step == 0.0 ? 1.0 : r_step, spec_.settle_band)});
-      linear_loop::set_gains(ctl->gains, 0, *c, step_);
+      ctl.emplace(Control{linear_loop::Channel(*c, step_), linear_loop::fresh_accumulators(half, r_step, r_step, spec_.settle_band)});
     }
     try {
       st.initialise(x);
@@ -609,11 +603,11 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
         if (ctl) {  // the law at this sample, held to the next: deviations from the initial output and the input's rest value
           if (k == 0) ctl->y0 = y[controller_->output];
           const double yv = y[controller_->output] - ctl->y0, e = r_step - yv;
-          u = linear_loop::control<double, 1>(ctl->shape, ctl->gains, ctl->state, r_step, yv, e, k == 0, step_);
+          u = ctl->channel.step(r_step, yv, e, k == 0, step_);
           const closed_loop::SamplePosition<double> pos = closed_loop::sample_position(k, steps_ / 2);
-          ctl->err.add(pos, t - start_, std::abs(e));
-          ctl->inp.add(pos, {u});
-          ctl->step.add(t - start_, yv);
+          ctl->acc.err.add(pos, t - start_, std::abs(e));
+          ctl->acc.inp.add(pos, {u});
+          ctl->acc.step.add(t - start_, yv);
           const double in_value = controller_->u0 + u + d_step;
           st.call("fmi2SetReal", st.L.set_real, st.comp, &controller_->input, 1, &in_value);
         }
@@ -627,7 +621,7 @@ class FmuProblem final : public closed_loop::ClosedLoopProblem {
         y_prev = y;
         if (k < steps_) st.advance(start_ + static_cast<double>(k + 1) * step_);
       }
-      if (ctl) run.loop.error = ctl->err.finish(step_, false), run.loop.input = ctl->inp.finish(step_), run.loop.step = ctl->step.finish(step_, false);
+      if (ctl) run.loop.error = ctl->acc.err.finish(step_, false), run.loop.input = ctl->acc.inp.finish(step_), run.loop.step = ctl->acc.step.finish(step_, false);
     } catch (FmuFailure& f) {
       run.failure = std::move(f);
     }

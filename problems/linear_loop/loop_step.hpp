@@ -189,4 +189,23 @@ inline LoopAccumulators<double> fresh_accumulators(std::size_t window_start, dou
           closed_loop::StepAccumulator(r == 0.0 ? 1.0 : target, band)};
 }
 
+/// One controller channel at run time — its law and actuator (shape, gains, state) — as the
+/// loops around other plants step it: the FMU's loop (with the channel's metrics) and each
+/// channel of the 2 x 2 loop (its law only: the actuator acts on the input vector there). The
+/// same functions as the sampled loop's responses and lanes, so a law has the same bits in
+/// every loop.
+struct Channel {
+  Channel() = default;
+  Channel(const Controller& c, double h) : shape(shape_of(c)) { set_gains(gains, 0, c, h); }
+  /// u(k) for set-point r, output y and error e (`first`: k = 0); the state advances. N: the
+  /// plant states a state-feedback law reads (1 for a law on the output alone).
+  template <std::size_t N = 1>
+  double step(double r, double y, double e, bool first, double h) {
+    return control<double, N>(shape, gains, state, r, y, e, first, h);
+  }
+  LoopShape shape;
+  LoopGains<double> gains;
+  LoopState<double> state;
+};
+
 }  // namespace gaintune::linear_loop

@@ -454,16 +454,18 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
   }
 
   /// The sampled loop: a set-point step on output `channel` (load = false) or a load step at
-  /// input `channel`; the blocks are the single loop's time step (pid/loop_step.hpp) per channel.
+  /// input `channel`; each channel's law is the linear-loop layer's (linear_loop::Channel, unlimited:
+  /// the actuator acts on the input vector below).
   MimoRun simulate(const MimoController& c, int channel, bool load, closed_loop::SeriesRecorder* rec, double target) const {
     const double h = grid_.dt();
     const std::size_t steps = grid_.steps(), ws = grid_.second_half_start();
     const Eigen::Vector2d unit = Eigen::Vector2d::Unit(channel), zero = Eigen::Vector2d::Zero();
     const Eigen::Vector2d r = load ? zero : unit, dist = load ? unit : zero;
-    const linear_loop::LoopShape shape{};  // the PID law, unlimited: the actuator acts on u below
-    std::array<linear_loop::LoopGains<double>, 2> gains;
-    std::array<linear_loop::LoopState<double>, 2> state;
-    for (int i = 0; i < 2; ++i) linear_loop::set_gains(gains[static_cast<std::size_t>(i)], 0, c.ch[static_cast<std::size_t>(i)], h);
+    std::array<linear_loop::Channel, 2> law;
+    for (std::size_t i = 0; i < 2; ++i) {
+      law[i] = linear_loop::Channel(c.ch[i], h);
+      law[i].shape = linear_loop::LoopShape{};  // the PID law, unlimited: the actuator acts on u below
+    }
     Eigen::VectorXd x = Eigen::VectorXd::Zero(n_);
     Eigen::Vector2d integral = Eigen::Vector2d::Zero(), u_prev = Eigen::Vector2d::Zero();
     std::vector<Eigen::Vector2d> line(std::max<std::size_t>(ds_, 1), Eigen::Vector2d::Zero());
@@ -488,7 +490,7 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
         Eigen::Vector2d w;
         for (int i = 0; i < 2; ++i) {
           const auto ui = static_cast<std::size_t>(i);
-          w[i] = linear_loop::control<double, 1>(shape, gains[ui], state[ui], r[i], y[i], e[i], k == 0, h);
+          w[i] = law[ui].step(r[i], y[i], e[i], k == 0, h);
         }
         v = c.W * w;
       }
@@ -502,7 +504,7 @@ class MimoProblem final : public closed_loop::ClosedLoopProblem {
         } else {
           const Eigen::Vector2d back = c.Winv * (u - v);  // in the channels' coordinates
           for (std::size_t i = 0; i < 2; ++i)
-            if (c.ch[i].tt > 0.0) state[i].integral += h / c.ch[i].tt * back[static_cast<long>(i)];
+            if (c.ch[i].tt > 0.0) law[i].state.integral += h / c.ch[i].tt * back[static_cast<long>(i)];
         }
       }
       err.add(k, t, std::abs(e[0]) + std::abs(e[1]));
