@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "core/error.hpp"
@@ -19,6 +20,22 @@ std::string to_string(Family f) {
     case Family::rhpzero: return "rhpzero";
   }
   return "?";
+}
+
+const std::vector<std::string>& family_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (Family f : {Family::fotd, Family::sotd, Family::lag, Family::fourpole, Family::rhpzero}) out.push_back(to_string(f));
+    return out;
+  }();
+  return names;
+}
+
+Family family_of(const std::string& name) {
+  const auto& names = family_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::invalid_argument("plant family '" + name + "'");
+  return static_cast<Family>(it - names.begin());
 }
 
 Plant::Plant(const PlantSpec& s) : spec_(s) {

@@ -20,6 +20,10 @@ namespace gaintune::linear_loop {
 
 enum class Family { fotd, sotd, lag, fourpole, rhpzero };
 std::string to_string(Family f);
+/// Every family's name, in the enum's order (the spec parameters' allowed values).
+const std::vector<std::string>& family_names();
+/// The family named `name` (one of family_names(); std::invalid_argument otherwise).
+Family family_of(const std::string& name);
 
 struct PlantSpec {
   Family family = Family::lag;

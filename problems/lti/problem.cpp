@@ -43,9 +43,8 @@ inline constexpr double kUnstableMetric = 1e6;
 /// A plant of the Astrom-Hagglund batch (the PID problem's families, problems/linear_loop/plant.hpp) as
 /// a transfer function: (1 + z s) e^(-sL) / prod (1 + tau_i s).
 TransferFunction batch_plant(const LtiSpec& s) {
-  const std::vector<std::string> families{"fotd", "sotd", "lag", "fourpole", "rhpzero"};
   linear_loop::PlantSpec ps;
-  ps.family = static_cast<linear_loop::Family>(std::find(families.begin(), families.end(), s.family) - families.begin());
+  ps.family = linear_loop::family_of(s.family);
   ps.T = s.T, ps.L = s.L, ps.n = s.n, ps.alpha = s.alpha;
   const linear_loop::Plant plant(ps);
   TransferFunction tf;

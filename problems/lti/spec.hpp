@@ -4,8 +4,17 @@
 #include <string>
 
 #include "core/options.hpp"
+#include "problems/linear_loop/plant.hpp"
 
 namespace gaintune::lti {
+
+/// family=: none (num/den) or a plant family of the Åström–Hägglund batch.
+inline std::vector<std::string> families_or_none() {
+  std::vector<std::string> out{"none"};
+  const auto& names = linear_loop::family_names();
+  out.insert(out.end(), names.begin(), names.end());
+  return out;
+}
 
 struct LtiSpec {
   std::string plant, family = "none";
@@ -28,7 +37,7 @@ struct LtiSpec {
     static const auto t =
         OptionTable<LtiSpec>("problem lti")
             .path("plant", &LtiSpec::plant, "a plant file (TOML: num/den, zeros/poles/gain or A/B/C, and delay; docs/lti.md) instead of num, den, delay")
-            .choice("family", &LtiSpec::family, {"none", "fotd", "sotd", "lag", "fourpole", "rhpzero"},
+            .choice("family", &LtiSpec::family, families_or_none(),
                     "a plant of the PID problem's Astrom-Hagglund batch instead of num/den (docs/pid.md): fotd, sotd (T, L), lag (n), "
                     "fourpole, rhpzero (alpha)")
             .real("T", &LtiSpec::T, 1e-3, 1e4, "family fotd, sotd: lag time constant")

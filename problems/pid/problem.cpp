@@ -274,7 +274,7 @@ struct PidParams {
   PidSpec spec;
   static const OptionTable<PidParams>& table() {
     static const auto t = OptionTable<PidParams>("problem pid")
-                              .choice("plant", &PidParams::plant, {"fotd", "sotd", "lag", "fourpole", "rhpzero"},
+                              .choice("plant", &PidParams::plant, family_names(),
                                       "process family of the Åström–Hägglund batch (docs/pid.md)")
                               .real("T", [](PidParams& p) -> double& { return p.spec.plant.T; }, 1e-3, 1e4,
                                     "fotd, sotd: lag time constant")
@@ -304,8 +304,7 @@ std::unique_ptr<Problem> make_pid(const std::vector<KeyValue>& kvs) {
   PidParams p;
   PidParams::table().set_all(p, kvs);
   PidSpec s = p.spec;
-  const std::vector<std::string> families{"fotd", "sotd", "lag", "fourpole", "rhpzero"};
-  s.plant.family = static_cast<Family>(std::find(families.begin(), families.end(), p.plant) - families.begin());
+  s.plant.family = family_of(p.plant);
   s.plant.n = p.n;
   s.frequencies = p.frequencies;
   s.pid = p.controller == "pid";
