@@ -41,9 +41,9 @@ struct FmuSpec {
   double kp_max = 0.0, ki_max = 0.0, kd_max = 0.0, u_max = 0.0, rate_max = 0.0, tt = -1.0, settle_band = 0.02, timeout = 0.0;
 
   static const OptionTable<FmuSpec>& table() {
-    static const auto t =
-        OptionTable<FmuSpec>("problem fmu")
-            .path("path", &FmuSpec::path, "the FMU: an FMI 2.0 .fmu file (co-simulation or model exchange, a linux64 binary)")
+    static const auto t = [] {
+      auto t = OptionTable<FmuSpec>("problem fmu");
+      t.path("path", &FmuSpec::path, "the FMU: an FMI 2.0 .fmu file (co-simulation or model exchange, a linux64 binary)")
             .choice("interface", &FmuSpec::interface, {"auto", "cs", "me"},
                     "cs: the FMU's own fmi2DoStep at each step; me: its derivatives by gaintune's RK4; auto: cs when offered")
             .text("start", &FmuSpec::start, "start time, s (auto: the DefaultExperiment's startTime, else 0)")
@@ -60,18 +60,17 @@ struct FmuSpec {
             .text("input", &FmuSpec::input, "controller: the FMU input it drives (a Real input)")
             .text("output", &FmuSpec::output, "controller: the FMU output it measures")
             .real("setpoint", &FmuSpec::setpoint, -1e9, 1e9, "controller: the set-point step, from the initial output")
-            .real("load", &FmuSpec::load, -1e9, 1e9, "controller: the load step added to the input (a second run)")
-            .real("N", &FmuSpec::N, 1.0, 1000.0, "controller=pid: derivative filter Tf = kd / (kp N)")
-            .real("b", &FmuSpec::b, 0.0, 1.0, "controller: set-point weight")
+            .real("load", &FmuSpec::load, -1e9, 1e9, "controller: the load step added to the input (a second run)");
+      linear_loop::add_law_options(t, &FmuSpec::N, &FmuSpec::b, "controller: ")
             .real("kp_max", &FmuSpec::kp_max, 0.0, 1e12, "controller: upper bound of kp (required)")
             .real("ki_max", &FmuSpec::ki_max, 0.0, 1e12, "controller: upper bound of ki (required)")
-            .real("kd_max", &FmuSpec::kd_max, 0.0, 1e12, "controller=pid: upper bound of kd (required)")
-            .real("u_max", &FmuSpec::u_max, 0.0, 1e12, "controller: saturation |u - u0| <= u_max (0 = none)")
-            .real("rate_max", &FmuSpec::rate_max, 0.0, 1e12, "controller: rate limit (0 = none)")
-            .real("tt", &FmuSpec::tt, -1.0, 1e6, "controller: back-calculation time (-1 = auto, 0 = none)")
+            .real("kd_max", &FmuSpec::kd_max, 0.0, 1e12, "controller=pid: upper bound of kd (required)");
+      linear_loop::add_actuator_options(t, &FmuSpec::u_max, &FmuSpec::rate_max, &FmuSpec::tt, "controller: ")
             .real("settle_band", &FmuSpec::settle_band, 1e-6, 0.5, "controller: settling band, fraction of the set-point step")
             .real("timeout", &FmuSpec::timeout, 0.0, 1e6,
                   "seconds one evaluation may spend inside the FMU before gaintune stops with status 2 (0 = no limit; docs/fmu.md)");
+      return t;
+    }();
     return t;
   }
 };

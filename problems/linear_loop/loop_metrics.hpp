@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/options.hpp"
 #include "problems/closed_loop/problem.hpp"
 #include "problems/linear_loop/loop.hpp"
 
@@ -44,6 +45,20 @@ std::vector<double> reference_or_middle(const closed_loop::ClosedLoopProblem& p)
 /// > 0, none when 0, and for -1 (auto) Åström & Hägglund's rule with a limit: sqrt(Ti Td) with
 /// derivative action, Ti without (docs/lti.md).
 void set_actuator(Controller& c, double u_max, double rate_max, double tt);
+
+/// The controller's parameters every spec of a loop on this layer takes (lti:, fmu:), declared
+/// once: the law's N and b, and the actuator's u_max, rate_max and tt as set_actuator reads
+/// them. `prefix` starts each help text (fmu: "controller: ").
+template <class S>
+OptionTable<S>& add_law_options(OptionTable<S>& t, double S::*N, double S::*b, const std::string& prefix = "") {
+  return t.real("N", N, 1.0, 1000.0, prefix + "derivative filter Tf = kd / (kp N) (PID)").real("b", b, 0.0, 1.0, prefix + "set-point weight");
+}
+template <class S>
+OptionTable<S>& add_actuator_options(OptionTable<S>& t, double S::*u_max, double S::*rate_max, double S::*tt, const std::string& prefix = "") {
+  return t.real("u_max", u_max, 0.0, 1e12, prefix + "actuator saturation |u - u0| <= u_max, u0 the input's rest value (0 = none)")
+      .real("rate_max", rate_max, 0.0, 1e12, prefix + "actuator rate limit |du/dt| <= rate_max (0 = none)")
+      .real("tt", tt, -1.0, 1e6, prefix + "back-calculation anti-windup time (-1 = auto: sqrt(Ti Td) with derivative action, Ti without; 0 = none)");
+}
 /// InputError "`what`: tt: ..." unless tt is -1 (auto), 0 (none) or positive: a value in (-1, 0)
 /// would silently mean auto.
 void check_tracking_time(double tt, const std::string& what);

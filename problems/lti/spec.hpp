@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/options.hpp"
+#include "problems/linear_loop/loop_metrics.hpp"
 #include "problems/linear_loop/plant.hpp"
 
 namespace gaintune::lti {
@@ -34,9 +35,9 @@ struct LtiSpec {
   bool integrator = false;
 
   static const OptionTable<LtiSpec>& table() {
-    static const auto t =
-        OptionTable<LtiSpec>("problem lti")
-            .path("plant", &LtiSpec::plant, "a plant file (TOML: num/den, zeros/poles/gain or A/B/C, and delay; docs/lti.md) instead of num, den, delay")
+    static const auto t = [] {
+      auto t = OptionTable<LtiSpec>("problem lti");
+      t.path("plant", &LtiSpec::plant, "a plant file (TOML: num/den, zeros/poles/gain or A/B/C, and delay; docs/lti.md) instead of num, den, delay")
             .choice("family", &LtiSpec::family, families_or_none(),
                     "a plant of the PID problem's Astrom-Hagglund batch instead of num/den (docs/pid.md): fotd, sotd (T, L), lag (n), "
                     "fourpole, rhpzero (alpha)")
@@ -54,9 +55,8 @@ struct LtiSpec {
                     "PI (kp, ki), PID (kp, ki, kd): u = kp (b r - y) + ki int(r - y) + kd s/(1 + s Tf) (c r - y), Tf = kd/(kp N), c = 0; "
                     "pid2: also b, c tuned in [0, 1]; leadlag: u = k (1 + s T1)/(1 + s T2) (r - y); tf2: u = (b2 s^2 + b1 s + b0)/(s^2 + a1 s + a0) (r - y), "
                     "coefficients in units of Theta; sf: u = kr r - K x (+ ki int(r - y)), a state-space plant's state fed back (docs/lti.md)")
-            .boolean("integrator", &LtiSpec::integrator, "sf: an integrator of r - y (gain ki) instead of the static pre-gain kr")
-            .real("N", &LtiSpec::N, 1.0, 1000.0, "derivative filter Tf = kd / (kp N)")
-            .real("b", &LtiSpec::b, 0.0, 1.0, "set-point weight")
+            .boolean("integrator", &LtiSpec::integrator, "sf: an integrator of r - y (gain ki) instead of the static pre-gain kr");
+      linear_loop::add_law_options(t, &LtiSpec::N, &LtiSpec::b)
             .real("dt", &LtiSpec::dt, 0.0, 1e4, "sampling step, s (0 = auto: horizon / 2000, the delay whole steps)")
             .real("horizon", &LtiSpec::horizon, 0.0, 1e7, "simulated time, s (0 = auto: 20 Theta, docs/lti.md)")
             .choice("cost", &LtiSpec::cost, {"iae_load", "iae_setpoint", "itae_setpoint"},
@@ -66,11 +66,10 @@ struct LtiSpec {
             .integer("pade", &LtiSpec::pade, 1, 10, "Pade order of the delay in the closed-loop poles")
             .real("kp_max", &LtiSpec::kp_max, 0.0, 1e12, "upper bound of kp (0 = auto: 3 x Ziegler-Nichols)")
             .real("ki_max", &LtiSpec::ki_max, 0.0, 1e12, "upper bound of ki (0 = auto)")
-            .real("kd_max", &LtiSpec::kd_max, 0.0, 1e12, "upper bound of kd (0 = auto)")
-            .real("u_max", &LtiSpec::u_max, 0.0, 1e12, "actuator saturation |u| <= u_max in the steps (0 = none)")
-            .real("rate_max", &LtiSpec::rate_max, 0.0, 1e12, "actuator rate limit |du/dt| <= rate_max in the steps (0 = none)")
-            .real("tt", &LtiSpec::tt, -1.0, 1e6,
-                  "back-calculation anti-windup time (-1 = auto: sqrt(Ti Td) for PID, Ti for PI, with a limit; 0 = none)");
+            .real("kd_max", &LtiSpec::kd_max, 0.0, 1e12, "upper bound of kd (0 = auto)");
+      linear_loop::add_actuator_options(t, &LtiSpec::u_max, &LtiSpec::rate_max, &LtiSpec::tt);
+      return t;
+    }();
     return t;
   }
 };
