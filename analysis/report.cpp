@@ -197,19 +197,27 @@ std::vector<double> problem_targets(const RunRecord& first, const std::map<std::
       targets = log_targets(1e2, 1e-8, cfg.target_count);
       rule = "log-spaced precisions 1e2 .. 1e-8 (COCO)";
     } else {
-      std::vector<double> starts;
+      std::vector<double> starts, finals;
       double best = kInf;
       for (const auto& [o, rs] : opts)
         for (const auto* r : rs) {
-          if (!r->trace.trace.empty()) starts.push_back(quality(*r, r->trace.trace.front().best_f));
+          // Finite values only: an infeasible run's quality is +inf (constrained problems).
+          if (!r->trace.trace.empty() && std::isfinite(quality(*r, r->trace.trace.front().best_f)))
+            starts.push_back(quality(*r, r->trace.trace.front().best_f));
+          if (std::isfinite(quality(*r, r->best_f))) finals.push_back(quality(*r, r->best_f));
           best = std::min(best, quality(*r, r->best_f));
         }
-      // The value at the problem's baseline point when it has one (PVTOL: Table 1), else the
-      // median of the runs' first values.
+      // The value at the problem's baseline point when it has one (PVTOL: Table 1; a feasible
+      // one), else the median of the runs' finite first values, else (no run started feasible)
+      // the worst feasible final value.
       const auto base = cfg.baseline ? cfg.baseline(first.problem_spec) : std::nullopt;
-      const double hi = base ? base->second : starts.empty() ? best : median(starts);
-      const std::string from = base ? "the value at the reference point '" + base->first + "' (" + format_exact(base->second) + ")"
-                                    : "the median first value";
+      const double hi = base                                 ? base->second
+                        : !starts.empty()                    ? median(starts)
+                        : !finals.empty()                    ? *std::max_element(finals.begin(), finals.end())
+                                                             : best;
+      const std::string from = base              ? "the value at the reference point '" + base->first + "' (" + format_exact(base->second) + ")"
+                               : !starts.empty() ? std::string("the median first value")
+                                                 : std::string("the worst feasible final value");
       p["target_baseline"] = base ? json{{"point", base->first}, {"value", json_number(base->second)}} : json(nullptr);
       if (hi > best && best > 0.0) {
         targets = log_targets(hi, best, cfg.target_count);

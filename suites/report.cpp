@@ -286,8 +286,11 @@ int run_report(const std::string& dir_text, const std::string& out_text, const s
     const auto problem = ProblemRegistry::global().make(spec);
     const auto refs = problem->reference_points();
     if (refs.empty()) return std::nullopt;
-    const double f = problem->evaluate(refs.front().x);
-    if (!std::isfinite(f)) return std::nullopt;
+    // A reference point that violates the problem's constraints (PID's rules above ms_max) is
+    // no baseline: its value may lie below every feasible one.
+    std::vector<double> c(problem->constraint_count());
+    const double f = problem->evaluate_constrained(refs.front().x, c);
+    if (!std::isfinite(f) || problem->violation(c) > 0.0) return std::nullopt;
     return std::make_pair(refs.front().name, f);
   };
   json report = analysis::compute_report(runs, cfg);

@@ -207,7 +207,7 @@ TEST_CASE("writers: every number in result.json, trace.csv, cell files and repor
                                "problems/optimizers/front/"})
       if (at.starts_with(family)) return true;
     return at == "problems/optimizers/finals" || at == "problems/optimizers/best_run/best_f" || at == "problems/targets" ||
-           at == "problems/win_rate/matrix";
+           at == "problems/win_rate/matrix" || at == "problems/target_baseline";
   };
   std::size_t files = 0;
   for (const auto& e : fs::recursive_directory_iterator(out)) {
