@@ -197,16 +197,15 @@ std::vector<double> problem_targets(const RunRecord& first, const std::map<std::
       targets = log_targets(1e2, 1e-8, cfg.target_count);
       rule = "log-spaced precisions 1e2 .. 1e-8 (COCO)";
     } else {
+      // Finite values only: an infeasible run's quality is +inf (constrained problems).
       std::vector<double> starts, finals;
-      double best = kInf;
       for (const auto& [o, rs] : opts)
         for (const auto* r : rs) {
-          // Finite values only: an infeasible run's quality is +inf (constrained problems).
-          if (!r->trace.trace.empty() && std::isfinite(quality(*r, r->trace.trace.front().best_f)))
-            starts.push_back(quality(*r, r->trace.trace.front().best_f));
-          if (std::isfinite(quality(*r, r->best_f))) finals.push_back(quality(*r, r->best_f));
-          best = std::min(best, quality(*r, r->best_f));
+          const double start = r->trace.trace.empty() ? kInf : quality(*r, r->trace.trace.front().best_f), last = quality(*r, r->best_f);
+          if (std::isfinite(start)) starts.push_back(start);
+          if (std::isfinite(last)) finals.push_back(last);
         }
+      const double best = finals.empty() ? kInf : *std::min_element(finals.begin(), finals.end());
       // The value at the problem's baseline point when it has one (PVTOL: Table 1; a feasible
       // one), else the median of the runs' finite first values, else (no run started feasible)
       // the worst feasible final value.

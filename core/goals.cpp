@@ -206,28 +206,26 @@ class GoalProblem final : public ForwardingProblem, public PointReporter {
   /// problem's reference points (the designs every front is compared with).
   std::vector<double> default_reference() const {
     if (!goals_.reference.empty()) return goals_.reference;
-    {
-      const auto& refs = inner_->reference_points();
-      if (refs.empty())
-        throw InputError("problem " + inner_->name() + ": no reference points to place the hypervolume's reference; give reference=...");
-      std::vector<double> worst(objective_count(), -std::numeric_limits<double>::infinity());
-      std::vector<double> f(objective_count());
-      ConstraintBuffer c(constraint_count());
-      for (const auto& r : refs) {
-        evaluate_objectives(r.x, f, c.span());
-        for (std::size_t k = 0; k < f.size(); ++k) {
-          if (!std::isfinite(f[k]))
-            throw InputError("problem " + inner_->name() + ": objective " + quote_text(goals_.objectives[k]) +
-                             " is not finite at reference point " + quote_text(r.name) + "; give reference=...");
-          worst[k] = std::max(worst[k], f[k]);
-        }
+    const auto& refs = inner_->reference_points();
+    if (refs.empty())
+      throw InputError("problem " + inner_->name() + ": no reference points to place the hypervolume's reference; give reference=...");
+    std::vector<double> worst(objective_count(), -std::numeric_limits<double>::infinity());
+    std::vector<double> f(objective_count());
+    ConstraintBuffer c(constraint_count());
+    for (const auto& r : refs) {
+      evaluate_objectives(r.x, f, c.span());
+      for (std::size_t k = 0; k < f.size(); ++k) {
+        if (!std::isfinite(f[k]))
+          throw InputError("problem " + inner_->name() + ": objective " + quote_text(goals_.objectives[k]) +
+                           " is not finite at reference point " + quote_text(r.name) + "; give reference=...");
+        worst[k] = std::max(worst[k], f[k]);
       }
-      // 1.1 x a positive worst, 0.9 x a negative one (both slightly worse), 1 for a worst of 0
-      // (docs/multiobjective.md).
-      for (double& w : worst) w = w > 0.0 ? 1.1 * w : (w < 0.0 ? 0.9 * w : 1.0);
-      check_reference_volume(worst, "problem " + inner_->name() + ": the default reference point");
-      return worst;
     }
+    // 1.1 x a positive worst, 0.9 x a negative one (both slightly worse), 1 for a worst of 0
+    // (docs/multiobjective.md).
+    for (double& w : worst) w = w > 0.0 ? 1.1 * w : (w < 0.0 ? 0.9 * w : 1.0);
+    check_reference_volume(worst, "problem " + inner_->name() + ": the default reference point");
+    return worst;
   }
 
   std::vector<SeriesLayout> series_layout() const override { return reporter_->series_layout(); }

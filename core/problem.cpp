@@ -61,16 +61,7 @@ std::size_t Problem::metric_count() const {
   return rep ? rep->metric_names().size() : 0;
 }
 
-double Problem::evaluate(std::span<const double> x) const {
-  if (objective_count() == 1) {
-    double f = 0.0;
-    evaluate_point(x, PointRequest{.f = std::span<double>(&f, 1)});
-    return f;
-  }
-  std::vector<double> f(objective_count());
-  evaluate_point(x, PointRequest{.f = f});
-  return f[0];
-}
+double Problem::evaluate(std::span<const double> x) const { return evaluate_constrained(x, {}); }
 
 std::vector<std::vector<double>> Problem::true_front(std::size_t n) const {
   return capabilities_.true_front ? capabilities_.true_front(n) : std::vector<std::vector<double>>{};

@@ -32,8 +32,6 @@ namespace gaintune {
 namespace {
 
 const std::vector<std::string> kMultiObjective = {"nsga2", "moead"};
-const std::vector<std::string> kSingleObjective = {"de",  "de1220", "sade", "pso", "cmaes", "xnes", "gwo",
-                                                   "bee_colony", "sea", "sga", "gaco", "ihs"};
 /// pagmo's algorithms that take inequality constraints: they see one, the context's total violation.
 const std::vector<std::string> kConstrained = {"gaco", "ihs"};
 

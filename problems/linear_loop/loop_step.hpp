@@ -197,12 +197,9 @@ inline LoopAccumulators<double> fresh_accumulators(std::size_t window_start, dou
 struct Channel {
   Channel() = default;
   Channel(const Controller& c, double h) : shape(shape_of(c)) { set_gains(gains, 0, c, h); }
-  /// u(k) for set-point r, output y and error e (`first`: k = 0); the state advances. N: the
-  /// plant states a state-feedback law reads (1 for a law on the output alone).
-  template <std::size_t N = 1>
-  double step(double r, double y, double e, bool first, double h) {
-    return control<double, N>(shape, gains, state, r, y, e, first, h);
-  }
+  /// u(k) for set-point r, output y and error e (`first`: k = 0); the state advances. A law on
+  /// the output (PID, general): no plant state is read.
+  double step(double r, double y, double e, bool first, double h) { return control<double, 1>(shape, gains, state, r, y, e, first, h); }
   LoopShape shape;
   LoopGains<double> gains;
   LoopState<double> state;
